@@ -1,0 +1,37 @@
+# handd: one build for the model, daemon, drivers, clients, tests and benchmarks.
+cmake_minimum_required(VERSION 3.25)
+project(handd VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(HANDD_WERROR "Treat warnings as errors" OFF)
+option(HANDD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(HANDD_TESTS "Build the test suite" ON)
+option(HANDD_BENCH "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra)
+if(HANDD_WERROR)
+    add_compile_options(-Werror)
+endif()
+if(HANDD_SANITIZE)
+    add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+    add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(Threads REQUIRED)
+
+include(cmake/handd_module.cmake)
+include(cmake/subdirs.cmake)
+
+add_subdirectory(daemon)
+add_subdirectory(drivers)
+add_subdirectory(clients)
+
+if(HANDD_TESTS)
+    enable_testing()
+    add_subdirectory(tests)
+endif()

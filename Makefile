@@ -1,0 +1,51 @@
+# Convenience wrapper around CMake: `make run`, `make test`, `make bench`.
+# Each target installs missing Debian packages first (scripts/install-deps).
+
+BUILD     ?= build
+JOBS      ?= $(shell nproc)
+GENERATOR := -G Ninja
+RELEASE   := $(BUILD)/release
+ASAN      := $(BUILD)/asan
+CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
+
+.PHONY: all deps configure build run test test-release test-asan bench format clean
+
+all: build
+
+deps:
+	@./scripts/install-deps
+
+$(RELEASE)/build.ninja: | deps
+	cmake -S . -B $(RELEASE) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDD_WERROR=ON
+
+$(ASAN)/build.ninja: | deps
+	cmake -S . -B $(ASAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=Debug -DHANDD_WERROR=ON \
+		-DHANDD_SANITIZE=ON -DHANDD_BENCH=OFF
+
+configure: $(RELEASE)/build.ninja
+
+build: deps $(RELEASE)/build.ninja
+	cmake --build $(RELEASE) -j $(JOBS)
+
+run: build
+	./scripts/run-demo $(RELEASE)
+
+test-release: deps $(RELEASE)/build.ninja
+	cmake --build $(RELEASE) -j $(JOBS)
+	cd $(RELEASE) && ctest $(CTEST_ARGS)
+
+test-asan: deps $(ASAN)/build.ninja
+	cmake --build $(ASAN) -j $(JOBS)
+	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS)
+
+test: test-release test-asan
+
+bench: build
+	./scripts/run-bench $(RELEASE)
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.hpp')
+
+clean:
+	rm -rf $(BUILD)

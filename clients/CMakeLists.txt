@@ -1,0 +1,2 @@
+# clients: every subfolder with a CMakeLists.txt.
+handd_subdirs()

@@ -1,0 +1,2 @@
+# daemon: every subfolder with a CMakeLists.txt.
+handd_subdirs()

@@ -1,0 +1,32 @@
+// Joint-space hand posture correction of §5: lateral opening, unfold, fold, base to tip.
+#pragma once
+
+#include <span>
+
+#include "daemon/model/contact.hpp"
+#include "daemon/model/hand.hpp"
+
+namespace handd::model {
+
+// What the correction needs to know of each sensor after this tick's automaton.
+struct PostureTarget {
+    SensorState state = SensorState::Free;
+    int object = -1;                 // attached object, -1 when FREE
+    Vec3 corrected_centre{0.0};      // c̄' (exact corrected location)
+};
+
+struct PostureOutcome {
+    std::array<bool, kMaxSensors> limit_reached{};   // a joint limit stopped this sensor's fix
+};
+
+// Starts from `measured` and writes the corrected angles. Only finger sensors drive it;
+// palm sensors have no joint. targets.size() == hand.sensor_count.
+void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
+                    const JointAngles& measured, std::span<const Object> objects,
+                    std::span<const PostureTarget> targets, double tolerance,
+                    JointAngles& corrected, PostureOutcome& outcome);
+
+// Penetration depth of a sphere at `centre` with `radius` into the deepest object, >= 0.
+double penetration(std::span<const Object> objects, const Vec3& centre, double radius);
+
+} // namespace handd::model

@@ -1,0 +1,2 @@
+# drivers: every subfolder with a CMakeLists.txt.
+handd_subdirs()

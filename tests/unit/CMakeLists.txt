@@ -1,0 +1,13 @@
+# Unit tests: one executable per test_*.cpp, linked to every handd library it may need.
+file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+foreach(src IN LISTS unit_tests)
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE handd_model GTest::gtest_main)
+    foreach(lib IN ITEMS handd_scenarios handd_runtime handd_protocol handd_server handd_client handd_drivers_sim handd_drivers_replay)
+        if(TARGET ${lib})
+            target_link_libraries(${name} PRIVATE ${lib})
+        endif()
+    endforeach()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
