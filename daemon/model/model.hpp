@@ -5,6 +5,7 @@
 
 #include "daemon/model/contact.hpp"
 #include "daemon/model/hand.hpp"
+#include "daemon/model/motion.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/model/shape.hpp"
 
@@ -25,10 +26,19 @@ struct GraspMemory {
     double lost_since = -1.0;      // s: start of its loss while SECURE_GRASP, -1 when held
 };
 
+// Per-object working space of one tick, kept in State so the step never allocates.
+struct ObjectScratch {
+    Pose start;            // pose at the start of the tick
+    Pose before_fingers;   // after a grasp carried it, before the fingers moved it
+    MotionSum sum;         // displacements of this tick
+    bool moved = false;    // by the fingers
+};
+
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
 struct State {
     std::vector<Object> objects;
     std::vector<GraspMemory> grasp;
+    std::vector<ObjectScratch> scratch;
     std::array<SensorMemory, kMaxSensors> sensors{};
     Pose prev_world_from_wrist;
     bool has_prev = false;

@@ -1,0 +1,118 @@
+// The per-sensor virtual contact automaton: transitions A–H and the contact profile (§3).
+#include "daemon/model/contact.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace handd::model {
+
+char transitionLetter(Transition t) {
+    static constexpr char letters[] = "-ABCDEFGH";
+    return letters[static_cast<int>(t)];
+}
+
+ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double epsilon) {
+    const Vec3& n = memory.prev_normal;
+    ContactProfile profile;
+    profile.fc = glm::dot(n, memory.prev_corrected - p);
+    profile.fn = glm::dot(n, memory.prev_measured - p);
+    const Vec3 moved = p - memory.prev_measured;
+    profile.ft = moved - glm::dot(n, moved) * n;
+    profile.ft_norm = glm::length(profile.ft);
+    profile.mu = profile.fc > epsilon ? profile.ft_norm / profile.fc
+                                      : std::numeric_limits<double>::infinity();
+    return profile;
+}
+
+namespace {
+
+// The deepest object a FREE sensor collides with, or -1. Bounding spheres cull cheaply,
+// which matters with a hundred objects in the scene.
+int deepestColliding(const Vec3& p, double radius, std::span<const Object> objects) {
+    int best = -1;
+    double best_distance = radius;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        const Object& object = objects[i];
+        const double reach = boundingRadius(object.shape) + radius;
+        const Vec3 offset = p - object.world_from_object.position;
+        if (glm::dot(offset, offset) >= reach * reach) {
+            continue;
+        }
+        const double distance = signedDistance(object, p);
+        if (distance < best_distance) {
+            best_distance = distance;
+            best = static_cast<int>(i);
+        }
+    }
+    return best;
+}
+
+} // namespace
+
+SensorDecision decideSensor(const SensorMemory& memory, const Vec3& p, double radius,
+                            std::span<const Object> objects, const Params& params) {
+    SensorDecision decision;
+    if (memory.state == SensorState::Free) {
+        const int hit = deepestColliding(p, radius, objects);
+        if (hit < 0) {
+            decision.transition = Transition::A;
+            return decision;
+        }
+        // B: first penetration; no profile yet, corrected along the local normal.
+        decision.transition = Transition::B;
+        decision.next = SensorState::Correction;
+        decision.object = hit;
+        decision.first_normal = query(objects[static_cast<std::size_t>(hit)], p).normal;
+        return decision;
+    }
+
+    const Object& object = objects[static_cast<std::size_t>(memory.object)];
+    const bool colliding = signedDistance(object, p) < radius;
+    const ContactProfile profile = contactProfile(memory, p, params.epsilon);
+    const bool holds = profile.mu < object.mu_max;
+    decision.profile = profile;
+    decision.object = memory.object;
+
+    if (memory.state == SensorState::Correction) {
+        if (!colliding) {
+            decision.transition = Transition::D;
+        } else if (holds) {
+            decision.transition = Transition::E;
+            decision.next = SensorState::Contact;
+        } else {
+            decision.transition = Transition::C;
+            decision.next = SensorState::Correction;
+        }
+    } else {
+        // CONTACT is tested against the previous half-space, not the primitive, so a thin
+        // object turned between two fingers keeps its contacts. Withdrawal (h <= 0) always
+        // releases, whatever the primitive says.
+        if (profile.fc <= 0.0) {
+            decision.transition = Transition::H;
+        } else if (holds) {
+            decision.transition = Transition::F;
+            decision.next = SensorState::Contact;
+        } else if (colliding) {
+            decision.transition = Transition::G;
+            decision.next = SensorState::Correction;
+        } else {
+            decision.transition = Transition::H;
+        }
+    }
+
+    if (decision.next == SensorState::Free) {
+        decision.object = -1;
+        return decision;
+    }
+    // Only increasing penetration pushes (no gluing); the tangent part only while held.
+    decision.emits = true;
+    const Vec3& n = memory.prev_normal;
+    decision.displacement = std::max(profile.fn, 0.0) * -n;
+    if (decision.next == SensorState::Contact) {
+        decision.displacement += profile.ft;
+    }
+    decision.application_point = memory.prev_corrected - radius * n;
+    return decision;
+}
+
+} // namespace handd::model
