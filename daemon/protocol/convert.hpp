@@ -1,0 +1,35 @@
+// Conversions between model value types and their v1 messages, both ways.
+#pragma once
+
+#include <optional>
+#include <string>
+
+#include "daemon/model/model.hpp"
+#include "handd/v1/handd.pb.h"
+
+namespace handd::protocol {
+
+void toProto(const model::Vec3& v, v1::Vec3& out);
+void toProto(const model::Quat& q, v1::Quat& out);
+void toProto(const model::Pose& p, v1::Pose& out);
+void toProto(const model::Object& o, v1::Object& out);
+void toProto(const model::Params& p, v1::Params& out);
+
+model::Vec3 fromProto(const v1::Vec3& v);
+model::Quat fromProto(const v1::Quat& q); // a missing (all-zero) quaternion is identity
+model::Pose fromProto(const v1::Pose& p);
+
+// Validates (known shape kind, positive finite sizes, mu_max >= 0): nullopt + why.
+std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& error);
+
+v1::SensorState toProto(model::SensorState s);
+v1::Transition toProto(model::Transition t);
+v1::GraspState toProto(model::GraspState g);
+v1::Mode toProto(model::Mode m);
+v1::MomentWeighting toProto(model::MomentWeighting w);
+v1::ShapeKind toProto(model::ShapeKind k);
+
+std::optional<model::Mode> fromProto(v1::Mode m);
+std::optional<model::MomentWeighting> fromProto(v1::MomentWeighting w);
+
+} // namespace handd::protocol

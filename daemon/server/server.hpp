@@ -1,0 +1,66 @@
+// The socket server: acceptors, sessions and the fan-out of frames and events to clients.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "daemon/server/server_config.hpp"
+#include "handd/v1/handd.pb.h"
+
+namespace handd::server {
+
+// What the server asks of the daemon. Called from server threads: must be thread-safe.
+class DaemonHooks {
+public:
+    virtual ~DaemonHooks() = default;
+    // Hand model, scene, params, tick rate and clocks; the server fills session_id and
+    // subscription.
+    virtual v1::Welcome welcome() = 0;
+    // An authorised command. For StatusRequest the server adds status.server itself.
+    virtual v1::ControlReply control(const v1::Control& control) = 0;
+};
+
+struct ServerStats {
+    std::size_t clients = 0;
+    std::uint64_t frames_published = 0;
+    std::uint64_t frames_sent = 0;      // frame messages written, all sessions
+    std::uint64_t frames_dropped = 0;   // EVERY_FRAME overflow losses, all sessions
+    std::uint64_t frames_conflated = 0; // LATEST frames replaced before they were sent
+    std::uint64_t bytes_sent = 0;
+    std::uint64_t control_refused = 0;
+    std::uint64_t accepted = 0;
+    std::map<std::string, std::uint64_t> disconnects; // by reason name
+};
+
+class Server {
+public:
+    Server(ServerConfig config, DaemonHooks& hooks);
+    ~Server(); // stops
+    Server(const Server&) = delete;
+    Server& operator=(const Server&) = delete;
+
+    // Binds every endpoint and starts the io thread(s). Throws std::runtime_error naming
+    // the endpoint when one cannot be bound.
+    void start();
+    // Says Goodbye(SHUTDOWN) to every client, closes everything, joins the threads.
+    void stop();
+
+    // From the loop thread, once per tick. Never blocks on a client; hands off to io.
+    void publish(std::shared_ptr<const v1::Frame> frame);
+    // Device, grasp events: to every session. Any thread.
+    void publishEvent(const v1::Event& event);
+
+    ServerStats stats() const;
+
+    // Bound endpoints as they ended up (a TCP port 0 becomes the real one).
+    std::vector<Endpoint> boundEndpoints() const;
+
+    class Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+} // namespace handd::server

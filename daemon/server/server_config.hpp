@@ -1,0 +1,25 @@
+// What the server is told at start: where to listen, its limits, its authorisation.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "daemon/server/endpoint.hpp"
+
+namespace handd::server {
+
+struct ServerConfig {
+    std::vector<Endpoint> listen;
+    std::size_t max_message_bytes = 64 * 1024;     // largest client message read; more drops it
+    std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
+    std::size_t every_frame_queue = 4096; // frames a logger session may lag before losing some
+    std::size_t max_clients = 256;
+    // Empty: only Unix-socket peers with the daemon's uid (or root) may send Control.
+    // Set: any peer presenting it in Control.auth_token may too.
+    std::string auth_token;
+    int io_threads = 1;
+};
+
+} // namespace handd::server
