@@ -1,0 +1,28 @@
+// What a session needs from the server around it (kept abstract so sessions stay small).
+#pragma once
+
+#include <functional>
+
+#include "daemon/server/disconnect_reason.hpp"
+#include "daemon/server/server.hpp"
+
+namespace handd::server {
+
+class Session;
+
+class SessionContext {
+public:
+    virtual ~SessionContext() = default;
+    virtual const ServerConfig& config() const = 0;
+    // Runs `work` off the io thread (daemon hooks may be slow), then `done` back on it.
+    virtual void offload(std::function<void()> work) = 0;
+    virtual DaemonHooks& hooks() = 0;
+    virtual void sessionEnded(Session& session, DisconnectReason reason) = 0;
+    virtual void countSent(std::uint64_t frames, std::uint64_t bytes) = 0;
+    virtual void countDropped(std::uint64_t frames) = 0;
+    virtual void countConflated() = 0;
+    virtual void countControlRefused() = 0;
+    virtual ServerStats stats() const = 0;
+};
+
+} // namespace handd::server

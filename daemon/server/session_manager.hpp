@@ -1,0 +1,27 @@
+// The set of live sessions and the fan-out of frames and events to them (io thread only).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "daemon/server/session.hpp"
+
+namespace handd::server {
+
+class SessionManager {
+public:
+    void add(std::shared_ptr<Session> session);
+    void remove(const Session& session);
+    std::size_t size() const { return sessions_.size(); }
+
+    // Encodes the frame once per distinct contents mask among the sessions due for it.
+    void fanOutFrame(const v1::Frame& frame);
+    void fanOut(const SharedBytes& message); // to every session past its handshake
+    void goodbyeAll(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
+    void closeAll(DisconnectReason why);
+
+private:
+    std::vector<std::shared_ptr<Session>> sessions_;
+};
+
+} // namespace handd::server

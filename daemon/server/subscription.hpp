@@ -1,0 +1,35 @@
+// A session's subscription as the fan-out uses it, and the per-contents frame encoding.
+#pragma once
+
+#include <cstdint>
+
+#include "daemon/server/framing.hpp"
+#include "handd/v1/handd.pb.h"
+
+namespace handd::server {
+
+// One bit per v1::Content value (bit = 1 << value).
+using ContentMask = std::uint32_t;
+inline constexpr ContentMask kAllContents = 0b111110;
+inline constexpr std::uint32_t kMaxDecimation = 1'000'000;
+
+struct SessionSubscription {
+    ContentMask contents = kAllContents;
+    std::uint32_t decimation = 1;
+    bool every_frame = false;
+    bool no_frames = false;
+};
+
+// Bounds and normalises what a client asked for.
+SessionSubscription fromHello(const v1::Subscription& requested);
+// The subscription as applied, for Welcome.subscription.
+v1::Subscription toProto(const SessionSubscription& sub);
+
+// ServerMessage{frame: only the asked-for contents}, delimited. Built once per distinct
+// mask per tick and shared by every session with that mask.
+SharedBytes encodeFrameMessage(const v1::Frame& frame, ContentMask contents);
+
+// ServerMessage{msg} delimited, for the rare messages (Welcome, Event, ...).
+SharedBytes encodeServerMessage(const v1::ServerMessage& message);
+
+} // namespace handd::server
