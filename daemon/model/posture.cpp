@@ -1,0 +1,294 @@
+// Joint-space posture correction (§5 of the paper, contact-model.md §6), base to tip.
+#include "daemon/model/posture.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handd::model {
+
+namespace {
+
+using Frames = std::array<Pose, kSegmentsPerFinger + 1>;
+
+constexpr double kStep = 0.025; // rad: bracketing step of the root finds (~1 mm at 5 cm)
+constexpr int kMaxBisections = 60;
+
+// Deepest object a sphere at `centre` penetrates (phi < radius), -1 when none.
+int deepestObject(std::span<const Object> objects, const Vec3& centre, double radius,
+                  double& phi_out) {
+    int best = -1;
+    double best_phi = radius;
+    for (std::size_t o = 0; o < objects.size(); ++o) {
+        const Object& obj = objects[o];
+        const double reach = boundingRadius(obj.shape) + radius;
+        const Vec3 d = centre - obj.world_from_object.position;
+        if (glm::dot(d, d) > reach * reach) {
+            continue;
+        }
+        const double phi = signedDistance(obj, centre);
+        if (phi < best_phi) {
+            best_phi = phi;
+            best = static_cast<int>(o);
+        }
+    }
+    phi_out = best_phi;
+    return best;
+}
+
+// Everything a root find on one joint of one finger needs.
+struct JointSearch {
+    const HandGeometry& hand;
+    const Pose& world_from_wrist;
+    const Object& object;
+    int finger;
+    int sensor_segment;
+    double radius;
+
+    // phi - r of the sensor with joint `joint` of `angles` set to `theta`.
+    double gap(JointAngles& angles, int joint, double theta) const {
+        const double saved = angles[joint];
+        angles[joint] = theta;
+        Frames frames;
+        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+        angles[joint] = saved;
+        return signedDistance(object, frames[sensor_segment + 1].position) - radius;
+    }
+};
+
+// Moves joint `joint` from its current angle towards `limit` and returns the first angle
+// where the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when
+// folding onto it), refined by bisection to tangency on the non-penetrating side.
+// found = false when no sign change exists before the limit (unfolding then returns the
+// least penetrating angle swept, folding the start).
+double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
+                    bool to_outside, double tolerance, bool& found) {
+    const double start = angles[joint];
+    // Unfolding decreases the angle, folding increases it; a joint already at or past the
+    // limit in that direction stays where it is.
+    const double dir = to_outside ? -1.0 : 1.0;
+    found = false;
+    if ((limit - start) * dir <= 0.0) {
+        return start;
+    }
+    auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
+    double prev = start;
+    double next = start;
+    double g = 0.0;
+    // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
+    // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
+    double best = start;
+    double best_gap = to_outside ? s.gap(angles, joint, start) : 0.0;
+    while (next != limit) {
+        next = dir > 0.0 ? std::min(prev + kStep, limit) : std::max(prev - kStep, limit);
+        g = s.gap(angles, joint, next);
+        if (reached(g)) {
+            found = true;
+            break;
+        }
+        if (g > best_gap) {
+            best_gap = g;
+            best = next;
+        }
+        prev = next;
+    }
+    if (!found) {
+        return best;
+    }
+    // Bracket [inside, outside]: the answer is always the outside end (gap >= 0).
+    double inside = to_outside ? prev : next;
+    double outside = to_outside ? next : prev;
+    double g_out = to_outside ? g : s.gap(angles, joint, outside);
+    if (!to_outside && g >= 0.0) {
+        return next; // landed exactly on tangency
+    }
+    for (int i = 0; i < kMaxBisections && g_out > tolerance; ++i) {
+        const double mid = 0.5 * (inside + outside);
+        const double gm = s.gap(angles, joint, mid);
+        if (gm >= 0.0) {
+            outside = mid;
+            g_out = gm;
+        } else {
+            inside = mid;
+        }
+    }
+    return outside;
+}
+
+// Largest penetration of the finger's sensors [first, last) into any object.
+double proximalPenetration(std::span<const Object> objects, const HandGeometry& hand,
+                           const Frames& frames, int finger, int first, int last) {
+    double worst = 0.0;
+    for (int k = first; k < last; ++k) {
+        const double r = hand.sensors[fingerSensorIndex(finger, k)].radius;
+        worst = std::max(worst, penetration(objects, frames[k + 1].position, r));
+    }
+    return worst;
+}
+
+// Lateral opening (Fig. 10): realise the desired correction's component along the direction
+// the abduction joint moves the sensor. Kept only when it reduces this sensor's penetration
+// without pushing any proximal sensor of the finger deeper (abduction moves them all).
+void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist,
+                   std::span<const Object> objects, const Object& object, const Vec3& desired,
+                   int finger, int k, double radius, JointAngles& angles, Frames& frames) {
+    const FingerGeometry& g = hand.fingers[finger];
+    const Pose world_from_base = world_from_wrist * g.wrist_from_base;
+    const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
+    const Vec3 centre = frames[k + 1].position;
+    const Vec3 arm = centre - world_from_base.position;
+    const Vec3 radial = arm - glm::dot(arm, axis) * axis;
+    const double distance = glm::length(radial);
+    if (distance < 1e-9) {
+        return;
+    }
+    const Vec3 lateral_dir = glm::cross(axis, radial) / distance;
+    const double lateral = glm::dot(desired - centre, lateral_dir);
+    const int joint = jointIndex(finger, kAbduction);
+    const JointLimit& lim = g.limits[kAbduction];
+    const double old_angle = angles[joint];
+    const double new_angle =
+        std::clamp(old_angle + std::atan2(lateral, distance), lim.lower, lim.upper);
+    if (new_angle == old_angle) {
+        return;
+    }
+    const double before_self = radius - signedDistance(object, centre);
+    const double before_prox = proximalPenetration(objects, hand, frames, finger, 0, k);
+    angles[joint] = new_angle;
+    Frames trial;
+    fingerKinematics(hand, world_from_wrist, angles, finger, trial);
+    const double after_self = radius - signedDistance(object, trial[k + 1].position);
+    const double after_prox = proximalPenetration(objects, hand, trial, finger, 0, k);
+    if (after_self < before_self && after_prox <= before_prox) {
+        frames = trial;
+    } else {
+        angles[joint] = old_angle;
+    }
+}
+
+// Corrects one sensor of one finger (one iteration of the paper's inner loop).
+void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
+                   std::span<const Object> objects, const PostureTarget& target, int finger, int k,
+                   double tolerance, JointAngles& angles, Frames& frames, PostureOutcome& outcome) {
+    const int sensor = fingerSensorIndex(finger, k);
+    const double r = hand.sensors[sensor].radius;
+    const Vec3 centre = frames[k + 1].position;
+    const bool attached = target.state != SensorState::Free && target.object >= 0 &&
+                          target.object < static_cast<int>(objects.size());
+    int object = attached ? target.object : -1;
+    double phi = 0.0;
+    if (object < 0) {
+        object = deepestObject(objects, centre, r, phi);
+        if (object < 0) {
+            return; // a FREE sensor touching nothing
+        }
+    } else {
+        phi = signedDistance(objects[object], centre);
+    }
+    const Object& obj = objects[object];
+    const JointSearch search{hand, world_from_wrist, obj, finger, k, r};
+    const int joint = jointIndex(finger, kFlex0 + k);
+    const JointLimit& lim = hand.fingers[finger].limits[kFlex0 + k];
+    bool found = false;
+
+    if (phi < r) {
+        if (hand.fingers[finger].lateral_opening) {
+            // A FREE sensor has no exact correction: push it out along the local normal.
+            Vec3 desired = target.corrected_centre;
+            if (!attached) {
+                const SurfaceQuery q = query(obj, centre);
+                desired = q.closest + r * q.normal;
+            }
+            openLaterally(hand, world_from_wrist, objects, obj, desired, finger, k, r, angles,
+                          frames);
+            phi = signedDistance(obj, frames[k + 1].position);
+        }
+        if (phi < r) {
+            angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
+            outcome.limit_reached[sensor] = !found;
+            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+        }
+    } else if (attached) {
+        // Fold onto the surface; with no tangency before the upper limit the joint stays put,
+        // so folding never swings a finger at an object it cannot reach.
+        const double folded =
+            tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
+        if (found) {
+            angles[joint] = folded;
+            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+        }
+    }
+}
+
+} // namespace
+
+void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
+                    const JointAngles& measured, std::span<const Object> objects,
+                    std::span<const PostureTarget> targets, double tolerance,
+                    JointAngles& corrected, PostureOutcome& outcome) {
+    corrected = measured;
+    outcome = PostureOutcome{};
+    const double tol = std::max(tolerance, 1e-9);
+    for (int f = 0; f < kFingers; ++f) {
+        // The non-FREE sensor closest to the base starts this finger's pass.
+        int first = -1;
+        for (int k = 0; k < kSensorsPerFinger && first < 0; ++k) {
+            const int s = fingerSensorIndex(f, k);
+            if (s < static_cast<int>(targets.size()) && targets[s].state != SensorState::Free) {
+                first = k;
+            }
+        }
+        if (first < 0) {
+            continue;
+        }
+        Frames frames;
+        fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+        const double measured_worst =
+            proximalPenetration(objects, hand, frames, f, 0, kSensorsPerFinger);
+        // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
+        std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage{};
+        const auto save = [&](int m) {
+            for (int j = 0; j < kJointsPerFinger; ++j) {
+                stage[m][j] = corrected[jointIndex(f, j)];
+            }
+        };
+        save(0);
+        int stages = 1;
+        for (int k = first; k < kSensorsPerFinger; ++k) {
+            const int s = fingerSensorIndex(f, k);
+            const PostureTarget free_target{};
+            const PostureTarget& target =
+                s < static_cast<int>(targets.size()) ? targets[s] : free_target;
+            correctSensor(hand, world_from_wrist, objects, target, f, k, tol, corrected, frames,
+                          outcome);
+            save(stages++);
+        }
+        // A proximal fix can push a distal sensor deeper than anything measured, and that
+        // sensor's own joint may be unable to free it: keep the latest stage of the pass that
+        // penetrates no more than the measured finger, and flag the sensors it leaves colliding.
+        for (int m = stages - 1; m >= 0; --m) {
+            for (int j = 0; j < kJointsPerFinger; ++j) {
+                corrected[jointIndex(f, j)] = stage[m][j];
+            }
+            fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+            if (m == 0 || proximalPenetration(objects, hand, frames, f, 0, kSensorsPerFinger) <=
+                              measured_worst) {
+                for (int k = first + m; k < kSensorsPerFinger; ++k) {
+                    const int s = fingerSensorIndex(f, k);
+                    if (penetration(objects, frames[k + 1].position, hand.sensors[s].radius) >
+                        0.0) {
+                        outcome.limit_reached[s] = true;
+                    }
+                }
+                break;
+            }
+        }
+    }
+}
+
+double penetration(std::span<const Object> objects, const Vec3& centre, double radius) {
+    double phi = 0.0;
+    const int o = deepestObject(objects, centre, radius, phi);
+    return o < 0 ? 0.0 : std::max(0.0, radius - phi);
+}
+
+} // namespace handd::model
