@@ -1,4 +1,5 @@
 // Unit tests of the glove channel maps, default calibrations and their inverse.
+// links:
 #include <gtest/gtest.h>
 
 #include <set>

@@ -1,4 +1,5 @@
 // Unit tests of the hand geometry defaults and forward kinematics.
+// links:
 #include <gtest/gtest.h>
 
 #include "daemon/model/hand.hpp"
