@@ -1,0 +1,66 @@
+// Test aid (--record-frames): writes every published Frame, length-delimited, off-thread.
+#include "daemon/runtime/frame_recorder.hpp"
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+
+namespace handd::runtime {
+
+FrameRecorder::FrameRecorder(const std::string& path)
+    : file_(std::fopen(path.c_str(), "wb")) {
+    if (!file_)
+        throw std::runtime_error(path + ": cannot create: " + std::strerror(errno));
+    thread_ = std::thread([this] { writerLoop(); });
+}
+
+FrameRecorder::~FrameRecorder() {
+    stop();
+    std::fclose(file_);
+}
+
+void FrameRecorder::push(std::shared_ptr<const v1::Frame> frame) {
+    if (!queue_.tryPush(std::move(frame)))
+        drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool FrameRecorder::drainOnce() {
+    bool any = false;
+    std::string bytes;
+    while (auto frame = queue_.tryPop()) {
+        bytes.clear();
+        (*frame)->SerializeToString(&bytes);
+        // Varint length prefix.
+        std::string prefix;
+        for (std::uint64_t n = bytes.size();; n >>= 7) {
+            if (n < 0x80) {
+                prefix.push_back(static_cast<char>(n));
+                break;
+            }
+            prefix.push_back(static_cast<char>((n & 0x7f) | 0x80));
+        }
+        std::fwrite(prefix.data(), 1, prefix.size(), file_);
+        std::fwrite(bytes.data(), 1, bytes.size(), file_);
+        any = true;
+    }
+    return any;
+}
+
+void FrameRecorder::writerLoop() {
+    while (running_.load(std::memory_order_acquire)) {
+        if (!drainOnce())
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    while (drainOnce()) {
+    }
+    std::fflush(file_);
+}
+
+void FrameRecorder::stop() {
+    running_.store(false, std::memory_order_release);
+    if (thread_.joinable())
+        thread_.join();
+}
+
+} // namespace handd::runtime

@@ -1,0 +1,91 @@
+// Writes every raw device sample and the loop's tick schedule to a recording, off-thread.
+#include "daemon/runtime/input_recorder.hpp"
+
+#include <chrono>
+#include <vector>
+
+namespace handd::runtime {
+
+using drivers::replay::RecordType;
+
+InputRecorder::InputRecorder(const std::string& path,
+                             const drivers::replay::RecordingHeader& header)
+    : writer_(path, header) {
+    thread_ = std::thread([this] { writerLoop(); });
+}
+
+InputRecorder::~InputRecorder() {
+    stop();
+}
+
+void InputRecorder::glove(const drivers::GloveSample& sample) {
+    if (!gloves_.tryPush(sample))
+        drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void InputRecorder::tracker(const drivers::TrackerSample& sample) {
+    if (!trackers_.tryPush(sample))
+        drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void InputRecorder::tick(const drivers::replay::TickRecord& tick) {
+    if (!loop_.tryPush(LoopItem{RecordType::Tick, tick, {}}))
+        drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+void InputRecorder::blob(RecordType type, std::string payload) {
+    if (!loop_.tryPush(LoopItem{type, {}, std::move(payload)}))
+        drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+// One pass. The loop's items are taken first, the device queues drained after: every tick
+// taken was queued after the samples it names, so those samples are in the device queues
+// by now and land in the file before the tick. A reader can then replay in one pass.
+bool InputRecorder::drainOnce() {
+    std::vector<LoopItem> items;
+    while (auto item = loop_.tryPop())
+        items.push_back(std::move(*item));
+    std::uint64_t n = 0;
+    while (auto s = gloves_.tryPop()) {
+        writer_.write(RecordType::Glove, drivers::replay::encodeGlove(*s));
+        ++n;
+    }
+    while (auto s = trackers_.tryPop()) {
+        writer_.write(RecordType::Tracker, drivers::replay::encodeTracker(*s));
+        ++n;
+    }
+    for (const LoopItem& item : items) {
+        if (item.type == RecordType::Tick)
+            writer_.write(RecordType::Tick, drivers::replay::encodeTick(item.tick));
+        else
+            writer_.write(item.type, item.payload);
+        ++n;
+    }
+    written_.fetch_add(n, std::memory_order_relaxed);
+    return n > 0;
+}
+
+void InputRecorder::writerLoop() {
+    auto last_flush = std::chrono::steady_clock::now();
+    while (running_.load(std::memory_order_acquire)) {
+        if (!drainOnce())
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        // Flushing now and then bounds what a crash loses; the reader stops at a cut record.
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_flush > std::chrono::milliseconds(200)) {
+            writer_.flush();
+            last_flush = now;
+        }
+    }
+    while (drainOnce()) {
+    }
+    writer_.flush();
+}
+
+void InputRecorder::stop() {
+    running_.store(false, std::memory_order_release);
+    if (thread_.joinable())
+        thread_.join();
+}
+
+} // namespace handd::runtime

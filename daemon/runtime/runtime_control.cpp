@@ -1,0 +1,253 @@
+// The Runtime's control side: requests queued from server threads, applied between ticks.
+#include <future>
+#include <set>
+
+#include "daemon/protocol/convert.hpp"
+#include "daemon/protocol/frame_builder.hpp"
+#include "daemon/runtime/clock.hpp"
+#include "daemon/runtime/input_recorder.hpp"
+#include "daemon/runtime/logger.hpp"
+#include "daemon/runtime/runtime.hpp"
+
+namespace handd::runtime {
+
+namespace {
+
+v1::ControlReply refuse(const v1::Control& control, std::string message) {
+    v1::ControlReply reply;
+    reply.set_request_id(control.request_id());
+    reply.set_ok(false);
+    reply.set_message(std::move(message));
+    return reply;
+}
+
+bool finiteNonNegative(double v) {
+    return std::isfinite(v) && v >= 0.0;
+}
+
+} // namespace
+
+// Loop thread, or the constructor before the loop exists. Resizing state is fine here:
+// it happens between ticks.
+void Runtime::applyScene(std::vector<model::Object> objects) {
+    state_ = model::makeState(model_, std::move(objects));
+    result_ = model::makeResult(state_);
+    prev_grasp_.assign(state_.objects.size(), model::GraspState::FreeHand);
+    publishStaticInfo();
+}
+
+void Runtime::publishStaticInfo() {
+    auto info = std::make_shared<StaticInfo>(StaticInfo{model_, state_.objects});
+    std::lock_guard lock(static_mutex_);
+    static_info_ = std::move(info);
+}
+
+void Runtime::applyPendingControls() {
+    while (auto request = controls_.tryPop()) {
+        v1::ControlReply reply = applyControl((*request)->control);
+        if (reply.ok() && input_recorder_)
+            input_recorder_->blob(drivers::replay::RecordType::Control,
+                                  (*request)->control.SerializeAsString());
+        (*request)->reply.set_value(std::move(reply));
+    }
+}
+
+v1::ControlReply Runtime::applyControl(const v1::Control& control) {
+    v1::ControlReply reply;
+    reply.set_request_id(control.request_id());
+    switch (control.command_case()) {
+    case v1::Control::kLoadScene: {
+        std::vector<model::Object> objects;
+        std::set<int> ids;
+        for (int i = 0; i < control.load_scene().objects_size(); ++i) {
+            std::string error;
+            auto object = protocol::objectFromProto(control.load_scene().objects(i), error);
+            if (!object)
+                return refuse(control, "objects[" + std::to_string(i) + "]: " + error);
+            if (!ids.insert(object->id).second)
+                return refuse(control, "objects[" + std::to_string(i) + "].id: " +
+                                           std::to_string(object->id) + " is used twice");
+            objects.push_back(*object);
+        }
+        applyScene(std::move(objects));
+        reply.set_message("scene loaded: " + std::to_string(state_.objects.size()) + " objects");
+        break;
+    }
+    case v1::Control::kSetParameter: {
+        const auto& set = control.set_parameter();
+        model::Params& p = model_.params;
+        const bool number = set.value_case() == v1::SetParameter::kNumber;
+        const double v = set.number();
+        auto needNumber = [&](bool ok) {
+            return number && ok ? std::string() : std::string("expected a finite number >= 0");
+        };
+        std::string error;
+        switch (set.parameter()) {
+        case v1::PARAMETER_MU_MAX:
+            if ((error = needNumber(finiteNonNegative(v))).empty()) {
+                bool found = false;
+                for (auto& object : state_.objects)
+                    if (!set.has_object_id() || object.id == set.object_id()) {
+                        object.mu_max = v;
+                        found = true;
+                    }
+                if (!found)
+                    error = "no object with id " + std::to_string(set.object_id());
+            }
+            break;
+        case v1::PARAMETER_KT:
+            if ((error = needNumber(finiteNonNegative(v))).empty())
+                p.kt = v;
+            break;
+        case v1::PARAMETER_KR:
+            if ((error = needNumber(finiteNonNegative(v))).empty())
+                p.kr = v;
+            break;
+        case v1::PARAMETER_T_DURABLE:
+            if ((error = needNumber(finiteNonNegative(v))).empty())
+                p.t_durable = v;
+            break;
+        case v1::PARAMETER_T_RELEASE:
+            if ((error = needNumber(finiteNonNegative(v))).empty())
+                p.t_release = v;
+            break;
+        case v1::PARAMETER_WEIGHTING: {
+            const auto w = set.value_case() == v1::SetParameter::kWeighting
+                               ? protocol::fromProto(set.weighting())
+                               : std::nullopt;
+            if (w)
+                p.weighting = *w;
+            else
+                error = "expected a weighting (PAPER or INVERSE_SQUARE)";
+            break;
+        }
+        case v1::PARAMETER_MODE: {
+            const auto m = set.value_case() == v1::SetParameter::kMode
+                               ? protocol::fromProto(set.mode())
+                               : std::nullopt;
+            if (m)
+                p.mode = *m;
+            else
+                error = "expected a mode (CONTACT, GRASP or COUPLED)";
+            break;
+        }
+        default:
+            error = "unknown parameter";
+            break;
+        }
+        if (!error.empty())
+            return refuse(control, v1::Parameter_Name(set.parameter()) + ": " + error);
+        publishStaticInfo();
+        reply.set_message(v1::Parameter_Name(set.parameter()) + " set");
+        break;
+    }
+    case v1::Control::kResetContacts:
+        model::resetContacts(state_);
+        reply.set_message("contacts reset");
+        break;
+    case v1::Control::kCalibrate:
+        switch (control.calibrate().pose()) {
+        case v1::CALIBRATION_POSE_DEFAULTS:
+            calibration_ = model::Calibration::defaults(calibration_.layout);
+            reply.set_message("calibration: layout defaults");
+            break;
+        case v1::CALIBRATION_POSE_FLAT:
+            // Flat hand = every joint at 0: move each channel's offset so this reading
+            // maps there, keeping the gains.
+            if (glove_latest_.seq == 0)
+                return refuse(control, "calibrate: no glove sample yet");
+            for (int i = 0; i < glove_latest_.channel_count; ++i) {
+                const auto k = static_cast<std::size_t>(i);
+                calibration_.offset[k] = -calibration_.gain[k] * glove_latest_.channels[k];
+            }
+            reply.set_message("calibration: offsets from a flat hand");
+            break;
+        default:
+            return refuse(control, "calibrate: this pose is not supported yet");
+        }
+        break;
+    default:
+        return refuse(control, "unknown command");
+    }
+    reply.set_ok(true);
+    return reply;
+}
+
+v1::Welcome Runtime::welcome() {
+    std::shared_ptr<const StaticInfo> info;
+    {
+        std::lock_guard lock(static_mutex_);
+        info = static_info_;
+    }
+    protocol::WelcomeInfo w;
+    w.daemon_version = config_.daemon_version;
+    w.tick_rate_hz = config_.rate_hz;
+    w.monotonic_ns = monotonicNs();
+    w.wall_ns = wallNs();
+    return protocol::buildWelcome(info->model, info->scene, w);
+}
+
+v1::Status Runtime::status() {
+    std::shared_ptr<const StaticInfo> info;
+    {
+        std::lock_guard lock(static_mutex_);
+        info = static_info_;
+    }
+    const LoopSnapshot s = snapshot();
+    v1::Status status;
+    status.set_daemon_version(config_.daemon_version);
+    auto device = [&](v1::DeviceRole role, const std::string& spec, std::uint64_t samples,
+                      std::int64_t age_ns) {
+        auto* d = status.add_devices();
+        d->set_role(role);
+        d->set_spec(spec);
+        d->set_connected(samples > 0);
+        d->set_samples(samples);
+        d->set_last_sample_age_ns(age_ns);
+    };
+    const std::string glove_spec =
+        recording_ ? recording_->header.glove_spec + " (replay)" : glove_->spec();
+    const std::string tracker_spec =
+        recording_ ? recording_->header.tracker_spec + " (replay)" : tracker_->spec();
+    device(v1::DEVICE_ROLE_GLOVE, glove_spec, s.glove_samples, s.glove_age_ns);
+    device(v1::DEVICE_ROLE_TRACKER, tracker_spec, s.tracker_samples, s.tracker_age_ns);
+    auto* loop = status.mutable_loop();
+    loop->set_tick_rate_hz(config_.rate_hz);
+    loop->set_measured_rate_hz(s.measured_rate_hz);
+    loop->set_jitter_mean_us(s.jitter_mean_ns * 1e-3);
+    loop->set_jitter_max_us(static_cast<double>(s.jitter_max_ns) * 1e-3);
+    loop->set_ticks(s.ticks);
+    loop->set_overruns(s.missed);
+    protocol::toProto(info->model.params, *status.mutable_params());
+    for (const auto& object : info->scene)
+        protocol::toProto(object, *status.mutable_scene()->add_objects());
+    return status;
+}
+
+v1::ControlReply Runtime::control(const v1::Control& control) {
+    if (control.command_case() == v1::Control::kStatus) {
+        v1::ControlReply reply;
+        reply.set_request_id(control.request_id());
+        reply.set_ok(true);
+        *reply.mutable_status() = status();
+        return reply;
+    }
+    // Replaying must see only the recorded commands, or it would not reproduce the run.
+    if (recording_)
+        return refuse(control, "replaying a recording: only status requests are accepted");
+    if (!running_.load())
+        return refuse(control, "the loop is not running");
+    auto request = std::make_shared<ControlRequest>();
+    request->control = control;
+    auto future = request->reply.get_future();
+    if (!controls_.tryPush(request))
+        return refuse(control, "busy: too many control requests queued");
+    if (future.wait_for(kControlTimeout) != std::future_status::ready)
+        return refuse(control, "timed out waiting for the loop");
+    v1::ControlReply reply = future.get();
+    if (reply.ok())
+        *reply.mutable_status() = status();
+    return reply;
+}
+
+} // namespace handd::runtime

@@ -1,0 +1,24 @@
+// The byte transport a real driver decodes from: a serial port, a pty, a recording, fuzz input.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <span>
+
+namespace handd::drivers {
+
+// Blocking byte I/O with timeouts, so one decoder runs on any transport.
+class ByteStream {
+public:
+    virtual ~ByteStream() = default;
+    // Reads at least one byte unless the timeout passes or the stream ends; returns the
+    // count, 0 on timeout. Throws std::system_error on a transport failure; returns 0 and
+    // sets eof() at the end of a finite stream.
+    virtual std::size_t read(std::span<std::byte> buffer, std::chrono::milliseconds timeout) = 0;
+    // Writes every byte or throws std::system_error.
+    virtual void write(std::span<const std::byte> data) = 0;
+    virtual bool eof() const = 0;
+    virtual void close() = 0;
+};
+
+} // namespace handd::drivers

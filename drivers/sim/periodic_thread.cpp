@@ -1,0 +1,47 @@
+// A thread that calls a function on absolute monotonic deadlines until stopped.
+#include "drivers/sim/periodic_thread.hpp"
+
+#include <cerrno>
+#include <ctime>
+
+namespace handd::drivers::sim {
+
+std::int64_t monotonicNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::int64_t simOriginNs() {
+    static const std::int64_t origin = monotonicNs();
+    return origin;
+}
+
+void PeriodicThread::start(double rate_hz, std::function<void(std::int64_t)> fn) {
+    stop();
+    running_ = true;
+    const auto period_ns = static_cast<std::int64_t>(1e9 / rate_hz);
+    thread_ = std::thread([this, period_ns, fn = std::move(fn)] {
+        std::int64_t deadline = monotonicNs();
+        while (running_.load(std::memory_order_relaxed)) {
+            fn(deadline);
+            deadline += period_ns;
+            // A device that falls behind does not try to catch up: real devices drop too.
+            const std::int64_t now = monotonicNs();
+            if (deadline < now)
+                deadline = now;
+            timespec ts{static_cast<time_t>(deadline / 1'000'000'000),
+                        static_cast<long>(deadline % 1'000'000'000)};
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+            }
+        }
+    });
+}
+
+void PeriodicThread::stop() {
+    running_ = false;
+    if (thread_.joinable())
+        thread_.join();
+}
+
+} // namespace handd::drivers::sim
