@@ -11,10 +11,10 @@ namespace handd::model {
 inline constexpr int kMaxChannels = 24;
 
 enum class GloveLayout : std::uint8_t {
-    CyberGlove18,   // CyberGlove I/II, 18 sensors: no DIP channels
-    CyberGlove22,   // CyberGlove I/II/III, 22 sensors
-    FiveDT5,        // 5DT Data Glove 5 / Ultra 5: one flexure per finger
-    FiveDT14,       // 5DT Data Glove 14 / Ultra 14: two flexures per finger + abductions
+    CyberGlove18, // CyberGlove I/II, 18 sensors: no DIP channels
+    CyberGlove22, // CyberGlove I/II/III, 22 sensors
+    FiveDT5,      // 5DT Data Glove 5 / Ultra 5: one flexure per finger
+    FiveDT14,     // 5DT Data Glove 14 / Ultra 14: two flexures per finger + abductions
 };
 
 int channelCount(GloveLayout layout);
@@ -24,7 +24,7 @@ std::string_view layoutName(GloveLayout layout);
 // coefficient * angle to up to two joints. Between-finger abduction channels feed two
 // fingers so that the middle finger stays the reference (abduction 0).
 struct ChannelTarget {
-    int joint = -1;             // jointIndex(), -1 unused
+    int joint = -1; // jointIndex(), -1 unused
     double coefficient = 0.0;
 };
 

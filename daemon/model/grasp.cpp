@@ -12,7 +12,7 @@ void updateGrasp(GraspMemory& memory, const GraspEvidence& evidence, double t,
         }
         memory.state = GraspState::Grasping;
         memory.durable_since = -1.0;
-        [[fallthrough]];   // the same tick may already start the durable-contact clock
+        [[fallthrough]]; // the same tick may already start the durable-contact clock
     case GraspState::Grasping:
         if (!evidence.spheres_meet) {
             memory = GraspMemory{};

@@ -7,7 +7,7 @@ namespace handd::model {
 
 // What one tick tells the automaton about one object.
 struct GraspEvidence {
-    bool spheres_meet = false;    // hand and object bounding spheres intersect
+    bool spheres_meet = false;     // hand and object bounding spheres intersect
     bool thumb_and_finger = false; // thumb + another finger in CORRECTION/CONTACT on it
 };
 

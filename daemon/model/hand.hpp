@@ -18,14 +18,14 @@ struct FingerGeometry {
     Pose wrist_from_base;
     std::array<double, kSegmentsPerFinger> segment_length{};
     std::array<JointLimit, kJointsPerFinger> limits{};
-    bool lateral_opening = false;   // may the posture correction use the abduction joint
+    bool lateral_opening = false; // may the posture correction use the abduction joint
 };
 
 // A virtual contact sensor: a sphere at the end of a finger segment, or fixed on the palm.
 struct SensorSpec {
-    int finger = -1;                 // -1: palm sensor
-    int segment = 0;                 // 0 proximal, 1 middle, 2 distal (centre at the tip)
-    Vec3 wrist_position{0.0};        // palm sensors only
+    int finger = -1;          // -1: palm sensor
+    int segment = 0;          // 0 proximal, 1 middle, 2 distal (centre at the tip)
+    Vec3 wrist_position{0.0}; // palm sensors only
     double radius = 0.008;
 };
 
@@ -33,7 +33,7 @@ struct SensorSpec {
 // (out of the palm), +x radial (towards the thumb) for a right hand; a left hand mirrors x.
 struct HandGeometry {
     std::array<FingerGeometry, kFingers> fingers{};
-    Pose tracker_from_wrist;         // fixed offset from the tracker's sensor to the wrist
+    Pose tracker_from_wrist; // fixed offset from the tracker's sensor to the wrist
     std::array<SensorSpec, kMaxSensors> sensors{};
     int sensor_count = 0;
 
@@ -67,7 +67,7 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       std::array<Pose, kSegmentsPerFinger + 1>& frames);
 
 // Centre of one sensor (any kind) for a given posture.
-Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist,
-                  const JointAngles& angles, int sensor);
+Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist, const JointAngles& angles,
+                  int sensor);
 
 } // namespace handd::model

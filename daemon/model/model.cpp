@@ -71,8 +71,8 @@ void handSphere(const HandGeometry& hand, const HandPose& pose, Vec3& centre, do
     radius = 0.0;
     for (int s = 0; s < hand.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
-        radius = std::max(radius, glm::length(pose.sensor_centre[i] - centre) +
-                                      hand.sensors[i].radius);
+        radius =
+            std::max(radius, glm::length(pose.sensor_centre[i] - centre) + hand.sensors[i].radius);
     }
 }
 
@@ -192,8 +192,8 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
             for (int k = 0; k < kSensorsPerFinger; ++k) {
                 const SensorMemory& m =
                     state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))];
-                touching = touching || (m.state != SensorState::Free &&
-                                        m.object == static_cast<int>(o));
+                touching =
+                    touching || (m.state != SensorState::Free && m.object == static_cast<int>(o));
             }
             if (touching) {
                 thumb = thumb || f == kThumb;
@@ -206,10 +206,10 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
 
     // Corrected posture for display.
     PostureOutcome outcome;
-    correctPosture(hand, world_from_wrist, result.measured_angles, objects,
-                   std::span<const PostureTarget>(targets.data(),
-                                                  static_cast<std::size_t>(sensor_count)),
-                   params.tangency_tolerance, result.corrected_angles, outcome);
+    correctPosture(
+        hand, world_from_wrist, result.measured_angles, objects,
+        std::span<const PostureTarget>(targets.data(), static_cast<std::size_t>(sensor_count)),
+        params.tangency_tolerance, result.corrected_angles, outcome);
     forwardKinematics(hand, world_from_wrist, result.corrected_angles, result.corrected_pose);
 
     for (int s = 0; s < sensor_count; ++s) {
@@ -232,11 +232,10 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
         out.world_from_object = object.world_from_object;
         out.grasp = state.grasp[o].state;
         out.linear_increment = object.world_from_object.position - scratch.start.position;
-        out.angular_increment =
-            object.world_from_object == scratch.start
-                ? Vec3(0.0)
-                : vectorFromRotation(object.world_from_object.orientation *
-                                     glm::conjugate(scratch.start.orientation));
+        out.angular_increment = object.world_from_object == scratch.start
+                                    ? Vec3(0.0)
+                                    : vectorFromRotation(object.world_from_object.orientation *
+                                                         glm::conjugate(scratch.start.orientation));
     }
 
     result.time_s = input.time_s;

@@ -22,16 +22,16 @@ struct Model {
 // Hand-level grasp memory for one object (§7).
 struct GraspMemory {
     GraspState state = GraspState::FreeHand;
-    double durable_since = -1.0;   // s: start of thumb + finger contact, -1 when absent
-    double lost_since = -1.0;      // s: start of its loss while SECURE_GRASP, -1 when held
+    double durable_since = -1.0; // s: start of thumb + finger contact, -1 when absent
+    double lost_since = -1.0;    // s: start of its loss while SECURE_GRASP, -1 when held
 };
 
 // Per-object working space of one tick, kept in State so the step never allocates.
 struct ObjectScratch {
-    Pose start;            // pose at the start of the tick
-    Pose before_fingers;   // after a grasp carried it, before the fingers moved it
-    MotionSum sum;         // displacements of this tick
-    bool moved = false;    // by the fingers
+    Pose start;          // pose at the start of the tick
+    Pose before_fingers; // after a grasp carried it, before the fingers moved it
+    MotionSum sum;       // displacements of this tick
+    bool moved = false;  // by the fingers
 };
 
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
@@ -49,9 +49,9 @@ State makeState(const Model& model, std::vector<Object> objects);
 
 // Measured hand state of one tick.
 struct TickInput {
-    double time_s = 0.0;               // tick time, monotonic
+    double time_s = 0.0; // tick time, monotonic
     Pose world_from_tracker;
-    JointAngles measured{};            // calibrated, radians
+    JointAngles measured{}; // calibrated, radians
 };
 
 struct SensorResult {
@@ -71,8 +71,8 @@ struct SensorResult {
 struct ObjectResult {
     int id = 0;
     Pose world_from_object;
-    Vec3 linear_increment{0.0};        // kt·v (+ carry)
-    Vec3 angular_increment{0.0};       // Euler vector of this tick's rotation
+    Vec3 linear_increment{0.0};  // kt·v (+ carry)
+    Vec3 angular_increment{0.0}; // Euler vector of this tick's rotation
     GraspState grasp = GraspState::FreeHand;
 };
 

@@ -17,7 +17,7 @@ Quat rotationFromVector(const Vec3& w) {
 }
 
 Vec3 vectorFromRotation(const Quat& q) {
-    const Quat u = q.w < 0.0 ? -q : q;   // the short way round
+    const Quat u = q.w < 0.0 ? -q : q; // the short way round
     const Vec3 axis(u.x, u.y, u.z);
     const double s = glm::length(axis);
     if (s < 1e-15) {

@@ -11,12 +11,12 @@ namespace handd::model {
 // What the correction needs to know of each sensor after this tick's automaton.
 struct PostureTarget {
     SensorState state = SensorState::Free;
-    int object = -1;                 // attached object, -1 when FREE
-    Vec3 corrected_centre{0.0};      // c̄' (exact corrected location)
+    int object = -1;            // attached object, -1 when FREE
+    Vec3 corrected_centre{0.0}; // c̄' (exact corrected location)
 };
 
 struct PostureOutcome {
-    std::array<bool, kMaxSensors> limit_reached{};   // a joint limit stopped this sensor's fix
+    std::array<bool, kMaxSensors> limit_reached{}; // a joint limit stopped this sensor's fix
 };
 
 // Starts from `measured` and writes the corrected angles. Only finger sensors drive it;

@@ -10,9 +10,9 @@ enum class ShapeKind : std::uint8_t { Sphere, Cylinder, Box };
 // Local frame: centred at the origin; a cylinder's axis is local z.
 struct Shape {
     ShapeKind kind = ShapeKind::Sphere;
-    double radius = 0.05;             // sphere, cylinder
-    double half_height = 0.05;        // cylinder
-    Vec3 half_extents{0.05};          // box
+    double radius = 0.05;      // sphere, cylinder
+    double half_height = 0.05; // cylinder
+    Vec3 half_extents{0.05};   // box
 };
 
 // Answer of a point query against a primitive.

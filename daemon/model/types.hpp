@@ -49,7 +49,9 @@ inline constexpr int kFingerSensors = kFingers * kSensorsPerFinger;
 inline constexpr int kMaxPalmSensors = 5;
 inline constexpr int kMaxSensors = kFingerSensors + kMaxPalmSensors;
 
-inline constexpr int jointIndex(int finger, int slot) { return finger * kJointsPerFinger + slot; }
+inline constexpr int jointIndex(int finger, int slot) {
+    return finger * kJointsPerFinger + slot;
+}
 
 // Joint angles in radians, indexed by jointIndex().
 using JointAngles = std::array<double, kJoints>;

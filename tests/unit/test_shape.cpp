@@ -1,4 +1,5 @@
 // Tests of the convex primitives: known values, a cross-check against sampled surfaces, ray exit.
+// links:
 #include "daemon/model/shape.hpp"
 
 #include <cmath>
