@@ -1,0 +1,235 @@
+// A blocking handd client over TCP or a Unix socket.
+#include "clients/lib/client.hpp"
+
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <poll.h>
+
+#include <stdexcept>
+
+#include <asio.hpp>
+
+#include "daemon/server/framing.hpp"
+
+namespace handd::client {
+
+using Clock = std::chrono::steady_clock;
+using Protocol = asio::generic::stream_protocol;
+
+server::Endpoint parseEndpoint(std::string_view text) {
+    if (text.empty())
+        return server::defaultTcpEndpoint();
+    return server::Endpoint::parse(text);
+}
+
+class Client::Impl {
+public:
+    asio::io_context io;
+    std::unique_ptr<Protocol::socket> socket;
+    std::string endpoint;
+    Options options;
+    v1::Welcome welcome;
+    std::optional<v1::Goodbye> goodbye;
+    std::unique_ptr<server::DelimitedReader> reader;
+    std::uint64_t next_request = 1;
+
+    void open(const server::Endpoint& ep) {
+        socket = std::make_unique<Protocol::socket>(io);
+        std::error_code ec;
+        if (ep.kind == server::Endpoint::Tcp) {
+            asio::ip::tcp::resolver resolver(io);
+            auto results = resolver.resolve(ep.host, std::to_string(ep.port), ec);
+            if (ec)
+                throw std::runtime_error("resolve " + ep.toString() + ": " + ec.message());
+            for (const auto& r : results) {
+                socket = std::make_unique<Protocol::socket>(io);
+                socket->connect(Protocol::endpoint(r.endpoint()), ec);
+                if (!ec)
+                    break;
+            }
+            if (!ec) {
+                int one = 1;
+                setsockopt(socket->native_handle(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+            }
+        } else {
+            socket->connect(Protocol::endpoint(asio::local::stream_protocol::endpoint(ep.path)),
+                            ec);
+        }
+        if (ec) {
+            socket.reset();
+            throw std::runtime_error("connect " + ep.toString() + ": " + ec.message());
+        }
+        reader = std::make_unique<server::DelimitedReader>(options.max_message_bytes);
+    }
+
+    // Waits for readability; false on timeout.
+    bool waitReadable(std::chrono::milliseconds timeout) {
+        pollfd p{socket->native_handle(), POLLIN, 0};
+        const int ms = timeout.count() < 0 ? -1 : static_cast<int>(timeout.count());
+        for (;;) {
+            const int r = ::poll(&p, 1, ms);
+            if (r < 0 && errno == EINTR)
+                continue;
+            return r > 0;
+        }
+    }
+
+    bool next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
+        if (!socket)
+            return false;
+        const auto deadline = Clock::now() + timeout;
+        for (;;) {
+            std::string_view message;
+            const auto status = reader->next(message);
+            if (status == server::DelimitedReader::Status::Message) {
+                if (!out.ParseFromArray(message.data(), static_cast<int>(message.size())))
+                    throw std::runtime_error("server sent a message that does not parse");
+                if (raw) {
+                    raw->clear();
+                    server::appendVarint(message.size(), *raw);
+                    raw->append(message);
+                }
+                if (out.has_goodbye())
+                    goodbye = out.goodbye();
+                return true;
+            }
+            if (status != server::DelimitedReader::Status::NeedMore)
+                throw std::runtime_error("server sent a bad or oversized length prefix");
+            auto left =
+                std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+            if (timeout.count() >= 0 && left.count() <= 0)
+                return false;
+            if (!waitReadable(timeout.count() < 0 ? timeout : left))
+                return false;
+            char buf[65536];
+            std::error_code ec;
+            const std::size_t n = socket->read_some(asio::buffer(buf), ec);
+            if (ec) {
+                socket.reset();
+                return false;
+            }
+            reader->append(buf, n);
+        }
+    }
+
+    void send(std::string_view bytes) {
+        if (!socket)
+            throw std::runtime_error("not connected");
+        std::error_code ec;
+        asio::write(*socket, asio::buffer(bytes.data(), bytes.size()), ec);
+        if (ec)
+            throw std::runtime_error("send: " + ec.message());
+    }
+
+    void handshake() {
+        v1::ClientMessage m;
+        auto& hello = *m.mutable_hello();
+        hello.set_protocol_major(options.protocol_major);
+        hello.set_protocol_minor(1);
+        hello.set_client_name(options.client_name);
+        *hello.mutable_subscription() = options.subscription;
+        send(*server::encodeDelimited(m));
+        const auto deadline = Clock::now() + options.timeout;
+        v1::ServerMessage reply;
+        for (;;) {
+            auto left =
+                std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+            if (left.count() <= 0 || !next(reply, left, nullptr)) {
+                if (goodbye)
+                    throw std::runtime_error("server said goodbye: " + goodbye->message());
+                throw std::runtime_error(socket ? "no Welcome within the timeout"
+                                                : "server closed the connection before Welcome");
+            }
+            if (reply.has_goodbye())
+                throw std::runtime_error("server said goodbye: " + reply.goodbye().message());
+            if (reply.has_welcome()) {
+                welcome = reply.welcome();
+                return;
+            }
+        }
+    }
+};
+
+Client::Client()
+    : impl_(std::make_unique<Impl>()) {}
+Client::~Client() = default;
+
+void Client::connect(std::string_view endpoint, const Options& options) {
+    impl_->endpoint = std::string(endpoint);
+    impl_->options = options;
+    reconnect();
+}
+
+void Client::reconnect() {
+    close();
+    impl_->goodbye.reset();
+    impl_->open(parseEndpoint(impl_->endpoint));
+    impl_->handshake();
+}
+
+void Client::close() {
+    if (impl_->socket) {
+        std::error_code ignored;
+        impl_->socket->shutdown(asio::socket_base::shutdown_both, ignored);
+        impl_->socket->close(ignored);
+        impl_->socket.reset();
+    }
+}
+
+bool Client::connected() const {
+    return impl_->socket != nullptr;
+}
+const v1::Welcome& Client::welcome() const {
+    return impl_->welcome;
+}
+const std::optional<v1::Goodbye>& Client::goodbye() const {
+    return impl_->goodbye;
+}
+
+bool Client::next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
+    return impl_->next(out, timeout, raw);
+}
+
+void Client::send(const v1::ClientMessage& message) {
+    impl_->send(*server::encodeDelimited(message));
+}
+void Client::sendRaw(std::string_view bytes) {
+    impl_->send(bytes);
+}
+
+v1::ControlReply Client::control(v1::Control control, std::chrono::milliseconds timeout) {
+    if (control.request_id() == 0)
+        control.set_request_id(impl_->next_request++);
+    v1::ClientMessage m;
+    *m.mutable_control() = control;
+    send(m);
+    const auto deadline = Clock::now() + timeout;
+    v1::ServerMessage reply;
+    for (;;) {
+        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        if (left.count() <= 0 || !next(reply, left))
+            throw std::runtime_error(impl_->goodbye
+                                         ? "server said goodbye: " + impl_->goodbye->message()
+                                         : "no ControlReply within the timeout");
+        if (reply.has_control_reply() && reply.control_reply().request_id() == control.request_id())
+            return reply.control_reply();
+    }
+}
+
+v1::Pong Client::ping(std::chrono::milliseconds timeout) {
+    const auto sent = std::chrono::steady_clock::now().time_since_epoch().count();
+    v1::ClientMessage m;
+    m.mutable_ping()->set_client_time_ns(sent);
+    send(m);
+    const auto deadline = Clock::now() + timeout;
+    v1::ServerMessage reply;
+    for (;;) {
+        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        if (left.count() <= 0 || !next(reply, left))
+            throw std::runtime_error("no Pong within the timeout");
+        if (reply.has_pong() && reply.pong().client_time_ns() == sent)
+            return reply.pong();
+    }
+}
+
+} // namespace handd::client

@@ -1,0 +1,307 @@
+// Server over real loopback sockets, against fake daemon hooks and a publisher thread.
+#include <atomic>
+#include <filesystem>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "clients/lib/client.hpp"
+#include "daemon/server/framing.hpp"
+#include "daemon/server/server.hpp"
+
+using namespace handd;
+using namespace std::chrono_literals;
+
+namespace {
+
+class FakeHooks : public server::DaemonHooks {
+public:
+    v1::Welcome welcome() override {
+        v1::Welcome w;
+        w.set_protocol_major(1);
+        w.set_tick_rate_hz(1000);
+        for (int i = 0; i < 15; ++i)
+            w.mutable_hand()->add_sensors()->set_index(i);
+        w.mutable_scene()->add_objects()->set_id(7);
+        return w;
+    }
+    v1::ControlReply control(const v1::Control& c) override {
+        ++controls;
+        v1::ControlReply r;
+        r.set_ok(true);
+        r.set_message(c.has_reset_contacts() ? "reset" : "done");
+        return r;
+    }
+    std::atomic<int> controls{0};
+};
+
+class ServerTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        sock_ = (std::filesystem::temp_directory_path() /
+                 ("handd-test-" + std::to_string(getpid()) + ".sock"))
+                    .string();
+        server::ServerConfig config;
+        config.listen = {server::Endpoint::tcp("127.0.0.1", 0), server::Endpoint::unix(sock_)};
+        config.write_timeout = 300ms;
+        config.every_frame_queue = 64;
+        config.max_message_bytes = 1024;
+        config.auth_token = "sesame";
+        server_ = std::make_unique<server::Server>(config, hooks_);
+        server_->start();
+        tcp_ = server_->boundEndpoints()[0].toString();
+        publisher_ = std::thread([this] {
+            std::uint64_t seq = 0;
+            while (!stop_) {
+                auto f = std::make_shared<v1::Frame>();
+                f->set_seq(++seq);
+                for (int i = 0; i < 15; ++i)
+                    f->add_sensors()->set_index(i);
+                f->add_objects()->set_id(7);
+                f->add_openxr_joints()->set_radius(0.01);
+                // ~32 KB a frame, so a client that stops reading fills the socket
+                // buffers within a second instead of minutes.
+                f->mutable_measured()->mutable_joint_angles()->Resize(4000, 0.5);
+                server_->publish(std::move(f));
+                std::this_thread::sleep_for(1ms);
+            }
+        });
+    }
+    void TearDown() override {
+        stop_ = true;
+        publisher_.join();
+        server_->stop();
+    }
+    std::vector<v1::Frame> frames(client::Client& c, int n) {
+        std::vector<v1::Frame> out;
+        v1::ServerMessage m;
+        while (static_cast<int>(out.size()) < n && c.next(m, 2000ms))
+            if (m.has_frame())
+                out.push_back(m.frame());
+        return out;
+    }
+
+    FakeHooks hooks_;
+    std::unique_ptr<server::Server> server_;
+    std::string sock_, tcp_;
+    std::thread publisher_;
+    std::atomic<bool> stop_{false};
+};
+
+client::Options everyFrame() {
+    client::Options o;
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    return o;
+}
+
+} // namespace
+
+TEST(Endpoint, ParsesAndRejects) {
+    auto t = server::Endpoint::parse("tcp://127.0.0.1:7464");
+    EXPECT_EQ(t.kind, server::Endpoint::Tcp);
+    EXPECT_EQ(t.host, "127.0.0.1");
+    EXPECT_EQ(t.port, 7464);
+    auto u = server::Endpoint::parse("unix:/run/x.sock");
+    EXPECT_EQ(u.kind, server::Endpoint::Unix);
+    EXPECT_EQ(u.path, "/run/x.sock");
+    EXPECT_EQ(server::Endpoint::parse("tcp://[::1]:9").host, "::1");
+    EXPECT_THROW(server::Endpoint::parse("tcp://host"), std::invalid_argument);
+    EXPECT_THROW(server::Endpoint::parse("tcp://host:70000"), std::invalid_argument);
+    EXPECT_THROW(server::Endpoint::parse("udp://x:1"), std::invalid_argument);
+    EXPECT_THROW(server::Endpoint::parse("unix:"), std::invalid_argument);
+}
+
+TEST(Endpoint, DefaultSocketPathFollowsEnvironment) {
+    setenv("RUNTIME_DIRECTORY", "/run/handd-a:/run/other", 1);
+    EXPECT_EQ(server::defaultUnixSocketPath(), "/run/handd-a/handd.sock");
+    unsetenv("RUNTIME_DIRECTORY");
+    setenv("XDG_RUNTIME_DIR", "/run/user/1000", 1);
+    EXPECT_EQ(server::defaultUnixSocketPath(), "/run/user/1000/handd.sock");
+    unsetenv("XDG_RUNTIME_DIR");
+    EXPECT_EQ(server::defaultUnixSocketPath(), "/run/handd/handd.sock");
+}
+
+TEST(Framing, ReaderSplitsAndCaps) {
+    server::DelimitedReader r(300);
+    std::string bytes;
+    server::appendVarint(3, bytes);
+    bytes += "abc";
+    server::appendVarint(200, bytes);
+    bytes += std::string(200, 'x');
+    std::string_view m;
+    r.append(bytes.data(), 2);
+    EXPECT_EQ(r.next(m), server::DelimitedReader::Status::NeedMore);
+    r.append(bytes.data() + 2, bytes.size() - 2);
+    ASSERT_EQ(r.next(m), server::DelimitedReader::Status::Message);
+    EXPECT_EQ(m, "abc");
+    ASSERT_EQ(r.next(m), server::DelimitedReader::Status::Message);
+    EXPECT_EQ(m.size(), 200u);
+    std::string big;
+    server::appendVarint(301, big);
+    r.append(big.data(), big.size());
+    EXPECT_EQ(r.next(m), server::DelimitedReader::Status::TooLarge);
+    EXPECT_EQ(r.declaredLength(), 301u);
+    server::DelimitedReader bad(300);
+    const std::string garbage(11, '\xff');
+    bad.append(garbage.data(), garbage.size());
+    EXPECT_EQ(bad.next(m), server::DelimitedReader::Status::BadLength);
+}
+
+TEST_F(ServerTest, HandshakeGivesWelcomeWithSessionAndSubscription) {
+    client::Client c;
+    auto o = everyFrame();
+    o.subscription.set_decimation(5);
+    c.connect(tcp_, o);
+    EXPECT_EQ(c.welcome().hand().sensors_size(), 15);
+    EXPECT_GT(c.welcome().session_id(), 0u);
+    EXPECT_EQ(c.welcome().subscription().decimation(), 5u);
+    auto f = frames(c, 5);
+    ASSERT_EQ(f.size(), 5u);
+    for (size_t i = 0; i < f.size(); ++i) {
+        EXPECT_EQ(f[i].seq() % 5, 0u);
+        if (i > 0) {
+            EXPECT_EQ(f[i].seq(), f[i - 1].seq() + 5);
+        }
+    }
+}
+
+TEST_F(ServerTest, ContentsFilterStripsUnaskedParts) {
+    client::Client c;
+    client::Options o;
+    o.subscription.add_contents(v1::CONTENT_OBJECTS);
+    c.connect("unix:" + sock_, o);
+    auto f = frames(c, 3);
+    ASSERT_EQ(f.size(), 3u);
+    EXPECT_EQ(f[0].objects_size(), 1);
+    EXPECT_EQ(f[0].sensors_size(), 0);
+    EXPECT_EQ(f[0].openxr_joints_size(), 0);
+    EXPECT_GT(f[0].seq(), 0u);
+}
+
+TEST_F(ServerTest, EveryFrameHasNoGapsAndTwoClientsAgree) {
+    client::Client a, b;
+    a.connect(tcp_, everyFrame());
+    b.connect("unix:" + sock_, everyFrame());
+    auto fa = frames(a, 200);
+    ASSERT_EQ(fa.size(), 200u);
+    for (size_t i = 1; i < fa.size(); ++i)
+        ASSERT_EQ(fa[i].seq(), fa[i - 1].seq() + 1);
+    // b sees the same numbering: the seq a saw last is within b's stream.
+    v1::ServerMessage m;
+    bool seen = false;
+    while (!seen && b.next(m, 2000ms))
+        seen = m.has_frame() && m.frame().seq() == fa.back().seq();
+    EXPECT_TRUE(seen);
+}
+
+TEST_F(ServerTest, NonReaderIsDroppedWhileReaderKeepsEveryFrame) {
+    client::Client reader, stalled;
+    reader.connect(tcp_, everyFrame());
+    stalled.connect(tcp_, everyFrame());
+    // The stalled client never reads; shrink nothing, the timeout does the work.
+    auto first = frames(reader, 1);
+    ASSERT_EQ(first.size(), 1u);
+    std::uint64_t last = first[0].seq();
+    const auto until = std::chrono::steady_clock::now() + 6s;
+    v1::ServerMessage m;
+    std::uint64_t got = 0;
+    while (std::chrono::steady_clock::now() < until &&
+           server_->stats().disconnects["write_timeout"] == 0) {
+        ASSERT_TRUE(reader.next(m, 2000ms));
+        if (m.has_frame()) {
+            ASSERT_EQ(m.frame().seq(), last + 1);
+            last = m.frame().seq();
+            ++got;
+        }
+        ASSERT_FALSE(m.has_event() && m.event().has_frames_dropped());
+    }
+    EXPECT_EQ(server_->stats().disconnects["write_timeout"], 1u);
+    EXPECT_GT(got, 0u);
+}
+
+TEST_F(ServerTest, OversizedLengthGetsGoodbyeOthersUnaffected) {
+    client::Client bad, good;
+    bad.connect(tcp_);
+    good.connect(tcp_);
+    std::string prefix;
+    server::appendVarint(1 << 20, prefix);
+    bad.sendRaw(prefix);
+    v1::ServerMessage m;
+    bool bye = false;
+    while (!bye && bad.next(m, 2000ms))
+        bye = m.has_goodbye();
+    ASSERT_TRUE(bye);
+    EXPECT_EQ(m.goodbye().reason(), v1::GOODBYE_REASON_MESSAGE_TOO_LARGE);
+    EXPECT_EQ(frames(good, 3).size(), 3u);
+}
+
+TEST_F(ServerTest, MalformedMessageGetsGoodbye) {
+    client::Client bad;
+    bad.connect(tcp_);
+    std::string msg;
+    server::appendVarint(3, msg);
+    msg += "\xff\xff\xff";
+    bad.sendRaw(msg);
+    v1::ServerMessage m;
+    bool bye = false;
+    while (!bye && bad.next(m, 2000ms))
+        bye = m.has_goodbye();
+    ASSERT_TRUE(bye);
+    EXPECT_EQ(m.goodbye().reason(), v1::GOODBYE_REASON_MALFORMED);
+}
+
+TEST_F(ServerTest, WrongMajorVersionGetsGoodbye) {
+    client::Client c;
+    client::Options o;
+    o.protocol_major = 2;
+    EXPECT_THROW(c.connect(tcp_, o), std::runtime_error);
+    ASSERT_TRUE(c.goodbye().has_value());
+    EXPECT_EQ(c.goodbye()->reason(), v1::GOODBYE_REASON_VERSION_MISMATCH);
+    EXPECT_NE(c.goodbye()->message().find("major"), std::string::npos);
+}
+
+TEST_F(ServerTest, ControlAuthorisation) {
+    client::Client tcp, local;
+    client::Options o;
+    o.subscription.set_no_frames(true);
+    tcp.connect(tcp_, o);
+    v1::Control c;
+    c.mutable_reset_contacts();
+    auto refused = tcp.control(c);
+    EXPECT_FALSE(refused.ok());
+    EXPECT_NE(refused.message().find("not authorised"), std::string::npos);
+    EXPECT_EQ(hooks_.controls.load(), 0);
+    EXPECT_EQ(server_->stats().control_refused, 1u);
+
+    c.set_auth_token("sesame");
+    auto ok = tcp.control(c);
+    EXPECT_TRUE(ok.ok());
+    EXPECT_EQ(ok.message(), "reset");
+
+    // Same uid on the Unix socket: no token needed.
+    local.connect("unix:" + sock_, o);
+    v1::Control status;
+    status.mutable_status();
+    auto s = local.control(status);
+    EXPECT_TRUE(s.ok());
+    EXPECT_GE(s.status().server().clients(), 2u);
+    EXPECT_EQ(hooks_.controls.load(), 2);
+}
+
+TEST_F(ServerTest, PingEchoesClientTime) {
+    client::Client c;
+    c.connect(tcp_);
+    auto pong = c.ping();
+    EXPECT_GT(pong.server().monotonic_ns(), 0);
+    EXPECT_GT(pong.server().wall_ns(), 1'600'000'000'000'000'000LL);
+}
+
+TEST_F(ServerTest, LatestDeliveryConflatesForASlowReader) {
+    client::Client c;
+    c.connect(tcp_);
+    std::this_thread::sleep_for(1500ms); // ~1500 frames published while not reading
+    auto f = frames(c, 2);
+    ASSERT_EQ(f.size(), 2u);
+    EXPECT_GT(server_->stats().frames_conflated, 0u);
+}
