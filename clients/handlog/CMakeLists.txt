@@ -1,0 +1,5 @@
+# handlog: live JSON/CSV logging of frames, recording, playback and conversion.
+find_package(CLI11 REQUIRED)
+file(GLOB handlog_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(handlog ${handlog_sources})
+target_link_libraries(handlog PRIVATE handd_client CLI11::CLI11)

@@ -1,0 +1,75 @@
+// Canonical JSON lines and the CSV table of frames.
+#include "clients/handlog/formats.hpp"
+
+#include <google/protobuf/util/json_util.h>
+
+namespace handd::handlog {
+
+namespace {
+
+// "SENSOR_STATE_CONTACT" -> "CONTACT": the CSV keeps cells short.
+std::string shortName(const std::string& full, std::string_view prefix) {
+    return full.rfind(prefix, 0) == 0 ? full.substr(prefix.size()) : full;
+}
+
+} // namespace
+
+std::string jsonLine(const google::protobuf::Message& message) {
+    google::protobuf::util::JsonPrintOptions options;
+    options.always_print_primitive_fields = true;
+    options.add_whitespace = false;
+    std::string out;
+    const auto status = google::protobuf::util::MessageToJsonString(message, &out, options);
+    if (!status.ok())
+        return "{}";
+    return out;
+}
+
+CsvTable::CsvTable(const v1::Welcome& welcome) : sensors_(welcome.hand().sensors_size()) {
+    for (const auto& o : welcome.scene().objects())
+        object_ids_.push_back(o.id());
+}
+
+void CsvTable::header(std::ostream& out) const {
+    out << "seq,tick,time_s,tick_monotonic_ns,glove_age_ns,tracker_age_ns";
+    for (int i = 0; i < sensors_; ++i)
+        out << ",s" << i << "_state,s" << i << "_transition,s" << i << "_object,s" << i
+            << "_mu,s" << i << "_penetration";
+    for (int id : object_ids_)
+        for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz", "grasp"})
+            out << ",o" << id << "_" << c;
+    out << '\n';
+}
+
+void CsvTable::row(const v1::Frame& f, std::ostream& out) const {
+    out << f.seq() << ',' << f.tick() << ',' << f.time_s() << ',' << f.tick_monotonic_ns() << ','
+        << f.glove().age_ns() << ',' << f.tracker().age_ns();
+    for (int i = 0; i < sensors_; ++i) {
+        if (i >= f.sensors_size()) {
+            out << ",,,,,";
+            continue;
+        }
+        const auto& s = f.sensors(i);
+        out << ',' << shortName(v1::SensorState_Name(s.state()), "SENSOR_STATE_") << ','
+            << shortName(v1::Transition_Name(s.transition()), "TRANSITION_") << ','
+            << s.object_id() << ',' << s.mu() << ',' << s.residual_penetration();
+    }
+    for (int id : object_ids_) {
+        const v1::ObjectFrame* found = nullptr;
+        for (const auto& o : f.objects())
+            if (o.id() == id)
+                found = &o;
+        if (found == nullptr) {
+            out << ",,,,,,,,";
+            continue;
+        }
+        const auto& p = found->world_from_object().position();
+        const auto& q = found->world_from_object().orientation();
+        out << ',' << p.x() << ',' << p.y() << ',' << p.z() << ',' << q.w() << ',' << q.x() << ','
+            << q.y() << ',' << q.z() << ','
+            << shortName(v1::GraspState_Name(found->grasp()), "GRASP_STATE_");
+    }
+    out << '\n';
+}
+
+} // namespace handd::handlog

@@ -1,0 +1,97 @@
+// handlog's live mode: subscribe, print each frame (JSON or CSV), optionally record.
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "clients/handlog/commands.hpp"
+#include "clients/handlog/formats.hpp"
+#include "clients/lib/client.hpp"
+#include "clients/lib/recording.hpp"
+
+namespace handd::handlog {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+void onSignal(int) { g_stop = true; }
+
+client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
+    client::Options c;
+    c.client_name = "handlog";
+    c.subscription.set_delivery(o.every_frame || !o.record.empty() ? v1::DELIVERY_EVERY_FRAME
+                                                                   : v1::DELIVERY_LATEST);
+    c.subscription.set_decimation(decimation);
+    return c;
+}
+
+} // namespace
+
+int runLive(const LiveOptions& o) {
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    std::signal(SIGPIPE, SIG_IGN);
+
+    client::Client c;
+    c.connect(o.connect, optionsFor(o, 1));
+    if (o.rate_hz > 0.0) {
+        // The tick rate is known only from the Welcome: ask again with the decimation.
+        const double tick = c.welcome().tick_rate_hz();
+        const auto n = static_cast<std::uint32_t>(std::max(1.0, std::round(tick / o.rate_hz)));
+        if (n > 1)
+            c.connect(o.connect, optionsFor(o, n));
+    }
+
+    std::unique_ptr<client::RecordingWriter> recording;
+    if (!o.record.empty())
+        recording = std::make_unique<client::RecordingWriter>(o.record, c.welcome());
+    std::unique_ptr<CsvTable> csv;
+    if (o.format == Format::Csv) {
+        csv = std::make_unique<CsvTable>(c.welcome());
+        csv->header(std::cout);
+    }
+
+    const auto start = std::chrono::steady_clock::now();
+    std::uint64_t frames = 0;
+    v1::ServerMessage m;
+    std::string raw;
+    while (!g_stop) {
+        if (o.duration_s > 0.0 &&
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >=
+                o.duration_s)
+            break;
+        if (!c.next(m, std::chrono::milliseconds(200), recording ? &raw : nullptr)) {
+            if (!c.connected()) {
+                if (c.goodbye())
+                    std::cerr << "handlog: server said goodbye: " << c.goodbye()->message() << '\n';
+                else
+                    std::cerr << "handlog: connection closed\n";
+                return frames > 0 ? 0 : 1;
+            }
+            continue;
+        }
+        if (recording && (m.has_frame() || m.has_event()))
+            recording->writeRaw(raw);
+        if (m.has_frame()) {
+            if (o.format == Format::Json)
+                std::cout << jsonLine(m.frame()) << '\n';
+            else if (csv)
+                csv->row(m.frame(), std::cout);
+            if (o.count > 0 && ++frames >= o.count)
+                break;
+            if (o.count == 0)
+                ++frames;
+        } else if (m.has_event() || m.has_goodbye()) {
+            // Events go to stderr so stdout stays one Frame object per line.
+            std::cerr << jsonLine(m) << '\n';
+        }
+    }
+    std::cout.flush();
+    if (recording)
+        recording->flush();
+    return 0;
+}
+
+} // namespace handd::handlog

@@ -1,0 +1,45 @@
+// handlog: log handd frames live as JSON/CSV, record them, play and convert recordings.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "clients/handlog/commands.hpp"
+
+int main(int argc, char** argv) {
+    using namespace handd::handlog;
+    CLI::App app{"handlog: log the frames of a handd daemon (JSON lines or CSV)"};
+    LiveOptions live;
+    bool json = false, csv = false;
+    app.add_option("--connect", live.connect,
+                   "endpoint: tcp://HOST:PORT or unix:PATH (default tcp://127.0.0.1:7464)");
+    auto* json_flag = app.add_flag("--json", json, "one canonical JSON Frame per line (default)");
+    app.add_flag("--csv", csv, "a header line, then one row per frame")->excludes(json_flag);
+    app.add_option("--count", live.count, "stop after N frames");
+    app.add_option("--duration", live.duration_s, "stop after S seconds");
+    app.add_flag("--every-frame", live.every_frame, "every frame (else the latest at each read)");
+    app.add_option("--rate", live.rate_hz, "frames per second wanted (maps to a decimation)");
+    app.add_option("--record", live.record, "write the received frames to FILE");
+
+    std::string play_file;
+    auto* play = app.add_subcommand("play", "print a recording as JSON lines");
+    play->add_option("FILE", play_file, "recording")->required();
+
+    std::string convert_file, convert_csv;
+    auto* convert = app.add_subcommand("convert", "convert a recording to CSV");
+    convert->add_option("FILE", convert_file, "recording")->required();
+    convert->add_option("--csv", convert_csv, "CSV file to write")->required();
+    app.require_subcommand(0, 1);
+
+    CLI11_PARSE(app, argc, argv);
+    try {
+        if (*play)
+            return runPlay(play_file);
+        if (*convert)
+            return runConvert(convert_file, convert_csv);
+        live.format = csv ? Format::Csv : (json || live.record.empty() ? Format::Json : Format::None);
+        return runLive(live);
+    } catch (const std::exception& e) {
+        std::cerr << "handlog: " << e.what() << '\n';
+        return 1;
+    }
+}

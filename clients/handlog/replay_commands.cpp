@@ -1,0 +1,44 @@
+// handlog play / convert: a recording back to JSON lines or to a CSV file.
+#include <fstream>
+#include <iostream>
+#include <stdexcept>
+
+#include "clients/handlog/commands.hpp"
+#include "clients/handlog/formats.hpp"
+#include "clients/handlog/progress_bar.hpp"
+#include "clients/lib/recording.hpp"
+
+namespace handd::handlog {
+
+int runPlay(const std::string& file) {
+    client::RecordingReader reader(file);
+    v1::ServerMessage m;
+    while (reader.next(m))
+        if (m.has_frame())
+            std::cout << jsonLine(m.frame()) << '\n';
+    return 0;
+}
+
+int runConvert(const std::string& file, const std::string& csv_out) {
+    client::RecordingReader reader(file);
+    std::ofstream out(csv_out);
+    if (!out)
+        throw std::runtime_error("cannot create '" + csv_out + "'");
+    CsvTable table(reader.welcome());
+    table.header(out);
+    ProgressBar bar(std::cerr, reader.fileSize());
+    v1::ServerMessage m;
+    std::uint64_t rows = 0;
+    while (reader.next(m)) {
+        if (!m.has_frame())
+            continue;
+        table.row(m.frame(), out);
+        if (++rows % 256 == 0)
+            bar.update(reader.position());
+    }
+    bar.finish();
+    std::cerr << rows << " frames written to " << csv_out << '\n';
+    return 0;
+}
+
+} // namespace handd::handlog
