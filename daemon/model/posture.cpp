@@ -35,23 +35,37 @@ int deepestObject(std::span<const Object> objects, const Vec3& centre, double ra
     return best;
 }
 
-// Everything a root find on one joint of one finger needs.
+// Everything a root find on one flexion joint of one finger needs. Turning that joint
+// moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
+// one rotation and one distance query instead of the finger's whole chain.
 struct JointSearch {
-    const HandGeometry& hand;
-    const Pose& world_from_wrist;
     const Object& object;
-    int finger;
-    int sensor_segment;
     double radius;
+    Pose joint_frame; // frame of the joint's segment at angle theta0
+    double theta0 = 0.0;
+    Vec3 sensor_local{0.0}; // the sensor in that frame
+    double arm = 0.0;       // its distance from the joint axis
 
-    // phi - r of the sensor with joint `joint` of `angles` set to `theta`.
-    double gap(JointAngles& angles, int joint, double theta) const {
-        const double saved = angles[joint];
-        angles[joint] = theta;
-        Frames frames;
-        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
-        angles[joint] = saved;
-        return signedDistance(object, frames[sensor_segment + 1].position) - radius;
+    JointSearch(const Object& obj, double r, const Frames& frames, int segment, int sensor_segment,
+                double angle)
+        : object(obj)
+        , radius(r)
+        , joint_frame(frames[segment])
+        , theta0(angle)
+        , sensor_local(frames[segment].inverse().apply(frames[sensor_segment + 1].position))
+        , arm(std::sqrt(sensor_local.y * sensor_local.y + sensor_local.z * sensor_local.z)) {}
+
+    // The largest turn that cannot cross tangency from a gap g: the sensor runs on a circle
+    // of radius `arm` and a distance changes no faster than the point moving it.
+    double safeTurn(double g) const { return arm > 0.0 ? std::abs(g) / arm : 0.0; }
+
+    // phi - r of the sensor with the joint at `theta` (the chain turns it about local x).
+    double gap(JointAngles& /*angles*/, int /*joint*/, double theta) const {
+        const double c = std::cos(theta - theta0);
+        const double s = std::sin(theta - theta0);
+        const Vec3& v = sensor_local;
+        const Vec3 turned(v.x, c * v.y - s * v.z, s * v.y + c * v.z);
+        return signedDistance(object, joint_frame.apply(turned)) - radius;
     }
 };
 
@@ -77,10 +91,14 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
     // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
     double best = start;
-    double best_gap = to_outside ? s.gap(angles, joint, start) : 0.0;
+    double g_prev = s.gap(angles, joint, start);
+    double best_gap = to_outside ? g_prev : 0.0;
     while (next != limit) {
-        next = dir > 0.0 ? std::min(prev + kStep, limit) : std::max(prev - kStep, limit);
+        // Sphere-tracing along the arc: far from tangency take the long safe turn.
+        const double turn = std::max(kStep, s.safeTurn(g_prev));
+        next = dir > 0.0 ? std::min(prev + turn, limit) : std::max(prev - turn, limit);
         g = s.gap(angles, joint, next);
+        g_prev = g;
         if (reached(g)) {
             found = true;
             break;
@@ -185,7 +203,6 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
         phi = signedDistance(objects[object], centre);
     }
     const Object& obj = objects[object];
-    const JointSearch search{hand, world_from_wrist, obj, finger, k, r};
     const int joint = jointIndex(finger, kFlex0 + k);
     const JointLimit& lim = hand.fingers[finger].limits[kFlex0 + k];
     bool found = false;
@@ -203,6 +220,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
             phi = signedDistance(obj, frames[k + 1].position);
         }
         if (phi < r) {
+            const JointSearch search(obj, r, frames, k, k, angles[joint]);
             angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
             outcome.limit_reached[sensor] = !found;
             fingerKinematics(hand, world_from_wrist, angles, finger, frames);
@@ -210,6 +228,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
         // so folding never swings a finger at an object it cannot reach.
+        const JointSearch search(obj, r, frames, k, k, angles[joint]);
         const double folded =
             tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
         if (found) {

@@ -29,7 +29,7 @@ SurfaceQuery querySphere(double r, const Vec3& p) {
 }
 
 SurfaceQuery queryCylinder(double r, double hh, const Vec3& p) {
-    const double rho = std::hypot(p.x, p.y);
+    const double rho = std::sqrt(p.x * p.x + p.y * p.y);
     const double dr = rho - r;            // > 0 outside the side
     const double dz = std::abs(p.z) - hh; // > 0 beyond a cap
     const double sz = signOf(p.z);
@@ -38,7 +38,7 @@ SurfaceQuery queryCylinder(double r, double hh, const Vec3& p) {
     if (dr > 0.0 || dz > 0.0) {
         const double er = dr > 0.0 ? dr : 0.0;
         const double ez = dz > 0.0 ? dz : 0.0;
-        const double dist = std::hypot(er, ez);
+        const double dist = std::sqrt(er * er + ez * ez);
         const Vec3 radial = er > 0.0 ? Vec3{p.x / rho, p.y / rho, 0.0} : Vec3{0.0};
         const Vec3 n = (er * radial + Vec3{0.0, 0.0, ez * sz}) / dist;
         const Vec3 c{er > 0.0 ? r * radial.x : p.x, er > 0.0 ? r * radial.y : p.y,
@@ -113,7 +113,7 @@ double boundingRadius(const Shape& shape) {
     case ShapeKind::Sphere:
         return shape.radius;
     case ShapeKind::Cylinder:
-        return std::hypot(shape.radius, shape.half_height);
+        return std::sqrt(shape.radius * shape.radius + shape.half_height * shape.half_height);
     case ShapeKind::Box:
         return glm::length(shape.half_extents);
     }

@@ -1,0 +1,11 @@
+# Benchmarks (Google Benchmark and load tools), run by `make bench`; never part of CTest.
+if(HANDD_BENCH)
+    find_package(benchmark REQUIRED)
+    add_executable(bench_model bench_model.cpp)
+    target_link_libraries(bench_model PRIVATE handd_model benchmark::benchmark)
+    file(GLOB bench_extra CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/CMakeLists.txt)
+    foreach(extra IN LISTS bench_extra)
+        get_filename_component(dir ${extra} DIRECTORY)
+        add_subdirectory(${dir})
+    endforeach()
+endif()
