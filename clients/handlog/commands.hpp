@@ -11,11 +11,11 @@ enum class Format { Json, Csv, None };
 struct LiveOptions {
     std::string connect;
     Format format = Format::Json;
-    std::uint64_t count = 0;   // 0: no limit
-    double duration_s = 0.0;   // 0: no limit
+    std::uint64_t count = 0; // 0: no limit
+    double duration_s = 0.0; // 0: no limit
     bool every_frame = false;
-    double rate_hz = 0.0;      // 0: every tick
-    std::string record;        // "" none
+    double rate_hz = 0.0; // 0: every tick
+    std::string record;   // "" none
 };
 
 int runLive(const LiveOptions& options);

@@ -25,7 +25,8 @@ std::string jsonLine(const google::protobuf::Message& message) {
     return out;
 }
 
-CsvTable::CsvTable(const v1::Welcome& welcome) : sensors_(welcome.hand().sensors_size()) {
+CsvTable::CsvTable(const v1::Welcome& welcome)
+    : sensors_(welcome.hand().sensors_size()) {
     for (const auto& o : welcome.scene().objects())
         object_ids_.push_back(o.id());
 }
@@ -33,8 +34,8 @@ CsvTable::CsvTable(const v1::Welcome& welcome) : sensors_(welcome.hand().sensors
 void CsvTable::header(std::ostream& out) const {
     out << "seq,tick,time_s,tick_monotonic_ns,glove_age_ns,tracker_age_ns";
     for (int i = 0; i < sensors_; ++i)
-        out << ",s" << i << "_state,s" << i << "_transition,s" << i << "_object,s" << i
-            << "_mu,s" << i << "_penetration";
+        out << ",s" << i << "_state,s" << i << "_transition,s" << i << "_object,s" << i << "_mu,s"
+            << i << "_penetration";
     for (int id : object_ids_)
         for (const char* c : {"x", "y", "z", "qw", "qx", "qy", "qz", "grasp"})
             out << ",o" << id << "_" << c;
@@ -51,8 +52,8 @@ void CsvTable::row(const v1::Frame& f, std::ostream& out) const {
         }
         const auto& s = f.sensors(i);
         out << ',' << shortName(v1::SensorState_Name(s.state()), "SENSOR_STATE_") << ','
-            << shortName(v1::Transition_Name(s.transition()), "TRANSITION_") << ','
-            << s.object_id() << ',' << s.mu() << ',' << s.residual_penetration();
+            << shortName(v1::Transition_Name(s.transition()), "TRANSITION_") << ',' << s.object_id()
+            << ',' << s.mu() << ',' << s.residual_penetration();
     }
     for (int id : object_ids_) {
         const v1::ObjectFrame* found = nullptr;

@@ -16,7 +16,9 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-void onSignal(int) { g_stop = true; }
+void onSignal(int) {
+    g_stop = true;
+}
 
 client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
     client::Options c;

@@ -36,7 +36,8 @@ int main(int argc, char** argv) {
             return runPlay(play_file);
         if (*convert)
             return runConvert(convert_file, convert_csv);
-        live.format = csv ? Format::Csv : (json || live.record.empty() ? Format::Json : Format::None);
+        live.format =
+            csv ? Format::Csv : (json || live.record.empty() ? Format::Json : Format::None);
         return runLive(live);
     } catch (const std::exception& e) {
         std::cerr << "handlog: " << e.what() << '\n';

@@ -8,7 +8,7 @@ namespace handd::handlog {
 void ProgressBar::update(std::uint64_t done) {
     const int percent = total_ == 0 ? 100 : static_cast<int>(done * 100 / total_);
     if (percent == last_percent_)
-        return;  // redraw only when it changes
+        return; // redraw only when it changes
     last_percent_ = percent;
     constexpr int kWidth = 40;
     const int filled = percent * kWidth / 100;

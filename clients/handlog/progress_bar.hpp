@@ -8,7 +8,9 @@ namespace handd::handlog {
 
 class ProgressBar {
 public:
-    ProgressBar(std::ostream& out, std::uint64_t total) : out_(out), total_(total) {}
+    ProgressBar(std::ostream& out, std::uint64_t total)
+        : out_(out)
+        , total_(total) {}
     void update(std::uint64_t done);
     void finish();
 

@@ -1,0 +1,154 @@
+// Starts and stops the real handd for the socket tests.
+#include "tests/integration/daemon_process.hpp"
+
+#include <array>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <netinet/in.h>
+#include <signal.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "clients/lib/client.hpp"
+
+namespace handd::testing {
+
+namespace {
+
+// Asks the kernel for a free port; the small race until handd binds it is acceptable here.
+int freePort() {
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
+    socklen_t len = sizeof(a);
+    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
+    const int port = ntohs(a.sin_port);
+    close(fd);
+    return port;
+}
+
+constexpr const char* kScene = R"([[object]]
+id = 1
+shape = "sphere"
+radius = 0.04
+position = [0.0, 0.12, 0.05]
+orientation = [1.0, 0.0, 0.0, 0.0]
+
+[[object]]
+id = 2
+shape = "box"
+half_extents = [0.02, 0.03, 0.04]
+position = [0.3, 0.0, 0.0]
+mu_max = 0.8
+)";
+
+} // namespace
+
+DaemonProcess::DaemonProcess(std::vector<std::string> extra_args) {
+    char tmpl[] = "/tmp/handd-it-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr)
+        throw std::runtime_error("mkdtemp failed");
+    dir_ = tmpl;
+    socket_ = dir_ + "/handd.sock";
+    port_ = freePort();
+    std::ofstream(dir_ + "/scene.toml") << kScene;
+
+    std::vector<std::string> args = {HANDD_BIN,
+                                     "--listen",
+                                     "tcp://127.0.0.1:" + std::to_string(port_),
+                                     "--listen",
+                                     "unix:" + socket_,
+                                     "--rate",
+                                     "1000",
+                                     "--glove",
+                                     "sim:roll-sphere",
+                                     "--tracker",
+                                     "sim:roll-sphere",
+                                     "--scene",
+                                     dir_ + "/scene.toml",
+                                     "--mode",
+                                     "coupled"};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    const std::string log = dir_ + "/handd.log";
+    pid_ = fork();
+    if (pid_ == 0) {
+        FILE* f = std::fopen(log.c_str(), "w");
+        if (f != nullptr) {
+            dup2(fileno(f), 1);
+            dup2(fileno(f), 2);
+        }
+        std::vector<char*> argv;
+        for (auto& a : args)
+            argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    // Ready when both endpoints answer a handshake.
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    for (;;) {
+        try {
+            client::Client a, b;
+            a.connect(tcp());
+            b.connect(unix());
+            return;
+        } catch (const std::exception&) {
+            int status = 0;
+            if (waitpid(pid_, &status, WNOHANG) == pid_) {
+                pid_ = -1;
+                throw std::runtime_error("handd exited at start: " + this->log());
+            }
+            if (std::chrono::steady_clock::now() > deadline)
+                throw std::runtime_error("handd did not accept within 10 s: " + this->log());
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+    }
+}
+
+DaemonProcess::~DaemonProcess() {
+    if (pid_ > 0) {
+        kill(pid_, SIGTERM);
+        int status = 0;
+        for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (waitpid(pid_, &status, WNOHANG) == 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, &status, 0);
+        }
+    }
+    std::error_code ignored;
+    std::remove((dir_ + "/scene.toml").c_str());
+    std::remove((dir_ + "/handd.log").c_str());
+    std::remove(socket_.c_str());
+    rmdir(dir_.c_str());
+}
+
+std::string DaemonProcess::log() const {
+    std::ifstream in(dir_ + "/handd.log");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string runCommand(const std::string& command, int& status) {
+    FILE* p = popen(command.c_str(), "r");
+    if (p == nullptr)
+        throw std::runtime_error("popen failed: " + command);
+    std::string out;
+    std::array<char, 65536> buf{};
+    std::size_t n = 0;
+    while ((n = std::fread(buf.data(), 1, buf.size(), p)) > 0)
+        out.append(buf.data(), n);
+    status = pclose(p);
+    return out;
+}
+
+} // namespace handd::testing

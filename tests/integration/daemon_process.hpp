@@ -1,0 +1,33 @@
+// Starts the real handd on a free port and a temporary Unix socket, stops it at the end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+namespace handd::testing {
+
+class DaemonProcess {
+public:
+    // Writes a two-object scene, starts handd with it and waits until it accepts.
+    explicit DaemonProcess(std::vector<std::string> extra_args = {});
+    ~DaemonProcess();
+    DaemonProcess(const DaemonProcess&) = delete;
+    DaemonProcess& operator=(const DaemonProcess&) = delete;
+
+    std::string tcp() const { return "tcp://127.0.0.1:" + std::to_string(port_); }
+    std::string unix() const { return "unix:" + socket_; }
+    const std::string& dir() const { return dir_; }
+    std::string log() const; // what handd wrote to stderr/stdout
+
+private:
+    std::string dir_, socket_;
+    int port_ = 0;
+    pid_t pid_ = -1;
+};
+
+// Runs a command, returns its stdout; `status` gets the exit status.
+std::string runCommand(const std::string& command, int& status);
+
+} // namespace handd::testing

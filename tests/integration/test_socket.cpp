@@ -1,0 +1,242 @@
+// The real handd over real sockets: handshake, handlog output, fan-out, slow and hostile peers.
+#include <set>
+#include <sstream>
+
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include "clients/lib/client.hpp"
+#include "daemon/server/framing.hpp"
+#include "tests/integration/daemon_process.hpp"
+
+using namespace handd;
+using namespace std::chrono_literals;
+using handd::testing::DaemonProcess;
+
+namespace {
+
+client::Options everyFrame(const char* name) {
+    client::Options o;
+    o.client_name = name;
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    return o;
+}
+
+std::vector<v1::Frame> readFrames(client::Client& c, std::size_t n) {
+    std::vector<v1::Frame> out;
+    v1::ServerMessage m;
+    while (out.size() < n && c.next(m, 3000ms))
+        if (m.has_frame())
+            out.push_back(m.frame());
+    return out;
+}
+
+v1::Goodbye awaitGoodbye(client::Client& c) {
+    v1::ServerMessage m;
+    while (c.next(m, 3000ms))
+        if (m.has_goodbye())
+            return m.goodbye();
+    ADD_FAILURE() << "no Goodbye before the connection ended";
+    return {};
+}
+
+class Daemon : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() { daemon_ = new DaemonProcess(); }
+    static void TearDownTestSuite() {
+        delete daemon_;
+        daemon_ = nullptr;
+    }
+    static DaemonProcess* daemon_;
+};
+
+DaemonProcess* Daemon::daemon_ = nullptr;
+
+} // namespace
+
+TEST_F(Daemon, WelcomeCarriesHandModelAndScene) {
+    for (const auto& ep : {daemon_->tcp(), daemon_->unix()}) {
+        client::Client c;
+        c.connect(ep);
+        const auto& w = c.welcome();
+        EXPECT_EQ(w.protocol_major(), 1u);
+        EXPECT_DOUBLE_EQ(w.tick_rate_hz(), 1000.0);
+        EXPECT_EQ(w.hand().sensors_size(), 15);
+        EXPECT_EQ(w.hand().fingers_size(), 5);
+        ASSERT_EQ(w.scene().objects_size(), 2);
+        EXPECT_EQ(w.scene().objects(0).id(), 1);
+        EXPECT_EQ(w.scene().objects(0).shape().kind(), v1::SHAPE_KIND_SPHERE);
+        EXPECT_DOUBLE_EQ(w.scene().objects(0).shape().radius(), 0.04);
+        EXPECT_EQ(w.scene().objects(1).shape().kind(), v1::SHAPE_KIND_BOX);
+        EXPECT_DOUBLE_EQ(w.scene().objects(1).mu_max(), 0.8);
+        EXPECT_GT(w.clock().monotonic_ns(), 0);
+        auto f = readFrames(c, 1);
+        ASSERT_EQ(f.size(), 1u);
+        EXPECT_EQ(f[0].sensors_size(), 15);
+        EXPECT_EQ(f[0].openxr_joints_size(), 26);
+        EXPECT_EQ(f[0].corrected().bones_size(), 20);
+    }
+}
+
+TEST_F(Daemon, HandlogJsonLinesParseAsFrames) {
+    int status = -1;
+    const std::string out = handd::testing::runCommand(
+        std::string(HANDLOG_BIN) + " --connect " + daemon_->tcp() + " --json --count 5", status);
+    EXPECT_EQ(status, 0);
+    std::istringstream lines(out);
+    std::string line;
+    int n = 0;
+    std::uint64_t last = 0;
+    while (std::getline(lines, line)) {
+        v1::Frame f;
+        ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(line, &f).ok()) << line;
+        EXPECT_EQ(f.sensors_size(), 15);
+        ASSERT_EQ(f.objects_size(), 2);
+        EXPECT_EQ(f.objects(0).id(), 1);
+        EXPECT_EQ(f.objects(1).id(), 2);
+        EXPECT_GT(f.seq(), last);
+        last = f.seq();
+        ++n;
+    }
+    EXPECT_EQ(n, 5);
+}
+
+TEST_F(Daemon, HandlogCsvHasHeaderAndRows) {
+    int status = -1;
+    const std::string out = handd::testing::runCommand(
+        std::string(HANDLOG_BIN) + " --connect " + daemon_->unix() + " --csv --count 3", status);
+    EXPECT_EQ(status, 0);
+    std::istringstream lines(out);
+    std::string header, row;
+    std::getline(lines, header);
+    EXPECT_EQ(header.rfind("seq,tick,time_s", 0), 0u);
+    EXPECT_NE(header.find("s14_state"), std::string::npos);
+    EXPECT_NE(header.find("o2_grasp"), std::string::npos);
+    int rows = 0;
+    const auto commas = std::count(header.begin(), header.end(), ',');
+    while (std::getline(lines, row)) {
+        EXPECT_EQ(std::count(row.begin(), row.end(), ','), commas);
+        ++rows;
+    }
+    EXPECT_EQ(rows, 3);
+}
+
+TEST_F(Daemon, TwoClientsSeeTheSameSequenceNumbers) {
+    client::Client a, b;
+    a.connect(daemon_->tcp(), everyFrame("a"));
+    b.connect(daemon_->unix(), everyFrame("b"));
+    auto fa = readFrames(a, 300);
+    auto fb = readFrames(b, 300);
+    ASSERT_EQ(fa.size(), 300u);
+    ASSERT_EQ(fb.size(), 300u);
+    std::map<std::uint64_t, std::uint64_t> tick_of;
+    for (const auto& f : fa)
+        tick_of[f.seq()] = f.tick();
+    int common = 0;
+    for (const auto& f : fb) {
+        auto it = tick_of.find(f.seq());
+        if (it != tick_of.end()) {
+            EXPECT_EQ(it->second, f.tick());
+            ++common;
+        }
+    }
+    EXPECT_GT(common, 100);
+}
+
+TEST_F(Daemon, NonReaderIsDroppedWhileReaderGetsEveryFrame) {
+    client::Client reader, stalled, admin;
+    reader.connect(daemon_->tcp(), everyFrame("reader"));
+    stalled.connect(daemon_->tcp(), everyFrame("stalled")); // never reads again
+    client::Options control_only;
+    control_only.subscription.set_no_frames(true);
+    admin.connect(daemon_->unix(), control_only);
+
+    v1::Control status;
+    status.mutable_status();
+    const auto before = admin.control(status).status().server().disconnects();
+    const std::uint64_t timeouts_before =
+        before.count("write_timeout") ? before.at("write_timeout") : 0;
+
+    auto first = readFrames(reader, 1);
+    ASSERT_EQ(first.size(), 1u);
+    std::uint64_t last = first[0].seq(), received = 0;
+    const auto until = std::chrono::steady_clock::now() + 20s;
+    bool dropped = false;
+    v1::ServerMessage m;
+    while (!dropped && std::chrono::steady_clock::now() < until) {
+        // Read a batch, then ask; the reader must never see a gap.
+        for (int i = 0; i < 500; ++i) {
+            ASSERT_TRUE(reader.next(m, 3000ms));
+            ASSERT_FALSE(m.has_event() && m.event().has_frames_dropped());
+            if (m.has_frame()) {
+                ASSERT_EQ(m.frame().seq(), last + 1);
+                last = m.frame().seq();
+                ++received;
+            }
+        }
+        const auto now = admin.control(status).status().server().disconnects();
+        dropped = now.count("write_timeout") && now.at("write_timeout") > timeouts_before;
+    }
+    EXPECT_TRUE(dropped) << "the stalled client was never dropped";
+    EXPECT_GT(received, 1000u);
+}
+
+TEST_F(Daemon, OversizedLengthDropsOnlyThatClient) {
+    client::Client bad, good;
+    bad.connect(daemon_->tcp());
+    good.connect(daemon_->tcp(), everyFrame("good"));
+    std::string prefix;
+    server::appendVarint(100u << 20, prefix); // claims 100 MiB
+    bad.sendRaw(prefix);
+    EXPECT_EQ(awaitGoodbye(bad).reason(), v1::GOODBYE_REASON_MESSAGE_TOO_LARGE);
+    auto f = readFrames(good, 50);
+    ASSERT_EQ(f.size(), 50u);
+    for (std::size_t i = 1; i < f.size(); ++i)
+        EXPECT_EQ(f[i].seq(), f[i - 1].seq() + 1);
+}
+
+TEST_F(Daemon, MalformedMessageDropsOnlyThatClient) {
+    client::Client bad, good;
+    bad.connect(daemon_->unix());
+    good.connect(daemon_->unix());
+    std::string msg;
+    server::appendVarint(4, msg);
+    msg += std::string("\x0a\xff\xff\xff", 4); // field 1, length that runs past the end
+    bad.sendRaw(msg);
+    EXPECT_EQ(awaitGoodbye(bad).reason(), v1::GOODBYE_REASON_MALFORMED);
+    EXPECT_EQ(readFrames(good, 5).size(), 5u);
+}
+
+TEST_F(Daemon, WrongMajorVersionGetsGoodbye) {
+    client::Client c;
+    client::Options o;
+    o.protocol_major = 2;
+    EXPECT_THROW(c.connect(daemon_->tcp(), o), std::runtime_error);
+    ASSERT_TRUE(c.goodbye().has_value());
+    EXPECT_EQ(c.goodbye()->reason(), v1::GOODBYE_REASON_VERSION_MISMATCH);
+    EXPECT_NE(c.goodbye()->message().find("major 1"), std::string::npos);
+}
+
+TEST_F(Daemon, ControlWithoutAuthorisationIsRefused) {
+    client::Options o;
+    o.subscription.set_no_frames(true);
+    client::Client tcp;
+    tcp.connect(daemon_->tcp(), o);
+    v1::Control reset;
+    reset.mutable_reset_contacts();
+    const auto refused = tcp.control(reset);
+    EXPECT_FALSE(refused.ok());
+    EXPECT_NE(refused.message().find("not authorised"), std::string::npos);
+    v1::Control wrong_token = reset;
+    wrong_token.set_auth_token("guess");
+    EXPECT_FALSE(tcp.control(wrong_token).ok());
+
+    // The same user on the Unix socket is trusted, and sees the refusals counted.
+    client::Client local;
+    local.connect(daemon_->unix(), o);
+    v1::Control status;
+    status.mutable_status();
+    const auto reply = local.control(status);
+    EXPECT_TRUE(reply.ok()) << reply.message();
+    EXPECT_GE(reply.status().server().control_refused(), 2u);
+}
