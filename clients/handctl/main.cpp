@@ -1,0 +1,103 @@
+// handctl: ask a running handd for its status, load a scene, set a parameter, reset contacts.
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <google/protobuf/util/json_util.h>
+
+#include "clients/handctl/parameters.hpp"
+#include "clients/lib/client.hpp"
+#include "daemon/protocol/convert.hpp"
+#include "daemon/runtime/scene_file.hpp"
+
+namespace {
+
+using namespace handd;
+
+std::string json(const google::protobuf::Message& m) {
+    google::protobuf::util::JsonPrintOptions o;
+    o.always_print_primitive_fields = true;
+    std::string out;
+    (void)google::protobuf::util::MessageToJsonString(m, &out, o);
+    return out;
+}
+
+void printStatus(const v1::Status& s) {
+    std::cout << "daemon " << s.daemon_version() << '\n';
+    for (const auto& d : s.devices())
+        std::cout << "  " << (d.role() == v1::DEVICE_ROLE_GLOVE ? "glove  " : "tracker") << ' '
+                  << d.spec() << (d.connected() ? " connected" : " LOST") << ", "
+                  << d.sample_rate_hz() << " Hz, " << d.samples() << " samples, " << d.errors()
+                  << " errors\n";
+    const auto& l = s.loop();
+    std::cout << "  loop    " << l.measured_rate_hz() << " / " << l.tick_rate_hz()
+              << " Hz, jitter mean " << l.jitter_mean_us() << " us max " << l.jitter_max_us()
+              << " us, " << l.overruns() << " overruns\n";
+    const auto& v = s.server();
+    std::cout << "  server  " << v.clients() << " clients, " << v.frames_sent() << " frames sent, "
+              << v.frames_dropped() << " dropped, " << v.control_refused() << " refused";
+    for (const auto& [reason, n] : v.disconnects())
+        std::cout << ", " << reason << " " << n;
+    std::cout << '\n';
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    CLI::App app{"handctl: control a running handd"};
+    std::string connect, token;
+    bool as_json = false;
+    app.add_option("--connect", connect,
+                   "endpoint: tcp://HOST:PORT or unix:PATH (default tcp://127.0.0.1:7464)");
+    app.add_option("--token", token, "auth token (needed over TCP)");
+    app.add_flag("--json", as_json, "print the reply as canonical JSON");
+    auto* status = app.add_subcommand("status", "devices, rates, jitter, clients, drops");
+    auto* scene = app.add_subcommand("scene", "scene commands");
+    std::string scene_file;
+    double default_mu = 0.5;
+    auto* load = scene->add_subcommand("load", "replace the scene with a TOML scene file");
+    load->add_option("FILE", scene_file, "scene TOML ([[object]] tables)")->required();
+    load->add_option("--default-mu", default_mu, "mu_max of objects without one (0.5)");
+    scene->require_subcommand(1);
+    std::string key, value;
+    auto* set = app.add_subcommand("set", "set a model parameter");
+    set->add_option("KEY", key, "mu_max, kt, kr, weighting, mode, t_durable, t_release")
+        ->required();
+    set->add_option("VALUE", value, "number, or the mode/weighting name")->required();
+    auto* reset = app.add_subcommand("reset", "drop every contact and grasp");
+    app.require_subcommand(1);
+    CLI11_PARSE(app, argc, argv);
+
+    try {
+        v1::Control control;
+        control.set_auth_token(token);
+        if (*status) {
+            control.mutable_status();
+        } else if (*load) {
+            auto* objects = control.mutable_load_scene()->mutable_objects();
+            for (const auto& o : runtime::loadSceneFile(scene_file, default_mu))
+                protocol::toProto(o, *objects->Add());
+        } else if (*set) {
+            *control.mutable_set_parameter() = handctl::parseParameter(key, value);
+        } else if (*reset) {
+            control.mutable_reset_contacts();
+        }
+        client::Options options;
+        options.client_name = "handctl";
+        options.subscription.set_no_frames(true);
+        client::Client c;
+        c.connect(connect, options);
+        const auto reply = c.control(control);
+        if (as_json)
+            std::cout << json(reply) << '\n';
+        else if (!reply.ok())
+            std::cerr << "handctl: " << reply.message() << '\n';
+        else if (*status)
+            printStatus(reply.status());
+        else
+            std::cout << (reply.message().empty() ? "ok" : reply.message()) << '\n';
+        return reply.ok() ? 0 : 2;
+    } catch (const std::exception& e) {
+        std::cerr << "handctl: " << e.what() << '\n';
+        return 1;
+    }
+}
