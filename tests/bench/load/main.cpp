@@ -1,0 +1,229 @@
+// handd_load: starts handd per run, drives N clients over TCP and Unix, prints and saves figures.
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <csignal>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "tests/bench/load/clients.hpp"
+#include "tests/bench/load/daemon.hpp"
+#include "tests/bench/load/report.hpp"
+
+namespace {
+
+using namespace handd::load;
+
+struct Args {
+    std::string daemon, json;
+    double rate = 1000, warmup = 1, duration = 3;
+    std::vector<int> clients = {1, 16, 64, 256};
+    std::vector<int> fork_clients = {16, 64};
+    std::vector<std::string> transports = {"tcp", "unix"};
+    std::string contents = "all";
+};
+
+const char* kUsage =
+    "usage: handd_load --daemon PATH [--json PATH] [--rate HZ] [--warmup S] [--duration S]\n"
+    "                  [--clients 1,16,64,256] [--fork-clients 16,64] [--transports tcp,unix]\n"
+    "                  [--contents all|measured,corrected,sensors,objects,openxr]\n"
+    "Starts the daemon afresh for every run (EVERY_FRAME subscribers, loopback/Unix only),\n"
+    "measures warm-up then duration seconds, and always stops the daemon it started.\n";
+
+std::vector<std::string> split(const std::string& s) {
+    std::vector<std::string> out;
+    std::stringstream in(s);
+    for (std::string item; std::getline(in, item, ',');)
+        if (!item.empty())
+            out.push_back(item);
+    return out;
+}
+
+std::vector<int> splitInts(const std::string& s) {
+    std::vector<int> out;
+    for (const auto& item : split(s)) {
+        const int n = std::stoi(item);
+        if (n < 1 || n > 1024)
+            throw std::invalid_argument("client count out of 1..1024: " + item);
+        out.push_back(n);
+    }
+    return out;
+}
+
+std::vector<int> contentIds(const std::string& s) {
+    if (s == "all")
+        return {};
+    const char* names[] = {"measured", "corrected", "sensors", "objects", "openxr"};
+    std::vector<int> out;
+    for (const auto& item : split(s)) {
+        int id = 0;
+        for (int i = 0; i < 5; ++i)
+            if (item == names[i])
+                id = i + 1;
+        if (!id)
+            throw std::invalid_argument("unknown content: " + item);
+        out.push_back(id);
+    }
+    return out;
+}
+
+Args parse(int argc, char** argv) {
+    Args a;
+    for (int i = 1; i < argc; ++i) {
+        const std::string k = argv[i];
+        if (k == "--help" || k == "-h") {
+            std::fputs(kUsage, stdout);
+            std::exit(0);
+        }
+        if (i + 1 >= argc)
+            throw std::invalid_argument(k + " needs a value");
+        const std::string v = argv[++i];
+        if (k == "--daemon")
+            a.daemon = v;
+        else if (k == "--json")
+            a.json = v;
+        else if (k == "--rate")
+            a.rate = std::stod(v);
+        else if (k == "--warmup")
+            a.warmup = std::stod(v);
+        else if (k == "--duration")
+            a.duration = std::stod(v);
+        else if (k == "--clients")
+            a.clients = splitInts(v);
+        else if (k == "--fork-clients")
+            a.fork_clients = v == "none" ? std::vector<int>{} : splitInts(v);
+        else if (k == "--transports")
+            a.transports = split(v);
+        else if (k == "--contents")
+            a.contents = v;
+        else
+            throw std::invalid_argument("unknown option " + k);
+    }
+    if (a.daemon.empty())
+        throw std::invalid_argument("--daemon PATH is required");
+    if (!(a.warmup >= 0 && a.warmup <= 60 && a.duration > 0 && a.duration <= 600))
+        throw std::invalid_argument("--warmup 0..60 and --duration 0..600 seconds");
+    contentIds(a.contents);
+    return a;
+}
+
+// A free loopback port: bound to 0, read back, released for the daemon to take.
+std::uint16_t freePort() {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof(sa);
+    ::bind(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
+    ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
+    ::close(fd);
+    return ntohs(sa.sin_port);
+}
+
+struct Sampler {
+    Daemon* daemon;
+    double cpu0 = 0;
+    std::int64_t t0 = 0;
+};
+
+void onWindowStart(void* p) {
+    auto* s = static_cast<Sampler*>(p);
+    s->t0 = monotonicNs();
+    s->cpu0 = s->daemon->cpuSeconds();
+    s->daemon->markWindowStart();
+}
+
+RunResult runOne(const Args& a, const std::string& dir, const std::string& transport,
+                 const std::string& mode, int clients) {
+    RunResult r;
+    r.transport = transport;
+    r.mode = mode;
+    r.clients.clients = clients;
+    DaemonConfig dc;
+    dc.path = a.daemon;
+    dc.port = freePort();
+    dc.unix_path = dir + "/handd.sock";
+    dc.log_path = dir + "/handd-" + transport + "-" + mode + "-" + std::to_string(clients) + ".log";
+    dc.rate_hz = a.rate;
+    dc.lifetime_s = a.warmup + a.duration + 20; // ends itself even if we are killed -9
+    std::filesystem::remove(dc.unix_path);
+    try {
+        Daemon daemon(dc);
+        daemon.start();
+        ClientPlan plan;
+        plan.clients = clients;
+        plan.contents = contentIds(a.contents);
+        plan.target.unix_socket = transport == "unix";
+        plan.target.port = dc.port;
+        plan.target.path = dc.unix_path;
+        Window w;
+        w.start_ns = monotonicNs() + static_cast<std::int64_t>(a.warmup * 1e9);
+        w.end_ns = w.start_ns + static_cast<std::int64_t>(a.duration * 1e9);
+        Sampler sampler{&daemon};
+        auto stats = mode == "fork" ? runForked(plan, w, dir, onWindowStart, &sampler)
+                                    : runEpoll(plan, w, onWindowStart, &sampler);
+        const double elapsed = static_cast<double>(monotonicNs() - sampler.t0) / 1e9;
+        r.daemon_alive = daemon.alive();
+        if (r.daemon_alive) {
+            r.cpu_percent = 100.0 * (daemon.cpuSeconds() - sampler.cpu0) / elapsed;
+            daemon.memory(r.rss_kib, r.hwm_kib);
+        }
+        r.loop = daemon.loopFigures();
+        r.window_s = a.duration;
+        r.clients = summarise(stats, a.duration);
+    } catch (const std::exception& e) {
+        r.error = e.what();
+    }
+    return r;
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+    Args a;
+    try {
+        a = parse(argc, argv);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "handd_load: %s\n%s", e.what(), kUsage);
+        return 2;
+    }
+    std::signal(SIGPIPE, SIG_IGN);
+    char tmpl[] = "/tmp/handd_load.XXXXXX";
+    if (!::mkdtemp(tmpl)) {
+        std::perror("mkdtemp");
+        return 1;
+    }
+    const std::string dir = tmpl;
+    std::vector<RunResult> runs;
+    for (const auto& transport : a.transports)
+        for (int n : a.clients) {
+            std::fprintf(stderr, "run: %s epoll %d clients\n", transport.c_str(), n);
+            runs.push_back(runOne(a, dir, transport, "epoll", n));
+        }
+    for (int n : a.fork_clients) {
+        std::fprintf(stderr, "run: tcp fork %d clients\n", n);
+        runs.push_back(runOne(a, dir, "tcp", "fork", n));
+    }
+    std::printf("handd_load: %g Hz, warm-up %g s, measured %g s per run, contents %s, %ld cores\n",
+                a.rate, a.warmup, a.duration, a.contents.c_str(), ::sysconf(_SC_NPROCESSORS_ONLN));
+    printTable(runs);
+    printGoals(runs);
+    RunSettings st{a.rate, a.warmup, a.duration, a.contents,
+                   static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN))};
+    if (!a.json.empty() && !writeJson(a.json, st, runs)) {
+        std::fprintf(stderr, "handd_load: cannot write %s\n", a.json.c_str());
+        return 1;
+    }
+    std::fprintf(stderr, "daemon logs kept in %s\n", dir.c_str());
+    for (const auto& r : runs)
+        if (!r.error.empty())
+            return 1;
+    return 0;
+}

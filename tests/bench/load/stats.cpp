@@ -1,0 +1,84 @@
+// Per-client measurements of one run, and the percentiles and rates merged from them.
+#include "tests/bench/load/stats.hpp"
+
+#include <algorithm>
+#include <ctime>
+
+namespace handd::load {
+
+std::int64_t monotonicNs() {
+    timespec ts{};
+    ::clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void ClientStats::record(const Scanned& m, std::int64_t now_ns, const Window& w) {
+    const bool inside = now_ns >= w.start_ns && now_ns < w.end_ns;
+    switch (m.kind) {
+    case Scanned::Frame:
+        if (inside) {
+            ++frames;
+            if (last_seq != 0 && m.seq > last_seq + 1)
+                gaps += m.seq - last_seq - 1;
+            latency_ns.push_back(now_ns - m.tick_monotonic_ns);
+        }
+        last_seq = m.seq;
+        break;
+    case Scanned::FramesDropped:
+        if (inside)
+            dropped += m.dropped;
+        break;
+    case Scanned::Goodbye:
+        failed = true;
+        error = "Goodbye from the daemon";
+        break;
+    case Scanned::Bad:
+        failed = true;
+        error = "malformed message";
+        break;
+    case Scanned::Other:
+        break;
+    }
+}
+
+namespace {
+
+double percentileUs(const std::vector<std::int64_t>& sorted, double q) {
+    if (sorted.empty())
+        return 0.0;
+    const auto i = static_cast<std::size_t>(q * static_cast<double>(sorted.size() - 1) + 0.5);
+    return static_cast<double>(sorted[std::min(i, sorted.size() - 1)]) / 1000.0;
+}
+
+} // namespace
+
+Summary summarise(std::vector<ClientStats>& clients, double window_s) {
+    Summary s;
+    s.clients = static_cast<int>(clients.size());
+    std::vector<std::int64_t> all;
+    double fps_sum = 0.0;
+    s.fps_min = clients.empty() ? 0.0 : 1e18;
+    for (auto& c : clients) {
+        all.insert(all.end(), c.latency_ns.begin(), c.latency_ns.end());
+        const double fps = static_cast<double>(c.frames) / window_s;
+        fps_sum += fps;
+        s.fps_min = std::min(s.fps_min, fps);
+        s.frames += c.frames;
+        s.gaps += c.gaps;
+        s.dropped += c.dropped;
+        if (c.failed) {
+            ++s.failed;
+            if (s.first_error.empty())
+                s.first_error = c.error;
+        }
+    }
+    std::sort(all.begin(), all.end());
+    s.fps_mean = clients.empty() ? 0.0 : fps_sum / static_cast<double>(clients.size());
+    s.p50_us = percentileUs(all, 0.50);
+    s.p99_us = percentileUs(all, 0.99);
+    s.p999_us = percentileUs(all, 0.999);
+    s.max_us = all.empty() ? 0.0 : static_cast<double>(all.back()) / 1000.0;
+    return s;
+}
+
+} // namespace handd::load

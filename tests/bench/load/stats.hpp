@@ -1,0 +1,43 @@
+// Per-client measurements of one run, and the percentiles and rates merged from them.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "tests/bench/load/wire.hpp"
+
+namespace handd::load {
+
+// Measurement window, CLOCK_MONOTONIC ns: frames received before `start` are warm-up.
+struct Window {
+    std::int64_t start_ns = 0;
+    std::int64_t end_ns = 0;
+};
+
+struct ClientStats {
+    std::uint64_t frames = 0;   // received inside the window
+    std::uint64_t gaps = 0;     // seq numbers skipped inside the window
+    std::uint64_t dropped = 0;  // FramesDropped.count reported by the daemon inside the window
+    std::uint64_t last_seq = 0; // 0: no frame yet
+    bool failed = false;        // connect error, Goodbye, bad message, EOF
+    std::string error;
+    std::vector<std::int64_t> latency_ns; // one per frame inside the window
+
+    // Accounts one message received at `now_ns`.
+    void record(const Scanned& m, std::int64_t now_ns, const Window& w);
+};
+
+struct Summary {
+    int clients = 0, failed = 0;
+    double p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0;
+    double fps_min = 0, fps_mean = 0; // frames per client per second
+    std::uint64_t frames = 0, gaps = 0, dropped = 0;
+    std::string first_error;
+};
+
+Summary summarise(std::vector<ClientStats>& clients, double window_s);
+
+std::int64_t monotonicNs();
+
+} // namespace handd::load

@@ -1,0 +1,230 @@
+// Client side of the wire for the load tool: connect, Hello, a capped varint reader, frame scan.
+#include "tests/bench/load/wire.hpp"
+
+#include <cerrno>
+#include <cstring>
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include "handd/v1/handd.pb.h"
+
+namespace handd::load {
+namespace {
+
+// Protobuf wire cursor: just enough to walk fields and skip the ones not needed.
+struct Cursor {
+    const unsigned char* p;
+    const unsigned char* end;
+    bool ok = true;
+
+    bool more() const { return ok && p < end; }
+    std::uint64_t varint() {
+        std::uint64_t v = 0;
+        for (int shift = 0; shift < 64; shift += 7) {
+            if (p >= end)
+                break;
+            const unsigned char b = *p++;
+            v |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+            if (!(b & 0x80))
+                return v;
+        }
+        ok = false;
+        return 0;
+    }
+    std::string_view bytes() {
+        const std::uint64_t n = varint();
+        if (!ok || n > static_cast<std::uint64_t>(end - p)) {
+            ok = false;
+            return {};
+        }
+        std::string_view out(reinterpret_cast<const char*>(p), n);
+        p += n;
+        return out;
+    }
+    void skip(unsigned wire_type) {
+        switch (wire_type) {
+        case 0:
+            varint();
+            break;
+        case 1:
+            advance(8);
+            break;
+        case 2:
+            bytes();
+            break;
+        case 5:
+            advance(4);
+            break;
+        default:
+            ok = false;
+        }
+    }
+    void advance(std::size_t n) {
+        if (n > static_cast<std::size_t>(end - p))
+            ok = false;
+        else
+            p += n;
+    }
+};
+
+Cursor cursor(std::string_view s) {
+    const auto* b = reinterpret_cast<const unsigned char*>(s.data());
+    return Cursor{b, b + s.size()};
+}
+
+void scanFrame(std::string_view msg, Scanned& out) {
+    out.kind = Scanned::Frame;
+    for (Cursor c = cursor(msg); c.more();) {
+        const std::uint64_t tag = c.varint();
+        if (tag == (1 << 3 | 0))
+            out.seq = c.varint();
+        else if (tag == (4 << 3 | 0))
+            out.tick_monotonic_ns = static_cast<std::int64_t>(c.varint());
+        else
+            c.skip(tag & 7);
+        if (!c.ok)
+            out.kind = Scanned::Bad;
+    }
+}
+
+void scanEvent(std::string_view msg, Scanned& out) {
+    for (Cursor c = cursor(msg); c.more();) {
+        const std::uint64_t tag = c.varint();
+        if (tag != (4 << 3 | 2)) {
+            c.skip(tag & 7);
+            continue;
+        }
+        out.kind = Scanned::FramesDropped;
+        for (Cursor d = cursor(c.bytes()); d.more();) {
+            const std::uint64_t t = d.varint();
+            if (t == (1 << 3 | 0))
+                out.dropped = d.varint();
+            else
+                d.skip(t & 7);
+        }
+    }
+}
+
+} // namespace
+
+int connectTo(const Target& target) {
+    const int fd = ::socket(target.unix_socket ? AF_UNIX : AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd < 0)
+        return -1;
+    int rc;
+    if (target.unix_socket) {
+        sockaddr_un sa{};
+        sa.sun_family = AF_UNIX;
+        std::strncpy(sa.sun_path, target.path.c_str(), sizeof(sa.sun_path) - 1);
+        rc = ::connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
+    } else {
+        sockaddr_in sa{};
+        sa.sin_family = AF_INET;
+        sa.sin_port = htons(target.port);
+        ::inet_pton(AF_INET, target.host.c_str(), &sa.sin_addr);
+        rc = ::connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa));
+        const int one = 1;
+        if (rc == 0)
+            ::setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+    }
+    if (rc != 0) {
+        const int e = errno;
+        ::close(fd);
+        errno = e;
+        return -1;
+    }
+    return fd;
+}
+
+std::string encodeHello(const std::string& name, const std::vector<int>& contents) {
+    v1::ClientMessage m;
+    auto* hello = m.mutable_hello();
+    hello->set_protocol_major(1);
+    hello->set_client_name(name);
+    auto* sub = hello->mutable_subscription();
+    sub->set_delivery(v1::DELIVERY_EVERY_FRAME);
+    for (int c : contents)
+        sub->add_contents(static_cast<v1::Content>(c));
+    const std::string body = m.SerializeAsString();
+    std::string out;
+    for (std::uint64_t v = body.size();; v >>= 7) {
+        if (v < 0x80) {
+            out.push_back(static_cast<char>(v));
+            break;
+        }
+        out.push_back(static_cast<char>((v & 0x7f) | 0x80));
+    }
+    return out + body;
+}
+
+bool writeAll(int fd, std::string_view bytes) {
+    for (int tries = 0; !bytes.empty() && tries < 1000; ++tries) {
+        const ssize_t n = ::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+        if (n < 0 && errno == EINTR)
+            continue;
+        if (n <= 0)
+            return false;
+        bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+    return bytes.empty();
+}
+
+Scanned scanServerMessage(std::string_view msg) {
+    Scanned out;
+    for (Cursor c = cursor(msg); c.more();) {
+        const std::uint64_t tag = c.varint();
+        if (tag == (2 << 3 | 2))
+            scanFrame(c.bytes(), out);
+        else if (tag == (3 << 3 | 2))
+            scanEvent(c.bytes(), out);
+        else if (tag == (6 << 3 | 2)) {
+            c.bytes();
+            out.kind = Scanned::Goodbye;
+        } else
+            c.skip(tag & 7);
+        if (!c.ok)
+            out.kind = Scanned::Bad;
+    }
+    return out;
+}
+
+char* Reader::space(std::size_t n) {
+    // Slide unread bytes to the front before growing, so the buffer stays near one read's size.
+    if (begin_ > 0 && (begin_ == end_ || buf_.size() - end_ < n)) {
+        std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
+        end_ -= begin_;
+        begin_ = 0;
+    }
+    if (buf_.size() - end_ < n)
+        buf_.resize(end_ + n);
+    return buf_.data() + end_;
+}
+
+Reader::Status Reader::next(std::string_view& out) {
+    std::uint64_t len = 0;
+    std::size_t i = begin_;
+    for (int shift = 0;; shift += 7) {
+        if (i >= end_)
+            return Status::NeedMore;
+        if (shift >= 63)
+            return Status::BadLength;
+        const auto b = static_cast<unsigned char>(buf_[i++]);
+        len |= static_cast<std::uint64_t>(b & 0x7f) << shift;
+        if (!(b & 0x80))
+            break;
+    }
+    if (len > cap_)
+        return Status::TooLarge;
+    if (end_ - i < len)
+        return Status::NeedMore;
+    out = std::string_view(buf_.data() + i, len);
+    begin_ = i + len;
+    return Status::Message;
+}
+
+} // namespace handd::load
