@@ -12,6 +12,10 @@ namespace {
 std::atomic<long> g_allocations{0};
 }
 
+// GCC sees the replaced operators inline and takes our own malloc/free pairing for a
+// mismatch; the pairing is the point of the replacement.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t size) {
     g_allocations.fetch_add(1, std::memory_order_relaxed);
     if (void* p = std::malloc(size == 0 ? 1 : size)) {
@@ -40,7 +44,9 @@ namespace {
 
 TEST(ModelAllocation, CountingAllocatorSeesAllocations) {
     const long before = g_allocations.load();
-    auto* probe = new int(3);
+    // Stored through a volatile so the optimiser may not elide the pair.
+    static int* volatile probe = nullptr;
+    probe = new int(3);
     delete probe;
     EXPECT_EQ(g_allocations.load() - before, 1);
 }
