@@ -43,6 +43,8 @@ void drain(Conn& c, int epfd, const Window& w) {
         if (n <= 0)
             return fail(c, epfd, n == 0 ? "EOF" : std::strerror(errno));
         c.reader.commit(static_cast<std::size_t>(n));
+        if (now >= w.start_ns && now < w.end_ns)
+            c.stats.bytes += static_cast<std::uint64_t>(n);
         std::string_view msg;
         for (;;) {
             const auto st = c.reader.next(msg);

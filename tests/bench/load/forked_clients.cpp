@@ -15,7 +15,7 @@ namespace handd::load {
 namespace {
 
 struct ResultHeader {
-    std::uint64_t frames, gaps, dropped, latencies;
+    std::uint64_t frames, gaps, dropped, bytes, latencies;
     std::int32_t failed;
     char error[124];
 };
@@ -45,6 +45,8 @@ void child(const ClientPlan& plan, const Window& w, const std::string& file) {
                 break;
             }
             reader.commit(static_cast<std::size_t>(n));
+            if (at >= w.start_ns && at < w.end_ns)
+                s.bytes += static_cast<std::uint64_t>(n);
             std::string_view msg;
             Reader::Status st;
             while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed)
@@ -56,7 +58,7 @@ void child(const ClientPlan& plan, const Window& w, const std::string& file) {
         }
         ::close(fd);
     }
-    ResultHeader h{s.frames, s.gaps, s.dropped, s.latency_ns.size(), s.failed ? 1 : 0, {}};
+    ResultHeader h{s.frames, s.gaps, s.dropped, s.bytes, s.latency_ns.size(), s.failed ? 1 : 0, {}};
     std::snprintf(h.error, sizeof(h.error), "%s", s.error.c_str());
     if (FILE* f = std::fopen(file.c_str(), "wb")) {
         std::fwrite(&h, sizeof(h), 1, f);
@@ -76,6 +78,7 @@ ClientStats readResult(const std::string& file) {
         s.frames = h.frames;
         s.gaps = h.gaps;
         s.dropped = h.dropped;
+        s.bytes = h.bytes;
         s.failed = h.failed != 0;
         h.error[sizeof(h.error) - 1] = 0;
         s.error = h.error;

@@ -57,6 +57,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     s.clients = static_cast<int>(clients.size());
     std::vector<std::int64_t> all;
     double fps_sum = 0.0;
+    std::uint64_t bytes = 0;
     s.fps_min = clients.empty() ? 0.0 : 1e18;
     for (auto& c : clients) {
         all.insert(all.end(), c.latency_ns.begin(), c.latency_ns.end());
@@ -66,6 +67,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
         s.frames += c.frames;
         s.gaps += c.gaps;
         s.dropped += c.dropped;
+        bytes += c.bytes;
         if (c.failed) {
             ++s.failed;
             if (s.first_error.empty())
@@ -73,6 +75,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
         }
     }
     std::sort(all.begin(), all.end());
+    s.bytes_per_frame = s.frames ? static_cast<double>(bytes) / static_cast<double>(s.frames) : 0;
     s.fps_mean = clients.empty() ? 0.0 : fps_sum / static_cast<double>(clients.size());
     s.p50_us = percentileUs(all, 0.50);
     s.p99_us = percentileUs(all, 0.99);

@@ -19,6 +19,7 @@ struct ClientStats {
     std::uint64_t frames = 0;   // received inside the window
     std::uint64_t gaps = 0;     // seq numbers skipped inside the window
     std::uint64_t dropped = 0;  // FramesDropped.count reported by the daemon inside the window
+    std::uint64_t bytes = 0;    // read inside the window, all messages
     std::uint64_t last_seq = 0; // 0: no frame yet
     bool failed = false;        // connect error, Goodbye, bad message, EOF
     std::string error;
@@ -33,6 +34,7 @@ struct Summary {
     double p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0;
     double fps_min = 0, fps_mean = 0; // frames per client per second
     std::uint64_t frames = 0, gaps = 0, dropped = 0;
+    double bytes_per_frame = 0;
     std::string first_error;
 };
 
