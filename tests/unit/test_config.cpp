@@ -1,0 +1,152 @@
+// Options: config file values, flags overriding them, and error messages naming file and key.
+// links: handd_runtime
+#include <cstdio>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "daemon/runtime/config_error.hpp"
+#include "daemon/runtime/options.hpp"
+
+using namespace handd;
+using runtime::parseOptions;
+
+namespace {
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+runtime::ParseOutcome parse(std::vector<std::string> args) {
+    args.insert(args.begin(), "handd");
+    std::vector<const char*> argv;
+    for (const auto& a : args)
+        argv.push_back(a.c_str());
+    return parseOptions(static_cast<int>(argv.size()), argv.data(), "1.2.3");
+}
+
+} // namespace
+
+TEST(Config, DefaultsWithoutFileOrFlags) {
+    const auto out = parse({});
+    ASSERT_TRUE(out.options);
+    EXPECT_EQ(out.options->rate_hz, 1000.0);
+    EXPECT_EQ(out.options->glove, "sim");
+    EXPECT_EQ(out.options->tracker, "sim");
+    EXPECT_TRUE(out.options->listen.empty());
+    EXPECT_EQ(out.options->params.mode, model::Mode::Coupled);
+    EXPECT_FALSE(out.options->mu_max);
+}
+
+TEST(Config, FileValuesApply) {
+    const auto path = writeTemp("cfg_values.toml", R"(
+listen = ["tcp://127.0.0.1:9000", "unix:/tmp/x.sock"]
+rate = 500
+glove = "sim:roll-sphere"
+tracker = "sim:press-release"
+scene = "scenes/a.toml"
+mode = "grasp"
+record_input = "/tmp/in.rec"
+[model]
+mu_max = 0.7
+kt = 0.5
+kr = 2
+weighting = "paper"
+t_durable = 0.2
+t_release = 0.1
+)");
+    const auto out = parse({"--config", path});
+    ASSERT_TRUE(out.options) << out.output;
+    const auto& o = *out.options;
+    EXPECT_EQ(o.listen, (std::vector<std::string>{"tcp://127.0.0.1:9000", "unix:/tmp/x.sock"}));
+    EXPECT_EQ(o.rate_hz, 500.0);
+    EXPECT_EQ(o.glove, "sim:roll-sphere");
+    EXPECT_EQ(o.glove_origin, path + ": glove");
+    EXPECT_EQ(o.tracker, "sim:press-release");
+    EXPECT_EQ(o.scene, ::testing::TempDir() + "scenes/a.toml");   // relative to the file
+    EXPECT_EQ(o.params.mode, model::Mode::Grasp);
+    EXPECT_EQ(o.record_input, "/tmp/in.rec");
+    EXPECT_EQ(o.mu_max, 0.7);
+    EXPECT_EQ(o.params.kt, 0.5);
+    EXPECT_EQ(o.params.kr, 2.0);
+    EXPECT_EQ(o.params.weighting, model::MomentWeighting::Paper);
+    EXPECT_EQ(o.params.t_durable, 0.2);
+    EXPECT_EQ(o.params.t_release, 0.1);
+}
+
+TEST(Config, FlagsOverrideFile) {
+    const auto path = writeTemp("cfg_override.toml",
+                                "rate = 500\nglove = \"sim:roll-sphere\"\nmode = \"grasp\"\n"
+                                "listen = [\"tcp://127.0.0.1:9000\"]\n");
+    const auto out = parse({"--config", path, "--rate", "250", "--mode", "contact", "--listen",
+                            "unix:/tmp/a.sock", "--listen", "unix:/tmp/b.sock"});
+    ASSERT_TRUE(out.options) << out.output;
+    EXPECT_EQ(out.options->rate_hz, 250.0);
+    EXPECT_EQ(out.options->params.mode, model::Mode::Contact);
+    EXPECT_EQ(out.options->listen, (std::vector<std::string>{"unix:/tmp/a.sock", "unix:/tmp/b.sock"}));
+    // Not given as a flag: the file's value stays, with its origin.
+    EXPECT_EQ(out.options->glove, "sim:roll-sphere");
+    EXPECT_EQ(out.options->glove_origin, path + ": glove");
+}
+
+TEST(Config, UnknownKeyNamesFileAndKey) {
+    const auto path = writeTemp("cfg_unknown.toml", "rate = 100\nspeed = 3\n");
+    const auto out = parse({"--config", path});
+    EXPECT_FALSE(out.options);
+    EXPECT_EQ(out.exit_code, 2);
+    EXPECT_NE(out.output.find(path + ": speed: expected no such key"), std::string::npos) << out.output;
+}
+
+TEST(Config, BadValuesNameFileAndKey) {
+    struct Case {
+        const char* text;
+        const char* expect;
+    } cases[] = {
+        {"rate = -5\n", ": rate: expected a tick rate in Hz"},
+        {"rate = \"fast\"\n", ": rate: expected a number"},
+        {"mode = \"hover\"\n", ": mode: expected contact, grasp or coupled (got \"hover\")"},
+        {"listen = [\"http://x\"]\n", ": listen[0]: expected tcp://HOST:PORT or unix:PATH"},
+        {"[model]\nkt = -1\n", ": model.kt: expected a non-negative number"},
+        {"[model]\nweighting = \"linear\"\n", ": model.weighting: expected \"inverse-square\" or \"paper\""},
+        {"[model]\nrho = 1\n", ": model.rho: expected no such key"},
+    };
+    for (const auto& c : cases) {
+        const auto path = writeTemp("cfg_bad.toml", c.text);
+        const auto out = parse({"--config", path});
+        EXPECT_FALSE(out.options) << c.text;
+        EXPECT_EQ(out.exit_code, 2);
+        EXPECT_NE(out.output.find(path + c.expect), std::string::npos) << out.output;
+    }
+}
+
+TEST(Config, BadFlags) {
+    auto out = parse({"--rate", "0"});
+    EXPECT_EQ(out.exit_code, 2);
+    EXPECT_NE(out.output.find("--rate: expected"), std::string::npos) << out.output;
+    out = parse({"--mode", "fly"});
+    EXPECT_NE(out.output.find("--mode: expected contact, grasp or coupled"), std::string::npos);
+    out = parse({"--listen", "tcp://nohost"});
+    EXPECT_NE(out.output.find("--listen tcp://nohost: expected"), std::string::npos) << out.output;
+    out = parse({"--no-such-flag"});
+    EXPECT_EQ(out.exit_code, 2);
+    EXPECT_FALSE(out.options);
+}
+
+TEST(Config, MissingConfigFile) {
+    const auto out = parse({"--config", "/nonexistent/handd.toml"});
+    EXPECT_EQ(out.exit_code, 2);
+    EXPECT_NE(out.output.find("/nonexistent/handd.toml: cannot open the file"), std::string::npos);
+}
+
+TEST(Config, VersionAndHelpExitZero) {
+    auto out = parse({"--version"});
+    EXPECT_FALSE(out.options);
+    EXPECT_EQ(out.exit_code, 0);
+    EXPECT_NE(out.output.find("1.2.3"), std::string::npos);
+    out = parse({"--help"});
+    EXPECT_EQ(out.exit_code, 0);
+    EXPECT_NE(out.output.find("--record-input"), std::string::npos);
+    EXPECT_EQ(out.output.find("--record-frames"), std::string::npos);   // hidden test aid
+}

@@ -1,0 +1,145 @@
+// Scene file parsing: values of each shape and every kind of error message.
+// links: handd_runtime
+#include <gtest/gtest.h>
+
+#include "daemon/runtime/config_error.hpp"
+#include "daemon/runtime/scene_file.hpp"
+
+using handd::model::ShapeKind;
+using handd::runtime::ConfigError;
+using handd::runtime::parseScene;
+
+namespace {
+
+// The message of the ConfigError a scene text raises, "" when it parses.
+std::string errorOf(const std::string& text) {
+    try {
+        parseScene(text, "scene.toml", 0.5);
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+const char* kSphere = "[[object]]\nid = 1\nshape = \"sphere\"\nradius = 0.04\nposition = [0, 0.1, 0.05]\n";
+
+} // namespace
+
+TEST(SceneFile, ParsesEveryShape) {
+    const auto objects = parseScene(R"(
+[[object]]
+id = 3
+shape = "sphere"
+radius = 0.04
+position = [0.0, 0.1, 0.05]
+mu_max = 0.8
+
+[[object]]
+id = 4
+shape = "cylinder"
+radius = 0.02
+half_height = 0.06
+position = [1, 2, 3]
+orientation = [2.0, 0.0, 0.0, 0.0]
+
+[[object]]
+id = 5
+shape = "box"
+half_extents = [0.01, 0.02, 0.03]
+position = [0, 0, 0]
+orientation = [1, 1, 0, 0]
+)",
+                                    "scene.toml", 0.3);
+    ASSERT_EQ(objects.size(), 3u);
+    EXPECT_EQ(objects[0].id, 3);
+    EXPECT_EQ(objects[0].shape.kind, ShapeKind::Sphere);
+    EXPECT_DOUBLE_EQ(objects[0].shape.radius, 0.04);
+    EXPECT_DOUBLE_EQ(objects[0].world_from_object.position.y, 0.1);
+    EXPECT_DOUBLE_EQ(objects[0].mu_max, 0.8);
+
+    EXPECT_EQ(objects[1].shape.kind, ShapeKind::Cylinder);
+    EXPECT_DOUBLE_EQ(objects[1].shape.half_height, 0.06);
+    EXPECT_DOUBLE_EQ(objects[1].world_from_object.position.z, 3.0);   // an integer is a number
+    EXPECT_DOUBLE_EQ(objects[1].world_from_object.orientation.w, 1.0); // normalised
+    EXPECT_DOUBLE_EQ(objects[1].mu_max, 0.3);                          // the default
+
+    EXPECT_EQ(objects[2].shape.kind, ShapeKind::Box);
+    EXPECT_DOUBLE_EQ(objects[2].shape.half_extents.z, 0.03);
+    EXPECT_NEAR(objects[2].world_from_object.orientation.w, std::sqrt(0.5), 1e-15);
+    EXPECT_NEAR(objects[2].world_from_object.orientation.x, std::sqrt(0.5), 1e-15);
+    EXPECT_EQ(objects[2].world_from_object.orientation.y, 0.0);
+}
+
+TEST(SceneFile, EmptyFileIsAnEmptyScene) { EXPECT_TRUE(parseScene("", "s.toml", 0.5).empty()); }
+
+TEST(SceneFile, NonPositiveSizeNamesFileObjectAndKey) {
+    std::string text = std::string(kSphere) + "[[object]]\nid = 2\nshape = \"sphere\"\nradius = 0\n"
+                                              "position = [0, 0, 0]\n";
+    EXPECT_EQ(errorOf(text), "scene.toml: object[1].radius: expected a positive number");
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"box\"\nhalf_extents = [0.1, -1, 0.1]\n"
+                      "position = [0, 0, 0]\n"),
+              "scene.toml: object[0].half_extents[1]: expected a positive number");
+}
+
+TEST(SceneFile, DuplicateIds) {
+    EXPECT_EQ(errorOf(std::string(kSphere) + kSphere),
+              "scene.toml: object[1].id: expected a unique id (1 is used twice)");
+}
+
+TEST(SceneFile, UnknownShape) {
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"cone\"\nposition = [0, 0, 0]\n"),
+              "scene.toml: object[0].shape: expected \"sphere\", \"cylinder\" or \"box\" (got "
+              "\"cone\")");
+}
+
+TEST(SceneFile, MissingKeys) {
+    EXPECT_EQ(errorOf("[[object]]\nshape = \"sphere\"\nradius = 1\nposition = [0, 0, 0]\n"),
+              "scene.toml: object[0].id: expected a value (missing key)");
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"cylinder\"\nradius = 1\nposition = [0, 0, 0]\n"),
+              "scene.toml: object[0].half_height: expected a value (missing key)");
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\n"),
+              "scene.toml: object[0].position: expected a value (missing key)");
+}
+
+TEST(SceneFile, UnknownKeys) {
+    // half_height belongs to cylinders; on a sphere it is probably a mistake.
+    EXPECT_NE(errorOf(std::string(kSphere) + "half_height = 1\n")
+                  .find("scene.toml: object[0].half_height: expected no such key"),
+              std::string::npos);
+    EXPECT_NE(errorOf(std::string(kSphere) + "[extra]\n").find("scene.toml: extra:"),
+              std::string::npos);
+}
+
+TEST(SceneFile, WrongTypes) {
+    EXPECT_EQ(errorOf("[[object]]\nid = \"one\"\nshape = \"sphere\"\nradius = 1\nposition = [0, 0, 0]\n"),
+              "scene.toml: object[0].id: expected an integer");
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\nposition = [0, 0]\n"),
+              "scene.toml: object[0].position: expected an array of 3 numbers");
+    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\nposition = [0, \"a\", 0]\n"),
+              "scene.toml: object[0].position[1]: expected a number");
+    EXPECT_EQ(errorOf("object = 3\n"), "scene.toml: object: expected an array of tables ([[object]])");
+}
+
+TEST(SceneFile, ZeroQuaternionRejected) {
+    EXPECT_EQ(errorOf(std::string(kSphere) + "orientation = [0, 0, 0, 0]\n"),
+              "scene.toml: object[0].orientation: expected a non-zero quaternion [w, x, y, z]");
+}
+
+TEST(SceneFile, NegativeMuRejected) {
+    EXPECT_EQ(errorOf(std::string(kSphere) + "mu_max = -0.1\n"),
+              "scene.toml: object[0].mu_max: expected a non-negative number");
+}
+
+TEST(SceneFile, SyntaxErrorNamesFileAndLine) {
+    const std::string e = errorOf("[[object]]\nid = = 1\n");
+    EXPECT_EQ(e.rfind("scene.toml:2:", 0), 0u) << e;
+}
+
+TEST(SceneFile, MissingFileNamesIt) {
+    try {
+        handd::runtime::loadSceneFile("/nonexistent/scene.toml", 0.5);
+        FAIL();
+    } catch (const ConfigError& e) {
+        EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.toml: cannot open the file");
+    }
+}
