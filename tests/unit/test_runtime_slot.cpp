@@ -59,9 +59,14 @@ TEST(LatestSlot, RacingWriterNeverTearsAndNeverGoesBack) {
     std::uint64_t last = 0, reads = 0;
     bool torn = false, backwards = false;
     Wide w;
-    while (!done.load() || slot.read(w)) {
-        if (!slot.read(w))
+    for (;;) {
+        // Writer done before this read: the read below sees its last value, if unread.
+        const bool finished = done.load();
+        if (!slot.read(w)) {
+            if (finished)
+                break;
             continue;
+        }
         ++reads;
         for (auto c : w.copies)
             torn |= c != w.seq;
@@ -72,8 +77,7 @@ TEST(LatestSlot, RacingWriterNeverTearsAndNeverGoesBack) {
     EXPECT_FALSE(torn);
     EXPECT_FALSE(backwards);
     EXPECT_GT(reads, 0u);
-    // After the writer is done, the reader ends on the very last value.
-    slot.read(w);
+    // The reader ends on the very last value.
     EXPECT_EQ(last, kWrites);
 }
 
