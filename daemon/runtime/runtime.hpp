@@ -142,7 +142,7 @@ private:
     std::thread thread_;
 };
 
-// The model layout named by a driver ("CyberGlove22", ...); nullopt when unknown.
+// The model layout a driver names (model::layoutName); nullopt when unknown.
 std::optional<model::GloveLayout> layoutFromName(std::string_view name);
 
 } // namespace handd::runtime

@@ -25,7 +25,7 @@ class GloveDriver {
 public:
     virtual ~GloveDriver() = default;
     virtual std::string spec() const = 0;   // as given on the command line
-    virtual std::string layout() const = 0; // a model layout name, e.g. "CyberGlove22"
+    virtual std::string layout() const = 0; // a model layout name (model::layoutName)
     virtual int channelCount() const = 0;
     // Starts the device thread; samples go to sink until stop().
     virtual void start(GloveSink sink) = 0;
