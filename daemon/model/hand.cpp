@@ -1,6 +1,8 @@
 // Hand geometry defaults (adult right hand, ~19 cm) and allocation-free forward kinematics.
 #include "daemon/model/hand.hpp"
 
+#include <cmath>
+
 #include <algorithm>
 
 namespace handd::model {
@@ -9,10 +11,6 @@ namespace {
 
 const Vec3 kAxisX{1.0, 0.0, 0.0};
 const Vec3 kAxisZ{0.0, 0.0, 1.0};
-
-Pose rotationX(double angle) {
-    return Pose{Vec3{0.0}, glm::angleAxis(angle, kAxisX)};
-}
 
 // A long finger: base frame aligned with the wrist frame, so flexion curls towards +z.
 FingerGeometry longFinger(const Vec3& mcp, double l0, double l1, double l2, bool lateral) {
@@ -46,17 +44,31 @@ FingerGeometry thumb() {
     return g;
 }
 
+// q * (rotation about local x by angle): the product written out, since the chain does
+// little else and the general product and angleAxis cost twice as much.
+Quat turnAboutX(const Quat& q, double angle) {
+    const double c = std::cos(0.5 * angle);
+    const double s = std::sin(0.5 * angle);
+    return Quat{q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
+}
+
+// The local +y axis of a unit quaternion's frame (its rotation matrix's second column).
+Vec3 localY(const Quat& q) {
+    return Vec3{2.0 * (q.x * q.y - q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z),
+                2.0 * (q.y * q.z + q.w * q.x)};
+}
+
 // Frames of one finger from its geometry and its four angles (world_from_wrist applied).
 void chain(const FingerGeometry& g, const Pose& world_from_wrist, const double* a,
            std::array<Pose, kSegmentsPerFinger + 1>& frames) {
     const Pose abduction{Vec3{0.0}, glm::angleAxis(a[kAbduction], kAxisZ)};
-    Pose frame = world_from_wrist * g.wrist_from_base * abduction * rotationX(a[kFlex0]);
+    Pose frame = world_from_wrist * g.wrist_from_base * abduction;
+    frame.orientation = turnAboutX(frame.orientation, a[kFlex0]);
     frames[0] = frame;
     for (int k = 0; k < kSegmentsPerFinger; ++k) {
-        const Pose along{Vec3{0.0, g.segment_length[k], 0.0}, Quat{1.0, 0.0, 0.0, 0.0}};
-        frame = frame * along;
+        frame.position += g.segment_length[k] * localY(frame.orientation);
         if (k + 1 < kSegmentsPerFinger) {
-            frame = frame * rotationX(a[kFlex0 + k + 1]);
+            frame.orientation = turnAboutX(frame.orientation, a[kFlex0 + k + 1]);
         }
         frames[k + 1] = frame;
     }

@@ -10,8 +10,8 @@ namespace {
 
 using Frames = std::array<Pose, kSegmentsPerFinger + 1>;
 
-constexpr double kStep = 0.025; // rad: bracketing step of the root finds (~1 mm at 5 cm)
-constexpr int kMaxBisections = 60;
+constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
+constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
 
 // Deepest object a sphere at `centre` penetrates (phi < radius), -1 when none.
 int deepestObject(std::span<const Object> objects, const Vec3& centre, double radius,
@@ -71,7 +71,7 @@ struct JointSearch {
 
 // Moves joint `joint` from its current angle towards `limit` and returns the first angle
 // where the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when
-// folding onto it), refined by bisection to tangency on the non-penetrating side.
+// folding onto it), refined to tangency on the non-penetrating side.
 // found = false when no sign change exists before the limit (unfolding then returns the
 // least penetrating angle swept, folding the start).
 double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
@@ -86,47 +86,61 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     }
     auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
     double prev = start;
+    double g_prev = s.gap(angles, joint, start);
     double next = start;
-    double g = 0.0;
+    double g_next = g_prev;
     // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
     // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
     double best = start;
-    double g_prev = s.gap(angles, joint, start);
-    double best_gap = to_outside ? g_prev : 0.0;
+    double best_gap = g_prev;
     while (next != limit) {
         // Sphere-tracing along the arc: far from tangency take the long safe turn.
         const double turn = std::max(kStep, s.safeTurn(g_prev));
         next = dir > 0.0 ? std::min(prev + turn, limit) : std::max(prev - turn, limit);
-        g = s.gap(angles, joint, next);
-        g_prev = g;
-        if (reached(g)) {
+        g_next = s.gap(angles, joint, next);
+        if (reached(g_next)) {
             found = true;
             break;
         }
-        if (g > best_gap) {
-            best_gap = g;
+        if (g_next > best_gap) {
+            best_gap = g_next;
             best = next;
         }
         prev = next;
+        g_prev = g_next;
     }
     if (!found) {
-        return best;
+        return to_outside ? best : start;
     }
-    // Bracket [inside, outside]: the answer is always the outside end (gap >= 0).
+    // Bracket [inside (gap < 0), outside (gap >= 0)]; the answer is the outside end.
     double inside = to_outside ? prev : next;
+    double g_in = to_outside ? g_prev : g_next;
     double outside = to_outside ? next : prev;
-    double g_out = to_outside ? g : s.gap(angles, joint, outside);
-    if (!to_outside && g >= 0.0) {
-        return next; // landed exactly on tangency
+    double g_out = to_outside ? g_next : g_prev;
+    if (g_in >= 0.0) {
+        return inside; // folding landed exactly on tangency
     }
+    // Regula falsi with the Illinois weighting: the gap is smooth along the arc, so this
+    // converges in a few evaluations where bisection needs a dozen.
+    double w_in = g_in;
+    double w_out = g_out;
+    int side = 0;
     for (int i = 0; i < kMaxBisections && g_out > tolerance; ++i) {
-        const double mid = 0.5 * (inside + outside);
+        double mid = outside - w_out * (outside - inside) / (w_out - w_in);
+        if (!(mid > std::min(inside, outside) && mid < std::max(inside, outside))) {
+            mid = 0.5 * (inside + outside);
+        }
         const double gm = s.gap(angles, joint, mid);
         if (gm >= 0.0) {
             outside = mid;
-            g_out = gm;
+            g_out = w_out = gm;
+            w_in *= side == 1 ? 0.5 : 1.0;
+            side = 1;
         } else {
             inside = mid;
+            w_in = gm;
+            w_out *= side == -1 ? 0.5 : 1.0;
+            side = -1;
         }
     }
     return outside;
