@@ -65,7 +65,7 @@ t_release = 0.1
     EXPECT_EQ(o.glove, "sim:roll-sphere");
     EXPECT_EQ(o.glove_origin, path + ": glove");
     EXPECT_EQ(o.tracker, "sim:press-release");
-    EXPECT_EQ(o.scene, ::testing::TempDir() + "scenes/a.toml");   // relative to the file
+    EXPECT_EQ(o.scene, ::testing::TempDir() + "scenes/a.toml"); // relative to the file
     EXPECT_EQ(o.params.mode, model::Mode::Grasp);
     EXPECT_EQ(o.record_input, "/tmp/in.rec");
     EXPECT_EQ(o.mu_max, 0.7);
@@ -77,15 +77,16 @@ t_release = 0.1
 }
 
 TEST(Config, FlagsOverrideFile) {
-    const auto path = writeTemp("cfg_override.toml",
-                                "rate = 500\nglove = \"sim:roll-sphere\"\nmode = \"grasp\"\n"
-                                "listen = [\"tcp://127.0.0.1:9000\"]\n");
+    const auto path =
+        writeTemp("cfg_override.toml", "rate = 500\nglove = \"sim:roll-sphere\"\nmode = \"grasp\"\n"
+                                       "listen = [\"tcp://127.0.0.1:9000\"]\n");
     const auto out = parse({"--config", path, "--rate", "250", "--mode", "contact", "--listen",
                             "unix:/tmp/a.sock", "--listen", "unix:/tmp/b.sock"});
     ASSERT_TRUE(out.options) << out.output;
     EXPECT_EQ(out.options->rate_hz, 250.0);
     EXPECT_EQ(out.options->params.mode, model::Mode::Contact);
-    EXPECT_EQ(out.options->listen, (std::vector<std::string>{"unix:/tmp/a.sock", "unix:/tmp/b.sock"}));
+    EXPECT_EQ(out.options->listen,
+              (std::vector<std::string>{"unix:/tmp/a.sock", "unix:/tmp/b.sock"}));
     // Not given as a flag: the file's value stays, with its origin.
     EXPECT_EQ(out.options->glove, "sim:roll-sphere");
     EXPECT_EQ(out.options->glove_origin, path + ": glove");
@@ -96,7 +97,8 @@ TEST(Config, UnknownKeyNamesFileAndKey) {
     const auto out = parse({"--config", path});
     EXPECT_FALSE(out.options);
     EXPECT_EQ(out.exit_code, 2);
-    EXPECT_NE(out.output.find(path + ": speed: expected no such key"), std::string::npos) << out.output;
+    EXPECT_NE(out.output.find(path + ": speed: expected no such key"), std::string::npos)
+        << out.output;
 }
 
 TEST(Config, BadValuesNameFileAndKey) {
@@ -109,7 +111,8 @@ TEST(Config, BadValuesNameFileAndKey) {
         {"mode = \"hover\"\n", ": mode: expected contact, grasp or coupled (got \"hover\")"},
         {"listen = [\"http://x\"]\n", ": listen[0]: expected tcp://HOST:PORT or unix:PATH"},
         {"[model]\nkt = -1\n", ": model.kt: expected a non-negative number"},
-        {"[model]\nweighting = \"linear\"\n", ": model.weighting: expected \"inverse-square\" or \"paper\""},
+        {"[model]\nweighting = \"linear\"\n",
+         ": model.weighting: expected \"inverse-square\" or \"paper\""},
         {"[model]\nrho = 1\n", ": model.rho: expected no such key"},
     };
     for (const auto& c : cases) {
@@ -148,5 +151,5 @@ TEST(Config, VersionAndHelpExitZero) {
     out = parse({"--help"});
     EXPECT_EQ(out.exit_code, 0);
     EXPECT_NE(out.output.find("--record-input"), std::string::npos);
-    EXPECT_EQ(out.output.find("--record-frames"), std::string::npos);   // hidden test aid
+    EXPECT_EQ(out.output.find("--record-frames"), std::string::npos); // hidden test aid
 }

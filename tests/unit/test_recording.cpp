@@ -41,13 +41,15 @@ GloveSample glove(std::uint64_t seq) {
 TrackerSample tracker(std::uint64_t seq) {
     TrackerSample s;
     s.seq = seq;
-    s.device_time_ns = -42 + static_cast<std::int64_t>(seq);   // signed times survive too
+    s.device_time_ns = -42 + static_cast<std::int64_t>(seq); // signed times survive too
     s.position = {0.1, -0.2, 1e-300};
     s.orientation = {std::sqrt(0.5), 0.0, std::sqrt(0.5), 0.0};
     return s;
 }
 
-std::string path(const char* name) { return ::testing::TempDir() + name; }
+std::string path(const char* name) {
+    return ::testing::TempDir() + name;
+}
 
 // A small recording: glove, tracker, an unknown record, a scene blob, ticks.
 void writeSmall(const std::string& file) {
@@ -87,7 +89,7 @@ TEST(Recording, RoundTripKeepsEveryValueExactly) {
     EXPECT_EQ(r.gloves[1].seq, 2u);
     EXPECT_EQ(r.gloves[1].device_time_ns, g.device_time_ns);
     EXPECT_EQ(r.gloves[1].channel_count, 22);
-    EXPECT_EQ(r.gloves[1].channels, g.channels);   // bit-exact doubles
+    EXPECT_EQ(r.gloves[1].channels, g.channels); // bit-exact doubles
     EXPECT_EQ(r.trackers[0].device_time_ns, -41);
     EXPECT_EQ(r.trackers[0].position, tracker(1).position);
     EXPECT_EQ(r.trackers[0].orientation, tracker(1).orientation);
@@ -130,8 +132,8 @@ TEST(Recording, TruncatedAtEveryOffsetReadsUpToLastCompleteRecord) {
 
     const auto cut = path("cut.rec");
     for (std::size_t n = 0; n < bytes.size(); ++n) {
-        std::ofstream(cut, std::ios::binary | std::ios::trunc).write(bytes.data(),
-                                                                     static_cast<std::streamsize>(n));
+        std::ofstream(cut, std::ios::binary | std::ios::trunc)
+            .write(bytes.data(), static_cast<std::streamsize>(n));
         if (n < header_size) {
             EXPECT_THROW(RecordingReader{cut}, std::runtime_error) << "cut at " << n;
             continue;
@@ -141,10 +143,11 @@ TEST(Recording, TruncatedAtEveryOffsetReadsUpToLastCompleteRecord) {
         Record record;
         while (reader.next(record))
             ++complete;
-        const auto expected = static_cast<std::size_t>(
-            std::upper_bound(ends.begin(), ends.end(), n) - ends.begin());
+        const auto expected =
+            static_cast<std::size_t>(std::upper_bound(ends.begin(), ends.end(), n) - ends.begin());
         EXPECT_EQ(complete, expected) << "cut at " << n;
-        EXPECT_EQ(reader.truncated(), n != header_size && (expected == 0 || ends[expected - 1] != n))
+        EXPECT_EQ(reader.truncated(),
+                  n != header_size && (expected == 0 || ends[expected - 1] != n))
             << "cut at " << n;
         // The in-memory loader agrees and never throws on a cut tail.
         EXPECT_NO_THROW(loadRecording(cut)) << "cut at " << n;
@@ -161,7 +164,7 @@ TEST(Recording, RejectsOtherFilesAndVersions) {
         EXPECT_NE(std::string(e.what()).find(file + ": not a handd recording"), std::string::npos);
     }
     std::string bytes = encodeHeader(header());
-    bytes[8] = 9;   // version 9
+    bytes[8] = 9; // version 9
     std::ofstream(file, std::ios::binary | std::ios::trunc) << bytes;
     try {
         RecordingReader reader(file);

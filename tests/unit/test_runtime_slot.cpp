@@ -127,7 +127,7 @@ TEST(BoundedQueue, ManyProducersOneConsumerLoseNothingAccepted) {
         ++popped;
         const auto p = static_cast<std::size_t>(*v >> 32);
         const auto i = static_cast<std::int64_t>(*v & 0xffffffff);
-        reordered |= i <= last[p];   // one producer's items stay in its order
+        reordered |= i <= last[p]; // one producer's items stay in its order
         last[p] = i;
     }
     watcher.join();

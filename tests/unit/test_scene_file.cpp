@@ -21,7 +21,8 @@ std::string errorOf(const std::string& text) {
     return "";
 }
 
-const char* kSphere = "[[object]]\nid = 1\nshape = \"sphere\"\nradius = 0.04\nposition = [0, 0.1, 0.05]\n";
+const char* kSphere =
+    "[[object]]\nid = 1\nshape = \"sphere\"\nradius = 0.04\nposition = [0, 0.1, 0.05]\n";
 
 } // namespace
 
@@ -59,7 +60,7 @@ orientation = [1, 1, 0, 0]
 
     EXPECT_EQ(objects[1].shape.kind, ShapeKind::Cylinder);
     EXPECT_DOUBLE_EQ(objects[1].shape.half_height, 0.06);
-    EXPECT_DOUBLE_EQ(objects[1].world_from_object.position.z, 3.0);   // an integer is a number
+    EXPECT_DOUBLE_EQ(objects[1].world_from_object.position.z, 3.0);    // an integer is a number
     EXPECT_DOUBLE_EQ(objects[1].world_from_object.orientation.w, 1.0); // normalised
     EXPECT_DOUBLE_EQ(objects[1].mu_max, 0.3);                          // the default
 
@@ -70,7 +71,9 @@ orientation = [1, 1, 0, 0]
     EXPECT_EQ(objects[2].world_from_object.orientation.y, 0.0);
 }
 
-TEST(SceneFile, EmptyFileIsAnEmptyScene) { EXPECT_TRUE(parseScene("", "s.toml", 0.5).empty()); }
+TEST(SceneFile, EmptyFileIsAnEmptyScene) {
+    EXPECT_TRUE(parseScene("", "s.toml", 0.5).empty());
+}
 
 TEST(SceneFile, NonPositiveSizeNamesFileObjectAndKey) {
     std::string text = std::string(kSphere) + "[[object]]\nid = 2\nshape = \"sphere\"\nradius = 0\n"
@@ -95,8 +98,9 @@ TEST(SceneFile, UnknownShape) {
 TEST(SceneFile, MissingKeys) {
     EXPECT_EQ(errorOf("[[object]]\nshape = \"sphere\"\nradius = 1\nposition = [0, 0, 0]\n"),
               "scene.toml: object[0].id: expected a value (missing key)");
-    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"cylinder\"\nradius = 1\nposition = [0, 0, 0]\n"),
-              "scene.toml: object[0].half_height: expected a value (missing key)");
+    EXPECT_EQ(
+        errorOf("[[object]]\nid = 1\nshape = \"cylinder\"\nradius = 1\nposition = [0, 0, 0]\n"),
+        "scene.toml: object[0].half_height: expected a value (missing key)");
     EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\n"),
               "scene.toml: object[0].position: expected a value (missing key)");
 }
@@ -111,13 +115,16 @@ TEST(SceneFile, UnknownKeys) {
 }
 
 TEST(SceneFile, WrongTypes) {
-    EXPECT_EQ(errorOf("[[object]]\nid = \"one\"\nshape = \"sphere\"\nradius = 1\nposition = [0, 0, 0]\n"),
-              "scene.toml: object[0].id: expected an integer");
+    EXPECT_EQ(
+        errorOf("[[object]]\nid = \"one\"\nshape = \"sphere\"\nradius = 1\nposition = [0, 0, 0]\n"),
+        "scene.toml: object[0].id: expected an integer");
     EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\nposition = [0, 0]\n"),
               "scene.toml: object[0].position: expected an array of 3 numbers");
-    EXPECT_EQ(errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\nposition = [0, \"a\", 0]\n"),
-              "scene.toml: object[0].position[1]: expected a number");
-    EXPECT_EQ(errorOf("object = 3\n"), "scene.toml: object: expected an array of tables ([[object]])");
+    EXPECT_EQ(
+        errorOf("[[object]]\nid = 1\nshape = \"sphere\"\nradius = 1\nposition = [0, \"a\", 0]\n"),
+        "scene.toml: object[0].position[1]: expected a number");
+    EXPECT_EQ(errorOf("object = 3\n"),
+              "scene.toml: object: expected an array of tables ([[object]])");
 }
 
 TEST(SceneFile, ZeroQuaternionRejected) {

@@ -1,8 +1,8 @@
 // Simulated devices: they sample their scenario on their own threads with the layout's channels.
 // links: handd_drivers_sim handd_scenarios
 #include <atomic>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <mutex>
 #include <thread>
 

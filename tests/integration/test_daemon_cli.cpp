@@ -1,0 +1,102 @@
+// The real handd binary: bad flags, config keys and scene values exit 2 naming file and key.
+#include <cstdio>
+#include <fstream>
+#include <string>
+
+#include <sys/wait.h>
+
+#include <gtest/gtest.h>
+
+namespace {
+
+struct Outcome {
+    int exit_code = -1;
+    std::string output; // stdout and stderr
+};
+
+Outcome handd(const std::string& args) {
+    const std::string command = std::string(HANDD_BINARY) + " " + args + " 2>&1";
+    Outcome run;
+    FILE* pipe = popen(command.c_str(), "r");
+    char buffer[4096];
+    std::size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0)
+        run.output.append(buffer, n);
+    const int status = pclose(pipe);
+    run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    return run;
+}
+
+std::string writeTemp(const std::string& name, const std::string& text) {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream(path) << text;
+    return path;
+}
+
+// Listen on a private Unix socket only, so tests never fight over the default TCP port.
+std::string privateListen(const std::string& name) {
+    return "--listen unix:" + ::testing::TempDir() + name + ".sock";
+}
+
+} // namespace
+
+TEST(DaemonCli, Version) {
+    const Outcome run = handd("--version");
+    EXPECT_EQ(run.exit_code, 0);
+    EXPECT_EQ(run.output.rfind("handd ", 0), 0u) << run.output;
+}
+
+TEST(DaemonCli, UnknownFlagExits2) {
+    const Outcome run = handd("--frobnicate");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("--frobnicate"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, BadFlagValueNamesTheFlag) {
+    const Outcome run = handd("--rate -3");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("--rate"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, BadConfigKeyNamesFileAndKey) {
+    const auto config = writeTemp("cli_bad.toml", "rate = 100\nglvoe = \"sim\"\n");
+    const Outcome run = handd("--config " + config);
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(config + ": glvoe: expected no such key"), std::string::npos)
+        << run.output;
+}
+
+TEST(DaemonCli, BadSceneValueNamesFileAndKey) {
+    const auto scene = writeTemp("cli_scene.toml", "[[object]]\nid = 1\nshape = \"sphere\"\n"
+                                                   "radius = -0.1\nposition = [0, 0, 0]\n");
+    const Outcome run = handd("--scene " + scene + " " + privateListen("cli_scene"));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(scene + ": object[0].radius: expected a positive number"),
+              std::string::npos)
+        << run.output;
+}
+
+TEST(DaemonCli, SceneFromConfigNamesTheScene) {
+    const auto scene = writeTemp("cli_scene2.toml", "[[object]]\nid = 1\nshape = \"cone\"\n");
+    const auto config = writeTemp("cli_scene2_cfg.toml", "scene = \"" + scene + "\"\n");
+    const Outcome run = handd("--config " + config + " " + privateListen("cli_scene2"));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(scene + ": object[0].shape"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, UnknownDeviceSpecNamesItsOrigin) {
+    Outcome run = handd("--glove cyberglove9000 " + privateListen("cli_dev"));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("--glove: expected a glove spec"), std::string::npos) << run.output;
+    run = handd("--tracker sim:no-such-scenario " + privateListen("cli_dev"));
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("--tracker: expected a scenario name"), std::string::npos)
+        << run.output;
+    run = handd("--glove replay:/nonexistent.rec --tracker sim " + privateListen("cli_dev"));
+    EXPECT_EQ(run.exit_code, 2);
+}
+
+TEST(DaemonCli, RunsForItsDurationAndExitsZero) {
+    const Outcome run = handd("--duration 0.5 --rate 500 " + privateListen("cli_run"));
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+}

@@ -1,0 +1,91 @@
+// Record ~1 s of sim with handd, replay the recording, and compare every frame bit for bit.
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <sys/wait.h>
+
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <gtest/gtest.h>
+
+#include "handd/v1/handd.pb.h"
+
+namespace {
+
+int runHandd(const std::string& args, const std::string& log) {
+    const int status =
+        std::system((std::string(HANDD_BINARY) + " " + args + " >" + log + " 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Frames of a --record-frames file, wall time cleared: the one field a replay cannot repeat.
+std::vector<std::string> frames(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    google::protobuf::io::IstreamInputStream raw(&in);
+    google::protobuf::io::CodedInputStream coded(&raw);
+    coded.SetTotalBytesLimit(1 << 30);
+    std::vector<std::string> out;
+    std::uint32_t size = 0;
+    while (coded.ReadVarint32(&size)) {
+        std::string bytes;
+        if (!coded.ReadString(&bytes, static_cast<int>(size)))
+            break;
+        handd::v1::Frame frame;
+        EXPECT_TRUE(frame.ParseFromString(bytes));
+        frame.set_tick_wall_ns(0);
+        out.push_back(frame.SerializeAsString());
+    }
+    return out;
+}
+
+} // namespace
+
+TEST(Replay, ReproducesTheRecordedFramesBitForBit) {
+    const std::string dir = ::testing::TempDir();
+    const std::string rec = dir + "replay_input.rec";
+    const std::string a = dir + "replay_a.frames", b = dir + "replay_b.frames";
+    ASSERT_EQ(runHandd("--glove sim:demo --tracker sim:demo --duration 1.2 --record-input " + rec +
+                           " --record-frames " + a + " --listen unix:" + dir + "replay_a.sock",
+                       dir + "replay_a.log"),
+              0)
+        << slurp(dir + "replay_a.log");
+    ASSERT_EQ(runHandd("--glove replay:" + rec + " --tracker replay:" + rec + " --duration 60" +
+                           " --record-frames " + b + " --listen unix:" + dir + "replay_b.sock",
+                       dir + "replay_b.log"),
+              0)
+        << slurp(dir + "replay_b.log");
+
+    const auto recorded = frames(a);
+    const auto replayed = frames(b);
+    // About a second at 1 kHz; a loaded machine may tick less, never none.
+    ASSERT_GT(recorded.size(), 200u);
+    ASSERT_EQ(recorded.size(), replayed.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < recorded.size(); ++i)
+        differing += recorded[i] != replayed[i];
+    EXPECT_EQ(differing, 0u);
+
+    // The run was not trivially constant: the measured hand moved during it.
+    handd::v1::Frame first, last;
+    ASSERT_TRUE(first.ParseFromString(recorded.front()));
+    ASSERT_TRUE(last.ParseFromString(recorded.back()));
+    EXPECT_NE(first.measured().SerializeAsString(), last.measured().SerializeAsString());
+    EXPECT_TRUE(last.glove().valid());
+    EXPECT_TRUE(last.tracker().valid());
+}
+
+TEST(Replay, MismatchedReplaySpecsAreRefused) {
+    const std::string dir = ::testing::TempDir();
+    EXPECT_EQ(
+        runHandd("--glove replay:" + dir + "x.rec --tracker sim --listen unix:" + dir + "r.sock",
+                 dir + "replay_c.log"),
+        2);
+    EXPECT_NE(slurp(dir + "replay_c.log").find("replay:FILE with the same FILE"),
+              std::string::npos);
+}
