@@ -56,6 +56,8 @@ protected:
             while (!stop_) {
                 auto f = std::make_shared<v1::Frame>();
                 f->set_seq(++seq);
+                f->set_tick_monotonic_ns(
+                    std::chrono::steady_clock::now().time_since_epoch().count());
                 for (int i = 0; i < 15; ++i)
                     f->add_sensors()->set_index(i);
                 f->add_objects()->set_id(7);
@@ -183,16 +185,27 @@ TEST_F(ServerTest, EveryFrameHasNoGapsAndTwoClientsAgree) {
     client::Client a, b;
     a.connect(tcp_, everyFrame());
     b.connect("unix:" + sock_, everyFrame());
-    auto fa = frames(a, 200);
-    ASSERT_EQ(fa.size(), 200u);
-    for (size_t i = 1; i < fa.size(); ++i)
+    // Both are read in turn: a client left unread would rightly be dropped as too slow.
+    std::vector<v1::Frame> fa, fb;
+    for (int i = 0; i < 200; ++i) {
+        for (auto [c, out] : {std::pair{&a, &fa}, std::pair{&b, &fb}}) {
+            auto f = frames(*c, 1);
+            ASSERT_EQ(f.size(), 1u);
+            out->push_back(f[0]);
+        }
+    }
+    for (size_t i = 1; i < fa.size(); ++i) {
         ASSERT_EQ(fa[i].seq(), fa[i - 1].seq() + 1);
-    // b sees the same numbering: the seq a saw last is within b's stream.
-    v1::ServerMessage m;
-    bool seen = false;
-    while (!seen && b.next(m, 2000ms))
-        seen = m.has_frame() && m.frame().seq() == fa.back().seq();
-    EXPECT_TRUE(seen);
+        ASSERT_EQ(fb[i].seq(), fb[i - 1].seq() + 1);
+    }
+    // The same numbering: where the streams overlap, one sequence number is one frame.
+    const std::uint64_t first = std::max(fa.front().seq(), fb.front().seq());
+    const std::uint64_t last = std::min(fa.back().seq(), fb.back().seq());
+    ASSERT_LT(first, last);
+    for (std::uint64_t seq = first; seq <= last; ++seq) {
+        ASSERT_EQ(fa[seq - fa.front().seq()].tick_monotonic_ns(),
+                  fb[seq - fb.front().seq()].tick_monotonic_ns());
+    }
 }
 
 TEST_F(ServerTest, NonReaderIsDroppedWhileReaderKeepsEveryFrame) {
