@@ -1,0 +1,114 @@
+// Runtime with simulated devices: consecutive frames, controls applied between ticks or refused.
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "daemon/runtime/runtime.hpp"
+#include "daemon/scenarios/scenario.hpp"
+#include "drivers/sim/sim.hpp"
+
+using namespace handd;
+using namespace std::chrono_literals;
+
+namespace {
+
+struct Captured {
+    std::mutex m;
+    std::vector<std::uint64_t> seqs;
+    std::size_t objects_in_last = 0;
+};
+
+std::unique_ptr<runtime::Runtime> makeRuntime(Captured& captured) {
+    runtime::RuntimeConfig config;
+    config.rate_hz = 500.0;
+    config.model.hand = model::HandGeometry::defaults();
+    config.scene = scenarios::makeScenario("still-hand")->scene();
+    auto rt = std::make_unique<runtime::Runtime>(config, drivers::sim::makeGlove("still-hand"),
+                                                 drivers::sim::makeTracker("still-hand"));
+    rt->setPublishers({[&captured](std::shared_ptr<const v1::Frame> f) {
+                           std::lock_guard lock(captured.m);
+                           captured.seqs.push_back(f->seq());
+                           captured.objects_in_last = static_cast<std::size_t>(f->objects_size());
+                       },
+                       {}});
+    return rt;
+}
+
+v1::Control setNumber(v1::Parameter p, double v) {
+    v1::Control c;
+    c.set_request_id(7);
+    c.mutable_set_parameter()->set_parameter(p);
+    c.mutable_set_parameter()->set_number(v);
+    return c;
+}
+
+} // namespace
+
+TEST(Runtime, PublishesConsecutiveFrames) {
+    Captured captured;
+    auto rt = makeRuntime(captured);
+    rt->start();
+    for (int i = 0; i < 300; ++i) {
+        std::this_thread::sleep_for(10ms);
+        std::lock_guard lock(captured.m);
+        if (captured.seqs.size() >= 50)
+            break;
+    }
+    rt->stop();
+    std::lock_guard lock(captured.m);
+    ASSERT_GE(captured.seqs.size(), 50u);
+    for (std::size_t i = 0; i < captured.seqs.size(); ++i)
+        EXPECT_EQ(captured.seqs[i], i + 1);
+}
+
+TEST(Runtime, ControlsAreAppliedOrRefusedWithReasons) {
+    Captured captured;
+    auto rt = makeRuntime(captured);
+
+    // Before start: nobody runs the loop, so the request is refused rather than left hanging.
+    EXPECT_FALSE(rt->control(setNumber(v1::PARAMETER_KT, 0.5)).ok());
+    rt->start();
+
+    auto reply = rt->control(setNumber(v1::PARAMETER_KT, 0.5));
+    EXPECT_TRUE(reply.ok()) << reply.message();
+    EXPECT_EQ(reply.request_id(), 7u);
+    EXPECT_EQ(rt->welcome().params().kt(), 0.5);
+
+    reply = rt->control(setNumber(v1::PARAMETER_KR, -1.0));
+    EXPECT_FALSE(reply.ok());
+    EXPECT_NE(reply.message().find("PARAMETER_KR"), std::string::npos) << reply.message();
+
+    v1::Control load;
+    for (int id : {4, 9}) {
+        auto* o = load.mutable_load_scene()->add_objects();
+        o->set_id(id);
+        o->mutable_shape()->set_kind(v1::SHAPE_KIND_SPHERE);
+        o->mutable_shape()->set_radius(0.03);
+        o->mutable_world_from_object()->mutable_orientation()->set_w(1.0);
+        o->set_mu_max(0.4);
+    }
+    reply = rt->control(load);
+    EXPECT_TRUE(reply.ok()) << reply.message();
+    ASSERT_EQ(rt->welcome().scene().objects_size(), 2);
+    EXPECT_EQ(rt->welcome().scene().objects(1).id(), 9);
+    std::this_thread::sleep_for(50ms);
+    {
+        std::lock_guard lock(captured.m);
+        EXPECT_EQ(captured.objects_in_last, 2u); // frames after the load carry both
+    }
+
+    load.mutable_load_scene()->mutable_objects(1)->set_id(4);
+    reply = rt->control(load);
+    EXPECT_FALSE(reply.ok());
+    EXPECT_NE(reply.message().find("used twice"), std::string::npos) << reply.message();
+
+    v1::Control status;
+    status.mutable_status();
+    reply = rt->control(status);
+    EXPECT_TRUE(reply.ok());
+    EXPECT_EQ(reply.status().loop().tick_rate_hz(), 500.0);
+    EXPECT_EQ(reply.status().devices_size(), 2);
+    rt->stop();
+}
