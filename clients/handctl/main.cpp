@@ -30,8 +30,8 @@ void printStatus(const v1::Status& s) {
                   << " errors\n";
     const auto& l = s.loop();
     std::cout << "  loop    " << l.measured_rate_hz() << " / " << l.tick_rate_hz()
-              << " Hz, jitter mean " << l.jitter_mean_us() << " us max " << l.jitter_max_us()
-              << " us, " << l.overruns() << " overruns\n";
+              << " Hz, jitter mean " << l.jitter_mean_us() << " us p99 " << l.jitter_p99_us()
+              << " us max " << l.jitter_max_us() << " us, " << l.overruns() << " missed ticks\n";
     const auto& v = s.server();
     std::cout << "  server  " << v.clients() << " clients, " << v.frames_sent() << " frames sent, "
               << v.frames_dropped() << " dropped, " << v.control_refused() << " refused";

@@ -18,6 +18,8 @@ struct LoopSnapshot {
     std::uint64_t missed = 0; // deadlines skipped since start
     std::uint64_t glove_samples = 0;
     std::uint64_t tracker_samples = 0;
+    double glove_rate_hz = 0.0; // samples a second over the last window
+    double tracker_rate_hz = 0.0;
     std::int64_t glove_age_ns = -1; // at the last tick; -1 before the first sample
     std::int64_t tracker_age_ns = -1;
     std::uint64_t record_drops = 0;      // input samples the recorder lost

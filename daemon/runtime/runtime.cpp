@@ -341,6 +341,14 @@ void Runtime::updateSnapshot(bool window_done, std::int64_t now_ns) {
         recording_ ? glove_latest_.seq : glove_samples_.load(std::memory_order_relaxed);
     s.tracker_samples =
         recording_ ? tracker_latest_.seq : tracker_samples_.load(std::memory_order_relaxed);
+    s.glove_rate_hz = window_s > 0
+                          ? static_cast<double>(s.glove_samples - window_glove_samples_) / window_s
+                          : 0.0;
+    s.tracker_rate_hz =
+        window_s > 0 ? static_cast<double>(s.tracker_samples - window_tracker_samples_) / window_s
+                     : 0.0;
+    window_glove_samples_ = s.glove_samples;
+    window_tracker_samples_ = s.tracker_samples;
     s.glove_age_ns = glove_latest_.seq ? now_ns - glove_latest_.device_time_ns : -1;
     s.tracker_age_ns = tracker_latest_.seq ? now_ns - tracker_latest_.device_time_ns : -1;
     s.record_drops = input_recorder_ ? input_recorder_->drops() : 0;

@@ -197,25 +197,28 @@ v1::Status Runtime::status() {
     v1::Status status;
     status.set_daemon_version(config_.daemon_version);
     auto device = [&](v1::DeviceRole role, const std::string& spec, std::uint64_t samples,
-                      std::int64_t age_ns) {
+                      double rate_hz, std::int64_t age_ns) {
         auto* d = status.add_devices();
         d->set_role(role);
         d->set_spec(spec);
         d->set_connected(samples > 0);
         d->set_samples(samples);
+        d->set_sample_rate_hz(rate_hz);
         d->set_last_sample_age_ns(age_ns);
     };
     const std::string glove_spec =
         recording_ ? recording_->header.glove_spec + " (replay)" : glove_->spec();
     const std::string tracker_spec =
         recording_ ? recording_->header.tracker_spec + " (replay)" : tracker_->spec();
-    device(v1::DEVICE_ROLE_GLOVE, glove_spec, s.glove_samples, s.glove_age_ns);
-    device(v1::DEVICE_ROLE_TRACKER, tracker_spec, s.tracker_samples, s.tracker_age_ns);
+    device(v1::DEVICE_ROLE_GLOVE, glove_spec, s.glove_samples, s.glove_rate_hz, s.glove_age_ns);
+    device(v1::DEVICE_ROLE_TRACKER, tracker_spec, s.tracker_samples, s.tracker_rate_hz,
+           s.tracker_age_ns);
     auto* loop = status.mutable_loop();
     loop->set_tick_rate_hz(config_.rate_hz);
     loop->set_measured_rate_hz(s.measured_rate_hz);
     loop->set_jitter_mean_us(s.jitter_mean_ns * 1e-3);
     loop->set_jitter_max_us(static_cast<double>(s.jitter_max_ns) * 1e-3);
+    loop->set_jitter_p99_us(static_cast<double>(s.jitter_p99_ns) * 1e-3);
     loop->set_ticks(s.ticks);
     loop->set_overruns(s.missed);
     protocol::toProto(info->model.params, *status.mutable_params());
