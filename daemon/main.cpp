@@ -2,13 +2,16 @@
 #include <csignal>
 #include <cstdio>
 #include <ctime>
+#include <fstream>
 #include <iostream>
 
 #include <spdlog/spdlog.h>
 
 #include "daemon/driver_table.hpp"
+#include "daemon/runtime/calibration_file.hpp"
 #include "daemon/runtime/clock.hpp"
 #include "daemon/runtime/config_error.hpp"
+#include "daemon/runtime/hand_file.hpp"
 #include "daemon/runtime/options.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "daemon/runtime/scene_file.hpp"
@@ -52,6 +55,21 @@ std::vector<model::Object> startingScene(const runtime::Options& o, const daemon
     return scene;
 }
 
+// The control token: the first line of a file the daemon's user can read, at least 16
+// characters so that it cannot be guessed in a few tries.
+std::string readToken(const std::string& path) {
+    std::ifstream in(path);
+    std::string token;
+    if (!in || !std::getline(in, token))
+        throw runtime::ConfigError(path + ": auth token file: expected a readable file whose "
+                                          "first line is the token");
+    while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
+        token.pop_back();
+    if (token.size() < 16)
+        throw runtime::ConfigError(path + ": auth token: expected at least 16 characters");
+    return token;
+}
+
 std::vector<server::Endpoint> endpoints(const runtime::Options& o) {
     if (o.listen.empty())
         return {server::defaultTcpEndpoint(),
@@ -67,7 +85,10 @@ int run(const runtime::Options& options) {
                                                   options.tracker, options.tracker_origin);
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
+                                                  : runtime::loadHandGeometry(options.hand_file);
+    if (!options.calibration_file.empty())
+        config.calibration = runtime::loadCalibration(options.calibration_file);
     config.model.params = options.params;
     config.scene = startingScene(options, devices, config.scene_source);
     config.daemon_version = HANDD_VERSION;
@@ -87,6 +108,10 @@ int run(const runtime::Options& options) {
     if (replaying) {
         if (!options.record_input.empty())
             throw runtime::ConfigError("--record-input: not available while replaying");
+        // A recording carries the hand and the calibration it was made with.
+        if (!options.hand_file.empty() || !options.calibration_file.empty())
+            throw runtime::ConfigError(
+                "--hand/--calibration: a replay uses the recording's own hand and calibration");
         rt = std::make_unique<runtime::Runtime>(config, std::move(*devices.recording));
     } else {
         rt = std::make_unique<runtime::Runtime>(config, std::move(devices.glove),
@@ -95,6 +120,11 @@ int run(const runtime::Options& options) {
 
     server::ServerConfig server_config;
     server_config.listen = endpoints(options);
+    server_config.write_timeout = std::chrono::milliseconds(options.write_timeout_ms);
+    server_config.every_frame_queue = static_cast<std::size_t>(options.every_frame_queue);
+    server_config.max_clients = static_cast<std::size_t>(options.max_clients);
+    if (!options.auth_token_file.empty())
+        server_config.auth_token = readToken(options.auth_token_file);
     server::Server server(server_config, *rt);
     server.start();
     rt->setPublishers(

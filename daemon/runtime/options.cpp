@@ -88,6 +88,36 @@ void applyModelTable(const toml::table& table, std::string_view file, Options& o
     }
 }
 
+// [server]: limits and authorisation of the socket server.
+void applyServerTable(const toml::table& table, const std::string& file, Options& o) {
+    for (const auto& [key, node] : table) {
+        const std::string k(key.str());
+        const Where at{file, "server." + k};
+        auto bounded = [&](std::int64_t lo, std::int64_t hi) {
+            const std::int64_t v = tomlread::integer(node, at);
+            if (v < lo || v > hi)
+                tomlread::fail(at,
+                               "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
+            return v;
+        };
+        if (k == "auth_token_file") {
+            std::filesystem::path path = tomlread::string(node, at);
+            if (path.is_relative())
+                path = std::filesystem::path(file).parent_path() / path;
+            o.auth_token_file = path.string();
+        } else if (k == "write_timeout_ms") {
+            o.write_timeout_ms = bounded(10, 600'000);
+        } else if (k == "every_frame_queue") {
+            o.every_frame_queue = bounded(1, 1'000'000);
+        } else if (k == "max_clients") {
+            o.max_clients = bounded(1, 100'000);
+        } else {
+            tomlread::fail(at, "no such key (known: auth_token_file, write_timeout_ms, "
+                               "every_frame_queue, max_clients)");
+        }
+    }
+}
+
 } // namespace
 
 void applyConfigText(std::string_view text, std::string_view source_name, Options& o) {
@@ -125,6 +155,16 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
                 scene = std::filesystem::path(file).parent_path() / scene;
             o.scene = scene.string();
             o.scene_origin = origin(k);
+        } else if (k == "hand" || k == "calibration") {
+            std::filesystem::path path = tomlread::string(node, at);
+            if (path.is_relative())
+                path = std::filesystem::path(file).parent_path() / path;
+            (k == "hand" ? o.hand_file : o.calibration_file) = path.string();
+        } else if (k == "server") {
+            const toml::table* table = node.as_table();
+            if (!table)
+                tomlread::fail(at, "a table ([server])");
+            applyServerTable(*table, file, o);
         } else if (k == "mode") {
             o.params.mode = parseMode(tomlread::string(node, at), origin(k));
         } else if (k == "record_input") {
@@ -135,8 +175,8 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
                 tomlread::fail(at, "a table ([model])");
             applyModelTable(*table, file, o);
         } else {
-            tomlread::fail(at, "no such key (known: listen, rate, glove, tracker, scene, mode, "
-                               "record_input, [model])");
+            tomlread::fail(at, "no such key (known: listen, rate, glove, tracker, scene, hand, "
+                               "calibration, mode, record_input, [model], [server])");
         }
     }
 }
@@ -163,6 +203,12 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
     auto* tracker_opt =
         app.add_option("--tracker", tracker, "tracker: sim, sim:SCENARIO, replay:FILE");
     auto* scene_opt = app.add_option("--scene", scene, "scene file (default: the scenario's)");
+    std::string hand, calibration, token_file;
+    auto* hand_opt = app.add_option("--hand", hand, "hand geometry file (TOML)");
+    auto* calibration_opt =
+        app.add_option("--calibration", calibration, "glove calibration file (TOML)");
+    auto* token_opt = app.add_option("--auth-token-file", token_file,
+                                     "file whose first line is the control token");
     auto* mode_opt = app.add_option("--mode", mode, "contact, grasp or coupled (default coupled)");
     auto* record_opt = app.add_option("--record-input", record_input,
                                       "record every device sample and tick to FILE");
@@ -209,6 +255,12 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
             options.scene = scene;
             options.scene_origin = "--scene";
         }
+        if (hand_opt->count())
+            options.hand_file = hand;
+        if (calibration_opt->count())
+            options.calibration_file = calibration;
+        if (token_opt->count())
+            options.auth_token_file = token_file;
         if (mode_opt->count())
             options.params.mode = parseMode(mode, "--mode");
         if (record_opt->count())

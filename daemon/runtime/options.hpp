@@ -1,6 +1,7 @@
 // handd's options: command-line flags (CLI11) over a TOML config file (toml++) over defaults.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -22,7 +23,14 @@ struct Options {
     std::string tracker_origin = "--tracker";
     std::string scene; // empty: the sim scenario's built-in scene
     std::string scene_origin = "--scene";
+    std::string hand_file;        // empty: the default hand (docs/model-hand.md)
+    std::string calibration_file; // empty: the glove layout's default calibration
     std::string record_input;
+    // [server]
+    std::string auth_token_file; // empty: control only from same-user Unix-socket peers
+    std::int64_t write_timeout_ms = 2000;
+    std::int64_t every_frame_queue = 4096;
+    std::int64_t max_clients = 1024;
     std::string record_frames; // test aid, hidden flag
     bool status = false;
     double duration_s = 0.0;      // 0: until a signal

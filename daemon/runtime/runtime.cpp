@@ -6,9 +6,11 @@
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
 #include "daemon/runtime/clock.hpp"
+#include "daemon/runtime/config_error.hpp"
 #include "daemon/runtime/frame_recorder.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/logger.hpp"
+#include "daemon/runtime/model_record.hpp"
 
 namespace handd::runtime {
 
@@ -37,6 +39,13 @@ Runtime::Runtime(RuntimeConfig config, std::unique_ptr<drivers::GloveDriver> glo
                                  " channels, but layout " + glove_->layout() + " has " +
                                  std::to_string(model::channelCount(*layout)));
     calibration_ = model::Calibration::defaults(*layout);
+    if (config_.calibration) {
+        if (config_.calibration->layout != *layout)
+            throw ConfigError("calibration: layout " +
+                              std::string(model::layoutName(config_.calibration->layout)) +
+                              ", but " + glove_->spec() + " is a " + glove_->layout());
+        calibration_ = *config_.calibration;
+    }
     applyScene(config_.scene);
 }
 
@@ -88,6 +97,8 @@ void Runtime::startRecorders() {
     v1::Params params;
     protocol::toProto(model_.params, params);
     input_recorder_->blob(RecordType::Params, params.SerializeAsString());
+    input_recorder_->blob(RecordType::Hand, encodeHand(model_.hand));
+    input_recorder_->blob(RecordType::Calibration, encodeCalibration(calibration_));
 }
 
 void Runtime::start() {
@@ -211,6 +222,20 @@ void Runtime::applyReplayStep(const drivers::replay::Recording::Step& step) {
             m.tangency_tolerance = p.tangency_tolerance();
             publishStaticInfo();
         }
+        break;
+    }
+    case RecordType::Hand: {
+        model::HandGeometry hand;
+        if (decodeHand(step.payload, hand)) {
+            model_.hand = hand;
+            publishStaticInfo();
+        }
+        break;
+    }
+    case RecordType::Calibration: {
+        model::Calibration calibration;
+        if (decodeCalibration(step.payload, calibration))
+            calibration_ = calibration;
         break;
     }
     case RecordType::Control: {

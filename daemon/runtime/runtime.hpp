@@ -31,6 +31,7 @@ class FrameRecorder;
 struct RuntimeConfig {
     double rate_hz = 1000.0;
     model::Model model;
+    std::optional<model::Calibration> calibration; // none: the glove layout's defaults
     std::vector<model::Object> scene;
     std::string scene_source; // file or "sim:SCENARIO", for the recording header
     std::string daemon_version;

@@ -56,6 +56,8 @@ Recording loadRecording(const std::string& path) {
         case RecordType::Scene:
         case RecordType::Params:
         case RecordType::Control:
+        case RecordType::Hand:
+        case RecordType::Calibration:
             out.steps.push_back(Recording::Step{type, {}, std::move(record.payload)});
             break;
         default:

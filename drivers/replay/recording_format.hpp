@@ -17,12 +17,14 @@ inline constexpr std::uint16_t kFormatVersion = 1;
 // Type byte of a record. A reader skips types it does not know, so new ones may be added
 // without a version bump; changing a known payload needs one.
 enum class RecordType : std::uint8_t {
-    Glove = 1,   // GloveSample
-    Tracker = 2, // TrackerSample
-    Tick = 3,    // TickRecord: which samples one model tick used
-    Scene = 4,   // opaque to this layer: the daemon's scene (a v1::Scene)
-    Params = 5,  // opaque: the model parameters (a v1::Params)
-    Control = 6, // opaque: a control command applied between two ticks (a v1::Control)
+    Glove = 1,       // GloveSample
+    Tracker = 2,     // TrackerSample
+    Tick = 3,        // TickRecord: which samples one model tick used
+    Scene = 4,       // opaque to this layer: the daemon's scene (a v1::Scene)
+    Params = 5,      // opaque: the model parameters (a v1::Params)
+    Control = 6,     // opaque: a control command applied between two ticks (a v1::Control)
+    Hand = 7,        // opaque: the hand geometry the run used (daemon/runtime/model_record)
+    Calibration = 8, // opaque: the glove calibration the run used
 };
 
 struct RecordingHeader {

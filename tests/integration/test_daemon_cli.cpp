@@ -96,6 +96,40 @@ TEST(DaemonCli, UnknownDeviceSpecNamesItsOrigin) {
     EXPECT_EQ(run.exit_code, 2);
 }
 
+TEST(DaemonCli, BadHandFileNamesFileAndKey) {
+    const std::string hand =
+        writeTemp("bad_hand.toml", "[finger.index]\nsegments = [0.04, 0, 0.02]\n");
+    const Outcome run = handd("--hand " + hand + " " + privateListen("cli_hand") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(hand + ": finger.index.segments"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
+    const std::string cal = writeTemp("other_glove.toml", "layout = \"5dt5\"\n");
+    const Outcome run =
+        handd("--calibration " + cal + " " + privateListen("cli_cal") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("layout 5dt5"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("cyberglove22"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, ShortAuthTokenIsRefused) {
+    const std::string token = writeTemp("short_token", "abc\n");
+    const Outcome run =
+        handd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("at least 16 characters"), std::string::npos) << run.output;
+}
+
+TEST(DaemonCli, BadServerKeyNamesFileAndKey) {
+    const std::string config = writeTemp("bad_server.toml", "[server]\nwrite_timeout_ms = 1\n");
+    const Outcome run =
+        handd("--config " + config + " " + privateListen("cli_srv") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(config + ": server.write_timeout_ms"), std::string::npos)
+        << run.output;
+}
+
 TEST(DaemonCli, RunsForItsDurationAndExitsZero) {
     const Outcome run = handd("--duration 0.5 --rate 500 " + privateListen("cli_run"));
     EXPECT_EQ(run.exit_code, 0) << run.output;

@@ -89,3 +89,35 @@ TEST(Replay, MismatchedReplaySpecsAreRefused) {
     EXPECT_NE(slurp(dir + "replay_c.log").find("replay:FILE with the same FILE"),
               std::string::npos);
 }
+
+// A recording carries the hand geometry and the calibration it was made with: replayed
+// without the files, the frames still match (with the default hand they could not).
+TEST(Replay, CarriesItsOwnHandAndCalibration) {
+    const std::string dir = ::testing::TempDir();
+    const std::string hand = dir + "replay_hand.toml", cal = dir + "replay_cal.toml";
+    std::ofstream(hand) << "[finger.index]\nsegments = [0.050, 0.028, 0.022]\n"
+                           "[finger.thumb]\nsegments = [0.047, 0.034, 0.029]\n";
+    std::ofstream(cal) << "layout = \"cyberglove22\"\ndip_from_pip = 0.5\n";
+    const std::string rec = dir + "replay_custom.rec";
+    const std::string a = dir + "replay_custom_a.frames", b = dir + "replay_custom_b.frames";
+    ASSERT_EQ(runHandd("--glove sim:roll-sphere --tracker sim:roll-sphere --duration 1.0"
+                       " --hand " +
+                           hand + " --calibration " + cal + " --record-input " + rec +
+                           " --record-frames " + a + " --listen unix:" + dir + "replay_d.sock",
+                       dir + "replay_d.log"),
+              0)
+        << slurp(dir + "replay_d.log");
+    ASSERT_EQ(runHandd("--glove replay:" + rec + " --tracker replay:" + rec + " --duration 60" +
+                           " --record-frames " + b + " --listen unix:" + dir + "replay_e.sock",
+                       dir + "replay_e.log"),
+              0)
+        << slurp(dir + "replay_e.log");
+    const auto recorded = frames(a);
+    const auto replayed = frames(b);
+    ASSERT_GT(recorded.size(), 100u);
+    ASSERT_EQ(recorded.size(), replayed.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < recorded.size(); ++i)
+        differing += recorded[i] != replayed[i];
+    EXPECT_EQ(differing, 0u);
+}

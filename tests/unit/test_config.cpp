@@ -153,3 +153,40 @@ TEST(Config, VersionAndHelpExitZero) {
     EXPECT_NE(out.output.find("--record-input"), std::string::npos);
     EXPECT_EQ(out.output.find("--record-frames"), std::string::npos); // hidden test aid
 }
+
+TEST(Config, HandCalibrationAndServerKeys) {
+    const std::string config = writeTemp("with_server.toml", R"(
+hand = "my_hand.toml"
+calibration = "/etc/handd/me.toml"
+[server]
+auth_token_file = "token"
+write_timeout_ms = 500
+every_frame_queue = 100
+max_clients = 8
+)");
+    const auto out = parse({"--config", config});
+    ASSERT_TRUE(out.options) << out.output;
+    // Relative paths are relative to the config file, absolute ones stay.
+    EXPECT_EQ(out.options->hand_file, ::testing::TempDir() + "my_hand.toml");
+    EXPECT_EQ(out.options->calibration_file, "/etc/handd/me.toml");
+    EXPECT_EQ(out.options->auth_token_file, ::testing::TempDir() + "token");
+    EXPECT_EQ(out.options->write_timeout_ms, 500);
+    EXPECT_EQ(out.options->every_frame_queue, 100);
+    EXPECT_EQ(out.options->max_clients, 8);
+    // Flags override the file.
+    const auto flags = parse({"--config", config, "--hand", "h.toml", "--calibration", "c.toml"});
+    ASSERT_TRUE(flags.options);
+    EXPECT_EQ(flags.options->hand_file, "h.toml");
+    EXPECT_EQ(flags.options->calibration_file, "c.toml");
+}
+
+TEST(Config, ServerKeysAreBounded) {
+    const auto out =
+        parse({"--config", writeTemp("bad_queue.toml", "[server]\nevery_frame_queue = 0\n")});
+    EXPECT_FALSE(out.options);
+    EXPECT_EQ(out.exit_code, 2);
+    EXPECT_NE(out.output.find("server.every_frame_queue"), std::string::npos) << out.output;
+    EXPECT_NE(out.output.find("1..1000000"), std::string::npos) << out.output;
+    const auto unknown = parse({"--config", writeTemp("bad_srv.toml", "[server]\nport = 1\n")});
+    EXPECT_NE(unknown.output.find("server.port"), std::string::npos) << unknown.output;
+}
