@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "daemon/driver_table.hpp"
+#include "daemon/protocol/convert.hpp"
 #include "daemon/runtime/calibration_file.hpp"
 #include "daemon/runtime/clock.hpp"
 #include "daemon/runtime/config_error.hpp"
@@ -18,6 +19,7 @@
 #include "daemon/runtime/status_line.hpp"
 #include "daemon/scenarios/scenario.hpp"
 #include "daemon/server/server.hpp"
+#include "drivers/sim/sim.hpp"
 
 #ifndef HANDD_VERSION
 #define HANDD_VERSION "0.0.0"
@@ -69,6 +71,42 @@ std::string readToken(const std::string& path) {
         throw runtime::ConfigError(path + ": auth token: expected at least 16 characters");
     return token;
 }
+
+// A simulated scenario loops, but the objects it moved stay where it left them: a pressed
+// box would end out of reach for good. So each time the scenario starts over, its built-in
+// scene is loaded again, through the ordinary control path (recorded, so replays match).
+class SceneRewind {
+public:
+    SceneRewind(const daemon::Devices& devices, const runtime::Options& options) {
+        if (devices.scenario.empty() || !options.scene.empty() || devices.recording)
+            return;
+        const auto scenario = scenarios::makeScenario(devices.scenario);
+        duration_s_ = scenario->duration();
+        for (const model::Object& object : scenario->scene()) {
+            model::Object o = object;
+            if (options.mu_max)
+                o.mu_max = *options.mu_max;
+            protocol::toProto(o, *control_.mutable_load_scene()->add_objects());
+        }
+    }
+
+    void poll(runtime::Runtime& rt, std::int64_t now_ns) {
+        if (duration_s_ <= 0.0)
+            return;
+        const double t = static_cast<double>(now_ns - drivers::sim::scenarioOriginNs()) * 1e-9;
+        const auto loop = static_cast<std::int64_t>(t / duration_s_);
+        if (loop <= loops_)
+            return;
+        loops_ = loop;
+        const v1::ControlReply reply = rt.control(control_);
+        spdlog::info("scenario loop {}: {}", loop, reply.message());
+    }
+
+private:
+    double duration_s_ = 0.0;
+    std::int64_t loops_ = 0;
+    v1::Control control_;
+};
 
 std::vector<server::Endpoint> endpoints(const runtime::Options& o) {
     if (o.listen.empty())
@@ -132,6 +170,7 @@ int run(const runtime::Options& options) {
          [&server](const v1::Event& event) { server.publishEvent(event); }});
     rt->start();
 
+    SceneRewind rewind(devices, options);
     const std::int64_t start_ns = runtime::monotonicNs();
     std::int64_t next_status_ns = start_ns + 1'000'000'000;
     for (;;) {
@@ -145,6 +184,7 @@ int run(const runtime::Options& options) {
         if (options.duration_s > 0 &&
             now - start_ns >= static_cast<std::int64_t>(options.duration_s * 1e9))
             break;
+        rewind.poll(*rt, now);
         if (rt->finished()) {
             spdlog::info("replay finished");
             break;

@@ -1,6 +1,8 @@
 // Keyframed scripts: joint-space tracks and a tracker path, smoothly interpolated.
 #include "daemon/scenarios/script.hpp"
 
+#include <cmath>
+
 #include "daemon/model/motion.hpp"
 
 namespace handd::scenarios {
@@ -43,7 +45,13 @@ double sampleKeys(const std::vector<Key>& keys, double t) {
     return keys[i].value + w * (keys[i + 1].value - keys[i].value);
 }
 
+// Scripts loop: time past the end starts them over (fmod is exact below the duration).
+double ScriptedScenario::local(double t) const {
+    return t >= duration_ && duration_ > 0.0 ? std::fmod(t, duration_) : t;
+}
+
 model::Pose ScriptedScenario::worldFromTracker(double t) const {
+    t = local(t);
     std::size_t i = 0;
     double w = 0.0;
     if (!locate(path, t, i, w)) {
@@ -59,6 +67,7 @@ model::Pose ScriptedScenario::worldFromTracker(double t) const {
 }
 
 model::JointAngles ScriptedScenario::angles(double t) const {
+    t = local(t);
     model::JointAngles a = base_angles;
     for (const JointTrack& track : tracks) {
         const double v = sampleKeys(track.keys, t);

@@ -46,6 +46,9 @@ public:
     std::vector<model::Object> scene() const override { return scene_; }
     model::Pose worldFromTracker(double t) const override;
     model::JointAngles angles(double t) const override;
+
+private:
+    double local(double t) const;
 };
 
 } // namespace handd::scenarios

@@ -1,6 +1,7 @@
 // Factory of the simulated devices: a glove and a tracker that play a named scenario live.
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <string_view>
 
@@ -16,5 +17,8 @@ std::unique_ptr<GloveDriver> makeGlove(std::string_view scenario,
                                        model::GloveLayout layout = model::GloveLayout::CyberGlove22,
                                        double rate_hz = 100.0);
 std::unique_ptr<TrackerDriver> makeTracker(std::string_view scenario, double rate_hz = 120.0);
+
+// CLOCK_MONOTONIC time (ns) of scenario time 0, fixed by the first call or device start.
+std::int64_t scenarioOriginNs();
 
 } // namespace handd::drivers::sim

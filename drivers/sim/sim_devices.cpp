@@ -99,4 +99,8 @@ std::unique_ptr<TrackerDriver> makeTracker(std::string_view scenario, double rat
     return std::make_unique<SimTracker>(scenario, rate_hz);
 }
 
+std::int64_t scenarioOriginNs() {
+    return simOriginNs();
+}
+
 } // namespace handd::drivers::sim

@@ -1,4 +1,5 @@
-// Record ~1 s of sim with handd, replay the recording, and compare every frame bit for bit.
+// Recorded runs of the real handd: replays match bit for bit; simulated scenarios loop.
+#include <cmath>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -120,4 +121,38 @@ TEST(Replay, CarriesItsOwnHandAndCalibration) {
     for (std::size_t i = 0; i < recorded.size(); ++i)
         differing += recorded[i] != replayed[i];
     EXPECT_EQ(differing, 0u);
+}
+
+// A looping scenario starts over with its own scene: the box the first press pushed away
+// is back in place for the second (or the finger would press at empty air).
+TEST(SimScenario, LoopsWithItsSceneRewound) {
+    const std::string dir = ::testing::TempDir();
+    const std::string a = dir + "loop.frames";
+    ASSERT_EQ(runHandd("--glove sim:press-release --tracker sim:press-release --duration 5.0"
+                       " --record-frames " +
+                           a + " --listen unix:" + dir + "loop.sock",
+                       dir + "loop.log"),
+              0)
+        << slurp(dir + "loop.log");
+    // Box position by model time (the scenario lasts 4 s; the press starts after ~0.8 s).
+    auto at = [&](double t0, double t1, handd::v1::Vec3& out) {
+        for (const std::string& bytes : frames(a)) {
+            handd::v1::Frame f;
+            f.ParseFromString(bytes);
+            if (f.time_s() >= t0 && f.time_s() < t1 && f.objects_size() == 1) {
+                out = f.objects(0).world_from_object().position();
+                return true;
+            }
+        }
+        return false;
+    };
+    handd::v1::Vec3 start, pressed, again;
+    ASSERT_TRUE(at(0.2, 0.4, start));
+    ASSERT_TRUE(at(3.5, 3.9, pressed));
+    ASSERT_TRUE(at(4.3, 4.5, again));
+    const auto gap = [](const handd::v1::Vec3& p, const handd::v1::Vec3& q) {
+        return std::hypot(p.x() - q.x(), p.y() - q.y(), p.z() - q.z());
+    };
+    EXPECT_GT(gap(start, pressed), 0.005);
+    EXPECT_EQ(gap(start, again), 0.0);
 }
