@@ -1,15 +1,54 @@
-// The step allocates nothing: a counting global allocator around many ticks of a busy script.
+// The step allocates nothing and locks nothing: counting allocator and lock interposers.
 // links: handd_scenarios
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
+#include <mutex>
 #include <new>
+#include <shared_mutex>
+
+#include <dlfcn.h>
+#include <pthread.h>
 
 #include "tests/unit/scenario_runner.hpp"
 
 namespace {
 std::atomic<long> g_allocations{0};
+std::atomic<long> g_locks{0};
+
+// The real function behind an interposed one.
+template <typename F> F real(const char* name) {
+    return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
+}
+} // namespace
+
+// Interposed: every lock taken through pthreads (std::mutex, std::shared_mutex and
+// friends all end here) is counted, then taken for real.
+extern "C" int pthread_mutex_lock(pthread_mutex_t* m) {
+    static const auto next = real<int (*)(pthread_mutex_t*)>("pthread_mutex_lock");
+    g_locks.fetch_add(1, std::memory_order_relaxed);
+    return next(m);
+}
+extern "C" int pthread_mutex_trylock(pthread_mutex_t* m) {
+    static const auto next = real<int (*)(pthread_mutex_t*)>("pthread_mutex_trylock");
+    g_locks.fetch_add(1, std::memory_order_relaxed);
+    return next(m);
+}
+extern "C" int pthread_rwlock_rdlock(pthread_rwlock_t* l) {
+    static const auto next = real<int (*)(pthread_rwlock_t*)>("pthread_rwlock_rdlock");
+    g_locks.fetch_add(1, std::memory_order_relaxed);
+    return next(l);
+}
+extern "C" int pthread_rwlock_wrlock(pthread_rwlock_t* l) {
+    static const auto next = real<int (*)(pthread_rwlock_t*)>("pthread_rwlock_wrlock");
+    g_locks.fetch_add(1, std::memory_order_relaxed);
+    return next(l);
+}
+extern "C" int pthread_spin_lock(pthread_spinlock_t* l) {
+    static const auto next = real<int (*)(pthread_spinlock_t*)>("pthread_spin_lock");
+    g_locks.fetch_add(1, std::memory_order_relaxed);
+    return next(l);
 }
 
 // GCC sees the replaced operators inline and takes our own malloc/free pairing for a
@@ -51,7 +90,20 @@ TEST(ModelAllocation, CountingAllocatorSeesAllocations) {
     EXPECT_EQ(g_allocations.load() - before, 1);
 }
 
-TEST(ModelAllocation, StepAllocatesNothing) {
+TEST(ModelLocks, InterposersSeeLocks) {
+    std::mutex m;
+    std::shared_mutex rw;
+    const long before = g_locks.load();
+    m.lock();
+    m.unlock();
+    rw.lock_shared();
+    rw.unlock_shared();
+    rw.lock();
+    rw.unlock();
+    EXPECT_EQ(g_locks.load() - before, 3);
+}
+
+TEST(ModelAllocation, StepAllocatesNothingAndTakesNoLock) {
     for (const char* name : {"demo", "grasp-and-carry", "still-hand"}) {
         handd::testing::ScenarioRunner run(name);
         // Inputs are computed outside the counted region: the scripts may allocate.
@@ -62,12 +114,14 @@ TEST(ModelAllocation, StepAllocatesNothing) {
             inputs[i].measured = run.scenario->angles(inputs[i].time_s);
         }
         int touching = 0;
+        const long locks_before = g_locks.load();
         const long before = g_allocations.load();
         for (const TickInput& input : inputs) {
             step(run.model, run.state, input, run.result);
             touching += run.result.sensors[fingerSensorIndex(kIndex, 2)].state != SensorState::Free;
         }
         EXPECT_EQ(g_allocations.load() - before, 0) << name;
+        EXPECT_EQ(g_locks.load() - locks_before, 0) << name;
         EXPECT_GT(touching, 100) << name; // the counted ticks did real contact work
     }
 }
