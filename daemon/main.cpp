@@ -1,9 +1,11 @@
 // handd: flags + config file -> devices, scene, runtime loop and socket server; stops on signals.
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include <spdlog/spdlog.h>
 
@@ -123,6 +125,7 @@ int run(const runtime::Options& options) {
                                                   options.tracker, options.tracker_origin);
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
+    config.realtime_priority = static_cast<int>(options.realtime_priority);
     config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
                                                   : runtime::loadHandGeometry(options.hand_file);
     if (!options.calibration_file.empty())
@@ -161,6 +164,10 @@ int run(const runtime::Options& options) {
     server_config.write_timeout = std::chrono::milliseconds(options.write_timeout_ms);
     server_config.every_frame_queue = static_cast<std::size_t>(options.every_frame_queue);
     server_config.max_clients = static_cast<std::size_t>(options.max_clients);
+    server_config.io_threads =
+        options.io_threads > 0
+            ? static_cast<int>(options.io_threads)
+            : static_cast<int>(std::clamp(std::thread::hardware_concurrency() / 2, 1u, 4u));
     if (!options.auth_token_file.empty())
         server_config.auth_token = readToken(options.auth_token_file);
     server::Server server(server_config, *rt);

@@ -111,9 +111,11 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
             o.every_frame_queue = bounded(1, 1'000'000);
         } else if (k == "max_clients") {
             o.max_clients = bounded(1, 100'000);
+        } else if (k == "io_threads") {
+            o.io_threads = bounded(0, 64);
         } else {
             tomlread::fail(at, "no such key (known: auth_token_file, write_timeout_ms, "
-                               "every_frame_queue, max_clients)");
+                               "every_frame_queue, max_clients, io_threads)");
         }
     }
 }
@@ -155,6 +157,10 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
                 scene = std::filesystem::path(file).parent_path() / scene;
             o.scene = scene.string();
             o.scene_origin = origin(k);
+        } else if (k == "realtime_priority") {
+            o.realtime_priority = tomlread::integer(node, at);
+            if (o.realtime_priority < 0 || o.realtime_priority > 99)
+                tomlread::fail(at, "an integer in 0..99 (0: normal scheduling)");
         } else if (k == "hand" || k == "calibration") {
             std::filesystem::path path = tomlread::string(node, at);
             if (path.is_relative())
@@ -175,8 +181,9 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
                 tomlread::fail(at, "a table ([model])");
             applyModelTable(*table, file, o);
         } else {
-            tomlread::fail(at, "no such key (known: listen, rate, glove, tracker, scene, hand, "
-                               "calibration, mode, record_input, [model], [server])");
+            tomlread::fail(at,
+                           "no such key (known: listen, rate, realtime_priority, glove, tracker, "
+                           "scene, hand, calibration, mode, record_input, [model], [server])");
         }
     }
 }
@@ -204,6 +211,10 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
         app.add_option("--tracker", tracker, "tracker: sim, sim:SCENARIO, replay:FILE");
     auto* scene_opt = app.add_option("--scene", scene, "scene file (default: the scenario's)");
     std::string hand, calibration, token_file;
+    int rt_priority = 0;
+    auto* rt_opt =
+        app.add_option("--realtime-priority", rt_priority,
+                       "SCHED_FIFO priority of the loop thread, 0 for none (default 20)");
     auto* hand_opt = app.add_option("--hand", hand, "hand geometry file (TOML)");
     auto* calibration_opt =
         app.add_option("--calibration", calibration, "glove calibration file (TOML)");
@@ -254,6 +265,11 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
         if (scene_opt->count()) {
             options.scene = scene;
             options.scene_origin = "--scene";
+        }
+        if (rt_opt->count()) {
+            if (rt_priority < 0 || rt_priority > 99)
+                bad("--realtime-priority", "an integer in 0..99 (0: normal scheduling)");
+            options.realtime_priority = rt_priority;
         }
         if (hand_opt->count())
             options.hand_file = hand;

@@ -17,6 +17,7 @@ struct Options {
     std::vector<std::string> listen; // endpoints as text; empty: the defaults
     std::string listen_origin = "--listen";
     double rate_hz = 1000.0;
+    std::int64_t realtime_priority = 20; // SCHED_FIFO priority of the loop; 0: off
     std::string glove = "sim";
     std::string glove_origin = "--glove";
     std::string tracker = "sim";
@@ -31,7 +32,8 @@ struct Options {
     std::int64_t write_timeout_ms = 2000;
     std::int64_t every_frame_queue = 4096;
     std::int64_t max_clients = 1024;
-    std::string record_frames; // test aid, hidden flag
+    std::int64_t io_threads = 0; // 0: as many as cores, at most 4
+    std::string record_frames;   // test aid, hidden flag
     bool status = false;
     double duration_s = 0.0;      // 0: until a signal
     model::Params params;         // mode and the [model] table

@@ -1,6 +1,10 @@
 // The fixed-rate loop: device slots in, model step, one Frame out per tick; controls between ticks.
 #include "daemon/runtime/runtime.hpp"
 
+#include <cstring>
+
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include "daemon/protocol/convert.hpp"
@@ -249,7 +253,25 @@ void Runtime::applyReplayStep(const drivers::replay::Recording::Step& step) {
     }
 }
 
+// Real-time priority for the loop thread: on a busy machine the scheduler otherwise lets
+// other work delay a tick by milliseconds. Refused without CAP_SYS_NICE or an RLIMIT_RTPRIO
+// allowance; the loop then runs at normal priority, which is said once.
+static void raiseLoopPriority(int priority) {
+    if (priority <= 0)
+        return;
+    sched_param param{};
+    param.sched_priority = priority;
+    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+    if (err != 0)
+        log::runtime()->warn("loop: SCHED_FIFO priority {} refused ({}); running at normal "
+                             "priority, expect more jitter under load",
+                             priority, std::strerror(err));
+    else
+        log::runtime()->info("loop: SCHED_FIFO priority {}", priority);
+}
+
 void Runtime::loop() {
+    raiseLoopPriority(config_.realtime_priority);
     const auto period_ns = static_cast<std::int64_t>(1e9 / config_.rate_hz);
     const std::int64_t start_ns = monotonicNs();
     std::int64_t deadline = start_ns;

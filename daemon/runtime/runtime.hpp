@@ -30,6 +30,7 @@ class FrameRecorder;
 
 struct RuntimeConfig {
     double rate_hz = 1000.0;
+    int realtime_priority = 20; // SCHED_FIFO priority of the loop thread; 0: normal scheduling
     model::Model model;
     std::optional<model::Calibration> calibration; // none: the glove layout's defaults
     std::vector<model::Object> scene;

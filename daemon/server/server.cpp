@@ -1,6 +1,7 @@
 // The server: acceptors, io and worker threads, the loop-to-io frame hand-off, stats.
 #include "daemon/server/server.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <filesystem>
 #include <future>
@@ -43,140 +44,132 @@ void claimUnixPath(const std::string& path) {
 
 } // namespace
 
-class Server::Impl final : public SessionContext {
+// What the shards share: configuration, hooks, the worker for slow hooks, counters.
+struct Shared {
+    Shared(ServerConfig c, DaemonHooks& h)
+        : config(std::move(c))
+        , hooks(h) {}
+    ServerConfig config;
+    DaemonHooks& hooks;
+    asio::thread_pool worker{1};
+    std::atomic<std::size_t> clients{0};
+    std::atomic<std::uint64_t> frames_published{0}, frames_sent{0}, frames_dropped{0},
+        frames_conflated{0}, bytes_sent{0}, control_refused{0}, accepted{0};
+    mutable std::mutex stats_mutex;
+    std::map<std::string, std::uint64_t> disconnects;
+
+    ServerStats stats() const {
+        ServerStats s;
+        s.clients = clients;
+        s.frames_published = frames_published;
+        s.frames_sent = frames_sent;
+        s.frames_dropped = frames_dropped;
+        s.frames_conflated = frames_conflated;
+        s.bytes_sent = bytes_sent;
+        s.control_refused = control_refused;
+        s.accepted = accepted;
+        std::lock_guard lock(stats_mutex);
+        s.disconnects = disconnects;
+        return s;
+    }
+};
+
+// One io thread and the sessions it owns. Sessions are spread over the shards, so the
+// writes of one tick run on several cores at once; each shard encodes a frame once per
+// subscription variant its own sessions use.
+class Shard final : public SessionContext {
 public:
-    Impl(ServerConfig config, DaemonHooks& hooks)
-        : config_(std::move(config))
-        , hooks_(hooks) {
+    explicit Shard(Shared& shared)
+        : shared_(shared) {
         pending_.reserve(kMaxPendingFrames);
         draining_.reserve(kMaxPendingFrames);
     }
 
     // ------------------------------------------------ SessionContext
-    const ServerConfig& config() const override { return config_; }
-    DaemonHooks& hooks() override { return hooks_; }
-    void offload(std::function<void()> work) override { asio::post(worker_, std::move(work)); }
+    const ServerConfig& config() const override { return shared_.config; }
+    DaemonHooks& hooks() override { return shared_.hooks; }
+    void offload(std::function<void()> work) override {
+        asio::post(shared_.worker, std::move(work));
+    }
     void sessionEnded(Session& session, DisconnectReason reason) override {
         serverLog().info("client {} ({}) disconnected: {}", session.id(), session.peer(),
                          reasonName(reason));
         {
-            std::lock_guard lock(stats_mutex_);
-            ++disconnects_[std::string(reasonName(reason))];
+            std::lock_guard lock(shared_.stats_mutex);
+            ++shared_.disconnects[std::string(reasonName(reason))];
         }
-        sessions_.remove(session);
-        clients_ = sessions_.size();
+        if (sessions_.remove(session))
+            --shared_.clients;
     }
     void countSent(std::uint64_t frames, std::uint64_t bytes) override {
-        frames_sent_ += frames;
-        bytes_sent_ += bytes;
+        shared_.frames_sent += frames;
+        shared_.bytes_sent += bytes;
     }
-    void countDropped(std::uint64_t frames) override { frames_dropped_ += frames; }
-    void countConflated() override { ++frames_conflated_; }
-    void countControlRefused() override { ++control_refused_; }
-    ServerStats stats() const override {
-        ServerStats s;
-        s.clients = clients_;
-        s.frames_published = frames_published_;
-        s.frames_sent = frames_sent_;
-        s.frames_dropped = frames_dropped_;
-        s.frames_conflated = frames_conflated_;
-        s.bytes_sent = bytes_sent_;
-        s.control_refused = control_refused_;
-        s.accepted = accepted_;
-        std::lock_guard lock(stats_mutex_);
-        s.disconnects = disconnects_;
-        return s;
-    }
+    void countDropped(std::uint64_t frames) override { shared_.frames_dropped += frames; }
+    void countConflated() override { ++shared_.frames_conflated; }
+    void countControlRefused() override { ++shared_.control_refused; }
+    ServerStats stats() const override { return shared_.stats(); }
 
-    // ------------------------------------------------ lifecycle
-    void start() {
-        for (const auto& ep : config_.listen)
-            bind(ep);
-        for (auto& a : acceptors_)
-            accept(a);
-        thread_ = std::thread([this] {
-            try {
-                io_.run();
-            } catch (const std::exception& e) {
-                serverLog().critical("io thread stopped: {}", e.what());
-            }
-        });
-        started_ = true;
+    // ------------------------------------------------ called from the shard's own thread
+    void adopt(std::shared_ptr<Session> session) {
+        sessions_.add(session);
+        const std::size_t clients = ++shared_.clients;
+        serverLog().info("client {} connected from {}", session->id(), session->peer());
+        session->start();
+        if (clients > shared_.config.max_clients)
+            session->goodbye(v1::GOODBYE_REASON_SERVER_FULL,
+                             "server full (" + std::to_string(shared_.config.max_clients) +
+                                 " clients)",
+                             DisconnectReason::ServerFull);
     }
-
-    void stop() {
-        if (!started_ || stopped_)
-            return;
-        stopped_ = true;
-        asio::post(io_, [this] {
-            for (auto& a : acceptors_) {
-                std::error_code ignored;
-                a.acceptor.close(ignored);
-            }
-            sessions_.goodbyeAll(v1::GOODBYE_REASON_SHUTDOWN, "daemon stopping",
-                                 DisconnectReason::Shutdown);
-        });
-        // Give Goodbyes a moment to leave, then stop regardless of slow peers.
-        asio::steady_timer grace(io_);
-        std::promise<void> done;
-        asio::post(io_, [&] {
-            grace.expires_after(std::chrono::milliseconds(200));
-            grace.async_wait([&](std::error_code) {
-                sessions_.closeAll(DisconnectReason::Shutdown);
-                work_.reset();
-                io_.stop();
-                done.set_value();
-            });
-        });
-        done.get_future().wait();
-        thread_.join();
-        worker_.join();
-        for (const auto& ep : bound_) {
-            if (ep.kind == Endpoint::Unix) {
-                std::error_code ignored;
-                std::filesystem::remove(ep.path, ignored);
-            }
-        }
+    void goodbyeAll() {
+        sessions_.goodbyeAll(v1::GOODBYE_REASON_SHUTDOWN, "daemon stopping",
+                             DisconnectReason::Shutdown);
     }
+    void closeAll() { sessions_.closeAll(DisconnectReason::Shutdown); }
 
-    void publish(std::shared_ptr<const v1::Frame> frame) {
-        ++frames_published_;
+    // ------------------------------------------------ called from the loop thread
+    void publish(const std::shared_ptr<const v1::Frame>& frame) {
         bool post = false;
         {
             std::lock_guard lock(pending_mutex_);
             if (pending_.size() >= kMaxPendingFrames) {
                 // The io thread is far behind: losing the oldest keeps the loop free.
                 pending_.erase(pending_.begin());
-                ++frames_dropped_;
+                ++shared_.frames_dropped;
             }
-            pending_.push_back(std::move(frame));
+            pending_.push_back(frame);
             post = !drain_posted_;
             drain_posted_ = true;
         }
         if (post)
-            asio::post(io_, [this] { drain(); });
+            asio::post(io, [this] { drain(); });
+    }
+    void publishMessage(SharedBytes bytes) {
+        asio::post(io, [this, bytes = std::move(bytes)] { sessions_.fanOut(bytes); });
     }
 
-    void publishEvent(const v1::Event& event) {
-        v1::ServerMessage m;
-        *m.mutable_event() = event;
-        auto bytes = encodeServerMessage(m);
-        asio::post(io_, [this, bytes = std::move(bytes)] { sessions_.fanOut(bytes); });
+    void run() {
+        thread_ = std::thread([this] {
+            try {
+                io.run();
+            } catch (const std::exception& e) {
+                serverLog().critical("io thread stopped: {}", e.what());
+            }
+        });
+    }
+    void finish() {
+        work_.reset();
+        io.stop();
+    }
+    void join() {
+        if (thread_.joinable())
+            thread_.join();
     }
 
-    std::vector<Endpoint> boundEndpoints() const { return bound_; }
-
-    ~Impl() override {
-        if (started_ && !stopped_)
-            stop();
-    }
+    asio::io_context io;
 
 private:
-    struct Acceptor {
-        ProtocolAcceptor acceptor;
-        Endpoint endpoint;
-    };
-
     void drain() {
         {
             std::lock_guard lock(pending_mutex_);
@@ -188,12 +181,107 @@ private:
         draining_.clear();
     }
 
+    Shared& shared_;
+    asio::executor_work_guard<asio::io_context::executor_type> work_{io.get_executor()};
+    std::thread thread_;
+    SessionManager sessions_;
+    std::mutex pending_mutex_;
+    std::vector<std::shared_ptr<const v1::Frame>> pending_;
+    std::vector<std::shared_ptr<const v1::Frame>> draining_;
+    bool drain_posted_ = false;
+};
+
+class Server::Impl {
+public:
+    Impl(ServerConfig config, DaemonHooks& hooks)
+        : shared_(std::move(config), hooks) {
+        const int n = std::max(1, shared_.config.io_threads);
+        for (int i = 0; i < n; ++i)
+            shards_.push_back(std::make_unique<Shard>(shared_));
+    }
+
+    ServerStats stats() const { return shared_.stats(); }
+
+    // ------------------------------------------------ lifecycle
+    void start() {
+        for (const auto& ep : shared_.config.listen)
+            bind(ep);
+        for (auto& a : acceptors_)
+            accept(a);
+        for (auto& shard : shards_)
+            shard->run();
+        started_ = true;
+    }
+
+    void stop() {
+        if (!started_ || stopped_)
+            return;
+        stopped_ = true;
+        asio::post(acceptIo(), [this] {
+            for (auto& a : acceptors_) {
+                std::error_code ignored;
+                a.acceptor.close(ignored);
+            }
+        });
+        for (auto& shard : shards_)
+            asio::post(shard->io, [&shard] { shard->goodbyeAll(); });
+        // Give Goodbyes a moment to leave, then stop regardless of slow peers.
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        for (auto& shard : shards_) {
+            std::promise<void> done;
+            asio::post(shard->io, [&] {
+                shard->closeAll();
+                shard->finish();
+                done.set_value();
+            });
+            done.get_future().wait();
+            shard->join();
+        }
+        shared_.worker.join();
+        for (const auto& ep : bound_) {
+            if (ep.kind == Endpoint::Unix) {
+                std::error_code ignored;
+                std::filesystem::remove(ep.path, ignored);
+            }
+        }
+    }
+
+    void publish(std::shared_ptr<const v1::Frame> frame) {
+        ++shared_.frames_published;
+        for (auto& shard : shards_)
+            shard->publish(frame);
+    }
+
+    void publishEvent(const v1::Event& event) {
+        v1::ServerMessage m;
+        *m.mutable_event() = event;
+        const auto bytes = encodeServerMessage(m);
+        for (auto& shard : shards_)
+            shard->publishMessage(bytes);
+    }
+
+    std::vector<Endpoint> boundEndpoints() const { return bound_; }
+
+    ~Impl() {
+        if (started_ && !stopped_)
+            stop();
+    }
+
+private:
+    struct Acceptor {
+        ProtocolAcceptor acceptor;
+        Endpoint endpoint;
+    };
+
+    // Accepting runs on the first shard's thread.
+    asio::io_context& acceptIo() { return shards_.front()->io; }
+
     void bind(const Endpoint& ep) {
         try {
             Protocol::endpoint generic;
             Endpoint actual = ep;
             if (ep.kind == Endpoint::Tcp) {
-                asio::ip::tcp::resolver resolver(io_);
+                asio::ip::tcp::resolver resolver(acceptIo());
                 auto results = resolver.resolve(ep.host, std::to_string(ep.port),
                                                 asio::ip::tcp::resolver::passive);
                 generic = Protocol::endpoint(results.begin()->endpoint());
@@ -201,7 +289,7 @@ private:
                 claimUnixPath(ep.path);
                 generic = Protocol::endpoint(asio::local::stream_protocol::endpoint(ep.path));
             }
-            ProtocolAcceptor acceptor(io_);
+            ProtocolAcceptor acceptor(acceptIo());
             acceptor.open(generic.protocol());
             if (ep.kind == Endpoint::Tcp)
                 acceptor.set_option(asio::socket_base::reuse_address(true));
@@ -231,8 +319,8 @@ private:
             if (ec) {
                 // Out of descriptors and the like: say so, pause, keep serving.
                 serverLog().error("accept on {}: {}", a.endpoint.toString(), ec.message());
-                auto timer =
-                    std::make_shared<asio::steady_timer>(io_, std::chrono::milliseconds(100));
+                auto timer = std::make_shared<asio::steady_timer>(acceptIo(),
+                                                                  std::chrono::milliseconds(100));
                 timer->async_wait([this, &a, timer](std::error_code) { accept(a); });
                 return;
             }
@@ -256,42 +344,34 @@ private:
                        std::to_string(ntohs(in->sin_port));
             }
         }
-        ++accepted_;
+        ++shared_.accepted;
+        // Round robin over the shards; the socket moves to its shard's io_context.
+        Shard& shard = *shards_[next_shard_++ % shards_.size()];
+        std::error_code ec;
+        const Protocol protocol = socket.local_endpoint(ec).protocol();
+        Protocol::socket moved(shard.io);
+        if (!ec) {
+            const auto handle = socket.release(ec);
+            if (!ec)
+                moved.assign(protocol, handle, ec);
+        }
+        if (ec) {
+            serverLog().error("client from {}: {}", peer, ec.message());
+            return;
+        }
         auto session =
-            std::make_shared<Session>(std::move(socket), *this, next_id_++, unix_peer, peer);
-        sessions_.add(session);
-        clients_ = sessions_.size();
-        serverLog().info("client {} connected from {}", session->id(), peer);
-        session->start();
-        if (sessions_.size() > config_.max_clients)
-            session->goodbye(v1::GOODBYE_REASON_SERVER_FULL,
-                             "server full (" + std::to_string(config_.max_clients) + " clients)",
-                             DisconnectReason::ServerFull);
+            std::make_shared<Session>(std::move(moved), shard, next_id_++, unix_peer, peer);
+        asio::post(shard.io, [&shard, session] { shard.adopt(session); });
     }
 
-    ServerConfig config_;
-    DaemonHooks& hooks_;
-    asio::io_context io_;
-    asio::executor_work_guard<asio::io_context::executor_type> work_{io_.get_executor()};
-    asio::thread_pool worker_{1};
-    std::thread thread_;
+    Shared shared_;
+    std::vector<std::unique_ptr<Shard>> shards_;
     std::list<Acceptor> acceptors_;
     std::vector<Endpoint> bound_;
-    SessionManager sessions_;
     std::uint64_t next_id_ = 1;
+    std::size_t next_shard_ = 0;
     bool started_ = false;
     std::atomic<bool> stopped_{false};
-
-    std::mutex pending_mutex_;
-    std::vector<std::shared_ptr<const v1::Frame>> pending_;
-    std::vector<std::shared_ptr<const v1::Frame>> draining_;
-    bool drain_posted_ = false;
-
-    std::atomic<std::size_t> clients_{0};
-    std::atomic<std::uint64_t> frames_published_{0}, frames_sent_{0}, frames_dropped_{0},
-        frames_conflated_{0}, bytes_sent_{0}, control_refused_{0}, accepted_{0};
-    mutable std::mutex stats_mutex_;
-    std::map<std::string, std::uint64_t> disconnects_;
 };
 
 Server::Server(ServerConfig config, DaemonHooks& hooks)

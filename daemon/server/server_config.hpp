@@ -19,7 +19,7 @@ struct ServerConfig {
     // Empty: only Unix-socket peers with the daemon's uid (or root) may send Control.
     // Set: any peer presenting it in Control.auth_token may too.
     std::string auth_token;
-    int io_threads = 1;
+    int io_threads = 1; // shards of sessions, each with its own io thread
 };
 
 } // namespace handd::server

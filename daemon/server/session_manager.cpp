@@ -10,13 +10,14 @@ void SessionManager::add(std::shared_ptr<Session> session) {
     sessions_.push_back(std::move(session));
 }
 
-void SessionManager::remove(const Session& session) {
+bool SessionManager::remove(const Session& session) {
     auto it = std::find_if(sessions_.begin(), sessions_.end(),
                            [&](const auto& s) { return s.get() == &session; });
-    if (it != sessions_.end()) {
-        std::swap(*it, sessions_.back());
-        sessions_.pop_back();
-    }
+    if (it == sessions_.end())
+        return false;
+    std::swap(*it, sessions_.back());
+    sessions_.pop_back();
+    return true;
 }
 
 void SessionManager::fanOutFrame(const v1::Frame& frame) {

@@ -11,7 +11,7 @@ namespace handd::server {
 class SessionManager {
 public:
     void add(std::shared_ptr<Session> session);
-    void remove(const Session& session);
+    bool remove(const Session& session); // false when it was not there
     std::size_t size() const { return sessions_.size(); }
 
     // Encodes the frame once per distinct contents mask among the sessions due for it.

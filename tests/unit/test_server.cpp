@@ -36,7 +36,8 @@ public:
     std::atomic<int> controls{0};
 };
 
-class ServerTest : public ::testing::Test {
+// Every test runs with one io thread and with two (sessions sharded over both).
+class ServerTest : public ::testing::TestWithParam<int> {
 protected:
     void SetUp() override {
         sock_ = (std::filesystem::temp_directory_path() /
@@ -48,6 +49,7 @@ protected:
         config.every_frame_queue = 64;
         config.max_message_bytes = 1024;
         config.auth_token = "sesame";
+        config.io_threads = GetParam();
         server_ = std::make_unique<server::Server>(config, hooks_);
         server_->start();
         tcp_ = server_->boundEndpoints()[0].toString();
@@ -150,7 +152,7 @@ TEST(Framing, ReaderSplitsAndCaps) {
     EXPECT_EQ(bad.next(m), server::DelimitedReader::Status::BadLength);
 }
 
-TEST_F(ServerTest, HandshakeGivesWelcomeWithSessionAndSubscription) {
+TEST_P(ServerTest, HandshakeGivesWelcomeWithSessionAndSubscription) {
     client::Client c;
     auto o = everyFrame();
     o.subscription.set_decimation(5);
@@ -168,7 +170,7 @@ TEST_F(ServerTest, HandshakeGivesWelcomeWithSessionAndSubscription) {
     }
 }
 
-TEST_F(ServerTest, ContentsFilterStripsUnaskedParts) {
+TEST_P(ServerTest, ContentsFilterStripsUnaskedParts) {
     client::Client c;
     client::Options o;
     o.subscription.add_contents(v1::CONTENT_OBJECTS);
@@ -181,7 +183,7 @@ TEST_F(ServerTest, ContentsFilterStripsUnaskedParts) {
     EXPECT_GT(f[0].seq(), 0u);
 }
 
-TEST_F(ServerTest, EveryFrameHasNoGapsAndTwoClientsAgree) {
+TEST_P(ServerTest, EveryFrameHasNoGapsAndTwoClientsAgree) {
     client::Client a, b;
     a.connect(tcp_, everyFrame());
     b.connect("unix:" + sock_, everyFrame());
@@ -208,7 +210,7 @@ TEST_F(ServerTest, EveryFrameHasNoGapsAndTwoClientsAgree) {
     }
 }
 
-TEST_F(ServerTest, NonReaderIsDroppedWhileReaderKeepsEveryFrame) {
+TEST_P(ServerTest, NonReaderIsDroppedWhileReaderKeepsEveryFrame) {
     client::Client reader, stalled;
     reader.connect(tcp_, everyFrame());
     stalled.connect(tcp_, everyFrame());
@@ -233,7 +235,7 @@ TEST_F(ServerTest, NonReaderIsDroppedWhileReaderKeepsEveryFrame) {
     EXPECT_GT(got, 0u);
 }
 
-TEST_F(ServerTest, OversizedLengthGetsGoodbyeOthersUnaffected) {
+TEST_P(ServerTest, OversizedLengthGetsGoodbyeOthersUnaffected) {
     client::Client bad, good;
     bad.connect(tcp_);
     good.connect(tcp_);
@@ -249,7 +251,7 @@ TEST_F(ServerTest, OversizedLengthGetsGoodbyeOthersUnaffected) {
     EXPECT_EQ(frames(good, 3).size(), 3u);
 }
 
-TEST_F(ServerTest, MalformedMessageGetsGoodbye) {
+TEST_P(ServerTest, MalformedMessageGetsGoodbye) {
     client::Client bad;
     bad.connect(tcp_);
     std::string msg;
@@ -264,7 +266,7 @@ TEST_F(ServerTest, MalformedMessageGetsGoodbye) {
     EXPECT_EQ(m.goodbye().reason(), v1::GOODBYE_REASON_MALFORMED);
 }
 
-TEST_F(ServerTest, WrongMajorVersionGetsGoodbye) {
+TEST_P(ServerTest, WrongMajorVersionGetsGoodbye) {
     client::Client c;
     client::Options o;
     o.protocol_major = 2;
@@ -274,7 +276,7 @@ TEST_F(ServerTest, WrongMajorVersionGetsGoodbye) {
     EXPECT_NE(c.goodbye()->message().find("major"), std::string::npos);
 }
 
-TEST_F(ServerTest, ControlAuthorisation) {
+TEST_P(ServerTest, ControlAuthorisation) {
     client::Client tcp, local;
     client::Options o;
     o.subscription.set_no_frames(true);
@@ -302,7 +304,7 @@ TEST_F(ServerTest, ControlAuthorisation) {
     EXPECT_EQ(hooks_.controls.load(), 2);
 }
 
-TEST_F(ServerTest, PingEchoesClientTime) {
+TEST_P(ServerTest, PingEchoesClientTime) {
     client::Client c;
     c.connect(tcp_);
     auto pong = c.ping();
@@ -310,7 +312,7 @@ TEST_F(ServerTest, PingEchoesClientTime) {
     EXPECT_GT(pong.server().wall_ns(), 1'600'000'000'000'000'000LL);
 }
 
-TEST_F(ServerTest, LatestDeliveryConflatesForASlowReader) {
+TEST_P(ServerTest, LatestDeliveryConflatesForASlowReader) {
     client::Client c;
     c.connect(tcp_);
     std::this_thread::sleep_for(1500ms); // ~1500 frames published while not reading
@@ -318,3 +320,5 @@ TEST_F(ServerTest, LatestDeliveryConflatesForASlowReader) {
     ASSERT_EQ(f.size(), 2u);
     EXPECT_GT(server_->stats().frames_conflated, 0u);
 }
+
+INSTANTIATE_TEST_SUITE_P(Shards, ServerTest, ::testing::Values(1, 2));
