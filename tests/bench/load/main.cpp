@@ -1,4 +1,5 @@
 // handd_load: starts handd per run, drives N clients over TCP and Unix, prints and saves figures.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -28,14 +29,18 @@ struct Args {
     std::vector<int> fork_clients = {16, 64};
     std::vector<std::string> transports = {"tcp", "unix"};
     std::string contents = "all";
+    int repeat = 3; // runs per configuration; the table shows the median one (by p99)
 };
 
 const char* kUsage =
     "usage: handd_load --daemon PATH [--json PATH] [--rate HZ] [--warmup S] [--duration S]\n"
     "                  [--clients 1,16,64,256] [--fork-clients 16,64] [--transports tcp,unix]\n"
     "                  [--contents all|measured,corrected,sensors,objects,openxr]\n"
+    "                  [--repeat N]\n"
     "Starts the daemon afresh for every run (EVERY_FRAME subscribers, loopback/Unix only),\n"
-    "measures warm-up then duration seconds, and always stops the daemon it started.\n";
+    "measures warm-up then duration seconds, and always stops the daemon it started.\n"
+    "Each configuration runs --repeat times (default 3); the table shows the run with the\n"
+    "median p99 latency, the JSON every run.\n";
 
 std::vector<std::string> split(const std::string& s) {
     std::vector<std::string> out;
@@ -103,11 +108,15 @@ Args parse(int argc, char** argv) {
             a.transports = split(v);
         else if (k == "--contents")
             a.contents = v;
+        else if (k == "--repeat")
+            a.repeat = std::stoi(v);
         else
             throw std::invalid_argument("unknown option " + k);
     }
     if (a.daemon.empty())
         throw std::invalid_argument("--daemon PATH is required");
+    if (a.repeat < 1 || a.repeat > 20)
+        throw std::invalid_argument("--repeat 1..20");
     if (!(a.warmup >= 0 && a.warmup <= 60 && a.duration > 0 && a.duration <= 600))
         throw std::invalid_argument("--warmup 0..60 and --duration 0..600 seconds");
     contentIds(a.contents);
@@ -201,28 +210,41 @@ int main(int argc, char** argv) {
         return 1;
     }
     const std::string dir = tmpl;
-    std::vector<RunResult> runs;
-    for (const auto& transport : a.transports)
-        for (int n : a.clients) {
-            std::fprintf(stderr, "run: %s epoll %d clients\n", transport.c_str(), n);
-            runs.push_back(runOne(a, dir, transport, "epoll", n));
+    // On a shared machine one run can be an outlier either way: each configuration runs
+    // a.repeat times and the run with the median p99 stands for it.
+    std::vector<RunResult> runs, every_run;
+    auto measure = [&](const std::string& transport, const std::string& mode, int n) {
+        std::vector<RunResult> reps;
+        for (int k = 0; k < a.repeat; ++k) {
+            std::fprintf(stderr, "run: %s %s %d clients (%d/%d)\n", transport.c_str(), mode.c_str(),
+                         n, k + 1, a.repeat);
+            reps.push_back(runOne(a, dir, transport, mode, n));
+            every_run.push_back(reps.back());
         }
-    for (int n : a.fork_clients) {
-        std::fprintf(stderr, "run: tcp fork %d clients\n", n);
-        runs.push_back(runOne(a, dir, "tcp", "fork", n));
-    }
-    std::printf("handd_load: %g Hz, warm-up %g s, measured %g s per run, contents %s, %ld cores\n",
-                a.rate, a.warmup, a.duration, a.contents.c_str(), ::sysconf(_SC_NPROCESSORS_ONLN));
+        std::sort(reps.begin(), reps.end(), [](const RunResult& x, const RunResult& y) {
+            return x.clients.p99_us < y.clients.p99_us;
+        });
+        runs.push_back(reps[reps.size() / 2]);
+    };
+    for (const auto& transport : a.transports)
+        for (int n : a.clients)
+            measure(transport, "epoll", n);
+    for (int n : a.fork_clients)
+        measure("tcp", "fork", n);
+    std::printf("handd_load: %g Hz, warm-up %g s, measured %g s per run, contents %s, %ld cores, "
+                "median of %d runs\n",
+                a.rate, a.warmup, a.duration, a.contents.c_str(), ::sysconf(_SC_NPROCESSORS_ONLN),
+                a.repeat);
     printTable(runs);
     printGoals(runs);
     RunSettings st{a.rate, a.warmup, a.duration, a.contents,
                    static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN))};
-    if (!a.json.empty() && !writeJson(a.json, st, runs)) {
+    if (!a.json.empty() && !writeJson(a.json, st, every_run)) {
         std::fprintf(stderr, "handd_load: cannot write %s\n", a.json.c_str());
         return 1;
     }
     std::fprintf(stderr, "daemon logs kept in %s\n", dir.c_str());
-    for (const auto& r : runs)
+    for (const auto& r : every_run)
         if (!r.error.empty())
             return 1;
     return 0;
