@@ -368,6 +368,43 @@ void Runtime::tickOnce(std::int64_t now_ns, double time_s, const drivers::GloveS
         }
         prev_grasp_[i] = now_state;
     }
+    updatePresence(v1::DEVICE_ROLE_GLOVE, glove.seq, glove.device_time_ns, now_ns, glove_present_);
+    updatePresence(v1::DEVICE_ROLE_TRACKER, tracker.seq, tracker.device_time_ns, now_ns,
+                   tracker_present_);
+}
+
+// Connected and lost devices are events, sent on the change only.
+void Runtime::updatePresence(v1::DeviceRole role, std::uint64_t seq, std::int64_t sample_ns,
+                             std::int64_t now_ns, bool& present) {
+    const bool fresh = seq != 0 && now_ns - sample_ns < kDeviceLostNs;
+    if (fresh == present)
+        return;
+    present = fresh;
+    const std::string spec = deviceSpec(role);
+    if (fresh)
+        log::runtime()->info("{}: connected, samples arriving", spec);
+    else
+        log::runtime()->warn("{}: lost, no sample for {} ms", spec, kDeviceLostNs / 1'000'000);
+    if (!publishers_.event)
+        return;
+    v1::Event event;
+    event.set_monotonic_ns(now_ns);
+    auto* device = event.mutable_device();
+    device->set_role(role);
+    device->set_connected(fresh);
+    device->set_spec(spec);
+    device->set_message(fresh
+                            ? "samples arriving"
+                            : "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms");
+    publishers_.event(event);
+}
+
+std::string Runtime::deviceSpec(v1::DeviceRole role) const {
+    const bool glove = role == v1::DEVICE_ROLE_GLOVE;
+    if (recording_)
+        return (glove ? recording_->header.glove_spec : recording_->header.tracker_spec) +
+               " (replay)";
+    return glove ? glove_->spec() : tracker_->spec();
 }
 
 void Runtime::updateSnapshot(bool window_done, std::int64_t now_ns) {

@@ -28,6 +28,9 @@ namespace handd::runtime {
 class InputRecorder;
 class FrameRecorder;
 
+// A device is reported lost when its newest sample is older than this.
+inline constexpr std::int64_t kDeviceLostNs = 500'000'000;
+
 struct RuntimeConfig {
     double rate_hz = 1000.0;
     int realtime_priority = 20; // SCHED_FIFO priority of the loop thread; 0: normal scheduling
@@ -113,6 +116,13 @@ private:
     model::State state_;
     model::TickResult result_;
     std::vector<model::GraspState> prev_grasp_;
+    // Device presence as clients were last told (Event.device): lost after kDeviceLostNs
+    // without a new sample, found again with the next one.
+    bool glove_present_ = false;
+    bool tracker_present_ = false;
+    void updatePresence(v1::DeviceRole role, std::uint64_t seq, std::int64_t sample_ns,
+                        std::int64_t now_ns, bool& present);
+    std::string deviceSpec(v1::DeviceRole role) const;
     FramePool frames_;
     JitterHistogram jitter_;
     std::uint64_t seq_ = 0;

@@ -201,15 +201,13 @@ v1::Status Runtime::status() {
         auto* d = status.add_devices();
         d->set_role(role);
         d->set_spec(spec);
-        d->set_connected(samples > 0);
+        d->set_connected(samples > 0 && age_ns >= 0 && age_ns < kDeviceLostNs);
         d->set_samples(samples);
         d->set_sample_rate_hz(rate_hz);
         d->set_last_sample_age_ns(age_ns);
     };
-    const std::string glove_spec =
-        recording_ ? recording_->header.glove_spec + " (replay)" : glove_->spec();
-    const std::string tracker_spec =
-        recording_ ? recording_->header.tracker_spec + " (replay)" : tracker_->spec();
+    const std::string glove_spec = deviceSpec(v1::DEVICE_ROLE_GLOVE);
+    const std::string tracker_spec = deviceSpec(v1::DEVICE_ROLE_TRACKER);
     device(v1::DEVICE_ROLE_GLOVE, glove_spec, s.glove_samples, s.glove_rate_hz, s.glove_age_ns);
     device(v1::DEVICE_ROLE_TRACKER, tracker_spec, s.tracker_samples, s.tracker_rate_hz,
            s.tracker_age_ns);

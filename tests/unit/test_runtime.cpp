@@ -1,5 +1,8 @@
 // Runtime with simulated devices: consecutive frames, controls applied between ticks or refused.
+#include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <ctime>
 #include <mutex>
 #include <thread>
 
@@ -111,4 +114,89 @@ TEST(Runtime, ControlsAreAppliedOrRefusedWithReasons) {
     EXPECT_EQ(reply.status().loop().tick_rate_hz(), 500.0);
     EXPECT_EQ(reply.status().devices_size(), 2);
     rt->stop();
+}
+
+namespace {
+
+// A glove that sends `count` samples at 100 Hz, then falls silent (a cable pulled).
+class FadingGlove final : public drivers::GloveDriver {
+public:
+    explicit FadingGlove(int count)
+        : count_(count) {}
+    ~FadingGlove() override { stop(); }
+    std::string spec() const override { return "fading"; }
+    std::string layout() const override { return "cyberglove22"; }
+    int channelCount() const override { return 22; }
+    void start(drivers::GloveSink sink) override {
+        thread_ = std::thread([this, sink = std::move(sink)] {
+            for (int i = 1; i <= count_ && !stop_; ++i) {
+                drivers::GloveSample s;
+                s.seq = static_cast<std::uint64_t>(i);
+                timespec ts{};
+                clock_gettime(CLOCK_MONOTONIC, &ts);
+                s.device_time_ns = std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
+                s.channel_count = 22;
+                s.channels.fill(128.0);
+                sink(s);
+                std::this_thread::sleep_for(10ms);
+            }
+        });
+    }
+    void stop() override {
+        stop_ = true;
+        if (thread_.joinable())
+            thread_.join();
+    }
+
+private:
+    int count_;
+    std::atomic<bool> stop_{false};
+    std::thread thread_;
+};
+
+} // namespace
+
+TEST(Runtime, DevicesAreReportedConnectedThenLost) {
+    runtime::RuntimeConfig config;
+    config.rate_hz = 500.0;
+    config.realtime_priority = 0;
+    config.model.hand = model::HandGeometry::defaults();
+    auto rt = std::make_unique<runtime::Runtime>(config, std::make_unique<FadingGlove>(20),
+                                                 drivers::sim::makeTracker("still-hand"));
+    std::mutex m;
+    std::vector<v1::DeviceEvent> events;
+    rt->setPublishers({{}, [&](const v1::Event& e) {
+                           if (e.has_device()) {
+                               std::lock_guard lock(m);
+                               events.push_back(e.device());
+                           }
+                       }});
+    rt->start();
+    // 20 samples take 0.2 s; lost 0.5 s after the last one.
+    for (int i = 0; i < 300; ++i) {
+        std::this_thread::sleep_for(10ms);
+        std::lock_guard lock(m);
+        if (events.size() >= 3)
+            break;
+    }
+    std::this_thread::sleep_for(100ms);
+    rt->stop();
+    std::lock_guard lock(m);
+    std::vector<std::pair<v1::DeviceRole, bool>> seen;
+    for (const auto& e : events)
+        seen.emplace_back(e.role(), e.connected());
+    // Glove: connected, then lost; tracker: connected and never lost.
+    ASSERT_EQ(std::count(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_GLOVE, true}), 1);
+    ASSERT_EQ(std::count(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_GLOVE, false}), 1);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_TRACKER, true}), 1);
+    EXPECT_EQ(std::count(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_TRACKER, false}), 0);
+    const auto connected =
+        std::find(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_GLOVE, true});
+    const auto lost = std::find(seen.begin(), seen.end(), std::pair{v1::DEVICE_ROLE_GLOVE, false});
+    EXPECT_LT(connected, lost);
+    for (const auto& e : events)
+        if (e.role() == v1::DEVICE_ROLE_GLOVE && !e.connected()) {
+            EXPECT_EQ(e.spec(), "fading");
+            EXPECT_NE(e.message().find("500 ms"), std::string::npos) << e.message();
+        }
 }
