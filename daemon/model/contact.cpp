@@ -24,36 +24,12 @@ ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double 
     return profile;
 }
 
-namespace {
-
-// The deepest object a FREE sensor collides with, or -1. Bounding spheres cull cheaply,
-// which matters with a hundred objects in the scene.
-int deepestColliding(const Vec3& p, double radius, std::span<const Object> objects) {
-    int best = -1;
-    double best_distance = radius;
-    for (std::size_t i = 0; i < objects.size(); ++i) {
-        const Object& object = objects[i];
-        const double reach = boundingRadius(object.shape) + radius;
-        const Vec3 offset = p - object.world_from_object.position;
-        if (glm::dot(offset, offset) >= reach * reach) {
-            continue;
-        }
-        const double distance = signedDistance(object, p);
-        if (distance < best_distance) {
-            best_distance = distance;
-            best = static_cast<int>(i);
-        }
-    }
-    return best;
-}
-
-} // namespace
-
 SensorDecision decideSensor(const SensorMemory& memory, const Vec3& p, double radius,
                             std::span<const Object> objects, const Params& params) {
     SensorDecision decision;
     if (memory.state == SensorState::Free) {
-        const int hit = deepestColliding(p, radius, objects);
+        double distance = 0.0;
+        const int hit = deepestPenetrated(objects, p, radius, distance);
         if (hit < 0) {
             decision.transition = Transition::A;
             return decision;

@@ -13,28 +13,6 @@ using Frames = std::array<Pose, kSegmentsPerFinger + 1>;
 constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
 constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
 
-// Deepest object a sphere at `centre` penetrates (phi < radius), -1 when none.
-int deepestObject(std::span<const Object> objects, const Vec3& centre, double radius,
-                  double& phi_out) {
-    int best = -1;
-    double best_phi = radius;
-    for (std::size_t o = 0; o < objects.size(); ++o) {
-        const Object& obj = objects[o];
-        const double reach = boundingRadius(obj.shape) + radius;
-        const Vec3 d = centre - obj.world_from_object.position;
-        if (glm::dot(d, d) > reach * reach) {
-            continue;
-        }
-        const double phi = signedDistance(obj, centre);
-        if (phi < best_phi) {
-            best_phi = phi;
-            best = static_cast<int>(o);
-        }
-    }
-    phi_out = best_phi;
-    return best;
-}
-
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
 // moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
 // one rotation and one distance query instead of the finger's whole chain.
@@ -209,7 +187,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
     int object = attached ? target.object : -1;
     double phi = 0.0;
     if (object < 0) {
-        object = deepestObject(objects, centre, r, phi);
+        object = deepestPenetrated(objects, centre, r, phi);
         if (object < 0) {
             return; // a FREE sensor touching nothing
         }
@@ -320,7 +298,7 @@ void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
 
 double penetration(std::span<const Object> objects, const Vec3& centre, double radius) {
     double phi = 0.0;
-    const int o = deepestObject(objects, centre, radius, phi);
+    const int o = deepestPenetrated(objects, centre, radius, phi);
     return o < 0 ? 0.0 : std::max(0.0, radius - phi);
 }
 

@@ -169,4 +169,24 @@ double rayExit(const Object& object, const Vec3& origin, const Vec3& dir, double
     return hi;
 }
 
+int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, double radius,
+                      double& distance) {
+    int best = -1;
+    distance = radius;
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        const Object& object = objects[i];
+        const double reach = boundingRadius(object.shape) + radius;
+        const Vec3 offset = centre - object.world_from_object.position;
+        if (glm::dot(offset, offset) >= reach * reach) {
+            continue;
+        }
+        const double d = signedDistance(object, centre);
+        if (d < distance) {
+            distance = d;
+            best = static_cast<int>(i);
+        }
+    }
+    return best;
+}
+
 } // namespace handd::model

@@ -1,6 +1,8 @@
 // Convex primitives (sphere, cylinder, box): exact distance, closest point, normal, ray exit.
 #pragma once
 
+#include <span>
+
 #include "daemon/model/types.hpp"
 
 namespace handd::model {
@@ -38,6 +40,12 @@ struct Object {
 
 SurfaceQuery query(const Object& object, const Vec3& world_point);
 double signedDistance(const Object& object, const Vec3& world_point);
+
+// The object a sphere at `centre` with `radius` penetrates deepest (signed distance below
+// radius, the smallest wins), or -1; `distance` gets that signed distance (radius if none).
+// Bounding spheres cull first, which matters with a hundred objects.
+int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, double radius,
+                      double& distance);
 
 // Smallest t >= 0 with signedDistance(origin + t*dir) >= clearance (dir a unit vector).
 // Exact up to 1e-9 m: the inflated convex set is convex, so the ray leaves it once.
