@@ -45,32 +45,50 @@ std::vector<std::string> frames(const std::string& path) {
     return out;
 }
 
+// Records a live run (`live_args` + --record-input) with its frames, replays the recording
+// with its frames, and returns both frame lists. `name` keeps each test's files apart.
+struct RecordedRun {
+    std::vector<std::string> recorded, replayed;
+};
+
+RecordedRun recordAndReplay(const std::string& name, const std::string& live_args) {
+    const std::string dir = ::testing::TempDir();
+    const std::string rec = dir + name + ".rec";
+    const std::string a = dir + name + "_a.frames", b = dir + name + "_b.frames";
+    RecordedRun run;
+    const int live = runHandd(live_args + " --record-input " + rec + " --record-frames " + a +
+                                  " --listen unix:" + dir + name + "_a.sock",
+                              dir + name + "_a.log");
+    EXPECT_EQ(live, 0) << slurp(dir + name + "_a.log");
+    const int replay = runHandd("--glove replay:" + rec + " --tracker replay:" + rec +
+                                    " --duration 60 --record-frames " + b +
+                                    " --listen unix:" + dir + name + "_b.sock",
+                                dir + name + "_b.log");
+    EXPECT_EQ(replay, 0) << slurp(dir + name + "_b.log");
+    if (live == 0 && replay == 0) {
+        run.recorded = frames(a);
+        run.replayed = frames(b);
+    }
+    return run;
+}
+
+std::size_t differing(const RecordedRun& run) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < run.recorded.size() && i < run.replayed.size(); ++i)
+        n += run.recorded[i] != run.replayed[i];
+    return n;
+}
+
 } // namespace
 
 TEST(Replay, ReproducesTheRecordedFramesBitForBit) {
-    const std::string dir = ::testing::TempDir();
-    const std::string rec = dir + "replay_input.rec";
-    const std::string a = dir + "replay_a.frames", b = dir + "replay_b.frames";
-    ASSERT_EQ(runHandd("--glove sim:demo --tracker sim:demo --duration 1.2 --record-input " + rec +
-                           " --record-frames " + a + " --listen unix:" + dir + "replay_a.sock",
-                       dir + "replay_a.log"),
-              0)
-        << slurp(dir + "replay_a.log");
-    ASSERT_EQ(runHandd("--glove replay:" + rec + " --tracker replay:" + rec + " --duration 60" +
-                           " --record-frames " + b + " --listen unix:" + dir + "replay_b.sock",
-                       dir + "replay_b.log"),
-              0)
-        << slurp(dir + "replay_b.log");
-
-    const auto recorded = frames(a);
-    const auto replayed = frames(b);
+    const RecordedRun run =
+        recordAndReplay("replay_demo", "--glove sim:demo --tracker sim:demo --duration 1.2");
+    const auto& recorded = run.recorded;
     // About a second at 1 kHz; a loaded machine may tick less, never none.
     ASSERT_GT(recorded.size(), 200u);
-    ASSERT_EQ(recorded.size(), replayed.size());
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < recorded.size(); ++i)
-        differing += recorded[i] != replayed[i];
-    EXPECT_EQ(differing, 0u);
+    ASSERT_EQ(recorded.size(), run.replayed.size());
+    EXPECT_EQ(differing(run), 0u);
 
     // The run was not trivially constant: the measured hand moved during it.
     handd::v1::Frame first, last;
@@ -99,28 +117,13 @@ TEST(Replay, CarriesItsOwnHandAndCalibration) {
     std::ofstream(hand) << "[finger.index]\nsegments = [0.050, 0.028, 0.022]\n"
                            "[finger.thumb]\nsegments = [0.047, 0.034, 0.029]\n";
     std::ofstream(cal) << "layout = \"cyberglove22\"\ndip_from_pip = 0.5\n";
-    const std::string rec = dir + "replay_custom.rec";
-    const std::string a = dir + "replay_custom_a.frames", b = dir + "replay_custom_b.frames";
-    ASSERT_EQ(runHandd("--glove sim:roll-sphere --tracker sim:roll-sphere --duration 1.0"
-                       " --hand " +
-                           hand + " --calibration " + cal + " --record-input " + rec +
-                           " --record-frames " + a + " --listen unix:" + dir + "replay_d.sock",
-                       dir + "replay_d.log"),
-              0)
-        << slurp(dir + "replay_d.log");
-    ASSERT_EQ(runHandd("--glove replay:" + rec + " --tracker replay:" + rec + " --duration 60" +
-                           " --record-frames " + b + " --listen unix:" + dir + "replay_e.sock",
-                       dir + "replay_e.log"),
-              0)
-        << slurp(dir + "replay_e.log");
-    const auto recorded = frames(a);
-    const auto replayed = frames(b);
-    ASSERT_GT(recorded.size(), 100u);
-    ASSERT_EQ(recorded.size(), replayed.size());
-    std::size_t differing = 0;
-    for (std::size_t i = 0; i < recorded.size(); ++i)
-        differing += recorded[i] != replayed[i];
-    EXPECT_EQ(differing, 0u);
+    const RecordedRun run =
+        recordAndReplay("replay_custom", "--glove sim:roll-sphere --tracker sim:roll-sphere "
+                                         "--duration 1.0 --hand " +
+                                             hand + " --calibration " + cal);
+    ASSERT_GT(run.recorded.size(), 100u);
+    ASSERT_EQ(run.recorded.size(), run.replayed.size());
+    EXPECT_EQ(differing(run), 0u);
 }
 
 // A looping scenario starts over with its own scene: the box the first press pushed away
