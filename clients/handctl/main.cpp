@@ -8,6 +8,7 @@
 #include "clients/lib/client.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/runtime/scene_file.hpp"
+#include "daemon/server/endpoint.hpp"
 
 namespace {
 
@@ -47,7 +48,8 @@ int main(int argc, char** argv) {
     std::string connect, token;
     bool as_json = false;
     app.add_option("--connect", connect,
-                   "endpoint: tcp://HOST:PORT or unix:PATH (default tcp://127.0.0.1:7464)");
+                   "endpoint: tcp://HOST:PORT or unix:PATH (default: the daemon's Unix socket, "
+                   "or tcp://127.0.0.1:7464 with --token)");
     app.add_option("--token", token, "auth token (needed over TCP)");
     app.add_flag("--json", as_json, "print the reply as canonical JSON");
     auto* status = app.add_subcommand("status", "devices, rates, jitter, clients, drops");
@@ -85,6 +87,10 @@ int main(int argc, char** argv) {
         options.client_name = "handctl";
         options.subscription.set_no_frames(true);
         client::Client c;
+        // Control is authorised for same-user Unix-socket peers without a token, so that is
+        // where handctl goes unless it has a token for TCP.
+        if (connect.empty() && token.empty())
+            connect = "unix:" + server::defaultUnixSocketPath();
         c.connect(connect, options);
         const auto reply = c.control(control);
         if (as_json)

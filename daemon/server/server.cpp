@@ -30,6 +30,14 @@ constexpr std::size_t kMaxPendingFrames = 1024; // loop-to-io hand-off bound
 // A Unix socket path left by a dead daemon is removed; one a live daemon answers on is not.
 void claimUnixPath(const std::string& path) {
     std::error_code ec;
+    // Like systemd's RuntimeDirectory=: the socket's folder is made when missing.
+    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
+    if (!parent.empty() && !std::filesystem::exists(parent, ec)) {
+        std::filesystem::create_directories(parent, ec);
+        if (ec)
+            throw std::runtime_error("listen unix:" + path + ": cannot create " + parent.string() +
+                                     ": " + ec.message());
+    }
     if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec)))
         return;
     if (!std::filesystem::is_socket(std::filesystem::symlink_status(path, ec)))
