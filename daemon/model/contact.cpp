@@ -25,11 +25,12 @@ ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double 
 }
 
 SensorDecision decideSensor(const SensorMemory& memory, const Vec3& p, double radius,
-                            std::span<const Object> objects, const Params& params) {
+                            std::span<const Object> objects, const Params& params,
+                            std::span<const double> bounds) {
     SensorDecision decision;
     if (memory.state == SensorState::Free) {
         double distance = 0.0;
-        const int hit = deepestPenetrated(objects, p, radius, distance);
+        const int hit = deepestPenetrated(objects, p, radius, distance, bounds);
         if (hit < 0) {
             decision.transition = Transition::A;
             return decision;

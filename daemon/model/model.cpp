@@ -11,6 +11,7 @@ State makeState(const Model& model, std::vector<Object> objects) {
     State state;
     state.grasp.resize(objects.size());
     state.scratch.resize(objects.size());
+    state.bounds.resize(objects.size());
     state.objects = std::move(objects);
     return state;
 }
@@ -91,8 +92,10 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
 
     for (std::size_t i = 0; i < state.objects.size(); ++i) {
         const Pose& pose = state.objects[i].world_from_object;
-        state.scratch[i] = ObjectScratch{pose, pose, MotionSum{}, false};
+        state.scratch[i] = ObjectScratch{pose, pose, MotionSum{}, false, 0};
+        state.bounds[i] = boundingRadius(state.objects[i].shape);
     }
+    const std::span<const double> bounds(state.bounds);
     if (state.has_prev && params.mode != Mode::Contact) {
         carryGraspedObjects(state, world_from_wrist);
         for (std::size_t i = 0; i < state.objects.size(); ++i) {
@@ -105,7 +108,8 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
     for (int s = 0; s < sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
         const Vec3& p = result.measured_pose.sensor_centre[i];
-        decisions[i] = decideSensor(state.sensors[i], p, hand.sensors[i].radius, objects, params);
+        decisions[i] =
+            decideSensor(state.sensors[i], p, hand.sensors[i].radius, objects, params, bounds);
         if (decisions[i].emits && params.mode != Mode::Grasp) {
             const std::size_t o = static_cast<std::size_t>(decisions[i].object);
             state.scratch[o].sum.add(state.objects[o].world_from_object.position,
@@ -179,28 +183,27 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
     Vec3 hand_centre;
     double hand_radius = 0.0;
     handSphere(hand, result.measured_pose, hand_centre, hand_radius);
+    // Which fingers hold each object, from one pass over the finger sensors.
+    for (int f = 0; f < kFingers; ++f) {
+        for (int k = 0; k < kSensorsPerFinger; ++k) {
+            const SensorMemory& m =
+                state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))];
+            if (m.state != SensorState::Free) {
+                state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
+                    static_cast<std::uint8_t>(1u << f);
+            }
+        }
+    }
     for (std::size_t o = 0; o < state.objects.size(); ++o) {
         const Object& object = state.objects[o];
-        const double reach = hand_radius + boundingRadius(object.shape);
+        const double reach = hand_radius + state.bounds[o];
         const Vec3 gap = hand_centre - object.world_from_object.position;
         GraspEvidence evidence;
         evidence.spheres_meet = glm::dot(gap, gap) < reach * reach;
-        bool thumb = false;
-        int others = 0;
-        for (int f = 0; f < kFingers; ++f) {
-            bool touching = false;
-            for (int k = 0; k < kSensorsPerFinger; ++k) {
-                const SensorMemory& m =
-                    state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))];
-                touching =
-                    touching || (m.state != SensorState::Free && m.object == static_cast<int>(o));
-            }
-            if (touching) {
-                thumb = thumb || f == kThumb;
-                others += f == kThumb ? 0 : 1;
-            }
-        }
-        evidence.thumb_and_finger = thumb && others > 0;
+        const std::uint8_t fingers = state.scratch[o].touching_fingers;
+        const bool thumb = (fingers & (1u << kThumb)) != 0;
+        const bool others = (fingers & ~(1u << kThumb)) != 0;
+        evidence.thumb_and_finger = thumb && others;
         updateGrasp(state.grasp[o], evidence, input.time_s, params);
     }
 
@@ -209,7 +212,7 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
     correctPosture(
         hand, world_from_wrist, result.measured_angles, objects,
         std::span<const PostureTarget>(targets.data(), static_cast<std::size_t>(sensor_count)),
-        params.tangency_tolerance, result.corrected_angles, outcome);
+        params.tangency_tolerance, result.corrected_angles, outcome, bounds);
     forwardKinematics(hand, world_from_wrist, result.corrected_angles, result.corrected_pose);
 
     for (int s = 0; s < sensor_count; ++s) {
@@ -221,7 +224,7 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
         out.displayed_centre = result.corrected_pose.sensor_centre[i];
         out.residual_penetration =
-            penetration(objects, out.displayed_centre, hand.sensors[i].radius);
+            penetration(objects, out.displayed_centre, hand.sensors[i].radius, bounds);
     }
 
     for (std::size_t o = 0; o < state.objects.size(); ++o) {

@@ -28,10 +28,11 @@ struct GraspMemory {
 
 // Per-object working space of one tick, kept in State so the step never allocates.
 struct ObjectScratch {
-    Pose start;          // pose at the start of the tick
-    Pose before_fingers; // after a grasp carried it, before the fingers moved it
-    MotionSum sum;       // displacements of this tick
-    bool moved = false;  // by the fingers
+    Pose start;                        // pose at the start of the tick
+    Pose before_fingers;               // after a grasp carried it, before the fingers moved it
+    MotionSum sum;                     // displacements of this tick
+    bool moved = false;                // by the fingers
+    std::uint8_t touching_fingers = 0; // bit f: a sensor of finger f holds it, after the tick
 };
 
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
@@ -39,6 +40,7 @@ struct State {
     std::vector<Object> objects;
     std::vector<GraspMemory> grasp;
     std::vector<ObjectScratch> scratch;
+    std::vector<double> bounds; // boundingRadius() of each object, refreshed every tick
     std::array<SensorMemory, kMaxSensors> sensors{};
     Pose prev_world_from_wrist;
     bool has_prev = false;

@@ -10,6 +10,12 @@ namespace {
 
 using Frames = std::array<Pose, kSegmentsPerFinger + 1>;
 
+// The objects and, when the caller has them, their bounding radii (for cheap culls).
+struct SceneView {
+    std::span<const Object> objects;
+    std::span<const double> bounds;
+};
+
 constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
 constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
 
@@ -125,12 +131,13 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
 }
 
 // Largest penetration of the finger's sensors [first, last) into any object.
-double proximalPenetration(std::span<const Object> objects, const HandGeometry& hand,
-                           const Frames& frames, int finger, int first, int last) {
+double proximalPenetration(const SceneView& scene, const HandGeometry& hand, const Frames& frames,
+                           int finger, int first, int last) {
     double worst = 0.0;
     for (int k = first; k < last; ++k) {
         const double r = hand.sensors[fingerSensorIndex(finger, k)].radius;
-        worst = std::max(worst, penetration(objects, frames[k + 1].position, r));
+        worst =
+            std::max(worst, penetration(scene.objects, frames[k + 1].position, r, scene.bounds));
     }
     return worst;
 }
@@ -138,9 +145,9 @@ double proximalPenetration(std::span<const Object> objects, const HandGeometry& 
 // Lateral opening (Fig. 10): realise the desired correction's component along the direction
 // the abduction joint moves the sensor. Kept only when it reduces this sensor's penetration
 // without pushing any proximal sensor of the finger deeper (abduction moves them all).
-void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist,
-                   std::span<const Object> objects, const Object& object, const Vec3& desired,
-                   int finger, int k, double radius, JointAngles& angles, Frames& frames) {
+void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+                   const Object& object, const Vec3& desired, int finger, int k, double radius,
+                   JointAngles& angles, Frames& frames) {
     const FingerGeometry& g = hand.fingers[finger];
     const Pose world_from_base = world_from_wrist * g.wrist_from_base;
     const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
@@ -162,12 +169,12 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist,
         return;
     }
     const double before_self = radius - signedDistance(object, centre);
-    const double before_prox = proximalPenetration(objects, hand, frames, finger, 0, k);
+    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k);
     angles[joint] = new_angle;
     Frames trial;
     fingerKinematics(hand, world_from_wrist, angles, finger, trial);
     const double after_self = radius - signedDistance(object, trial[k + 1].position);
-    const double after_prox = proximalPenetration(objects, hand, trial, finger, 0, k);
+    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k);
     if (after_self < before_self && after_prox <= before_prox) {
         frames = trial;
     } else {
@@ -176,25 +183,25 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist,
 }
 
 // Corrects one sensor of one finger (one iteration of the paper's inner loop).
-void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
-                   std::span<const Object> objects, const PostureTarget& target, int finger, int k,
-                   double tolerance, JointAngles& angles, Frames& frames, PostureOutcome& outcome) {
+void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+                   const PostureTarget& target, int finger, int k, double tolerance,
+                   JointAngles& angles, Frames& frames, PostureOutcome& outcome) {
     const int sensor = fingerSensorIndex(finger, k);
     const double r = hand.sensors[sensor].radius;
     const Vec3 centre = frames[k + 1].position;
     const bool attached = target.state != SensorState::Free && target.object >= 0 &&
-                          target.object < static_cast<int>(objects.size());
+                          target.object < static_cast<int>(scene.objects.size());
     int object = attached ? target.object : -1;
     double phi = 0.0;
     if (object < 0) {
-        object = deepestPenetrated(objects, centre, r, phi);
+        object = deepestPenetrated(scene.objects, centre, r, phi, scene.bounds);
         if (object < 0) {
             return; // a FREE sensor touching nothing
         }
     } else {
-        phi = signedDistance(objects[object], centre);
+        phi = signedDistance(scene.objects[object], centre);
     }
-    const Object& obj = objects[object];
+    const Object& obj = scene.objects[object];
     const int joint = jointIndex(finger, kFlex0 + k);
     const JointLimit& lim = hand.fingers[finger].limits[kFlex0 + k];
     bool found = false;
@@ -207,7 +214,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
                 const SurfaceQuery q = query(obj, centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, objects, obj, desired, finger, k, r, angles,
+            openLaterally(hand, world_from_wrist, scene, obj, desired, finger, k, r, angles,
                           frames);
             phi = signedDistance(obj, frames[k + 1].position);
         }
@@ -235,7 +242,9 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist,
 void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
                     const JointAngles& measured, std::span<const Object> objects,
                     std::span<const PostureTarget> targets, double tolerance,
-                    JointAngles& corrected, PostureOutcome& outcome) {
+                    JointAngles& corrected, PostureOutcome& outcome,
+                    std::span<const double> bounds) {
+    const SceneView scene{objects, bounds};
     corrected = measured;
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
@@ -254,7 +263,7 @@ void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
         Frames frames;
         fingerKinematics(hand, world_from_wrist, corrected, f, frames);
         const double measured_worst =
-            proximalPenetration(objects, hand, frames, f, 0, kSensorsPerFinger);
+            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger);
         // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
         std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage{};
         const auto save = [&](int m) {
@@ -269,7 +278,7 @@ void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
             const PostureTarget free_target{};
             const PostureTarget& target =
                 s < static_cast<int>(targets.size()) ? targets[s] : free_target;
-            correctSensor(hand, world_from_wrist, objects, target, f, k, tol, corrected, frames,
+            correctSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, frames,
                           outcome);
             save(stages++);
         }
@@ -281,12 +290,12 @@ void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
                 corrected[jointIndex(f, j)] = stage[m][j];
             }
             fingerKinematics(hand, world_from_wrist, corrected, f, frames);
-            if (m == 0 || proximalPenetration(objects, hand, frames, f, 0, kSensorsPerFinger) <=
+            if (m == 0 || proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger) <=
                               measured_worst) {
                 for (int k = first + m; k < kSensorsPerFinger; ++k) {
                     const int s = fingerSensorIndex(f, k);
-                    if (penetration(objects, frames[k + 1].position, hand.sensors[s].radius) >
-                        0.0) {
+                    if (penetration(objects, frames[k + 1].position, hand.sensors[s].radius,
+                                    bounds) > 0.0) {
                         outcome.limit_reached[s] = true;
                     }
                 }
@@ -296,9 +305,10 @@ void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
     }
 }
 
-double penetration(std::span<const Object> objects, const Vec3& centre, double radius) {
+double penetration(std::span<const Object> objects, const Vec3& centre, double radius,
+                   std::span<const double> bounds) {
     double phi = 0.0;
-    const int o = deepestPenetrated(objects, centre, radius, phi);
+    const int o = deepestPenetrated(objects, centre, radius, phi, bounds);
     return o < 0 ? 0.0 : std::max(0.0, radius - phi);
 }
 

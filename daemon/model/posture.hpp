@@ -24,9 +24,12 @@ struct PostureOutcome {
 void correctPosture(const HandGeometry& hand, const Pose& world_from_wrist,
                     const JointAngles& measured, std::span<const Object> objects,
                     std::span<const PostureTarget> targets, double tolerance,
-                    JointAngles& corrected, PostureOutcome& outcome);
+                    JointAngles& corrected, PostureOutcome& outcome,
+                    std::span<const double> bounds = {});
 
 // Penetration depth of a sphere at `centre` with `radius` into the deepest object, >= 0.
-double penetration(std::span<const Object> objects, const Vec3& centre, double radius);
+// `bounds`, when given, holds each object's boundingRadius() (see deepestPenetrated).
+double penetration(std::span<const Object> objects, const Vec3& centre, double radius,
+                   std::span<const double> bounds = {});
 
 } // namespace handd::model

@@ -170,12 +170,12 @@ double rayExit(const Object& object, const Vec3& origin, const Vec3& dir, double
 }
 
 int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, double radius,
-                      double& distance) {
+                      double& distance, std::span<const double> bounds) {
     int best = -1;
     distance = radius;
     for (std::size_t i = 0; i < objects.size(); ++i) {
         const Object& object = objects[i];
-        const double reach = boundingRadius(object.shape) + radius;
+        const double reach = (bounds.empty() ? boundingRadius(object.shape) : bounds[i]) + radius;
         const Vec3 offset = centre - object.world_from_object.position;
         if (glm::dot(offset, offset) >= reach * reach) {
             continue;

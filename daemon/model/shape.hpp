@@ -43,9 +43,10 @@ double signedDistance(const Object& object, const Vec3& world_point);
 
 // The object a sphere at `centre` with `radius` penetrates deepest (signed distance below
 // radius, the smallest wins), or -1; `distance` gets that signed distance (radius if none).
-// Bounding spheres cull first, which matters with a hundred objects.
+// Bounding spheres cull first, which matters with a hundred objects; `bounds`, when given,
+// holds boundingRadius() of each object so the cull needs no square root.
 int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, double radius,
-                      double& distance);
+                      double& distance, std::span<const double> bounds = {});
 
 // Smallest t >= 0 with signedDistance(origin + t*dir) >= clearance (dir a unit vector).
 // Exact up to 1e-9 m: the inflated convex set is convex, so the ray leaves it once.
