@@ -84,8 +84,7 @@ void objects100(benchmark::State& bs) {
     std::vector<Object> objects;
     for (int i = 0; i < 10; ++i) {
         for (int j = 0; j < 10; ++j) {
-            Object o = box(10 * i + j, Vec3(-0.1 + 0.025 * i, 0.0 + 0.025 * j, 0.012),
-                           Vec3(0.006));
+            Object o = box(10 * i + j, Vec3(-0.1 + 0.025 * i, 0.0 + 0.025 * j, 0.012), Vec3(0.006));
             o.shape.kind = static_cast<ShapeKind>((i + j) % 3);
             o.shape.radius = 0.006;
             o.shape.half_height = 0.006;
