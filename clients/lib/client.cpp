@@ -1,6 +1,8 @@
 // A blocking handd client over TCP or a Unix socket.
 #include "clients/lib/client.hpp"
 
+#include <functional>
+
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
@@ -197,23 +199,44 @@ void Client::sendRaw(std::string_view bytes) {
     impl_->send(bytes);
 }
 
+namespace {
+
+// Reads until `wanted` accepts a message or the timeout passes (then throws `what`; a
+// Goodbye received meanwhile is named instead). Frames and events read meanwhile are
+// dropped: a caller waiting for a reply is not consuming the stream.
+template <typename Wanted>
+v1::ServerMessage awaitReply(Client& client, std::chrono::milliseconds timeout, Wanted wanted,
+                             const std::function<std::string()>& what) {
+    const auto deadline = Clock::now() + timeout;
+    v1::ServerMessage reply;
+    for (;;) {
+        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
+        if (left.count() <= 0 || !client.next(reply, left))
+            throw std::runtime_error(what());
+        if (wanted(reply))
+            return reply;
+    }
+}
+
+} // namespace
+
 v1::ControlReply Client::control(v1::Control control, std::chrono::milliseconds timeout) {
     if (control.request_id() == 0)
         control.set_request_id(impl_->next_request++);
     v1::ClientMessage m;
     *m.mutable_control() = control;
     send(m);
-    const auto deadline = Clock::now() + timeout;
-    v1::ServerMessage reply;
-    for (;;) {
-        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-        if (left.count() <= 0 || !next(reply, left))
-            throw std::runtime_error(impl_->goodbye
-                                         ? "server said goodbye: " + impl_->goodbye->message()
-                                         : "no ControlReply within the timeout");
-        if (reply.has_control_reply() && reply.control_reply().request_id() == control.request_id())
-            return reply.control_reply();
-    }
+    const auto id = control.request_id();
+    return awaitReply(
+               *this, timeout,
+               [id](const v1::ServerMessage& r) {
+                   return r.has_control_reply() && r.control_reply().request_id() == id;
+               },
+               [this] {
+                   return impl_->goodbye ? "server said goodbye: " + impl_->goodbye->message()
+                                         : std::string("no ControlReply within the timeout");
+               })
+        .control_reply();
 }
 
 v1::Pong Client::ping(std::chrono::milliseconds timeout) {
@@ -221,15 +244,13 @@ v1::Pong Client::ping(std::chrono::milliseconds timeout) {
     v1::ClientMessage m;
     m.mutable_ping()->set_client_time_ns(sent);
     send(m);
-    const auto deadline = Clock::now() + timeout;
-    v1::ServerMessage reply;
-    for (;;) {
-        auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-        if (left.count() <= 0 || !next(reply, left))
-            throw std::runtime_error("no Pong within the timeout");
-        if (reply.has_pong() && reply.pong().client_time_ns() == sent)
-            return reply.pong();
-    }
+    return awaitReply(
+               *this, timeout,
+               [sent](const v1::ServerMessage& r) {
+                   return r.has_pong() && r.pong().client_time_ns() == sent;
+               },
+               [] { return std::string("no Pong within the timeout"); })
+        .pong();
 }
 
 } // namespace handd::client
