@@ -381,10 +381,12 @@ void Runtime::updatePresence(v1::DeviceRole role, std::uint64_t seq, std::int64_
         return;
     present = fresh;
     const std::string spec = deviceSpec(role);
+    const char* role_name = role == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker";
     if (fresh)
-        log::runtime()->info("{}: connected, samples arriving", spec);
+        log::runtime()->info("{} {}: connected, samples arriving", role_name, spec);
     else
-        log::runtime()->warn("{}: lost, no sample for {} ms", spec, kDeviceLostNs / 1'000'000);
+        log::runtime()->warn("{} {}: lost, no sample for {} ms", role_name, spec,
+                             kDeviceLostNs / 1'000'000);
     if (!publishers_.event)
         return;
     v1::Event event;
