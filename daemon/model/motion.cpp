@@ -35,11 +35,10 @@ void MotionSum::add(const Vec3& centre, const Vec3& application_point, const Vec
     }
     v += d;
     omega += glm::cross(arm, d) * weight;
-    any = true;
 }
 
 bool applyMotion(const MotionSum& sum, const Params& params, Pose& world_from_object) {
-    if (!sum.any || (sum.v == Vec3(0.0) && sum.omega == Vec3(0.0))) {
+    if (sum.v == Vec3(0.0) && sum.omega == Vec3(0.0)) {
         return false;
     }
     world_from_object.position += params.kt * sum.v;

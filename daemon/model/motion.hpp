@@ -16,7 +16,6 @@ Vec3 vectorFromRotation(const Quat& q);
 struct MotionSum {
     Vec3 v{0.0};
     Vec3 omega{0.0};
-    bool any = false;
 
     void add(const Vec3& centre, const Vec3& application_point, const Vec3& d,
              const Params& params);
