@@ -11,7 +11,6 @@ option(HANDD_WERROR "Treat warnings as errors" OFF)
 option(HANDD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HANDD_TESTS "Build the test suite" ON)
 option(HANDD_BENCH "Build the benchmarks" ON)
-option(HANDD_IO_URING "Asio's io_uring backend instead of epoll for every socket (liburing)" OFF)
 
 add_compile_options(-Wall -Wextra)
 if(HANDD_WERROR)
@@ -20,16 +19,6 @@ endif()
 if(HANDD_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     add_link_options(-fsanitize=address,undefined)
-endif()
-
-# io_uring halves the daemon's CPU at 64 clients (docs/performance-load.md), but a kernel
-# or seccomp policy that refuses io_uring then stops the daemon at start: opt-in. It is
-# global: every translation unit must see Asio with the same backend.
-if(HANDD_IO_URING)
-    find_package(PkgConfig REQUIRED)
-    pkg_check_modules(URING REQUIRED IMPORTED_TARGET liburing)
-    add_compile_definitions(ASIO_HAS_IO_URING ASIO_DISABLE_EPOLL)
-    link_libraries(PkgConfig::URING)
 endif()
 
 find_package(glm REQUIRED)

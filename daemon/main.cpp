@@ -168,6 +168,7 @@ int run(const runtime::Options& options) {
         options.io_threads > 0
             ? static_cast<int>(options.io_threads)
             : static_cast<int>(std::clamp(std::thread::hardware_concurrency() / 2, 1u, 4u));
+    server_config.io_uring = options.io_uring;
     if (!options.auth_token_file.empty())
         server_config.auth_token = readToken(options.auth_token_file);
     server::Server server(server_config, *rt);

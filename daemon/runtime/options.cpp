@@ -113,9 +113,11 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
             o.max_clients = bounded(1, 100'000);
         } else if (k == "io_threads") {
             o.io_threads = bounded(0, 64);
+        } else if (k == "io_uring") {
+            o.io_uring = tomlread::boolean(node, at);
         } else {
             tomlread::fail(at, "no such key (known: auth_token_file, write_timeout_ms, "
-                               "every_frame_queue, max_clients, io_threads)");
+                               "every_frame_queue, max_clients, io_threads, io_uring)");
         }
     }
 }

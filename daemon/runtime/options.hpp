@@ -32,7 +32,8 @@ struct Options {
     std::int64_t write_timeout_ms = 2000;
     std::int64_t every_frame_queue = 4096;
     std::int64_t max_clients = 1024;
-    std::int64_t io_threads = 0; // 0: as many as cores, at most 4
+    std::int64_t io_threads = 0; // 0: half the cores, 1..4
+    bool io_uring = true;        // frame writes batched through io_uring when the kernel allows
     std::string record_frames;   // test aid, hidden flag
     bool status = false;
     double duration_s = 0.0;      // 0: until a signal

@@ -45,6 +45,12 @@ std::int64_t integer(const toml::node& node, const Where& where) {
     fail(where, "an integer");
 }
 
+bool boolean(const toml::node& node, const Where& where) {
+    if (const auto* b = node.as_boolean())
+        return b->get();
+    fail(where, "true or false");
+}
+
 std::string string(const toml::node& node, const Where& where) {
     if (const auto* s = node.as_string())
         return s->get();

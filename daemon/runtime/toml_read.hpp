@@ -21,6 +21,7 @@ double number(const toml::node& node, const Where& where);      // integer or fl
 double positive(const toml::node& node, const Where& where);    // > 0
 double nonNegative(const toml::node& node, const Where& where); // >= 0
 std::int64_t integer(const toml::node& node, const Where& where);
+bool boolean(const toml::node& node, const Where& where);
 std::string string(const toml::node& node, const Where& where);
 template <std::size_t N> std::array<double, N> numbers(const toml::node& node, const Where& where) {
     const toml::array* array = node.as_array();

@@ -1,4 +1,7 @@
 # handd_server: Asio acceptors, sessions, framing, fan-out, control authorisation.
 find_package(spdlog REQUIRED)
-handd_module(handd_server ${CMAKE_CURRENT_SOURCE_DIR} handd_proto spdlog::spdlog Threads::Threads)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBURING REQUIRED IMPORTED_TARGET liburing)
+handd_module(handd_server ${CMAKE_CURRENT_SOURCE_DIR} handd_proto spdlog::spdlog Threads::Threads
+             PkgConfig::LIBURING)
 target_compile_definitions(handd_server PUBLIC ASIO_STANDALONE ASIO_NO_DEPRECATED)

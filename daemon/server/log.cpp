@@ -1,21 +1,20 @@
 // The server's spdlog logger.
 #include "daemon/server/log.hpp"
 
+#include <spdlog/sinks/stdout_color_sinks.h>
+
 namespace handd::server {
 
 spdlog::logger& serverLog() {
     static const std::shared_ptr<spdlog::logger> log = [] {
         if (auto existing = spdlog::get("server"))
             return existing;
-        auto made = spdlog::default_logger()->clone("server");
+        // stderr, like the runtime's loggers: stdout stays free for data.
         try {
-            spdlog::register_logger(made);
+            return spdlog::stderr_color_mt("server");
         } catch (const spdlog::spdlog_ex&) {
-            // Registered meanwhile by another thread: use that one.
-            if (auto existing = spdlog::get("server"))
-                return existing;
+            return spdlog::get("server"); // registered meanwhile by another thread
         }
-        return made;
     }();
     return *log;
 }

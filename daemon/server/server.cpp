@@ -62,7 +62,7 @@ struct Shared {
     asio::thread_pool worker{1};
     std::atomic<std::size_t> clients{0};
     std::atomic<std::uint64_t> frames_published{0}, frames_sent{0}, frames_dropped{0},
-        frames_conflated{0}, bytes_sent{0}, control_refused{0}, accepted{0};
+        frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0};
     mutable std::mutex stats_mutex;
     std::map<std::string, std::uint64_t> disconnects;
 
@@ -73,6 +73,7 @@ struct Shared {
         s.frames_sent = frames_sent;
         s.frames_dropped = frames_dropped;
         s.frames_conflated = frames_conflated;
+        s.writes_deferred = writes_deferred;
         s.bytes_sent = bytes_sent;
         s.control_refused = control_refused;
         s.accepted = accepted;
@@ -88,7 +89,8 @@ struct Shared {
 class Shard final : public SessionContext {
 public:
     explicit Shard(Shared& shared)
-        : shared_(shared) {
+        : shared_(shared)
+        , batch_(shared.config.io_uring) {
         pending_.reserve(kMaxPendingFrames);
         draining_.reserve(kMaxPendingFrames);
     }
@@ -115,6 +117,7 @@ public:
     }
     void countDropped(std::uint64_t frames) override { shared_.frames_dropped += frames; }
     void countConflated() override { ++shared_.frames_conflated; }
+    void countDeferred() override { ++shared_.writes_deferred; }
     void countControlRefused() override { ++shared_.control_refused; }
     ServerStats stats() const override { return shared_.stats(); }
 
@@ -175,6 +178,7 @@ public:
             thread_.join();
     }
 
+    const SendBatch& batch() const { return batch_; }
     asio::io_context io;
 
 private:
@@ -185,7 +189,7 @@ private:
             drain_posted_ = false;
         }
         for (const auto& f : draining_)
-            sessions_.fanOutFrame(*f);
+            sessions_.fanOutFrame(*f, &batch_);
         draining_.clear();
     }
 
@@ -193,6 +197,7 @@ private:
     asio::executor_work_guard<asio::io_context::executor_type> work_{io.get_executor()};
     std::thread thread_;
     SessionManager sessions_;
+    SendBatch batch_;
     std::mutex pending_mutex_;
     std::vector<std::shared_ptr<const v1::Frame>> pending_;
     std::vector<std::shared_ptr<const v1::Frame>> draining_;
@@ -212,6 +217,15 @@ public:
 
     // ------------------------------------------------ lifecycle
     void start() {
+        const SendBatch& batch = shards_.front()->batch();
+        if (batch.backend() == SendBatch::Backend::IoUring)
+            serverLog().info("frame writes: one io_uring submission per tick and io thread");
+        else if (shared_.config.io_uring)
+            serverLog().warn("frame writes: one sendmsg per client ({}); io_uring would cost "
+                             "less CPU",
+                             batch.fallbackReason());
+        else
+            serverLog().info("frame writes: one sendmsg per client (io_uring off in config)");
         for (const auto& ep : shared_.config.listen)
             bind(ep);
         for (auto& a : acceptors_)

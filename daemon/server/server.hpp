@@ -28,6 +28,7 @@ struct ServerStats {
     std::uint64_t frames_sent = 0;      // frame messages written, all sessions
     std::uint64_t frames_dropped = 0;   // EVERY_FRAME overflow losses, all sessions
     std::uint64_t frames_conflated = 0; // LATEST frames replaced before they were sent
+    std::uint64_t writes_deferred = 0;  // writes a full socket took in part; Asio finished them
     std::uint64_t bytes_sent = 0;
     std::uint64_t control_refused = 0;
     std::uint64_t accepted = 0;

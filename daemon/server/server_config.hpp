@@ -20,6 +20,9 @@ struct ServerConfig {
     // Set: any peer presenting it in Control.auth_token may too.
     std::string auth_token;
     int io_threads = 1; // shards of sessions, each with its own io thread
+    // A tick's frame writes go out in one io_uring submission per shard (sendmsg each when
+    // false, or when the kernel refuses io_uring).
+    bool io_uring = true;
 };
 
 } // namespace handd::server

@@ -1,7 +1,9 @@
 // One client connection: handshake, control, framing and its bounded outgoing queues.
 #include "daemon/server/session.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <system_error>
 
 #include "daemon/server/log.hpp"
 #include "daemon/server/peer_credentials.hpp"
@@ -235,7 +237,7 @@ void Session::onControl(const v1::Control& control) {
 
 // ---------------------------------------------------------------- writing
 
-void Session::deliverFrame(std::uint64_t seq, const SharedBytes& bytes) {
+void Session::deliverFrame(std::uint64_t seq, const SharedBytes& bytes, SendBatch* batch) {
     if (!wantsFrames())
         return;
     if (!sub_.every_frame) {
@@ -254,7 +256,7 @@ void Session::deliverFrame(std::uint64_t seq, const SharedBytes& bytes) {
         }
         frames_.emplace_back(seq, bytes);
     }
-    maybeWrite();
+    maybeWrite(batch);
 }
 
 void Session::deliver(SharedBytes message) {
@@ -268,11 +270,10 @@ void Session::deliver(SharedBytes message) {
     maybeWrite();
 }
 
-void Session::maybeWrite() {
+void Session::maybeWrite(SendBatch* batch) {
     if (writing_ || closed_)
         return;
     inflight_.clear();
-    buffers_.clear();
     inflight_frames_ = 0;
     while (!control_.empty() && inflight_.size() < kMaxBatch) {
         inflight_.push_back(std::move(control_.front()));
@@ -306,12 +307,53 @@ void Session::maybeWrite() {
             finishGracefully();
         return;
     }
-    std::size_t bytes = 0;
-    for (const auto& b : inflight_) {
-        buffers_.emplace_back(asio::buffer(*b));
-        bytes += b->size();
-    }
+    inflight_bytes_ = 0;
+    for (const auto& b : inflight_)
+        inflight_bytes_ += b->size();
     writing_ = true;
+    if (!batch)
+        return writeAsync(0);
+    iov_.clear();
+    for (const auto& b : inflight_)
+        iov_.push_back(iovec{const_cast<char*>(b->data()), b->size()}); // sendmsg only reads
+    batch->add(socket_.native_handle(), iov_, shared_from_this());
+}
+
+void Session::onBatchedWrite(long result, SendBatch& batch) {
+    if (closed_) {
+        writing_ = false;
+        return;
+    }
+    if (result >= 0 && static_cast<std::size_t>(result) == inflight_bytes_) {
+        wrote();
+        return maybeWrite(&batch);
+    }
+    if (result >= 0 || result == -EAGAIN || result == -EWOULDBLOCK) {
+        ctx_.countDeferred();
+        return writeAsync(result > 0 ? static_cast<std::size_t>(result) : 0);
+    }
+    writing_ = false;
+    serverLog().info("client {} ({}): write error: {}", id_, peer_,
+                     std::error_code(static_cast<int>(-result), std::system_category()).message());
+    close(closing_ ? close_reason_ : DisconnectReason::WriteError);
+}
+
+void Session::wrote() {
+    writing_ = false;
+    ctx_.countSent(inflight_frames_, inflight_bytes_);
+    inflight_.clear();
+}
+
+void Session::writeAsync(std::size_t written) {
+    buffers_.clear();
+    for (const auto& b : inflight_) {
+        if (written >= b->size()) {
+            written -= b->size();
+            continue;
+        }
+        buffers_.emplace_back(asio::buffer(*b) + written);
+        written = 0;
+    }
     const auto generation = ++write_generation_;
     write_timer_.expires_after(ctx_.config().write_timeout);
     write_timer_.async_wait([self = shared_from_this(), generation](std::error_code ec) {
@@ -322,19 +364,20 @@ void Session::maybeWrite() {
         self->close(DisconnectReason::WriteTimeout);
     });
     asio::async_write(socket_, buffers_,
-                      [self = shared_from_this(), bytes](std::error_code ec, std::size_t) {
-                          self->writing_ = false;
+                      [self = shared_from_this()](std::error_code ec, std::size_t) {
                           self->write_timer_.cancel();
-                          if (self->closed_)
+                          if (self->closed_) {
+                              self->writing_ = false;
                               return;
+                          }
                           if (ec) {
+                              self->writing_ = false;
                               serverLog().info("client {} ({}): write error: {}", self->id_,
                                                self->peer_, ec.message());
                               return self->close(self->closing_ ? self->close_reason_
                                                                 : DisconnectReason::WriteError);
                           }
-                          self->ctx_.countSent(self->inflight_frames_, bytes);
-                          self->inflight_.clear();
+                          self->wrote();
                           self->maybeWrite();
                       });
 }

@@ -10,13 +10,14 @@
 #include <asio.hpp>
 
 #include "daemon/server/framing.hpp"
+#include "daemon/server/send_batch.hpp"
 #include "daemon/server/session_context.hpp"
 #include "daemon/server/subscription.hpp"
 
 namespace handd::server {
 
 // All methods run on the io thread; nothing here locks.
-class Session : public std::enable_shared_from_this<Session> {
+class Session : public std::enable_shared_from_this<Session>, public SendBatch::Sink {
 public:
     using Socket = asio::generic::stream_protocol::socket;
 
@@ -26,8 +27,9 @@ public:
     void start();
 
     // Frames: LATEST replaces the waiting one; EVERY_FRAME queues to a bound, then drops
-    // the oldest and later tells the client how many it lost.
-    void deliverFrame(std::uint64_t seq, const SharedBytes& bytes);
+    // the oldest and later tells the client how many it lost. With a batch, the write joins
+    // the tick's batch; without, it goes through Asio at once.
+    void deliverFrame(std::uint64_t seq, const SharedBytes& bytes, SendBatch* batch = nullptr);
     // Welcome, replies, events: a separate lane, sent before frames.
     void deliver(SharedBytes message);
     // Sends Goodbye, then closes once it is written (or the write times out).
@@ -48,7 +50,11 @@ private:
     void onControl(const v1::Control& control);
     void onPing(const v1::Ping& ping);
     bool authorised(const v1::Control& control) const;
-    void maybeWrite();
+    void maybeWrite(SendBatch* batch = nullptr);
+    void onBatchedWrite(long result, SendBatch& batch) override;
+    // Hands the in-flight messages, less the `written` bytes already out, to Asio.
+    void writeAsync(std::size_t written);
+    void wrote();
     void finishGracefully();
 
     Socket socket_;
@@ -78,6 +84,8 @@ private:
     std::uint64_t write_generation_ = 0;
     std::vector<SharedBytes> inflight_;
     std::vector<asio::const_buffer> buffers_;
+    std::vector<iovec> iov_;
+    std::size_t inflight_bytes_ = 0;
     std::uint64_t inflight_frames_ = 0;
     asio::steady_timer write_timer_;
     asio::steady_timer linger_timer_;

@@ -21,6 +21,7 @@ public:
     virtual void countSent(std::uint64_t frames, std::uint64_t bytes) = 0;
     virtual void countDropped(std::uint64_t frames) = 0;
     virtual void countConflated() = 0;
+    virtual void countDeferred() = 0;
     virtual void countControlRefused() = 0;
     virtual ServerStats stats() const = 0;
 };

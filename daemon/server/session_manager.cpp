@@ -20,7 +20,7 @@ bool SessionManager::remove(const Session& session) {
     return true;
 }
 
-void SessionManager::fanOutFrame(const v1::Frame& frame) {
+void SessionManager::fanOutFrame(const v1::Frame& frame, SendBatch* batch) {
     // Contents masks have 6 bits: a table indexed by mask caches this tick's encodings.
     std::array<SharedBytes, 64> by_mask{};
     // Copy: a delivery may end a session, which removes it from sessions_.
@@ -34,8 +34,10 @@ void SessionManager::fanOutFrame(const v1::Frame& frame) {
         auto& bytes = by_mask[sub.contents & 63u];
         if (!bytes)
             bytes = encodeFrameMessage(frame, sub.contents);
-        s->deliverFrame(frame.seq(), bytes);
+        s->deliverFrame(frame.seq(), bytes, batch);
     }
+    if (batch)
+        batch->flush();
 }
 
 void SessionManager::fanOut(const SharedBytes& message) {

@@ -1,4 +1,5 @@
 // The real handd over real sockets: handshake, handlog output, fan-out, slow and hostile peers.
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -239,4 +240,32 @@ TEST_F(Daemon, ControlWithoutAuthorisationIsRefused) {
     const auto reply = local.control(status);
     EXPECT_TRUE(reply.ok()) << reply.message();
     EXPECT_GE(reply.status().server().control_refused(), 2u);
+}
+
+// The frame writes go out through io_uring by default and one sendmsg each when the config
+// says so; the daemon says which at start, and clients see the same stream either way.
+TEST(WritePath, IoUringByDefaultSendmsgByConfig) {
+    DaemonProcess batched;
+    const std::string off = ::testing::TempDir() + "handd-no-uring.toml";
+    std::ofstream(off) << "[server]\nio_uring = false\n";
+    DaemonProcess plain({"--config", off});
+    for (auto* d : {&batched, &plain}) {
+        client::Client a, b;
+        a.connect(d->tcp(), everyFrame("a"));
+        b.connect(d->unix(), everyFrame("b"));
+        const auto fa = readFrames(a, 200), fb = readFrames(b, 200);
+        ASSERT_EQ(fa.size(), 200u);
+        ASSERT_EQ(fb.size(), 200u);
+        for (std::size_t i = 1; i < fa.size(); ++i) {
+            ASSERT_EQ(fa[i].seq(), fa[i - 1].seq() + 1);
+            ASSERT_EQ(fb[i].seq(), fb[i - 1].seq() + 1);
+        }
+        EXPECT_EQ(fa.back().sensors_size(), 15);
+    }
+    EXPECT_NE(batched.log().find("frame writes: one io_uring submission per tick"),
+              std::string::npos)
+        << batched.log();
+    EXPECT_NE(plain.log().find("frame writes: one sendmsg per client (io_uring off in config)"),
+              std::string::npos)
+        << plain.log();
 }

@@ -163,6 +163,7 @@ auth_token_file = "token"
 write_timeout_ms = 500
 every_frame_queue = 100
 max_clients = 8
+io_uring = false
 )");
     const auto out = parse({"--config", config});
     ASSERT_TRUE(out.options) << out.output;
@@ -173,6 +174,8 @@ max_clients = 8
     EXPECT_EQ(out.options->write_timeout_ms, 500);
     EXPECT_EQ(out.options->every_frame_queue, 100);
     EXPECT_EQ(out.options->max_clients, 8);
+    EXPECT_FALSE(out.options->io_uring);
+    EXPECT_TRUE(parse({}).options->io_uring); // the default
     // Flags override the file.
     const auto flags = parse({"--config", config, "--hand", "h.toml", "--calibration", "c.toml"});
     ASSERT_TRUE(flags.options);
@@ -189,4 +192,9 @@ TEST(Config, ServerKeysAreBounded) {
     EXPECT_NE(out.output.find("1..1000000"), std::string::npos) << out.output;
     const auto unknown = parse({"--config", writeTemp("bad_srv.toml", "[server]\nport = 1\n")});
     EXPECT_NE(unknown.output.find("server.port"), std::string::npos) << unknown.output;
+    const auto not_bool =
+        parse({"--config", writeTemp("bad_uring.toml", "[server]\nio_uring = 1\n")});
+    EXPECT_EQ(not_bool.exit_code, 2);
+    EXPECT_NE(not_bool.output.find("server.io_uring: expected true or false"), std::string::npos)
+        << not_bool.output;
 }

@@ -36,8 +36,14 @@ public:
     std::atomic<int> controls{0};
 };
 
-// Every test runs with one io thread and with two (sessions sharded over both).
-class ServerTest : public ::testing::TestWithParam<int> {
+// Every test runs with one io thread and with two (sessions sharded over both), and with
+// the tick's frame writes batched through io_uring and sent one sendmsg each.
+struct ServerParam {
+    int io_threads;
+    bool io_uring;
+};
+
+class ServerTest : public ::testing::TestWithParam<ServerParam> {
 protected:
     void SetUp() override {
         sock_ = (std::filesystem::temp_directory_path() /
@@ -49,7 +55,8 @@ protected:
         config.every_frame_queue = 64;
         config.max_message_bytes = 1024;
         config.auth_token = "sesame";
-        config.io_threads = GetParam();
+        config.io_threads = GetParam().io_threads;
+        config.io_uring = GetParam().io_uring;
         server_ = std::make_unique<server::Server>(config, hooks_);
         server_->start();
         tcp_ = server_->boundEndpoints()[0].toString();
@@ -321,4 +328,46 @@ TEST_P(ServerTest, LatestDeliveryConflatesForASlowReader) {
     EXPECT_GT(server_->stats().frames_conflated, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Shards, ServerTest, ::testing::Values(1, 2));
+// A reader that pauses until its socket is full (32 KB frames at 1 kHz), then resumes well
+// within the write timeout: the write that went out in part is finished by Asio, so the
+// stream it reads afterwards is intact: every seq either arrives, in order, or is counted
+// in a FramesDropped event.
+TEST_P(ServerTest, PausedReaderResumesOnAnIntactStream) {
+    client::Client c;
+    c.connect(tcp_, everyFrame());
+    auto first = frames(c, 1);
+    ASSERT_EQ(first.size(), 1u);
+    const auto give_up = std::chrono::steady_clock::now() + 5s;
+    while (server_->stats().writes_deferred == 0 && std::chrono::steady_clock::now() < give_up)
+        std::this_thread::sleep_for(2ms);
+    ASSERT_GT(server_->stats().writes_deferred, 0u) << "the socket never filled";
+    std::this_thread::sleep_for(50ms); // the deferred write waits, far under the 300 ms timeout
+    std::uint64_t expected = first[0].seq() + 1, received = 0, dropped = 0;
+    v1::ServerMessage m;
+    while (received < 400) {
+        ASSERT_TRUE(c.next(m, 2000ms)) << "stream broke after " << received << " frames";
+        if (m.has_event() && m.event().has_frames_dropped()) {
+            const auto& d = m.event().frames_dropped();
+            ASSERT_EQ(d.first_seq(), expected);
+            ASSERT_EQ(d.last_seq() - d.first_seq() + 1, d.count());
+            expected = d.last_seq() + 1;
+            dropped += d.count();
+        } else if (m.has_frame()) {
+            ASSERT_EQ(m.frame().seq(), expected);
+            ++expected;
+            ++received;
+        }
+    }
+    EXPECT_EQ(server_->stats().frames_dropped, dropped);
+    EXPECT_EQ(server_->stats().disconnects["write_timeout"], 0u);
+}
+
+std::string paramName(const ::testing::TestParamInfo<ServerParam>& info) {
+    return std::to_string(info.param.io_threads) + "shards_" +
+           (info.param.io_uring ? "io_uring" : "sendmsg");
+}
+
+INSTANTIATE_TEST_SUITE_P(Shards, ServerTest,
+                         ::testing::Values(ServerParam{1, true}, ServerParam{2, true},
+                                           ServerParam{1, false}),
+                         paramName);

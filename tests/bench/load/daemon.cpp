@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -50,16 +51,25 @@ void Daemon::start() {
     const std::string unix_ep = "unix:" + config_.unix_path;
     const std::string rate = std::to_string(config_.rate_hz);
     const std::string life = std::to_string(config_.lifetime_s);
-    std::vector<const char*> argv = {config_.path.c_str(), "--listen",   tcp.c_str(),  "--listen",
-                                     unix_ep.c_str(),      "--rate",     rate.c_str(), "--glove",
-                                     "sim:demo",           "--tracker",  "sim:demo",   "--status",
-                                     "--duration",         life.c_str(), nullptr};
+    std::vector<const char*> argv = {config_.path.c_str(), "--listen",  tcp.c_str(),  "--listen",
+                                     unix_ep.c_str(),      "--rate",    rate.c_str(), "--glove",
+                                     "sim:demo",           "--tracker", "sim:demo",   "--status",
+                                     "--duration",         life.c_str()};
+    for (const auto& extra : config_.extra_args)
+        argv.push_back(extra.c_str());
+    argv.push_back(nullptr);
     pid_ = ::fork();
     if (pid_ < 0)
         throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
     if (pid_ == 0) {
         // If the load tool dies, the daemon must not outlive it.
         ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+        if (config_.cpu >= 0) { // before exec: every thread the daemon makes inherits it
+            cpu_set_t set;
+            CPU_ZERO(&set);
+            CPU_SET(config_.cpu, &set);
+            ::sched_setaffinity(0, sizeof(set), &set);
+        }
         const int log = ::open(config_.log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
         const int null = ::open("/dev/null", O_RDWR);
         ::dup2(null, 0);

@@ -16,6 +16,8 @@ struct DaemonConfig {
     std::string log_path; // its stderr (logs and the --status line)
     double rate_hz = 1000;
     double lifetime_s = 30; // --duration: it stops by itself even if we die
+    int cpu = -1;           // >= 0: the daemon and all its threads run on this CPU only
+    std::vector<std::string> extra_args; // appended to its command line
 };
 
 // Loop figures from the --status lines printed inside the measured window.

@@ -30,11 +30,14 @@ void fail(Conn& c, int epfd, const std::string& why) {
 }
 
 // Drains what the socket has, a bounded number of reads so one busy client cannot starve the
-// others; all messages of one read share the receipt time taken right after it.
+// others; all messages of one read share the receipt time taken right after it. A short read
+// emptied the socket (epoll is level-triggered), so it ends the drain without the extra read
+// that would only return EAGAIN: that read doubled this tool's syscalls.
 void drain(Conn& c, int epfd, const Window& w) {
+    constexpr std::size_t kChunk = 64 * 1024;
     for (int reads = 0; reads < 16 && c.fd >= 0; ++reads) {
-        char* space = c.reader.space(64 * 1024);
-        const ssize_t n = ::read(c.fd, space, 64 * 1024);
+        char* space = c.reader.space(kChunk);
+        const ssize_t n = ::read(c.fd, space, kChunk);
         const std::int64_t now = monotonicNs();
         if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
             return;
@@ -56,33 +59,22 @@ void drain(Conn& c, int epfd, const Window& w) {
             if (c.stats.failed)
                 return fail(c, epfd, c.stats.error);
         }
+        if (static_cast<std::size_t>(n) < kChunk)
+            return;
     }
 }
 
-} // namespace
-
-std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
-                                  void (*on_window_start)(void*), void* arg) {
+// Reads every connection through one epoll until the window ends.
+void poll(const std::vector<Conn*>& conns, const Window& window, void (*on_window_start)(void*),
+          void* arg) {
     const int epfd = ::epoll_create1(EPOLL_CLOEXEC);
-    std::vector<std::unique_ptr<Conn>> conns;
-    const std::string hello = encodeHello("handd_load", plan.contents);
-    for (int i = 0; i < plan.clients; ++i) {
-        auto c = std::make_unique<Conn>(plan.max_message_bytes);
-        c->fd = connectTo(plan.target);
-        if (c->fd < 0 || !writeAll(c->fd, hello)) {
-            c->stats.failed = true;
-            c->stats.error = std::string("connect/Hello: ") + std::strerror(errno);
-            if (c->fd >= 0)
-                ::close(c->fd);
-            c->fd = -1;
-        } else {
-            ::fcntl(c->fd, F_SETFL, ::fcntl(c->fd, F_GETFL) | O_NONBLOCK);
-            epoll_event ev{};
-            ev.events = EPOLLIN;
-            ev.data.ptr = c.get();
-            ::epoll_ctl(epfd, EPOLL_CTL_ADD, c->fd, &ev);
-        }
-        conns.push_back(std::move(c));
+    for (Conn* c : conns) {
+        if (c->fd < 0)
+            continue;
+        epoll_event ev{};
+        ev.events = EPOLLIN;
+        ev.data.ptr = c;
+        ::epoll_ctl(epfd, EPOLL_CTL_ADD, c->fd, &ev);
     }
     bool started = false;
     std::vector<epoll_event> events(512);
@@ -96,13 +88,56 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
         for (int i = 0; i < n; ++i)
             drain(*static_cast<Conn*>(events[static_cast<std::size_t>(i)].data.ptr), epfd, window);
     }
+    ::close(epfd);
+}
+
+} // namespace
+
+namespace {
+
+struct WindowStart {
+    void (*inner)(void*);
+    void* arg;
+    double cpu_s = 0;
+};
+
+void startWindow(void* p) {
+    auto* w = static_cast<WindowStart*>(p);
+    w->cpu_s = processCpuSeconds();
+    w->inner(w->arg);
+}
+
+} // namespace
+
+std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
+                                  void (*on_window_start)(void*), void* arg, double& load_cpu_s) {
+    std::vector<std::unique_ptr<Conn>> conns;
+    const std::string hello = encodeHello("handd_load", plan.contents);
+    for (int i = 0; i < plan.clients; ++i) {
+        auto c = std::make_unique<Conn>(plan.max_message_bytes);
+        c->fd = connectTo(plan.target);
+        if (c->fd < 0 || !writeAll(c->fd, hello)) {
+            c->stats.failed = true;
+            c->stats.error = std::string("connect/Hello: ") + std::strerror(errno);
+            if (c->fd >= 0)
+                ::close(c->fd);
+            c->fd = -1;
+        } else
+            ::fcntl(c->fd, F_SETFL, ::fcntl(c->fd, F_GETFL) | O_NONBLOCK);
+        conns.push_back(std::move(c));
+    }
+    std::vector<Conn*> all;
+    for (auto& c : conns)
+        all.push_back(c.get());
+    WindowStart start{on_window_start, arg};
+    poll(all, window, startWindow, &start);
+    load_cpu_s = processCpuSeconds() - start.cpu_s;
     std::vector<ClientStats> out;
     for (auto& c : conns) {
         if (c->fd >= 0)
             ::close(c->fd);
         out.push_back(std::move(c->stats));
     }
-    ::close(epfd);
     return out;
 }
 

@@ -16,6 +16,7 @@ namespace {
 
 struct ResultHeader {
     std::uint64_t frames, gaps, dropped, bytes, latencies;
+    double cpu_s; // this child's CPU inside the window
     std::int32_t failed;
     char error[124];
 };
@@ -23,6 +24,7 @@ struct ResultHeader {
 void child(const ClientPlan& plan, const Window& w, const std::string& file) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     ClientStats s;
+    double cpu_at_start = -1;
     const int fd = connectTo(plan.target);
     if (fd < 0 || !writeAll(fd, encodeHello("handd_load_fork", plan.contents))) {
         s.failed = true;
@@ -34,6 +36,8 @@ void child(const ClientPlan& plan, const Window& w, const std::string& file) {
         Reader reader(plan.max_message_bytes);
         s.latency_ns.reserve(static_cast<std::size_t>((w.end_ns - w.start_ns) / 1'000'000) + 64);
         for (std::int64_t now = monotonicNs(); now < w.end_ns && !s.failed; now = monotonicNs()) {
+            if (cpu_at_start < 0 && now >= w.start_ns)
+                cpu_at_start = processCpuSeconds();
             char* space = reader.space(64 * 1024);
             const ssize_t n = ::read(fd, space, 64 * 1024);
             const std::int64_t at = monotonicNs();
@@ -58,7 +62,9 @@ void child(const ClientPlan& plan, const Window& w, const std::string& file) {
         }
         ::close(fd);
     }
-    ResultHeader h{s.frames, s.gaps, s.dropped, s.bytes, s.latency_ns.size(), s.failed ? 1 : 0, {}};
+    const double cpu_s = cpu_at_start < 0 ? 0.0 : processCpuSeconds() - cpu_at_start;
+    ResultHeader h{s.frames, s.gaps,           s.dropped, s.bytes, s.latency_ns.size(),
+                   cpu_s,    s.failed ? 1 : 0, {}};
     std::snprintf(h.error, sizeof(h.error), "%s", s.error.c_str());
     if (FILE* f = std::fopen(file.c_str(), "wb")) {
         std::fwrite(&h, sizeof(h), 1, f);
@@ -67,7 +73,7 @@ void child(const ClientPlan& plan, const Window& w, const std::string& file) {
     }
 }
 
-ClientStats readResult(const std::string& file) {
+ClientStats readResult(const std::string& file, double& cpu_s) {
     ClientStats s;
     ResultHeader h{};
     FILE* f = std::fopen(file.c_str(), "rb");
@@ -79,6 +85,7 @@ ClientStats readResult(const std::string& file) {
         s.gaps = h.gaps;
         s.dropped = h.dropped;
         s.bytes = h.bytes;
+        cpu_s += h.cpu_s;
         s.failed = h.failed != 0;
         h.error[sizeof(h.error) - 1] = 0;
         s.error = h.error;
@@ -96,7 +103,7 @@ ClientStats readResult(const std::string& file) {
 
 std::vector<ClientStats> runForked(const ClientPlan& plan, const Window& window,
                                    const std::string& dir, void (*on_window_start)(void*),
-                                   void* arg) {
+                                   void* arg, double& load_cpu_s) {
     std::vector<pid_t> pids;
     auto file = [&](int i) { return dir + "/client-" + std::to_string(i) + ".bin"; };
     for (int i = 0; i < plan.clients; ++i) {
@@ -128,8 +135,9 @@ std::vector<ClientStats> runForked(const ClientPlan& plan, const Window& window,
             ::waitpid(pid, nullptr, 0);
         }
     std::vector<ClientStats> out;
+    load_cpu_s = 0;
     for (int i = 0; i < plan.clients; ++i)
-        out.push_back(readResult(file(i)));
+        out.push_back(readResult(file(i), load_cpu_s));
     return out;
 }
 

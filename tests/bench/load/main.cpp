@@ -11,6 +11,7 @@
 
 #include <csignal>
 #include <netinet/in.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -30,17 +31,23 @@ struct Args {
     std::vector<std::string> transports = {"tcp", "unix"};
     std::string contents = "all";
     int repeat = 3; // runs per configuration; the table shows the median one (by p99)
+    std::vector<std::string> placements = {"free", "pinned"};
+    std::vector<std::string> daemon_args; // --daemon-arg, in order
 };
 
 const char* kUsage =
     "usage: handd_load --daemon PATH [--json PATH] [--rate HZ] [--warmup S] [--duration S]\n"
     "                  [--clients 1,16,64,256] [--fork-clients 16,64] [--transports tcp,unix]\n"
     "                  [--contents all|measured,corrected,sensors,objects,openxr]\n"
-    "                  [--repeat N]\n"
+    "                  [--repeat N] [--placement free,pinned] [--daemon-arg ARG]...\n"
     "Starts the daemon afresh for every run (EVERY_FRAME subscribers, loopback/Unix only),\n"
     "measures warm-up then duration seconds, and always stops the daemon it started.\n"
     "Each configuration runs --repeat times (default 3); the table shows the run with the\n"
-    "median p99 latency, the JSON every run.\n";
+    "median p99 latency, the JSON every run. Placement free leaves the daemon and the\n"
+    "clients to the scheduler; pinned runs the daemon on CPU 0 and the clients on the\n"
+    "other CPUs (needs 2 or more), as clients on other cores or hosts would be.\n"
+    "--daemon-arg adds one argument to every daemon's command line, e.g.\n"
+    "--daemon-arg --config --daemon-arg FILE.\n";
 
 std::vector<std::string> split(const std::string& s) {
     std::vector<std::string> out;
@@ -110,6 +117,10 @@ Args parse(int argc, char** argv) {
             a.contents = v;
         else if (k == "--repeat")
             a.repeat = std::stoi(v);
+        else if (k == "--placement")
+            a.placements = split(v);
+        else if (k == "--daemon-arg")
+            a.daemon_args.push_back(v);
         else
             throw std::invalid_argument("unknown option " + k);
     }
@@ -120,6 +131,13 @@ Args parse(int argc, char** argv) {
     if (!(a.warmup >= 0 && a.warmup <= 60 && a.duration > 0 && a.duration <= 600))
         throw std::invalid_argument("--warmup 0..60 and --duration 0..600 seconds");
     contentIds(a.contents);
+    for (const auto& p : a.placements)
+        if (p != "free" && p != "pinned")
+            throw std::invalid_argument("--placement takes free and/or pinned, not " + p);
+    if (::sysconf(_SC_NPROCESSORS_ONLN) < 2)
+        std::erase(a.placements, std::string("pinned"));
+    if (a.placements.empty())
+        throw std::invalid_argument("--placement pinned needs 2 or more CPUs");
     return a;
 }
 
@@ -149,23 +167,55 @@ void onWindowStart(void* p) {
     s->daemon->markWindowStart();
 }
 
+// Pinned: the daemon on CPU 0, this process (and the clients it forks) on the others, for
+// the length of one run.
+class Placement {
+public:
+    explicit Placement(bool pinned) {
+        if (!pinned)
+            return;
+        ::sched_getaffinity(0, sizeof(saved_), &saved_);
+        cpu_set_t others;
+        CPU_ZERO(&others);
+        for (long c = 1; c < ::sysconf(_SC_NPROCESSORS_ONLN); ++c)
+            CPU_SET(c, &others);
+        pinned_ = ::sched_setaffinity(0, sizeof(others), &others) == 0;
+    }
+    ~Placement() {
+        if (pinned_)
+            ::sched_setaffinity(0, sizeof(saved_), &saved_);
+    }
+    Placement(const Placement&) = delete;
+    Placement& operator=(const Placement&) = delete;
+
+private:
+    cpu_set_t saved_{};
+    bool pinned_ = false;
+};
+
 RunResult runOne(const Args& a, const std::string& dir, const std::string& transport,
-                 const std::string& mode, int clients) {
+                 const std::string& mode, const std::string& placement, int clients) {
     RunResult r;
     r.transport = transport;
     r.mode = mode;
+    r.placement = placement;
+    const bool pinned = placement == "pinned";
     r.clients.clients = clients;
     DaemonConfig dc;
     dc.path = a.daemon;
     dc.port = freePort();
     dc.unix_path = dir + "/handd.sock";
-    dc.log_path = dir + "/handd-" + transport + "-" + mode + "-" + std::to_string(clients) + ".log";
+    dc.log_path = dir + "/handd-" + transport + "-" + mode + "-" + placement + "-" +
+                  std::to_string(clients) + ".log";
     dc.rate_hz = a.rate;
     dc.lifetime_s = a.warmup + a.duration + 20; // ends itself even if we are killed -9
+    dc.cpu = pinned ? 0 : -1;
+    dc.extra_args = a.daemon_args;
     std::filesystem::remove(dc.unix_path);
     try {
         Daemon daemon(dc);
         daemon.start();
+        Placement place(pinned);
         ClientPlan plan;
         plan.clients = clients;
         plan.contents = contentIds(a.contents);
@@ -176,9 +226,11 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         w.start_ns = monotonicNs() + static_cast<std::int64_t>(a.warmup * 1e9);
         w.end_ns = w.start_ns + static_cast<std::int64_t>(a.duration * 1e9);
         Sampler sampler{&daemon};
-        auto stats = mode == "fork" ? runForked(plan, w, dir, onWindowStart, &sampler)
-                                    : runEpoll(plan, w, onWindowStart, &sampler);
+        double load_cpu_s = 0;
+        auto stats = mode == "fork" ? runForked(plan, w, dir, onWindowStart, &sampler, load_cpu_s)
+                                    : runEpoll(plan, w, onWindowStart, &sampler, load_cpu_s);
         const double elapsed = static_cast<double>(monotonicNs() - sampler.t0) / 1e9;
+        r.load_cpu_percent = 100.0 * load_cpu_s / a.duration;
         r.daemon_alive = daemon.alive();
         if (r.daemon_alive) {
             r.cpu_percent = 100.0 * (daemon.cpuSeconds() - sampler.cpu0) / elapsed;
@@ -213,12 +265,13 @@ int main(int argc, char** argv) {
     // On a shared machine one run can be an outlier either way: each configuration runs
     // a.repeat times and the run with the median p99 stands for it.
     std::vector<RunResult> runs, every_run;
-    auto measure = [&](const std::string& transport, const std::string& mode, int n) {
+    auto measure = [&](const std::string& transport, const std::string& mode,
+                       const std::string& placement, int n) {
         std::vector<RunResult> reps;
         for (int k = 0; k < a.repeat; ++k) {
-            std::fprintf(stderr, "run: %s %s %d clients (%d/%d)\n", transport.c_str(), mode.c_str(),
-                         n, k + 1, a.repeat);
-            reps.push_back(runOne(a, dir, transport, mode, n));
+            std::fprintf(stderr, "run: %s %s %s %d clients (%d/%d)\n", transport.c_str(),
+                         mode.c_str(), placement.c_str(), n, k + 1, a.repeat);
+            reps.push_back(runOne(a, dir, transport, mode, placement, n));
             every_run.push_back(reps.back());
         }
         std::sort(reps.begin(), reps.end(), [](const RunResult& x, const RunResult& y) {
@@ -226,11 +279,13 @@ int main(int argc, char** argv) {
         });
         runs.push_back(reps[reps.size() / 2]);
     };
-    for (const auto& transport : a.transports)
-        for (int n : a.clients)
-            measure(transport, "epoll", n);
-    for (int n : a.fork_clients)
-        measure("tcp", "fork", n);
+    for (const auto& placement : a.placements) {
+        for (const auto& transport : a.transports)
+            for (int n : a.clients)
+                measure(transport, "epoll", placement, n);
+        for (int n : a.fork_clients)
+            measure("tcp", "fork", placement, n);
+    }
     std::printf("handd_load: %g Hz, warm-up %g s, measured %g s per run, contents %s, %ld cores, "
                 "median of %d runs\n",
                 a.rate, a.warmup, a.duration, a.contents.c_str(), ::sysconf(_SC_NPROCESSORS_ONLN),

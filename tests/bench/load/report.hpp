@@ -12,9 +12,11 @@ namespace handd::load {
 struct RunResult {
     std::string transport; // tcp, unix
     std::string mode;      // epoll (one process), fork (a process per client)
+    std::string placement; // free (the scheduler's), pinned (daemon on CPU 0, clients elsewhere)
     Summary clients;
     double window_s = 0;
-    double cpu_percent = 0; // of one core
+    double cpu_percent = 0;      // the daemon's, of one core
+    double load_cpu_percent = 0; // the clients' (this process or its children), of one core
     long rss_kib = 0, hwm_kib = 0;
     LoopFigures loop;
     bool daemon_alive = true;

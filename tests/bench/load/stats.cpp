@@ -1,10 +1,19 @@
 // Per-client measurements of one run, and the percentiles and rates merged from them.
 #include "tests/bench/load/stats.hpp"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <ctime>
 
 namespace handd::load {
+
+double processCpuSeconds() {
+    rusage u{};
+    ::getrusage(RUSAGE_SELF, &u);
+    return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+           static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec) * 1e-6;
+}
 
 std::int64_t monotonicNs() {
     timespec ts{};

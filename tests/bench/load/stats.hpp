@@ -41,5 +41,7 @@ struct Summary {
 Summary summarise(std::vector<ClientStats>& clients, double window_s);
 
 std::int64_t monotonicNs();
+// user+system CPU of this process (every thread), seconds.
+double processCpuSeconds();
 
 } // namespace handd::load
