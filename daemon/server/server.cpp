@@ -63,6 +63,7 @@ struct Shared {
     std::atomic<std::size_t> clients{0};
     std::atomic<std::uint64_t> frames_published{0}, frames_sent{0}, frames_dropped{0},
         frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0};
+    std::atomic<bool> io_uring_writes{false}; // every shard's batch on io_uring
     mutable std::mutex stats_mutex;
     std::map<std::string, std::uint64_t> disconnects;
 
@@ -74,6 +75,7 @@ struct Shared {
         s.frames_dropped = frames_dropped;
         s.frames_conflated = frames_conflated;
         s.writes_deferred = writes_deferred;
+        s.write_path = io_uring_writes ? "io_uring" : "sendmsg";
         s.bytes_sent = bytes_sent;
         s.control_refused = control_refused;
         s.accepted = accepted;
@@ -190,6 +192,8 @@ private:
         }
         for (const auto& f : draining_)
             sessions_.fanOutFrame(*f, &batch_);
+        if (batch_.backend() != SendBatch::Backend::IoUring)
+            shared_.io_uring_writes = false; // the ring failed in use; the batch said why
         draining_.clear();
     }
 
@@ -218,6 +222,9 @@ public:
     // ------------------------------------------------ lifecycle
     void start() {
         const SendBatch& batch = shards_.front()->batch();
+        shared_.io_uring_writes = std::all_of(shards_.begin(), shards_.end(), [](const auto& s) {
+            return s->batch().backend() == SendBatch::Backend::IoUring;
+        });
         if (batch.backend() == SendBatch::Backend::IoUring)
             serverLog().info("frame writes: one io_uring submission per tick and io thread");
         else if (shared_.config.io_uring)

@@ -29,6 +29,7 @@ struct ServerStats {
     std::uint64_t frames_dropped = 0;   // EVERY_FRAME overflow losses, all sessions
     std::uint64_t frames_conflated = 0; // LATEST frames replaced before they were sent
     std::uint64_t writes_deferred = 0;  // writes a full socket took in part; Asio finished them
+    std::string write_path;             // "io_uring" on every shard, else "sendmsg"
     std::uint64_t bytes_sent = 0;
     std::uint64_t control_refused = 0;
     std::uint64_t accepted = 0;

@@ -51,6 +51,8 @@ void fillServerStatus(const ServerStats& s, v1::ServerStatus& out) {
     out.set_frames_dropped(s.frames_dropped);
     out.set_control_refused(s.control_refused);
     out.set_bytes_sent(s.bytes_sent);
+    out.set_writes_deferred(s.writes_deferred);
+    out.set_write_path(s.write_path);
     for (const auto& [k, v] : s.disconnects)
         (*out.mutable_disconnects())[k] = v;
 }

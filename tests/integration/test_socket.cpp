@@ -262,6 +262,16 @@ TEST(WritePath, IoUringByDefaultSendmsgByConfig) {
         }
         EXPECT_EQ(fa.back().sensors_size(), 15);
     }
+    v1::Control status;
+    status.mutable_status();
+    client::Options quiet;
+    quiet.subscription.set_no_frames(true);
+    for (auto* d : {&batched, &plain}) {
+        client::Client local; // same uid on the Unix socket: trusted
+        local.connect(d->unix(), quiet);
+        EXPECT_EQ(local.control(status).status().server().write_path(),
+                  d == &batched ? "io_uring" : "sendmsg");
+    }
     EXPECT_NE(batched.log().find("frame writes: one io_uring submission per tick"),
               std::string::npos)
         << batched.log();

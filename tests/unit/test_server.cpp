@@ -308,6 +308,7 @@ TEST_P(ServerTest, ControlAuthorisation) {
     auto s = local.control(status);
     EXPECT_TRUE(s.ok());
     EXPECT_GE(s.status().server().clients(), 2u);
+    EXPECT_EQ(s.status().server().write_path(), GetParam().io_uring ? "io_uring" : "sendmsg");
     EXPECT_EQ(hooks_.controls.load(), 2);
 }
 
@@ -359,6 +360,11 @@ TEST_P(ServerTest, PausedReaderResumesOnAnIntactStream) {
         }
     }
     EXPECT_EQ(server_->stats().frames_dropped, dropped);
+    v1::Control status;
+    status.mutable_status();
+    client::Client local;
+    local.connect("unix:" + sock_);
+    EXPECT_GT(local.control(status).status().server().writes_deferred(), 0u);
     EXPECT_EQ(server_->stats().disconnects["write_timeout"], 0u);
 }
 
