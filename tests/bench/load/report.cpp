@@ -20,11 +20,11 @@ std::string jsonString(const std::string& s) {
 } // namespace
 
 void printTable(const std::vector<RunResult>& runs) {
-    std::printf("%-5s %-5s %-6s %4s | %8s %8s %8s %8s | %7s %7s | %6s %6s | %6s %7s %7s | %6s | "
-                "%6s %6s %6s %6s | %s\n",
-                "trans", "mode", "place", "N", "p50us", "p99us", "p99.9us", "maxus", "fps/cl",
-                "fpsmin", "gaps", "drops", "cpu%", "rssMiB", "hwmMiB", "ldcpu%", "jit99", "jitmax",
-                "missed", "B/frm", "notes");
+    std::printf("%-5s %-5s %-6s %4s | %8s %8s %8s %8s | %7s %7s | %7s %7s | %6s %6s | %6s %7s "
+                "%7s | %6s | %6s %6s %6s %6s | %s\n",
+                "trans", "mode", "place", "N", "p50us", "p99us", "p99.9us", "maxus", "1st50",
+                "last50", "fps/cl", "fpsmin", "gaps", "drops", "cpu%", "rssMiB", "hwmMiB", "ldcpu%",
+                "jit99", "jitmax", "missed", "B/frm", "notes");
     for (const auto& r : runs) {
         const auto& c = r.clients;
         std::string notes = r.error;
@@ -39,16 +39,18 @@ void printTable(const std::vector<RunResult>& runs) {
             std::snprintf(missed, sizeof(missed), "%llu",
                           static_cast<unsigned long long>(r.loop.missed));
         }
-        std::printf(
-            "%-5s %-5s %-6s %4d | %8.1f %8.1f %8.1f %8.1f | %7.1f %7.1f | %6llu %6llu | "
-            "%6.1f %7.1f %7.1f | %6.1f | %6s %6s %6s %6.0f | %s\n",
-            r.transport.c_str(), r.mode.c_str(), r.placement.c_str(), c.clients, c.p50_us, c.p99_us,
-            c.p999_us, c.max_us, c.fps_mean, c.fps_min, static_cast<unsigned long long>(c.gaps),
-            static_cast<unsigned long long>(c.dropped), r.cpu_percent,
-            static_cast<double>(r.rss_kib) / 1024.0, static_cast<double>(r.hwm_kib) / 1024.0,
-            r.load_cpu_percent, jit99, jitmax, missed, c.bytes_per_frame, notes.c_str());
+        std::printf("%-5s %-5s %-6s %4d | %8.1f %8.1f %8.1f %8.1f | %7.1f %7.1f | %7.1f %7.1f | "
+                    "%6llu %6llu | %6.1f %7.1f %7.1f | %6.1f | %6s %6s %6s %6.0f | %s\n",
+                    r.transport.c_str(), r.mode.c_str(), r.placement.c_str(), c.clients, c.p50_us,
+                    c.p99_us, c.p999_us, c.max_us, c.first_p50_us, c.last_p50_us, c.fps_mean,
+                    c.fps_min, static_cast<unsigned long long>(c.gaps),
+                    static_cast<unsigned long long>(c.dropped), r.cpu_percent,
+                    static_cast<double>(r.rss_kib) / 1024.0,
+                    static_cast<double>(r.hwm_kib) / 1024.0, r.load_cpu_percent, jit99, jitmax,
+                    missed, c.bytes_per_frame, notes.c_str());
     }
-    std::printf("cpu%%: the daemon's; ldcpu%%: the clients' (the load process, or the sum of "
+    std::printf("1st50/last50: the median latency of the client served first / last.\n"
+                "cpu%%: the daemon's; ldcpu%%: the clients' (the load process, or the sum of "
                 "its children).\njit99/jitmax/missed: the daemon's --status line (worst "
                 "per-second loop wake-up p99/max, missed ticks) over the window; n/a if none was "
                 "printed.\n");
@@ -96,7 +98,8 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
             "    {\"transport\": %s, \"mode\": %s, \"placement\": %s, \"clients\": %d, "
             "\"failed_clients\": %d, "
             "\"window_s\": %.3f,\n     \"latency_us\": {\"p50\": %.1f, \"p99\": %.1f, "
-            "\"p999\": %.1f, \"max\": %.1f},\n     \"frames_per_client_per_s\": {\"mean\": %.1f, "
+            "\"p999\": %.1f, \"max\": %.1f, \"first_client_p50\": %.1f, \"last_client_p50\": "
+            "%.1f},\n     \"frames_per_client_per_s\": {\"mean\": %.1f, "
             "\"min\": %.1f}, \"bytes_per_frame\": %.0f, \"frames\": %llu, \"seq_gaps\": %llu, "
             "\"frames_dropped\": %llu,\n"
             "     \"daemon\": {\"cpu_percent_of_core\": %.1f, \"vmrss_kib\": %ld, "
@@ -104,10 +107,11 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
             "\"loop\": ",
             jsonString(r.transport).c_str(), jsonString(r.mode).c_str(),
             jsonString(r.placement).c_str(), c.clients, c.failed, r.window_s, c.p50_us, c.p99_us,
-            c.p999_us, c.max_us, c.fps_mean, c.fps_min, c.bytes_per_frame,
-            static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.gaps),
-            static_cast<unsigned long long>(c.dropped), r.cpu_percent, r.rss_kib, r.hwm_kib,
-            r.daemon_alive ? "true" : "false", r.load_cpu_percent);
+            c.p999_us, c.max_us, c.first_p50_us, c.last_p50_us, c.fps_mean, c.fps_min,
+            c.bytes_per_frame, static_cast<unsigned long long>(c.frames),
+            static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.dropped),
+            r.cpu_percent, r.rss_kib, r.hwm_kib, r.daemon_alive ? "true" : "false",
+            r.load_cpu_percent);
         if (r.loop.lines)
             std::fprintf(f,
                          "{\"status_lines\": %d, \"jitter_p99_us\": %.0f, \"jitter_max_us\": "

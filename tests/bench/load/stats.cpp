@@ -68,7 +68,14 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     double fps_sum = 0.0;
     std::uint64_t bytes = 0;
     s.fps_min = clients.empty() ? 0.0 : 1e18;
+    s.first_p50_us = clients.empty() ? 0.0 : 1e18;
     for (auto& c : clients) {
+        std::vector<std::int64_t> own = c.latency_ns;
+        std::sort(own.begin(), own.end());
+        if (!own.empty()) {
+            s.first_p50_us = std::min(s.first_p50_us, percentileUs(own, 0.50));
+            s.last_p50_us = std::max(s.last_p50_us, percentileUs(own, 0.50));
+        }
         all.insert(all.end(), c.latency_ns.begin(), c.latency_ns.end());
         const double fps = static_cast<double>(c.frames) / window_s;
         fps_sum += fps;
@@ -83,6 +90,8 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
                 s.first_error = c.error;
         }
     }
+    if (s.first_p50_us > 1e17)
+        s.first_p50_us = 0.0;
     std::sort(all.begin(), all.end());
     s.bytes_per_frame = s.frames ? static_cast<double>(bytes) / static_cast<double>(s.frames) : 0;
     s.fps_mean = clients.empty() ? 0.0 : fps_sum / static_cast<double>(clients.size());

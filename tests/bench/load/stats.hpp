@@ -32,6 +32,9 @@ struct ClientStats {
 struct Summary {
     int clients = 0, failed = 0;
     double p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0;
+    // The median latency of the client served first and of the one served last: what the
+    // first write of a tick costs, and what each further client adds.
+    double first_p50_us = 0, last_p50_us = 0;
     double fps_min = 0, fps_mean = 0; // frames per client per second
     std::uint64_t frames = 0, gaps = 0, dropped = 0;
     double bytes_per_frame = 0;
