@@ -312,7 +312,10 @@ void Runtime::loop() {
                     drivers::replay::TickRecord{result_.tick, time_s, now, glove.seq, tracker.seq});
         }
         ++window_ticks_;
-        const bool window_done = now - window_start_ns_ >= 1'000'000'000;
+        // The first window is short so that a status asked for right after start already
+        // sees the devices; the rates are per second whatever the window's length.
+        const std::int64_t window_ns = first_window_ ? 100'000'000 : 1'000'000'000;
+        const bool window_done = now - window_start_ns_ >= window_ns;
         updateSnapshot(window_done, now);
         deadline += period_ns;
     }
@@ -461,6 +464,7 @@ void Runtime::updateSnapshot(bool window_done, std::int64_t now_ns) {
     window_lateness_sum_ns_ = 0.0;
     window_ticks_ = 0;
     window_start_ns_ = now_ns;
+    first_window_ = false;
 }
 
 } // namespace handd::runtime

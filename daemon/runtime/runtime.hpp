@@ -129,6 +129,7 @@ private:
     std::uint64_t missed_ = 0;
     std::uint64_t window_ticks_ = 0;
     std::int64_t window_start_ns_ = 0;
+    bool first_window_ = true;               // 100 ms long, later windows 1 s
     std::uint64_t window_glove_samples_ = 0; // sample counts at the window's start
     std::uint64_t window_tracker_samples_ = 0;
     double window_lateness_sum_ns_ = 0.0;

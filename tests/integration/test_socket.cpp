@@ -2,6 +2,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
@@ -278,4 +279,25 @@ TEST(WritePath, IoUringByDefaultSendmsgByConfig) {
     EXPECT_NE(plain.log().find("frame writes: one sendmsg per client (io_uring off in config)"),
               std::string::npos)
         << plain.log();
+}
+
+// The status's first window is 100 ms, so a status asked for as soon as the daemon accepts
+// already shows its simulated devices as connected (with 1 s windows it said LOST).
+TEST(Status, RightAfterStartShowsTheDevicesConnected) {
+    DaemonProcess fresh;
+    client::Options quiet;
+    quiet.subscription.set_no_frames(true);
+    client::Client local;
+    local.connect(fresh.unix(), quiet);
+    std::this_thread::sleep_for(300ms);
+    v1::Control status;
+    status.mutable_status();
+    const auto reply = local.control(status);
+    ASSERT_TRUE(reply.ok()) << reply.message();
+    ASSERT_EQ(reply.status().devices_size(), 2);
+    for (const auto& d : reply.status().devices()) {
+        EXPECT_TRUE(d.connected()) << d.spec();
+        EXPECT_GT(d.samples(), 0u) << d.spec();
+    }
+    EXPECT_GT(reply.status().loop().measured_rate_hz(), 500.0);
 }
