@@ -2,12 +2,18 @@
 // links: handd_server
 #include <array>
 #include <cerrno>
+#include <cstddef>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <linux/filter.h>
+#include <linux/seccomp.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "daemon/server/send_batch.hpp"
@@ -169,6 +175,50 @@ TEST_P(SendBatchTest, WriteAddedFromACallbackGoesOutInTheSameFlush) {
     EXPECT_EQ(chain.results[0], 6);
     EXPECT_EQ(chain.results[1], 6);
     EXPECT_EQ(p.readAll(12), "first;second");
+}
+
+// Refuses io_uring_setup with EPERM in this process, as a seccomp policy would (a container
+// runtime's default profile does).
+bool refuseIoUring() {
+    sock_filter code[] = {
+        BPF_STMT(BPF_LD | BPF_W | BPF_ABS, offsetof(seccomp_data, nr)),
+        BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, __NR_io_uring_setup, 0, 1),
+        BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ERRNO | (EPERM & SECCOMP_RET_DATA)),
+        BPF_STMT(BPF_RET | BPF_K, SECCOMP_RET_ALLOW),
+    };
+    sock_fprog prog{static_cast<unsigned short>(sizeof(code) / sizeof(code[0])), code};
+    return ::prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) == 0 &&
+           ::prctl(PR_SET_SECCOMP, SECCOMP_MODE_FILTER, &prog) == 0;
+}
+
+// In a child, so the filter stays there: asked for io_uring and refused it, the batch says
+// why and sends the same bytes with sendmsg.
+TEST(SendBatchFallback, RefusedIoUringFallsBackToSendmsg) {
+    Pair p;
+    const pid_t pid = ::fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        if (!refuseIoUring())
+            _exit(10);
+        SendBatch batch(true);
+        if (batch.backend() != SendBatch::Backend::Sendmsg)
+            _exit(11);
+        if (batch.fallbackReason().find("Operation not permitted") == std::string::npos)
+            _exit(12);
+        const std::string msg = "through sendmsg";
+        const std::array<iovec, 1> iov{view(msg)};
+        auto sink = std::make_shared<Recorder>();
+        batch.add(p.fd[0], iov, sink);
+        batch.flush();
+        _exit(sink->results.size() == 1 && sink->results[0] == static_cast<long>(msg.size()) ? 0
+                                                                                             : 13);
+    }
+    int status = 0;
+    ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 0) << "10: no filter, 11: io_uring used, 12: no reason, "
+                                         "13: write failed";
+    EXPECT_EQ(p.readAll(15), "through sendmsg");
 }
 
 INSTANTIATE_TEST_SUITE_P(Backends, SendBatchTest, ::testing::Values(true, false),
