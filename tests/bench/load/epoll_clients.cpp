@@ -64,53 +64,11 @@ void drain(Conn& c, int epfd, const Window& w) {
     }
 }
 
-// Reads every connection through one epoll until the window ends.
-void poll(const std::vector<Conn*>& conns, const Window& window, void (*on_window_start)(void*),
-          void* arg) {
-    const int epfd = ::epoll_create1(EPOLL_CLOEXEC);
-    for (Conn* c : conns) {
-        if (c->fd < 0)
-            continue;
-        epoll_event ev{};
-        ev.events = EPOLLIN;
-        ev.data.ptr = c;
-        ::epoll_ctl(epfd, EPOLL_CTL_ADD, c->fd, &ev);
-    }
-    bool started = false;
-    std::vector<epoll_event> events(512);
-    // Bounded by time: at 1 ms per wait at most, and end_ns is a few seconds away.
-    for (std::int64_t now = monotonicNs(); now < window.end_ns; now = monotonicNs()) {
-        if (!started && now >= window.start_ns) {
-            started = true;
-            on_window_start(arg);
-        }
-        const int n = ::epoll_wait(epfd, events.data(), static_cast<int>(events.size()), 1);
-        for (int i = 0; i < n; ++i)
-            drain(*static_cast<Conn*>(events[static_cast<std::size_t>(i)].data.ptr), epfd, window);
-    }
-    ::close(epfd);
-}
-
-} // namespace
-
-namespace {
-
-struct WindowStart {
-    void (*inner)(void*);
-    void* arg;
-    double cpu_s = 0;
-};
-
-void startWindow(void* p) {
-    auto* w = static_cast<WindowStart*>(p);
-    w->cpu_s = processCpuSeconds();
-    w->inner(w->arg);
-}
-
 } // namespace
 
 std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
                                   void (*on_window_start)(void*), void* arg, double& load_cpu_s) {
+    const int epfd = ::epoll_create1(EPOLL_CLOEXEC);
     std::vector<std::unique_ptr<Conn>> conns;
     const std::string hello = encodeHello("handd_load", plan.contents);
     for (int i = 0; i < plan.clients; ++i) {
@@ -122,22 +80,37 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
             if (c->fd >= 0)
                 ::close(c->fd);
             c->fd = -1;
-        } else
+        } else {
             ::fcntl(c->fd, F_SETFL, ::fcntl(c->fd, F_GETFL) | O_NONBLOCK);
+            epoll_event ev{};
+            ev.events = EPOLLIN;
+            ev.data.ptr = c.get();
+            ::epoll_ctl(epfd, EPOLL_CTL_ADD, c->fd, &ev);
+        }
         conns.push_back(std::move(c));
     }
-    std::vector<Conn*> all;
-    for (auto& c : conns)
-        all.push_back(c.get());
-    WindowStart start{on_window_start, arg};
-    poll(all, window, startWindow, &start);
-    load_cpu_s = processCpuSeconds() - start.cpu_s;
+    bool started = false;
+    double cpu_at_start = 0;
+    std::vector<epoll_event> events(512);
+    // Bounded by time: at 1 ms per wait at most, and end_ns is a few seconds away.
+    for (std::int64_t now = monotonicNs(); now < window.end_ns; now = monotonicNs()) {
+        if (!started && now >= window.start_ns) {
+            started = true;
+            cpu_at_start = processCpuSeconds();
+            on_window_start(arg);
+        }
+        const int n = ::epoll_wait(epfd, events.data(), static_cast<int>(events.size()), 1);
+        for (int i = 0; i < n; ++i)
+            drain(*static_cast<Conn*>(events[static_cast<std::size_t>(i)].data.ptr), epfd, window);
+    }
+    load_cpu_s = started ? processCpuSeconds() - cpu_at_start : 0.0;
     std::vector<ClientStats> out;
     for (auto& c : conns) {
         if (c->fd >= 0)
             ::close(c->fd);
         out.push_back(std::move(c->stats));
     }
+    ::close(epfd);
     return out;
 }
 
