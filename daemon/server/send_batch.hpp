@@ -56,7 +56,7 @@ private:
         std::shared_ptr<Sink> sink;
         long result = 0;
     };
-    void issue(std::size_t first, std::size_t count); // results for writes_[first, first+count)
+    void issue(std::size_t first, std::size_t count); // results for running_[first, first+count)
     bool setUpRing(unsigned entries);
     void abandonRing(const char* what, int err);
 

@@ -75,7 +75,8 @@ struct Shared {
         s.frames_dropped = frames_dropped;
         s.frames_conflated = frames_conflated;
         s.writes_deferred = writes_deferred;
-        s.write_path = io_uring_writes ? "io_uring" : "sendmsg";
+        s.write_path = backendName(io_uring_writes ? SendBatch::Backend::IoUring
+                                                   : SendBatch::Backend::Sendmsg);
         s.bytes_sent = bytes_sent;
         s.control_refused = control_refused;
         s.accepted = accepted;
