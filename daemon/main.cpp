@@ -12,7 +12,6 @@
 #include "daemon/driver_table.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/runtime/calibration_file.hpp"
-#include "daemon/runtime/clock.hpp"
 #include "daemon/runtime/config_error.hpp"
 #include "daemon/runtime/hand_file.hpp"
 #include "daemon/runtime/options.hpp"
@@ -22,6 +21,7 @@
 #include "daemon/scenarios/scenario.hpp"
 #include "daemon/server/server.hpp"
 #include "drivers/sim/sim.hpp"
+#include "handd/drivers/clock.hpp"
 
 #ifndef HANDD_VERSION
 #define HANDD_VERSION "0.0.0"
@@ -179,7 +179,7 @@ int run(const runtime::Options& options) {
     rt->start();
 
     SceneRewind rewind(devices, options);
-    const std::int64_t start_ns = runtime::monotonicNs();
+    const std::int64_t start_ns = drivers::monotonicNs();
     std::int64_t next_status_ns = start_ns + 1'000'000'000;
     for (;;) {
         const timespec wait{0, 100'000'000};
@@ -188,7 +188,7 @@ int run(const runtime::Options& options) {
             spdlog::info("signal {}: stopping", sig);
             break;
         }
-        const std::int64_t now = runtime::monotonicNs();
+        const std::int64_t now = drivers::monotonicNs();
         if (options.duration_s > 0 &&
             now - start_ns >= static_cast<std::int64_t>(options.duration_s * 1e9))
             break;

@@ -9,15 +9,18 @@
 
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
-#include "daemon/runtime/clock.hpp"
 #include "daemon/runtime/config_error.hpp"
 #include "daemon/runtime/frame_recorder.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/model_record.hpp"
+#include "handd/drivers/clock.hpp"
 
 namespace handd::runtime {
 
+using drivers::monotonicNs;
+using drivers::sleepUntilNs;
+using drivers::wallNs;
 using drivers::replay::RecordType;
 
 std::optional<model::GloveLayout> layoutFromName(std::string_view name) {

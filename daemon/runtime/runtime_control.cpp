@@ -4,12 +4,15 @@
 
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
-#include "daemon/runtime/clock.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/runtime.hpp"
+#include "handd/drivers/clock.hpp"
 
 namespace handd::runtime {
+
+using drivers::monotonicNs;
+using drivers::wallNs;
 
 namespace {
 

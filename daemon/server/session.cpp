@@ -7,6 +7,7 @@
 
 #include "daemon/server/log.hpp"
 #include "daemon/server/peer_credentials.hpp"
+#include "handd/drivers/clock.hpp"
 
 namespace handd::server {
 
@@ -17,12 +18,6 @@ constexpr std::size_t kMaxBatch = 64;         // messages gathered into one writ
 constexpr int kMaxControlsPending = 4;        // per session, in the daemon's hands
 constexpr int kMaxSceneObjects = 1024;
 constexpr auto kLinger = std::chrono::milliseconds(500); // after Goodbye, wait for the FIN
-
-std::int64_t nowNs(clockid_t clock) {
-    timespec ts{};
-    clock_gettime(clock, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 SharedBytes goodbyeBytes(v1::GoodbyeReason reason, const std::string& text) {
     v1::ServerMessage m;
@@ -187,8 +182,8 @@ void Session::onPing(const v1::Ping& ping) {
     v1::ServerMessage m;
     auto& pong = *m.mutable_pong();
     pong.set_client_time_ns(ping.client_time_ns());
-    pong.mutable_server()->set_monotonic_ns(nowNs(CLOCK_MONOTONIC));
-    pong.mutable_server()->set_wall_ns(nowNs(CLOCK_REALTIME));
+    pong.mutable_server()->set_monotonic_ns(drivers::monotonicNs());
+    pong.mutable_server()->set_wall_ns(drivers::wallNs());
     deliver(encodeServerMessage(m));
 }
 
@@ -291,7 +286,7 @@ void Session::maybeWrite(SendBatch* batch) {
             // Tell the logger what it lost before the frames that follow the gap.
             v1::ServerMessage m;
             auto& e = *m.mutable_event();
-            e.set_monotonic_ns(nowNs(CLOCK_MONOTONIC));
+            e.set_monotonic_ns(drivers::monotonicNs());
             e.mutable_frames_dropped()->set_count(lost_);
             e.mutable_frames_dropped()->set_first_seq(first_lost_);
             e.mutable_frames_dropped()->set_last_seq(last_lost_);

@@ -1,16 +1,9 @@
 // A thread that calls a function on absolute monotonic deadlines until stopped.
 #include "drivers/sim/periodic_thread.hpp"
 
-#include <cerrno>
-#include <ctime>
+#include "handd/drivers/clock.hpp"
 
 namespace handd::drivers::sim {
-
-std::int64_t monotonicNs() {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-}
 
 std::int64_t simOriginNs() {
     static const std::int64_t origin = monotonicNs();
@@ -30,10 +23,7 @@ void PeriodicThread::start(double rate_hz, std::function<void(std::int64_t)> fn)
             const std::int64_t now = monotonicNs();
             if (deadline < now)
                 deadline = now;
-            timespec ts{static_cast<time_t>(deadline / 1'000'000'000),
-                        static_cast<long>(deadline % 1'000'000'000)};
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-            }
+            sleepUntilNs(deadline);
         }
     });
 }

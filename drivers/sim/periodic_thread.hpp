@@ -8,8 +8,6 @@
 
 namespace handd::drivers::sim {
 
-std::int64_t monotonicNs();
-
 // Shared time origin of every simulated device (first call wins).
 std::int64_t simOriginNs();
 

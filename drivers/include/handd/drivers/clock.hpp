@@ -1,11 +1,11 @@
-// CLOCK_MONOTONIC / CLOCK_REALTIME in ns, and the absolute-deadline sleep the loop ticks on.
+// CLOCK_MONOTONIC / CLOCK_REALTIME in ns (samples' time base), and absolute-deadline sleep.
 #pragma once
 
 #include <cerrno>
 #include <cstdint>
 #include <ctime>
 
-namespace handd::runtime {
+namespace handd::drivers {
 
 inline std::int64_t clockNs(clockid_t clock) {
     timespec ts{};
@@ -27,4 +27,4 @@ inline void sleepUntilNs(std::int64_t deadline_ns) {
     }
 }
 
-} // namespace handd::runtime
+} // namespace handd::drivers
