@@ -6,6 +6,8 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "daemon/server/framing.hpp"
+
 namespace handd::runtime {
 
 FrameRecorder::FrameRecorder(const std::string& path)
@@ -31,15 +33,8 @@ bool FrameRecorder::drainOnce() {
     while (auto frame = queue_.tryPop()) {
         bytes.clear();
         (*frame)->SerializeToString(&bytes);
-        // Varint length prefix.
         std::string prefix;
-        for (std::uint64_t n = bytes.size();; n >>= 7) {
-            if (n < 0x80) {
-                prefix.push_back(static_cast<char>(n));
-                break;
-            }
-            prefix.push_back(static_cast<char>((n & 0x7f) | 0x80));
-        }
+        server::appendVarint(bytes.size(), prefix);
         std::fwrite(prefix.data(), 1, prefix.size(), file_);
         std::fwrite(bytes.data(), 1, bytes.size(), file_);
         any = true;
