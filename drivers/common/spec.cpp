@@ -35,6 +35,8 @@ bool parseLong(std::string_view text, long& out) {
 }
 
 bool valueOk(const SpecKey& key, std::string_view value) {
+    if (key.type == SpecKey::Type::Text)
+        return !value.empty();
     if (key.type == SpecKey::Type::Choice)
         return std::find(key.choices.begin(), key.choices.end(), value) != key.choices.end();
     long v = 0;
@@ -83,6 +85,13 @@ void parseQuery(std::string_view query, std::span<const SpecKey> keys, ParsedSpe
     }
 }
 
+void fillDefaults(std::span<const SpecKey> keys, ParsedSpec& out) {
+    for (const SpecKey& k : keys) {
+        out.values[k.name] = k.default_value;
+        out.given[k.name] = false;
+    }
+}
+
 } // namespace
 
 SpecError::SpecError(std::string spec, std::string key, const std::string& message)
@@ -118,6 +127,14 @@ SpecKey choiceKey(std::string name, std::vector<std::string> choices, std::strin
     return k;
 }
 
+SpecKey textKey(std::string name, std::string help) {
+    SpecKey k;
+    k.name = std::move(name);
+    k.type = SpecKey::Type::Text;
+    k.help = std::move(help);
+    return k;
+}
+
 SpecKey baudKey(long default_value) {
     return integerSetKey("baud", {1200, 2400, 4800, 9600, 19200, 38400, 57600, 115200, 230400},
                          default_value, "serial port speed");
@@ -143,6 +160,30 @@ bool ParsedSpec::wasGiven(std::string_view key) const {
     return it != given.end() && it->second;
 }
 
+ParsedSpec parsePathlessSpec(std::string_view spec, std::string_view kind,
+                             std::span<const SpecKey> keys) {
+    ParsedSpec out;
+    out.text = std::string(spec);
+    const auto question = spec.find('?');
+    const std::string_view head = spec.substr(0, question);
+    if (head != kind) {
+        if (head.substr(0, kind.size()) == kind && head.size() > kind.size() &&
+            head[kind.size()] == ':')
+            throw SpecError(
+                out.text, "",
+                "\"" + std::string(kind) +
+                    "\" takes no path: the device is found by its USB ids (expected \"" +
+                    std::string(kind) + "[?key=value&...]\")");
+        throw SpecError(out.text, "",
+                        "expected a \"" + std::string(kind) + "[?key=value&...]\" spec");
+    }
+    out.kind = std::string(kind);
+    fillDefaults(keys, out);
+    if (question != std::string_view::npos)
+        parseQuery(spec.substr(question + 1), keys, out);
+    return out;
+}
+
 ParsedSpec parseSpec(std::string_view spec, std::string_view kind, std::span<const SpecKey> keys) {
     ParsedSpec out;
     out.text = std::string(spec);
@@ -157,10 +198,7 @@ ParsedSpec parseSpec(std::string_view spec, std::string_view kind, std::span<con
     if (out.path.empty())
         throw SpecError(out.text, "",
                         "expected a device path after \"" + std::string(kind) + ":\"");
-    for (const SpecKey& k : keys) {
-        out.values[k.name] = k.default_value;
-        out.given[k.name] = false;
-    }
+    fillDefaults(keys, out);
     if (question != std::string_view::npos)
         parseQuery(rest.substr(question + 1), keys, out);
     return out;
@@ -169,8 +207,9 @@ ParsedSpec parseSpec(std::string_view spec, std::string_view kind, std::span<con
 std::string describeKeys(std::span<const SpecKey> keys) {
     std::string out;
     for (const SpecKey& k : keys)
-        out += "  " + k.name + "=" + expected(k) + " (default " + k.default_value + "): " + k.help +
-               "\n";
+        out += "  " + k.name + "=" + expected(k) +
+               (k.default_value.empty() ? "" : " (default " + k.default_value + ")") + ": " +
+               k.help + "\n";
     return out;
 }
 

@@ -23,9 +23,10 @@ private:
     std::string key_;
 };
 
-// One key a driver accepts: an integer in a range (or from a set), or one of some words.
+// One key a driver accepts: an integer in a range (or from a set), one of some words, or a
+// free text (a serial number, a USB port path) without '&'.
 struct SpecKey {
-    enum class Type { Integer, Choice };
+    enum class Type { Integer, Choice, Text };
     std::string name;
     Type type = Type::Integer;
     long min = 0;
@@ -41,6 +42,7 @@ SpecKey integerSetKey(std::string name, std::vector<long> allowed, long default_
                       std::string help);
 SpecKey choiceKey(std::string name, std::vector<std::string> choices, std::string default_value,
                   std::string help);
+SpecKey textKey(std::string name, std::string help);
 // The serial baud rates termios names, for a driver's "baud" key.
 SpecKey baudKey(long default_value);
 
@@ -54,12 +56,19 @@ struct ParsedSpec {
 
     long integer(std::string_view key) const;
     const std::string& choice(std::string_view key) const;
+    const std::string& textValue(std::string_view key) const {
+        return choice(key);
+    } // "" unless given
     bool wasGiven(std::string_view key) const;
 };
 
 // Throws SpecError when the kind differs, the path is missing, a key is unknown, given
 // twice or has no value, or a value is out of its range.
 ParsedSpec parseSpec(std::string_view spec, std::string_view kind, std::span<const SpecKey> keys);
+// The same for kinds that name no path ("5dt-usb?serial=S": the device is found by its USB
+// ids): a path is refused.
+ParsedSpec parsePathlessSpec(std::string_view spec, std::string_view kind,
+                             std::span<const SpecKey> keys);
 
 // "baud=2400|4800|...  (default 115200): help" lines, for --help and docs.
 std::string describeKeys(std::span<const SpecKey> keys);

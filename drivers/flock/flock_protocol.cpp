@@ -1,4 +1,4 @@
-// Flock protocol tables: examine reply lengths and FBB address prefixes.
+// Flock protocol tables: examine reply lengths.
 #include "drivers/flock/flock_protocol.hpp"
 
 namespace handd::drivers::flock {
@@ -29,14 +29,6 @@ std::optional<std::size_t> examineReplyBytes(std::uint8_t param) {
     default:
         return std::nullopt;
     }
-}
-
-std::vector<std::uint8_t> addressPrefix(int address) {
-    if (address >= 1 && address <= 15)
-        return {static_cast<std::uint8_t>(0xF0 + address)};
-    if (address >= 16 && address <= 31)
-        return {static_cast<std::uint8_t>(0xE0 + address - 16)};
-    return {0xA0, static_cast<std::uint8_t>(address)};
 }
 
 } // namespace handd::drivers::flock

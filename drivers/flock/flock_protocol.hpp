@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "drivers/ascension/ascension_words.hpp"
+
 namespace handd::drivers::flock {
 
 enum class Format { PositionQuaternion, PositionAngles };
@@ -35,31 +37,12 @@ inline constexpr std::uint8_t kBirdErt = 0x10;
 // The reply length of 'O n' per the facts; nullopt for parameters they do not give.
 std::optional<std::size_t> examineReplyBytes(std::uint8_t param);
 
-// A word: LSB byte then MSB byte, 7 data bits each, a 14-bit value left-justified in 16.
-constexpr std::int16_t decodeWord(std::uint8_t lsb, std::uint8_t msb) {
-    const unsigned v =
-        ((static_cast<unsigned>(lsb) & 0x7Fu) << 1) | ((static_cast<unsigned>(msb) & 0x7Fu) << 8);
-    return static_cast<std::int16_t>(static_cast<std::uint16_t>(v << 1));
-}
-struct Hemisphere {
-    std::string_view name;
-    std::uint8_t axis;
-    std::uint8_t sign;
-};
-// forward +X, aft -X, upper -Z, lower +Z, left -Y, right +Y (the Flock's Z points down).
-inline constexpr std::array<Hemisphere, 6> kHemispheres{{{"forward", 0x00, 0},
-                                                         {"aft", 0x00, 1},
-                                                         {"upper", 0x0C, 1},
-                                                         {"lower", 0x0C, 0},
-                                                         {"left", 0x06, 1},
-                                                         {"right", 0x06, 0}}};
-
-// The FBB address prefix: 0xF0+a (1..15), 0xE0+(a-16) (16..31), else 0xA0 then a.
-std::vector<std::uint8_t> addressPrefix(int address);
-
-// Full-scale position in inches: 36, 72 with position scaling 1, 144 with an ERT.
-constexpr double rangeInches(bool ert, int position_scaling) {
-    return ert ? 144.0 : (position_scaling == 1 ? 72.0 : 36.0);
-}
+// The word coding, hemispheres, addresses and ranges are the Flock command set's, shared
+// with the trakSTAR (drivers/ascension).
+using ascension::addressPrefix;
+using ascension::decodeWord;
+using ascension::Hemisphere;
+using ascension::kHemispheres;
+using ascension::rangeInches;
 
 } // namespace handd::drivers::flock
