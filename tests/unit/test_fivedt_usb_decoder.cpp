@@ -1,5 +1,5 @@
-// The Data Glove Ultra's PID bit field and report decoding, with the tolerances docs/drivers.md
-// names. links: handd_drivers_fivedt
+// The Data Glove Ultra's PID bit field and reports, with the tolerances of docs/drivers.md.
+// links: handd_drivers_fivedt
 #include <vector>
 
 #include <gtest/gtest.h>

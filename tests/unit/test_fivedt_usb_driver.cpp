@@ -1,5 +1,5 @@
-// The 5DT Data Glove Ultra driver on a fake HID device: layout and hand from the PID, readings,
-// faults. links: handd_drivers_fivedt handd_usb_fake handd_fake_core
+// The 5DT Data Glove Ultra driver on a fake HID device: layout and hand from the PID, faults.
+// links: handd_drivers_fivedt handd_usb_fake handd_fake_core
 #include <gtest/gtest.h>
 
 #include "drivers/fivedt/fivedt_usb_control.hpp"

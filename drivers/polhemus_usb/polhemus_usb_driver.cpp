@@ -1,0 +1,68 @@
+// The Liberty and Patriot factories: spec keys, the hemisphere, the libusb opener.
+#include <vector>
+
+#include "drivers/polhemus_usb/polhemus_decoder.hpp"
+#include "drivers/polhemus_usb/polhemus_usb.hpp"
+#include "drivers/polhemus_usb/polhemus_usb_control.hpp"
+
+namespace handd::drivers::polhemus_usb {
+namespace {
+
+std::vector<SpecKey> keys(long stations) {
+    return {
+        integerKey("station", 1, stations, 1, "the station (sensor port) whose pose is reported"),
+        choiceKey("hemisphere", {"forward", "aft", "upper", "lower", "left", "right"}, "forward",
+                  "the transmitter hemisphere the sensor stays in (H*)"),
+        textKey("serial", "the tracker's USB serial number (default: the first one found)"),
+        textKey("port", "the USB port, as bus-ports: 1-2.3 (default: any)"),
+    };
+}
+
+// The sensor's side of the transmitter as H*'s vector (Polhemus: +Z down).
+std::array<int, 3> hemisphereVector(const std::string& name) {
+    if (name == "aft")
+        return {-1, 0, 0};
+    if (name == "upper")
+        return {0, 0, -1};
+    if (name == "lower")
+        return {0, 0, 1};
+    if (name == "left")
+        return {0, -1, 0};
+    if (name == "right")
+        return {0, 1, 0};
+    return {1, 0, 0};
+}
+
+std::unique_ptr<TrackerDriver> make(std::string_view spec, Model model, std::string_view kind,
+                                    std::span<const SpecKey> spec_keys) {
+    const ParsedSpec parsed = parsePathlessSpec(spec, kind, spec_keys);
+    LinkConfig config;
+    config.model = model;
+    config.station = static_cast<int>(parsed.integer("station"));
+    config.hemisphere = hemisphereVector(parsed.choice("hemisphere"));
+    return makeTrackerOn(parsed.text, config,
+                         usbMatch(model, parsed.textValue("serial"), parsed.textValue("port")),
+                         transport::openUsb);
+}
+
+} // namespace
+
+std::span<const SpecKey> libertySpecKeys() {
+    static const std::vector<SpecKey> k = keys(kMaxStations);
+    return k;
+}
+
+std::span<const SpecKey> patriotSpecKeys() {
+    static const std::vector<SpecKey> k = keys(2);
+    return k;
+}
+
+std::unique_ptr<TrackerDriver> makeLibertyTracker(std::string_view spec) {
+    return make(spec, Model::Liberty, "liberty-usb", libertySpecKeys());
+}
+
+std::unique_ptr<TrackerDriver> makePatriotTracker(std::string_view spec) {
+    return make(spec, Model::Patriot, "patriot-usb", patriotSpecKeys());
+}
+
+} // namespace handd::drivers::polhemus_usb
