@@ -1,0 +1,120 @@
+// The trakSTAR link: P 50 1 and 600 ms, O 3, the sensor's format and hemisphere, then polls.
+#include "drivers/trakstar/trakstar_control.hpp"
+
+#include <string>
+
+#include "drivers/common/command_io.hpp"
+#include "drivers/common/runner_drivers.hpp"
+#include "drivers/transport/usb_stream.hpp"
+
+namespace handd::drivers::trakstar {
+namespace {
+
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+constexpr std::uint8_t kParamPositionScaling = 3;
+constexpr std::uint8_t kParamAutoConfig = 50;
+constexpr auto kAutoConfigWait = 600ms;
+constexpr auto kReplyTimeout = 500ms;
+// A B whose reply has not come by then is asked again (the runner's silence limit decides
+// when the device is gone).
+constexpr auto kPollRetry = 100ms;
+
+class TrakstarLink final : public DeviceLink {
+public:
+    TrakstarLink(const LinkConfig& config, TrackerEmitter& emitter)
+        : config_(config)
+        , emitter_(emitter) {}
+
+    void begin(ByteStream& stream, LinkContext& ctx) override {
+        sendBytes(stream, {'P', kParamAutoConfig, 1});
+        ctx.sleepFor(kAutoConfigWait);
+        drainQuiet(stream, ctx, 20ms, 200ms);
+        sendBytes(stream, {'O', kParamPositionScaling});
+        const Bytes scaling = readExact(stream, ctx, 2, kReplyTimeout, "O 3");
+        const int position_scaling = scaling[0] | (scaling[1] << 8);
+        command(stream, {formatCommand(config_.format)});
+        command(stream, {'L', config_.hemisphere.axis, config_.hemisphere.sign});
+        decoder_.emplace(
+            DecoderConfig{config_.format, ascension::rangeInches(false, position_scaling)});
+    }
+
+    void beforeRead(ByteStream& stream, LinkContext&) override {
+        const auto now = Clock::now();
+        if (outstanding_ ? now - sent_ < kPollRetry : now - sent_ < config_.poll_interval)
+            return;
+        command(stream, {'B'});
+        outstanding_ = true;
+        sent_ = now;
+    }
+
+    void consume(std::span<const std::uint8_t> bytes, std::int64_t host_ns,
+                 LinkContext& ctx) override {
+        const std::uint64_t resyncs_before = decoder_->resyncs();
+        feedDecoder(*decoder_, bytes, [&](const Record& r) {
+            outstanding_ = false;
+            TrackerSample sample;
+            sample.device_time_ns = host_ns;
+            sample.position = r.position_m;
+            sample.orientation = r.orientation;
+            emitter_.emit(sample, ctx);
+        });
+        ctx.health().addResyncs(decoder_->resyncs() - resyncs_before);
+    }
+
+private:
+    void command(ByteStream& stream, std::initializer_list<std::uint8_t> bytes) {
+        Bytes out = ascension::addressPrefix(config_.sensor);
+        out.insert(out.end(), bytes);
+        sendBytes(stream, out);
+    }
+
+    LinkConfig config_;
+    TrackerEmitter& emitter_;
+    std::optional<Decoder> decoder_;
+    bool outstanding_ = false;
+    Clock::time_point sent_{};
+};
+
+} // namespace
+
+const std::vector<transport::UsbProduct>& productTable() {
+    static const std::vector<transport::UsbProduct> table{
+        {0x21E2, 0x1005, "Ascension trakSTAR"},  {0x21E2, 0x1003, "Ascension medSAFE"},
+        {0x21E2, 0x1008, "Ascension driveBAY2"}, {0x04B4, 0x1005, "Ascension trakSTAR"},
+        {0x04B4, 0x1003, "Ascension medSAFE"},   {0x04B4, 0x1008, "Ascension driveBAY2"},
+    };
+    return table;
+}
+
+transport::UsbMatch usbMatch(std::string serial, std::string port) {
+    transport::UsbMatch match;
+    match.what = "Ascension trakSTAR/medSAFE/driveBAY";
+    match.products = productTable();
+    match.serial = std::move(serial);
+    match.port = std::move(port);
+    match.configuration = 1;
+    match.interface = 0;
+    return match;
+}
+
+std::unique_ptr<TrackerDriver> makeTrackerOn(std::string spec, const LinkConfig& config,
+                                             transport::UsbMatch match, transport::UsbOpener open) {
+    return std::make_unique<RunnerTracker>(
+        std::move(spec),
+        [open = std::move(open), match]() -> std::unique_ptr<ByteStream> {
+            auto device = open(match);
+            const auto available = device->endpoints();
+            const auto out = transport::pickEndpoint(available, kOutEndpoint);
+            const auto in = transport::pickEndpoint(available, kInEndpoint);
+            if (!out || !in)
+                throw DeviceError("configuration",
+                                  device->product().name + ": the interface has no bulk endpoints");
+            return std::make_unique<transport::UsbStream>(std::move(device), *out, *in);
+        },
+        [config](TrackerEmitter& emitter) {
+            return std::make_unique<TrakstarLink>(config, emitter);
+        });
+}
+
+} // namespace handd::drivers::trakstar

@@ -1,0 +1,90 @@
+// The trakSTAR decoder: the shared Flock words, angles and matrix records, phasing resync.
+// links: handd_drivers_trakstar
+#include <cmath>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "drivers/ascension/ascension_words.hpp"
+#include "drivers/trakstar/trakstar_decoder.hpp"
+
+using namespace handd::drivers;
+using namespace handd::drivers::trakstar;
+
+namespace {
+
+using Bytes = std::vector<std::uint8_t>;
+
+void putWord(Bytes& out, int w) {
+    const auto u = static_cast<std::uint16_t>(static_cast<std::int16_t>(w));
+    out.push_back(static_cast<std::uint8_t>((u >> 2) & 0x7F));
+    out.push_back(static_cast<std::uint8_t>((u >> 9) & 0x7F));
+}
+
+Bytes record(const std::vector<int>& words) {
+    Bytes out;
+    for (int w : words)
+        putWord(out, w);
+    out[0] |= 0x80;
+    return out;
+}
+
+std::vector<Record> decodeAll(Decoder& d, const Bytes& bytes) {
+    std::vector<Record> out;
+    feedDecoder(d, bytes, [&](const Record& r) { out.push_back(r); });
+    return out;
+}
+
+} // namespace
+
+TEST(TrakstarDecoder, TheWordCodingIsTheFlocksSharedOne) {
+    EXPECT_EQ(ascension::decodeWord(0x01, 0x00), 4);
+    EXPECT_EQ(ascension::decodeWord(0x00, 0x40), -32768);
+    EXPECT_EQ(ascension::addressPrefix(1), Bytes{0xF1});
+    EXPECT_EQ(formatCommand(Format::PositionAngles), 'Y');
+    EXPECT_EQ(formatCommand(Format::PositionMatrix), 'Z');
+}
+
+TEST(TrakstarDecoder, PositionAnglesIsTwelveBytesInInchesOfTheRange) {
+    Decoder d({Format::PositionAngles, 36.0});
+    EXPECT_EQ(d.recordSize(), 12u);
+    // x = half the range, azimuth 90 degrees.
+    const auto got = decodeAll(d, record({16384, 0, -8192, 16384, 0, 0}));
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_NEAR(got[0].position_m[0], 18 * 0.0254, 1e-12);
+    EXPECT_NEAR(got[0].position_m[2], -9 * 0.0254, 1e-12);
+    EXPECT_NEAR(got[0].orientation[0], std::sqrt(0.5), 1e-12);
+    EXPECT_NEAR(got[0].orientation[3], std::sqrt(0.5), 1e-12);
+}
+
+TEST(TrakstarDecoder, PositionMatrixIsTwentyFourBytesOfARowMajorRotation) {
+    Decoder d({Format::PositionMatrix, 72.0});
+    EXPECT_EQ(d.recordSize(), 24u);
+    // 90 degrees about z: R = [[0,-1,0],[1,0,0],[0,0,1]], elements near +-1 as 32764.
+    const int one = 32764;
+    const auto got = decodeAll(d, record({0, 8192, 0, 0, -one, 0, one, 0, 0, 0, 0, one}));
+    ASSERT_EQ(got.size(), 1u);
+    EXPECT_NEAR(got[0].position_m[1], 18 * 0.0254, 1e-12);
+    EXPECT_NEAR(got[0].orientation[0], std::sqrt(0.5), 1e-4); // elements of 32764/32768
+    EXPECT_NEAR(got[0].orientation[3], std::sqrt(0.5), 1e-4);
+    EXPECT_NEAR(got[0].orientation[1], 0.0, 1e-9);
+}
+
+TEST(TrakstarDecoder, AMatrixFarFromARotationIsNoRecord) {
+    EXPECT_FALSE(quatFromRowMajor({0.5, 0, 0, 0, 1, 0, 0, 0, 1}));
+    EXPECT_TRUE(quatFromRowMajor({1, 0, 0, 0, 1, 0, 0, 0, 1}));
+}
+
+TEST(TrakstarDecoder, ACutRecordIsOneResyncAndTheNextRecordIsKept) {
+    Decoder d({Format::PositionAngles, 36.0});
+    Bytes bytes = record({100, 200, 300, 0, 0, 0});
+    bytes.resize(7); // cut: the next byte has its phasing bit
+    const Bytes whole = record({400, 500, 600, 0, 0, 0});
+    bytes.insert(bytes.end(), whole.begin(), whole.end());
+    bytes.insert(bytes.end(), {0x01, 0x02}); // no phasing bit: dropped
+    bytes.insert(bytes.end(), whole.begin(), whole.end());
+    const auto got = decodeAll(d, bytes);
+    ASSERT_EQ(got.size(), 2u);
+    EXPECT_EQ(got[0].words[0], 400);
+    EXPECT_EQ(d.resyncs(), 2u);
+}
