@@ -9,7 +9,8 @@ ASAN      := $(BUILD)/asan
 TSAN      := $(BUILD)/tsan
 FUZZ      := $(BUILD)/fuzz
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak
+FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus \
+	fuzz_trakstar
 CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
 
 .PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench format clean

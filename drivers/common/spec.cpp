@@ -21,6 +21,8 @@ std::string expected(const SpecKey& key) {
             out += (out.empty() ? "" : "|") + c;
         return out;
     }
+    if (key.type == SpecKey::Type::Text)
+        return "a text";
     if (key.allowed.empty())
         return "an integer " + std::to_string(key.min) + ".." + std::to_string(key.max);
     for (long v : key.allowed)

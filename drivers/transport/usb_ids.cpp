@@ -22,7 +22,9 @@ std::string idList(const UsbMatch& match) {
         const std::string v = hex4(p.vendor);
         if (vendors.find(v) == std::string::npos)
             vendors += (vendors.empty() ? "" : "|") + v;
-        products += (products.empty() ? "" : "|") + hex4(p.product);
+        const std::string id = hex4(p.product);
+        if (products.find(id) == std::string::npos)
+            products += (products.empty() ? "" : "|") + id;
     }
     return "VID " + vendors + ", PID " + products;
 }

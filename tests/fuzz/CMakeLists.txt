@@ -13,7 +13,10 @@ set(fuzz_targets
     fuzz_dg5:handd_drivers_fivedt
     fuzz_dg16:handd_drivers_fivedt
     fuzz_flock:handd_drivers_flock
-    fuzz_fastrak:handd_drivers_fastrak)
+    fuzz_fastrak:handd_drivers_fastrak
+    fuzz_ultra:handd_drivers_fivedt
+    fuzz_polhemus:handd_drivers_polhemus_usb
+    fuzz_trakstar:handd_drivers_trakstar)
 foreach(entry IN LISTS fuzz_targets)
     string(REPLACE ":" ";" parts ${entry})
     list(GET parts 0 name)

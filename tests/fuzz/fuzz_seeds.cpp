@@ -9,6 +9,8 @@ std::string captureKind(const fake::Capture& c) {
     const auto device = c.header.find("device");
     if (device == c.header.end())
         return "";
+    if (device->second == "liberty" || device->second == "patriot")
+        return "polhemus";
     if (device->second != "5dt")
         return device->second;
     const auto cfg = fake::configWords(c.header.at("config"));
@@ -32,6 +34,14 @@ std::uint8_t configByte(const fake::Capture& c) {
     }
     if (kind == "fastrak")
         return cfg["format"] == "ascii" ? 1 : 0;
+    if (kind == "5dt-usb")
+        return cfg["sensors"] == "5" ? 1 : 0;
+    if (kind == "polhemus")
+        return cfg["items"] == "8,9,3,7" ? 1 : 0;
+    if (kind == "trakstar") {
+        const int range = cfg["range"] == "72" ? 1 : cfg["range"] == "144" ? 2 : 0;
+        return static_cast<std::uint8_t>((cfg["format"] == "matrix" ? 1 : 0) | (range << 1));
+    }
     return 0;
 }
 

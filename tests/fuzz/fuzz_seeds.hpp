@@ -9,8 +9,8 @@
 
 namespace handd::fuzz {
 
-// "cyberglove", "5dt/5", "5dt/16", "flock" or "fastrak": the kFuzzCaptureKind of the
-// target whose decoder reads this capture.
+// "cyberglove", "5dt/5", "5dt/16", "flock", "fastrak", "5dt-usb", "polhemus" (Liberty and
+// Patriot) or "trakstar": the kFuzzCaptureKind of the target whose decoder reads this capture.
 std::string captureKind(const fake::Capture& capture);
 
 // The first input byte that sets the target's decoder up as the capture's header says.

@@ -6,7 +6,7 @@ set -eu
 build=$1
 seconds=$2
 shift 2
-targets=${*:-"fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak"}
+targets=${*:-"fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus fuzz_trakstar"}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 status=0
 for target in $targets; do
@@ -16,6 +16,9 @@ for target in $targets; do
         fuzz_dg16) kind=5dt/16 ;;
         fuzz_flock) kind=flock ;;
         fuzz_fastrak) kind=fastrak ;;
+        fuzz_ultra) kind=5dt-usb ;;
+        fuzz_polhemus) kind=polhemus ;;
+        fuzz_trakstar) kind=trakstar ;;
         *) echo "unknown target $target" >&2; exit 2 ;;
     esac
     corpus=$build/fuzz-corpus/$target
