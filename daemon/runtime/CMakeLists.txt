@@ -1,7 +1,6 @@
 # handd_runtime: the fixed-rate loop, latest-sample slots, tick sources (live, replay),
 # statistics, events and recorders. It knows nothing of the server: it publishes through
 # callbacks that the daemon's composition (daemon/app) connects.
-find_package(spdlog REQUIRED)
 handd_module(handd_runtime ${CMAKE_CURRENT_SOURCE_DIR}
     PUBLIC handd_model handd_wire handd_drivers_api handd_drivers_replay
-    PRIVATE handd_protocol handd_config spdlog::spdlog Threads::Threads)
+    PRIVATE handd_protocol handd_config handd_log Threads::Threads)

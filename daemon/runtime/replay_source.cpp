@@ -1,8 +1,8 @@
 // Ticks from an input recording: its tick schedule, its samples, its scenes and controls.
 #include "daemon/runtime/replay_source.hpp"
 
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
-#include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/model_record.hpp"
 
 namespace handd::runtime {
@@ -34,13 +34,13 @@ bool ReplaySource::next(std::int64_t, double, TickInputs& out, RecordedSteps& st
             if (const auto* s = recording_.glove(tick.glove_seq))
                 glove_ = *s;
             else
-                log::runtime()->warn("replay: glove sample {} missing", tick.glove_seq);
+                log::runtime().warn("replay: glove sample {} missing", tick.glove_seq);
         }
         if (tick.tracker_seq != tracker_.seq) {
             if (const auto* s = recording_.tracker(tick.tracker_seq))
                 tracker_ = *s;
             else
-                log::runtime()->warn("replay: tracker sample {} missing", tick.tracker_seq);
+                log::runtime().warn("replay: tracker sample {} missing", tick.tracker_seq);
         }
         glove_seq_.store(glove_.seq, std::memory_order_relaxed);
         tracker_seq_.store(tracker_.seq, std::memory_order_relaxed);

@@ -3,11 +3,11 @@
 #include <set>
 
 #include "config/parameters.hpp"
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/live_source.hpp"
-#include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "wire/clock/clock.hpp"
 

@@ -1,8 +1,8 @@
 // The events a tick can cause: an object's grasp state changed, a device was lost or found.
 #include "daemon/runtime/tick_events.hpp"
 
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
-#include "daemon/runtime/logger.hpp"
 
 namespace handd::runtime {
 
@@ -40,9 +40,9 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     const std::string lost_text =
         "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms";
     if (fresh)
-        log::runtime()->info("{} {}: connected, samples arriving", role_name, spec);
+        log::runtime().info("{} {}: connected, samples arriving", role_name, spec);
     else
-        log::runtime()->warn("{} {}: lost, {}", role_name, spec, lost_text);
+        log::runtime().warn("{} {}: lost, {}", role_name, spec, lost_text);
     if (!publish_)
         return;
     v1::Event event;

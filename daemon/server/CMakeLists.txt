@@ -1,6 +1,5 @@
 # handd_server: Asio acceptors, sessions, fan-out, control authorisation. Knows nothing of the
 # runtime: the daemon reaches it through DaemonHooks.
-find_package(spdlog REQUIRED)
 find_package(PkgConfig REQUIRED)
 # liburing is optional: found, the frame writes of a tick go out in one io_uring submission;
 # missing (or HANDD_LIBURING=OFF), one sendmsg per client.
@@ -9,7 +8,7 @@ if(HANDD_LIBURING)
     pkg_check_modules(LIBURING IMPORTED_TARGET liburing)
 endif()
 handd_module(handd_server ${CMAKE_CURRENT_SOURCE_DIR}
-    PUBLIC handd_wire handd_asio PRIVATE spdlog::spdlog Threads::Threads)
+    PUBLIC handd_wire handd_asio PRIVATE handd_log Threads::Threads)
 if(LIBURING_FOUND)
     message(STATUS "handd: liburing ${LIBURING_VERSION} found: frame writes can use io_uring")
     target_link_libraries(handd_server PRIVATE PkgConfig::LIBURING)

@@ -1,12 +1,13 @@
-// The server's spdlog logger ("server"), sharing the default logger's sinks.
+// The server's logger: handd_log's "server" category (daemon/log/log.hpp).
 #pragma once
 
-#include <memory>
-
-#include <spdlog/spdlog.h>
+#include "daemon/log/log.hpp"
 
 namespace handd::server {
 
-spdlog::logger& serverLog();
+// Kept for the session files' call sites; new code calls log::server() directly.
+inline log::Logger& serverLog() {
+    return log::server();
+}
 
 } // namespace handd::server

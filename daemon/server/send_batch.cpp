@@ -9,7 +9,7 @@
 #include <liburing.h>
 #endif
 
-#include "daemon/server/log.hpp"
+#include "daemon/log/log.hpp"
 
 namespace handd::server {
 
@@ -164,8 +164,8 @@ void SendBatch::issue(std::size_t first, std::size_t count) {
 
 // The ring is unusable (out of memory, a policy change): sendmsg from now on, for good.
 void SendBatch::abandonRing(const char* what, int err) {
-    serverLog().error("io_uring {}: {}; frames go out with sendmsg from now on", what,
-                      std::strerror(err));
+    log::server().error("io_uring {}: {}; frames go out with sendmsg from now on", what,
+                        std::strerror(err));
     io_uring_queue_exit(&ring_->ring);
     ring_.reset();
     backend_ = Backend::Sendmsg;

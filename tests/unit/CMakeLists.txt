@@ -2,6 +2,7 @@
 # `// links: lib...` line under its header comment (handd_model and GoogleTest always), so a
 # test sees exactly the modules it says it uses, like any other target.
 # Helpers shared by several unit tests (tests/unit/*.hpp).
+find_package(spdlog REQUIRED) # test_log drives the spdlog bridge
 add_library(handd_test_unit INTERFACE)
 handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 
