@@ -7,12 +7,12 @@
 #include <sched.h>
 
 #include "config/config_error.hpp"
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
 #include "daemon/runtime/frame_recorder.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/live_source.hpp"
-#include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/model_record.hpp"
 #include "daemon/runtime/replay_source.hpp"
 #include "wire/clock/clock.hpp"
@@ -131,7 +131,7 @@ void Runtime::stop() {
     if (input_recorder_) {
         input_recorder_->stop();
         if (input_recorder_->drops() > 0)
-            log::runtime()->warn("input recording lost {} records", input_recorder_->drops());
+            log::runtime().warn("input recording lost {} records", input_recorder_->drops());
     }
     if (frame_recorder_)
         frame_recorder_->stop();
@@ -164,11 +164,11 @@ static void raiseLoopPriority(int priority) {
     param.sched_priority = priority;
     const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
     if (err != 0)
-        log::runtime()->warn("loop: SCHED_FIFO priority {} refused ({}); running at normal "
-                             "priority, expect more jitter under load",
-                             priority, std::strerror(err));
+        log::runtime().warn("loop: SCHED_FIFO priority {} refused ({}); running at normal "
+                            "priority, expect more jitter under load",
+                            priority, std::strerror(err));
     else
-        log::runtime()->info("loop: SCHED_FIFO priority {}", priority);
+        log::runtime().info("loop: SCHED_FIFO priority {}", priority);
 }
 
 // Absolute deadlines start + k·period, so lateness never accumulates. A live source skips
@@ -206,6 +206,7 @@ void Runtime::loop() {
         const std::int64_t now = source_->live() ? in.tick_ns : woke;
         if (stats_.ticked(now))
             publishSnapshot(now);
+        heartbeat_.store(heartbeat_.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
         deadline += period_ns;
     }
     running_.store(false);

@@ -71,6 +71,9 @@ public:
     // Any thread (readers are serialised among themselves; the loop never waits for them).
     LoopSnapshot snapshot();
     bool finished(); // replay done
+    // Advances once per loop iteration: a watchdog that sees it stand still knows the loop
+    // is stuck (in the model, a control, a publisher), not merely slow to report.
+    std::uint64_t heartbeat() const { return heartbeat_.load(std::memory_order_relaxed); }
 
     // Any thread: what a new client is told, and an authorised command (applied between
     // ticks; status requests answered at once).
@@ -139,6 +142,7 @@ private:
     std::unique_ptr<FrameRecorder> frame_recorder_;
     std::atomic<bool> running_{false};
     std::atomic<bool> finished_{false};
+    std::atomic<std::uint64_t> heartbeat_{0}; // written by the loop thread only
     std::thread thread_;
 };
 

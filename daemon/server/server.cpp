@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cerrno>
 #include <filesystem>
 #include <future>
 #include <list>
@@ -15,7 +16,7 @@
 #include <netinet/tcp.h>
 #include <sys/socket.h>
 
-#include "daemon/server/log.hpp"
+#include "daemon/log/log.hpp"
 #include "daemon/server/session.hpp"
 #include "daemon/server/session_manager.hpp"
 
@@ -105,8 +106,8 @@ public:
         asio::post(shared_.worker, std::move(work));
     }
     void sessionEnded(Session& session, DisconnectReason reason) override {
-        serverLog().info("client {} ({}) disconnected: {}", session.id(), session.peer(),
-                         reasonName(reason));
+        log::server().info("client {} ({}) disconnected: {}", session.id(), session.peer(),
+                           reasonName(reason));
         {
             std::lock_guard lock(shared_.stats_mutex);
             ++shared_.disconnects[std::string(reasonName(reason))];
@@ -128,7 +129,7 @@ public:
     void adopt(std::shared_ptr<Session> session) {
         sessions_.add(session);
         const std::size_t clients = ++shared_.clients;
-        serverLog().info("client {} connected from {}", session->id(), session->peer());
+        log::server().info("client {} connected from {}", session->id(), session->peer());
         session->start();
         if (clients > shared_.config.max_clients)
             session->goodbye(v1::GOODBYE_REASON_SERVER_FULL,
@@ -168,7 +169,7 @@ public:
             try {
                 io.run();
             } catch (const std::exception& e) {
-                serverLog().critical("io thread stopped: {}", e.what());
+                log::server().critical("io thread stopped: {}", e.what());
             }
         });
     }
@@ -227,15 +228,17 @@ public:
             return s->batch().backend() == SendBatch::Backend::IoUring;
         });
         if (batch.backend() == SendBatch::Backend::IoUring)
-            serverLog().info("frame writes: one io_uring submission per tick and io thread");
+            log::server().info("frame writes: one io_uring submission per tick and io thread");
         else if (shared_.config.io_uring)
-            serverLog().warn("frame writes: one sendmsg per client ({}); io_uring would cost "
-                             "less CPU",
-                             batch.fallbackReason());
+            log::server().warn("frame writes: one sendmsg per client ({}); io_uring would cost "
+                               "less CPU",
+                               batch.fallbackReason());
         else
-            serverLog().info("frame writes: one sendmsg per client (io_uring off in config)");
+            log::server().info("frame writes: one sendmsg per client (io_uring off in config)");
         for (const auto& ep : shared_.config.listen)
             bind(ep);
+        for (const auto& listener : shared_.config.inherited)
+            adopt(listener);
         for (auto& a : acceptors_)
             accept(a);
         for (auto& shard : shards_)
@@ -268,11 +271,9 @@ public:
             shard->join();
         }
         shared_.worker.join();
-        for (const auto& ep : bound_) {
-            if (ep.kind == wire::Endpoint::Unix) {
-                std::error_code ignored;
-                std::filesystem::remove(ep.path, ignored);
-            }
+        for (const auto& path : own_paths_) {
+            std::error_code ignored;
+            std::filesystem::remove(path, ignored);
         }
     }
 
@@ -334,12 +335,33 @@ private:
                 else if (ss.ss_family == AF_INET6)
                     actual.port = ntohs(reinterpret_cast<sockaddr_in6*>(&ss)->sin6_port);
             }
-            serverLog().info("listening on {}", actual.toString());
+            log::server().info("listening on {}", actual.toString());
+            if (ep.kind == wire::Endpoint::Unix)
+                own_paths_.push_back(ep.path);
             bound_.push_back(actual);
             acceptors_.push_back(Acceptor{std::move(acceptor), actual});
         } catch (const std::system_error& e) {
             throw std::runtime_error("listen " + ep.toString() + ": " + e.code().message());
         }
+    }
+
+    // A socket bound and listening already (socket activation): accepted on as it is.
+    void adopt(const InheritedListener& listener) {
+        sockaddr_storage ss{};
+        socklen_t len = sizeof(ss);
+        if (getsockname(listener.fd, reinterpret_cast<sockaddr*>(&ss), &len) != 0)
+            throw std::runtime_error("inherited socket " + listener.endpoint.toString() + ": " +
+                                     std::error_code(errno, std::generic_category()).message());
+        const int protocol = ss.ss_family == AF_UNIX ? 0 : IPPROTO_TCP;
+        ProtocolAcceptor acceptor(acceptIo());
+        std::error_code ec;
+        acceptor.assign(Protocol(ss.ss_family, protocol), listener.fd, ec);
+        if (ec)
+            throw std::runtime_error("inherited socket " + listener.endpoint.toString() + ": " +
+                                     ec.message());
+        log::server().info("listening on {} (socket passed in)", listener.endpoint.toString());
+        bound_.push_back(listener.endpoint);
+        acceptors_.push_back(Acceptor{std::move(acceptor), listener.endpoint});
     }
 
     void accept(Acceptor& a) {
@@ -348,7 +370,7 @@ private:
                 return;
             if (ec) {
                 // Out of descriptors and the like: say so, pause, keep serving.
-                serverLog().error("accept on {}: {}", a.endpoint.toString(), ec.message());
+                log::server().error("accept on {}: {}", a.endpoint.toString(), ec.message());
                 auto timer = std::make_shared<asio::steady_timer>(acceptIo(),
                                                                   std::chrono::milliseconds(100));
                 timer->async_wait([this, &a, timer](std::error_code) { accept(a); });
@@ -386,7 +408,7 @@ private:
                 moved.assign(protocol, handle, ec);
         }
         if (ec) {
-            serverLog().error("client from {}: {}", peer, ec.message());
+            log::server().error("client from {}: {}", peer, ec.message());
             return;
         }
         auto session =
@@ -398,6 +420,7 @@ private:
     std::vector<std::unique_ptr<Shard>> shards_;
     std::list<Acceptor> acceptors_;
     std::vector<wire::Endpoint> bound_;
+    std::vector<std::string> own_paths_; // Unix sockets this server made, removed at stop
     std::uint64_t next_id_ = 1;
     std::size_t next_shard_ = 0;
     bool started_ = false;

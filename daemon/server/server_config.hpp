@@ -10,8 +10,17 @@
 
 namespace handd::server {
 
+// A listening socket made by someone else, systemd's socket activation: the server accepts
+// on it as it is, and leaves its path alone at stop (its maker owns it).
+struct InheritedListener {
+    int fd = -1;
+    wire::Endpoint endpoint; // what it is: a Unix one's peers are checked like any Unix peer's
+};
+
 struct ServerConfig {
     std::vector<wire::Endpoint> listen;
+    std::vector<InheritedListener>
+        inherited; // accepted on besides `listen`; the server owns the fds
     std::size_t max_message_bytes = 64 * 1024;     // largest client message read; more drops it
     std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
     std::size_t every_frame_queue = 4096; // frames a logger session may lag before losing some

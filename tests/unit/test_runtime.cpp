@@ -201,3 +201,40 @@ TEST(Runtime, DevicesAreReportedConnectedThenLost) {
             EXPECT_NE(e.message().find("500 ms"), std::string::npos) << e.message();
         }
 }
+
+// The watchdog's evidence: the heartbeat moves while the loop ticks, stands still while the
+// loop is stuck (here in a publisher), moves again when it is free, and stops with stop().
+TEST(Runtime, HeartbeatStandsStillWhileTheLoopIsStuck) {
+    std::atomic<bool> stall{false}, stuck{false};
+    runtime::RuntimeConfig config;
+    config.rate_hz = 500.0;
+    config.model.hand = model::HandGeometry::defaults();
+    config.scene = sim::makeScenario("still-hand")->scene();
+    runtime::Runtime rt(config, sim::makeGlove("still-hand"), sim::makeTracker("still-hand"));
+    rt.setPublishers({[&](std::shared_ptr<const v1::Frame>) {
+                          while (stall.load()) {
+                              stuck.store(true);
+                              std::this_thread::sleep_for(1ms);
+                          }
+                      },
+                      {}});
+    EXPECT_EQ(rt.heartbeat(), 0u);
+    rt.start();
+    auto waitFor = [](auto condition) {
+        for (int i = 0; i < 1000 && !condition(); ++i)
+            std::this_thread::sleep_for(5ms);
+        return condition();
+    };
+    ASSERT_TRUE(waitFor([&] { return rt.heartbeat() >= 20; }));
+    stall.store(true);
+    ASSERT_TRUE(waitFor([&] { return stuck.load(); }));
+    const std::uint64_t stuck_at = rt.heartbeat();
+    std::this_thread::sleep_for(100ms); // 50 periods
+    EXPECT_EQ(rt.heartbeat(), stuck_at);
+    stall.store(false);
+    EXPECT_TRUE(waitFor([&] { return rt.heartbeat() > stuck_at + 5; }));
+    rt.stop();
+    const std::uint64_t stopped_at = rt.heartbeat();
+    std::this_thread::sleep_for(20ms);
+    EXPECT_EQ(rt.heartbeat(), stopped_at);
+}
