@@ -1,9 +1,11 @@
 # handd_app: the daemon's composition, the one place that knows both runtime and server: flags
-# and config file, the driver table, the adapter from runtime to server, the status line.
+# and config file, the driver table, the adapter from runtime to server, the status line;
+# systemd (notify, watchdog, socket activation), signals and reload.
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 handd_module(handd_app ${CMAKE_CURRENT_SOURCE_DIR}
-    PUBLIC handd_model handd_config handd_server
+    PUBLIC handd_model handd_config handd_server handd_log
     PRIVATE handd_runtime handd_protocol handd_sim handd_drivers_replay handd_wire
-            CLI11::CLI11 spdlog::spdlog)
+            CLI11::CLI11 PkgConfig::LIBSYSTEMD)
 target_compile_definitions(handd_app PRIVATE HANDD_VERSION="${PROJECT_VERSION}")

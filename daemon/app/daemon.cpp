@@ -9,15 +9,17 @@
 #include <iostream>
 #include <thread>
 
-#include <spdlog/spdlog.h>
-
 #include "config/calibration_file.hpp"
 #include "config/config_error.hpp"
 #include "config/hand_file.hpp"
 #include "config/scene_file.hpp"
 #include "daemon/app/driver_table.hpp"
+#include "daemon/app/main_loop.hpp"
 #include "daemon/app/options.hpp"
-#include "daemon/app/status_line.hpp"
+#include "daemon/app/scene_rewind.hpp"
+#include "daemon/app/service_notify.hpp"
+#include "daemon/app/socket_activation.hpp"
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "daemon/server/server.hpp"
@@ -72,42 +74,6 @@ std::string readToken(const std::string& path) {
     return token;
 }
 
-// A simulated scenario loops, but the objects it moved stay where it left them: a pressed
-// box would end out of reach for good. So each time the scenario starts over, its built-in
-// scene is loaded again, through the ordinary control path (recorded, so replays match).
-class SceneRewind {
-public:
-    SceneRewind(const Devices& devices, const Options& options) {
-        if (devices.scenario.empty() || !options.scene.empty() || devices.recording)
-            return;
-        const auto scenario = sim::makeScenario(devices.scenario);
-        duration_s_ = scenario->duration();
-        for (const model::Object& object : scenario->scene()) {
-            model::Object o = object;
-            if (options.mu_max)
-                o.mu_max = *options.mu_max;
-            protocol::toProto(o, *control_.mutable_load_scene()->add_objects());
-        }
-    }
-
-    void poll(runtime::Runtime& rt, std::int64_t now_ns) {
-        if (duration_s_ <= 0.0)
-            return;
-        const double t = static_cast<double>(now_ns - sim::scenarioOriginNs()) * 1e-9;
-        const auto loop = static_cast<std::int64_t>(t / duration_s_);
-        if (loop <= loops_)
-            return;
-        loops_ = loop;
-        const v1::ControlReply reply = rt.control(control_);
-        spdlog::info("scenario loop {}: {}", loop, reply.message());
-    }
-
-private:
-    double duration_s_ = 0.0;
-    std::int64_t loops_ = 0;
-    v1::Control control_;
-};
-
 std::vector<wire::Endpoint> endpoints(const Options& o) {
     if (o.listen.empty())
         return {wire::defaultTcpEndpoint(), wire::Endpoint::unix(wire::defaultUnixSocketPath())};
@@ -157,7 +123,13 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
 
 server::ServerConfig serverConfig(const Options& options) {
     server::ServerConfig config = options.server;
-    config.listen = endpoints(options);
+    config.inherited = listenersFromSystemd();
+    if (config.inherited.empty()) {
+        config.listen = endpoints(options);
+    } else if (!options.listen.empty()) {
+        log::app().warn("{}: not used: systemd passed {} listening sockets", options.listen_origin,
+                        config.inherited.size());
+    }
     config.io_threads =
         options.io_threads > 0
             ? static_cast<int>(options.io_threads)
@@ -167,45 +139,16 @@ server::ServerConfig serverConfig(const Options& options) {
     return config;
 }
 
-// Until a signal, --duration or the end of a replay: the scenario rewind and the status line.
-void serve(const Options& options, const sigset_t& signals, runtime::Runtime& rt,
-           server::Server& server, SceneRewind& rewind) {
-    const std::int64_t start_ns = wire::monotonicNs();
-    std::int64_t next_status_ns = start_ns + 1'000'000'000;
-    for (;;) {
-        const timespec wait{0, 100'000'000};
-        const int sig = sigtimedwait(&signals, nullptr, &wait);
-        if (sig == SIGINT || sig == SIGTERM) {
-            spdlog::info("signal {}: stopping", sig);
-            return;
-        }
-        const std::int64_t now = wire::monotonicNs();
-        if (options.duration_s > 0 &&
-            now - start_ns >= static_cast<std::int64_t>(options.duration_s * 1e9))
-            return;
-        rewind.poll(rt, now);
-        if (rt.finished()) {
-            spdlog::info("replay finished");
-            return;
-        }
-        if (options.status && now >= next_status_ns) {
-            next_status_ns += 1'000'000'000;
-            const auto stats = server.stats();
-            std::fprintf(stderr, "%s\n",
-                         statusLine(rt.snapshot(), {stats.clients, stats.frames_dropped}).c_str());
-        }
-    }
-}
-
-int run(const Options& options) {
+int run(const Options& options, int argc, char** argv) {
+    log::configure({options.log_target, options.log_level, nullptr});
+    // A reader gone from a pipe (stderr, a socket Asio writes without MSG_NOSIGNAL) is an
+    // error to handle where it happens, not a reason to die.
+    std::signal(SIGPIPE, SIG_IGN);
     Devices devices =
         openDevices(options.glove, options.glove_origin, options.tracker, options.tracker_origin);
-    // Signals are taken by sigtimedwait in serve(); every thread started from here on
-    // inherits the mask, so none of them is interrupted by a SIGINT meant for the daemon.
-    sigset_t signals;
-    sigemptyset(&signals);
-    sigaddset(&signals, SIGINT);
-    sigaddset(&signals, SIGTERM);
+    // Signals are taken by sigtimedwait in the main loop; every thread started from here on
+    // inherits the mask, so none of them is interrupted by a signal meant for the daemon.
+    const sigset_t signals = daemonSignals();
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
     SceneRewind rewind(devices, options);
@@ -213,13 +156,20 @@ int run(const Options& options) {
     RuntimeHooks hooks(*rt);
     server::Server server(serverConfig(options), hooks);
     server.start();
+    DeviceStates device_states;
     rt->setPublishers(
         {[&server](std::shared_ptr<const v1::Frame> frame) { server.publish(std::move(frame)); },
-         [&server](const v1::Event& event) { server.publishEvent(event); }});
+         [&server, &device_states](const v1::Event& event) {
+             if (event.has_device())
+                 device_states.update(event.device());
+             server.publishEvent(event);
+         }});
     rt->start();
-    serve(options, signals, *rt, server, rewind);
+    MainLoop(options, argc, argv, *rt, server, rewind, device_states).run();
+    // The loop first: recorders are flushed and closed once it has stopped ticking.
     rt->stop();
     server.stop();
+    log::app().info("stopped");
     return 0;
 }
 
@@ -231,15 +181,20 @@ int main(int argc, char** argv) {
         (outcome.to_stderr ? std::cerr : std::cout) << outcome.output << std::flush;
         return outcome.exit_code;
     }
+    int status = 0;
     try {
-        return run(*outcome.options);
+        status = run(*outcome.options, argc, argv);
     } catch (const config::ConfigError& e) {
+        log::flush(); // what was logged before comes first
         std::cerr << "handd: " << e.what() << std::endl;
-        return kUsageExit;
+        status = kUsageExit;
     } catch (const std::exception& e) {
+        log::flush();
         std::cerr << "handd: " << e.what() << std::endl;
-        return 1;
+        status = 1;
     }
+    log::shutdown();
+    return status;
 }
 
 } // namespace handd::app

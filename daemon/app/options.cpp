@@ -47,6 +47,20 @@ model::Mode parseMode(const std::string& text, const std::string& where) {
     return *mode;
 }
 
+log::Level parseLogLevel(const std::string& text, const std::string& where) {
+    log::Level level = log::Level::Info;
+    if (!log::levelFromName(text, level))
+        bad(where, "trace, debug, info, warn, error, critical or off (got \"" + text + "\")");
+    return level;
+}
+
+log::Target parseLogTarget(const std::string& text, const std::string& where) {
+    log::Target target = log::Target::Auto;
+    if (!log::targetFromName(text, target))
+        bad(where, "auto, journal or stderr (got \"" + text + "\")");
+    return target;
+}
+
 // [model]: every key is a row of the parameter table (config/parameters.hpp).
 void applyModelTable(const toml::table& table, std::string_view file, Options& o) {
     for (const auto& [key, node] : table) {
@@ -175,6 +189,10 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             o.params.mode = parseMode(tomlread::string(node, at), origin(k));
         } else if (k == "record_input") {
             o.record_input = tomlread::string(node, at);
+        } else if (k == "log_level") {
+            o.log_level = parseLogLevel(tomlread::string(node, at), origin(k));
+        } else if (k == "log_target") {
+            o.log_target = parseLogTarget(tomlread::string(node, at), origin(k));
         } else if (k == "model") {
             const toml::table* table = node.as_table();
             if (!table)
@@ -183,7 +201,8 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
         } else {
             tomlread::fail(at,
                            "no such key (known: listen, rate, realtime_priority, glove, tracker, "
-                           "scene, hand, calibration, mode, record_input, [model], [server])");
+                           "scene, hand, calibration, mode, record_input, log_level, log_target, "
+                           "[model], [server])");
         }
     }
 }
@@ -198,13 +217,14 @@ namespace {
 // The command line as given: each value, and whether it was given at all (count()).
 struct Flags {
     std::string config_file, glove, tracker, scene, mode, record_input, record_frames;
-    std::string hand, calibration, token_file;
+    std::string hand, calibration, token_file, log_level, log_target;
     std::vector<std::string> listen;
     double rate = 0.0, duration = 0.0;
     int rt_priority = 0;
     bool status = false;
     CLI::Option *listen_opt, *rate_opt, *glove_opt, *tracker_opt, *scene_opt, *rt_opt, *hand_opt,
-        *calibration_opt, *token_opt, *mode_opt, *record_opt, *duration_opt;
+        *calibration_opt, *token_opt, *mode_opt, *record_opt, *duration_opt, *log_level_opt,
+        *log_target_opt;
 };
 
 void defineFlags(CLI::App& app, Flags& f) {
@@ -230,6 +250,12 @@ void defineFlags(CLI::App& app, Flags& f) {
     app.add_option("--record-frames", f.record_frames)->group(""); // test aid
     app.add_flag("--status", f.status, "print a one-line status every second to stderr");
     f.duration_opt = app.add_option("--duration", f.duration, "exit after S seconds");
+    f.log_level_opt =
+        app.add_option("--log-level", f.log_level,
+                       "trace, debug, info, warn, error, critical, off (default info)");
+    f.log_target_opt = app.add_option("--log-target", f.log_target,
+                                      "journal, stderr, or auto: the journal when stderr is its "
+                                      "stream (default)");
 }
 
 // Flags given on the command line override the config file, key by key.
@@ -277,6 +303,10 @@ void applyFlags(const Flags& f, Options& options) {
             bad("--duration", "a number of seconds in (0, 1e9]");
         options.duration_s = f.duration;
     }
+    if (f.log_level_opt->count())
+        options.log_level = parseLogLevel(f.log_level, "--log-level");
+    if (f.log_target_opt->count())
+        options.log_target = parseLogTarget(f.log_target, "--log-target");
     options.record_frames = f.record_frames;
     options.status = f.status;
 }

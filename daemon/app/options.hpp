@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/log/log.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/server/server_config.hpp"
 
@@ -36,6 +37,8 @@ struct Options {
     std::int64_t io_threads = 0; // 0: half the cores, 1..4
     std::string record_frames;   // test aid, hidden flag
     bool status = false;
+    log::Level log_level = log::Level::Info; // reloadable
+    log::Target log_target = log::Target::Auto;
     double duration_s = 0.0;      // 0: until a signal
     model::Params params;         // mode and the [model] table
     std::optional<double> mu_max; // [model] mu_max: objects' friction

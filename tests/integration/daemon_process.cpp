@@ -131,6 +131,24 @@ DaemonProcess::~DaemonProcess() {
     rmdir(dir_.c_str());
 }
 
+int DaemonProcess::terminate(int signal) {
+    if (pid_ <= 0)
+        return -1;
+    kill(pid_, signal);
+    int status = 0;
+    for (int i = 0; i < 200; ++i) {
+        if (waitpid(pid_, &status, WNOHANG) == pid_) {
+            pid_ = -1;
+            return status;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    kill(pid_, SIGKILL);
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+    return -1;
+}
+
 std::string DaemonProcess::log() const {
     std::ifstream in(dir_ + "/handd.log");
     std::stringstream s;

@@ -20,6 +20,10 @@ public:
     std::string unix() const { return "unix:" + socket_; }
     const std::string& dir() const { return dir_; }
     std::string log() const; // what handd wrote to stderr/stdout
+    pid_t pid() const { return pid_; }
+    // Sends `signal`, waits up to 10 s for the exit and returns the wait status (-1: it did
+    // not exit, and was killed).
+    int terminate(int signal);
 
 private:
     std::string dir_, socket_;

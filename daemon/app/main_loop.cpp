@@ -1,0 +1,185 @@
+// The main thread while the daemon runs: signals, reload, status line, systemd status and watchdog.
+#include "daemon/app/main_loop.hpp"
+
+#include <cstdio>
+#include <ctime>
+
+#include <fmt/format.h>
+
+#include "config/config_error.hpp"
+#include "daemon/app/reload.hpp"
+#include "daemon/app/status_line.hpp"
+#include "daemon/log/log.hpp"
+#include "daemon/runtime/runtime.hpp"
+#include "daemon/server/server.hpp"
+#include "wire/clock/clock.hpp"
+
+#ifndef HANDD_VERSION
+#define HANDD_VERSION "0.0.0"
+#endif
+
+namespace handd::app {
+namespace {
+
+constexpr std::int64_t kWakeNs = 100'000'000;            // the main thread's poll
+constexpr std::int64_t kServiceStatusNs = 5'000'000'000; // STATUS= refresh
+
+// Pings at half the watchdog interval, as sd_watchdog_enabled(3) advises; 0: no watchdog.
+std::int64_t watchdogInterval(const ServiceNotifier& notifier) {
+    return notifier.watchdogEnabled() ? static_cast<std::int64_t>(notifier.watchdogUsec()) * 500
+                                      : 0;
+}
+
+} // namespace
+
+sigset_t daemonSignals() {
+    sigset_t signals;
+    sigemptyset(&signals);
+    sigaddset(&signals, SIGINT);
+    sigaddset(&signals, SIGTERM);
+    sigaddset(&signals, SIGHUP);
+    return signals;
+}
+
+MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
+                   server::Server& server, SceneRewind& rewind, DeviceStates& devices)
+    : options_(std::move(options))
+    , argc_(argc)
+    , argv_(argv)
+    , rt_(rt)
+    , server_(server)
+    , rewind_(rewind)
+    , devices_(devices)
+    , watchdog_(watchdogInterval(notifier_)) {
+    v1::Control status;
+    status.mutable_status();
+    const v1::ControlReply reply = rt_.control(status);
+    for (const auto& d : reply.status().devices())
+        (d.role() == v1::DEVICE_ROLE_GLOVE ? glove_spec_ : tracker_spec_) = d.spec();
+    if (notifier_.watchdogEnabled()) {
+        const double period_us = 1e6 / options_.rate_hz;
+        log::app().info("watchdog: a ping every {} ms while the loop ticks",
+                        notifier_.watchdogUsec() / 2000);
+        if (period_us * 2 > static_cast<double>(notifier_.watchdogUsec()) / 2)
+            log::app().warn("watchdog: WatchdogSec= is shorter than four ticks at {} Hz; the "
+                            "service may be restarted while the loop is healthy",
+                            options_.rate_hz);
+    }
+}
+
+std::string MainLoop::serviceStatus() {
+    const runtime::LoopSnapshot s = rt_.snapshot();
+    const server::ServerStats stats = server_.stats();
+    return fmt::format("{}; loop {:.1f} Hz, {} missed; {} clients",
+                       devices_.text(glove_spec_, tracker_spec_), s.measured_rate_hz, s.missed,
+                       stats.clients);
+}
+
+void MainLoop::run() {
+    const sigset_t signals = daemonSignals();
+    const std::int64_t start_ns = wire::monotonicNs();
+    next_status_line_ns_ = start_ns + 1'000'000'000;
+    next_service_status_ns_ = start_ns + kServiceStatusNs;
+    notifier_.ready(serviceStatus());
+    for (;;) {
+        const timespec wait{0, kWakeNs};
+        const int sig = sigtimedwait(&signals, nullptr, &wait);
+        if (sig == SIGINT || sig == SIGTERM) {
+            log::app().info("signal {} ({}): stopping", sig, sig == SIGINT ? "SIGINT" : "SIGTERM");
+            notifier_.stopping();
+            return;
+        }
+        if (sig == SIGHUP)
+            reload();
+        const std::int64_t now = wire::monotonicNs();
+        if (options_.duration_s > 0 &&
+            now - start_ns >= static_cast<std::int64_t>(options_.duration_s * 1e9)) {
+            notifier_.stopping();
+            return;
+        }
+        rewind_.poll(rt_, now);
+        if (rt_.finished()) {
+            log::app().info("replay finished");
+            notifier_.stopping();
+            return;
+        }
+        everyWake(now);
+    }
+}
+
+// The status line, STATUS= (when a device came or went, else every few seconds), and the
+// watchdog ping when the loop moved.
+void MainLoop::everyWake(std::int64_t now_ns) {
+    if (options_.status && now_ns >= next_status_line_ns_) {
+        next_status_line_ns_ += 1'000'000'000;
+        const auto stats = server_.stats();
+        std::fprintf(stderr, "%s\n",
+                     statusLine(rt_.snapshot(), {stats.clients, stats.frames_dropped}).c_str());
+    }
+    if (devices_.changed() || now_ns >= next_service_status_ns_) {
+        next_service_status_ns_ = now_ns + kServiceStatusNs;
+        notifier_.status(serviceStatus());
+    }
+    if (!notifier_.watchdogEnabled())
+        return;
+    if (watchdog_.due(rt_.heartbeat(), now_ns)) {
+        notifier_.watchdog();
+        said_stalled_ = false;
+    } else if (watchdog_.stalled() && !said_stalled_) {
+        said_stalled_ = true;
+        log::runtime().critical("watchdog: the loop has not ticked for {} ms; not pinging, "
+                                "systemd will restart the service",
+                                notifier_.watchdogUsec() / 2000);
+    }
+}
+
+// SIGHUP: the command line and the config file parsed again, as at start. A bad file is
+// reported and the running configuration kept whole.
+void MainLoop::reload() {
+    notifier_.reloading();
+    const std::string where =
+        options_.config_file.empty() ? std::string("(no config file)") : options_.config_file;
+    log::config().info("SIGHUP: reloading {}", where);
+    ParseOutcome outcome = parseOptions(argc_, argv_, HANDD_VERSION);
+    ReloadPlan plan;
+    bool ok = outcome.options.has_value();
+    std::string error = outcome.output;
+    if (ok) {
+        try {
+            plan = planReload(options_, *outcome.options);
+        } catch (const config::ConfigError& e) {
+            ok = false;
+            error = e.what();
+        }
+    }
+    if (!ok) {
+        while (!error.empty() && error.back() == '\n')
+            error.pop_back();
+        if (error.rfind("handd: ", 0) == 0) // parseOptions's message is for a terminal
+            error.erase(0, 7);
+        log::config().error("reload failed, the running configuration is kept: {}", error);
+        notifier_.reloaded(serviceStatus());
+        return;
+    }
+    for (const auto& change : plan.restart_only)
+        log::config().warn("reload: {}: needs a restart, not applied", change);
+    std::size_t refused = 0;
+    for (const auto& control : plan.controls) {
+        const v1::ControlReply reply = rt_.control(control);
+        if (!reply.ok()) {
+            ++refused;
+            log::config().error("reload: {}", reply.message());
+        }
+    }
+    options_ = afterReload(options_, *outcome.options);
+    log::configure({options_.log_target, options_.log_level, nullptr});
+    rewind_.reloaded(options_);
+    std::string applied;
+    for (const auto& change : plan.applied)
+        applied += (applied.empty() ? "" : ", ") + change;
+    log::config().info("reload done: {}{}", applied.empty() ? "nothing changed" : applied,
+                       refused > 0 ? fmt::format(" ({} refused)", refused) : std::string());
+    notifier_.reloaded(serviceStatus());
+}
+
+} // namespace handd::app

@@ -1,0 +1,52 @@
+// The main thread while the daemon runs: signals, reload, status line, systemd status and watchdog.
+#pragma once
+
+#include <csignal>
+#include <string>
+
+#include "daemon/app/options.hpp"
+#include "daemon/app/scene_rewind.hpp"
+#include "daemon/app/service_notify.hpp"
+
+namespace handd::runtime {
+class Runtime;
+}
+namespace handd::server {
+class Server;
+}
+
+namespace handd::app {
+
+// The signals the main thread takes with sigtimedwait; every other thread blocks them.
+sigset_t daemonSignals(); // SIGINT, SIGTERM, SIGHUP
+
+class MainLoop {
+public:
+    // `argv` is parsed again on SIGHUP: the same flags over the config file as it is now.
+    MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt, server::Server& server,
+             SceneRewind& rewind, DeviceStates& devices);
+
+    // READY=1, then until SIGINT/SIGTERM, --duration or the end of a replay.
+    void run();
+
+private:
+    void reload();
+    void everyWake(std::int64_t now_ns);
+    std::string serviceStatus();
+
+    Options options_;
+    int argc_;
+    char** argv_;
+    runtime::Runtime& rt_;
+    server::Server& server_;
+    SceneRewind& rewind_;
+    DeviceStates& devices_;
+    ServiceNotifier notifier_;
+    WatchdogGate watchdog_;
+    std::string glove_spec_, tracker_spec_;
+    std::int64_t next_status_line_ns_ = 0;
+    std::int64_t next_service_status_ns_ = 0;
+    bool said_stalled_ = false;
+};
+
+} // namespace handd::app

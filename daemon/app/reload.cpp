@@ -1,0 +1,99 @@
+// SIGHUP: the options read again; what may change at run time becomes controls, the rest waits.
+#include "daemon/app/reload.hpp"
+
+#include <sstream>
+
+#include "config/config_error.hpp"
+#include "config/parameters.hpp"
+#include "config/scene_file.hpp"
+
+namespace handd::app {
+namespace {
+
+template <typename T> std::string text(const T& value) {
+    std::ostringstream s;
+    s << value;
+    return s.str();
+}
+
+std::string text(const std::vector<std::string>& values) {
+    std::string out = "[";
+    for (const auto& v : values)
+        out += (out.size() > 1 ? ", " : "") + v;
+    return out + "]";
+}
+
+std::string text(bool value) {
+    return value ? "true" : "false";
+}
+
+// Every option bound at start, as (name, running value, fresh value).
+void restartOnly(const Options& a, const Options& b, std::vector<std::string>& out) {
+    auto check = [&](const char* name, const std::string& was, const std::string& now) {
+        if (was != now)
+            out.push_back(std::string(name) + " " + was + " -> " + now);
+    };
+    check("listen", text(a.listen), text(b.listen));
+    check("rate", text(a.rate_hz), text(b.rate_hz));
+    check("realtime_priority", text(a.realtime_priority), text(b.realtime_priority));
+    check("glove", a.glove, b.glove);
+    check("tracker", a.tracker, b.tracker);
+    check("hand", a.hand_file, b.hand_file);
+    check("calibration", a.calibration_file, b.calibration_file);
+    check("record_input", a.record_input, b.record_input);
+    check("log_target", text(static_cast<int>(a.log_target)), text(static_cast<int>(b.log_target)));
+    check("server.auth_token_file", a.auth_token_file, b.auth_token_file);
+    check("server.write_timeout_ms", text(a.server.write_timeout.count()),
+          text(b.server.write_timeout.count()));
+    check("server.every_frame_queue", text(a.server.every_frame_queue),
+          text(b.server.every_frame_queue));
+    check("server.max_clients", text(a.server.max_clients), text(b.server.max_clients));
+    check("server.io_threads", text(a.io_threads), text(b.io_threads));
+    check("server.io_uring", text(a.server.io_uring), text(b.server.io_uring));
+}
+
+} // namespace
+
+ReloadPlan planReload(const Options& running, const Options& fresh) {
+    ReloadPlan plan;
+    restartOnly(running, fresh, plan.restart_only);
+    for (const config::ParameterSpec& spec : config::parameters()) {
+        const std::string was = config::valueText(spec, running.params);
+        const std::string now = config::valueText(spec, fresh.params);
+        if (was == now)
+            continue;
+        v1::Control control;
+        *control.mutable_set_parameter() = config::parseParameter(spec.name, now);
+        plan.controls.push_back(std::move(control));
+        plan.applied.push_back(std::string(spec.name) + " " + was + " -> " + now);
+    }
+    if (!fresh.scene.empty()) {
+        v1::Control control;
+        try {
+            config::loadSceneFile(fresh.scene, fresh.params.mu_max, *control.mutable_load_scene());
+        } catch (const config::ConfigError& e) {
+            throw config::ConfigError(std::string(e.what()) + " (scene from " + fresh.scene_origin +
+                                      ")");
+        }
+        plan.applied.push_back("scene " + fresh.scene + " (" +
+                               std::to_string(control.load_scene().objects_size()) + " objects)");
+        plan.controls.push_back(std::move(control));
+    }
+    if (running.log_level != fresh.log_level)
+        plan.applied.push_back("log_level " + std::string(log::levelName(running.log_level)) +
+                               " -> " + std::string(log::levelName(fresh.log_level)));
+    return plan;
+}
+
+Options afterReload(const Options& running, const Options& fresh) {
+    Options next = running;
+    next.config_file = fresh.config_file;
+    next.scene = fresh.scene;
+    next.scene_origin = fresh.scene_origin;
+    next.params = fresh.params;
+    next.mu_max = fresh.mu_max;
+    next.log_level = fresh.log_level;
+    return next;
+}
+
+} // namespace handd::app

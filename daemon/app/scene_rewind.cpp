@@ -1,0 +1,46 @@
+// A looping sim scenario's built-in scene, loaded again each time the scenario starts over.
+#include "daemon/app/scene_rewind.hpp"
+
+#include "daemon/log/log.hpp"
+#include "daemon/protocol/convert.hpp"
+#include "daemon/runtime/runtime.hpp"
+#include "daemon/sim/scenario.hpp"
+#include "daemon/sim/sim_devices.hpp"
+
+namespace handd::app {
+
+SceneRewind::SceneRewind(const Devices& devices, const Options& options) {
+    if (devices.scenario.empty() || !options.scene.empty() || devices.recording)
+        return;
+    const auto scenario = sim::makeScenario(devices.scenario);
+    duration_s_ = scenario->duration();
+    scene_ = scenario->scene();
+    mu_max_ = options.mu_max;
+}
+
+void SceneRewind::reloaded(const Options& options) {
+    if (!options.scene.empty())
+        duration_s_ = 0.0;
+    mu_max_ = options.mu_max;
+}
+
+void SceneRewind::poll(runtime::Runtime& rt, std::int64_t now_ns) {
+    if (duration_s_ <= 0.0)
+        return;
+    const double t = static_cast<double>(now_ns - sim::scenarioOriginNs()) * 1e-9;
+    const auto loop = static_cast<std::int64_t>(t / duration_s_);
+    if (loop <= loops_)
+        return;
+    loops_ = loop;
+    v1::Control control;
+    for (const model::Object& object : scene_) {
+        model::Object o = object;
+        if (mu_max_)
+            o.mu_max = *mu_max_;
+        protocol::toProto(o, *control.mutable_load_scene()->add_objects());
+    }
+    const v1::ControlReply reply = rt.control(control);
+    log::app().info("scenario loop {}: {}", loop, reply.message());
+}
+
+} // namespace handd::app

@@ -1,0 +1,448 @@
+// handd as systemd runs it, through the real binary: notify (READY, STATUS, WATCHDOG, STOPPING),
+// socket activation, SIGHUP reload (good and bad), SIGTERM with a recording, SIGPIPE.
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <gtest/gtest.h>
+
+#include "clients/lib/client.hpp"
+#include "tests/integration/daemon_process.hpp"
+
+using handd::testing::DaemonProcess;
+using handd::testing::runCommand;
+using namespace std::chrono_literals;
+
+namespace {
+
+std::string tempDir() {
+    char tmpl[] = "/tmp/handd-svc-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr)
+        throw std::runtime_error("mkdtemp failed");
+    return tmpl;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// Polls `condition` every 50 ms for up to `limit`.
+template <typename F> bool eventually(F condition, std::chrono::milliseconds limit = 10s) {
+    const auto deadline = std::chrono::steady_clock::now() + limit;
+    while (!condition()) {
+        if (std::chrono::steady_clock::now() > deadline)
+            return false;
+        std::this_thread::sleep_for(50ms);
+    }
+    return true;
+}
+
+// What systemd's end of $NOTIFY_SOCKET sees: one datagram per sd_notify call.
+class NotifySocket {
+public:
+    explicit NotifySocket(std::string path)
+        : path_(std::move(path)) {
+        fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+        sockaddr_un a{};
+        a.sun_family = AF_UNIX;
+        path_.copy(a.sun_path, sizeof(a.sun_path) - 1);
+        if (bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof(a)) != 0)
+            throw std::runtime_error("bind " + path_);
+    }
+    ~NotifySocket() {
+        close(fd_);
+        unlink(path_.c_str());
+    }
+    const std::string& path() const { return path_; }
+    // The next datagram within `timeout`, or "".
+    std::string next(std::chrono::milliseconds timeout) {
+        timeval tv{static_cast<time_t>(timeout.count() / 1000),
+                   static_cast<suseconds_t>((timeout.count() % 1000) * 1000)};
+        setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+        char buf[4096];
+        const ssize_t n = recv(fd_, buf, sizeof(buf), 0);
+        return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string();
+    }
+
+private:
+    std::string path_;
+    int fd_ = -1;
+};
+
+// handd started as a service manager would: its own environment, some fds in place
+// (`fds[i]` becomes fd 3 + i, as sd_listen_fds expects), stderr and stdout to `out_fd`.
+pid_t spawn(const std::vector<std::string>& args, const std::vector<std::string>& env,
+            const std::vector<int>& fds, int out_fd, const std::string& fd_names = "") {
+    const pid_t pid = fork();
+    if (pid != 0)
+        return pid;
+    for (const auto& kv : env)
+        putenv(const_cast<char*>(kv.c_str()));
+    if (!fds.empty()) {
+        // Above the target range first, so that no dup2 overwrites a source still needed.
+        std::vector<int> high;
+        for (int fd : fds)
+            high.push_back(fcntl(fd, F_DUPFD, 100));
+        for (std::size_t i = 0; i < high.size(); ++i)
+            dup2(high[i], 3 + static_cast<int>(i));
+        setenv("LISTEN_FDS", std::to_string(fds.size()).c_str(), 1);
+        setenv("LISTEN_PID", std::to_string(getpid()).c_str(), 1);
+        if (!fd_names.empty())
+            setenv("LISTEN_FDNAMES", fd_names.c_str(), 1);
+    }
+    dup2(out_fd, 1);
+    dup2(out_fd, 2);
+    std::vector<char*> argv;
+    for (const auto& a : args)
+        argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
+}
+
+// The exit status after `signal`, or -1 when it did not exit within 10 s (then killed).
+int stop(pid_t pid, int signal) {
+    kill(pid, signal);
+    int status = 0;
+    for (int i = 0; i < 200; ++i) {
+        if (waitpid(pid, &status, WNOHANG) == pid)
+            return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        std::this_thread::sleep_for(50ms);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    return -1;
+}
+
+bool alive(pid_t pid) {
+    int status = 0;
+    return waitpid(pid, &status, WNOHANG) == 0;
+}
+
+std::vector<std::string> simArgs() {
+    return {HANDD_BIN, "--glove", "sim:roll-sphere",     "--tracker", "sim:roll-sphere",
+            "--rate",  "500",     "--realtime-priority", "0"};
+}
+
+// handctl over a Unix socket: its stdout and stderr.
+std::string handctl(const std::string& unix_endpoint, const std::string& args) {
+    int status = 0;
+    return runCommand(
+        std::string(HANDCTL_BIN) + " --connect " + unix_endpoint + " " + args + " 2>&1", status);
+}
+
+int sceneSize(const std::string& endpoint) {
+    handd::client::Client c;
+    c.connect(endpoint);
+    handd::v1::Control control;
+    control.mutable_status();
+    return c.control(control).status().scene().objects_size();
+}
+
+// Frames of a --record-frames file with the wall time cleared (a replay cannot repeat it).
+std::vector<std::string> frames(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    google::protobuf::io::IstreamInputStream raw(&in);
+    google::protobuf::io::CodedInputStream coded(&raw);
+    coded.SetTotalBytesLimit(1 << 30);
+    std::vector<std::string> out;
+    std::uint32_t size = 0;
+    while (coded.ReadVarint32(&size)) {
+        std::string bytes;
+        if (!coded.ReadString(&bytes, static_cast<int>(size)))
+            break;
+        handd::v1::Frame frame;
+        if (!frame.ParseFromString(bytes))
+            break;
+        frame.set_tick_wall_ns(0);
+        out.push_back(frame.SerializeAsString());
+    }
+    return out;
+}
+
+} // namespace
+
+// READY only once the sockets accept (a client connects at once, no retry), STATUS with the
+// devices, WATCHDOG pings while the loop ticks, STOPPING on SIGTERM, exit 0.
+TEST(Service, NotifiesReadyStatusWatchdogAndStopping) {
+    const std::string dir = tempDir();
+    NotifySocket notify(dir + "/notify");
+    const std::string sock = dir + "/handd.sock", log = dir + "/handd.log";
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    auto args = simArgs();
+    args.insert(args.end(), {"--listen", "unix:" + sock});
+    const pid_t pid =
+        spawn(args, {"NOTIFY_SOCKET=" + notify.path(), "WATCHDOG_USEC=400000"}, {}, out);
+    close(out);
+    std::string ready;
+    for (int i = 0; i < 100 && ready.empty(); ++i) {
+        const std::string m = notify.next(100ms);
+        if (m.rfind("READY=1\n", 0) == 0)
+            ready = m;
+    }
+    ASSERT_FALSE(ready.empty()) << slurp(log);
+    {
+        handd::client::Client c; // no retry: READY means it accepts
+        EXPECT_NO_THROW(c.connect("unix:" + sock)) << slurp(log);
+    }
+    EXPECT_NE(ready.find("\nSTATUS=glove sim:roll-sphere"), std::string::npos) << ready;
+    int pings = 0;
+    bool connected_status = false;
+    for (int i = 0; i < 100 && (pings < 3 || !connected_status); ++i) {
+        const std::string m = notify.next(100ms);
+        pings += m == "WATCHDOG=1";
+        connected_status |= m.find("STATUS=glove sim:roll-sphere connected, tracker "
+                                   "sim:roll-sphere connected; loop") != std::string::npos;
+    }
+    EXPECT_GE(pings, 3) << slurp(log);
+    EXPECT_TRUE(connected_status) << slurp(log);
+    kill(pid, SIGTERM);
+    std::string stopping;
+    for (int i = 0; i < 100 && stopping.empty(); ++i) {
+        const std::string m = notify.next(100ms);
+        if (m.rfind("STOPPING=1", 0) == 0)
+            stopping = m;
+    }
+    EXPECT_FALSE(stopping.empty());
+    EXPECT_EQ(stop(pid, SIGTERM), 0) << slurp(log);
+    EXPECT_NE(slurp(log).find("watchdog: a ping every 200 ms"), std::string::npos) << slurp(log);
+}
+
+// Sockets bound by "systemd" (this test) are served as they are: TCP and Unix, identified by
+// kind, Unix peers authorised by uid as on the daemon's own socket; no listener of its own;
+// the Unix socket's path is left to its owner at exit.
+TEST(Service, SocketActivationServesThePassedSockets) {
+    const std::string dir = tempDir();
+    const int tcp = socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in in{};
+    in.sin_family = AF_INET;
+    in.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(bind(tcp, reinterpret_cast<sockaddr*>(&in), sizeof(in)), 0);
+    ASSERT_EQ(listen(tcp, 16), 0);
+    socklen_t len = sizeof(in);
+    getsockname(tcp, reinterpret_cast<sockaddr*>(&in), &len);
+    const int port = ntohs(in.sin_port);
+    const std::string path = dir + "/activated.sock";
+    const int un = socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un ua{};
+    ua.sun_family = AF_UNIX;
+    path.copy(ua.sun_path, sizeof(ua.sun_path) - 1);
+    ASSERT_EQ(bind(un, reinterpret_cast<sockaddr*>(&ua), sizeof(ua)), 0);
+    ASSERT_EQ(listen(un, 16), 0);
+
+    const std::string log = dir + "/handd.log";
+    const int out = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0600);
+    const pid_t pid = spawn(simArgs(), {}, {tcp, un}, out, "handd-tcp:handd-unix");
+    close(out);
+    close(tcp);
+    close(un);
+    const std::string tcp_ep = "tcp://127.0.0.1:" + std::to_string(port);
+    ASSERT_TRUE(eventually([&] {
+        try {
+            handd::client::Client a, b;
+            a.connect(tcp_ep);
+            b.connect("unix:" + path);
+            return true;
+        } catch (const std::exception&) {
+            return !alive(pid) ? true : false;
+        }
+    })) << slurp(log);
+    ASSERT_TRUE(alive(pid)) << slurp(log);
+    // Control over the passed Unix socket: authorised as a same-user Unix peer.
+    EXPECT_NE(handctl("unix:" + path, "set kr 0.5").find("KR set"), std::string::npos)
+        << handctl("unix:" + path, "set kr 0.5");
+    EXPECT_EQ(stop(pid, SIGTERM), 0) << slurp(log);
+    const std::string text = slurp(log);
+    EXPECT_NE(text.find("socket activation: fd 3 (handd-tcp) is " + tcp_ep), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("socket activation: fd 4 (handd-unix) is unix:" + path), std::string::npos)
+        << text;
+    EXPECT_NE(text.find("listening on unix:" + path + " (socket passed in)"), std::string::npos)
+        << text;
+    // Its own defaults (tcp://127.0.0.1:7464, /run/handd) were not bound.
+    EXPECT_EQ(text.find("listening on tcp://127.0.0.1:7464"), std::string::npos) << text;
+    EXPECT_EQ(text.find("/run/handd"), std::string::npos) << text;
+    struct stat st {};
+    EXPECT_EQ(stat(path.c_str(), &st), 0) << "the daemon removed a socket it did not make";
+    unlink(path.c_str());
+}
+
+namespace {
+
+constexpr const char* kThreeObjects = R"([[object]]
+id = 1
+shape = "sphere"
+radius = 0.04
+position = [0.0, 0.12, 0.05]
+
+[[object]]
+id = 2
+shape = "box"
+half_extents = [0.02, 0.03, 0.04]
+position = [0.3, 0.0, 0.0]
+
+[[object]]
+id = 3
+shape = "cylinder"
+radius = 0.02
+half_height = 0.05
+position = [-0.3, 0.0, 0.0]
+)";
+
+class ReloadTest : public ::testing::Test {
+protected:
+    void SetUp() override {
+        config_dir_ = tempDir();
+        config_ = config_dir_ + "/handd.toml";
+        writeConfig("kr = 0.5", "max_clients = 100");
+        daemon_ = std::make_unique<DaemonProcess>(std::vector<std::string>{"--config", config_});
+    }
+    void writeConfig(const std::string& model, const std::string& server) {
+        std::ofstream(config_) << "# written by test_service\n[model]\n"
+                               << model << "\n\n[server]\n"
+                               << server << "\n";
+    }
+    std::string status() { return handctl(daemon_->unix(), "status"); }
+    // Waits for the n-th "reload" outcome line in the log (done or failed).
+    bool reloadOutcomes(std::size_t n) {
+        return eventually([&] {
+            const std::string log = daemon_->log();
+            std::size_t count = 0;
+            for (std::size_t at = 0; (at = log.find("] reload ", at)) != std::string::npos; ++at)
+                ++count;
+            return count >= n;
+        });
+    }
+    std::string config_dir_, config_;
+    std::unique_ptr<DaemonProcess> daemon_;
+};
+
+} // namespace
+
+// A [model] value and the scene file changed, SIGHUP: handctl status shows both; a change
+// of what is bound at start is reported as needing a restart.
+TEST_F(ReloadTest, SighupAppliesModelValuesAndTheSceneFile) {
+    ASSERT_NE(status().find(" kr=0.5 "), std::string::npos) << status();
+    ASSERT_EQ(sceneSize(daemon_->unix()), 2);
+    writeConfig("kr = 0.25\nkt = 0.75", "max_clients = 50");
+    std::ofstream(daemon_->dir() + "/scene.toml") << kThreeObjects;
+    ASSERT_EQ(kill(daemon_->pid(), SIGHUP), 0);
+    ASSERT_TRUE(reloadOutcomes(1)) << daemon_->log();
+    const std::string s = status();
+    EXPECT_NE(s.find(" kr=0.25 "), std::string::npos) << s;
+    EXPECT_NE(s.find(" kt=0.75 "), std::string::npos) << s;
+    EXPECT_EQ(sceneSize(daemon_->unix()), 3);
+    const std::string log = daemon_->log();
+    EXPECT_NE(log.find("reload: server.max_clients 100 -> 50: needs a restart, not applied"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(log.find("kr 0.5 -> 0.25"), std::string::npos) << log;
+    EXPECT_NE(log.find("reload done: "), std::string::npos) << log;
+    EXPECT_NE(log.find("(3 objects)"), std::string::npos) << log;
+    // Still serving, and SIGTERM after a reload still stops it cleanly.
+    EXPECT_EQ(daemon_->terminate(SIGTERM), 0) << daemon_->log();
+}
+
+// A bad config file, then a bad scene file: each is logged with its file and key, nothing of
+// it is applied (not even the good parts), and the daemon keeps running as it was.
+TEST_F(ReloadTest, BadFilesOnReloadAreLoggedAndTheRunningConfigKept) {
+    writeConfig("kr = \"fast\"", "max_clients = 100");
+    ASSERT_EQ(kill(daemon_->pid(), SIGHUP), 0);
+    ASSERT_TRUE(reloadOutcomes(1)) << daemon_->log();
+    EXPECT_NE(daemon_->log().find("reload failed, the running configuration is kept: " + config_ +
+                                  ": model.kr: expected"),
+              std::string::npos)
+        << daemon_->log();
+    EXPECT_NE(status().find(" kr=0.5 "), std::string::npos) << status();
+
+    writeConfig("kr = 0.25", "max_clients = 100");
+    std::ofstream(daemon_->dir() + "/scene.toml")
+        << "[[object]]\nid = 1\nshape = \"sphere\"\nradius = -1.0\nposition = [0, 0, 0]\n";
+    ASSERT_EQ(kill(daemon_->pid(), SIGHUP), 0);
+    ASSERT_TRUE(reloadOutcomes(2)) << daemon_->log();
+    const std::string log = daemon_->log();
+    EXPECT_NE(log.find("reload failed, the running configuration is kept: " + daemon_->dir() +
+                       "/scene.toml: object[0].radius"),
+              std::string::npos)
+        << log;
+    EXPECT_NE(status().find(" kr=0.5 "), std::string::npos) << status(); // kr not applied either
+    EXPECT_EQ(sceneSize(daemon_->unix()), 2);
+    EXPECT_EQ(log.find("reload done"), std::string::npos) << log;
+}
+
+// SIGTERM during an input recording: exit 0, and the recording replays to the same frames.
+TEST(Service, SigtermLeavesAValidRecording) {
+    const std::string dir = tempDir();
+    const std::string rec = dir + "/run.rec", a = dir + "/a.frames", b = dir + "/b.frames";
+    auto daemon = std::make_unique<DaemonProcess>(std::vector<std::string>{
+        "--record-input", rec, "--record-frames", a, "--realtime-priority", "0"});
+    ASSERT_TRUE(eventually([&] {
+        return handctl(daemon->unix(), "status").find("loop    ") != std::string::npos &&
+               frames(a).size() >= 500;
+    })) << daemon->log();
+    const int status = daemon->terminate(SIGTERM);
+    ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << daemon->log();
+    EXPECT_NE(daemon->log().find("signal 15 (SIGTERM): stopping"), std::string::npos);
+    int replay_status = 0;
+    const std::string replay_log =
+        runCommand(std::string(HANDD_BIN) + " --glove replay:" + rec + " --tracker replay:" + rec +
+                       " --duration 120 --realtime-priority 0 --record-frames " + b +
+                       " --listen unix:" + dir + "/b.sock 2>&1",
+                   replay_status);
+    ASSERT_TRUE(WIFEXITED(replay_status) && WEXITSTATUS(replay_status) == 0) << replay_log;
+    EXPECT_NE(replay_log.find("replay finished"), std::string::npos) << replay_log;
+    const auto recorded = frames(a), replayed = frames(b);
+    EXPECT_GE(recorded.size(), 500u);
+    ASSERT_EQ(recorded.size(), replayed.size());
+    std::size_t differing = 0;
+    for (std::size_t i = 0; i < recorded.size(); ++i)
+        differing += recorded[i] != replayed[i];
+    EXPECT_EQ(differing, 0u);
+}
+
+// stderr a pipe whose reader is gone: logging there must not kill the daemon (SIGPIPE).
+TEST(Service, SigpipeOnAClosedStderrIsIgnored) {
+    const std::string dir = tempDir();
+    const std::string sock = dir + "/handd.sock";
+    int pipe_fds[2];
+    ASSERT_EQ(pipe2(pipe_fds, O_CLOEXEC), 0);
+    auto args = simArgs();
+    args.insert(args.end(), {"--listen", "unix:" + sock});
+    const pid_t pid = spawn(args, {}, {}, pipe_fds[1]);
+    close(pipe_fds[1]);
+    ASSERT_TRUE(eventually([&] {
+        try {
+            handd::client::Client c;
+            c.connect("unix:" + sock);
+            return true;
+        } catch (const std::exception&) {
+            return false;
+        }
+    }));
+    close(pipe_fds[0]); // the reader goes; the next log line meets EPIPE
+    for (int i = 0; i < 5; ++i) {
+        handd::client::Client c; // each connect and disconnect logs a line
+        c.connect("unix:" + sock);
+    }
+    std::this_thread::sleep_for(500ms); // lets the log writer reach the broken pipe
+    ASSERT_TRUE(alive(pid));
+    handd::client::Client c;
+    ASSERT_NO_THROW(c.connect("unix:" + sock));
+    handd::v1::ServerMessage m;
+    EXPECT_TRUE(c.next(m, 5000ms));
+    EXPECT_EQ(stop(pid, SIGTERM), 0);
+}
