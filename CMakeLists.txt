@@ -51,6 +51,9 @@ add_subdirectory(config)
 add_subdirectory(daemon)
 add_subdirectory(clients)
 
+include(cmake/install.cmake)
+include(cmake/package.cmake)
+
 if(HANDD_TESTS)
     enable_testing()
     add_subdirectory(tests)

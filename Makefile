@@ -7,9 +7,10 @@ GENERATOR := -G Ninja
 RELEASE   := $(BUILD)/release
 ASAN      := $(BUILD)/asan
 TSAN      := $(BUILD)/tsan
+DEB       := $(BUILD)/deb
 CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
 
-.PHONY: all deps configure build run test test-release test-asan test-tsan bench format clean
+.PHONY: all deps configure build run test test-release test-asan test-tsan bench deb format clean
 
 all: build
 
@@ -50,6 +51,16 @@ test-tsan: deps $(TSAN)/build.ninja
 	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j 1
 
 test: test-release test-asan test-tsan
+
+# A Debian package (CPack): binaries, units, sysusers, tmpfiles, config (docs/service.md).
+$(DEB)/build.ninja: | deps
+	cmake -S . -B $(DEB) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDD_WERROR=ON \
+		-DHANDD_TESTS=OFF -DHANDD_BENCH=OFF -DCMAKE_INSTALL_PREFIX=/usr
+
+deb: deps $(DEB)/build.ninja
+	cmake --build $(DEB) -j $(JOBS)
+	cd $(DEB) && cpack -G DEB
+	@ls $(DEB)/*.deb
 
 bench: build
 	./scripts/run-bench $(RELEASE)

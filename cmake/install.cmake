@@ -1,0 +1,55 @@
+# `cmake --install`: the binaries, the systemd units, sysusers and tmpfiles entries, the udev
+# rules (when the drivers brought them), the example config and the service docs.
+include(GNUInstallDirs)
+
+# Where systemd looks, from systemd.pc when it is there (Debian: /lib/systemd/system,
+# /usr/lib/sysusers.d, /usr/lib/tmpfiles.d); each can be set on the command line.
+find_package(PkgConfig QUIET)
+set(_unit_dir /lib/systemd/system)
+set(_sysusers_dir /usr/lib/sysusers.d)
+set(_tmpfiles_dir /usr/lib/tmpfiles.d)
+set(_udev_dir /lib/udev)
+if(PKG_CONFIG_FOUND)
+    pkg_get_variable(_pc_unit_dir systemd systemdsystemunitdir)
+    pkg_get_variable(_pc_sysusers_dir systemd sysusersdir)
+    pkg_get_variable(_pc_tmpfiles_dir systemd tmpfilesdir)
+    pkg_get_variable(_pc_udev_dir udev udevdir)
+    foreach(v unit_dir sysusers_dir tmpfiles_dir udev_dir)
+        if(_pc_${v})
+            set(_${v} ${_pc_${v}})
+        endif()
+    endforeach()
+endif()
+set(HANDD_SYSTEMD_UNIT_DIR ${_unit_dir} CACHE PATH "systemd system unit folder")
+set(HANDD_SYSUSERS_DIR ${_sysusers_dir} CACHE PATH "sysusers.d folder")
+set(HANDD_TMPFILES_DIR ${_tmpfiles_dir} CACHE PATH "tmpfiles.d folder")
+set(HANDD_UDEV_RULES_DIR ${_udev_dir}/rules.d CACHE PATH "udev rules folder")
+
+# Executables that exist in this tree (handd-fake and handview come with other work).
+foreach(tool handd handlog handctl handd-fake handview)
+    if(TARGET ${tool})
+        install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+    endif()
+endforeach()
+
+# The units name the binary, the config and the docs by their /usr paths, so that the
+# source file itself passes systemd-analyze; another prefix is written into the copies.
+set(_config ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd.toml)
+foreach(unit handd.service handd.socket)
+    file(READ ${PROJECT_SOURCE_DIR}/systemd/${unit} _text)
+    string(REPLACE "/usr/bin/handd" "${CMAKE_INSTALL_FULL_BINDIR}/handd" _text "${_text}")
+    string(REPLACE "/etc/handd/handd.toml" "${_config}" _text "${_text}")
+    string(REPLACE "/usr/share/doc/handd" "${CMAKE_INSTALL_FULL_DOCDIR}" _text "${_text}")
+    file(WRITE ${PROJECT_BINARY_DIR}/systemd/${unit} "${_text}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                 ${PROJECT_SOURCE_DIR}/systemd/${unit})
+endforeach()
+install(FILES ${PROJECT_BINARY_DIR}/systemd/handd.service ${PROJECT_BINARY_DIR}/systemd/handd.socket
+        DESTINATION ${HANDD_SYSTEMD_UNIT_DIR})
+install(FILES systemd/handd.sysusers DESTINATION ${HANDD_SYSUSERS_DIR} RENAME handd.conf)
+install(FILES systemd/handd.tmpfiles DESTINATION ${HANDD_TMPFILES_DIR} RENAME handd.conf)
+# The udev rules are the drivers' (systemd/70-handd.rules); installed once they exist.
+install(FILES systemd/70-handd.rules DESTINATION ${HANDD_UDEV_RULES_DIR} OPTIONAL)
+install(FILES systemd/handd.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd)
+install(FILES docs/service.md docs/runtime.md docs/protocol.md README.md
+        DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -1,0 +1,37 @@
+# `make deb`: a Debian package of what cmake/install.cmake installs, by CPack's DEB generator.
+# Configure with -DCMAKE_INSTALL_PREFIX=/usr (the Makefile's deb target does).
+set(CPACK_GENERATOR DEB)
+set(CPACK_PACKAGE_NAME handd)
+set(CPACK_PACKAGE_VENDOR handd)
+set(CPACK_PACKAGE_CONTACT "handd maintainers <handd@example.org>")
+set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
+    "hand-manipulation daemon: data glove, 6-DoF tracker, virtual contact model")
+set(CPACK_PACKAGE_DESCRIPTION
+    "handd owns a data glove and a magnetic 6-DoF tracker, runs the virtual contact model of\n\
+Boulic, Rezzonico and Thalmann (VRST'96) at a fixed rate and streams the corrected hand,\n\
+its contacts and the virtual objects to render clients over a protobuf socket protocol.\n\
+It runs as a hardened systemd service (handd.service, handd.socket); handctl and handlog\n\
+control and record it.")
+set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
+set(CPACK_STRIP_FILES TRUE)
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION misc)
+set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
+# Library dependencies from what the binaries link (dpkg-shlibdeps); systemd for
+# systemd-sysusers, systemd-tmpfiles and systemctl in the maintainer scripts.
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd")
+set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/handd")
+
+set(_deb ${PROJECT_BINARY_DIR}/packaging/deb)
+set(HANDD_CONFIG_FILE ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd.toml)
+foreach(script postinst prerm postrm conffiles)
+    configure_file(${PROJECT_SOURCE_DIR}/packaging/deb/${script}.in ${_deb}/${script} @ONLY
+                   FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
+                   GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endforeach()
+file(CHMOD ${_deb}/conffiles PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
+    ${_deb}/postinst ${_deb}/prerm ${_deb}/postrm ${_deb}/conffiles)
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION TRUE)
+include(CPack)
