@@ -7,20 +7,22 @@ set(CPACK_PACKAGE_CONTACT "handd maintainers <handd@example.org>")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY
     "hand-manipulation daemon: data glove, 6-DoF tracker, virtual contact model")
 set(CPACK_PACKAGE_DESCRIPTION
-    "handd owns a data glove and a magnetic 6-DoF tracker, runs the virtual contact model of\n\
-Boulic, Rezzonico and Thalmann (VRST'96) at a fixed rate and streams the corrected hand,\n\
-its contacts and the virtual objects to render clients over a protobuf socket protocol.\n\
-It runs as a hardened systemd service (handd.service, handd.socket); handctl and handlog\n\
-control and record it.")
+    "handd owns a data glove and a magnetic 6-DoF tracker, runs the virtual\n\
+contact model of Boulic, Rezzonico and Thalmann (VRST'96) at a fixed rate\n\
+and streams the corrected hand, its contacts and the virtual objects to\n\
+render clients over a protobuf socket protocol. It runs as a hardened\n\
+systemd service (handd.service, handd.socket); handctl and handlog control\n\
+and record it.")
 set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_STRIP_FILES TRUE)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # Library dependencies from what the binaries link (dpkg-shlibdeps); systemd for
-# systemd-sysusers, systemd-tmpfiles and systemctl in the maintainer scripts.
+# systemd-sysusers and systemd-tmpfiles, init-system-helpers for deb-systemd-helper and
+# deb-systemd-invoke in the maintainer scripts.
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd")
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "systemd, init-system-helpers (>= 1.52)")
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/handd")
 
 set(_deb ${PROJECT_BINARY_DIR}/packaging/deb)
@@ -30,6 +32,10 @@ foreach(script postinst prerm postrm conffiles)
                    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ
                    GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
 endforeach()
+# Debian's changelog for a native package, compressed as policy asks (-n: no time stamp).
+configure_file(${PROJECT_SOURCE_DIR}/packaging/deb/changelog.in ${_deb}/changelog @ONLY)
+execute_process(COMMAND gzip -9nf ${_deb}/changelog)
+install(FILES ${_deb}/changelog.gz DESTINATION ${CMAKE_INSTALL_DOCDIR})
 file(CHMOD ${_deb}/conffiles PERMISSIONS OWNER_READ OWNER_WRITE GROUP_READ WORLD_READ)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
     ${_deb}/postinst ${_deb}/prerm ${_deb}/postrm ${_deb}/conffiles)
