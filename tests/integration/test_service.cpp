@@ -414,14 +414,16 @@ TEST(Service, SigtermLeavesAValidRecording) {
     EXPECT_EQ(differing, 0u);
 }
 
-// stderr a pipe whose reader is gone: logging there must not kill the daemon (SIGPIPE).
+// stderr a pipe whose reader is gone: the status line the main thread prints there, and the
+// log lines, meet EPIPE; the daemon must not die of SIGPIPE. (The log writer blocks every
+// signal; the main thread's status line is what a SIGPIPE would kill.)
 TEST(Service, SigpipeOnAClosedStderrIsIgnored) {
     const std::string dir = tempDir();
     const std::string sock = dir + "/handd.sock";
     int pipe_fds[2];
     ASSERT_EQ(pipe2(pipe_fds, O_CLOEXEC), 0);
     auto args = simArgs();
-    args.insert(args.end(), {"--listen", "unix:" + sock});
+    args.insert(args.end(), {"--listen", "unix:" + sock, "--status"});
     const pid_t pid = spawn(args, {}, {}, pipe_fds[1]);
     close(pipe_fds[1]);
     ASSERT_TRUE(eventually([&] {
@@ -438,7 +440,7 @@ TEST(Service, SigpipeOnAClosedStderrIsIgnored) {
         handd::client::Client c; // each connect and disconnect logs a line
         c.connect("unix:" + sock);
     }
-    std::this_thread::sleep_for(500ms); // lets the log writer reach the broken pipe
+    std::this_thread::sleep_for(2500ms); // two status lines, at least, into the broken pipe
     ASSERT_TRUE(alive(pid));
     handd::client::Client c;
     ASSERT_NO_THROW(c.connect("unix:" + sock));
