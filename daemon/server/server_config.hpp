@@ -19,8 +19,8 @@ struct InheritedListener {
 
 struct ServerConfig {
     std::vector<wire::Endpoint> listen;
-    std::vector<InheritedListener>
-        inherited; // accepted on besides `listen`; the server owns the fds
+    // Accepted on besides `listen`; the server owns (and closes) the fds.
+    std::vector<InheritedListener> inherited;
     std::size_t max_message_bytes = 64 * 1024;     // largest client message read; more drops it
     std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
     std::size_t every_frame_queue = 4096; // frames a logger session may lag before losing some
