@@ -141,8 +141,8 @@ server::ServerConfig serverConfig(const Options& options) {
 
 int run(const Options& options, int argc, char** argv) {
     log::configure({options.log_target, options.log_level, nullptr});
-    // A reader gone from a pipe (stderr, a socket Asio writes without MSG_NOSIGNAL) is an
-    // error to handle where it happens, not a reason to die.
+    // A reader gone from stderr's pipe (or from any descriptor written without
+    // MSG_NOSIGNAL) is an error to handle where it happens, not a reason to die.
     std::signal(SIGPIPE, SIG_IGN);
     Devices devices =
         openDevices(options.glove, options.glove_origin, options.tracker, options.tracker_origin);

@@ -1,6 +1,7 @@
 // The daemon's loggers, one per category, on one process-wide pipeline.
 #include "daemon/log/log.hpp"
 
+#include <algorithm>
 #include <array>
 #include <functional>
 #include <mutex>
