@@ -2,12 +2,14 @@
 # `// links: lib...` line under its header comment (handd_model and GoogleTest always), so a
 # test sees exactly the modules it says it uses, like any other target.
 # Helpers shared by several unit tests (tests/unit/*.hpp).
+find_package(spdlog REQUIRED) # test_log drives the spdlog bridge
 add_library(handd_test_unit INTERFACE)
 handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The ThreadSanitizer build (make test-tsan) runs the tests whose threads share memory: the
-# runtime's loop, slots, queue and frame ring, and the server.
-set(handd_tsan_tests test_runtime test_runtime_slot test_frame_pool test_server test_send_batch)
+# runtime's loop, slots, queue and frame ring, the server, and the log pipeline.
+set(handd_tsan_tests test_runtime test_runtime_slot test_frame_pool test_server test_send_batch
+    test_log)
 
 file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS unit_tests)
