@@ -44,6 +44,8 @@ public:
     // TooLarge: declaredLength() tells how big the peer claimed it was.
     Status next(std::string_view& out);
     std::uint64_t declaredLength() const { return declared_; }
+    // A new cap for the messages still to come (a server raises it once a peer is trusted).
+    void setMaxMessageBytes(std::size_t max_message_bytes) { max_ = max_message_bytes; }
     std::size_t buffered() const { return end_ - pos_; }
 
 private:

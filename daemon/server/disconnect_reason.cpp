@@ -25,6 +25,12 @@ std::string_view reasonName(DisconnectReason reason) {
         return "server_full";
     case DisconnectReason::Shutdown:
         return "shutdown";
+    case DisconnectReason::HandshakeTimeout:
+        return "handshake_timeout";
+    case DisconnectReason::PartialMessageTimeout:
+        return "partial_message_timeout";
+    case DisconnectReason::SlowConsumer:
+        return "slow_consumer";
     }
     return "unknown";
 }

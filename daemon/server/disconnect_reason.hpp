@@ -16,6 +16,9 @@ enum class DisconnectReason {
     ProtocolViolation,
     ServerFull,
     Shutdown,
+    HandshakeTimeout,      // no Hello within handshake_timeout
+    PartialMessageTimeout, // a message that did not complete within partial_message_timeout
+    SlowConsumer,          // kept losing frames for slow_consumer_timeout
 };
 
 std::string_view reasonName(DisconnectReason reason);

@@ -16,6 +16,8 @@
 #include <sys/socket.h>
 
 #include "daemon/server/log.hpp"
+#include "daemon/server/peer_credentials.hpp"
+#include "daemon/server/peer_key.hpp"
 #include "daemon/server/session.hpp"
 #include "daemon/server/session_manager.hpp"
 
@@ -50,19 +52,37 @@ void claimUnixPath(const std::string& path) {
     std::filesystem::remove(path, ec);
 }
 
+bool isLoopback(const Protocol::endpoint& ep) {
+    const auto* sa = reinterpret_cast<const sockaddr*>(ep.data());
+    if (sa->sa_family == AF_INET)
+        return (ntohl(reinterpret_cast<const sockaddr_in*>(sa)->sin_addr.s_addr) >> 24) == 127;
+    if (sa->sa_family == AF_INET6) {
+        const auto& a6 = reinterpret_cast<const sockaddr_in6*>(sa)->sin6_addr;
+        return IN6_IS_ADDR_LOOPBACK(&a6);
+    }
+    return true;
+}
+
 } // namespace
 
 // What the shards share: configuration, hooks, the worker for slow hooks, counters.
 struct Shared {
     Shared(ServerConfig c, DaemonHooks& h)
         : config(std::move(c))
-        , hooks(h) {}
+        , hooks(h)
+        , admission(config)
+        , budget(config.queued_bytes_budget)
+        , backoff(config.auth_failures_free, config.auth_backoff) {}
     ServerConfig config;
     DaemonHooks& hooks;
+    Admission admission;
+    FrameBudget budget;
+    AuthBackoff backoff;
     asio::thread_pool worker{1};
     std::atomic<std::size_t> clients{0};
     std::atomic<std::uint64_t> frames_published{0}, frames_sent{0}, frames_dropped{0},
-        frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0};
+        frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0},
+        pings_unanswered{0};
     std::atomic<bool> io_uring_writes{false}; // every shard's batch on io_uring
     mutable std::mutex stats_mutex;
     std::map<std::string, std::uint64_t> disconnects;
@@ -80,6 +100,9 @@ struct Shared {
         s.bytes_sent = bytes_sent;
         s.control_refused = control_refused;
         s.accepted = accepted;
+        s.pings_unanswered = pings_unanswered;
+        s.queued_bytes = budget.used();
+        s.queued_bytes_budget = budget.limit();
         std::lock_guard lock(stats_mutex);
         s.disconnects = disconnects;
         return s;
@@ -104,6 +127,8 @@ public:
     void offload(std::function<void()> work) override {
         asio::post(shared_.worker, std::move(work));
     }
+    FrameBudget& budget() override { return shared_.budget; }
+    AuthBackoff& authBackoff() override { return shared_.backoff; }
     void sessionEnded(Session& session, DisconnectReason reason) override {
         serverLog().info("client {} ({}) disconnected: {}", session.id(), session.peer(),
                          reasonName(reason));
@@ -113,6 +138,8 @@ public:
         }
         if (sessions_.remove(session))
             --shared_.clients;
+        if (session.admitted())
+            shared_.admission.release(session.peerKey());
     }
     void countSent(std::uint64_t frames, std::uint64_t bytes) override {
         shared_.frames_sent += frames;
@@ -122,19 +149,20 @@ public:
     void countConflated() override { ++shared_.frames_conflated; }
     void countDeferred() override { ++shared_.writes_deferred; }
     void countControlRefused() override { ++shared_.control_refused; }
+    void countPingUnanswered() override { ++shared_.pings_unanswered; }
     ServerStats stats() const override { return shared_.stats(); }
 
     // ------------------------------------------------ called from the shard's own thread
     void adopt(std::shared_ptr<Session> session) {
         sessions_.add(session);
-        const std::size_t clients = ++shared_.clients;
+        ++shared_.clients;
         serverLog().info("client {} connected from {}", session->id(), session->peer());
+        const auto refusal = shared_.admission.admit(session->peerKey());
+        if (refusal)
+            return session->goodbye(v1::GOODBYE_REASON_SERVER_FULL, *refusal,
+                                    DisconnectReason::ServerFull);
+        session->setAdmitted();
         session->start();
-        if (clients > shared_.config.max_clients)
-            session->goodbye(v1::GOODBYE_REASON_SERVER_FULL,
-                             "server full (" + std::to_string(shared_.config.max_clients) +
-                                 " clients)",
-                             DisconnectReason::ServerFull);
     }
     void goodbyeAll() {
         sessions_.goodbyeAll(v1::GOODBYE_REASON_SHUTDOWN, "daemon stopping",
@@ -335,6 +363,13 @@ private:
                     actual.port = ntohs(reinterpret_cast<sockaddr_in6*>(&ss)->sin6_port);
             }
             serverLog().info("listening on {}", actual.toString());
+            if (ep.kind == wire::Endpoint::Tcp && !isLoopback(generic))
+                serverLog().warn("listening on {} beyond loopback: any host that reaches it may "
+                                 "stream frames{}",
+                                 actual.toString(),
+                                 shared_.config.auth_token.empty()
+                                     ? ""
+                                     : ", and control the daemon with the auth token");
             bound_.push_back(actual);
             acceptors_.push_back(Acceptor{std::move(acceptor), actual});
         } catch (const std::system_error& e) {
@@ -365,15 +400,12 @@ private:
         if (!unix_peer) {
             int one = 1;
             setsockopt(socket.native_handle(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
-            sockaddr_storage ss{};
-            socklen_t len = sizeof(ss);
-            if (getpeername(socket.native_handle(), reinterpret_cast<sockaddr*>(&ss), &len) == 0 &&
-                ss.ss_family == AF_INET) {
-                const auto* in = reinterpret_cast<sockaddr_in*>(&ss);
-                peer = asio::ip::address_v4(ntohl(in->sin_addr.s_addr)).to_string() + ":" +
-                       std::to_string(ntohs(in->sin_port));
-            }
         }
+        if (shared_.config.send_buffer_bytes > 0) {
+            const int bytes = static_cast<int>(shared_.config.send_buffer_bytes);
+            setsockopt(socket.native_handle(), SOL_SOCKET, SO_SNDBUF, &bytes, sizeof(bytes));
+        }
+        PeerKey key = peerKey(socket.native_handle(), unix_peer, peer);
         ++shared_.accepted;
         // Round robin over the shards; the socket moves to its shard's io_context.
         Shard& shard = *shards_[next_shard_++ % shards_.size()];
@@ -390,7 +422,7 @@ private:
             return;
         }
         auto session =
-            std::make_shared<Session>(std::move(moved), shard, next_id_++, unix_peer, peer);
+            std::make_shared<Session>(std::move(moved), shard, next_id_++, std::move(key), peer);
         asio::post(shard.io, [&shard, session] { shard.adopt(session); });
     }
 

@@ -33,6 +33,9 @@ struct ServerStats {
     std::uint64_t bytes_sent = 0;
     std::uint64_t control_refused = 0;
     std::uint64_t accepted = 0;
+    std::uint64_t pings_unanswered = 0; // beyond ServerConfig::max_queued_pongs
+    std::size_t queued_bytes = 0;       // frame bytes sessions hold, against the budget
+    std::size_t queued_bytes_budget = 0;
     std::map<std::string, std::uint64_t> disconnects; // by reason name
 };
 

@@ -10,12 +10,47 @@
 
 namespace handd::server {
 
+// Every limit here is a [server] key of the config file (daemon/app/options.cpp reads these
+// defaults and bounds each key); docs/runtime.md lists them.
 struct ServerConfig {
     std::vector<wire::Endpoint> listen;
-    std::size_t max_message_bytes = 64 * 1024;     // largest client message read; more drops it
+    // Largest message read from a peer not (yet) authorised for Control; more drops it.
+    std::size_t max_message_bytes = 64 * 1024;
+    // Largest message from an authorised peer: room for the largest scene (1024 objects of
+    // at most ~160 encoded bytes each) with margin.
+    std::size_t max_control_message_bytes = 512 * 1024;
     std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
+    // SO_SNDBUF of each client socket; 0 leaves the kernel's autotuning (up to tcp_wmem's
+    // maximum, several MB per slow client, outside the frame budget).
+    std::size_t send_buffer_bytes = 0;
     std::size_t every_frame_queue = 4096; // frames a logger session may lag before losing some
-    std::size_t max_clients = 256;
+    // Bytes of frames one session may pin (queued and in flight): past it the oldest frames
+    // go (EVERY_FRAME), told by FramesDropped.
+    std::size_t session_queue_bytes = 4u << 20;
+    // Bytes of frames all sessions together may pin (each session charged the full size of
+    // every buffer it holds, shared or not: an over-estimate of what is really held).
+    std::size_t queued_bytes_budget = 64u << 20;
+    // A session that keeps losing frames this long without catching up gets
+    // Goodbye(SLOW_CONSUMER).
+    std::chrono::milliseconds slow_consumer_timeout{10'000};
+    // No Hello this long after accept: Goodbye(TIMEOUT).
+    std::chrono::milliseconds handshake_timeout{2000};
+    // A message whose bytes have trickled in for this long without completing: Goodbye(TIMEOUT).
+    std::chrono::milliseconds partial_message_timeout{5000};
+    std::size_t max_clients = 256;     // all endpoints together
+    std::size_t max_tcp_clients = 192; // TCP peers together
+    std::size_t max_unix_clients = 64; // Unix-socket peers together, the reserved ones included
+    // Of the Unix and overall budgets, the last slots only for peers of the daemon's uid or
+    // root (handctl always gets in).
+    std::size_t own_uid_reserved = 8;
+    // Sessions from one IP address (TCP) or one uid (Unix); the daemon's uid and root exempt.
+    std::size_t max_clients_per_peer = 32;
+    // Refused Controls from one peer beyond which its refusals are answered only after
+    // auth_backoff (doubling per further refusal, up to 16 times it).
+    int auth_failures_free = 5;
+    std::chrono::milliseconds auth_backoff{250};
+    // Pongs waiting per session; a Ping beyond them is not answered (counted).
+    std::size_t max_queued_pongs = 16;
     // Empty: only Unix-socket peers with the daemon's uid (or root) may send Control.
     // Set: any peer presenting it in Control.auth_token may too.
     std::string auth_token;

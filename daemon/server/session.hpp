@@ -2,13 +2,17 @@
 #pragma once
 
 #include <array>
+#include <chrono>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <asio.hpp>
 
+#include "daemon/server/admission.hpp"
+#include "daemon/server/client_input.hpp"
 #include "daemon/server/send_batch.hpp"
 #include "daemon/server/session_context.hpp"
 #include "daemon/server/subscription.hpp"
@@ -16,19 +20,23 @@
 
 namespace handd::server {
 
-// All methods run on the io thread; nothing here locks.
+// All methods run on the io thread; nothing here locks. Reading and the handshake are in
+// session.cpp, the queues and writes in session_output.cpp.
 class Session : public std::enable_shared_from_this<Session>, public SendBatch::Sink {
 public:
     using Socket = asio::generic::stream_protocol::socket;
 
-    Session(Socket socket, SessionContext& context, std::uint64_t id, bool unix_peer,
+    // `peer_key` says who the limits see (its `own`: a Unix peer of the daemon's uid or root,
+    // authorised for Control, and trusted with the larger message cap from the start).
+    Session(Socket socket, SessionContext& context, std::uint64_t id, PeerKey peer_key,
             std::string peer);
 
     void start();
 
-    // Frames: LATEST replaces the waiting one; EVERY_FRAME queues to a bound, then drops
-    // the oldest and later tells the client how many it lost. With a batch, the write joins
-    // the tick's batch; without, it goes through Asio at once.
+    // Frames: LATEST replaces the waiting one; EVERY_FRAME queues to a bound (frames and
+    // bytes), then drops the oldest and later tells the client how many it lost. Every frame
+    // held is charged to the shared budget. With a batch, the write joins the tick's batch;
+    // without, it goes through Asio at once.
     void deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes,
                       SendBatch* batch = nullptr);
     // Welcome, replies, events: a separate lane, sent before frames.
@@ -43,15 +51,37 @@ public:
     const SessionSubscription& subscription() const { return sub_; }
     std::uint64_t id() const { return id_; }
     const std::string& peer() const { return peer_; }
+    const PeerKey& peerKey() const { return peer_key_; }
+    bool admitted() const { return admitted_; }
+    void setAdmitted() { admitted_ = true; }
+    std::size_t chargedBytes() const { return charged_; }
 
 private:
+    using Clock = std::chrono::steady_clock;
+
+    // ---- session.cpp: input
     void doRead();
-    void onMessage(std::string_view bytes);
+    void resumeReading();
+    void processInput();
+    void onInput(ClientInput input);
     void onHello(const v1::Hello& hello);
-    void onControl(const v1::Control& control);
+    void onControl(const v1::Control& control, const std::string& reply_error);
     void onPing(const v1::Ping& ping);
+    void refuseControl(const v1::Control& control);
+    void controlAnswered(wire::SharedBytes reply);
     bool authorised(const v1::Control& control) const;
+    bool inputPaused() const;
+    void updateDeadline(bool completed_one);
+    void armDeadline(std::chrono::milliseconds after, std::string text, DisconnectReason why);
+
+    // ---- session_output.cpp: queues, budget, writes
+    bool charge(std::size_t bytes);
+    void uncharge(std::size_t bytes);
+    void dropOldest();
+    void lose(std::uint64_t seq);
+    void releaseQueued();
     void maybeWrite(SendBatch* batch = nullptr);
+    void gatherFrames();
     void onBatchedWrite(long result, SendBatch& batch) override;
     // Hands the in-flight messages, less the `written` bytes already out, to Asio.
     void writeAsync(std::size_t written);
@@ -61,12 +91,18 @@ private:
     Socket socket_;
     SessionContext& ctx_;
     std::uint64_t id_;
-    bool unix_peer_;
+    PeerKey peer_key_;
     std::string peer_;
     std::string name_;
+    bool admitted_ = false;
+    bool trusted_ = false; // authorised once: the larger message cap applies
 
     wire::DelimitedReader reader_;
     std::array<char, 8192> read_buf_{};
+    bool reading_ = false;
+    std::uint64_t deadline_generation_ = 0;
+    bool deadline_armed_ = false;
+    asio::steady_timer deadline_timer_;
 
     bool hello_seen_ = false;
     bool streaming_ = false; // Welcome queued: frames may follow
@@ -74,12 +110,16 @@ private:
     bool closed_ = false;
     DisconnectReason close_reason_ = DisconnectReason::PeerClosed;
     SessionSubscription sub_;
-    int controls_pending_ = 0;
+    int controls_pending_ = 0; // in the daemon's hands, or refusals held by the back-off
 
     std::deque<wire::SharedBytes> control_;
+    std::deque<wire::SharedBytes> pongs_;
     wire::SharedBytes latest_;
     std::deque<std::pair<std::uint64_t, wire::SharedBytes>> frames_;
+    std::size_t charged_ = 0;          // bytes of frames held, charged to the budget
+    std::size_t inflight_charged_ = 0; // of which in flight
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
+    std::optional<Clock::time_point> losing_since_; // losing frames, not caught up since
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;

@@ -1,0 +1,294 @@
+// One client connection, its output side: the frame queues against the byte budget, the
+// reply lane, the writes (batched or through Asio) and the graceful close.
+#include <cerrno>
+#include <system_error>
+
+#include "daemon/server/log.hpp"
+#include "daemon/server/session.hpp"
+#include "wire/clock/clock.hpp"
+
+namespace handd::server {
+
+namespace {
+
+constexpr std::size_t kMaxControlLane = 1024; // replies/events waiting: more is a dead reader
+constexpr std::size_t kMaxBatch = 64;         // messages gathered into one write
+constexpr auto kLinger = std::chrono::milliseconds(500); // after Goodbye, wait for the FIN
+
+wire::SharedBytes goodbyeBytes(v1::GoodbyeReason reason, const std::string& text) {
+    v1::ServerMessage m;
+    m.mutable_goodbye()->set_reason(reason);
+    m.mutable_goodbye()->set_message(text);
+    return encodeServerMessage(m);
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- the budget
+
+bool Session::charge(std::size_t bytes) {
+    if (!ctx_.budget().tryCharge(bytes))
+        return false;
+    charged_ += bytes;
+    return true;
+}
+
+void Session::uncharge(std::size_t bytes) {
+    ctx_.budget().release(bytes);
+    charged_ -= bytes;
+}
+
+void Session::lose(std::uint64_t seq) {
+    if (lost_ == 0)
+        first_lost_ = seq;
+    last_lost_ = seq;
+    ++lost_;
+    ctx_.countDropped(1);
+    if (!losing_since_)
+        losing_since_ = Clock::now();
+}
+
+void Session::dropOldest() {
+    const auto& [seq, bytes] = frames_.front();
+    uncharge(bytes->size());
+    lose(seq);
+    frames_.pop_front();
+}
+
+// Everything queued (not in flight) goes, its charge with it.
+void Session::releaseQueued() {
+    for (const auto& f : frames_)
+        uncharge(f.second->size());
+    frames_.clear();
+    if (latest_)
+        uncharge(latest_->size());
+    latest_.reset();
+}
+
+// ---------------------------------------------------------------- queues
+
+void Session::deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes, SendBatch* batch) {
+    if (!wantsFrames())
+        return;
+    const std::size_t size = bytes->size();
+    const ServerConfig& c = ctx_.config();
+    if (!sub_.every_frame) {
+        if (latest_) {
+            ctx_.countConflated();
+            uncharge(latest_->size());
+            latest_.reset();
+        }
+        if (charge(size))
+            latest_ = bytes;
+        else
+            ctx_.countDropped(1); // the budget is spent: a renderer skips this frame
+    } else {
+        // Room by the session's own bounds first, then by the shared budget: the oldest go.
+        while (!frames_.empty() &&
+               (frames_.size() >= c.every_frame_queue || charged_ + size > c.session_queue_bytes))
+            dropOldest();
+        bool charged = charge(size);
+        while (!charged && !frames_.empty()) {
+            dropOldest();
+            charged = charge(size);
+        }
+        if (charged)
+            frames_.emplace_back(seq, bytes);
+        else
+            lose(seq);
+        if (losing_since_ && Clock::now() - *losing_since_ > c.slow_consumer_timeout)
+            return goodbye(v1::GOODBYE_REASON_SLOW_CONSUMER,
+                           "lost frames for " + std::to_string(c.slow_consumer_timeout.count()) +
+                               " ms without catching up",
+                           DisconnectReason::SlowConsumer);
+    }
+    maybeWrite(batch);
+}
+
+void Session::deliver(wire::SharedBytes message) {
+    if (closing_ || closed_)
+        return;
+    if (control_.size() >= kMaxControlLane) {
+        serverLog().warn("client {} ({}): not reading its replies; dropped", id_, peer_);
+        return close(DisconnectReason::WriteTimeout);
+    }
+    control_.push_back(std::move(message));
+    maybeWrite();
+}
+
+// The frames due: the waiting LATEST one, the loss report, the EVERY_FRAME queue's head.
+void Session::gatherFrames() {
+    if (latest_) {
+        inflight_charged_ += latest_->size();
+        inflight_.push_back(std::move(latest_));
+        latest_.reset();
+        ++inflight_frames_;
+    }
+    if (lost_ > 0) {
+        // Tell the logger what it lost before the frames that follow the gap.
+        v1::ServerMessage m;
+        auto& e = *m.mutable_event();
+        e.set_monotonic_ns(wire::monotonicNs());
+        e.mutable_frames_dropped()->set_count(lost_);
+        e.mutable_frames_dropped()->set_first_seq(first_lost_);
+        e.mutable_frames_dropped()->set_last_seq(last_lost_);
+        inflight_.push_back(encodeServerMessage(m));
+        lost_ = 0;
+    }
+    while (!frames_.empty() && inflight_.size() < kMaxBatch) {
+        inflight_charged_ += frames_.front().second->size();
+        inflight_.push_back(std::move(frames_.front().second));
+        frames_.pop_front();
+        ++inflight_frames_;
+    }
+}
+
+void Session::maybeWrite(SendBatch* batch) {
+    if (writing_ || closed_)
+        return;
+    inflight_.clear();
+    inflight_frames_ = 0;
+    inflight_charged_ = 0;
+    while (!control_.empty() && inflight_.size() < kMaxBatch) {
+        inflight_.push_back(std::move(control_.front()));
+        control_.pop_front();
+    }
+    while (!pongs_.empty() && inflight_.size() < kMaxBatch) {
+        inflight_.push_back(std::move(pongs_.front()));
+        pongs_.pop_front();
+    }
+    if (!closing_)
+        gatherFrames();
+    if (inflight_.empty()) {
+        if (closing_)
+            finishGracefully();
+        return;
+    }
+    inflight_bytes_ = 0;
+    for (const auto& b : inflight_)
+        inflight_bytes_ += b->size();
+    writing_ = true;
+    if (!batch)
+        return writeAsync(0);
+    iov_.clear();
+    for (const auto& b : inflight_)
+        iov_.push_back(iovec{const_cast<char*>(b->data()), b->size()}); // sendmsg only reads
+    batch->add(socket_.native_handle(), iov_, shared_from_this());
+}
+
+// ---------------------------------------------------------------- writing
+
+void Session::onBatchedWrite(long result, SendBatch& batch) {
+    if (closed_) {
+        writing_ = false;
+        return;
+    }
+    if (result >= 0 && static_cast<std::size_t>(result) == inflight_bytes_) {
+        wrote();
+        return maybeWrite(&batch);
+    }
+    if (result >= 0 || result == -EAGAIN || result == -EWOULDBLOCK) {
+        ctx_.countDeferred();
+        return writeAsync(result > 0 ? static_cast<std::size_t>(result) : 0);
+    }
+    writing_ = false;
+    serverLog().info("client {} ({}): write error: {}", id_, peer_,
+                     std::error_code(static_cast<int>(-result), std::system_category()).message());
+    close(closing_ ? close_reason_ : DisconnectReason::WriteError);
+}
+
+void Session::wrote() {
+    writing_ = false;
+    ctx_.countSent(inflight_frames_, inflight_bytes_);
+    uncharge(inflight_charged_);
+    inflight_charged_ = 0;
+    inflight_.clear();
+    if (frames_.empty() && lost_ == 0)
+        losing_since_.reset(); // caught up
+}
+
+void Session::writeAsync(std::size_t written) {
+    buffers_.clear();
+    for (const auto& b : inflight_) {
+        if (written >= b->size()) {
+            written -= b->size();
+            continue;
+        }
+        buffers_.emplace_back(asio::buffer(*b) + written);
+        written = 0;
+    }
+    const auto generation = ++write_generation_;
+    write_timer_.expires_after(ctx_.config().write_timeout);
+    write_timer_.async_wait([self = shared_from_this(), generation](std::error_code ec) {
+        if (ec || self->closed_ || !self->writing_ || self->write_generation_ != generation)
+            return;
+        serverLog().warn("client {} ({}) '{}': write pending longer than {} ms; dropped", self->id_,
+                         self->peer_, self->name_, self->ctx_.config().write_timeout.count());
+        self->close(DisconnectReason::WriteTimeout);
+    });
+    asio::async_write(socket_, buffers_,
+                      [self = shared_from_this()](std::error_code ec, std::size_t) {
+                          self->write_timer_.cancel();
+                          if (self->closed_) {
+                              self->writing_ = false;
+                              return;
+                          }
+                          if (ec) {
+                              self->writing_ = false;
+                              serverLog().info("client {} ({}): write error: {}", self->id_,
+                                               self->peer_, ec.message());
+                              return self->close(self->closing_ ? self->close_reason_
+                                                                : DisconnectReason::WriteError);
+                          }
+                          self->wrote();
+                          self->maybeWrite();
+                      });
+}
+
+void Session::goodbye(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why) {
+    if (closing_ || closed_)
+        return;
+    serverLog().info("client {} ({}) '{}': goodbye: {}", id_, peer_, name_, text);
+    closing_ = true;
+    close_reason_ = why;
+    ++deadline_generation_;
+    deadline_timer_.cancel();
+    releaseQueued();
+    pongs_.clear();
+    control_.push_back(goodbyeBytes(reason, text));
+    maybeWrite();
+}
+
+void Session::finishGracefully() {
+    // Half-close so the peer reads the Goodbye before the FIN, and keep reading: closing
+    // with unread input would send a reset that can destroy the Goodbye in flight.
+    std::error_code ignored;
+    socket_.shutdown(asio::socket_base::shutdown_send, ignored);
+    linger_timer_.expires_after(kLinger);
+    linger_timer_.async_wait([self = shared_from_this()](std::error_code ec) {
+        if (!ec)
+            self->close(self->close_reason_);
+    });
+}
+
+void Session::close(DisconnectReason why) {
+    if (closed_)
+        return;
+    closed_ = true;
+    std::error_code ignored;
+    write_timer_.cancel();
+    linger_timer_.cancel();
+    deadline_timer_.cancel();
+    socket_.shutdown(asio::socket_base::shutdown_both, ignored);
+    socket_.close(ignored);
+    control_.clear();
+    pongs_.clear();
+    releaseQueued();
+    // In-flight bytes stay referenced until their write completes, but the session is gone
+    // from the budget's point of view now.
+    uncharge(inflight_charged_);
+    inflight_charged_ = 0;
+    ctx_.sessionEnded(*this, why);
+}
+
+} // namespace handd::server
