@@ -4,7 +4,9 @@
 #include <array>
 #include <cmath>
 
+#include "config/config_error.hpp"
 #include "config/toml_read.hpp"
+#include "daemon/protocol/bounds.hpp"
 
 namespace handd::config {
 namespace {
@@ -68,6 +70,9 @@ model::Calibration parseCalibration(std::string_view text, std::string_view sour
             tomlread::fail(here, "no such key (known: layout, gain, offset, dip_from_pip)");
         }
     }
+    if (const std::string problem = protocol::bounds::calibrationProblem(calibration);
+        !problem.empty())
+        throw ConfigError(std::string(source_name) + ": " + problem);
     return calibration;
 }
 

@@ -3,7 +3,9 @@
 
 #include <array>
 
+#include "config/config_error.hpp"
 #include "config/toml_read.hpp"
+#include "daemon/protocol/bounds.hpp"
 
 namespace handd::config {
 namespace {
@@ -162,6 +164,9 @@ model::HandGeometry parseHandGeometry(std::string_view text, std::string_view so
                                  "tracker_from_wrist, [finger.NAME])");
         }
     }
+    // Physical bounds last, on the hand as it will be used (file values over defaults).
+    if (const std::string problem = protocol::bounds::handProblem(hand); !problem.empty())
+        throw ConfigError(std::string(source_name) + ": " + problem);
     return hand;
 }
 

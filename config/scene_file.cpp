@@ -1,6 +1,7 @@
 // The scene file (TOML, one [[object]] table per object) to model objects.
 #include "config/scene_file.hpp"
 
+#include "daemon/protocol/bounds.hpp"
 #include "daemon/protocol/convert.hpp"
 
 #include <cmath>
@@ -124,10 +125,16 @@ std::vector<model::Object> parseScene(std::string_view text, std::string_view so
     const toml::array* array = list->as_array();
     if (!array || !array->is_array_of_tables())
         tomlread::fail(Where{source_name, "object"}, "an array of tables ([[object]])");
+    if (array->size() > static_cast<std::size_t>(protocol::bounds::kMaxSceneObjects))
+        tomlread::fail(Where{source_name, "object"},
+                       "at most " + std::to_string(protocol::bounds::kMaxSceneObjects) +
+                           " objects (got " + std::to_string(array->size()) + ")");
     std::set<int> ids;
     for (std::size_t i = 0; i < array->size(); ++i) {
         const Where at{source_name, "object[" + std::to_string(i) + "]"};
         model::Object object = parseObject(*(*array)[i].as_table(), at, default_mu);
+        if (const std::string problem = protocol::bounds::objectProblem(object); !problem.empty())
+            throw ConfigError(std::string(source_name) + ": " + at.key + "." + problem);
         if (!ids.insert(object.id).second)
             tomlread::fail(sub(at, "id"),
                            "a unique id (" + std::to_string(object.id) + " is used twice)");

@@ -18,6 +18,10 @@ struct SceneView {
 
 constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
 constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
+// A sweep covers at most one full turn (past it the sensor only retraces its circle), in at
+// most kMaxSweepSteps steps: a bound on the loop whatever the limits (even +-1e300 or NaN).
+constexpr double kFullTurn = 6.283185307179586;
+constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
 
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
 // moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
@@ -65,9 +69,10 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     // limit in that direction stays where it is.
     const double dir = to_outside ? -1.0 : 1.0;
     found = false;
-    if ((limit - start) * dir <= 0.0) {
-        return start;
+    if (!((limit - start) * dir > 0.0)) {
+        return start; // at or past the limit, or a limit that is no number
     }
+    limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
     auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
     double prev = start;
     double g_prev = s.gap(angles, joint, start);
@@ -77,7 +82,7 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
     double best = start;
     double best_gap = g_prev;
-    while (next != limit) {
+    for (int steps = 0; next != limit && steps < kMaxSweepSteps; ++steps) {
         // Sphere-tracing along the arc: far from tangency take the long safe turn.
         const double turn = std::max(kStep, s.safeTurn(g_prev));
         next = dir > 0.0 ? std::min(prev + turn, limit) : std::max(prev - turn, limit);

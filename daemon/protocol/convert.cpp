@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include "daemon/protocol/bounds.hpp"
+
 namespace handd::protocol {
 
 void toProto(const model::Vec3& v, v1::Vec3& out) {
@@ -212,12 +214,19 @@ std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& e
     out.shape.radius = s.radius();
     out.shape.half_height = s.half_height();
     out.shape.half_extents = fromProto(s.half_extents());
+    const auto& q = o.world_from_object().orientation();
+    if (!std::isfinite(q.w()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) ||
+        !std::isfinite(q.z()))
+        return error = who + "orientation must be finite", std::nullopt;
     out.world_from_object = fromProto(o.world_from_object());
     if (!finite(out.world_from_object.position))
         return error = who + "position must be finite", std::nullopt;
     if (!std::isfinite(o.mu_max()) || o.mu_max() < 0.0)
         return error = who + "mu_max must be >= 0", std::nullopt;
     out.mu_max = o.mu_max();
+    // Within physical bounds too: a sphere of 1e300 m would reach the model otherwise.
+    if (const std::string problem = bounds::objectProblem(out); !problem.empty())
+        return error = who + problem, std::nullopt;
     return out;
 }
 

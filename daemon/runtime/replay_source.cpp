@@ -1,6 +1,7 @@
 // Ticks from an input recording: its tick schedule, its samples, its scenes and controls.
 #include "daemon/runtime/replay_source.hpp"
 
+#include "daemon/protocol/bounds.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/runtime/logger.hpp"
 #include "daemon/runtime/model_record.hpp"
@@ -77,13 +78,14 @@ void ReplaySource::apply(const drivers::replay::Recording::Step& step, RecordedS
     }
     case RecordType::Hand: {
         model::HandGeometry hand;
-        if (decodeHand(step.payload, hand))
+        if (decodeHand(step.payload, hand) && protocol::bounds::handProblem(hand).empty())
             steps.recordedHand(hand);
         break;
     }
     case RecordType::Calibration: {
         model::Calibration calibration;
-        if (decodeCalibration(step.payload, calibration))
+        if (decodeCalibration(step.payload, calibration) &&
+            protocol::bounds::calibrationProblem(calibration).empty())
             steps.recordedCalibration(calibration);
         break;
     }

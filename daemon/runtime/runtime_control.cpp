@@ -3,6 +3,7 @@
 #include <set>
 
 #include "config/parameters.hpp"
+#include "daemon/protocol/bounds.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
 #include "daemon/runtime/input_recorder.hpp"
@@ -60,6 +61,10 @@ v1::ControlReply Runtime::applyControl(const v1::Control& control) {
     case v1::Control::kLoadScene: {
         std::vector<model::Object> objects;
         std::set<int> ids;
+        if (control.load_scene().objects_size() > protocol::bounds::kMaxSceneObjects)
+            return refuse(control, "scene has more than " +
+                                       std::to_string(protocol::bounds::kMaxSceneObjects) +
+                                       " objects");
         for (int i = 0; i < control.load_scene().objects_size(); ++i) {
             std::string error;
             auto object = protocol::objectFromProto(control.load_scene().objects(i), error);

@@ -1,6 +1,8 @@
 // Sequential reader of an input recording that stops cleanly at a cut-short tail.
 #include "drivers/replay/recording_reader.hpp"
 
+#include <algorithm>
+#include <filesystem>
 #include <stdexcept>
 
 namespace handd::drivers::replay {
@@ -39,9 +41,12 @@ std::size_t parseHeader(std::string_view bytes, RecordingHeader& out) {
 }
 
 RecordingReader::RecordingReader(const std::string& path)
-    : in_(path, std::ios::binary) {
+    : in_(path, std::ios::binary)
+    , path_(path) {
     if (!in_)
         throw std::runtime_error(path + ": cannot open the recording");
+    std::error_code ec;
+    size_ = std::filesystem::file_size(path, ec);
     std::string prefix(kPrefix, '\0');
     in_.read(prefix.data(), static_cast<std::streamsize>(kPrefix));
     prefix.resize(static_cast<std::size_t>(in_.gcount()));
@@ -52,12 +57,20 @@ RecordingReader::RecordingReader(const std::string& path)
         parseHeader(prefix, unused); // checks magic and version
         const auto block_size =
             static_cast<std::size_t>(le(std::string_view(prefix).substr(10, 4)));
+        if (block_size > kMaxHeaderBlock)
+            throw std::runtime_error("header block declares " + std::to_string(block_size) +
+                                     " bytes, more than the " + std::to_string(kMaxHeaderBlock) +
+                                     " a header may have: corrupt");
+        if (block_size > size_ - std::min<std::uint64_t>(size_, kPrefix))
+            throw std::runtime_error("truncated header (declares " + std::to_string(block_size) +
+                                     " bytes, the file has " + std::to_string(size_) + ")");
         std::string all = prefix;
         all.resize(kPrefix + block_size);
         in_.read(all.data() + kPrefix, static_cast<std::streamsize>(block_size));
         all.resize(kPrefix + static_cast<std::size_t>(in_.gcount()));
         if (parseHeader(all, header_) == 0)
             throw std::runtime_error("truncated header");
+        offset_ = kPrefix + block_size;
     } catch (const std::runtime_error& e) {
         throw std::runtime_error(path + ": " + e.what());
     }
@@ -75,6 +88,17 @@ bool RecordingReader::next(Record& out) {
     }
     out.type = static_cast<std::uint8_t>(head[0]);
     const auto size = static_cast<std::size_t>(le(std::string_view(head + 1, 4)));
+    if (size > kMaxRecord)
+        throw std::runtime_error(path_ + ": record at offset " + std::to_string(offset_) +
+                                 " declares " + std::to_string(size) + " bytes, more than the " +
+                                 std::to_string(kMaxRecord) + " a record may have: corrupt");
+    // A size past the end of the file is a record cut short (a crash): the end, not an
+    // allocation of what was never written.
+    if (size_ > 0 && size > size_ - std::min<std::uint64_t>(size_, offset_ + 5)) {
+        truncated_ = true;
+        return false;
+    }
+    offset_ += 5 + size;
     out.payload.resize(size);
     in_.read(out.payload.data(), static_cast<std::streamsize>(size));
     if (static_cast<std::size_t>(in_.gcount()) < size) {

@@ -16,13 +16,22 @@ public:
 
     const RecordingHeader& header() const { return header_; }
     // The next complete record; false at the end, or at an incomplete last record
-    // (truncated() then says so).
+    // (truncated() then says so). Throws std::runtime_error naming the file and offset for
+    // a record declaring more than kMaxRecord bytes.
     bool next(Record& out);
     bool truncated() const { return truncated_; }
 
+    // No record the daemon writes comes near these: a larger declared size is corruption,
+    // refused before anything is allocated for it.
+    static constexpr std::size_t kMaxHeaderBlock = 64 * 1024;
+    static constexpr std::size_t kMaxRecord = 16 * 1024 * 1024;
+
 private:
     std::ifstream in_;
+    std::string path_;
     RecordingHeader header_;
+    std::uint64_t size_ = 0; // the file's, at open
+    std::uint64_t offset_ = 0;
     bool truncated_ = false;
 };
 

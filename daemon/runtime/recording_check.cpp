@@ -1,0 +1,128 @@
+// A recording checked whole before it replays: every value it will feed the model in bounds.
+#include "daemon/runtime/recording_check.hpp"
+
+#include <cmath>
+
+#include "config/parameters.hpp"
+#include "daemon/protocol/bounds.hpp"
+#include "daemon/protocol/convert.hpp"
+#include "daemon/runtime/model_record.hpp"
+
+namespace handd::runtime {
+
+using drivers::replay::RecordType;
+namespace bounds = protocol::bounds;
+
+namespace {
+
+constexpr double kMaxChannel = 1e6; // raw glove readings, in magnitude
+constexpr double kMaxTrackerPosition = bounds::kMaxPosition;
+
+std::string paramsProblem(const model::Params& p) {
+    for (const config::ParameterSpec& spec : config::parameters()) {
+        if (spec.kind != config::ParameterKind::Number)
+            continue;
+        const double v = p.*(spec.field);
+        if (!(v >= spec.min && v <= spec.max))
+            return std::string(spec.name) + ": " + config::expectation(spec);
+    }
+    return {};
+}
+
+std::string stepProblem(const drivers::replay::Recording::Step& step) {
+    switch (step.type) {
+    case RecordType::Hand: {
+        model::HandGeometry hand;
+        if (!decodeHand(step.payload, hand))
+            return "malformed";
+        return bounds::handProblem(hand);
+    }
+    case RecordType::Calibration: {
+        model::Calibration calibration;
+        if (!decodeCalibration(step.payload, calibration))
+            return "malformed";
+        return bounds::calibrationProblem(calibration);
+    }
+    case RecordType::Scene: {
+        v1::Scene scene;
+        if (!scene.ParseFromString(step.payload))
+            return "malformed";
+        if (scene.objects_size() > bounds::kMaxSceneObjects)
+            return "object: expected at most " + std::to_string(bounds::kMaxSceneObjects) +
+                   " objects";
+        for (int i = 0; i < scene.objects_size(); ++i) {
+            std::string error;
+            if (!protocol::objectFromProto(scene.objects(i), error))
+                return "object[" + std::to_string(i) + "]: " + error;
+        }
+        return {};
+    }
+    case RecordType::Params: {
+        v1::Params params;
+        if (!params.ParseFromString(step.payload))
+            return "malformed";
+        return paramsProblem(protocol::fromProto(params));
+    }
+    default:
+        return {};
+    }
+}
+
+const char* stepName(RecordType type) {
+    switch (type) {
+    case RecordType::Hand:
+        return "hand";
+    case RecordType::Calibration:
+        return "calibration";
+    case RecordType::Scene:
+        return "scene";
+    case RecordType::Params:
+        return "params";
+    default:
+        return "record";
+    }
+}
+
+std::string samplesProblem(const drivers::replay::Recording& r) {
+    for (std::size_t i = 0; i < r.gloves.size(); ++i)
+        for (int c = 0; c < r.gloves[i].channel_count; ++c)
+            if (!(std::abs(r.gloves[i].channels[static_cast<std::size_t>(c)]) <= kMaxChannel))
+                return "glove sample " + std::to_string(r.gloves[i].seq) + ": channel " +
+                       std::to_string(c) + ": expected a finite reading within 1e6";
+    for (const auto& t : r.trackers) {
+        for (double v : t.position)
+            if (!(std::abs(v) <= kMaxTrackerPosition))
+                return "tracker sample " + std::to_string(t.seq) +
+                       ": position: expected finite coordinates within 100 m";
+        double n = 0.0;
+        for (double v : t.orientation)
+            n += v * v;
+        if (!(n > 1e-12 && n < 1e12))
+            return "tracker sample " + std::to_string(t.seq) +
+                   ": orientation: expected a finite non-zero quaternion";
+    }
+    return {};
+}
+
+} // namespace
+
+std::string recordingProblem(const drivers::replay::Recording& r) {
+    const double hz = r.header.tick_rate_hz;
+    if (!(hz >= 1.0 && hz <= 10000.0))
+        return "header.tick_rate_hz: expected a tick rate in [1, 10000] Hz";
+    std::size_t index = 0;
+    for (const auto& step : r.steps) {
+        ++index;
+        if (step.type == RecordType::Tick) {
+            if (!std::isfinite(step.tick.time_s))
+                return "tick " + std::to_string(step.tick.tick) + ": time_s: expected finite";
+            continue;
+        }
+        if (const std::string problem = stepProblem(step); !problem.empty())
+            return std::string(stepName(step.type)) + " record (step " + std::to_string(index) +
+                   "): " + problem;
+    }
+    return samplesProblem(r);
+}
+
+} // namespace handd::runtime

@@ -1,0 +1,15 @@
+// A recording checked whole before it replays: every value it will feed the model in bounds.
+#pragma once
+
+#include <string>
+
+#include "drivers/replay/recording.hpp"
+
+namespace handd::runtime {
+
+// Empty when every record is usable, else "KEY: expected ..." naming the record and its
+// index (the caller prefixes the file): the tick rate, hand, calibration, scene, parameters,
+// and the samples (finite, within bounds).
+std::string recordingProblem(const drivers::replay::Recording& recording);
+
+} // namespace handd::runtime
