@@ -1,5 +1,9 @@
 // handctl: ask a running handd for its status, load a scene, set a parameter, reset contacts.
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
+
+#include <sys/stat.h>
 
 #include <CLI/CLI.hpp>
 #include <google/protobuf/util/json_util.h>
@@ -45,16 +49,46 @@ void printStatus(const v1::Status& s) {
     std::cout << '\n';
 }
 
+// The token from --token-file, else $HANDD_TOKEN, else --token (which ps shows to everyone).
+std::string chooseToken(const std::string& token_file, const std::string& token_flag) {
+    if (!token_file.empty()) {
+        struct stat st {};
+        if (::stat(token_file.c_str(), &st) == 0 && (st.st_mode & 077) != 0)
+            std::cerr << "handctl: warning: " << token_file
+                      << " is readable by others; chmod 600 it\n";
+        std::ifstream in(token_file);
+        std::string token;
+        if (!in || !std::getline(in, token))
+            throw std::runtime_error(token_file + ": cannot read the token (its first line)");
+        while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
+            token.pop_back();
+        return token;
+    }
+    if (const char* env = std::getenv("HANDD_TOKEN"); env && *env)
+        return env;
+    if (!token_flag.empty())
+        std::cerr << "handctl: warning: --token is visible to every user in ps; use "
+                     "--token-file or HANDD_TOKEN\n";
+    return token_flag;
+}
+
+// The daemon reads at most 64 KiB from a peer until one of its Controls is authorised; a
+// larger command (a big scene) goes after a status request has authorised the session.
+constexpr std::size_t kUnauthorisedMessageBytes = 60 * 1024;
+
 } // namespace
 
 int main(int argc, char** argv) {
     CLI::App app{"handctl: control a running handd"};
-    std::string connect, token;
+    std::string connect, token, token_file;
     bool as_json = false;
     app.add_option("--connect", connect,
                    "endpoint: tcp://HOST:PORT or unix:PATH (default: the daemon's Unix socket, "
                    "or tcp://127.0.0.1:7464 with --token)");
-    app.add_option("--token", token, "auth token (needed over TCP)");
+    app.add_option("--token", token,
+                   "auth token (needed over TCP); visible in ps: prefer --token-file or "
+                   "HANDD_TOKEN");
+    app.add_option("--token-file", token_file, "file whose first line is the auth token");
     app.add_flag("--json", as_json, "print the reply as canonical JSON");
     auto* status = app.add_subcommand("status", "devices, rates, jitter, clients, drops");
     auto* scene = app.add_subcommand("scene", "scene commands");
@@ -83,6 +117,7 @@ int main(int argc, char** argv) {
 
     v1::Control control;
     try {
+        token = chooseToken(token_file, token);
         control.set_auth_token(token);
         if (*status) {
             control.mutable_status();
@@ -108,6 +143,16 @@ int main(int argc, char** argv) {
         if (connect.empty() && token.empty())
             connect = "unix:" + wire::defaultUnixSocketPath();
         c.connect(connect, options);
+        if (control.ByteSizeLong() > kUnauthorisedMessageBytes) {
+            v1::Control first;
+            first.set_auth_token(token);
+            first.mutable_status();
+            const auto authorised = c.control(first);
+            if (!authorised.ok()) {
+                std::cerr << "handctl: " << authorised.message() << '\n';
+                return 2;
+            }
+        }
         const auto reply = c.control(control);
         if (as_json)
             std::cout << json(reply) << '\n';

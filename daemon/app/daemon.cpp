@@ -16,9 +16,12 @@
 #include "config/hand_file.hpp"
 #include "config/scene_file.hpp"
 #include "daemon/app/driver_table.hpp"
+#include "daemon/app/file_limit.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/status_line.hpp"
+#include "daemon/app/token_file.hpp"
 #include "daemon/protocol/convert.hpp"
+#include "daemon/runtime/recording_check.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "daemon/server/server.hpp"
 #include "daemon/sim/scenario.hpp"
@@ -55,21 +58,6 @@ std::vector<model::Object> startingScene(const Options& o, const Devices& d, std
         source = "sim:" + d.scenario;
     }
     return scene;
-}
-
-// The control token: the first line of a file the daemon's user can read, at least 16
-// characters so that it cannot be guessed in a few tries.
-std::string readToken(const std::string& path) {
-    std::ifstream in(path);
-    std::string token;
-    if (!in || !std::getline(in, token))
-        throw config::ConfigError(path + ": auth token file: expected a readable file whose "
-                                         "first line is the token");
-    while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
-        token.pop_back();
-    if (token.size() < 16)
-        throw config::ConfigError(path + ": auth token: expected at least 16 characters");
-    return token;
 }
 
 // A simulated scenario loops, but the objects it moved stay where it left them: a pressed
@@ -143,6 +131,7 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     config.daemon_version = HANDD_VERSION;
     config.record_input = options.record_input;
     config.record_frames = options.record_frames;
+    config.fail_after_ticks = options.fail_after_ticks;
     if (!devices.recording)
         return std::make_unique<runtime::Runtime>(config, std::move(devices.glove),
                                                   std::move(devices.tracker));
@@ -163,7 +152,13 @@ server::ServerConfig serverConfig(const Options& options) {
             ? static_cast<int>(options.io_threads)
             : static_cast<int>(std::clamp(std::thread::hardware_concurrency() / 2, 1u, 4u));
     if (!options.auth_token_file.empty())
-        config.auth_token = readToken(options.auth_token_file);
+        config.auth_token = readTokenFile(options.auth_token_file);
+    const std::string origin = options.config_file.empty()
+                                   ? std::string("server.max_clients (default)")
+                                   : options.config_file + ": server.max_clients";
+    const FileLimit limit = ensureFileLimit(config.max_clients, origin);
+    if (limit.raised)
+        spdlog::info("RLIMIT_NOFILE raised to {} for {} clients", limit.soft, config.max_clients);
     return config;
 }
 
@@ -185,7 +180,8 @@ void serve(const Options& options, const sigset_t& signals, runtime::Runtime& rt
             return;
         rewind.poll(rt, now);
         if (rt.finished()) {
-            spdlog::info("replay finished");
+            if (rt.failure().empty())
+                spdlog::info("replay finished");
             return;
         }
         if (options.status && now >= next_status_ns) {
@@ -200,6 +196,14 @@ void serve(const Options& options, const sigset_t& signals, runtime::Runtime& rt
 int run(const Options& options) {
     Devices devices =
         openDevices(options.glove, options.glove_origin, options.tracker, options.tracker_origin);
+    if (devices.recording) {
+        // Every value the recording will feed the model, checked before the first tick.
+        const std::string problem = runtime::recordingProblem(*devices.recording);
+        if (!problem.empty())
+            throw config::ConfigError(options.glove_origin + ": " +
+                                      options.glove.substr(options.glove.find(':') + 1) + ": " +
+                                      problem);
+    }
     // Signals are taken by sigtimedwait in serve(); every thread started from here on
     // inherits the mask, so none of them is interrupted by a SIGINT meant for the daemon.
     sigset_t signals;
@@ -220,6 +224,10 @@ int run(const Options& options) {
     serve(options, signals, *rt, server, rewind);
     rt->stop();
     server.stop();
+    if (const std::string failure = rt->failure(); !failure.empty()) {
+        std::cerr << "handd: the loop stopped: " << failure << std::endl;
+        return 1;
+    }
     return 0;
 }
 

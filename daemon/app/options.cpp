@@ -20,7 +20,8 @@ namespace {
 
 using tomlread::Where;
 
-constexpr double kMaxRateHz = 20000.0;
+constexpr double kMinRateHz = 1.0;
+constexpr double kMaxRateHz = 10000.0;
 
 // `where` is the flag ("--rate") or "FILE: key": the same checks serve both sources.
 [[noreturn]] void bad(const std::string& where, std::string_view expected) {
@@ -28,8 +29,8 @@ constexpr double kMaxRateHz = 20000.0;
 }
 
 void checkRate(double hz, const std::string& where) {
-    if (!(std::isfinite(hz) && hz > 0.0 && hz <= kMaxRateHz))
-        bad(where, "a tick rate in Hz, > 0 and <= 20000");
+    if (!(std::isfinite(hz) && hz >= kMinRateHz && hz <= kMaxRateHz))
+        bad(where, "a tick rate in Hz, in [1, 10000]");
 }
 
 void checkEndpoint(const std::string& text, const std::string& where) {
@@ -86,38 +87,84 @@ void applyModelTable(const toml::table& table, std::string_view file, Options& o
     }
 }
 
-// [server]: limits and authorisation of the socket server.
+// [server]: limits and authorisation of the socket server. Each limit is bounded, its default
+// the one in ServerConfig (docs/runtime.md lists them).
+struct ServerKey {
+    const char* name;
+    std::int64_t lo, hi;
+    void (*apply)(Options&, std::int64_t);
+};
+
+template <auto Field> void setSize(Options& o, std::int64_t v) {
+    o.server.*Field = static_cast<std::size_t>(v);
+}
+template <auto Field> void setMs(Options& o, std::int64_t v) {
+    o.server.*Field = std::chrono::milliseconds(v);
+}
+
+using SC = server::ServerConfig;
+const ServerKey kServerKeys[] = {
+    {"write_timeout_ms", 10, 600'000, setMs<&SC::write_timeout>},
+    {"send_buffer_bytes", 0, 64 << 20, setSize<&SC::send_buffer_bytes>},
+    {"every_frame_queue", 1, 1'000'000, setSize<&SC::every_frame_queue>},
+    {"max_clients", 1, 100'000, setSize<&SC::max_clients>},
+    {"max_tcp_clients", 0, 100'000, setSize<&SC::max_tcp_clients>},
+    {"max_unix_clients", 1, 100'000, setSize<&SC::max_unix_clients>},
+    {"own_uid_reserved", 0, 1'000, setSize<&SC::own_uid_reserved>},
+    {"max_clients_per_peer", 1, 100'000, setSize<&SC::max_clients_per_peer>},
+    {"max_message_bytes", 1024, 16 << 20, setSize<&SC::max_message_bytes>},
+    {"max_control_message_bytes", 1024, 64 << 20, setSize<&SC::max_control_message_bytes>},
+    {"session_queue_bytes", 64 << 10, std::int64_t{1} << 30, setSize<&SC::session_queue_bytes>},
+    {"queued_bytes_budget", 1 << 20, std::int64_t{16} << 30, setSize<&SC::queued_bytes_budget>},
+    {"slow_consumer_timeout_ms", 100, 600'000, setMs<&SC::slow_consumer_timeout>},
+    {"handshake_timeout_ms", 50, 600'000, setMs<&SC::handshake_timeout>},
+    {"partial_message_timeout_ms", 50, 600'000, setMs<&SC::partial_message_timeout>},
+    {"auth_failures_free", 0, 1'000,
+     [](Options& o, std::int64_t v) { o.server.auth_failures_free = static_cast<int>(v); }},
+    {"auth_backoff_ms", 0, 60'000, setMs<&SC::auth_backoff>},
+    {"max_queued_pongs", 1, 4'096, setSize<&SC::max_queued_pongs>},
+    {"io_threads", 0, 64, [](Options& o, std::int64_t v) { o.io_threads = v; }},
+};
+
+std::string serverKeyNames() {
+    std::string out = "auth_token_file, io_uring";
+    for (const auto& k : kServerKeys)
+        out += std::string(", ") + k.name;
+    return out;
+}
+
 void applyServerTable(const toml::table& table, const std::string& file, Options& o) {
     for (const auto& [key, node] : table) {
         const std::string k(key.str());
         const Where at{file, "server." + k};
-        auto bounded = [&](std::int64_t lo, std::int64_t hi) {
-            const std::int64_t v = tomlread::integer(node, at);
-            if (v < lo || v > hi)
-                tomlread::fail(at,
-                               "an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-            return v;
-        };
         if (k == "auth_token_file") {
             std::filesystem::path path = tomlread::string(node, at);
             if (path.is_relative())
                 path = std::filesystem::path(file).parent_path() / path;
             o.auth_token_file = path.string();
-        } else if (k == "write_timeout_ms") {
-            o.server.write_timeout = std::chrono::milliseconds(bounded(10, 600'000));
-        } else if (k == "every_frame_queue") {
-            o.server.every_frame_queue = static_cast<std::size_t>(bounded(1, 1'000'000));
-        } else if (k == "max_clients") {
-            o.server.max_clients = static_cast<std::size_t>(bounded(1, 100'000));
-        } else if (k == "io_threads") {
-            o.io_threads = bounded(0, 64);
-        } else if (k == "io_uring") {
-            o.server.io_uring = tomlread::boolean(node, at);
-        } else {
-            tomlread::fail(at, "no such key (known: auth_token_file, write_timeout_ms, "
-                               "every_frame_queue, max_clients, io_threads, io_uring)");
+            continue;
         }
+        if (k == "io_uring") {
+            o.server.io_uring = tomlread::boolean(node, at);
+            continue;
+        }
+        const ServerKey* spec = nullptr;
+        for (const auto& candidate : kServerKeys)
+            if (k == candidate.name)
+                spec = &candidate;
+        if (!spec)
+            tomlread::fail(at, "no such key (known: " + serverKeyNames() + ")");
+        const std::int64_t v = tomlread::integer(node, at);
+        if (v < spec->lo || v > spec->hi)
+            tomlread::fail(at, "an integer in " + std::to_string(spec->lo) + ".." +
+                                   std::to_string(spec->hi));
+        spec->apply(o, v);
     }
+    // The budgets must fit together: a budget that admits nobody is a mistake, not a limit.
+    const auto& c = o.server;
+    if (c.own_uid_reserved >= c.max_unix_clients || c.own_uid_reserved >= c.max_clients)
+        tomlread::fail(Where{file, "server.own_uid_reserved"},
+                       "fewer reserved slots than max_unix_clients and max_clients");
 }
 
 } // namespace
@@ -199,6 +246,7 @@ namespace {
 struct Flags {
     std::string config_file, glove, tracker, scene, mode, record_input, record_frames;
     std::string hand, calibration, token_file;
+    std::uint64_t fail_after_ticks = 0;
     std::vector<std::string> listen;
     double rate = 0.0, duration = 0.0;
     int rt_priority = 0;
@@ -227,7 +275,8 @@ void defineFlags(CLI::App& app, Flags& f) {
     f.mode_opt = app.add_option("--mode", f.mode, "contact, grasp or coupled (default coupled)");
     f.record_opt = app.add_option("--record-input", f.record_input,
                                   "record every device sample and tick to FILE");
-    app.add_option("--record-frames", f.record_frames)->group(""); // test aid
+    app.add_option("--record-frames", f.record_frames)->group("");       // test aid
+    app.add_option("--fail-after-ticks", f.fail_after_ticks)->group(""); // test aid
     app.add_flag("--status", f.status, "print a one-line status every second to stderr");
     f.duration_opt = app.add_option("--duration", f.duration, "exit after S seconds");
 }
@@ -278,6 +327,7 @@ void applyFlags(const Flags& f, Options& options) {
         options.duration_s = f.duration;
     }
     options.record_frames = f.record_frames;
+    options.fail_after_ticks = f.fail_after_ticks;
     options.status = f.status;
 }
 

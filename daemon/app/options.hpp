@@ -33,8 +33,9 @@ struct Options {
     // The server's limits, its own defaults unless the config file says otherwise (its
     // listen endpoints and token are filled in at start from the fields here).
     server::ServerConfig server;
-    std::int64_t io_threads = 0; // 0: half the cores, 1..4
-    std::string record_frames;   // test aid, hidden flag
+    std::int64_t io_threads = 0;        // 0: half the cores, 1..4
+    std::string record_frames;          // test aid, hidden flag
+    std::uint64_t fail_after_ticks = 0; // test aid, hidden flag: the loop throws at this tick
     bool status = false;
     double duration_s = 0.0;      // 0: until a signal
     model::Params params;         // mode and the [model] table

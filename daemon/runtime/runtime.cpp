@@ -1,6 +1,7 @@
 // The fixed-rate loop: a tick source in, model step, one Frame out per tick; controls between.
 #include "daemon/runtime/runtime.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include <pthread.h>
@@ -174,7 +175,48 @@ static void raiseLoopPriority(int priority) {
 // Absolute deadlines start + k·period, so lateness never accumulates. A live source skips
 // deadlines that passed while the loop was more than a period late (counted as missed; the
 // model time jumps with them); a recording runs every tick it holds.
+// Whatever escapes a tick (a bug, an allocation failure) stops the loop, not the process:
+// it is reported, and the daemon's main thread sees failure() and exits with status 1.
 void Runtime::loop() {
+    try {
+        runLoop();
+    } catch (const std::exception& e) {
+        std::lock_guard lock(failure_mutex_);
+        failure_ = e.what();
+    } catch (...) {
+        std::lock_guard lock(failure_mutex_);
+        failure_ = "unknown exception";
+    }
+    if (!failure().empty()) {
+        log::runtime()->critical("loop stopped: {}", failure());
+        running_.store(false);
+        finished_.store(true);
+    }
+}
+
+std::string Runtime::failure() {
+    std::lock_guard lock(failure_mutex_);
+    return failure_;
+}
+
+// The loop says when it misses more than 1% of its ticks, at most every 10 s: a scene too
+// big for the rate, or a machine too busy, shows in the log and not only in the status.
+void Runtime::warnIfLate(const LoopSnapshot& s) {
+    const std::uint64_t missed = s.missed - std::min(s.missed, late_missed_);
+    late_missed_ = s.missed;
+    const double window_ticks = s.measured_rate_hz > 0.0 ? s.measured_rate_hz : config_.rate_hz;
+    if (static_cast<double>(missed) <= 0.01 * std::max(window_ticks, 100.0))
+        return;
+    const std::int64_t now = wire::monotonicNs();
+    if (late_warned_ns_ != 0 && now - late_warned_ns_ < 10'000'000'000)
+        return;
+    late_warned_ns_ = now;
+    log::runtime()->warn("loop running late: {} ticks missed in the last window, {:.0f} of {:.0f} "
+                         "Hz, {} objects in the scene",
+                         missed, s.measured_rate_hz, config_.rate_hz, state_.objects.size());
+}
+
+void Runtime::runLoop() {
     raiseLoopPriority(config_.realtime_priority);
     const auto period_ns = static_cast<std::int64_t>(1e9 / config_.rate_hz);
     const std::int64_t start_ns = wire::monotonicNs();
@@ -200,6 +242,8 @@ void Runtime::loop() {
             break;
         }
         tickOnce(in);
+        if (config_.fail_after_ticks != 0 && seq_ >= config_.fail_after_ticks)
+            throw std::runtime_error("test aid: failure injected at tick " + std::to_string(seq_));
         if (input_recorder_)
             input_recorder_->tick(drivers::replay::TickRecord{result_.tick, in.time_s, in.tick_ns,
                                                               in.glove.seq, in.tracker.seq});
@@ -259,6 +303,8 @@ void Runtime::publishSnapshot(std::int64_t now_ns) {
     s.replaying = !source_->live();
     s.finished = finished_.load();
     snapshot_slot_.write(s);
+    if (source_->live())
+        warnIfLate(s);
 }
 
 void Runtime::recordedScene(std::vector<model::Object> objects) {

@@ -39,8 +39,9 @@ struct RuntimeConfig {
     std::vector<model::Object> scene;
     std::string scene_source; // file or "sim:SCENARIO", for the recording header
     std::string daemon_version;
-    std::string record_input;  // input recording path; empty: none
-    std::string record_frames; // test aid: every frame to this file; empty: none
+    std::string record_input;           // input recording path; empty: none
+    std::string record_frames;          // test aid: every frame to this file; empty: none
+    std::uint64_t fail_after_ticks = 0; // test aid: the loop throws at this tick; 0: never
 };
 
 // Where frames and events go (the server, in the daemon). Called on the loop thread.
@@ -70,7 +71,9 @@ public:
 
     // Any thread (readers are serialised among themselves; the loop never waits for them).
     LoopSnapshot snapshot();
-    bool finished(); // replay done
+    bool finished(); // replay done, or the loop failed
+    // Why the loop stopped on an exception (empty while it has not): the daemon then exits 1.
+    std::string failure();
 
     // Any thread: what a new client is told, and an authorised command (applied between
     // ticks; status requests answered at once).
@@ -92,6 +95,8 @@ private:
 
     Runtime(RuntimeConfig config, std::unique_ptr<TickSource> source);
     void loop();
+    void runLoop();
+    void warnIfLate(const LoopSnapshot& s);
     void tickOnce(const TickInputs& in);
     void applyPendingControls();
     v1::ControlReply applyControl(const v1::Control& control);
@@ -139,6 +144,10 @@ private:
     std::unique_ptr<FrameRecorder> frame_recorder_;
     std::atomic<bool> running_{false};
     std::atomic<bool> finished_{false};
+    std::mutex failure_mutex_;
+    std::string failure_;
+    std::uint64_t late_missed_ = 0;   // missed ticks at the last lateness check
+    std::int64_t late_warned_ns_ = 0; // when the loop last said it runs late
     std::thread thread_;
 };
 
