@@ -7,9 +7,14 @@ GENERATOR := -G Ninja
 RELEASE   := $(BUILD)/release
 ASAN      := $(BUILD)/asan
 TSAN      := $(BUILD)/tsan
+FUZZ      := $(BUILD)/fuzz
+FUZZ_SECONDS ?= 600
+INPUT_FUZZ_TARGETS := fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config \
+	fuzz_recording fuzz_protocol
 CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
 
-.PHONY: all deps configure build run test test-release test-asan test-tsan bench format clean
+.PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench \
+	format clean
 
 all: build
 
@@ -49,7 +54,21 @@ test-tsan: deps $(TSAN)/build.ninja
 	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests
 	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j 1
 
-test: test-release test-asan test-tsan
+# libFuzzer targets (clang, ASan + UBSan) in their own build dir. `make fuzz` runs each
+# FUZZ_SECONDS (default 600), one at a time; `make test-fuzz` a few seconds each.
+$(FUZZ)/build.ninja: | deps
+	cmake -S . -B $(FUZZ) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
+		-DHANDD_BENCH=OFF
+
+fuzz: deps $(FUZZ)/build.ninja
+	cmake --build $(FUZZ) -j $(JOBS) --target $(INPUT_FUZZ_TARGETS)
+	./tests/fuzz/run_input_fuzz.sh $(FUZZ) $(FUZZ_SECONDS) $(INPUT_FUZZ_TARGETS)
+
+test-fuzz: FUZZ_SECONDS = 5
+test-fuzz: fuzz
+
+test: test-release test-asan test-tsan test-fuzz
 
 bench: build
 	./scripts/run-bench $(RELEASE)

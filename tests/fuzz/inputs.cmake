@@ -1,0 +1,40 @@
+# Fuzz targets of every file reader (scene, hand, calibration, config, recording) and of the
+# server's reading of client bytes. Like the decoder targets of tests/fuzz/CMakeLists.txt:
+# with HANDD_FUZZ (clang) libFuzzer binaries (`make fuzz`); otherwise plain executables that
+# replay their corpus (tests/fuzz/corpus/TARGET) under CTest, in every build.
+if(NOT DEFINED HANDD_FUZZ)
+    option(HANDD_FUZZ "Build the fuzz targets with libFuzzer (clang)" OFF)
+endif()
+set(handd_input_fuzz_targets
+    fuzz_scene_file:handd_config
+    fuzz_hand_file:handd_config
+    fuzz_calibration_file:handd_config
+    fuzz_config:handd_app
+    fuzz_recording:handd_runtime
+    fuzz_protocol:handd_server)
+if(HANDD_FUZZ)
+    # Coverage in the libraries the targets reach, for libFuzzer's guidance.
+    foreach(lib handd_config handd_protocol handd_model handd_app handd_runtime handd_server
+                handd_wire handd_drivers_replay)
+        target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+    endforeach()
+endif()
+foreach(entry IN LISTS handd_input_fuzz_targets)
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 name)
+    list(GET parts 1 lib)
+    if(HANDD_FUZZ)
+        add_executable(${name} ${CMAKE_CURRENT_LIST_DIR}/${name}.cpp)
+        target_compile_options(${name} PRIVATE -fsanitize=fuzzer)
+        target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    else()
+        add_executable(${name} ${CMAKE_CURRENT_LIST_DIR}/${name}.cpp
+                               ${CMAKE_CURRENT_LIST_DIR}/fuzz_files_main.cpp)
+        add_test(NAME ${name}_replay
+                 COMMAND ${name} ${CMAKE_CURRENT_LIST_DIR}/corpus/${name})
+        set_tests_properties(${name}_replay PROPERTIES LABELS fuzz TIMEOUT 120)
+    endif()
+    handd_expose(${name} ${CMAKE_CURRENT_LIST_DIR})
+    target_link_libraries(${name} PRIVATE ${lib} handd_protocol handd_drivers_replay handd_wire
+                                          handd_config)
+endforeach()
