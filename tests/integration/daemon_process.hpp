@@ -20,6 +20,9 @@ public:
     std::string unix() const { return "unix:" + socket_; }
     const std::string& dir() const { return dir_; }
     std::string log() const; // what handd wrote to stderr/stdout
+    pid_t pid() const { return pid_; }
+    int port() const { return port_; }
+    const std::string& socketPath() const { return socket_; }
 
 private:
     std::string dir_, socket_;

@@ -118,7 +118,7 @@ TEST(DaemonCli, ShortAuthTokenIsRefused) {
     const Outcome run =
         handd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
-    EXPECT_NE(run.output.find("at least 16 characters"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("128 bits"), std::string::npos) << run.output;
 }
 
 TEST(DaemonCli, BadServerKeyNamesFileAndKey) {

@@ -1,0 +1,367 @@
+// The server's limits against the real daemon: handshake and partial-message deadlines,
+// per-peer and per-transport budgets, the own-uid reserve, the file limit, ping bursts,
+// the auth back-off, token files, the control message cap and scene checks.
+#include <cmath>
+#include <fstream>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "clients/lib/client.hpp"
+#include "tests/integration/daemon_process.hpp"
+#include "tests/integration/raw_peer.hpp"
+
+using namespace handd;
+using namespace handd::testing;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+std::string writeFile(const std::string& name, const std::string& text, mode_t mode = 0644) {
+    const std::string path = ::testing::TempDir() + name;
+    std::ofstream(path) << text;
+    chmod(path.c_str(), mode);
+    return path;
+}
+
+std::string config(const std::string& name, const std::string& server_keys) {
+    return writeFile(name, "[server]\n" + server_keys);
+}
+
+client::Options quiet() {
+    client::Options o;
+    o.subscription.set_no_frames(true);
+    return o;
+}
+
+v1::Control statusControl() {
+    v1::Control c;
+    c.mutable_status();
+    return c;
+}
+
+std::string sceneFile(const std::string& name, int objects) {
+    std::string text;
+    for (int i = 0; i < objects; ++i)
+        text += "[[object]]\nid = " + std::to_string(i) +
+                "\nshape = \"box\"\nhalf_extents = [0.0123456789, 0.0223456789, 0.0323456789]\n"
+                "position = [" +
+                std::to_string(1.0 + i * 0.0712345) +
+                ", 0.5123456789, 0.2123456789]\norientation = [0.9238795325, 0.0, 0.3826834323, "
+                "0.0]\nmu_max = 0.7123456789\n";
+    return writeFile(name, text);
+}
+
+int handctl(const std::string& args, std::string* output = nullptr) {
+    int status = 0;
+    const std::string out = runCommand(std::string(HANDCTL_BIN) + " " + args + " 2>&1", status);
+    if (output)
+        *output = out;
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+} // namespace
+
+TEST(Limits, NoHelloWithinTheHandshakeDeadlineIsAGoodbye) {
+    DaemonProcess d({"--config", config("hs.toml", "handshake_timeout_ms = 300\n")});
+    const int fd = connectTcp(d.port());
+    ASSERT_GE(fd, 0);
+    const auto start = Clock::now();
+    const Ending end = awaitEnding(fd, start + 10s);
+    const auto took = Clock::now() - start;
+    close(fd);
+    ASSERT_TRUE(end.goodbye.has_value());
+    EXPECT_EQ(end.goodbye->reason(), v1::GOODBYE_REASON_TIMEOUT);
+    EXPECT_NE(end.goodbye->message().find("no Hello within 300 ms"), std::string::npos);
+    EXPECT_TRUE(end.closed);
+    EXPECT_GE(took, 250ms); // not before its deadline
+    // A client that says Hello in time is unaffected.
+    client::Client c;
+    c.connect(d.tcp());
+    std::this_thread::sleep_for(600ms);
+    EXPECT_GT(c.ping().server().monotonic_ns(), 0);
+    EXPECT_TRUE(c.connected());
+}
+
+TEST(Limits, AMessageDrippingInPastItsDeadlineIsAGoodbye) {
+    DaemonProcess d({"--config", config("drip.toml", "partial_message_timeout_ms = 500\n")});
+    const int fd = connectTcp(d.port());
+    ASSERT_TRUE(sendAll(fd, helloBytes("dripper")));
+    ASSERT_TRUE(sendAll(fd, "\x64")); // a 100-byte message announced
+    const auto start = Clock::now();
+    for (int i = 0; i < 8; ++i) { // a byte every 150 ms: never complete in time
+        std::this_thread::sleep_for(150ms);
+        sendAll(fd, "\x08");
+    }
+    const Ending end = awaitEnding(fd, start + 10s);
+    close(fd);
+    ASSERT_TRUE(end.goodbye.has_value());
+    EXPECT_EQ(end.goodbye->reason(), v1::GOODBYE_REASON_TIMEOUT);
+    EXPECT_NE(end.goodbye->message().find("incomplete after 500 ms"), std::string::npos);
+}
+
+TEST(Limits, PerPeerLimitAndTheTcpBudget) {
+    DaemonProcess d({"--config", config("peer.toml", "max_clients_per_peer = 3\nmax_tcp_clients = "
+                                                     "5\n")});
+    std::vector<int> fds;
+    for (int i = 0; i < 3; ++i)
+        fds.push_back(connectTcp(d.port(), "127.0.0.7"));
+    const int fourth = connectTcp(d.port(), "127.0.0.7");
+    const Ending refused = awaitEnding(fourth, Clock::now() + 5s);
+    ASSERT_TRUE(refused.goodbye.has_value());
+    EXPECT_EQ(refused.goodbye->reason(), v1::GOODBYE_REASON_SERVER_FULL);
+    EXPECT_NE(refused.goodbye->message().find("too many connections from 127.0.0.7"),
+              std::string::npos);
+    close(fourth);
+    // Another address may connect, up to the TCP budget; the Unix socket is another budget.
+    fds.push_back(connectTcp(d.port(), "127.0.0.8"));
+    fds.push_back(connectTcp(d.port(), "127.0.0.9"));
+    const int over = connectTcp(d.port(), "127.0.0.10");
+    const Ending full = awaitEnding(over, Clock::now() + 5s);
+    ASSERT_TRUE(full.goodbye.has_value());
+    EXPECT_NE(full.goodbye->message().find("5 TCP clients"), std::string::npos);
+    close(over);
+    client::Client local;
+    local.connect(d.unix(), quiet());
+    EXPECT_TRUE(local.control(statusControl()).ok());
+    for (int fd : fds)
+        close(fd);
+}
+
+// Peers of another uid fill the Unix budget; handctl, of the daemon's uid, still gets in.
+TEST(Limits, TheOwnUidReserveKeepsHandctlIn) {
+    if (geteuid() != 0)
+        GTEST_SKIP() << "needs root to connect as another uid";
+    DaemonProcess d({"--config", config("own.toml", "max_unix_clients = 12\nown_uid_reserved = "
+                                                    "4\nmax_clients_per_peer = 100\n")});
+    chmod(d.dir().c_str(), 0755);
+    chmod(d.socketPath().c_str(), 0777);
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
+    const pid_t child = fork();
+    if (child == 0) {
+        if (setgid(65534) != 0 || setuid(65534) != 0)
+            _exit(3);
+        int admitted = 0;
+        for (int i = 0; i < 12; ++i) {
+            const int fd = connectUnix(d.socketPath());
+            if (fd < 0)
+                _exit(4);
+            const Ending e = awaitEnding(fd, Clock::now() + 300ms);
+            admitted += e.goodbye ? 0 : 1;
+        }
+        const char n = static_cast<char>(admitted);
+        (void)!write(ready[1], &n, 1);
+        pause(); // hold the slots until killed
+        _exit(0);
+    }
+    char admitted = 0;
+    ASSERT_EQ(read(ready[0], &admitted, 1), 1);
+    EXPECT_EQ(admitted, 8); // 12 less the 4 reserved
+    std::string out;
+    EXPECT_EQ(handctl("--connect " + d.unix() + " status", &out), 0) << out;
+    // The refused ones end after their Goodbye's linger: poll for the count.
+    for (int i = 0; i < 30 && out.find("server_full 4") == std::string::npos; ++i) {
+        std::this_thread::sleep_for(100ms);
+        handctl("--connect " + d.unix() + " status", &out);
+    }
+    EXPECT_NE(out.find("server_full 4"), std::string::npos) << out;
+    kill(child, SIGKILL);
+    waitpid(child, nullptr, 0);
+    close(ready[0]);
+    close(ready[1]);
+}
+
+TEST(Limits, MaxClientsAboveTheHardFileLimitRefusesToStart) {
+    const std::string cfg = config("nofile.toml", "max_clients = 5000\nmax_tcp_clients = 5000\n");
+    int status = 0;
+    const std::string out =
+        runCommand("ulimit -n 1024 && ulimit -Hn 1024 && " + std::string(HANDD_BIN) + " --config " +
+                       cfg + " --listen unix:/tmp/handd-nofile.sock --duration 2 2>&1",
+                   status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find(cfg + ": server.max_clients: 5000 clients need 5064 descriptors"),
+              std::string::npos)
+        << out;
+    // Below the hard limit the soft one is raised instead.
+    const std::string ok = config("nofile_ok.toml", "max_clients = 1500\nmax_tcp_clients = 1500\n");
+    const std::string run =
+        runCommand("ulimit -Sn 1024 && " + std::string(HANDD_BIN) + " --config " + ok +
+                       " --listen unix:/tmp/handd-nofile2.sock --duration 1 2>&1",
+                   status);
+    EXPECT_EQ(WEXITSTATUS(status), 0) << run;
+    EXPECT_NE(run.find("RLIMIT_NOFILE raised"), std::string::npos) << run;
+}
+
+// 3000 Pings at once from a client that reads: some are answered, the rest are not, and the
+// client stays connected (it used to be dropped as write_timeout).
+TEST(Limits, APingBurstIsAnsweredBoundedAndTheClientStays) {
+    DaemonProcess d;
+    client::Client c;
+    c.connect(d.tcp(), quiet());
+    std::string burst;
+    for (int i = 1; i <= 3000; ++i) {
+        v1::ClientMessage m;
+        m.mutable_ping()->set_client_time_ns(i);
+        burst += delimited(m);
+    }
+    c.sendRaw(burst);
+    int pongs = 0;
+    v1::ServerMessage m;
+    while (c.next(m, 500ms))
+        pongs += m.has_pong() ? 1 : 0;
+    EXPECT_GT(pongs, 0);
+    EXPECT_LT(pongs, 3000);
+    ASSERT_TRUE(c.connected());
+    EXPECT_FALSE(c.goodbye().has_value());
+    EXPECT_GT(c.ping().server().monotonic_ns(), 0);
+}
+
+// 2000 wrong guesses in a burst: a few answered at once, the rest held back, one log line.
+TEST(Limits, FailedAuthorisationsBackOffAndAreLoggedOnce) {
+    const std::string token = writeFile("good.token", "0123456789abcdef0123456789abcdef\n", 0600);
+    DaemonProcess d({"--auth-token-file", token});
+    client::Client c;
+    c.connect(d.tcp(), quiet());
+    std::string burst;
+    for (int i = 1; i <= 2000; ++i) {
+        v1::ClientMessage m;
+        m.mutable_control()->set_request_id(static_cast<std::uint64_t>(i));
+        m.mutable_control()->set_auth_token("guess" + std::to_string(i));
+        m.mutable_control()->mutable_reset_contacts();
+        burst += delimited(m);
+    }
+    c.sendRaw(burst);
+    int replies = 0;
+    v1::ServerMessage m;
+    const auto until = Clock::now() + 2s;
+    while (Clock::now() < until && c.next(m, 200ms))
+        replies += m.has_control_reply() ? 1 : 0;
+    EXPECT_GE(replies, 5); // the free failures
+    EXPECT_LT(replies, 40) << "refusals were not held back";
+    std::size_t lines = 0;
+    const std::string log = d.log();
+    for (std::size_t at = log.find("control refused"); at != std::string::npos;
+         at = log.find("control refused", at + 1))
+        ++lines;
+    EXPECT_LE(lines, 2u) << log.substr(0, 2000);
+    // The right token, from another peer, still works at once.
+    std::string out;
+    EXPECT_EQ(handctl("--connect tcp://127.0.0.1:" + std::to_string(d.port()) + " --token-file " +
+                          token + " status",
+                      &out),
+              0)
+        << out;
+}
+
+TEST(Limits, TokenFilesAndTokenSources) {
+    const std::string loose = writeFile("loose.token", "0123456789abcdef0123456789abcdef\n", 0644);
+    int status = 0;
+    std::string out = runCommand(std::string(HANDD_BIN) + " --auth-token-file " + loose +
+                                     " --listen unix:/tmp/handd-loose.sock --duration 1 2>&1",
+                                 status);
+    EXPECT_EQ(WEXITSTATUS(status), 2);
+    EXPECT_NE(out.find("mode 0644"), std::string::npos) << out;
+    const std::string good = writeFile("env.token", "q83vEjRWeJq83vEjRWeJqw\n", 0600);
+    DaemonProcess d({"--auth-token-file", good});
+    const std::string tcp = " --connect tcp://127.0.0.1:" + std::to_string(d.port());
+    out = runCommand("HANDD_TOKEN=q83vEjRWeJq83vEjRWeJqw " + std::string(HANDCTL_BIN) + tcp +
+                         " status 2>&1",
+                     status);
+    EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+    EXPECT_EQ(handctl(tcp + " --token q83vEjRWeJq83vEjRWeJqw status", &out), 0) << out;
+    EXPECT_NE(out.find("visible to every user in ps"), std::string::npos) << out;
+}
+
+TEST(Limits, ListeningBeyondLoopbackIsWarned) {
+    int status = 0;
+    const std::string out = runCommand(
+        std::string(HANDD_BIN) + " --listen tcp://0.0.0.0:0 --duration 0.5 2>&1", status);
+    EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+    EXPECT_NE(out.find("beyond loopback"), std::string::npos) << out;
+}
+
+// The documented maximum scene (1024 objects, over 64 KiB as a LoadScene) loads through
+// handctl on the Unix socket and over TCP with a token; one more object is refused.
+TEST(Limits, TheMaximumSceneLoadsThroughHandctl) {
+    const std::string token = writeFile("scene.token", "0123456789abcdef0123456789abcdef\n", 0600);
+    DaemonProcess d({"--auth-token-file", token});
+    const std::string big = sceneFile("max_scene.toml", 1024);
+    std::string out;
+    EXPECT_EQ(handctl("--connect " + d.unix() + " scene load " + big, &out), 0) << out;
+    EXPECT_NE(out.find("1024 objects"), std::string::npos) << out;
+    EXPECT_EQ(handctl("--connect tcp://127.0.0.1:" + std::to_string(d.port()) + " --token-file " +
+                          token + " scene load " + big,
+                      &out),
+              0)
+        << out;
+    EXPECT_EQ(
+        handctl("--connect " + d.unix() + " scene load " + sceneFile("over.toml", 1025), &out), 2);
+    EXPECT_NE(out.find("at most 1024 objects"), std::string::npos) << out;
+    // A peer not authorised may not send 64 KiB and more.
+    const int fd = connectTcp(d.port());
+    sendAll(fd, helloBytes());
+    v1::ClientMessage m;
+    for (int i = 0; i < 1024; ++i) { // about 100 bytes each
+        auto* o = m.mutable_control()->mutable_load_scene()->add_objects();
+        o->set_id(i);
+        o->set_mu_max(0.123456789);
+        o->mutable_shape()->set_kind(v1::SHAPE_KIND_BOX);
+        o->mutable_shape()->mutable_half_extents()->set_x(0.01);
+        o->mutable_shape()->mutable_half_extents()->set_y(0.02);
+        o->mutable_shape()->mutable_half_extents()->set_z(0.03);
+        o->mutable_world_from_object()->mutable_position()->set_x(0.1 * i);
+        o->mutable_world_from_object()->mutable_position()->set_y(0.2);
+        o->mutable_world_from_object()->mutable_orientation()->set_w(0.9);
+        o->mutable_world_from_object()->mutable_orientation()->set_y(0.3);
+    }
+    ASSERT_GT(m.ByteSizeLong(), 64u * 1024);
+    sendAll(fd, delimited(m));
+    const Ending end = awaitEnding(fd, Clock::now() + 5s);
+    close(fd);
+    ASSERT_TRUE(end.goodbye.has_value());
+    EXPECT_EQ(end.goodbye->reason(), v1::GOODBYE_REASON_MESSAGE_TOO_LARGE);
+}
+
+// Objects that are no physical objects are refused with a reason and never reach the loop.
+TEST(Limits, AbsurdObjectsAreRefusedAndTheLoopGoesOn) {
+    DaemonProcess d;
+    client::Client local;
+    local.connect(d.unix());
+    for (int bad = 0; bad < 2; ++bad) {
+        v1::Control c;
+        auto* o = c.mutable_load_scene()->add_objects();
+        o->set_id(1);
+        o->mutable_shape()->set_kind(v1::SHAPE_KIND_SPHERE);
+        o->mutable_shape()->set_radius(bad == 0 ? 1e300 : 0.05);
+        o->mutable_world_from_object()->mutable_orientation()->set_w(bad == 1 ? std::nan("") : 1.0);
+        const auto reply = local.control(c);
+        EXPECT_FALSE(reply.ok());
+        EXPECT_NE(reply.message().find(bad == 0 ? "radius" : "orientation"), std::string::npos)
+            << reply.message();
+    }
+    v1::ServerMessage m;
+    std::uint64_t first = 0, last = 0;
+    const auto until = Clock::now() + 1s;
+    while (Clock::now() < until && local.next(m, 500ms))
+        if (m.has_frame())
+            (first == 0 ? first : last) = m.frame().seq();
+    EXPECT_GT(last, first + 100) << "the loop stopped";
+}
+
+// The loop thread's failure is reported and ends the daemon with status 1, not an abort.
+TEST(Limits, ALoopFailureExitsWithStatusOne) {
+    int status = 0;
+    const std::string out =
+        runCommand(std::string(HANDD_BIN) + " --fail-after-ticks 200 --listen "
+                                            "unix:/tmp/handd-fail.sock --duration 20 2>&1",
+                   status);
+    ASSERT_TRUE(WIFEXITED(status)) << "killed by a signal: " << out;
+    EXPECT_EQ(WEXITSTATUS(status), 1) << out;
+    EXPECT_NE(out.find("loop stopped: test aid: failure injected at tick 200"), std::string::npos)
+        << out;
+}
