@@ -160,11 +160,6 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
                                    std::to_string(spec->hi));
         spec->apply(o, v);
     }
-    // The budgets must fit together: a budget that admits nobody is a mistake, not a limit.
-    const auto& c = o.server;
-    if (c.own_uid_reserved >= c.max_unix_clients || c.own_uid_reserved >= c.max_clients)
-        tomlread::fail(Where{file, "server.own_uid_reserved"},
-                       "fewer reserved slots than max_unix_clients and max_clients");
 }
 
 } // namespace

@@ -9,7 +9,9 @@ Admission::Admission(const ServerConfig& config)
     : max_clients_(config.max_clients)
     , max_tcp_(config.max_tcp_clients)
     , max_unix_(config.max_unix_clients)
-    , reserved_(std::min({config.own_uid_reserved, config.max_unix_clients, config.max_clients}))
+    // At least one slot stays open to everyone (a reserve as large as the budget is a typo).
+    , reserved_(
+          std::min({config.own_uid_reserved, config.max_unix_clients - 1, config.max_clients - 1}))
     , per_peer_(config.max_clients_per_peer) {}
 
 std::optional<std::string> Admission::admit(const PeerKey& peer) {

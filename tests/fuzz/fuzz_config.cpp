@@ -18,7 +18,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     fuzz::require(o.realtime_priority >= 0 && o.realtime_priority <= 99);
     const auto& s = o.server;
     fuzz::require(s.max_clients >= 1 && s.max_clients <= 100'000);
-    fuzz::require(s.own_uid_reserved < s.max_unix_clients);
     fuzz::require(s.max_message_bytes >= 1024 && s.queued_bytes_budget >= (1u << 20));
     fuzz::require(s.handshake_timeout.count() >= 50 && s.write_timeout.count() >= 10);
     fuzz::require(std::isfinite(o.params.kt) && std::isfinite(o.params.mu_max));

@@ -18,6 +18,9 @@ if(HANDD_FUZZ)
                 handd_wire handd_drivers_replay)
         target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
     endforeach()
+    # clang (only this build uses it) sees an unused constant in daemon/model/hand.cpp that
+    # GCC does not; the model is not this build's to change.
+    target_compile_options(handd_model PRIVATE -Wno-error=unused-const-variable)
 endif()
 foreach(entry IN LISTS handd_input_fuzz_targets)
     string(REPLACE ":" ";" parts ${entry})

@@ -3,6 +3,7 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -115,6 +116,7 @@ TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
 
 TEST(DaemonCli, ShortAuthTokenIsRefused) {
     const std::string token = writeTemp("short_token", "abc\n");
+    chmod(token.c_str(), 0600);
     const Outcome run =
         handd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
