@@ -72,10 +72,10 @@ TEST(Memory, SlowReadersOfEveryContentsSubsetStayWithinTheBudget) {
     std::vector<int> fds;
     for (int mask = 1; mask < 32; ++mask) // every non-empty subset of the five contents
         fds.push_back(slowSubscriber(d, mask));
-    std::atomic<bool> stop{false};
-    std::thread reader([&] { // each reads 2 kB every 10 ms: a small fraction of its stream
+    // Each reads 2 kB every 10 ms: a small fraction of its stream.
+    std::jthread reader([&](std::stop_token stop) {
         char buf[2048];
-        while (!stop) {
+        while (!stop.stop_requested()) {
             for (int fd : fds)
                 (void)!recv(fd, buf, sizeof(buf), MSG_DONTWAIT);
             std::this_thread::sleep_for(10ms);
@@ -90,7 +90,7 @@ TEST(Memory, SlowReadersOfEveryContentsSubsetStayWithinTheBudget) {
         worst_rss = std::max(worst_rss, rssKb(d.pid()));
     }
     const auto s = serverStatus(d);
-    stop = true;
+    reader.request_stop();
     reader.join();
     EXPECT_LE(worst_queued, kBudget);
     EXPECT_GT(worst_queued, kBudget / 2) << "the readers were not slow enough to test anything";
