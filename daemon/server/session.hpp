@@ -120,6 +120,7 @@ private:
     std::size_t inflight_charged_ = 0; // of which in flight
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
     std::optional<Clock::time_point> losing_since_; // losing frames, not caught up since
+    std::uint64_t lost_total_ = 0, lost_at_write_ = 0; // losses ever, and at the last write
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;

@@ -43,6 +43,7 @@ void Session::lose(std::uint64_t seq) {
         first_lost_ = seq;
     last_lost_ = seq;
     ++lost_;
+    ++lost_total_;
     ctx_.countDropped(1);
     if (!losing_since_)
         losing_since_ = Clock::now();
@@ -203,8 +204,10 @@ void Session::wrote() {
     uncharge(inflight_charged_);
     inflight_charged_ = 0;
     inflight_.clear();
-    if (frames_.empty() && lost_ == 0)
-        losing_since_.reset(); // caught up
+    // Caught up: a whole write went out with no frame lost since the one before.
+    if (lost_total_ == lost_at_write_)
+        losing_since_.reset();
+    lost_at_write_ = lost_total_;
 }
 
 void Session::writeAsync(std::size_t written) {
