@@ -10,11 +10,14 @@ TSAN      := $(BUILD)/tsan
 FUZZ      := $(BUILD)/fuzz
 DEB       := $(BUILD)/deb
 FUZZ_SECONDS ?= 600
+# The decoders' targets, then the file readers' and the server's reading of client bytes.
 FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus \
-	fuzz_trakstar
+	fuzz_trakstar fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config fuzz_recording \
+	fuzz_protocol
 CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
 
-.PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench deb format clean
+.PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench \
+	deb format clean
 
 all: build
 

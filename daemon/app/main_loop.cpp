@@ -99,7 +99,8 @@ void MainLoop::run() {
         }
         rewind_.poll(rt_, now);
         if (rt_.finished()) {
-            log::app().info("replay finished");
+            if (rt_.failure().empty()) // a failed loop is reported by run()
+                log::app().info("replay finished");
             notifier_.stopping();
             return;
         }

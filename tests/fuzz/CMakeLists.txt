@@ -39,3 +39,6 @@ foreach(entry IN LISTS fuzz_targets)
         set_tests_properties(${name}_replay PROPERTIES LABELS fuzz TIMEOUT 120)
     endif()
 endforeach()
+
+# The file readers' and the server's targets, seeded from tests/fuzz/corpus.
+include(${CMAKE_CURRENT_SOURCE_DIR}/inputs.cmake)
