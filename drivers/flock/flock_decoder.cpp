@@ -1,6 +1,8 @@
 // Flock framing by the phasing bit, then the scaling of positions and orientations.
 #include "drivers/flock/flock_decoder.hpp"
 
+#include "drivers/ascension/phased_records.hpp"
+
 namespace handd::drivers::flock {
 
 Decoder::Decoder(DecoderConfig config)
@@ -37,32 +39,7 @@ std::optional<Record> Decoder::decode(std::span<const std::uint8_t> d) const {
 }
 
 std::optional<Record> Decoder::next() {
-    for (;;) {
-        const auto d = buffer_.data();
-        if (d.empty())
-            return std::nullopt;
-        if (!(d[0] & 0x80)) {
-            buffer_.discard(1);
-            continue;
-        }
-        // A phasing bit after the first byte starts the next record: this one is cut.
-        const std::size_t seen = std::min(d.size(), size_);
-        std::size_t cut = 0;
-        for (std::size_t i = 1; i < seen && cut == 0; ++i)
-            if (d[i] & 0x80)
-                cut = i;
-        if (cut != 0) {
-            buffer_.discard(cut);
-            continue;
-        }
-        if (d.size() < size_)
-            return std::nullopt;
-        if (auto record = decode(d)) {
-            buffer_.consume(size_);
-            return record;
-        }
-        buffer_.discard(1);
-    }
+    return ascension::nextPhasedRecord(buffer_, size_, [this](auto d) { return decode(d); });
 }
 
 } // namespace handd::drivers::flock

@@ -1,6 +1,8 @@
 // trakSTAR framing by the phasing bit; words by the shared Flock coding; matrices to quaternions.
 #include "drivers/trakstar/trakstar_decoder.hpp"
 
+#include "drivers/ascension/phased_records.hpp"
+
 #include <cmath>
 
 #include "drivers/ascension/ascension_words.hpp"
@@ -70,31 +72,7 @@ std::optional<Record> Decoder::decode(std::span<const std::uint8_t> d) const {
 }
 
 std::optional<Record> Decoder::next() {
-    for (;;) {
-        const auto d = buffer_.data();
-        if (d.empty())
-            return std::nullopt;
-        if (!(d[0] & ascension::kPhasingBit)) {
-            buffer_.discard(1);
-            continue;
-        }
-        const std::size_t seen = std::min(d.size(), size_);
-        std::size_t cut = 0;
-        for (std::size_t i = 1; i < seen && cut == 0; ++i)
-            if (d[i] & ascension::kPhasingBit)
-                cut = i;
-        if (cut != 0) {
-            buffer_.discard(cut);
-            continue;
-        }
-        if (d.size() < size_)
-            return std::nullopt;
-        if (auto record = decode(d)) {
-            buffer_.consume(size_);
-            return record;
-        }
-        buffer_.discard(1);
-    }
+    return ascension::nextPhasedRecord(buffer_, size_, [this](auto d) { return decode(d); });
 }
 
 } // namespace handd::drivers::trakstar
