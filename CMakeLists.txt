@@ -20,6 +20,9 @@ endif()
 if(HANDD_SANITIZE)
     add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
     add_link_options(-fsanitize=address,undefined)
+    # For the few tests whose figures ASan changes (its quarantine holds freed memory); GCC
+    # alone says __SANITIZE_ADDRESS__.
+    add_compile_definitions(HANDD_ASAN=1)
 endif()
 if(HANDD_TSAN)
     if(HANDD_SANITIZE)

@@ -7,7 +7,6 @@ GENERATOR := -G Ninja
 RELEASE   := $(BUILD)/release
 ASAN      := $(BUILD)/asan
 TSAN      := $(BUILD)/tsan
-FUZZ      := $(BUILD)/fuzz
 DEB       := $(BUILD)/deb
 FUZZ_SECONDS ?= 600
 # The decoders' targets, then the file readers' and the server's reading of client bytes.
@@ -27,9 +26,12 @@ deps:
 $(RELEASE)/build.ninja: | deps
 	cmake -S . -B $(RELEASE) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDD_WERROR=ON
 
+# The sanitizer build is clang's, at -O1 (its tests much faster than at -O0), with the libFuzzer
+# targets in it: one build serves the suite under ASan + UBSan and the fuzzing.
 $(ASAN)/build.ninja: | deps
-	cmake -S . -B $(ASAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=Debug -DHANDD_WERROR=ON \
-		-DHANDD_SANITIZE=ON -DHANDD_BENCH=OFF
+	cmake -S . -B $(ASAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS_DEBUG=-O1 -g" \
+		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
+		-DHANDD_BENCH=OFF
 
 $(TSAN)/build.ninja: | deps
 	cmake -S . -B $(TSAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDD_WERROR=ON \
@@ -57,24 +59,18 @@ test-tsan: deps $(TSAN)/build.ninja
 	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests
 	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j 1
 
-test: test-release test-asan test-tsan test-fuzz
+# The ASan run includes each fuzz target's short run (CTest label fuzz, HANDD_FUZZ_SECONDS).
+test: test-release test-asan test-tsan
 
-# libFuzzer targets of the decoders (clang, ASan + UBSan) in their own build dir.
-$(FUZZ)/build.ninja: | deps
-	cmake -S . -B $(FUZZ) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
-		-DHANDD_BENCH=OFF
+# `make fuzz` runs each libFuzzer target FUZZ_SECONDS (default 600), one at a time; `make
+# test-fuzz` only their short runs of `make test`.
+fuzz: deps $(ASAN)/build.ninja
+	cmake --build $(ASAN) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
+	./tests/fuzz/run_fuzz.sh $(ASAN) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
 
-# `make fuzz` runs each target FUZZ_SECONDS (default 600), one at a time; `make test-fuzz`
-# a few seconds each.
-fuzz: deps $(FUZZ)/build.ninja
-	cmake --build $(FUZZ) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
-	./tests/fuzz/run_fuzz.sh $(FUZZ) $(FUZZ_SECONDS) $(FUZZ_TARGETS)
-
-# Each target for a few seconds, as CTest tests of the fuzz build (in make test).
-test-fuzz: deps $(FUZZ)/build.ninja
-	cmake --build $(FUZZ) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
-	cd $(FUZZ) && ctest $(CTEST_ARGS) -L fuzz -j 1
+test-fuzz: deps $(ASAN)/build.ninja
+	cmake --build $(ASAN) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
+	cd $(ASAN) && ctest $(CTEST_ARGS) -L fuzz
 
 # A Debian package (CPack): binaries, units, sysusers, tmpfiles, config (docs/service.md).
 $(DEB)/build.ninja: | deps

@@ -322,7 +322,7 @@ TEST(FrameJson, PartialFramesOfEachSubscription) {
 }
 
 // The reflection printer is slow in the sanitizer build (Debug, instrumented): fewer frames.
-#ifdef __SANITIZE_ADDRESS__
+#ifdef HANDD_ASAN
 constexpr int kFuzzFrames = 250;
 #else
 constexpr int kFuzzFrames = 1500;

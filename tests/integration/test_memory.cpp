@@ -21,7 +21,7 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(HANDD_ASAN)
 constexpr bool kAsan = true; // ASan's quarantine holds freed memory: RSS says nothing then
 #else
 constexpr bool kAsan = false;
