@@ -31,10 +31,8 @@ std::vector<Rule> readRules() {
         Rule rule;
         std::string rest = line;
         std::smatch m;
-        std::size_t matched = 0;
         while (std::regex_search(rest, m, pair)) {
             rule[m[1].str() + m[2].str()] = m[3].str();
-            matched += static_cast<std::size_t>(m.length(0));
             // Between pairs only ", " may stand: anything else (a trailing comment, say) is
             // a line udev would reject.
             const std::string before = m.prefix().str();
