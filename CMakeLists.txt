@@ -23,6 +23,8 @@ if(HANDD_SANITIZE)
     # For the few tests whose figures ASan changes (its quarantine holds freed memory); GCC
     # alone says __SANITIZE_ADDRESS__.
     add_compile_definitions(HANDD_ASAN=1)
+    # ASan slows the readers' decoding: tests that pace themselves on the clock slow by 2.
+    add_compile_definitions(HANDD_SANITIZER_SLOWDOWN=2)
 endif()
 if(HANDD_TSAN)
     if(HANDD_SANITIZE)
@@ -33,7 +35,7 @@ if(HANDD_TSAN)
     # handd's own code uses no standalone fence.
     add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
     # Tests that pace themselves on the clock slow down by this factor under TSan.
-    add_compile_definitions(HANDD_TSAN_SLOWDOWN=4)
+    add_compile_definitions(HANDD_SANITIZER_SLOWDOWN=4)
     add_link_options(-fsanitize=thread)
 endif()
 

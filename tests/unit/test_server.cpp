@@ -37,10 +37,10 @@ public:
     std::atomic<int> controls{0};
 };
 
-// ThreadSanitizer slows every thread several times: the publisher and the deadlines slow down
-// with it, so that a reader reading as fast as it can still keeps up.
-#ifdef HANDD_TSAN_SLOWDOWN
-constexpr int kSlowdown = HANDD_TSAN_SLOWDOWN;
+// The sanitizers slow every thread several times: the publisher and the deadlines slow down
+// with them, so that a reader reading as fast as it can still keeps up.
+#ifdef HANDD_SANITIZER_SLOWDOWN
+constexpr int kSlowdown = HANDD_SANITIZER_SLOWDOWN;
 #else
 constexpr int kSlowdown = 1;
 #endif
