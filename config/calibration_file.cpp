@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "config/toml_read.hpp"
 
@@ -73,6 +74,72 @@ model::Calibration parseCalibration(std::string_view text, std::string_view sour
 
 model::Calibration loadCalibration(const std::string& path) {
     return parseCalibration(tomlread::readFile(path), path);
+}
+
+model::Calibration calibrationFromProto(const v1::GloveCalibration& c,
+                                        std::string_view source_name) {
+    const model::GloveLayout* layout = nullptr;
+    for (const model::GloveLayout& l : kLayouts)
+        if (model::layoutName(l) == c.layout())
+            layout = &l;
+    if (!layout)
+        tomlread::fail(Where{source_name, "layout"},
+                       "cyberglove18, cyberglove22, 5dt5 or 5dt14 (got \"" + c.layout() + "\")");
+    const int channels = model::channelCount(*layout);
+    model::Calibration out = model::Calibration::defaults(*layout);
+    auto take = [&](const google::protobuf::RepeatedField<double>& values, std::string_view key,
+                    std::array<double, model::kMaxChannels>& into) {
+        if (values.size() != channels)
+            tomlread::fail(Where{source_name, std::string(key)},
+                           std::to_string(channels) + " values (one per channel), got " +
+                               std::to_string(values.size()));
+        for (int i = 0; i < channels; ++i) {
+            if (!std::isfinite(values[i]))
+                tomlread::fail(Where{source_name, std::string(key) + "[" + std::to_string(i) + "]"},
+                               "a finite number");
+            into[static_cast<std::size_t>(i)] = values[i];
+        }
+    };
+    take(c.gain(), "gain", out.gain);
+    take(c.offset(), "offset", out.offset);
+    if (!(std::isfinite(c.dip_from_pip()) && c.dip_from_pip() >= 0.0))
+        tomlread::fail(Where{source_name, "dip_from_pip"}, "a non-negative number");
+    out.dip_from_pip = c.dip_from_pip();
+    return out;
+}
+
+namespace {
+
+std::string exact(double v) {
+    char buffer[32];
+    std::snprintf(buffer, sizeof buffer, "%.17g", v);
+    return buffer;
+}
+
+std::string row(const std::array<double, model::kMaxChannels>& values, int channels) {
+    std::string out = "[";
+    for (int i = 0; i < channels; ++i)
+        out += (i ? ", " : "") + exact(values[static_cast<std::size_t>(i)]);
+    return out + "]";
+}
+
+} // namespace
+
+std::string formatCalibration(const model::Calibration& c, std::string_view comment) {
+    std::string out;
+    std::string_view rest = comment;
+    while (!rest.empty()) {
+        const auto nl = rest.find('\n');
+        out += "# " + std::string(rest.substr(0, nl)) + "\n";
+        rest = nl == std::string_view::npos ? std::string_view{} : rest.substr(nl + 1);
+    }
+    const int channels = model::channelCount(c.layout);
+    out += "layout = \"" + std::string(model::layoutName(c.layout)) + "\"\n";
+    out += "# angle (rad) = gain * raw + offset, channel by channel in the layout's order\n";
+    out += "gain = " + row(c.gain, channels) + "\n";
+    out += "offset = " + row(c.offset, channels) + "\n";
+    out += "dip_from_pip = " + exact(c.dip_from_pip) + "\n";
+    return out;
 }
 
 } // namespace handd::config

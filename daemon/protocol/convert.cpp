@@ -132,6 +132,17 @@ v1::GraspState toProto(model::GraspState g) {
     return v1::GRASP_STATE_UNSPECIFIED;
 }
 
+void toProto(const model::Calibration& c, v1::GloveCalibration& out) {
+    out.set_layout(std::string(model::layoutName(c.layout)));
+    out.clear_gain();
+    out.clear_offset();
+    for (int i = 0; i < model::channelCount(c.layout); ++i) {
+        out.add_gain(c.gain[static_cast<std::size_t>(i)]);
+        out.add_offset(c.offset[static_cast<std::size_t>(i)]);
+    }
+    out.set_dip_from_pip(c.dip_from_pip);
+}
+
 model::Vec3 fromProto(const v1::Vec3& v) {
     return {v.x(), v.y(), v.z()};
 }

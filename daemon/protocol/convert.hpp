@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/model/calibration.hpp"
 #include "daemon/model/model.hpp"
 #include "handd/v1/handd.pb.h"
 
@@ -14,6 +15,8 @@ void toProto(const model::Quat& q, v1::Quat& out);
 void toProto(const model::Pose& p, v1::Pose& out);
 void toProto(const model::Object& o, v1::Object& out);
 void toProto(const model::Params& p, v1::Params& out);
+// The layout's channels only (gain, offset); `reading` is left alone.
+void toProto(const model::Calibration& c, v1::GloveCalibration& out);
 
 model::Vec3 fromProto(const v1::Vec3& v);
 model::Quat fromProto(const v1::Quat& q); // a missing (all-zero) quaternion is identity

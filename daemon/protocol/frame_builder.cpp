@@ -20,10 +20,11 @@ template <class T> void truncate(google::protobuf::RepeatedPtrField<T>* field, i
         field->RemoveLast();
 }
 
-void fillTiming(std::int64_t sample_ns, std::int64_t tick_ns, v1::SampleTiming& out) {
+void fillTiming(std::int64_t sample_ns, bool stale, std::int64_t tick_ns, v1::SampleTiming& out) {
     out.set_valid(sample_ns >= 0);
     out.set_sample_monotonic_ns(sample_ns >= 0 ? sample_ns : 0);
     out.set_age_ns(sample_ns >= 0 ? tick_ns - sample_ns : 0);
+    out.set_stale(stale || sample_ns < 0);
 }
 
 void fillHand(const model::JointAngles& angles, const model::HandPose& pose, v1::HandState& out) {
@@ -79,8 +80,10 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
     out.set_time_s(result.time_s);
     out.set_tick_monotonic_ns(timing.tick_monotonic_ns);
     out.set_tick_wall_ns(timing.tick_wall_ns);
-    fillTiming(timing.glove_sample_ns, timing.tick_monotonic_ns, *out.mutable_glove());
-    fillTiming(timing.tracker_sample_ns, timing.tick_monotonic_ns, *out.mutable_tracker());
+    fillTiming(timing.glove_sample_ns, timing.glove_stale, timing.tick_monotonic_ns,
+               *out.mutable_glove());
+    fillTiming(timing.tracker_sample_ns, timing.tracker_stale, timing.tick_monotonic_ns,
+               *out.mutable_tracker());
 
     fillHand(result.measured_angles, result.measured_pose, *out.mutable_measured());
     fillHand(result.corrected_angles, result.corrected_pose, *out.mutable_corrected());
@@ -146,6 +149,8 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
     }
     for (const auto& o : objects)
         toProto(o, *w.mutable_scene()->add_objects());
+    for (const auto& d : info.devices)
+        *w.add_devices() = d;
     return w;
 }
 

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "daemon/model/model.hpp"
 #include "handd/v1/handd.pb.h"
@@ -11,7 +12,8 @@
 namespace handd::protocol {
 
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 0;
+// Minor 1: sample staleness, device state and handedness, calibration replies (handd.proto).
+inline constexpr std::uint32_t kProtocolMinor = 1;
 
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {
@@ -20,6 +22,8 @@ struct FrameTiming {
     std::int64_t tick_wall_ns = 0;
     std::int64_t glove_sample_ns = -1;   // CLOCK_MONOTONIC of the glove sample used
     std::int64_t tracker_sample_ns = -1; // CLOCK_MONOTONIC of the tracker sample used
+    bool glove_stale = true; // the sample does not stand for the device now (docs/protocol.md)
+    bool tracker_stale = true;
 };
 
 struct WelcomeInfo {
@@ -27,6 +31,7 @@ struct WelcomeInfo {
     double tick_rate_hz = 1000.0;
     std::int64_t monotonic_ns = 0; // both clocks read at one instant
     std::int64_t wall_ns = 0;
+    std::vector<v1::DeviceStatus> devices; // as the session starts
 };
 
 // Fills every field of `out` (all contents); reuses its repeated fields' storage, so a

@@ -9,7 +9,30 @@ namespace handd::runtime {
 LiveSource::LiveSource(std::unique_ptr<drivers::GloveDriver> glove,
                        std::unique_ptr<drivers::TrackerDriver> tracker)
     : glove_(std::move(glove))
-    , tracker_(std::move(tracker)) {}
+    , tracker_(std::move(tracker)) {
+    // Before start(), as the driver interfaces ask; the drivers stop before this is gone.
+    glove_->setListener(
+        [this](const drivers::DeviceEvent& e) { notify(v1::DEVICE_ROLE_GLOVE, e); });
+    tracker_->setListener(
+        [this](const drivers::DeviceEvent& e) { notify(v1::DEVICE_ROLE_TRACKER, e); });
+}
+
+void LiveSource::notify(v1::DeviceRole role, const drivers::DeviceEvent& event) {
+    // Later errors of a kind are only counted (the driver's health has them): no need to
+    // wake anyone for them.
+    if (event.kind == drivers::DeviceEvent::Kind::Error && !event.first_of_kind)
+        return;
+    if (!notices_.tryPush(DeviceNotice{role, event, wire::monotonicNs()}))
+        notice_drops_.fetch_add(1, std::memory_order_relaxed);
+}
+
+bool LiveSource::nextNotice(DeviceNotice& out) {
+    auto notice = notices_.tryPop();
+    if (!notice)
+        return false;
+    out = std::move(*notice);
+    return true;
+}
 
 LiveSource::~LiveSource() {
     stop();

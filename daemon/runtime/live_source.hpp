@@ -4,6 +4,7 @@
 #include <atomic>
 #include <memory>
 
+#include "daemon/runtime/bounded_queue.hpp"
 #include "daemon/runtime/latest_slot.hpp"
 #include "daemon/runtime/tick_source.hpp"
 
@@ -29,11 +30,21 @@ public:
     int gloveChannels() const override { return glove_->channelCount(); }
     DeviceFigures glove() const override;
     DeviceFigures tracker() const override;
+    const drivers::DeviceHealth& gloveHealth() const override { return glove_->health(); }
+    const drivers::DeviceHealth& trackerHealth() const override { return tracker_->health(); }
+    drivers::Handedness gloveHandedness() const override { return glove_->handedness(); }
+    bool nextNotice(DeviceNotice& out) override;
+    std::uint64_t noticeDrops() const override {
+        return notice_drops_.load(std::memory_order_relaxed);
+    }
 
     const drivers::GloveDriver& gloveDriver() const { return *glove_; }
     const drivers::TrackerDriver& trackerDriver() const { return *tracker_; }
 
 private:
+    // Device thread: never blocks (a full queue drops the notice and counts it).
+    void notify(v1::DeviceRole role, const drivers::DeviceEvent& event);
+
     std::unique_ptr<drivers::GloveDriver> glove_;
     std::unique_ptr<drivers::TrackerDriver> tracker_;
     InputRecorder* recorder_ = nullptr;
@@ -43,6 +54,10 @@ private:
     LatestSlot<drivers::TrackerSample> tracker_slot_;
     std::atomic<std::uint64_t> glove_samples_{0};
     std::atomic<std::uint64_t> tracker_samples_{0};
+    // State changes are rare and errors are queued only the first time of each kind, so 64
+    // notices hold far more than a loop tick (1 ms) can see arrive.
+    BoundedQueue<DeviceNotice> notices_{64};
+    std::atomic<std::uint64_t> notice_drops_{0};
     bool started_ = false;
 };
 

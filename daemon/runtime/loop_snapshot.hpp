@@ -22,6 +22,8 @@ struct LoopSnapshot {
     double tracker_rate_hz = 0.0;
     std::int64_t glove_age_ns = -1; // at the last tick; -1 before the first sample
     std::int64_t tracker_age_ns = -1;
+    std::int64_t glove_stale_after_ns = 0; // StaleRule::staleAfterNs() at the last tick
+    std::int64_t tracker_stale_after_ns = 0;
     std::uint64_t record_drops = 0;      // input samples the recorder lost
     std::uint64_t frame_allocations = 0; // frames allocated because the pool was busy
     std::array<int, 3> sensor_states{};  // FREE, CORRECTION, CONTACT

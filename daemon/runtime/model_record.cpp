@@ -1,4 +1,5 @@
-// Hand geometry and glove calibration as recording payloads, bit-exact, for faithful replay.
+// Hand geometry, glove calibration and tracker placement as recording payloads, bit-exact, for
+// faithful replay.
 #include "daemon/runtime/model_record.hpp"
 
 #include <bit>
@@ -171,6 +172,30 @@ bool decodeCalibration(std::string_view payload, model::Calibration& out) {
         return false;
     }
     out = c;
+    return true;
+}
+
+std::string encodePlacement(const TrackerPlacement& p) {
+    Writer w;
+    w.pose(p.world_from_transmitter);
+    w.f64(p.metres_per_unit);
+    w.u8(p.hemisphere ? 1 : 0);
+    w.vec3(p.hemisphere.value_or(model::Vec3(0.0)));
+    return w.take();
+}
+
+bool decodePlacement(std::string_view payload, TrackerPlacement& out) {
+    Reader r(payload);
+    TrackerPlacement p;
+    p.world_from_transmitter = r.pose();
+    p.metres_per_unit = r.f64();
+    const bool has_hemisphere = r.u8() == 1;
+    const model::Vec3 axis = r.vec3();
+    if (!r.done())
+        return false;
+    if (has_hemisphere)
+        p.hemisphere = axis;
+    out = p;
     return true;
 }
 

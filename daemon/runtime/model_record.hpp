@@ -1,4 +1,5 @@
-// Hand geometry and glove calibration as recording payloads, bit-exact, for faithful replay.
+// Hand geometry, glove calibration and tracker placement as recording payloads, bit-exact, for
+// faithful replay.
 #pragma once
 
 #include <string>
@@ -6,6 +7,7 @@
 
 #include "daemon/model/calibration.hpp"
 #include "daemon/model/hand.hpp"
+#include "daemon/runtime/tracker_placement.hpp"
 
 namespace handd::runtime {
 
@@ -15,5 +17,7 @@ std::string encodeHand(const model::HandGeometry& hand);
 bool decodeHand(std::string_view payload, model::HandGeometry& out);
 std::string encodeCalibration(const model::Calibration& calibration);
 bool decodeCalibration(std::string_view payload, model::Calibration& out);
+std::string encodePlacement(const TrackerPlacement& placement);
+bool decodePlacement(std::string_view payload, TrackerPlacement& out);
 
 } // namespace handd::runtime

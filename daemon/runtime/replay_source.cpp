@@ -87,6 +87,12 @@ void ReplaySource::apply(const drivers::replay::Recording::Step& step, RecordedS
             steps.recordedCalibration(calibration);
         break;
     }
+    case RecordType::Placement: {
+        TrackerPlacement placement;
+        if (decodePlacement(step.payload, placement))
+            steps.recordedPlacement(placement);
+        break;
+    }
     case RecordType::Control: {
         v1::Control control;
         if (control.ParseFromString(step.payload))
@@ -99,12 +105,11 @@ void ReplaySource::apply(const drivers::replay::Recording::Step& step, RecordedS
 }
 
 DeviceFigures ReplaySource::glove() const {
-    return {recording_.header.glove_spec + " (replay)", glove_seq_.load(std::memory_order_relaxed)};
+    return {glove_spec_, glove_seq_.load(std::memory_order_relaxed)};
 }
 
 DeviceFigures ReplaySource::tracker() const {
-    return {recording_.header.tracker_spec + " (replay)",
-            tracker_seq_.load(std::memory_order_relaxed)};
+    return {tracker_spec_, tracker_seq_.load(std::memory_order_relaxed)};
 }
 
 } // namespace handd::runtime

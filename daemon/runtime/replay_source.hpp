@@ -31,6 +31,8 @@ private:
     void apply(const drivers::replay::Recording::Step& step, RecordedSteps& steps);
 
     drivers::replay::Recording recording_;
+    std::string glove_spec_ = recording_.header.glove_spec + " (replay)";
+    std::string tracker_spec_ = recording_.header.tracker_spec + " (replay)";
     std::size_t pos_ = 0;
     drivers::GloveSample glove_;
     drivers::TrackerSample tracker_;

@@ -49,8 +49,13 @@ Runtime::Runtime(RuntimeConfig config, std::unique_ptr<TickSource> source)
     : config_(std::move(config))
     , source_(std::move(source))
     , live_(dynamic_cast<LiveSource*>(source_.get()))
+    , glove_spec_(source_->glove().spec)
+    , tracker_spec_(source_->tracker().spec)
+    , glove_link_(&source_->gloveHealth() != &drivers::linklessHealth())
+    , tracker_link_(&source_->trackerHealth() != &drivers::linklessHealth())
     , model_(config_.model)
-    , stats_(config_.rate_hz) {
+    , stats_(config_.rate_hz)
+    , placement_(config_.tracker_placement) {
     const std::string where = live_ ? live_->gloveDriver().spec() : "recording";
     const auto layout = layoutFromName(source_->gloveLayout());
     if (!layout)
@@ -113,6 +118,7 @@ void Runtime::startRecorders() {
     input_recorder_->blob(RecordType::Params, params.SerializeAsString());
     input_recorder_->blob(RecordType::Hand, encodeHand(model_.hand));
     input_recorder_->blob(RecordType::Calibration, encodeCalibration(calibration_));
+    input_recorder_->blob(RecordType::Placement, encodePlacement(placement_));
 }
 
 void Runtime::start() {
@@ -211,18 +217,14 @@ void Runtime::loop() {
     running_.store(false);
 }
 
-// One tick: calibrate, step the model, build and publish the frame, then its events.
+// One tick: place the tracker, calibrate, step the model, build and publish the frame, then
+// its events.
 void Runtime::tickOnce(const TickInputs& in) {
     last_ = in;
     model::TickInput input;
     input.time_s = in.time_s;
-    if (in.tracker.seq != 0) {
-        const auto& t = in.tracker;
-        input.world_from_tracker.position =
-            model::Vec3(t.position[0], t.position[1], t.position[2]);
-        input.world_from_tracker.orientation =
-            model::Quat(t.orientation[0], t.orientation[1], t.orientation[2], t.orientation[3]);
-    }
+    if (in.tracker.seq != 0)
+        input.world_from_tracker = worldFromSensor(placement_, in.tracker);
     if (in.glove.seq != 0)
         input.measured = model::calibrate(
             calibration_,
@@ -236,6 +238,16 @@ void Runtime::tickOnce(const TickInputs& in) {
     timing.tick_wall_ns = wire::wallNs();
     timing.glove_sample_ns = in.glove.seq != 0 ? in.glove.device_time_ns : -1;
     timing.tracker_sample_ns = in.tracker.seq != 0 ? in.tracker.device_time_ns : -1;
+    // The drivers' states are atomics: reading them here is how a loss reaches the very
+    // next frame, before its Event has been drained.
+    const auto streaming = drivers::DeviceState::Streaming;
+    timing.glove_stale =
+        glove_stale_.stale(in.glove.seq, in.glove.device_time_ns,
+                           source_->gloveHealth().state() == streaming, in.tick_ns);
+    timing.tracker_stale =
+        tracker_stale_.stale(in.tracker.seq, in.tracker.device_time_ns,
+                             source_->trackerHealth().state() == streaming, in.tick_ns);
+    glove_is_stale_ = timing.glove_stale;
     std::shared_ptr<v1::Frame> frame = frames_.acquire();
     protocol::buildFrame(model_, result_, timing, *frame);
     if (frame_recorder_)
@@ -244,16 +256,37 @@ void Runtime::tickOnce(const TickInputs& in) {
         publishers_.frame(std::move(frame));
 
     events_.grasp(result_, seq_, in.tick_ns);
-    events_.presence(v1::DEVICE_ROLE_GLOVE, source_->glove().spec, in.glove.seq,
-                     in.glove.device_time_ns, in.tick_ns);
-    events_.presence(v1::DEVICE_ROLE_TRACKER, source_->tracker().spec, in.tracker.seq,
-                     in.tracker.device_time_ns, in.tick_ns);
+    drainNotices();
+    if (!glove_link_)
+        events_.presence(v1::DEVICE_ROLE_GLOVE, glove_spec_, in.glove.seq, in.glove.device_time_ns,
+                         in.tick_ns);
+    if (!tracker_link_)
+        events_.presence(v1::DEVICE_ROLE_TRACKER, tracker_spec_, in.tracker.seq,
+                         in.tracker.device_time_ns, in.tick_ns);
+}
+
+// The drivers' notices, queued by their listeners: rare, so publishing them may allocate.
+// Nothing queued costs one atomic load a tick.
+void Runtime::drainNotices() {
+    DeviceNotice notice;
+    while (source_->nextNotice(notice))
+        events_.device(notice, notice.role == v1::DEVICE_ROLE_GLOVE ? glove_spec_ : tracker_spec_,
+                       source_->gloveHandedness());
+    const std::uint64_t drops = source_->noticeDrops();
+    if (drops != notice_drops_seen_) {
+        log::runtime()->warn("device notices: {} lost to a full queue (the status has the "
+                             "counters)",
+                             drops - notice_drops_seen_);
+        notice_drops_seen_ = drops;
+    }
 }
 
 void Runtime::publishSnapshot(std::int64_t now_ns) {
     LoopSnapshot& s = shown_;
     stats_.close(now_ns, seq_, source_->glove(), source_->tracker(), last_, s);
     describeResult(result_, s);
+    s.glove_stale_after_ns = glove_stale_.staleAfterNs();
+    s.tracker_stale_after_ns = tracker_stale_.staleAfterNs();
     s.record_drops = input_recorder_ ? input_recorder_->drops() : 0;
     s.frame_allocations = frames_.allocations();
     s.replaying = !source_->live();
@@ -277,6 +310,10 @@ void Runtime::recordedHand(const model::HandGeometry& hand) {
 
 void Runtime::recordedCalibration(const model::Calibration& calibration) {
     calibration_ = calibration;
+}
+
+void Runtime::recordedPlacement(const TrackerPlacement& placement) {
+    placement_ = placement;
 }
 
 void Runtime::recordedControl(const v1::Control& control) {

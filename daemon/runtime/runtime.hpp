@@ -18,8 +18,10 @@
 #include "daemon/runtime/latest_slot.hpp"
 #include "daemon/runtime/loop_snapshot.hpp"
 #include "daemon/runtime/loop_stats.hpp"
+#include "daemon/runtime/stale_rule.hpp"
 #include "daemon/runtime/tick_events.hpp"
 #include "daemon/runtime/tick_source.hpp"
+#include "daemon/runtime/tracker_placement.hpp"
 #include "drivers/replay/recording.hpp"
 #include "handd/drivers/glove_driver.hpp"
 #include "handd/drivers/tracker_driver.hpp"
@@ -37,7 +39,8 @@ struct RuntimeConfig {
     model::Model model;
     std::optional<model::Calibration> calibration; // none: the glove layout's defaults
     std::vector<model::Object> scene;
-    std::string scene_source; // file or "sim:SCENARIO", for the recording header
+    TrackerPlacement tracker_placement; // live only: a recording brings its own
+    std::string scene_source;           // file or "sim:SCENARIO", for the recording header
     std::string daemon_version;
     std::string record_input;  // input recording path; empty: none
     std::string record_frames; // test aid: every frame to this file; empty: none
@@ -76,6 +79,13 @@ public:
     // ticks; status requests answered at once).
     v1::Welcome welcome();
     v1::ControlReply control(const v1::Control& control);
+    // Any thread: a new hand geometry (the glove's side, daemon/app/hand_side.hpp), applied
+    // between ticks like a control and recorded like one; new clients' Welcome has it.
+    v1::ControlReply replaceHand(const model::HandGeometry& hand);
+    // Any thread: the hand geometry in force (as new clients' Welcome shows it).
+    model::HandGeometry hand();
+    // Any thread: the glove's side as it reports it (Unknown until it has, or if it cannot).
+    drivers::Handedness gloveHandedness() const { return source_->gloveHandedness(); }
 
     // How long control() waits for the loop before answering "timed out".
     static constexpr std::chrono::milliseconds kControlTimeout{2000};
@@ -83,6 +93,7 @@ public:
 private:
     struct ControlRequest {
         v1::Control control;
+        std::optional<model::HandGeometry> hand; // replaceHand() instead of a v1 control
         std::promise<v1::ControlReply> reply;
     };
     struct StaticInfo {
@@ -100,19 +111,29 @@ private:
     void publishStaticInfo();
     void publishSnapshot(std::int64_t now_ns);
     void startRecorders();
+    void drainNotices();
+    v1::ControlReply submit(std::shared_ptr<ControlRequest> request);
     v1::Status status();
+    std::vector<v1::DeviceStatus> devices(const LoopSnapshot& s) const;
 
     // RecordedSteps: what a replayed recording applies between its ticks.
     void recordedScene(std::vector<model::Object> objects) override;
     void recordedParams(const model::Params& params) override;
     void recordedHand(const model::HandGeometry& hand) override;
     void recordedCalibration(const model::Calibration& calibration) override;
+    void recordedPlacement(const TrackerPlacement& placement) override;
     void recordedControl(const v1::Control& control) override;
 
     RuntimeConfig config_;
     std::unique_ptr<TickSource> source_;
     LiveSource* live_ = nullptr; // source_, when it is the live devices
     Publishers publishers_;
+    // Fixed at construction: the specs as the status names them, and which devices have a
+    // link of their own (their driver reports its state; the others get the sample-age rule).
+    std::string glove_spec_;
+    std::string tracker_spec_;
+    bool glove_link_ = false;
+    bool tracker_link_ = false;
 
     // Loop-thread state.
     model::Model model_;
@@ -123,6 +144,11 @@ private:
     FramePool frames_;
     LoopStats stats_;
     TickEvents events_;
+    TrackerPlacement placement_;
+    StaleRule glove_stale_;
+    StaleRule tracker_stale_;
+    bool glove_is_stale_ = true; // at the latest tick
+    std::uint64_t notice_drops_seen_ = 0;
     std::uint64_t seq_ = 0;
     LoopSnapshot shown_;
 

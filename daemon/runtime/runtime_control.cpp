@@ -5,9 +5,12 @@
 #include "config/parameters.hpp"
 #include "daemon/protocol/convert.hpp"
 #include "daemon/protocol/frame_builder.hpp"
+#include "daemon/runtime/calibration_poses.hpp"
+#include "daemon/runtime/device_status.hpp"
 #include "daemon/runtime/input_recorder.hpp"
 #include "daemon/runtime/live_source.hpp"
 #include "daemon/runtime/logger.hpp"
+#include "daemon/runtime/model_record.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "wire/clock/clock.hpp"
 
@@ -45,6 +48,16 @@ void Runtime::publishStaticInfo() {
 
 void Runtime::applyPendingControls() {
     while (auto request = controls_.tryPop()) {
+        if ((*request)->hand) {
+            recordedHand(*(*request)->hand);
+            if (input_recorder_)
+                input_recorder_->blob(drivers::replay::RecordType::Hand, encodeHand(model_.hand));
+            v1::ControlReply reply;
+            reply.set_ok(true);
+            reply.set_message("hand replaced");
+            (*request)->reply.set_value(std::move(reply));
+            continue;
+        }
         v1::ControlReply reply = applyControl((*request)->control);
         if (reply.ok() && input_recorder_)
             input_recorder_->blob(drivers::replay::RecordType::Control,
@@ -96,31 +109,61 @@ v1::ControlReply Runtime::applyControl(const v1::Control& control) {
     return reply;
 }
 
+namespace {
+
+std::optional<CalibrationPose> poseFromProto(v1::CalibrationPose pose) {
+    switch (pose) {
+    case v1::CALIBRATION_POSE_FLAT:
+        return CalibrationPose::Flat;
+    case v1::CALIBRATION_POSE_FIST:
+        return CalibrationPose::Fist;
+    case v1::CALIBRATION_POSE_THUMB_OUT:
+        return CalibrationPose::ThumbOut;
+    default:
+        return std::nullopt;
+    }
+}
+
+} // namespace
+
+// A pose is taken from the glove sample of the latest tick, which must be fresh: a
+// calibration from a lost glove's last reading would be the wrong hand's.
 v1::ControlReply Runtime::applyCalibrate(const v1::Control& control) {
     v1::ControlReply reply;
     reply.set_request_id(control.request_id());
     const drivers::GloveSample& glove = last_.glove;
-    switch (control.calibrate().pose()) {
-    case v1::CALIBRATION_POSE_DEFAULTS:
+    const v1::CalibrationPose asked = control.calibrate().pose();
+    if (asked == v1::CALIBRATION_POSE_DEFAULTS) {
         calibration_ = model::Calibration::defaults(calibration_.layout);
         reply.set_message("calibration: layout defaults");
-        break;
-    case v1::CALIBRATION_POSE_FLAT:
-        // Flat hand = every joint at 0: move each channel's offset so this reading maps
-        // there, keeping the gains.
+    } else {
+        const auto pose = poseFromProto(asked);
+        if (!pose)
+            return refuse(control, "calibrate: unknown pose (flat, fist, thumb out, defaults)");
         if (glove.seq == 0)
             return refuse(control, "calibrate: no glove sample yet");
-        for (int i = 0; i < glove.channel_count; ++i) {
-            const auto k = static_cast<std::size_t>(i);
-            calibration_.offset[k] = -calibration_.gain[k] * glove.channels[k];
-        }
-        reply.set_message("calibration: offsets from a flat hand");
-        break;
-    default:
-        return refuse(control, "calibrate: this pose is not supported yet");
+        if (glove_is_stale_)
+            return refuse(control, std::string("calibrate: the glove's sample is stale (") +
+                                       drivers::stateName(source_->gloveHealth().state()) +
+                                       "): hold the pose again once the glove streams");
+        const PoseOutcome outcome =
+            applyPose(calibration_, *pose,
+                      std::span<const double>(glove.channels.data(),
+                                              static_cast<std::size_t>(glove.channel_count)));
+        if (!outcome.ok)
+            return refuse(control, outcome.message);
+        reply.set_message(outcome.message);
+        for (int i = 0; i < glove.channel_count; ++i)
+            reply.mutable_calibration()->add_reading(glove.channels[static_cast<std::size_t>(i)]);
     }
+    protocol::toProto(calibration_, *reply.mutable_calibration());
     reply.set_ok(true);
     return reply;
+}
+
+model::HandGeometry Runtime::hand() {
+    std::lock_guard lock(static_mutex_);
+    return static_info_->model.hand;
 }
 
 v1::Welcome Runtime::welcome() {
@@ -134,7 +177,28 @@ v1::Welcome Runtime::welcome() {
     w.tick_rate_hz = config_.rate_hz;
     w.monotonic_ns = monotonicNs();
     w.wall_ns = wallNs();
+    w.devices = devices(snapshot());
     return protocol::buildWelcome(info->model, info->scene, w);
+}
+
+// Counts, rates and ages all from the same snapshot, so they agree with each other; states,
+// counters and errors straight from the drivers (atomics, and a mutex of the driver's that
+// the loop never takes).
+std::vector<v1::DeviceStatus> Runtime::devices(const LoopSnapshot& s) const {
+    const DeviceFigures glove = source_->glove();
+    const DeviceFigures tracker = source_->tracker();
+    const DeviceView g{
+        v1::DEVICE_ROLE_GLOVE,     glove.spec,      &source_->gloveHealth(), glove_link_,
+        s.glove_samples,           s.glove_rate_hz, s.glove_age_ns,          s.glove_stale_after_ns,
+        source_->gloveHandedness()};
+    const DeviceView t{v1::DEVICE_ROLE_TRACKER,   tracker.spec,
+                       &source_->trackerHealth(), tracker_link_,
+                       s.tracker_samples,         s.tracker_rate_hz,
+                       s.tracker_age_ns,          s.tracker_stale_after_ns};
+    std::vector<v1::DeviceStatus> out(2);
+    fillDeviceStatus(g, out[0]);
+    fillDeviceStatus(t, out[1]);
+    return out;
 }
 
 v1::Status Runtime::status() {
@@ -146,21 +210,8 @@ v1::Status Runtime::status() {
     const LoopSnapshot s = snapshot();
     v1::Status status;
     status.set_daemon_version(config_.daemon_version);
-    // Counts, rates and ages all from the same snapshot, so they agree with each other.
-    auto device = [&](v1::DeviceRole role, const std::string& spec, std::uint64_t samples,
-                      double rate_hz, std::int64_t age_ns) {
-        auto* d = status.add_devices();
-        d->set_role(role);
-        d->set_spec(spec);
-        d->set_connected(samples > 0 && age_ns >= 0 && age_ns < kDeviceLostNs);
-        d->set_samples(samples);
-        d->set_sample_rate_hz(rate_hz);
-        d->set_last_sample_age_ns(age_ns);
-    };
-    device(v1::DEVICE_ROLE_GLOVE, source_->glove().spec, s.glove_samples, s.glove_rate_hz,
-           s.glove_age_ns);
-    device(v1::DEVICE_ROLE_TRACKER, source_->tracker().spec, s.tracker_samples, s.tracker_rate_hz,
-           s.tracker_age_ns);
+    for (auto& d : devices(s))
+        *status.add_devices() = std::move(d);
     auto* loop = status.mutable_loop();
     loop->set_tick_rate_hz(config_.rate_hz);
     loop->set_measured_rate_hz(s.measured_rate_hz);
@@ -186,19 +237,31 @@ v1::ControlReply Runtime::control(const v1::Control& control) {
     // Replaying must see only the recorded commands, or it would not reproduce the run.
     if (!source_->live())
         return refuse(control, "replaying a recording: only status requests are accepted");
-    if (!running_.load())
-        return refuse(control, "the loop is not running");
     auto request = std::make_shared<ControlRequest>();
     request->control = control;
-    auto future = request->reply.get_future();
-    if (!controls_.tryPush(request))
-        return refuse(control, "busy: too many control requests queued");
-    if (future.wait_for(kControlTimeout) != std::future_status::ready)
-        return refuse(control, "timed out waiting for the loop");
-    v1::ControlReply reply = future.get();
+    v1::ControlReply reply = submit(std::move(request));
     if (reply.ok())
         *reply.mutable_status() = status();
     return reply;
+}
+
+v1::ControlReply Runtime::replaceHand(const model::HandGeometry& hand) {
+    if (!source_->live())
+        return refuse(v1::Control{}, "replaying a recording: the recording's hand is used");
+    auto request = std::make_shared<ControlRequest>();
+    request->hand = hand;
+    return submit(std::move(request));
+}
+
+v1::ControlReply Runtime::submit(std::shared_ptr<ControlRequest> request) {
+    if (!running_.load())
+        return refuse(request->control, "the loop is not running");
+    auto future = request->reply.get_future();
+    if (!controls_.tryPush(request))
+        return refuse(request->control, "busy: too many control requests queued");
+    if (future.wait_for(kControlTimeout) != std::future_status::ready)
+        return refuse(request->control, "timed out waiting for the loop");
+    return future.get();
 }
 
 } // namespace handd::runtime

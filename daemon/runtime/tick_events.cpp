@@ -6,6 +6,38 @@
 
 namespace handd::runtime {
 
+v1::DeviceState toProto(drivers::DeviceState state) {
+    switch (state) {
+    case drivers::DeviceState::Connecting:
+        return v1::DEVICE_STATE_CONNECTING;
+    case drivers::DeviceState::Streaming:
+        return v1::DEVICE_STATE_STREAMING;
+    case drivers::DeviceState::Lost:
+        return v1::DEVICE_STATE_LOST;
+    }
+    return v1::DEVICE_STATE_UNSPECIFIED;
+}
+
+v1::HandSide toProto(drivers::Handedness side) {
+    switch (side) {
+    case drivers::Handedness::Left:
+        return v1::HAND_SIDE_LEFT;
+    case drivers::Handedness::Right:
+        return v1::HAND_SIDE_RIGHT;
+    case drivers::Handedness::Unknown:
+        break;
+    }
+    return v1::HAND_SIDE_UNSPECIFIED;
+}
+
+namespace {
+
+const char* roleName(v1::DeviceRole role) {
+    return role == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker";
+}
+
+} // namespace
+
 void TickEvents::resetObjects(std::size_t count) {
     grasp_.assign(count, model::GraspState::FreeHand);
 }
@@ -36,7 +68,7 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     if (fresh == present)
         return;
     present = fresh;
-    const char* role_name = role == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker";
+    const char* role_name = roleName(role);
     const std::string lost_text =
         "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms";
     if (fresh)
@@ -52,6 +84,38 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     device->set_connected(fresh);
     device->set_spec(spec);
     device->set_message(fresh ? "samples arriving" : lost_text);
+    device->set_state(fresh ? v1::DEVICE_STATE_STREAMING : v1::DEVICE_STATE_LOST);
+    publish_(event);
+}
+
+void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
+                        drivers::Handedness side) {
+    const drivers::DeviceEvent& e = notice.event;
+    const char* role_name = roleName(notice.role);
+    if (e.kind == drivers::DeviceEvent::Kind::Error) {
+        log::runtime()->warn("{} {}: {} (later errors of this kind are counted in the status, "
+                             "not logged)",
+                             role_name, spec, e.message);
+        return;
+    }
+    const bool streaming = e.state == drivers::DeviceState::Streaming;
+    if (e.state == drivers::DeviceState::Lost)
+        log::runtime()->warn("{} {}: lost: {}", role_name, spec, e.message);
+    else
+        log::runtime()->info("{} {}: {}{}{}", role_name, spec, drivers::stateName(e.state),
+                             e.message.empty() ? "" : ": ", e.message);
+    if (!publish_)
+        return;
+    v1::Event event;
+    event.set_monotonic_ns(notice.monotonic_ns);
+    auto* device = event.mutable_device();
+    device->set_role(notice.role);
+    device->set_connected(streaming);
+    device->set_spec(spec);
+    device->set_message(e.message.empty() ? drivers::stateName(e.state) : e.message);
+    device->set_state(toProto(e.state));
+    if (notice.role == v1::DEVICE_ROLE_GLOVE)
+        device->set_handedness(toProto(side));
     publish_(event);
 }
 

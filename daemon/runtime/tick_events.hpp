@@ -6,12 +6,17 @@
 #include <vector>
 
 #include "daemon/model/model.hpp"
+#include "daemon/runtime/tick_source.hpp"
 #include "handd/v1/handd.pb.h"
 
 namespace handd::runtime {
 
-// A device is reported lost when its newest sample is older than this.
+// A device without a link of its own (simulated, replayed) is reported lost when its newest
+// sample is older than this; a driver with a link reports its own state instead.
 inline constexpr std::int64_t kDeviceLostNs = 500'000'000;
+
+v1::DeviceState toProto(drivers::DeviceState state);
+v1::HandSide toProto(drivers::Handedness side);
 
 // Loop thread only. Events are sent on changes, so they are rare: building an Event may
 // allocate, unlike the rest of a tick.
@@ -24,10 +29,13 @@ public:
     void resetObjects(std::size_t count);
     // Grasp state changes of this tick's result (frame `seq`).
     void grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns);
-    // Connected and lost devices: lost after kDeviceLostNs without a new sample, found again
-    // with the next one. `seq` 0: no sample yet.
+    // Devices without a link: lost after kDeviceLostNs without a new sample, found again with
+    // the next one. `seq` 0: no sample yet.
     void presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
                   std::int64_t sample_ns, std::int64_t now_ns);
+    // A driver's notice: a state change is logged and published as a DeviceEvent at once;
+    // an error (only the first of its kind is queued) is logged, once.
+    void device(const DeviceNotice& notice, const std::string& spec, drivers::Handedness side);
 
 private:
     Publish publish_;

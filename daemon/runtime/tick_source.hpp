@@ -7,6 +7,7 @@
 
 #include "daemon/model/calibration.hpp"
 #include "daemon/model/model.hpp"
+#include "daemon/runtime/tracker_placement.hpp"
 #include "handd/drivers/glove_driver.hpp"
 #include "handd/drivers/tracker_driver.hpp"
 #include "handd/v1/handd.pb.h"
@@ -29,6 +30,7 @@ public:
     virtual void recordedParams(const model::Params& params) = 0;
     virtual void recordedHand(const model::HandGeometry& hand) = 0;
     virtual void recordedCalibration(const model::Calibration& calibration) = 0;
+    virtual void recordedPlacement(const TrackerPlacement& placement) = 0;
     virtual void recordedControl(const v1::Control& control) = 0;
 };
 
@@ -36,6 +38,14 @@ public:
 struct DeviceFigures {
     std::string spec;
     std::uint64_t samples = 0;
+};
+
+// A state change or the first error of a kind, heard by a driver's listener on the device's
+// thread and queued for the loop (which logs it and publishes it as an Event).
+struct DeviceNotice {
+    v1::DeviceRole role = v1::DEVICE_ROLE_UNSPECIFIED;
+    drivers::DeviceEvent event;
+    std::int64_t monotonic_ns = 0; // when the listener heard it
 };
 
 // The loop paces itself on absolute deadlines; a source says what each deadline's tick sees.
@@ -58,6 +68,19 @@ public:
     virtual int gloveChannels() const = 0;
     virtual DeviceFigures glove() const = 0; // any thread
     virtual DeviceFigures tracker() const = 0;
+
+    // The devices' links (drivers::linklessHealth() for devices without one: simulated,
+    // replayed) and the glove's side as it reports it; any thread.
+    virtual const drivers::DeviceHealth& gloveHealth() const { return drivers::linklessHealth(); }
+    virtual const drivers::DeviceHealth& trackerHealth() const { return drivers::linklessHealth(); }
+    virtual drivers::Handedness gloveHandedness() const { return drivers::Handedness::Unknown; }
+    // Loop thread: the next queued notice into `out`; false when there is none (then
+    // nothing is allocated). noticeDrops(): notices the bounded queue had no room for.
+    virtual bool nextNotice(DeviceNotice& out) {
+        (void)out;
+        return false;
+    }
+    virtual std::uint64_t noticeDrops() const { return 0; }
 };
 
 } // namespace handd::runtime

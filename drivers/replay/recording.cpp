@@ -58,6 +58,7 @@ Recording loadRecording(const std::string& path) {
         case RecordType::Control:
         case RecordType::Hand:
         case RecordType::Calibration:
+        case RecordType::Placement:
             out.steps.push_back(Recording::Step{type, {}, std::move(record.payload)});
             break;
         default:

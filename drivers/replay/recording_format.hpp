@@ -25,6 +25,7 @@ enum class RecordType : std::uint8_t {
     Control = 6,     // opaque: a control command applied between two ticks (a v1::Control)
     Hand = 7,        // opaque: the hand geometry the run used (daemon/runtime/model_record)
     Calibration = 8, // opaque: the glove calibration the run used
+    Placement = 9,   // opaque: the tracker's placement in the scene the run used
 };
 
 struct RecordingHeader {

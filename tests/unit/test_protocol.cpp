@@ -136,7 +136,7 @@ TEST_F(FrameTest, ReusedFrameIsRewrittenNotAppended) {
 
 TEST(Welcome, CarriesHandSceneAndClock) {
     ScenarioRunner run("orient-cylinder");
-    WelcomeInfo info{"9.8.7", 500.0, 123, 456};
+    WelcomeInfo info{"9.8.7", 500.0, 123, 456, {}};
     const v1::Welcome w = buildWelcome(run.model, run.state.objects, info);
     EXPECT_EQ(w.protocol_major(), kProtocolMajor);
     EXPECT_EQ(w.daemon_version(), "9.8.7");

@@ -107,6 +107,11 @@ void timing(const v1::SampleTiming& t, std::string& out) {
     appendJsonQuotedInt(t.sample_monotonic_ns(), out);
     put(out, ",\"ageNs\":");
     appendJsonQuotedInt(t.age_ns(), out);
+    put(out, ",\"stale\":");
+    if (t.stale())
+        put(out, "true");
+    else
+        put(out, "false");
     out += '}';
 }
 
@@ -241,7 +246,8 @@ std::vector<MessageSpec> expectedSchema() {
         {v1::SampleTiming::descriptor(),
          {{1, "valid", FD::TYPE_BOOL, false},
           {2, "sampleMonotonicNs", FD::TYPE_INT64, false},
-          {3, "ageNs", FD::TYPE_INT64, false}}},
+          {3, "ageNs", FD::TYPE_INT64, false},
+          {4, "stale", FD::TYPE_BOOL, false}}},
         {v1::HandState::descriptor(),
          {{1, "jointAngles", FD::TYPE_DOUBLE, true},
           {2, "worldFromWrist", FD::TYPE_MESSAGE, false, pose_d},
