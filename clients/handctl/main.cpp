@@ -1,9 +1,11 @@
-// handctl: ask a running handd for its status, load a scene, set a parameter, reset contacts.
+// handctl: ask a running handd for its status, load a scene, set a parameter, reset contacts,
+// calibrate the glove.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 #include <google/protobuf/util/json_util.h>
 
+#include "clients/handctl/calibrate.hpp"
 #include "clients/lib/client.hpp"
 #include "config/parameters.hpp"
 #include "config/scene_file.hpp"
@@ -21,13 +23,36 @@ std::string json(const google::protobuf::Message& m) {
     return out;
 }
 
+const char* stateName(v1::DeviceState state) {
+    switch (state) {
+    case v1::DEVICE_STATE_CONNECTING:
+        return "connecting";
+    case v1::DEVICE_STATE_STREAMING:
+        return "streaming";
+    case v1::DEVICE_STATE_LOST:
+        return "lost";
+    default:
+        return "unknown";
+    }
+}
+
+void printDevice(const v1::DeviceStatus& d) {
+    const bool glove = d.role() == v1::DEVICE_ROLE_GLOVE;
+    std::cout << "  " << (glove ? "glove  " : "tracker") << ' ' << d.spec()
+              << (d.connected() ? " connected" : " LOST") << " (" << stateName(d.state());
+    if (glove && d.handedness() != v1::HAND_SIDE_UNSPECIFIED)
+        std::cout << ", " << (d.handedness() == v1::HAND_SIDE_LEFT ? "left" : "right") << " hand";
+    std::cout << "), " << d.sample_rate_hz() << " Hz, " << d.samples() << " samples, " << d.errors()
+              << " errors, " << d.resyncs() << " resyncs, " << d.reconnects()
+              << " reconnects, stale after " << d.stale_after_ns() / 1'000'000 << " ms\n";
+    if (!d.last_error().empty())
+        std::cout << "          last error: " << d.last_error() << '\n';
+}
+
 void printStatus(const v1::Status& s) {
     std::cout << "daemon " << s.daemon_version() << '\n';
     for (const auto& d : s.devices())
-        std::cout << "  " << (d.role() == v1::DEVICE_ROLE_GLOVE ? "glove  " : "tracker") << ' '
-                  << d.spec() << (d.connected() ? " connected" : " LOST") << ", "
-                  << d.sample_rate_hz() << " Hz, " << d.samples() << " samples, " << d.errors()
-                  << " errors\n";
+        printDevice(d);
     const auto& l = s.loop();
     std::cout << "  loop    " << l.measured_rate_hz() << " / " << l.tick_rate_hz()
               << " Hz, jitter mean " << l.jitter_mean_us() << " us p99 " << l.jitter_p99_us()
@@ -74,6 +99,14 @@ int main(int argc, char** argv) {
     set->add_option("--object", object_id, "mu_max of this object id only");
     auto* params = app.add_subcommand("params", "list the parameters: default, range, meaning");
     auto* reset = app.add_subcommand("reset", "drop every contact and grasp");
+    handctl::CalibrateArgs calibrate_args;
+    auto* calibrate = app.add_subcommand(
+        "calibrate", "calibrate the glove: flat hand, fist, thumb out; write the calibration file");
+    calibrate->add_option("--out", calibrate_args.out,
+                          "calibration file to write (default " +
+                              handctl::defaultCalibrationPath() + " for the guide)");
+    calibrate->add_option("--pose", calibrate_args.pose,
+                          "one step only: flat, fist, thumb-out or defaults (no prompts)");
     app.require_subcommand(1);
     CLI11_PARSE(app, argc, argv);
     if (*params) {
@@ -108,6 +141,10 @@ int main(int argc, char** argv) {
         if (connect.empty() && token.empty())
             connect = "unix:" + wire::defaultUnixSocketPath();
         c.connect(connect, options);
+        if (*calibrate) {
+            calibrate_args.token = token;
+            return handctl::runCalibrate(c, calibrate_args, std::cin, std::cout, std::cerr);
+        }
         const auto reply = c.control(control);
         if (as_json)
             std::cout << json(reply) << '\n';

@@ -1,0 +1,26 @@
+// handctl calibrate: guide the user through the calibration poses, write the calibration file.
+#pragma once
+
+#include <iosfwd>
+#include <string>
+
+#include "clients/lib/client.hpp"
+
+namespace handd::handctl {
+
+struct CalibrateArgs {
+    std::string token;
+    std::string out;  // the file to write; empty: defaultCalibrationPath() (the guide only)
+    std::string pose; // one step: flat, fist, thumb-out or defaults; empty: the whole guide
+};
+
+// $XDG_CONFIG_HOME/handd/calibration.toml, else $HOME/.config/handd/calibration.toml.
+std::string defaultCalibrationPath();
+
+// The guide reads a line from `in` before each pose ("" go, "s" skip, "q" quit). Exit status:
+// 0 written (or the one step done), 1 nothing written (quit, end of input, the daemon gone),
+// 2 a step refused in one-step mode.
+int runCalibrate(client::Client& c, const CalibrateArgs& args, std::istream& in, std::ostream& out,
+                 std::ostream& err);
+
+} // namespace handd::handctl
