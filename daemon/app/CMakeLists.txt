@@ -5,5 +5,6 @@ find_package(spdlog REQUIRED)
 handd_module(handd_app ${CMAKE_CURRENT_SOURCE_DIR}
     PUBLIC handd_model handd_config handd_server
     PRIVATE handd_runtime handd_protocol handd_sim handd_drivers_replay handd_wire
-            CLI11::CLI11 spdlog::spdlog)
+            handd_drivers_common handd_drivers_cyberglove handd_drivers_fivedt
+            handd_drivers_flock handd_drivers_fastrak CLI11::CLI11 spdlog::spdlog)
 target_compile_definitions(handd_app PRIVATE HANDD_VERSION="${PROJECT_VERSION}")

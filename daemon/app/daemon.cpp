@@ -16,6 +16,7 @@
 #include "config/hand_file.hpp"
 #include "config/scene_file.hpp"
 #include "daemon/app/driver_table.hpp"
+#include "daemon/app/hand_side.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/status_line.hpp"
 #include "daemon/protocol/convert.hpp"
@@ -136,6 +137,13 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     config.realtime_priority = static_cast<int>(options.realtime_priority);
     config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
                                                   : config::loadHandGeometry(options.hand_file);
+    // The sensor's mounting belongs to the rig ([tracker]); a hand file's is the fallback.
+    const TrackerOptions& tracker = options.tracker_placement;
+    if (tracker.tracker_from_wrist)
+        config.model.hand.tracker_from_wrist = *tracker.tracker_from_wrist;
+    config.tracker_placement.world_from_transmitter = tracker.world_from_transmitter;
+    config.tracker_placement.metres_per_unit = tracker.metres_per_unit;
+    config.tracker_placement.hemisphere = tracker.hemisphere;
     if (!options.calibration_file.empty())
         config.calibration = config::loadCalibration(options.calibration_file);
     config.model.params = options.params;
@@ -152,6 +160,10 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     if (!options.hand_file.empty() || !options.calibration_file.empty())
         throw config::ConfigError(
             "--hand/--calibration: a replay uses the recording's own hand and calibration");
+    if (tracker.given)
+        throw config::ConfigError(options.config_file +
+                                  ": [tracker]: a replay uses the recording's own tracker "
+                                  "placement and mounting");
     return std::make_unique<runtime::Runtime>(config, std::move(*devices.recording));
 }
 
@@ -169,7 +181,7 @@ server::ServerConfig serverConfig(const Options& options) {
 
 // Until a signal, --duration or the end of a replay: the scenario rewind and the status line.
 void serve(const Options& options, const sigset_t& signals, runtime::Runtime& rt,
-           server::Server& server, SceneRewind& rewind) {
+           server::Server& server, SceneRewind& rewind, GloveSideWatch& side) {
     const std::int64_t start_ns = wire::monotonicNs();
     std::int64_t next_status_ns = start_ns + 1'000'000'000;
     for (;;) {
@@ -184,6 +196,7 @@ void serve(const Options& options, const sigset_t& signals, runtime::Runtime& rt
             now - start_ns >= static_cast<std::int64_t>(options.duration_s * 1e9))
             return;
         rewind.poll(rt, now);
+        side.poll(rt);
         if (rt.finished()) {
             spdlog::info("replay finished");
             return;
@@ -217,7 +230,9 @@ int run(const Options& options) {
         {[&server](std::shared_ptr<const v1::Frame> frame) { server.publish(std::move(frame)); },
          [&server](const v1::Event& event) { server.publishEvent(event); }});
     rt->start();
-    serve(options, signals, *rt, server, rewind);
+    // This build's hand file has no side key: the glove's side decides (hand_side.hpp).
+    GloveSideWatch side(rt->hand(), std::nullopt);
+    serve(options, signals, *rt, server, rewind, side);
     rt->stop();
     server.stop();
     return 0;

@@ -1,4 +1,5 @@
-// The table from a device spec ("sim:demo", "replay:FILE") to the driver that serves it.
+// The table from a device spec ("sim:demo", "cyberglove:/dev/ttyUSB0", "replay:FILE") to the
+// driver that serves it.
 #include "daemon/app/driver_table.hpp"
 
 #include <functional>
@@ -7,20 +8,26 @@
 #include "config/config_error.hpp"
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/sim_devices.hpp"
+#include "drivers/common/spec.hpp"
+#include "drivers/cyberglove/cyberglove.hpp"
+#include "drivers/fastrak/fastrak.hpp"
+#include "drivers/fivedt/fivedt_serial.hpp"
+#include "drivers/flock/flock.hpp"
 
 namespace handd::app {
 namespace {
 
 struct Spec {
-    std::string kind; // before the first ':'
-    std::string arg;  // after it; empty when absent
+    std::string text; // the whole spec, as the drivers' factories take it
+    std::string kind; // before the first ':' or '?' ("5dt-usb?serial=S" has no path)
+    std::string arg;  // after the ':'; empty when absent
 };
 
 Spec split(const std::string& spec) {
-    const auto colon = spec.find(':');
-    if (colon == std::string::npos)
-        return {spec, ""};
-    return {spec.substr(0, colon), spec.substr(colon + 1)};
+    const auto end = spec.find_first_of(":?");
+    if (end == std::string::npos)
+        return {spec, spec, ""};
+    return {spec, spec.substr(0, end), spec[end] == ':' ? spec.substr(end + 1) : ""};
 }
 
 std::string scenarioList() {
@@ -38,27 +45,123 @@ std::string simScenario(const Spec& spec, const std::string& origin) {
     return name;
 }
 
+using MakeGlove = std::unique_ptr<drivers::GloveDriver> (*)(std::string_view);
+using MakeTracker = std::unique_ptr<drivers::TrackerDriver> (*)(std::string_view);
+using Keys = std::span<const drivers::SpecKey> (*)();
+
+// A real driver's factory, its spec errors turned into configuration errors (exit 2) that
+// name the flag or file key, the spec and the key at fault.
+template <class Make> auto real(Make make) {
+    return [make](const Spec& s, const std::string& origin) {
+        try {
+            return make(s.text);
+        } catch (const drivers::SpecError& e) {
+            throw config::ConfigError(origin + ": " + e.what());
+        }
+    };
+}
+
 // One row per driver kind. A real device adds a row here; the runtime never names drivers.
+// A row without a glove (tracker) factory refuses that role.
 struct Row {
     const char* kind;
+    const char* form; // as README.md and --help document it
+    const char* what;
+    Keys keys; // nullptr: no driver keys
     std::function<std::unique_ptr<drivers::GloveDriver>(const Spec&, const std::string&)> glove;
     std::function<std::unique_ptr<drivers::TrackerDriver>(const Spec&, const std::string&)> tracker;
 };
 
 const std::vector<Row>& table() {
     static const std::vector<Row> rows{
-        {"sim",
+        {"sim", "sim, sim:SCENARIO", "simulated glove and tracker playing a scenario", nullptr,
          [](const Spec& s, const std::string& origin) {
              return sim::makeGlove(simScenario(s, origin));
          },
          [](const Spec& s, const std::string& origin) {
              return sim::makeTracker(simScenario(s, origin));
          }},
+        {"cyberglove", "cyberglove:/dev/ttyUSB0?baud=115200&channels=22",
+         "glove: CyberGlove I/II, serial", &drivers::cyberglove::specKeys,
+         real(MakeGlove{&drivers::cyberglove::makeGlove}), nullptr},
+        {"5dt", "5dt:/dev/ttyUSB0?model=5|16", "glove: 5DT Data Glove 5 / 16, serial",
+         &drivers::fivedt::serialSpecKeys, real(MakeGlove{&drivers::fivedt::makeSerialGlove}),
+         nullptr},
+        {"flock", "flock:/dev/ttyUSB1?baud=115200&birds=1&bird=1&hemisphere=forward&ert=0",
+         "tracker: Ascension Flock of Birds, serial", &drivers::flock::specKeys, nullptr,
+         real(MakeTracker{&drivers::flock::makeTracker})},
+        {"fastrak", "fastrak:/dev/ttyS0?baud=9600&station=1", "tracker: Polhemus Fastrak, serial",
+         &drivers::fastrak::specKeys, nullptr, real(MakeTracker{&drivers::fastrak::makeTracker})},
+        // The USB drivers (branch drivers-usb) take the whole spec the same way; at their merge
+        // each becomes a row like those above, and its entry in kPendingForms goes:
+        //   {"5dt-usb", "5dt-usb[?serial=S]", "glove: 5DT Data Glove Ultra, USB HID",
+        //    &drivers::fivedt::usbSpecKeys, real(MakeGlove{&drivers::fivedt::makeUsbGlove}),
+        //    nullptr},
+        //   {"liberty-usb", "liberty-usb?station=1", "tracker: Polhemus Liberty, USB",
+        //    &drivers::liberty::specKeys, nullptr,
+        //    real(MakeTracker{&drivers::liberty::makeTracker})},
+        //   {"patriot-usb", "patriot-usb?station=1", "tracker: Polhemus Patriot, USB",
+        //    &drivers::patriot::specKeys, nullptr,
+        //    real(MakeTracker{&drivers::patriot::makeTracker})},
+        //   {"trakstar-usb", "trakstar-usb?sensor=1", "tracker: Ascension trakSTAR / driveBAY,
+        //   USB",
+        //    &drivers::trakstar::specKeys, nullptr,
+        //    real(MakeTracker{&drivers::trakstar::makeTracker})},
     };
     return rows;
 }
 
+// Documented forms whose drivers are not in this build yet (drivers-usb).
+constexpr const char* kPendingForms[] = {"5dt-usb[?serial=S]", "liberty-usb?station=1",
+                                         "patriot-usb?station=1", "trakstar-usb?sensor=1"};
+
+std::string kindsFor(bool glove) {
+    std::string out;
+    for (const Row& row : table())
+        if (glove ? bool(row.glove) : bool(row.tracker))
+            out += (out.empty() ? "" : ", ") + std::string(row.kind);
+    return out + ", replay";
+}
+
+// Opens the glove (or tracker) a spec names through its row; throws naming the origin.
+template <class Driver, class Factory>
+std::unique_ptr<Driver> open(const Spec& spec, const std::string& origin, bool glove,
+                             Factory Row::*factory) {
+    for (const Row& row : table()) {
+        if (spec.kind != row.kind)
+            continue;
+        if (!(row.*factory))
+            throw config::ConfigError(
+                origin + ": " + spec.kind + " is " + (glove ? "a tracker" : "a glove") +
+                ", not a " + (glove ? "glove" : "tracker") + " (" + (glove ? "glove" : "tracker") +
+                " kinds: " + kindsFor(glove) + ")");
+        return (row.*factory)(spec, origin);
+    }
+    throw config::ConfigError(origin + ": expected a " + (glove ? "glove" : "tracker") + " spec (" +
+                              kindsFor(glove) + "; handd --help lists the forms), got \"" +
+                              spec.text + "\"");
+}
+
 } // namespace
+
+std::string deviceSpecHelp() {
+    std::string out = "Device specs (--glove, --tracker; config keys glove, tracker):\n"
+                      "  replay:FILE\n      both devices from an input recording (the same FILE "
+                      "for both)\n";
+    for (const Row& row : table()) {
+        out += "  " + std::string(row.form) + "\n      " + row.what + "\n";
+        if (row.keys)
+            for (std::string_view rest = drivers::describeKeys(row.keys()); !rest.empty();) {
+                const auto nl = rest.find('\n');
+                out += "    " + std::string(rest.substr(0, nl)) + "\n";
+                rest = nl == std::string_view::npos ? "" : rest.substr(nl + 1);
+            }
+    }
+    out += "  With the USB drivers (not in this build):";
+    for (const char* form : kPendingForms)
+        out += std::string(" ") + form;
+    return out + "\n";
+}
 
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
                     const std::string& tracker_spec, const std::string& tracker_origin) {
@@ -83,18 +186,8 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
         return devices;
     }
 
-    for (const Row& row : table()) {
-        if (glove.kind == row.kind)
-            devices.glove = row.glove(glove, glove_origin);
-        if (tracker.kind == row.kind)
-            devices.tracker = row.tracker(tracker, tracker_origin);
-    }
-    if (!devices.glove)
-        throw config::ConfigError(glove_origin + ": expected a glove spec " +
-                                  std::string(kSpecHelp) + ", got \"" + glove_spec + "\"");
-    if (!devices.tracker)
-        throw config::ConfigError(tracker_origin + ": expected a tracker spec " +
-                                  std::string(kSpecHelp) + ", got \"" + tracker_spec + "\"");
+    devices.glove = open<drivers::GloveDriver>(glove, glove_origin, true, &Row::glove);
+    devices.tracker = open<drivers::TrackerDriver>(tracker, tracker_origin, false, &Row::tracker);
     if (tracker.kind == "sim")
         devices.scenario = simScenario(tracker, tracker_origin);
     else if (glove.kind == "sim")

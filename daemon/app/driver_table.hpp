@@ -1,4 +1,5 @@
-// The table from a device spec ("sim:demo", "replay:FILE") to the driver that serves it.
+// The table from a device spec ("sim:demo", "cyberglove:/dev/ttyUSB0", "replay:FILE") to the
+// driver that serves it.
 #pragma once
 
 #include <memory>
@@ -19,11 +20,18 @@ struct Devices {
     std::string scenario; // a sim scenario whose built-in scene is the default; may be empty
 };
 
-// Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec.
+// Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec; a
+// driver's spec error also names the spec and the key ("--glove: spec \"cyberglove:/dev/x?
+// chanels=22\": unknown key \"chanels\" (keys: baud, channels, ...)").
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
                     const std::string& tracker_spec, const std::string& tracker_origin);
 
 // For --help and error messages.
-inline constexpr const char* kSpecHelp = "sim, sim:SCENARIO or replay:FILE";
+inline constexpr const char* kSpecHelp =
+    "sim, sim:SCENARIO, replay:FILE or a device (cyberglove:PATH, 5dt:PATH, flock:PATH, "
+    "fastrak:PATH)";
+
+// Every spec form with each driver's keys (drivers::describeKeys), for --help.
+std::string deviceSpecHelp();
 
 } // namespace handd::app

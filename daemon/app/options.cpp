@@ -10,6 +10,7 @@
 #include "config/config_error.hpp"
 #include "config/parameters.hpp"
 #include "config/toml_read.hpp"
+#include "daemon/app/driver_table.hpp"
 #include "wire/endpoint.hpp"
 
 namespace handd::app {
@@ -147,7 +148,7 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
         } else if (k == "glove") {
             o.glove = tomlread::string(node, at);
             o.glove_origin = origin(k);
-        } else if (k == "tracker") {
+        } else if (k == "tracker" && !node.is_table()) {
             o.tracker = tomlread::string(node, at);
             o.tracker_origin = origin(k);
         } else if (k == "scene") {
@@ -180,10 +181,17 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             if (!table)
                 tomlread::fail(at, "a table ([model])");
             applyModelTable(*table, file, o);
+        } else if (k == "tracker" && node.is_table()) {
+            applyTrackerTable(*node.as_table(), file, o.tracker_placement);
+            if (o.tracker_placement.spec) {
+                o.tracker = *o.tracker_placement.spec;
+                o.tracker_origin = origin("tracker.spec");
+            }
         } else {
             tomlread::fail(at,
                            "no such key (known: listen, rate, realtime_priority, glove, tracker, "
-                           "scene, hand, calibration, mode, record_input, [model], [server])");
+                           "scene, hand, calibration, mode, record_input, [model], [server], "
+                           "[tracker])");
         }
     }
 }
@@ -213,9 +221,10 @@ void defineFlags(CLI::App& app, Flags& f) {
                                   "endpoint tcp://HOST:PORT or unix:PATH (repeatable); "
                                   "default tcp://127.0.0.1:7464 and the runtime-dir socket");
     f.rate_opt = app.add_option("--rate", f.rate, "model tick rate in Hz (default 1000)");
-    f.glove_opt = app.add_option("--glove", f.glove, "glove: sim, sim:SCENARIO, replay:FILE");
-    f.tracker_opt =
-        app.add_option("--tracker", f.tracker, "tracker: sim, sim:SCENARIO, replay:FILE");
+    f.glove_opt = app.add_option("--glove", f.glove,
+                                 "glove: sim, sim:SCENARIO, replay:FILE or a device (below)");
+    f.tracker_opt = app.add_option("--tracker", f.tracker,
+                                   "tracker: sim, sim:SCENARIO, replay:FILE or a device (below)");
     f.scene_opt = app.add_option("--scene", f.scene, "scene file (default: the scenario's)");
     f.rt_opt = app.add_option("--realtime-priority", f.rt_priority,
                               "SCHED_FIFO priority of the loop thread, 0 for none (default 20)");
@@ -286,6 +295,7 @@ void applyFlags(const Flags& f, Options& options) {
 ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& version) {
     CLI::App app{"handd: virtual contact model daemon for a data glove and a 6-DoF tracker"};
     app.set_version_flag("--version", "handd " + version);
+    app.footer(deviceSpecHelp());
     Flags flags;
     defineFlags(app, flags);
     ParseOutcome out;

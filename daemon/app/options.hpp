@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/app/tracker_options.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/server/server_config.hpp"
 
@@ -36,9 +37,10 @@ struct Options {
     std::int64_t io_threads = 0; // 0: half the cores, 1..4
     std::string record_frames;   // test aid, hidden flag
     bool status = false;
-    double duration_s = 0.0;      // 0: until a signal
-    model::Params params;         // mode and the [model] table
-    std::optional<double> mu_max; // [model] mu_max: objects' friction
+    double duration_s = 0.0;          // 0: until a signal
+    TrackerOptions tracker_placement; // [tracker]
+    model::Params params;             // mode and the [model] table
+    std::optional<double> mu_max;     // [model] mu_max: objects' friction
 };
 
 // What parseOptions decided: run with options, or exit now with a code after printing

@@ -1,0 +1,35 @@
+// The config file's [tracker] table: where the tracker's transmitter and sensor sit.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include <toml++/toml.h>
+
+#include "daemon/model/types.hpp"
+
+namespace handd::app {
+
+// docs/runtime.md, "The tracker in the scene", explains each key with a worked example.
+// TOML cannot have both `tracker = "SPEC"` and a [tracker] table, so the table takes the spec
+// too, as `spec`.
+struct TrackerOptions {
+    std::optional<std::string> spec;
+    model::Pose world_from_transmitter;            // identity: the transmitter is the origin
+    std::optional<model::Pose> tracker_from_wrist; // the sensor's mounting; over the hand file's
+    std::optional<model::Vec3> hemisphere;         // unit axis, transmitter frame
+    double metres_per_unit = 1.0;                  // units: what the driver's positions are in
+    bool given = false;                            // the table was there (a replay refuses it)
+};
+
+// Throws ConfigError "FILE: tracker.KEY: expected ...".
+void applyTrackerTable(const toml::table& table, std::string_view file, TrackerOptions& out);
+
+// The hemisphere words of the Flock (design/devices.md), for any tracker: forward +x, aft -x,
+// right +y, left -y, lower +z, upper -z of the transmitter frame (z points down).
+std::optional<model::Vec3> hemisphereAxis(std::string_view name);
+// m, cm, mm, in: metres per unit.
+std::optional<double> metresPerUnit(std::string_view name);
+
+} // namespace handd::app
