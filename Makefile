@@ -8,11 +8,13 @@ RELEASE   := $(BUILD)/release
 ASAN      := $(BUILD)/asan
 TSAN      := $(BUILD)/tsan
 FUZZ      := $(BUILD)/fuzz
+DEB       := $(BUILD)/deb
 FUZZ_SECONDS ?= 600
-FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak
+FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus \
+	fuzz_trakstar
 CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
 
-.PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench format clean
+.PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench deb format clean
 
 all: build
 
@@ -70,6 +72,16 @@ fuzz: deps $(FUZZ)/build.ninja
 test-fuzz: deps $(FUZZ)/build.ninja
 	cmake --build $(FUZZ) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
 	cd $(FUZZ) && ctest $(CTEST_ARGS) -L fuzz -j 1
+
+# A Debian package (CPack): binaries, units, sysusers, tmpfiles, config (docs/service.md).
+$(DEB)/build.ninja: | deps
+	cmake -S . -B $(DEB) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DHANDD_WERROR=ON \
+		-DHANDD_TESTS=OFF -DHANDD_BENCH=OFF -DCMAKE_INSTALL_PREFIX=/usr
+
+deb: deps $(DEB)/build.ninja
+	cmake --build $(DEB) -j $(JOBS)
+	cd $(DEB) && cpack -G DEB
+	@ls $(DEB)/*.deb
 
 bench: build
 	./scripts/run-bench $(RELEASE)

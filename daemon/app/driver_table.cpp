@@ -12,7 +12,10 @@
 #include "drivers/cyberglove/cyberglove.hpp"
 #include "drivers/fastrak/fastrak.hpp"
 #include "drivers/fivedt/fivedt_serial.hpp"
+#include "drivers/fivedt/fivedt_usb.hpp"
 #include "drivers/flock/flock.hpp"
+#include "drivers/polhemus_usb/polhemus_usb.hpp"
+#include "drivers/trakstar/trakstar.hpp"
 
 namespace handd::app {
 namespace {
@@ -92,28 +95,19 @@ const std::vector<Row>& table() {
          real(MakeTracker{&drivers::flock::makeTracker})},
         {"fastrak", "fastrak:/dev/ttyS0?baud=9600&station=1", "tracker: Polhemus Fastrak, serial",
          &drivers::fastrak::specKeys, nullptr, real(MakeTracker{&drivers::fastrak::makeTracker})},
-        // The USB drivers (branch drivers-usb) take the whole spec the same way; at their merge
-        // each becomes a row like those above, and its entry in kPendingForms goes:
-        //   {"5dt-usb", "5dt-usb[?serial=S]", "glove: 5DT Data Glove Ultra, USB HID",
-        //    &drivers::fivedt::usbSpecKeys, real(MakeGlove{&drivers::fivedt::makeUsbGlove}),
-        //    nullptr},
-        //   {"liberty-usb", "liberty-usb?station=1", "tracker: Polhemus Liberty, USB",
-        //    &drivers::liberty::specKeys, nullptr,
-        //    real(MakeTracker{&drivers::liberty::makeTracker})},
-        //   {"patriot-usb", "patriot-usb?station=1", "tracker: Polhemus Patriot, USB",
-        //    &drivers::patriot::specKeys, nullptr,
-        //    real(MakeTracker{&drivers::patriot::makeTracker})},
-        //   {"trakstar-usb", "trakstar-usb?sensor=1", "tracker: Ascension trakSTAR / driveBAY,
-        //   USB",
-        //    &drivers::trakstar::specKeys, nullptr,
-        //    real(MakeTracker{&drivers::trakstar::makeTracker})},
+        {"5dt-usb", "5dt-usb[?serial=S]", "glove: 5DT Data Glove Ultra, USB HID",
+         &drivers::fivedt::usbSpecKeys, real(MakeGlove{&drivers::fivedt::makeUsbGlove}), nullptr},
+        {"liberty-usb", "liberty-usb?station=1", "tracker: Polhemus Liberty, USB",
+         &drivers::polhemus_usb::libertySpecKeys, nullptr,
+         real(MakeTracker{&drivers::polhemus_usb::makeLibertyTracker})},
+        {"patriot-usb", "patriot-usb?station=1", "tracker: Polhemus Patriot, USB",
+         &drivers::polhemus_usb::patriotSpecKeys, nullptr,
+         real(MakeTracker{&drivers::polhemus_usb::makePatriotTracker})},
+        {"trakstar-usb", "trakstar-usb?sensor=1", "tracker: Ascension trakSTAR / driveBAY, USB",
+         &drivers::trakstar::specKeys, nullptr, real(MakeTracker{&drivers::trakstar::makeTracker})},
     };
     return rows;
 }
-
-// Documented forms whose drivers are not in this build yet (drivers-usb).
-constexpr const char* kPendingForms[] = {"5dt-usb[?serial=S]", "liberty-usb?station=1",
-                                         "patriot-usb?station=1", "trakstar-usb?sensor=1"};
 
 std::string kindsFor(bool glove) {
     std::string out;
@@ -150,17 +144,17 @@ std::string deviceSpecHelp() {
                       "for both)\n";
     for (const Row& row : table()) {
         out += "  " + std::string(row.form) + "\n      " + row.what + "\n";
-        if (row.keys)
-            for (std::string_view rest = drivers::describeKeys(row.keys()); !rest.empty();) {
-                const auto nl = rest.find('\n');
-                out += "    " + std::string(rest.substr(0, nl)) + "\n";
-                rest = nl == std::string_view::npos ? "" : rest.substr(nl + 1);
-            }
+        if (!row.keys)
+            continue;
+        // The text must outlive the views into it.
+        const std::string keys = drivers::describeKeys(row.keys());
+        for (std::string_view rest = keys; !rest.empty();) {
+            const auto nl = rest.find('\n');
+            out += "    " + std::string(rest.substr(0, nl)) + "\n";
+            rest = nl == std::string_view::npos ? "" : rest.substr(nl + 1);
+        }
     }
-    out += "  With the USB drivers (not in this build):";
-    for (const char* form : kPendingForms)
-        out += std::string(" ") + form;
-    return out + "\n";
+    return out;
 }
 
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,

@@ -28,8 +28,8 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
 
 // For --help and error messages.
 inline constexpr const char* kSpecHelp =
-    "sim, sim:SCENARIO, replay:FILE or a device (cyberglove:PATH, 5dt:PATH, flock:PATH, "
-    "fastrak:PATH)";
+    "sim, sim:SCENARIO, replay:FILE or a device (cyberglove:PATH, 5dt:PATH, 5dt-usb, flock:PATH, "
+    "fastrak:PATH, liberty-usb, patriot-usb, trakstar-usb)";
 
 // Every spec form with each driver's keys (drivers::describeKeys), for --help.
 std::string deviceSpecHelp();

@@ -1,8 +1,7 @@
 // The side of the model's hand: the hand file's, else the side the glove reports, else right.
 #include "daemon/app/hand_side.hpp"
 
-#include <spdlog/spdlog.h>
-
+#include "daemon/log/log.hpp"
 #include "daemon/runtime/runtime.hpp"
 
 namespace handd::app {
@@ -36,31 +35,31 @@ void GloveSideWatch::poll(runtime::Runtime& rt) {
     last_reported_ = reported;
     const drivers::Handedness side = chooseHandSide(file_side_, reported);
     if (side != reported) {
-        spdlog::warn("the glove reports a {} hand, the hand file says {}: the model keeps the "
-                     "hand file's",
-                     drivers::handednessName(reported), drivers::handednessName(side));
+        log::app().warn("the glove reports a {} hand, the hand file says {}: the model keeps the "
+                        "hand file's",
+                        drivers::handednessName(reported), drivers::handednessName(side));
         return;
     }
     if (side == current_)
         return;
     const auto hand = handOnSide(hand_, side);
     if (!hand) {
-        spdlog::warn("the glove reports a {} hand, but this build's hand model is {}-handed "
-                     "only: the model's hand stays {}",
-                     drivers::handednessName(side), drivers::handednessName(current_),
-                     drivers::handednessName(current_));
+        log::app().warn("the glove reports a {} hand, but this build's hand model is {}-handed "
+                        "only: the model's hand stays {}",
+                        drivers::handednessName(side), drivers::handednessName(current_),
+                        drivers::handednessName(current_));
         return;
     }
     const v1::ControlReply reply = rt.replaceHand(*hand);
     if (!reply.ok()) {
-        spdlog::warn("the glove reports a {} hand; the model's hand was not replaced: {}",
-                     drivers::handednessName(side), reply.message());
+        log::app().warn("the glove reports a {} hand; the model's hand was not replaced: {}",
+                        drivers::handednessName(side), reply.message());
         last_reported_ = drivers::Handedness::Unknown; // try again at the next poll
         return;
     }
     current_ = side;
-    spdlog::info("the glove reports a {} hand: the model's hand is {} now",
-                 drivers::handednessName(side), drivers::handednessName(side));
+    log::app().info("the glove reports a {} hand: the model's hand is {} now",
+                    drivers::handednessName(side), drivers::handednessName(side));
 }
 
 } // namespace handd::app

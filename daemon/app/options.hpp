@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "daemon/app/tracker_options.hpp"
+#include "daemon/log/log.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/server/server_config.hpp"
 
@@ -37,6 +38,8 @@ struct Options {
     std::int64_t io_threads = 0; // 0: half the cores, 1..4
     std::string record_frames;   // test aid, hidden flag
     bool status = false;
+    log::Level log_level = log::Level::Info; // reloadable
+    log::Target log_target = log::Target::Auto;
     double duration_s = 0.0;          // 0: until a signal
     TrackerOptions tracker_placement; // [tracker]
     model::Params params;             // mode and the [model] table

@@ -21,6 +21,8 @@ struct TrackerOptions {
     std::optional<model::Vec3> hemisphere;         // unit axis, transmitter frame
     double metres_per_unit = 1.0;                  // units: what the driver's positions are in
     bool given = false;                            // the table was there (a replay refuses it)
+
+    bool operator==(const TrackerOptions&) const = default;
 };
 
 // Throws ConfigError "FILE: tracker.KEY: expected ...".

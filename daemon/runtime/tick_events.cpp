@@ -1,8 +1,8 @@
 // The events a tick can cause: an object's grasp state changed, a device was lost or found.
 #include "daemon/runtime/tick_events.hpp"
 
+#include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
-#include "daemon/runtime/logger.hpp"
 
 namespace handd::runtime {
 
@@ -72,9 +72,9 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     const std::string lost_text =
         "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms";
     if (fresh)
-        log::runtime()->info("{} {}: connected, samples arriving", role_name, spec);
+        log::runtime().info("{} {}: connected, samples arriving", role_name, spec);
     else
-        log::runtime()->warn("{} {}: lost, {}", role_name, spec, lost_text);
+        log::runtime().warn("{} {}: lost, {}", role_name, spec, lost_text);
     if (!publish_)
         return;
     v1::Event event;
@@ -93,17 +93,17 @@ void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
     const drivers::DeviceEvent& e = notice.event;
     const char* role_name = roleName(notice.role);
     if (e.kind == drivers::DeviceEvent::Kind::Error) {
-        log::runtime()->warn("{} {}: {} (later errors of this kind are counted in the status, "
-                             "not logged)",
-                             role_name, spec, e.message);
+        log::runtime().warn("{} {}: {} (later errors of this kind are counted in the status, "
+                            "not logged)",
+                            role_name, spec, e.message);
         return;
     }
     const bool streaming = e.state == drivers::DeviceState::Streaming;
     if (e.state == drivers::DeviceState::Lost)
-        log::runtime()->warn("{} {}: lost: {}", role_name, spec, e.message);
+        log::runtime().warn("{} {}: lost: {}", role_name, spec, e.message);
     else
-        log::runtime()->info("{} {}: {}{}{}", role_name, spec, drivers::stateName(e.state),
-                             e.message.empty() ? "" : ": ", e.message);
+        log::runtime().info("{} {}: {}{}{}", role_name, spec, drivers::stateName(e.state),
+                            e.message.empty() ? "" : ": ", e.message);
     if (!publish_)
         return;
     v1::Event event;
