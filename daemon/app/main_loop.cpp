@@ -115,7 +115,9 @@ void MainLoop::everyWake(std::int64_t now_ns) {
     if (options_.status && now_ns >= next_status_line_ns_) {
         next_status_line_ns_ += 1'000'000'000;
         const auto stats = server_.stats();
-        std::fprintf(stderr, "%s\n",
+        v1::Control status;
+        status.mutable_status();
+        std::fprintf(stderr, "%s%s\n", deviceLine(rt_.control(status).status()).c_str(),
                      statusLine(rt_.snapshot(), {stats.clients, stats.frames_dropped}).c_str());
     }
     if (devices_.changed() || now_ns >= next_service_status_ns_) {

@@ -17,7 +17,30 @@ const char* graspName(int g) {
     }
 }
 
+const char* stateWord(v1::DeviceState state) {
+    switch (state) {
+    case v1::DEVICE_STATE_CONNECTING:
+        return "connecting";
+    case v1::DEVICE_STATE_STREAMING:
+        return "streaming";
+    case v1::DEVICE_STATE_LOST:
+        return "LOST";
+    default:
+        return "unknown";
+    }
+}
+
 } // namespace
+
+std::string deviceLine(const v1::Status& status) {
+    std::string line;
+    for (const v1::DeviceStatus& d : status.devices())
+        line += fmt::format("{} {} {:.0f} Hz {} resyncs {} errors {} reconnects | ",
+                            d.role() == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker",
+                            stateWord(d.state()), d.sample_rate_hz(), d.resyncs(), d.errors(),
+                            d.reconnects());
+    return line;
+}
 
 std::string statusLine(const runtime::LoopSnapshot& s, const ServerCounts& server) {
     std::string line = fmt::format(

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "daemon/runtime/loop_snapshot.hpp"
+#include "handd/v1/handd.pb.h"
 
 namespace handd::app {
 
@@ -16,5 +17,9 @@ struct ServerCounts {
 // e.g. "tick 1000.0 Hz p99 42us missed 0 | clients 1 drops 0 | FREE 12 CORR 1 CONT 2 |
 // obj 1 at (0.010, 0.000, 0.050) | grasp FREE_HAND"
 std::string statusLine(const runtime::LoopSnapshot& s, const ServerCounts& server);
+
+// The devices' part, put before it: e.g. "glove streaming 100 Hz 0 resyncs | tracker LOST
+// (1 reconnects) | " (docs/drivers.md, "For the daemon").
+std::string deviceLine(const v1::Status& status);
 
 } // namespace handd::app

@@ -1,10 +1,11 @@
 # Integration tests: the real handd and handlog binaries over real sockets.
-add_library(handd_test_daemon STATIC daemon_process.cpp)
+add_library(handd_test_daemon STATIC daemon_process.cpp fake_process.cpp)
 handd_expose(handd_test_daemon ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd_test_daemon PUBLIC handd_client)
 target_compile_definitions(handd_test_daemon PUBLIC
     HANDD_BIN="$<TARGET_FILE:handd>"
-    HANDLOG_BIN="$<TARGET_FILE:handlog>" HANDCTL_BIN="$<TARGET_FILE:handctl>")
+    HANDLOG_BIN="$<TARGET_FILE:handlog>" HANDCTL_BIN="$<TARGET_FILE:handctl>"
+    HANDD_FAKE_BIN="$<TARGET_FILE:handd-fake>")
 
 # One executable per test_*.cpp; each runs against the binaries it names, built first.
 file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -12,6 +13,10 @@ foreach(src IN LISTS integration_tests)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE handd_test_daemon handd_client GTest::gtest_main)
-    add_dependencies(${name} handd handlog handctl)
+    add_dependencies(${name} handd handlog handctl handd-fake)
+    # The device tests compute the angles and poses they expect with the model's own code.
+    if(name STREQUAL "test_devices")
+        target_link_libraries(${name} PRIVATE handd_model handd_config)
+    endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 endforeach()

@@ -1,6 +1,7 @@
 // Starts and stops the real handd for the socket tests.
 #include "tests/integration/daemon_process.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
@@ -62,21 +63,19 @@ DaemonProcess::DaemonProcess(std::vector<std::string> extra_args) {
     port_ = freePort();
     std::ofstream(dir_ + "/scene.toml") << kScene;
 
-    std::vector<std::string> args = {HANDD_BIN,
-                                     "--listen",
-                                     "tcp://127.0.0.1:" + std::to_string(port_),
-                                     "--listen",
-                                     "unix:" + socket_,
-                                     "--rate",
-                                     "1000",
-                                     "--glove",
-                                     "sim:roll-sphere",
-                                     "--tracker",
-                                     "sim:roll-sphere",
-                                     "--scene",
-                                     dir_ + "/scene.toml",
-                                     "--mode",
-                                     "coupled"};
+    std::vector<std::string> args = {
+        HANDD_BIN,  "--listen",        "tcp://127.0.0.1:" + std::to_string(port_),
+        "--listen", "unix:" + socket_, "--rate",
+        "1000",     "--scene",         dir_ + "/scene.toml",
+        "--mode",   "coupled"};
+    // The simulated devices unless the test names its own.
+    auto given = [&](const char* flag) {
+        return std::find(extra_args.begin(), extra_args.end(), flag) != extra_args.end();
+    };
+    if (!given("--glove"))
+        args.insert(args.end(), {"--glove", "sim:roll-sphere"});
+    if (!given("--tracker"))
+        args.insert(args.end(), {"--tracker", "sim:roll-sphere"});
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     const std::string log = dir_ + "/handd.log";
     pid_ = fork();

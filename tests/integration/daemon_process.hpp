@@ -10,7 +10,8 @@ namespace handd::testing {
 
 class DaemonProcess {
 public:
-    // Writes a two-object scene, starts handd with it and waits until it accepts.
+    // Writes a two-object scene, starts handd with it and waits until it accepts. The devices
+    // are sim:roll-sphere unless `extra_args` has --glove / --tracker.
     explicit DaemonProcess(std::vector<std::string> extra_args = {});
     ~DaemonProcess();
     DaemonProcess(const DaemonProcess&) = delete;
