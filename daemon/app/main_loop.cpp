@@ -101,7 +101,8 @@ void MainLoop::run() {
         rewind_.poll(rt_, now);
         side_.poll(rt_);
         if (rt_.finished()) {
-            log::app().info("replay finished");
+            if (rt_.failure().empty()) // a failed loop is reported by run()
+                log::app().info("replay finished");
             notifier_.stopping();
             return;
         }

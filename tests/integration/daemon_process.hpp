@@ -25,6 +25,8 @@ public:
     // Sends `signal`, waits up to 10 s for the exit and returns the wait status (-1: it did
     // not exit, and was killed).
     int terminate(int signal);
+    int port() const { return port_; }
+    const std::string& socketPath() const { return socket_; }
 
 private:
     std::string dir_, socket_;

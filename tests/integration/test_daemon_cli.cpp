@@ -3,6 +3,7 @@
 #include <fstream>
 #include <string>
 
+#include <sys/stat.h>
 #include <sys/wait.h>
 
 #include <gtest/gtest.h>
@@ -115,10 +116,11 @@ TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
 
 TEST(DaemonCli, ShortAuthTokenIsRefused) {
     const std::string token = writeTemp("short_token", "abc\n");
+    chmod(token.c_str(), 0600);
     const Outcome run =
         handd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
-    EXPECT_NE(run.output.find("at least 16 characters"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("128 bits"), std::string::npos) << run.output;
 }
 
 TEST(DaemonCli, BadServerKeyNamesFileAndKey) {
