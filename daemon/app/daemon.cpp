@@ -62,7 +62,6 @@ std::vector<model::Object> startingScene(const Options& o, const Devices& d, std
     return scene;
 }
 
-
 std::vector<wire::Endpoint> endpoints(const Options& o) {
     if (o.listen.empty())
         return {wire::defaultTcpEndpoint(), wire::Endpoint::unix(wire::defaultUnixSocketPath())};
@@ -142,7 +141,8 @@ server::ServerConfig serverConfig(const Options& options) {
                                    : options.config_file + ": server.max_clients";
     const FileLimit limit = ensureFileLimit(config.max_clients, origin);
     if (limit.raised)
-        log::app().info("RLIMIT_NOFILE raised to {} for {} clients", limit.soft, config.max_clients);
+        log::app().info("RLIMIT_NOFILE raised to {} for {} clients", limit.soft,
+                        config.max_clients);
     return config;
 }
 

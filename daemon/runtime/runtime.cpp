@@ -218,8 +218,8 @@ void Runtime::warnIfLate(const LoopSnapshot& s) {
         return;
     late_warned_ns_ = now;
     log::runtime().warn("loop running late: {} ticks missed in the last window, {:.0f} of {:.0f} "
-                         "Hz, {} objects in the scene",
-                         missed, s.measured_rate_hz, config_.rate_hz, state_.objects.size());
+                        "Hz, {} objects in the scene",
+                        missed, s.measured_rate_hz, config_.rate_hz, state_.objects.size());
 }
 
 void Runtime::runLoop() {
