@@ -62,7 +62,6 @@ std::vector<model::Object> startingScene(const Options& o, const Devices& d, std
     return scene;
 }
 
-
 std::vector<wire::Endpoint> endpoints(const Options& o) {
     if (o.listen.empty())
         return {wire::defaultTcpEndpoint(), wire::Endpoint::unix(wire::defaultUnixSocketPath())};
@@ -91,6 +90,13 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     config.realtime_priority = static_cast<int>(options.realtime_priority);
     config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
                                                   : config::loadHandGeometry(options.hand_file);
+    // The sensor's mounting belongs to the rig ([tracker]); a hand file's is the fallback.
+    const TrackerOptions& tracker = options.tracker_placement;
+    if (tracker.tracker_from_wrist)
+        config.model.hand.tracker_from_wrist = *tracker.tracker_from_wrist;
+    config.tracker_placement.world_from_transmitter = tracker.world_from_transmitter;
+    config.tracker_placement.metres_per_unit = tracker.metres_per_unit;
+    config.tracker_placement.hemisphere = tracker.hemisphere;
     if (!options.calibration_file.empty())
         config.calibration = config::loadCalibration(options.calibration_file);
     config.model.params = options.params;
@@ -108,6 +114,10 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     if (!options.hand_file.empty() || !options.calibration_file.empty())
         throw config::ConfigError(
             "--hand/--calibration: a replay uses the recording's own hand and calibration");
+    if (tracker.given)
+        throw config::ConfigError(options.config_file +
+                                  ": [tracker]: a replay uses the recording's own tracker "
+                                  "placement and mounting");
     return std::make_unique<runtime::Runtime>(config, std::move(*devices.recording));
 }
 
@@ -131,7 +141,8 @@ server::ServerConfig serverConfig(const Options& options) {
                                    : options.config_file + ": server.max_clients";
     const FileLimit limit = ensureFileLimit(config.max_clients, origin);
     if (limit.raised)
-        log::app().info("RLIMIT_NOFILE raised to {} for {} clients", limit.soft, config.max_clients);
+        log::app().info("RLIMIT_NOFILE raised to {} for {} clients", limit.soft,
+                        config.max_clients);
     return config;
 }
 

@@ -50,6 +50,7 @@ MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
     , server_(server)
     , rewind_(rewind)
     , devices_(devices)
+    , side_(rt.hand(), std::nullopt)
     , watchdog_(watchdogInterval(notifier_)) {
     v1::Control status;
     status.mutable_status();
@@ -98,6 +99,7 @@ void MainLoop::run() {
             return;
         }
         rewind_.poll(rt_, now);
+        side_.poll(rt_);
         if (rt_.finished()) {
             if (rt_.failure().empty()) // a failed loop is reported by run()
                 log::app().info("replay finished");
@@ -114,7 +116,9 @@ void MainLoop::everyWake(std::int64_t now_ns) {
     if (options_.status && now_ns >= next_status_line_ns_) {
         next_status_line_ns_ += 1'000'000'000;
         const auto stats = server_.stats();
-        std::fprintf(stderr, "%s\n",
+        v1::Control status;
+        status.mutable_status();
+        std::fprintf(stderr, "%s%s\n", deviceLine(rt_.control(status).status()).c_str(),
                      statusLine(rt_.snapshot(), {stats.clients, stats.frames_dropped}).c_str());
     }
     if (devices_.changed() || now_ns >= next_service_status_ns_) {

@@ -4,6 +4,7 @@
 #include <csignal>
 #include <string>
 
+#include "daemon/app/hand_side.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/scene_rewind.hpp"
 #include "daemon/app/service_notify.hpp"
@@ -41,6 +42,8 @@ private:
     server::Server& server_;
     SceneRewind& rewind_;
     DeviceStates& devices_;
+    // The model's hand follows the side the glove reports (hand_side.hpp).
+    GloveSideWatch side_;
     ServiceNotifier notifier_;
     WatchdogGate watchdog_;
     std::string glove_spec_, tracker_spec_;

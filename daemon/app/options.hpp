@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/app/tracker_options.hpp"
 #include "daemon/log/log.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/server/server_config.hpp"
@@ -40,9 +41,10 @@ struct Options {
     bool status = false;
     log::Level log_level = log::Level::Info; // reloadable
     log::Target log_target = log::Target::Auto;
-    double duration_s = 0.0;      // 0: until a signal
-    model::Params params;         // mode and the [model] table
-    std::optional<double> mu_max; // [model] mu_max: objects' friction
+    double duration_s = 0.0;          // 0: until a signal
+    TrackerOptions tracker_placement; // [tracker]
+    model::Params params;             // mode and the [model] table
+    std::optional<double> mu_max;     // [model] mu_max: objects' friction
 };
 
 // What parseOptions decided: run with options, or exit now with a code after printing

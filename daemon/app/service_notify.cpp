@@ -23,7 +23,11 @@ bool WatchdogGate::due(std::uint64_t heartbeat, std::int64_t now_ns) {
 
 void DeviceStates::update(const v1::DeviceEvent& event) {
     std::atomic<int>& state = event.role() == v1::DEVICE_ROLE_GLOVE ? glove_ : tracker_;
-    state.store(event.connected() ? 1 : 0, std::memory_order_relaxed);
+    // A driver with a link says CONNECTING while it opens the device: not yet lost.
+    state.store(event.connected()                              ? 1
+                : event.state() == v1::DEVICE_STATE_CONNECTING ? 2
+                                                               : 0,
+                std::memory_order_relaxed);
     changed_.store(true, std::memory_order_release);
 }
 
@@ -33,6 +37,7 @@ std::string DeviceStates::text(const std::string& glove_spec, const std::string&
         return std::string(role) + " " + spec +
                (state < 0    ? " waiting"
                 : state == 0 ? " LOST"
+                : state == 2 ? " connecting"
                              : " connected");
     };
     return one("glove", glove_spec, glove_.load(std::memory_order_relaxed)) + ", " +

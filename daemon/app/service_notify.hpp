@@ -39,7 +39,7 @@ public:
     bool changed() const { return changed_.load(std::memory_order_acquire); }
 
 private:
-    // -1 no event yet, 0 lost, 1 connected
+    // -1 no event yet, 0 lost, 1 connected, 2 connecting
     std::atomic<int> glove_{-1}, tracker_{-1};
     std::atomic<bool> changed_{false};
 };
