@@ -11,7 +11,8 @@
 namespace handd::protocol {
 
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 0;
+// 2: Subscription.max_rate_hz, ServerStatus.frames_conflated (docs/protocol.md, Versioning).
+inline constexpr std::uint32_t kProtocolMinor = 2;
 
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {

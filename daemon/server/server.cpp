@@ -131,8 +131,11 @@ public:
     FrameBudget& budget() override { return shared_.budget; }
     AuthBackoff& authBackoff() override { return shared_.backoff; }
     void sessionEnded(Session& session, DisconnectReason reason) override {
-        log::server().info("client {} ({}) disconnected: {}", session.id(), session.peer(),
-                           reasonName(reason));
+        log::server().info("client {} ({}) disconnected: {}{}", session.id(), session.peer(),
+                           reasonName(reason),
+                           session.conflated() > 0
+                               ? ", " + std::to_string(session.conflated()) + " frames conflated"
+                               : std::string());
         {
             std::lock_guard lock(shared_.stats_mutex);
             ++shared_.disconnects[std::string(reasonName(reason))];

@@ -39,6 +39,7 @@ void fillServerStatus(const ServerStats& s, v1::ServerStatus& out) {
     out.set_queued_bytes(s.queued_bytes);
     out.set_queued_bytes_budget(s.queued_bytes_budget);
     out.set_pings_unanswered(s.pings_unanswered);
+    out.set_frames_conflated(s.frames_conflated);
     for (const auto& [k, v] : s.disconnects)
         (*out.mutable_disconnects())[k] = v;
 }
@@ -56,6 +57,7 @@ Session::Session(Socket socket, SessionContext& context, std::uint64_t id, PeerK
     , reader_(trusted_ ? context.config().max_control_message_bytes
                        : context.config().max_message_bytes)
     , deadline_timer_(socket_.get_executor())
+    , retry_timer_(socket_.get_executor())
     , write_timer_(socket_.get_executor())
     , linger_timer_(socket_.get_executor()) {}
 
@@ -79,7 +81,7 @@ void Session::doRead() {
             const bool eof = ec == asio::error::eof || ec == asio::error::connection_reset;
             if (!eof)
                 log::server().info("client {} ({}): read error: {}", self->id_, self->peer_,
-                                 ec.message());
+                                   ec.message());
             return self->close(eof ? DisconnectReason::PeerClosed : DisconnectReason::ReadError);
         }
         // After Goodbye, input is drained unread until the peer closes.
@@ -185,9 +187,13 @@ void Session::onHello(const v1::Hello& hello) {
     hello_seen_ = true;
     name_ = hello.client_name();
     sub_ = fromHello(hello.subscription());
-    log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}", id_, peer_, name_,
-                     sub_.decimation, sub_.every_frame ? "every frame" : "latest",
-                     sub_.no_frames ? ", no frames" : "");
+    log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}{}", id_, peer_, name_,
+                       sub_.decimation, sub_.every_frame ? "every frame" : "latest",
+                       sub_.max_rate_hz > 0 ? " at most " + std::to_string(sub_.max_rate_hz) + " Hz"
+                                            : std::string(),
+                       sub_.no_frames ? ", no frames" : "");
+    if (!sub_.every_frame && !sub_.no_frames)
+        limitKernelQueue();
     ctx_.offload([self = shared_from_this()] {
         v1::ServerMessage m;
         try {
@@ -239,8 +245,8 @@ void Session::refuseControl(const v1::Control& control) {
     if (verdict.log) {
         if (verdict.suppressed > 0)
             log::server().warn("client {} ({}): control refused: not authorised ({} more refused "
-                             "from {} since the last report)",
-                             id_, peer_, verdict.suppressed, peer_key_.key);
+                               "from {} since the last report)",
+                               id_, peer_, verdict.suppressed, peer_key_.key);
         else
             log::server().warn("client {} ({}): control refused: not authorised", id_, peer_);
     }

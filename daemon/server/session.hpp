@@ -33,11 +33,14 @@ public:
 
     void start();
 
-    // Frames: LATEST replaces the waiting one; EVERY_FRAME queues to a bound (frames and
-    // bytes), then drops the oldest and later tells the client how many it lost. Every frame
-    // held is charged to the shared budget. With a batch, the write joins the tick's batch;
-    // without, it goes through Asio at once.
-    void deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes,
+    // Frames: LATEST replaces the waiting one, and is written only when due by the session's
+    // max_rate_hz and when nothing the session was sent before still waits in the kernel (so
+    // what a LATEST client reads is at most one frame behind); EVERY_FRAME queues to a bound
+    // (frames and bytes), then drops the oldest and later tells the client how many it lost.
+    // Every frame held is charged to the shared budget. With a batch, the write joins the
+    // tick's batch; without, it goes through Asio at once.
+    // `tick_ns`: the frame's tick_monotonic_ns, the clock of max_rate_hz.
+    void deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::SharedBytes& bytes,
                       SendBatch* batch = nullptr);
     // Welcome, replies, events: a separate lane, sent before frames.
     void deliver(wire::SharedBytes message);
@@ -55,6 +58,8 @@ public:
     bool admitted() const { return admitted_; }
     void setAdmitted() { admitted_ = true; }
     std::size_t chargedBytes() const { return charged_; }
+    // LATEST frames replaced, while due, by a newer one (the kernel still held the last one).
+    std::uint64_t conflated() const { return conflated_; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -82,6 +87,12 @@ private:
     void releaseQueued();
     void maybeWrite(SendBatch* batch = nullptr);
     void gatherFrames();
+    // ---- latest_output.cpp: what bounds a LATEST session's age
+    void limitKernelQueue();
+    bool latestDue(std::int64_t tick_ns) const;
+    bool takeLatest();
+    std::size_t kernelQueued() const;
+    void armRetry();
     void onBatchedWrite(long result, SendBatch& batch) override;
     // Hands the in-flight messages, less the `written` bytes already out, to Asio.
     void writeAsync(std::size_t written);
@@ -115,11 +126,18 @@ private:
     std::deque<wire::SharedBytes> control_;
     std::deque<wire::SharedBytes> pongs_;
     wire::SharedBytes latest_;
+    bool latest_due_ = false; // by max_rate_hz; only a due frame counts as conflated
+    std::int64_t latest_tick_ns_ = 0;
+    std::int64_t next_due_ns_ = 0; // CLOCK_MONOTONIC: the next frame of a max_rate_hz session
+    std::uint64_t conflated_ = 0;
+    bool retry_armed_ = false; // a held LATEST frame is looked at again without a tick
+    bool retry_fired_ = false; // and now is: due by the clock, not the frame's tick
+    asio::steady_timer retry_timer_;
     std::deque<std::pair<std::uint64_t, wire::SharedBytes>> frames_;
     std::size_t charged_ = 0;          // bytes of frames held, charged to the budget
     std::size_t inflight_charged_ = 0; // of which in flight
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
-    std::optional<Clock::time_point> losing_since_; // losing frames, not caught up since
+    std::optional<Clock::time_point> losing_since_;    // losing frames, not caught up since
     std::uint64_t lost_total_ = 0, lost_at_write_ = 0; // losses ever, and at the last write
 
     bool writing_ = false;

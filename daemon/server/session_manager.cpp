@@ -34,7 +34,7 @@ void SessionManager::fanOutFrame(const v1::Frame& frame, SendBatch* batch) {
         auto& bytes = by_mask[sub.contents & 63u];
         if (!bytes)
             bytes = encodeFrameMessage(frame, sub.contents);
-        s->deliverFrame(frame.seq(), bytes, batch);
+        s->deliverFrame(frame.seq(), frame.tick_monotonic_ns(), bytes, batch);
     }
     if (batch)
         batch->flush();

@@ -68,21 +68,28 @@ void Session::releaseQueued() {
 
 // ---------------------------------------------------------------- queues
 
-void Session::deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes, SendBatch* batch) {
+void Session::deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::SharedBytes& bytes,
+                           SendBatch* batch) {
     if (!wantsFrames())
         return;
     const std::size_t size = bytes->size();
     const ServerConfig& c = ctx_.config();
     if (!sub_.every_frame) {
         if (latest_) {
-            ctx_.countConflated();
+            if (latest_due_) {
+                ++conflated_;
+                ctx_.countConflated();
+            }
             uncharge(latest_->size());
             latest_.reset();
         }
-        if (charge(size))
+        latest_due_ = latestDue(tick_ns);
+        if (charge(size)) {
             latest_ = bytes;
-        else
+            latest_tick_ns_ = tick_ns;
+        } else {
             ctx_.countDropped(1); // the budget is spent: a renderer skips this frame
+        }
     } else {
         // Room by the session's own bounds first, then by the shared budget: the oldest go.
         while (!frames_.empty() &&
@@ -119,7 +126,7 @@ void Session::deliver(wire::SharedBytes message) {
 
 // The frames due: the waiting LATEST one, the loss report, the EVERY_FRAME queue's head.
 void Session::gatherFrames() {
-    if (latest_) {
+    if (latest_ && takeLatest()) {
         inflight_charged_ += latest_->size();
         inflight_.push_back(std::move(latest_));
         latest_.reset();
@@ -193,8 +200,9 @@ void Session::onBatchedWrite(long result, SendBatch& batch) {
         return writeAsync(result > 0 ? static_cast<std::size_t>(result) : 0);
     }
     writing_ = false;
-    log::server().info("client {} ({}): write error: {}", id_, peer_,
-                     std::error_code(static_cast<int>(-result), std::system_category()).message());
+    log::server().info(
+        "client {} ({}): write error: {}", id_, peer_,
+        std::error_code(static_cast<int>(-result), std::system_category()).message());
     close(closing_ ? close_reason_ : DisconnectReason::WriteError);
 }
 
@@ -225,8 +233,9 @@ void Session::writeAsync(std::size_t written) {
     write_timer_.async_wait([self = shared_from_this(), generation](std::error_code ec) {
         if (ec || self->closed_ || !self->writing_ || self->write_generation_ != generation)
             return;
-        log::server().warn("client {} ({}) '{}': write pending longer than {} ms; dropped", self->id_,
-                         self->peer_, self->name_, self->ctx_.config().write_timeout.count());
+        log::server().warn("client {} ({}) '{}': write pending longer than {} ms; dropped",
+                           self->id_, self->peer_, self->name_,
+                           self->ctx_.config().write_timeout.count());
         self->close(DisconnectReason::WriteTimeout);
     });
     asio::async_write(socket_, buffers_,
@@ -239,7 +248,7 @@ void Session::writeAsync(std::size_t written) {
                           if (ec) {
                               self->writing_ = false;
                               log::server().info("client {} ({}): write error: {}", self->id_,
-                                               self->peer_, ec.message());
+                                                 self->peer_, ec.message());
                               return self->close(self->closing_ ? self->close_reason_
                                                                 : DisconnectReason::WriteError);
                           }
@@ -282,6 +291,7 @@ void Session::close(DisconnectReason why) {
     write_timer_.cancel();
     linger_timer_.cancel();
     deadline_timer_.cancel();
+    retry_timer_.cancel();
     socket_.shutdown(asio::socket_base::shutdown_both, ignored);
     socket_.close(ignored);
     control_.clear();

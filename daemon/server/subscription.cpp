@@ -2,6 +2,7 @@
 #include "daemon/server/subscription.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace handd::server {
 
@@ -23,6 +24,9 @@ SessionSubscription fromHello(const v1::Subscription& requested) {
     sub.decimation = std::clamp<std::uint32_t>(requested.decimation(), 1, kMaxDecimation);
     sub.every_frame = requested.delivery() == v1::DELIVERY_EVERY_FRAME;
     sub.no_frames = requested.no_frames();
+    const double rate = requested.max_rate_hz();
+    if (!sub.every_frame && rate > 0.0) // NaN fails the comparison: no limit
+        sub.max_rate_hz = std::isinf(rate) ? 0.0 : std::max(rate, kMinMaxRateHz);
     return sub;
 }
 
@@ -34,6 +38,7 @@ v1::Subscription toProto(const SessionSubscription& sub) {
     out.set_decimation(sub.decimation);
     out.set_delivery(sub.every_frame ? v1::DELIVERY_EVERY_FRAME : v1::DELIVERY_LATEST);
     out.set_no_frames(sub.no_frames);
+    out.set_max_rate_hz(sub.max_rate_hz);
     return out;
 }
 

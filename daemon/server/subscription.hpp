@@ -12,12 +12,16 @@ namespace handd::server {
 using ContentMask = std::uint32_t;
 inline constexpr ContentMask kAllContents = 0b111110;
 inline constexpr std::uint32_t kMaxDecimation = 1'000'000;
+// Rates below are raised to it (one frame every 1000 s), NaN and negative ones mean 0.
+inline constexpr double kMinMaxRateHz = 0.001;
 
 struct SessionSubscription {
     ContentMask contents = kAllContents;
     std::uint32_t decimation = 1;
     bool every_frame = false;
     bool no_frames = false;
+    // LATEST only (0 for EVERY_FRAME and when not asked): frames a second at most.
+    double max_rate_hz = 0;
 };
 
 // Bounds and normalises what a client asked for.

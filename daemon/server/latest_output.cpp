@@ -1,0 +1,96 @@
+// A LATEST session's output bounds: a small send buffer, one frame in the kernel at a time,
+// and max_rate_hz; what cannot be written yet waits in user space, where a newer frame replaces it.
+#include <algorithm>
+#include <cmath>
+
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+
+#include "daemon/server/session.hpp"
+#include "wire/clock/clock.hpp"
+
+namespace handd::server {
+
+namespace {
+
+// SO_SNDBUF of a LATEST session (the kernel doubles it for its bookkeeping): room for one
+// whole frame of every content (about 6 kB, 32 kB in the tests) and the replies, so the
+// kernel never holds a backlog of frames for a renderer. A larger frame goes out in parts.
+constexpr int kLatestSendBuffer = 64 * 1024;
+// A held frame is looked at again this long after, should no tick come meanwhile (a
+// paused daemon): it is never left unsent for good.
+constexpr auto kRetry = std::chrono::milliseconds(50);
+constexpr std::int64_t kRetryNs = std::chrono::nanoseconds(kRetry).count();
+
+} // namespace
+
+// No TCP_NOTSENT_LOWAT: sendmsg stops at that mark, so a frame larger than it, written
+// while the client's window is shut, would stay in part in user space under the write timeout
+// and a renderer that pauses for longer would be dropped. The SIOCOUTQNSD check below keeps
+// the unsent queue to one frame already; the whole frame fits the send buffer.
+void Session::limitKernelQueue() {
+    const int fd = socket_.native_handle();
+    const std::size_t configured = ctx_.config().send_buffer_bytes;
+    if (configured == 0 || configured > static_cast<std::size_t>(kLatestSendBuffer))
+        ::setsockopt(fd, SOL_SOCKET, SO_SNDBUF, &kLatestSendBuffer, sizeof(kLatestSendBuffer));
+}
+
+// Bytes this session was sent that still wait in the kernel: for TCP those not yet sent
+// (SIOCOUTQNSD: sent ones sit in the peer's receive buffer, which the peer sizes; clients/lib
+// keeps it small for LATEST), for a Unix socket those the peer has not yet read (SIOCOUTQ:
+// its skbs are charged to the sender until read). An ioctl that fails says nothing waits.
+std::size_t Session::kernelQueued() const {
+    int bytes = 0;
+    const unsigned long request = peer_key_.unix_peer ? SIOCOUTQ : SIOCOUTQNSD;
+    if (::ioctl(const_cast<Socket&>(socket_).native_handle(), request, &bytes) != 0)
+        return 0;
+    return bytes > 0 ? static_cast<std::size_t>(bytes) : 0;
+}
+
+// By the frames' own tick times, so the spacing of what a client gets does not depend on
+// when the io thread ran.
+bool Session::latestDue(std::int64_t tick_ns) const {
+    return sub_.max_rate_hz <= 0 || tick_ns >= next_due_ns_;
+}
+
+// Whether the waiting frame goes now. Not yet due by max_rate_hz, or the last one still in
+// the kernel: it stays, a newer frame replaces it, and the retry timer makes sure the newest
+// goes out even if no tick follows (then by the clock: the daemon may be paused).
+bool Session::takeLatest() {
+    if (!latest_due_ && retry_fired_) {
+        // No tick for half the retry time: the frame held is the last there is.
+        const std::int64_t now = wire::monotonicNs();
+        latest_due_ = now - latest_tick_ns_ >= kRetryNs / 2 && latestDue(now);
+    }
+    retry_fired_ = false;
+    if (!latest_due_ || kernelQueued() > 0) {
+        armRetry();
+        return false;
+    }
+    if (sub_.max_rate_hz > 0) {
+        // On the schedule, so the average is the rate although frames come only on ticks;
+        // but never sooner than 7/8 of an interval after this one, so a frame that went late
+        // (held by the kernel, or the tick grid) is not followed by a burst.
+        const auto interval = static_cast<std::int64_t>(std::llround(1e9 / sub_.max_rate_hz));
+        next_due_ns_ = std::max(next_due_ns_ + interval, latest_tick_ns_ + interval - interval / 8);
+    }
+    latest_due_ = false;
+    return true;
+}
+
+void Session::armRetry() {
+    if (retry_armed_ || closed_)
+        return;
+    retry_armed_ = true;
+    retry_timer_.expires_after(kRetry);
+    retry_timer_.async_wait([self = shared_from_this()](std::error_code ec) {
+        self->retry_armed_ = false;
+        if (!ec && !self->closed_ && self->latest_) {
+            self->retry_fired_ = true;
+            self->maybeWrite();
+        }
+    });
+}
+
+} // namespace handd::server
