@@ -38,8 +38,9 @@ void printStatus(const v1::Status& s) {
               << " us max " << l.jitter_max_us() << " us, " << l.overruns() << " missed ticks\n";
     const auto& v = s.server();
     std::cout << "  server  " << v.clients() << " clients, " << v.frames_sent() << " frames sent, "
-              << v.frames_dropped() << " dropped, " << v.control_refused() << " refused, writes "
-              << v.write_path() << " (" << v.writes_deferred() << " deferred)";
+              << v.frames_dropped() << " dropped, " << v.frames_conflated() << " conflated, "
+              << v.control_refused() << " refused, writes " << v.write_path() << " ("
+              << v.writes_deferred() << " deferred)";
     for (const auto& [reason, n] : v.disconnects())
         std::cout << ", " << reason << " " << n;
     std::cout << '\n';

@@ -30,6 +30,7 @@ client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
     c.subscription.set_delivery(o.every_frame || !o.record.empty() ? v1::DELIVERY_EVERY_FRAME
                                                                    : v1::DELIVERY_LATEST);
     c.subscription.set_decimation(decimation);
+    c.max_rate_hz = 0; // a logger, not a display: the latest at each read, however fast
     for (const auto content : o.contents)
         c.subscription.add_contents(content);
     return c;

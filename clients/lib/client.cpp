@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <poll.h>
+#include <sys/socket.h>
 
 #include <stdexcept>
 
@@ -22,6 +23,21 @@ wire::Endpoint parseEndpoint(std::string_view text) {
     if (text.empty())
         return wire::defaultTcpEndpoint();
     return wire::Endpoint::parse(text);
+}
+
+namespace {
+
+bool latest(const v1::Subscription& s) {
+    return s.delivery() != v1::DELIVERY_EVERY_FRAME && !s.no_frames();
+}
+
+} // namespace
+
+v1::Subscription helloSubscription(const Options& options) {
+    v1::Subscription s = options.subscription;
+    if (latest(s) && !(s.max_rate_hz() > 0.0) && options.max_rate_hz > 0.0)
+        s.set_max_rate_hz(options.max_rate_hz);
+    return s;
 }
 
 class Client::Impl {
@@ -43,9 +59,19 @@ public:
             auto results = resolver.resolve(ep.host, std::to_string(ep.port), ec);
             if (ec)
                 throw std::runtime_error("resolve " + ep.toString() + ": " + ec.message());
+            const int rcvbuf =
+                latest(options.subscription) ? options.latest_receive_buffer_bytes : 0;
             for (const auto& r : results) {
+                const Protocol::endpoint target(r.endpoint());
                 socket = std::make_unique<Protocol::socket>(io);
-                socket->connect(Protocol::endpoint(r.endpoint()), ec);
+                socket->open(target.protocol(), ec);
+                if (ec)
+                    continue;
+                // Before connect: the window scale is agreed from it.
+                if (rcvbuf > 0)
+                    setsockopt(socket->native_handle(), SOL_SOCKET, SO_RCVBUF, &rcvbuf,
+                               sizeof(rcvbuf));
+                socket->connect(target, ec);
                 if (!ec)
                     break;
             }
@@ -127,9 +153,9 @@ public:
         v1::ClientMessage m;
         auto& hello = *m.mutable_hello();
         hello.set_protocol_major(options.protocol_major);
-        hello.set_protocol_minor(1);
+        hello.set_protocol_minor(kProtocolMinor);
         hello.set_client_name(options.client_name);
-        *hello.mutable_subscription() = options.subscription;
+        *hello.mutable_subscription() = helloSubscription(options);
         send(*wire::encodeDelimited(m));
         const auto deadline = Clock::now() + options.timeout;
         v1::ServerMessage reply;

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
@@ -12,9 +13,22 @@
 
 namespace handd::client {
 
+// A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
+inline constexpr double kDefaultMaxRateHz = 60.0;
+// SO_RCVBUF of a LATEST client over TCP (Options::latest_receive_buffer_bytes).
+inline constexpr int kLatestReceiveBufferBytes = 8 * 1024;
+
 struct Options {
     std::string client_name = "handd-client";
-    v1::Subscription subscription;           // default: everything, every tick, latest
+    v1::Subscription subscription; // default: everything, LATEST, at most max_rate_hz
+    // A LATEST subscription that leaves its max_rate_hz 0 is sent with this one, so a renderer
+    // gets the newest frame at about its display's rate (60 Hz by default) instead of every
+    // tick. 0: every tick. EVERY_FRAME and no_frames subscriptions are sent as they are.
+    double max_rate_hz = kDefaultMaxRateHz;
+    // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting: the server keeps
+    // at most one frame in its own kernel queue, but what TCP already moved into this side's
+    // receive buffer would wait there, old, while the client is busy. 0: the kernel's.
+    int latest_receive_buffer_bytes = kLatestReceiveBufferBytes;
     std::chrono::milliseconds timeout{5000}; // connect and handshake
     std::size_t max_message_bytes = 16 * 1024 * 1024;
     std::uint32_t protocol_major = 1; // tests override it to check the refusal
@@ -22,6 +36,13 @@ struct Options {
 
 // "" means the default TCP endpoint (tcp://127.0.0.1:7464).
 wire::Endpoint parseEndpoint(std::string_view text);
+
+// The subscription a Hello carries for `options`: its subscription, with the default
+// max_rate_hz applied to a LATEST one.
+v1::Subscription helloSubscription(const Options& options);
+
+// The protocol minor this library speaks (2: Subscription.max_rate_hz).
+inline constexpr std::uint32_t kProtocolMinor = 2;
 
 class Client {
 public:

@@ -13,10 +13,16 @@ std::uint32_t displayDecimation(double display_hz, double tick_rate_hz) {
 }
 
 v1::Subscription displayRateSubscription(double display_hz, double tick_rate_hz,
-                                         const std::vector<v1::Content>& contents) {
+                                         const std::vector<v1::Content>& contents,
+                                         std::uint32_t daemon_minor) {
     v1::Subscription s;
     s.set_delivery(v1::DELIVERY_LATEST);
-    s.set_decimation(displayDecimation(display_hz, tick_rate_hz));
+    if (daemon_minor >= 2) {
+        s.set_decimation(1);
+        s.set_max_rate_hz(display_hz > 0.0 ? display_hz : 0.0);
+    } else {
+        s.set_decimation(displayDecimation(display_hz, tick_rate_hz));
+    }
     for (const auto c : contents)
         s.add_contents(c);
     return s;

@@ -165,7 +165,8 @@ TEST(ViewSubscription, DisplayRateLatestAndOnlyWhatIsDrawn) {
     w.tick_rate_hz = 1000.0;
     auto s = displaySubscription(w);
     EXPECT_EQ(s.delivery(), v1::DELIVERY_LATEST);
-    EXPECT_EQ(s.decimation(), 16u); // 62.5 frames/s: never fewer than the display's
+    EXPECT_EQ(s.decimation(), 1u); // the daemon decimates by time: exactly 60 frames/s
+    EXPECT_DOUBLE_EQ(s.max_rate_hz(), 60.0);
     EXPECT_FALSE(s.no_frames());
     std::set<int> c(s.contents().begin(), s.contents().end());
     EXPECT_EQ(
@@ -176,6 +177,11 @@ TEST(ViewSubscription, DisplayRateLatestAndOnlyWhatIsDrawn) {
     c = std::set<int>(s.contents().begin(), s.contents().end());
     EXPECT_TRUE(c.count(v1::CONTENT_MEASURED_HAND));
     EXPECT_TRUE(c.count(v1::CONTENT_OPENXR_JOINTS));
+    // A daemon older than minor 2: every Nth tick, never fewer frames than the display's.
+    w.daemon_minor = 1;
+    s = displaySubscription(w);
+    EXPECT_EQ(s.decimation(), 16u); // 62.5 frames/s
+    EXPECT_EQ(s.max_rate_hz(), 0.0);
     EXPECT_EQ(displayDecimation(90.0, 1000.0), 11u);
     EXPECT_EQ(displayDecimation(144.0, 100.0), 1u);
     EXPECT_EQ(displayDecimation(0.0, 1000.0), 1u);

@@ -38,8 +38,9 @@ TEST(LiveStream, SubscribesAtDisplayRateForWhatItDraws) {
     const auto s = stream.latest();
     const auto& applied = s->welcome->subscription();
     EXPECT_EQ(applied.delivery(), v1::DELIVERY_LATEST);
-    EXPECT_EQ(applied.decimation(), 11u); // floor(1000 / 90)
-    EXPECT_EQ(s->frame.seq() % 11, 0u);
+    EXPECT_DOUBLE_EQ(applied.max_rate_hz(), 90.0); // decimated by time in the daemon
+    EXPECT_EQ(applied.decimation(), 1u);
+    EXPECT_EQ(stream.status().decimation, 11u); // floor(1000 / 90) ticks between frames
     EXPECT_TRUE(s->frame.has_corrected());
     EXPECT_FALSE(s->frame.has_measured());
     EXPECT_EQ(s->frame.sensors_size(), 15);

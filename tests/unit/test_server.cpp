@@ -84,6 +84,7 @@ protected:
                 // buffers within a second instead of minutes.
                 f->mutable_measured()->mutable_joint_angles()->Resize(4000, 0.5);
                 server_->publish(std::move(f));
+                published_ = seq;
                 std::this_thread::sleep_for(1ms * kSlowdown);
             }
         });
@@ -107,6 +108,7 @@ protected:
     std::string sock_, tcp_;
     std::thread publisher_;
     std::atomic<bool> stop_{false};
+    std::atomic<std::uint64_t> published_{0}; // the newest seq handed to the server
 };
 
 client::Options everyFrame() {
@@ -336,6 +338,111 @@ TEST_P(ServerTest, LatestDeliveryConflatesForASlowReader) {
     auto f = frames(c, 2);
     ASSERT_EQ(f.size(), 2u);
     EXPECT_GT(server_->stats().frames_conflated, 0u);
+}
+
+// A LATEST reader that stops reading for 200 ms finds at most the one frame the kernel held
+// when it stopped; the next is the newest, not the one after it: nothing queued behind it.
+// Meanwhile a logger reading in another thread misses nothing.
+TEST_P(ServerTest, LatestReaderAfterAPauseGetsTheNewestFrame) {
+    std::atomic<bool> logging{true};
+    std::uint64_t logger_gaps = 0, logger_frames = 0;
+    client::Client logger;
+    logger.connect(tcp_, everyFrame());
+    std::thread logger_thread([&] {
+        std::uint64_t last = 0;
+        v1::ServerMessage m;
+        while (logging && logger.next(m, 2000ms))
+            if (m.has_frame()) {
+                if (last != 0 && m.frame().seq() != last + 1)
+                    logger_gaps += m.frame().seq() - last - 1;
+                last = m.frame().seq();
+                ++logger_frames;
+            }
+    });
+    for (const std::string& endpoint : {tcp_, "unix:" + sock_}) {
+        SCOPED_TRACE(endpoint);
+        client::Client c;
+        client::Options o;
+        o.max_rate_hz = 0; // every tick: the kernel bound alone
+        c.connect(endpoint, o);
+        ASSERT_EQ(frames(c, 3).size(), 3u);
+        const auto conflated_before = server_->stats().frames_conflated;
+        const std::uint64_t published_at_pause = published_;
+        std::this_thread::sleep_for(200ms * kSlowdown);
+        auto held = frames(c, 1);
+        const std::uint64_t published_before_newest = published_;
+        auto newest = frames(c, 1);
+        const auto read_at = std::chrono::steady_clock::now().time_since_epoch().count();
+        ASSERT_EQ(held.size(), 1u);
+        ASSERT_EQ(newest.size(), 1u);
+        // The held frame is from about the pause (at most a few ticks after it).
+        EXPECT_LE(held[0].seq(), published_at_pause + 20);
+        // The next one was published after the held one was read, about 180 ticks later:
+        // with frames queued in the kernel it would have been held + 1.
+        EXPECT_GE(newest[0].seq() + 5, published_before_newest);
+        EXPECT_GT(newest[0].seq(), held[0].seq() + 50);
+        // And it is fresh: well under the 200 ms the reader slept.
+        EXPECT_LT(read_at - newest[0].tick_monotonic_ns(), 100'000'000LL * kSlowdown);
+        EXPECT_GT(server_->stats().frames_conflated, conflated_before + 50);
+    }
+    logging = false;
+    logger_thread.join();
+    EXPECT_EQ(logger_gaps, 0u);
+    EXPECT_GT(logger_frames, 100u);
+    EXPECT_EQ(server_->stats().frames_dropped, 0u);
+}
+
+// max_rate_hz: at most one frame per interval (7/8 of one, on the tick grid), each the newest
+// when due; EVERY_FRAME ignores it.
+TEST_P(ServerTest, MaxRateDecimatesLatestByTime) {
+    client::Client c;
+    client::Options o;
+    o.max_rate_hz = 50;
+    c.connect(tcp_, o);
+    EXPECT_DOUBLE_EQ(c.welcome().subscription().max_rate_hz(), 50.0);
+    auto f = frames(c, 12);
+    ASSERT_EQ(f.size(), 12u);
+    for (std::size_t i = 1; i < f.size(); ++i) {
+        // 20 ms interval: 17.5 ms at least by the frames' own times; every tick: 1 ms.
+        EXPECT_GE(f[i].tick_monotonic_ns() - f[i - 1].tick_monotonic_ns(), 17'500'000LL) << i;
+        EXPECT_GT(f[i].seq(), f[i - 1].seq() + 5) << i;
+    }
+    // The newest when due: the frame read is no older than the interval plus slack.
+    const auto read_at = std::chrono::steady_clock::now().time_since_epoch().count();
+    auto last = frames(c, 1);
+    ASSERT_EQ(last.size(), 1u);
+    EXPECT_LT(std::chrono::steady_clock::now().time_since_epoch().count() -
+                  last[0].tick_monotonic_ns(),
+              100'000'000LL * kSlowdown);
+    EXPECT_GT(last[0].tick_monotonic_ns(), read_at - 100'000'000LL * kSlowdown);
+
+    client::Client logger;
+    auto e = everyFrame();
+    e.subscription.set_max_rate_hz(50);
+    logger.connect(tcp_, e);
+    EXPECT_EQ(logger.welcome().subscription().max_rate_hz(), 0.0);
+    auto lf = frames(logger, 20);
+    ASSERT_EQ(lf.size(), 20u);
+    for (std::size_t i = 1; i < lf.size(); ++i)
+        ASSERT_EQ(lf[i].seq(), lf[i - 1].seq() + 1);
+}
+
+// The client library's defaults: a LATEST subscription goes out at 60 Hz unless it says
+// otherwise; EVERY_FRAME and no_frames ones are sent as they are.
+TEST(ClientOptions, LatestDefaultsToTheDisplayRate) {
+    client::Options o;
+    EXPECT_DOUBLE_EQ(client::helloSubscription(o).max_rate_hz(), client::kDefaultMaxRateHz);
+    o.subscription.set_max_rate_hz(90);
+    EXPECT_DOUBLE_EQ(client::helloSubscription(o).max_rate_hz(), 90.0);
+    o.subscription.set_max_rate_hz(0);
+    o.max_rate_hz = 0;
+    EXPECT_EQ(client::helloSubscription(o).max_rate_hz(), 0.0);
+    o.max_rate_hz = 75;
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    EXPECT_EQ(client::helloSubscription(o).max_rate_hz(), 0.0);
+    o.subscription.set_delivery(v1::DELIVERY_LATEST);
+    o.subscription.set_no_frames(true);
+    EXPECT_EQ(client::helloSubscription(o).max_rate_hz(), 0.0);
 }
 
 // A reader that pauses until its socket is full (32 KB frames at 1 kHz), then resumes well

@@ -1,6 +1,8 @@
 // The daemon reader thread: connect, read, ping, reconnect; never touches GL.
 #include "clients/handview/stream/live_stream.hpp"
 
+#include <algorithm>
+
 #include <set>
 
 #include "clients/lib/client.hpp"
@@ -126,11 +128,12 @@ bool LiveStream::session(client::Client& c, std::string& lost) {
     o.timeout = 2000ms;
     o.subscription = displaySubscription(wants);
     c.connect(options_.endpoint, o);
-    // The decimation needs the tick rate, which only the Welcome tells: ask again if the
-    // guess (the last daemon's rate, 1 kHz at first) was wrong.
+    // A daemon older than protocol minor 2 ignores max_rate_hz: ask again with a decimation,
+    // which needs the tick rate only its Welcome tells.
     const double rate = c.welcome().tick_rate_hz();
-    if (rate > 0.0 && displayDecimation(wants.display_hz, rate) != o.subscription.decimation()) {
-        wants.tick_rate_hz = rate;
+    if (c.welcome().protocol_minor() < 2) {
+        wants.tick_rate_hz = rate > 0.0 ? rate : wants.tick_rate_hz;
+        wants.daemon_minor = c.welcome().protocol_minor();
         o.subscription = displaySubscription(wants);
         c.connect(options_.endpoint, o);
     }
@@ -144,8 +147,11 @@ bool LiveStream::session(client::Client& c, std::string& lost) {
         status_.connection = "connected";
         status_.connected = true;
         status_.nominal_tick_hz = rate;
-        const auto applied = c.welcome().subscription().decimation();
-        status_.decimation = applied == 0 ? 1 : applied;
+        // The ticks between two frames, for counting conflated ones from seq gaps: the
+        // decimation, or the ticks in one max_rate_hz interval.
+        const auto& applied = c.welcome().subscription();
+        status_.decimation = std::max(std::max(1u, applied.decimation()),
+                                      displayDecimation(applied.max_rate_hz(), rate));
         stats_.reset();
         clock_.clear();
         first_seq_.reset();

@@ -11,7 +11,8 @@ v1::Subscription displaySubscription(const DisplayWants& wants) {
         contents.push_back(v1::CONTENT_MEASURED_HAND);
     contents.push_back(v1::CONTENT_SENSORS);
     contents.push_back(v1::CONTENT_OBJECTS);
-    return client::displayRateSubscription(wants.display_hz, wants.tick_rate_hz, contents);
+    return client::displayRateSubscription(wants.display_hz, wants.tick_rate_hz, contents,
+                                           wants.daemon_minor);
 }
 
 } // namespace handd::view

@@ -12,6 +12,7 @@ struct DisplayWants {
     double tick_rate_hz = 1000.0; // the daemon's, from its Welcome (a guess before one)
     HandStyle style = HandStyle::Bones;
     bool ghost = false;
+    std::uint32_t daemon_minor = 2; // the Welcome's protocol_minor: older ones get decimation
 };
 
 // client::displayRateSubscription (LATEST, at least one new frame per refresh) with only
