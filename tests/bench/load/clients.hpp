@@ -12,11 +12,20 @@ namespace handd::load {
 struct ClientPlan {
     Target target;
     int clients = 1;
+    Delivery delivery;         // of the `clients`
+    int loggers = 0;           // EVERY_FRAME clients beside them (the lab mix's loggers)
+    int latest_rcvbuf = 0;     // SO_RCVBUF of LATEST clients over TCP; 0: the kernel's
     std::vector<int> contents; // Subscription.contents; empty: everything
     std::size_t max_message_bytes = 1 << 20;
+
+    int total() const { return clients + loggers; }
+    bool isLogger(int i) const { return i >= clients; }
+    Delivery deliveryOf(int i) const { return isLogger(i) ? Delivery{} : delivery; }
+    int rcvbufOf(int i) const { return deliveryOf(i).every_frame ? 0 : latest_rcvbuf; }
 };
 
-// Connects every client (Hello sent), then reads until window.end_ns. `on_window_start` runs
+// Connects every client (Hello sent), then reads until window.end_ns. The result has
+// plan.total() entries, the loggers last. `on_window_start` runs
 // once when the window opens (the caller samples the daemon there).
 
 // `load_cpu_s`: CPU seconds the client side used inside the window, all threads or children.

@@ -70,10 +70,10 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
                                   void (*on_window_start)(void*), void* arg, double& load_cpu_s) {
     const int epfd = ::epoll_create1(EPOLL_CLOEXEC);
     std::vector<std::unique_ptr<Conn>> conns;
-    const std::string hello = encodeHello("handd_load", plan.contents);
-    for (int i = 0; i < plan.clients; ++i) {
+    for (int i = 0; i < plan.total(); ++i) {
         auto c = std::make_unique<Conn>(plan.max_message_bytes);
-        c->fd = connectTo(plan.target);
+        c->fd = connectTo(plan.target, plan.rcvbufOf(i));
+        const std::string hello = encodeHello("handd_load", plan.contents, plan.deliveryOf(i));
         if (c->fd < 0 || !writeAll(c->fd, hello)) {
             c->stats.failed = true;
             c->stats.error = std::string("connect/Hello: ") + std::strerror(errno);

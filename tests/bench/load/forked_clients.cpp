@@ -21,12 +21,13 @@ struct ResultHeader {
     char error[124];
 };
 
-void child(const ClientPlan& plan, const Window& w, const std::string& file) {
+void child(const ClientPlan& plan, int index, const Window& w, const std::string& file) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     ClientStats s;
     double cpu_at_start = -1;
-    const int fd = connectTo(plan.target);
-    if (fd < 0 || !writeAll(fd, encodeHello("handd_load_fork", plan.contents))) {
+    const int fd = connectTo(plan.target, plan.rcvbufOf(index));
+    if (fd < 0 ||
+        !writeAll(fd, encodeHello("handd_load_fork", plan.contents, plan.deliveryOf(index)))) {
         s.failed = true;
         s.error = std::string("connect/Hello: ") + std::strerror(errno);
     } else {
@@ -106,11 +107,11 @@ std::vector<ClientStats> runForked(const ClientPlan& plan, const Window& window,
                                    void* arg, double& load_cpu_s) {
     std::vector<pid_t> pids;
     auto file = [&](int i) { return dir + "/client-" + std::to_string(i) + ".bin"; };
-    for (int i = 0; i < plan.clients; ++i) {
+    for (int i = 0; i < plan.total(); ++i) {
         std::fflush(nullptr);
         const pid_t pid = ::fork();
         if (pid == 0) {
-            child(plan, window, file(i));
+            child(plan, i, window, file(i));
             _exit(0); // no destructors: the parent's Daemon object must not kill the daemon
         }
         pids.push_back(pid);
@@ -136,7 +137,7 @@ std::vector<ClientStats> runForked(const ClientPlan& plan, const Window& window,
         }
     std::vector<ClientStats> out;
     load_cpu_s = 0;
-    for (int i = 0; i < plan.clients; ++i)
+    for (int i = 0; i < plan.total(); ++i)
         out.push_back(readResult(file(i), load_cpu_s));
     return out;
 }

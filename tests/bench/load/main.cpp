@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,11 @@ struct Args {
     int repeat = 3; // runs per configuration; the table shows the median one (by p99)
     std::vector<std::string> placements = {"free", "pinned"};
     std::vector<std::string> daemon_args; // --daemon-arg, in order
+    std::string delivery = "every";       // every | latest
+    double max_rate_hz = 0;               // LATEST: at most this many frames a second
+    int loggers = 0;                      // EVERY_FRAME clients beside every run's clients
+    int latest_rcvbuf = 8 * 1024;         // as clients/lib (kLatestReceiveBufferBytes)
+    std::string preset;
 };
 
 const char* kUsage =
@@ -47,7 +53,43 @@ const char* kUsage =
     "clients to the scheduler; pinned runs the daemon on CPU 0 and the clients on the\n"
     "other CPUs (needs 2 or more), as clients on other cores or hosts would be.\n"
     "--daemon-arg adds one argument to every daemon's command line, e.g.\n"
-    "--daemon-arg --config --daemon-arg FILE.\n";
+    "--daemon-arg --config --daemon-arg FILE.\n"
+    "Delivery: [--delivery every|latest] [--max-rate HZ] (LATEST at most HZ frames a second,\n"
+    "0: every tick) [--loggers N] (N more EVERY_FRAME clients in every run, reported apart)\n"
+    "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients, as clients/lib: 8192; 0: the\n"
+    "kernel's).\n"
+    "Presets (options after one override it):\n"
+    "  --preset lab-mix     64 forked LATEST renderers at 90 Hz + 4 forked EVERY_FRAME\n"
+    "                       loggers, TCP, free placement, 5 runs\n"
+    "  --preset latest-64   64 forked LATEST clients wanting every tick, TCP, free, 5 runs\n"
+    "  --preset every-64    64 EVERY_FRAME clients in one epoll process, TCP, free, 5 runs\n";
+
+// Sets what a preset stands for; the options after it on the command line still apply.
+void applyPreset(Args& a, const std::string& name) {
+    a.preset = name;
+    a.transports = {"tcp"};
+    a.placements = {"free"};
+    a.repeat = 5;
+    a.loggers = 0;
+    a.max_rate_hz = 0;
+    if (name == "lab-mix") {
+        a.clients = {};
+        a.fork_clients = {64};
+        a.delivery = "latest";
+        a.max_rate_hz = 90;
+        a.loggers = 4;
+    } else if (name == "latest-64") {
+        a.clients = {};
+        a.fork_clients = {64};
+        a.delivery = "latest";
+    } else if (name == "every-64") {
+        a.clients = {64};
+        a.fork_clients = {};
+        a.delivery = "every";
+    } else {
+        throw std::invalid_argument("unknown preset " + name + " (lab-mix, latest-64, every-64)");
+    }
+}
 
 std::vector<std::string> split(const std::string& s) {
     std::vector<std::string> out;
@@ -121,6 +163,16 @@ Args parse(int argc, char** argv) {
             a.placements = split(v);
         else if (k == "--daemon-arg")
             a.daemon_args.push_back(v);
+        else if (k == "--preset")
+            applyPreset(a, v);
+        else if (k == "--delivery")
+            a.delivery = v;
+        else if (k == "--max-rate")
+            a.max_rate_hz = std::stod(v);
+        else if (k == "--loggers")
+            a.loggers = std::stoi(v);
+        else if (k == "--latest-rcvbuf")
+            a.latest_rcvbuf = std::stoi(v);
         else
             throw std::invalid_argument("unknown option " + k);
     }
@@ -131,6 +183,12 @@ Args parse(int argc, char** argv) {
     if (!(a.warmup >= 0 && a.warmup <= 60 && a.duration > 0 && a.duration <= 600))
         throw std::invalid_argument("--warmup 0..60 and --duration 0..600 seconds");
     contentIds(a.contents);
+    if (a.delivery != "every" && a.delivery != "latest")
+        throw std::invalid_argument("--delivery takes every or latest, not " + a.delivery);
+    if (!(a.max_rate_hz >= 0 && a.max_rate_hz <= 100'000))
+        throw std::invalid_argument("--max-rate 0..100000");
+    if (a.loggers < 0 || a.loggers > 256 || a.latest_rcvbuf < 0)
+        throw std::invalid_argument("--loggers 0..256, --latest-rcvbuf >= 0");
     for (const auto& p : a.placements)
         if (p != "free" && p != "pinned")
             throw std::invalid_argument("--placement takes free and/or pinned, not " + p);
@@ -152,6 +210,14 @@ std::uint16_t freePort() {
     ::getsockname(fd, reinterpret_cast<sockaddr*>(&sa), &len);
     ::close(fd);
     return ntohs(sa.sin_port);
+}
+
+// The first three fields of /proc/loadavg: what else ran on the machine.
+std::string loadAverage() {
+    std::ifstream in("/proc/loadavg");
+    std::string one, five, fifteen;
+    in >> one >> five >> fifteen;
+    return one + " " + five + " " + fifteen;
 }
 
 struct Sampler {
@@ -199,6 +265,8 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
     r.transport = transport;
     r.mode = mode;
     r.placement = placement;
+    r.delivery = a.delivery;
+    r.max_rate_hz = a.delivery == "latest" ? a.max_rate_hz : 0;
     const bool pinned = placement == "pinned";
     r.clients.clients = clients;
     DaemonConfig dc;
@@ -218,6 +286,9 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         Placement place(pinned);
         ClientPlan plan;
         plan.clients = clients;
+        plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz};
+        plan.loggers = a.loggers;
+        plan.latest_rcvbuf = a.latest_rcvbuf;
         plan.contents = contentIds(a.contents);
         plan.target.unix_socket = transport == "unix";
         plan.target.port = dc.port;
@@ -238,7 +309,11 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         }
         r.loop = daemon.loopFigures();
         r.window_s = a.duration;
+        std::vector<ClientStats> loggers(stats.begin() + plan.clients, stats.end());
+        stats.resize(static_cast<std::size_t>(plan.clients));
         r.clients = summarise(stats, a.duration);
+        if (!loggers.empty())
+            r.loggers = summarise(loggers, a.duration);
     } catch (const std::exception& e) {
         r.error = e.what();
     }
@@ -262,9 +337,11 @@ int main(int argc, char** argv) {
         return 1;
     }
     const std::string dir = tmpl;
+    const std::string loadavg_start = loadAverage();
     // On a shared machine one run can be an outlier either way: each configuration runs
     // a.repeat times and the run with the median p99 stands for it.
     std::vector<RunResult> runs, every_run;
+    std::vector<std::vector<RunResult>> spreads;
     auto measure = [&](const std::string& transport, const std::string& mode,
                        const std::string& placement, int n) {
         std::vector<RunResult> reps;
@@ -278,6 +355,7 @@ int main(int argc, char** argv) {
             return x.clients.p99_us < y.clients.p99_us;
         });
         runs.push_back(reps[reps.size() / 2]);
+        spreads.push_back(std::move(reps));
     };
     for (const auto& placement : a.placements) {
         for (const auto& transport : a.transports)
@@ -287,13 +365,24 @@ int main(int argc, char** argv) {
             measure("tcp", "fork", placement, n);
     }
     std::printf("handd_load: %g Hz, warm-up %g s, measured %g s per run, contents %s, %ld cores, "
-                "median of %d runs\n",
+                "median of %d runs%s%s\n",
                 a.rate, a.warmup, a.duration, a.contents.c_str(), ::sysconf(_SC_NPROCESSORS_ONLN),
-                a.repeat);
+                a.repeat, a.preset.empty() ? "" : ", preset ", a.preset.c_str());
     printTable(runs);
+    for (const auto& reps : spreads)
+        printSpread(reps);
     printGoals(runs);
-    RunSettings st{a.rate, a.warmup, a.duration, a.contents,
-                   static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN))};
+    RunSettings st{a.rate,
+                   a.warmup,
+                   a.duration,
+                   a.contents,
+                   static_cast<int>(::sysconf(_SC_NPROCESSORS_ONLN)),
+                   a.preset,
+                   a.repeat,
+                   loadavg_start,
+                   loadAverage()};
+    std::printf("load average (/proc/loadavg) before: %s, after: %s\n", st.loadavg_start.c_str(),
+                st.loadavg_end.c_str());
     if (!a.json.empty() && !writeJson(a.json, st, every_run)) {
         std::fprintf(stderr, "handd_load: cannot write %s\n", a.json.c_str());
         return 1;

@@ -112,10 +112,12 @@ void scanEvent(std::string_view msg, Scanned& out) {
 
 } // namespace
 
-int connectTo(const Target& target) {
+int connectTo(const Target& target, int rcvbuf) {
     const int fd = ::socket(target.unix_socket ? AF_UNIX : AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
     if (fd < 0)
         return -1;
+    if (rcvbuf > 0 && !target.unix_socket)
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &rcvbuf, sizeof(rcvbuf));
     int rc;
     if (target.unix_socket) {
         sockaddr_un sa{};
@@ -141,13 +143,17 @@ int connectTo(const Target& target) {
     return fd;
 }
 
-std::string encodeHello(const std::string& name, const std::vector<int>& contents) {
+std::string encodeHello(const std::string& name, const std::vector<int>& contents,
+                        const Delivery& delivery) {
     v1::ClientMessage m;
     auto* hello = m.mutable_hello();
     hello->set_protocol_major(1);
+    hello->set_protocol_minor(2);
     hello->set_client_name(name);
     auto* sub = hello->mutable_subscription();
-    sub->set_delivery(v1::DELIVERY_EVERY_FRAME);
+    sub->set_delivery(delivery.every_frame ? v1::DELIVERY_EVERY_FRAME : v1::DELIVERY_LATEST);
+    if (!delivery.every_frame)
+        sub->set_max_rate_hz(delivery.max_rate_hz);
     for (int c : contents)
         sub->add_contents(static_cast<v1::Content>(c));
     return *wire::encodeDelimited(m);

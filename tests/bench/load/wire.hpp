@@ -18,11 +18,19 @@ struct Target {
     std::string path;
 };
 
-// Blocking connect; -1 and errno on failure.
-int connectTo(const Target& target);
+// Blocking connect; -1 and errno on failure. `rcvbuf` > 0: SO_RCVBUF, set before connecting
+// (TCP only), as clients/lib does for LATEST subscriptions.
+int connectTo(const Target& target, int rcvbuf = 0);
 
-// Hello with EVERY_FRAME delivery, varint-delimited, ready to write. `contents` empty: all.
-std::string encodeHello(const std::string& name, const std::vector<int>& contents);
+// What a client asks for: EVERY_FRAME, or LATEST at most `max_rate_hz` (0: every tick).
+struct Delivery {
+    bool every_frame = true;
+    double max_rate_hz = 0;
+};
+
+// Hello, varint-delimited, ready to write. `contents` empty: all.
+std::string encodeHello(const std::string& name, const std::vector<int>& contents,
+                        const Delivery& delivery);
 
 // Writes all of `bytes` on a blocking fd; false on error.
 bool writeAll(int fd, std::string_view bytes);
