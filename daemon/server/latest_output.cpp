@@ -19,8 +19,8 @@ namespace {
 // kernel never holds a backlog of frames for a renderer. A larger frame goes out in parts.
 constexpr int kLatestSendBuffer = 64 * 1024;
 // A held frame is looked at again this long after, should no tick come meanwhile (a
-// paused daemon): it is never left unsent for good.
-constexpr auto kRetry = std::chrono::milliseconds(50);
+// paused daemon): it is never left unsent for good. Rare: most of the time a tick comes first.
+constexpr auto kRetry = std::chrono::milliseconds(100);
 constexpr std::int64_t kRetryNs = std::chrono::nanoseconds(kRetry).count();
 
 } // namespace
@@ -73,7 +73,17 @@ bool Session::takeLatest() {
         // but never sooner than 7/8 of an interval after this one, so a frame that went late
         // (held by the kernel, or the tick grid) is not followed by a burst.
         const auto interval = static_cast<std::int64_t>(std::llround(1e9 / sub_.max_rate_hz));
-        next_due_ns_ = std::max(next_due_ns_ + interval, latest_tick_ns_ + interval - interval / 8);
+        if (next_due_ns_ == 0) {
+            // The first frame goes at once; the schedule after it starts at a phase of its own
+            // (from the session id), so sessions that connected together, 64 renderers at
+            // 90 Hz, do not all fall due on the same tick and queue behind each other there.
+            const double phase = static_cast<double>((id_ * 2654435761u) % 1024) / 1024.0;
+            next_due_ns_ = latest_tick_ns_ + interval - interval / 8 +
+                           static_cast<std::int64_t>(phase * static_cast<double>(interval));
+        } else {
+            next_due_ns_ =
+                std::max(next_due_ns_ + interval, latest_tick_ns_ + interval - interval / 8);
+        }
     }
     latest_due_ = false;
     return true;

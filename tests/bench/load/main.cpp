@@ -53,7 +53,8 @@ const char* kUsage =
     "clients to the scheduler; pinned runs the daemon on CPU 0 and the clients on the\n"
     "other CPUs (needs 2 or more), as clients on other cores or hosts would be.\n"
     "--daemon-arg adds one argument to every daemon's command line, e.g.\n"
-    "--daemon-arg --config --daemon-arg FILE.\n"
+    "--daemon-arg --config --daemon-arg FILE. Without a --config the daemon gets one that\n"
+    "raises its admission limits to 4096 clients (all of the tool's come from 127.0.0.1).\n"
     "Delivery: [--delivery every|latest] [--max-rate HZ] (LATEST at most HZ frames a second,\n"
     "0: every tick) [--loggers N] (N more EVERY_FRAME clients in every run, reported apart)\n"
     "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients, as clients/lib: 8192; 0: the\n"
@@ -338,6 +339,15 @@ int main(int argc, char** argv) {
     }
     const std::string dir = tmpl;
     const std::string loadavg_start = loadAverage();
+    // The admission limits (32 sessions per address, 192 over TCP) would refuse the tool's
+    // own clients, which all come from 127.0.0.1: raised, unless a --config of the user's
+    // says otherwise.
+    if (std::find(a.daemon_args.begin(), a.daemon_args.end(), "--config") == a.daemon_args.end()) {
+        const std::string limits = dir + "/limits.toml";
+        std::ofstream(limits) << "[server]\nmax_clients = 4096\nmax_tcp_clients = 4096\n"
+                                 "max_unix_clients = 4096\nmax_clients_per_peer = 4096\n";
+        a.daemon_args.insert(a.daemon_args.begin(), {"--config", limits});
+    }
     // On a shared machine one run can be an outlier either way: each configuration runs
     // a.repeat times and the run with the median p99 stands for it.
     std::vector<RunResult> runs, every_run;
