@@ -1,6 +1,8 @@
 // A blocking handd client over TCP or a Unix socket.
 #include "clients/lib/client.hpp"
 
+#include <cerrno>
+#include <deque>
 #include <functional>
 
 #include <netinet/in.h>
@@ -50,6 +52,9 @@ public:
     std::optional<v1::Goodbye> goodbye;
     std::unique_ptr<wire::DelimitedReader> reader;
     std::uint64_t next_request = 1;
+    std::deque<v1::ServerMessage> lookahead; // read past a conflated frame, not yet returned
+    std::uint64_t conflated = 0;
+    bool conflating = false; // LATEST and conflate_latest, from the handshake on
 
     void open(const wire::Endpoint& ep) {
         socket = std::make_unique<Protocol::socket>(io);
@@ -102,7 +107,79 @@ public:
         }
     }
 
+    // What the socket has now, without waiting; false when it closed or failed.
+    bool drainSocket() {
+        char buf[65536];
+        for (int reads = 0; reads < 64; ++reads) {
+            const ssize_t n = ::recv(socket->native_handle(), buf, sizeof(buf), MSG_DONTWAIT);
+            if (n > 0) {
+                reader->append(buf, static_cast<std::size_t>(n));
+                if (static_cast<std::size_t>(n) < sizeof(buf))
+                    return true;
+                continue;
+            }
+            if (n < 0 && errno == EINTR)
+                continue;
+            return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+        }
+        return true;
+    }
+
+    // `out` is a frame: replaced by any newer frame already received, up to the first other
+    // message, which waits in `lookahead` to keep the order.
+    void conflate(v1::ServerMessage& out) {
+        const bool open = drainSocket();
+        for (;;) {
+            std::string_view message;
+            if (reader->next(message) != wire::DelimitedReader::Status::Message)
+                break;
+            v1::ServerMessage later;
+            if (!later.ParseFromArray(message.data(), static_cast<int>(message.size())))
+                throw std::runtime_error("server sent a message that does not parse");
+            if (!later.has_frame()) {
+                if (later.has_goodbye())
+                    goodbye = later.goodbye();
+                lookahead.push_back(std::move(later));
+                break;
+            }
+            out = std::move(later);
+            ++conflated;
+        }
+        if (!open && lookahead.empty())
+            socket.reset(); // EOF seen: the next call says so
+    }
+
     bool next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
+        if (!lookahead.empty() && !raw) {
+            out = std::move(lookahead.front());
+            lookahead.pop_front();
+            return true;
+        }
+        if (!socket)
+            return false;
+        if (!raw && conflating) {
+            if (!nextMessage(out, timeout, nullptr))
+                return false;
+            if (out.has_frame())
+                conflate(out);
+            return true;
+        }
+        return nextMessage(out, timeout, raw);
+    }
+
+    bool nextMessage(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
+        if (!lookahead.empty()) {
+            // Left by a conflating call; with `raw` its bytes are gone: encoded again.
+            out = std::move(lookahead.front());
+            lookahead.pop_front();
+            if (raw) {
+                raw->clear();
+                const std::string body = out.SerializeAsString();
+                wire::appendVarint(body.size(), *raw);
+                raw->append(body);
+            }
+            return true;
+        }
         if (!socket)
             return false;
         const auto deadline = Clock::now() + timeout;
@@ -172,6 +249,7 @@ public:
                 throw std::runtime_error("server said goodbye: " + reply.goodbye().message());
             if (reply.has_welcome()) {
                 welcome = reply.welcome();
+                conflating = options.conflate_latest && latest(options.subscription);
                 return;
             }
         }
@@ -191,6 +269,8 @@ void Client::connect(std::string_view endpoint, const Options& options) {
 void Client::reconnect() {
     close();
     impl_->goodbye.reset();
+    impl_->lookahead.clear();
+    impl_->conflating = false;
     impl_->open(parseEndpoint(impl_->endpoint));
     impl_->handshake();
 }
@@ -216,6 +296,10 @@ const std::optional<v1::Goodbye>& Client::goodbye() const {
 
 bool Client::next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
     return impl_->next(out, timeout, raw);
+}
+
+std::uint64_t Client::framesConflated() const {
+    return impl_->conflated;
 }
 
 void Client::send(const v1::ClientMessage& message) {

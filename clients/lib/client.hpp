@@ -15,8 +15,6 @@ namespace handd::client {
 
 // A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
 inline constexpr double kDefaultMaxRateHz = 60.0;
-// SO_RCVBUF of a LATEST client over TCP (Options::latest_receive_buffer_bytes).
-inline constexpr int kLatestReceiveBufferBytes = 8 * 1024;
 
 struct Options {
     std::string client_name = "handd-client";
@@ -25,10 +23,15 @@ struct Options {
     // gets the newest frame at about its display's rate (60 Hz by default) instead of every
     // tick. 0: every tick. EVERY_FRAME and no_frames subscriptions are sent as they are.
     double max_rate_hz = kDefaultMaxRateHz;
-    // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting: the server keeps
-    // at most one frame in its own kernel queue, but what TCP already moved into this side's
-    // receive buffer would wait there, old, while the client is busy. 0: the kernel's.
-    int latest_receive_buffer_bytes = kLatestReceiveBufferBytes;
+    // LATEST: next() reads all the socket has and returns the newest frame in it (the events
+    // and replies among them in order, none skipped). The server keeps at most one frame in
+    // its own kernel queue, but over TCP what it sent already sits in this side's receive
+    // buffer, old after a pause: without this, a client would read those one by one. Only
+    // when next() is not asked for the raw bytes. false: every frame as it came.
+    bool conflate_latest = true;
+    // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting; 0: the kernel's.
+    // Small ones (8 KiB) made loopback TCP drop and retransmit at 1 kHz: conflate instead.
+    int latest_receive_buffer_bytes = 0;
     std::chrono::milliseconds timeout{5000}; // connect and handshake
     std::size_t max_message_bytes = 16 * 1024 * 1024;
     std::uint32_t protocol_major = 1; // tests override it to check the refusal
@@ -63,9 +66,12 @@ public:
 
     // Next server message. false: closed (see goodbye()) or timeout (connected() stays
     // true). A negative timeout waits forever. `raw` gets the delimited bytes if asked.
+    // LATEST without `raw`: the newest frame read so far (Options::conflate_latest).
     bool next(v1::ServerMessage& out,
               std::chrono::milliseconds timeout = std::chrono::milliseconds(-1),
               std::string* raw = nullptr);
+    // Frames next() skipped for a newer one already read (Options::conflate_latest).
+    std::uint64_t framesConflated() const;
 
     void send(const v1::ClientMessage& message);
     void sendRaw(std::string_view bytes); // for tests of hostile input

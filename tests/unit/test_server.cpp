@@ -2,6 +2,7 @@
 // links: handd_server handd_client handd_wire
 #include <atomic>
 #include <filesystem>
+#include <optional>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -340,15 +341,16 @@ TEST_P(ServerTest, LatestDeliveryConflatesForASlowReader) {
     EXPECT_GT(server_->stats().frames_conflated, 0u);
 }
 
-// A LATEST reader that stops reading for 200 ms finds at most the one frame the kernel held
-// when it stopped; the next is the newest, not the one after it: nothing queued behind it.
-// Meanwhile a logger reading in another thread misses nothing.
+// A LATEST reader that stops reading for 200 ms reads first what the kernel held when it
+// stopped (one frame on the Unix socket, what TCP had moved into its receive buffer over TCP,
+// of which the library returns the newest); the next is the newest frame, not the one after
+// it: nothing queued behind. Meanwhile a logger reading in another thread misses nothing.
 TEST_P(ServerTest, LatestReaderAfterAPauseGetsTheNewestFrame) {
     std::atomic<bool> logging{true};
     std::uint64_t logger_gaps = 0, logger_frames = 0;
     client::Client logger;
     logger.connect(tcp_, everyFrame());
-    std::thread logger_thread([&] {
+    std::jthread logger_thread([&] {
         std::uint64_t last = 0;
         v1::ServerMessage m;
         while (logging && logger.next(m, 2000ms))
@@ -359,30 +361,52 @@ TEST_P(ServerTest, LatestReaderAfterAPauseGetsTheNewestFrame) {
                 ++logger_frames;
             }
     });
+    struct StopLogger { // also when an ASSERT leaves early
+        std::atomic<bool>& flag;
+        ~StopLogger() { flag = false; }
+    } stop_logger{logging};
     for (const std::string& endpoint : {tcp_, "unix:" + sock_}) {
         SCOPED_TRACE(endpoint);
         client::Client c;
         client::Options o;
-        o.max_rate_hz = 0; // every tick: the kernel bound alone
+        o.max_rate_hz = 0; // every tick
+        // On the Unix socket the server's bound alone; over TCP with the library's
+        // conflation of what its receive buffer got before the pause.
+        o.conflate_latest = endpoint.starts_with("tcp");
         c.connect(endpoint, o);
         ASSERT_EQ(frames(c, 3).size(), 3u);
         const auto conflated_before = server_->stats().frames_conflated;
         const std::uint64_t published_at_pause = published_;
         std::this_thread::sleep_for(200ms * kSlowdown);
-        auto held = frames(c, 1);
-        const std::uint64_t published_before_newest = published_;
-        auto newest = frames(c, 1);
-        const auto read_at = std::chrono::steady_clock::now().time_since_epoch().count();
-        ASSERT_EQ(held.size(), 1u);
-        ASSERT_EQ(newest.size(), 1u);
-        // The held frame is from about the pause (at most a few ticks after it).
-        EXPECT_LE(held[0].seq(), published_at_pause + 20);
-        // The next one was published after the held one was read, about 180 ticks later:
-        // with frames queued in the kernel it would have been held + 1.
-        EXPECT_GE(newest[0].seq() + 5, published_before_newest);
-        EXPECT_GT(newest[0].seq(), held[0].seq() + 50);
-        // And it is fresh: well under the 200 ms the reader slept.
-        EXPECT_LT(read_at - newest[0].tick_monotonic_ns(), 100'000'000LL * kSlowdown);
+        // Read until a frame is fresh; the stale ones before it are what waited in the kernel.
+        const bool tcp = endpoint.starts_with("tcp");
+        std::vector<v1::Frame> stale;
+        std::optional<v1::Frame> fresh;
+        std::uint64_t published_before_fresh = 0;
+        for (int reads = 0; reads < 4 && !fresh; ++reads) {
+            published_before_fresh = published_;
+            auto f = frames(c, 1);
+            ASSERT_EQ(f.size(), 1u);
+            const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+            if (now - f[0].tick_monotonic_ns() < 100'000'000LL * kSlowdown)
+                fresh = f[0];
+            else
+                stale.push_back(f[0]);
+        }
+        ASSERT_TRUE(fresh.has_value()) << "4 frames read, all older than 100 ms";
+        // Unix: the one frame written after the last read. TCP: the newest of what its
+        // receive buffer got, then the rest of the one the server's kernel held. With frames
+        // queued in the kernel there would be dozens, each the next seq.
+        EXPECT_LE(stale.size(), tcp ? 2u : 1u);
+        if (!tcp) {
+            // The frame written after the last read waited, and only it.
+            ASSERT_EQ(stale.size(), 1u);
+            EXPECT_LE(stale.front().seq(), published_at_pause + 20);
+        }
+        EXPECT_GE(fresh->seq() + 5, published_before_fresh);
+        if (!stale.empty()) {
+            EXPECT_GT(fresh->seq(), stale.back().seq() + 50);
+        }
         EXPECT_GT(server_->stats().frames_conflated, conflated_before + 50);
     }
     logging = false;

@@ -37,7 +37,7 @@ struct Args {
     std::string delivery = "every";       // every | latest
     double max_rate_hz = 0;               // LATEST: at most this many frames a second
     int loggers = 0;                      // EVERY_FRAME clients beside every run's clients
-    int latest_rcvbuf = 8 * 1024;         // as clients/lib (kLatestReceiveBufferBytes)
+    int latest_rcvbuf = 0;                // 0: the kernel's, as clients/lib by default
     std::string preset;
 };
 
@@ -57,8 +57,9 @@ const char* kUsage =
     "raises its admission limits to 4096 clients (all of the tool's come from 127.0.0.1).\n"
     "Delivery: [--delivery every|latest] [--max-rate HZ] (LATEST at most HZ frames a second,\n"
     "0: every tick) [--loggers N] (N more EVERY_FRAME clients in every run, reported apart)\n"
-    "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients, as clients/lib: 8192; 0: the\n"
-    "kernel's).\n"
+    "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients; default 0: the kernel's).\n"
+    "Clients read every frame as it comes (no conflation of their own): the age measured is\n"
+    "the server's and the scheduler's.\n"
     "Presets (options after one override it):\n"
     "  --preset lab-mix     64 forked LATEST renderers at 90 Hz + 4 forked EVERY_FRAME\n"
     "                       loggers, TCP, free placement, 5 runs\n"
