@@ -12,8 +12,9 @@
 namespace handd::protocol {
 
 inline constexpr std::uint32_t kProtocolMajor = 1;
-// Minor 1: sample staleness, device state and handedness, calibration replies (handd.proto).
-inline constexpr std::uint32_t kProtocolMinor = 1;
+// Minor 1: sample staleness, device state and handedness, calibration replies; 2:
+// Subscription.max_rate_hz, ServerStatus.frames_conflated (docs/protocol.md, Versioning).
+inline constexpr std::uint32_t kProtocolMinor = 2;
 
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {
