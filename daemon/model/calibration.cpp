@@ -36,9 +36,13 @@ constexpr ChannelSpec unused(const char* name) {
     return one(name, -1, 0.0, -0.5, 0.5);
 }
 
-// Flexion spans 0..1.5 rad; abduction is centred on the raw mid-range.
-constexpr double kFlex = 1.5;
-constexpr double kAbd = 0.35;
+// Each channel's default range is its joint's range in the default hand (hand.cpp), so that
+// every posture the hand can take is one the glove can report: a default narrower than the
+// limits clamps what a real glove reads beyond it (a hyperextended MCP, a thumb CMC swung
+// back) and the measured hand is then not the user's. A test keeps the two equal.
+constexpr double kMcpLo = -0.35, kMcpHi = 1.57; // long-finger MCP flexion
+constexpr double kPipHi = 1.92, kDipHi = 1.40;  // long-finger PIP, DIP (from 0)
+constexpr double kAbd = 0.35;                   // between-finger abduction, centred
 
 // Abduction signs: the chain rotates about the palm normal (+z), so a positive angle moves a
 // long finger ulnarly (-x). Spreading the index from the middle is therefore negative, the
@@ -46,25 +50,25 @@ constexpr double kAbd = 0.35;
 // The ring-middle channel feeds ring and little, little-ring adds to the little only, so
 // little = ring + little-ring.
 constexpr std::array<ChannelSpec, 22> kCyber22{
-    one("thumb rotation", J(kThumb, kFlex0), 1.0, 0.0, 1.2),
-    one("thumb MCP", J(kThumb, kFlex1), 1.0, 0.0, 1.0),
-    one("thumb IP", J(kThumb, kFlex2), 1.0, 0.0, 1.4),
+    one("thumb rotation", J(kThumb, kFlex0), 1.0, -0.5, 1.2),
+    one("thumb MCP", J(kThumb, kFlex1), 1.0, -0.2, 1.0),
+    one("thumb IP", J(kThumb, kFlex2), 1.0, -0.2, 1.4),
     one("thumb-index abduction", J(kThumb, kAbduction), 1.0, -0.3, 1.0),
-    one("index MCP", J(kIndex, kFlex0), 1.0, 0.0, kFlex),
-    one("index PIP", J(kIndex, kFlex1), 1.0, 0.0, kFlex),
-    one("index DIP", J(kIndex, kFlex2), 1.0, 0.0, kFlex),
-    one("middle MCP", J(kMiddle, kFlex0), 1.0, 0.0, kFlex),
-    one("middle PIP", J(kMiddle, kFlex1), 1.0, 0.0, kFlex),
-    one("middle DIP", J(kMiddle, kFlex2), 1.0, 0.0, kFlex),
+    one("index MCP", J(kIndex, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("index PIP", J(kIndex, kFlex1), 1.0, 0.0, kPipHi),
+    one("index DIP", J(kIndex, kFlex2), 1.0, 0.0, kDipHi),
+    one("middle MCP", J(kMiddle, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("middle PIP", J(kMiddle, kFlex1), 1.0, 0.0, kPipHi),
+    one("middle DIP", J(kMiddle, kFlex2), 1.0, 0.0, kDipHi),
     one("middle-index abduction", J(kIndex, kAbduction), -1.0, -kAbd, kAbd),
-    one("ring MCP", J(kRing, kFlex0), 1.0, 0.0, kFlex),
-    one("ring PIP", J(kRing, kFlex1), 1.0, 0.0, kFlex),
-    one("ring DIP", J(kRing, kFlex2), 1.0, 0.0, kFlex),
+    one("ring MCP", J(kRing, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("ring PIP", J(kRing, kFlex1), 1.0, 0.0, kPipHi),
+    one("ring DIP", J(kRing, kFlex2), 1.0, 0.0, kDipHi),
     two("ring-middle abduction", J(kRing, kAbduction), 1.0, J(kLittle, kAbduction), 1.0, -kAbd,
         kAbd),
-    one("little MCP", J(kLittle, kFlex0), 1.0, 0.0, kFlex),
-    one("little PIP", J(kLittle, kFlex1), 1.0, 0.0, kFlex),
-    one("little DIP", J(kLittle, kFlex2), 1.0, 0.0, kFlex),
+    one("little MCP", J(kLittle, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("little PIP", J(kLittle, kFlex1), 1.0, 0.0, kPipHi),
+    one("little DIP", J(kLittle, kFlex2), 1.0, 0.0, kDipHi),
     one("little-ring abduction", J(kLittle, kAbduction), 1.0, -kAbd, kAbd),
     unused("palm arch"),
     unused("wrist pitch"),
@@ -80,6 +84,9 @@ constexpr std::array<ChannelSpec, 18> kCyber18{
 
 // One flexure a finger: its angle is a curl split over the two proximal joints; the distal
 // joint is coupled (DIP = dip_from_pip * PIP). The thumb's closes across the palm (CMC) first.
+// A curl cannot express one joint bent back and the other forward, so the range is the
+// curl's, 0..1.5 rad (1.8 at the PIP), inside the limits.
+constexpr double kFlex = 1.5;
 constexpr std::array<ChannelSpec, 5> kFiveDT5{
     two("thumb", J(kThumb, kFlex0), 1.0, J(kThumb, kFlex1), 0.8, 0.0, 1.0),
     two("index", J(kIndex, kFlex0), 1.0, J(kIndex, kFlex1), 1.2, 0.0, kFlex),
@@ -91,19 +98,19 @@ constexpr std::array<ChannelSpec, 5> kFiveDT5{
 // Near = MCP, far = PIP for long fingers (DIP coupled); thumb near = CMC + MCP, far = IP.
 constexpr std::array<ChannelSpec, 14> kFiveDT14{
     two("thumb near", J(kThumb, kFlex0), 1.0, J(kThumb, kFlex1), 0.8, 0.0, 1.0),
-    one("thumb far", J(kThumb, kFlex2), 1.0, 0.0, 1.4),
+    one("thumb far", J(kThumb, kFlex2), 1.0, -0.2, 1.4),
     one("thumb-index", J(kThumb, kAbduction), 1.0, -0.3, 1.0),
-    one("index near", J(kIndex, kFlex0), 1.0, 0.0, kFlex),
-    one("index far", J(kIndex, kFlex1), 1.0, 0.0, kFlex),
+    one("index near", J(kIndex, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("index far", J(kIndex, kFlex1), 1.0, 0.0, kPipHi),
     one("index-middle", J(kIndex, kAbduction), -1.0, -kAbd, kAbd),
-    one("middle near", J(kMiddle, kFlex0), 1.0, 0.0, kFlex),
-    one("middle far", J(kMiddle, kFlex1), 1.0, 0.0, kFlex),
+    one("middle near", J(kMiddle, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("middle far", J(kMiddle, kFlex1), 1.0, 0.0, kPipHi),
     two("middle-ring", J(kRing, kAbduction), 1.0, J(kLittle, kAbduction), 1.0, -kAbd, kAbd),
-    one("ring near", J(kRing, kFlex0), 1.0, 0.0, kFlex),
-    one("ring far", J(kRing, kFlex1), 1.0, 0.0, kFlex),
+    one("ring near", J(kRing, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("ring far", J(kRing, kFlex1), 1.0, 0.0, kPipHi),
     one("ring-little", J(kLittle, kAbduction), 1.0, -kAbd, kAbd),
-    one("little near", J(kLittle, kFlex0), 1.0, 0.0, kFlex),
-    one("little far", J(kLittle, kFlex1), 1.0, 0.0, kFlex),
+    one("little near", J(kLittle, kFlex0), 1.0, kMcpLo, kMcpHi),
+    one("little far", J(kLittle, kFlex1), 1.0, 0.0, kPipHi),
 };
 
 std::span<const ChannelSpec> table(GloveLayout layout) {

@@ -162,23 +162,62 @@ TEST(Calibration, FiveDT14Channels) {
                                           {J(kLittle, kFlex1), 1}});
 }
 
-TEST(Calibration, DefaultRangesSpanTheJoints) {
-    const Calibration c = Calibration::defaults(GloveLayout::CyberGlove22);
-    std::vector<double> raw(22, 1.0);
-    raw[10] = raw[14] = raw[18] = raw[3] = 127.5; // abductions at mid-range
-    JointAngles a = calibrate(c, raw);
-    EXPECT_NEAR(a[J(kIndex, kFlex0)], 0.0, 1e-12);
-    EXPECT_NEAR(a[J(kIndex, kAbduction)], 0.0, 1e-12);
-    raw[4] = 254.0;
-    raw[10] = 254.0;
-    a = calibrate(c, raw);
-    EXPECT_NEAR(a[J(kIndex, kFlex0)], 1.5, 1e-12);
-    EXPECT_NEAR(a[J(kIndex, kAbduction)], -0.35, 1e-12);
-
+// Each channel's default range is its joint's range in the default hand, so that no posture the
+// hand can take is clamped on its way through the glove (a narrower range once turned every
+// hyperextended MCP and the scenarios' thumb CMC into 0, and the daemon's pinch fell apart).
+TEST(Calibration, DefaultRangesAreTheJointLimits) {
+    const HandGeometry h = HandGeometry::defaults();
+    for (GloveLayout l : {GloveLayout::CyberGlove22, GloveLayout::CyberGlove18}) {
+        const Calibration c = Calibration::defaults(l);
+        for (int ch = 0; ch < channelCount(l); ++ch) {
+            const ChannelMap& m = channelMap(l, ch);
+            if (m.targets[0].joint < 0 || m.targets[1].joint >= 0) {
+                continue; // unused, or feeding two joints (ring-middle)
+            }
+            const int j = m.targets[0].joint;
+            const JointLimit lim = h.fingers[j / kJointsPerFinger].limits[j % kJointsPerFinger];
+            const double at_min = m.targets[0].coefficient * (c.gain[ch] * 1.0 + c.offset[ch]);
+            const double at_max = m.targets[0].coefficient * (c.gain[ch] * 254.0 + c.offset[ch]);
+            EXPECT_NEAR(std::min(at_min, at_max), lim.lower, 1e-12) << m.name;
+            EXPECT_NEAR(std::max(at_min, at_max), lim.upper, 1e-12) << m.name;
+        }
+    }
     const Calibration d = Calibration::defaults(GloveLayout::FiveDT14);
-    std::vector<double> r14(14, 0.0);
+    std::vector<double> r14 = neutral(d);
     r14[3] = 4095.0;
-    EXPECT_NEAR(calibrate(d, r14)[J(kIndex, kFlex0)], 1.5, 1e-12);
+    EXPECT_NEAR(calibrate(d, r14)[J(kIndex, kFlex0)], 1.57, 1e-12);
+    r14[3] = 0.0;
+    EXPECT_NEAR(calibrate(d, r14)[J(kIndex, kFlex0)], -0.35, 1e-12);
+}
+
+// What the simulated glove relies on: any posture within the limits that a CyberGlove 22 can
+// express (little abduction = ring + little-ring within its range) comes back unchanged.
+TEST(Calibration, EveryPostureWithinTheLimitsSurvivesACyberGlove22) {
+    const HandGeometry h = HandGeometry::defaults();
+    const Calibration c = Calibration::defaults(GloveLayout::CyberGlove22);
+    std::uint64_t seed = 12345;
+    auto uniform = [&seed](double lo, double hi) {
+        seed = seed * 6364136223846793005ull + 1442695040888963407ull;
+        return lo + (hi - lo) * static_cast<double>(seed >> 11) / 9007199254740992.0;
+    };
+    for (int n = 0; n < 1000; ++n) {
+        JointAngles in{};
+        for (int f = 0; f < kFingers; ++f) {
+            for (int j = 0; j < kJointsPerFinger; ++j) {
+                const JointLimit& lim = h.fingers[f].limits[j];
+                in[J(f, j)] = uniform(lim.lower, lim.upper);
+            }
+        }
+        in[J(kMiddle, kAbduction)] = 0.0; // the reference
+        in[J(kRing, kAbduction)] = uniform(-0.17, 0.17);
+        in[J(kLittle, kAbduction)] = in[J(kRing, kAbduction)] + uniform(-0.17, 0.17);
+        std::vector<double> raw(22);
+        rawFromAngles(c, in, raw);
+        const JointAngles out = calibrate(c, raw);
+        for (int j = 0; j < kJoints; ++j) {
+            ASSERT_NEAR(out[j], in[j], 1e-12) << "joint " << j << " of posture " << n;
+        }
+    }
 }
 
 TEST(Calibration, DipFollowsPipWithoutDipChannel) {
@@ -188,8 +227,8 @@ TEST(Calibration, DipFollowsPipWithoutDipChannel) {
         std::vector<double> raw = neutral(c);
         raw[5] = 254.0;
         const JointAngles a = calibrate(c, raw);
-        EXPECT_NEAR(a[J(kIndex, kFlex1)], 1.5, 1e-12);
-        EXPECT_NEAR(a[J(kIndex, kFlex2)], 1.0, 1e-12);
+        EXPECT_NEAR(a[J(kIndex, kFlex1)], 1.92, 1e-12);
+        EXPECT_NEAR(a[J(kIndex, kFlex2)], 1.28, 1e-12);
         raw = neutral(c);
         raw[1] = 254.0; // thumb MCP
         EXPECT_NEAR(calibrate(c, raw)[J(kThumb, kFlex2)], 0.0, 1e-12);
@@ -219,8 +258,8 @@ TEST(Calibration, DipFollowsPipWithoutDipChannel) {
         std::vector<double> raw = neutral(c);
         raw[10] = 4095.0; // ring far
         const JointAngles a = calibrate(c, raw);
-        EXPECT_NEAR(a[J(kRing, kFlex1)], 1.5, 1e-12);
-        EXPECT_NEAR(a[J(kRing, kFlex2)], 1.0, 1e-12);
+        EXPECT_NEAR(a[J(kRing, kFlex1)], 1.92, 1e-12);
+        EXPECT_NEAR(a[J(kRing, kFlex2)], 1.28, 1e-12);
         EXPECT_NEAR(a[J(kRing, kFlex0)], 0.0, 1e-12);
     }
 }
