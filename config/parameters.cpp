@@ -13,48 +13,177 @@ namespace {
 using model::Params;
 using P = ParameterKind;
 
+constexpr ChoiceName kModes[] = {
+    {"contact", static_cast<int>(model::Mode::Contact)},
+    {"grasp", static_cast<int>(model::Mode::Grasp)},
+    {"coupled", static_cast<int>(model::Mode::Coupled)},
+};
+constexpr ChoiceName kWeightings[] = {
+    {"inverse-square", static_cast<int>(model::MomentWeighting::InverseSquare)},
+    {"paper", static_cast<int>(model::MomentWeighting::Paper)},
+};
+constexpr ChoiceName kMuOver[] = {
+    {"tau", static_cast<int>(model::MuOver::Tau)},
+    {"step", static_cast<int>(model::MuOver::Step)},
+};
+constexpr ChoiceName kTorsors[] = {
+    {"mean", static_cast<int>(model::Torsor::Mean)},
+    {"sum", static_cast<int>(model::Torsor::Sum)},
+};
+
+// A choice row's access to its field and its wire form: one function each, by enum field.
+template <auto Field> int getChoice(const Params& p) {
+    return static_cast<int>(p.*Field);
+}
+template <auto Field> void setChoice(Params& p, int v) {
+    p.*Field = static_cast<std::remove_reference_t<decltype(p.*Field)>>(v);
+}
+
+void modeToWire(int v, v1::SetParameter& s) {
+    s.set_mode(protocol::toProto(static_cast<model::Mode>(v)));
+}
+void weightingToWire(int v, v1::SetParameter& s) {
+    s.set_weighting(protocol::toProto(static_cast<model::MomentWeighting>(v)));
+}
+void muOverToWire(int v, v1::SetParameter& s) {
+    s.set_mu_over(protocol::toProto(static_cast<model::MuOver>(v)));
+}
+void torsorToWire(int v, v1::SetParameter& s) {
+    s.set_torsor(protocol::toProto(static_cast<model::Torsor>(v)));
+}
+
+// The value of a SetParameter when it carries this case and a known enum value.
+template <typename T> std::optional<int> asInt(std::optional<T> v) {
+    return v ? std::optional<int>(static_cast<int>(*v)) : std::nullopt;
+}
+std::optional<int> modeFromWire(const v1::SetParameter& s) {
+    return s.value_case() == v1::SetParameter::kMode ? asInt(protocol::fromProto(s.mode()))
+                                                     : std::nullopt;
+}
+std::optional<int> weightingFromWire(const v1::SetParameter& s) {
+    return s.value_case() == v1::SetParameter::kWeighting
+               ? asInt(protocol::fromProto(s.weighting()))
+               : std::nullopt;
+}
+std::optional<int> muOverFromWire(const v1::SetParameter& s) {
+    return s.value_case() == v1::SetParameter::kMuOver ? asInt(protocol::fromProto(s.mu_over()))
+                                                       : std::nullopt;
+}
+std::optional<int> torsorFromWire(const v1::SetParameter& s) {
+    return s.value_case() == v1::SetParameter::kTorsor ? asInt(protocol::fromProto(s.torsor()))
+                                                       : std::nullopt;
+}
+
 // Ranges are physical bounds, wide enough for any real use and narrow enough that no value
-// inside can make the model misbehave (a gain of 1e300, a zero tolerance).
+// inside can make the model misbehave (a gain of 1e300, a zero tolerance). tau's upper bound
+// is the one the model sizes its path memory for (kMaxTau).
 const ParameterSpec kTable[] = {
-    {"mu_max", v1::PARAMETER_MU_MAX, P::Number, 0.0, 100.0, "",
-     "static friction coefficient: every object's, or one object's with an object id; the "
-     "default of objects without their own",
-     &Params::mu_max},
-    {"kt", v1::PARAMETER_KT, P::Number, 0.0, 100.0, "", "translation gain", &Params::kt},
-    {"kr", v1::PARAMETER_KR, P::Number, 0.0, 100.0, "", "rotation gain", &Params::kr},
-    {"weighting", v1::PARAMETER_WEIGHTING, P::Weighting, 0, 0, "",
-     "moment weighting: inverse-square (w = 1 / max(lever², rho²)) or paper (w = 1)"},
-    {"mode", v1::PARAMETER_MODE, P::Mode, 0, 0, "",
-     "contact (fingers move objects), grasp (a secure grasp carries), coupled (both)"},
-    {"t_durable", v1::PARAMETER_T_DURABLE, P::Number, 0.0, 10.0, "s",
-     "thumb + finger contact needed for a secure grasp", &Params::t_durable},
-    {"t_release", v1::PARAMETER_T_RELEASE, P::Number, 0.0, 10.0, "s",
-     "loss of that contact needed to release it", &Params::t_release},
-    {"epsilon", v1::PARAMETER_EPSILON, P::Number, 1e-12, 1e-2, "m",
-     "Fc at or below it makes mu infinite", &Params::epsilon},
-    {"rho", v1::PARAMETER_RHO, P::Number, 1e-6, 1.0, "m",
-     "lever-arm floor of the inverse-square weighting", &Params::rho},
-    {"tangency_tolerance", v1::PARAMETER_TANGENCY_TOLERANCE, P::Number, 1e-9, 1e-3, "m",
-     "posture-correction root-find tolerance", &Params::tangency_tolerance},
-};
-
-struct ModeName {
-    model::Mode mode;
-    std::string_view name;
-};
-constexpr ModeName kModes[] = {
-    {model::Mode::Contact, "contact"},
-    {model::Mode::Grasp, "grasp"},
-    {model::Mode::Coupled, "coupled"},
-};
-
-struct WeightingName {
-    model::MomentWeighting weighting;
-    std::string_view name;
-};
-constexpr WeightingName kWeightings[] = {
-    {model::MomentWeighting::InverseSquare, "inverse-square"},
-    {model::MomentWeighting::Paper, "paper"},
+    {.name = "mu_max",
+     .id = v1::PARAMETER_MU_MAX,
+     .kind = P::Number,
+     .min = 0.0,
+     .max = 100.0,
+     .help = "static friction coefficient: every object's, or one object's with an object id; "
+             "the default of objects without their own",
+     .field = &Params::mu_max},
+    {.name = "kt",
+     .id = v1::PARAMETER_KT,
+     .kind = P::Number,
+     .max = 100.0,
+     .help = "translation gain",
+     .field = &Params::kt},
+    {.name = "kr",
+     .id = v1::PARAMETER_KR,
+     .kind = P::Number,
+     .max = 100.0,
+     .help = "rotation gain",
+     .field = &Params::kr},
+    {.name = "weighting",
+     .id = v1::PARAMETER_WEIGHTING,
+     .kind = P::Choice,
+     .help = "moment weighting: inverse-square (w = 1 / max(lever², rho²)) or paper (w = 1)",
+     .choices = kWeightings,
+     .get = getChoice<&Params::weighting>,
+     .set = setChoice<&Params::weighting>,
+     .to_wire = weightingToWire,
+     .from_wire = weightingFromWire},
+    {.name = "torsor",
+     .id = v1::PARAMETER_TORSOR,
+     .kind = P::Choice,
+     .help = "an object's displacement and rotation: the mean over the contacts acting on it, "
+             "or their sum (the paper's)",
+     .choices = kTorsors,
+     .get = getChoice<&Params::torsor>,
+     .set = setChoice<&Params::torsor>,
+     .to_wire = torsorToWire,
+     .from_wire = torsorFromWire},
+    {.name = "mode",
+     .id = v1::PARAMETER_MODE,
+     .kind = P::Choice,
+     .help = "contact (fingers move objects), grasp (a secure grasp carries), coupled (both)",
+     .choices = kModes,
+     .get = getChoice<&Params::mode>,
+     .set = setChoice<&Params::mode>,
+     .to_wire = modeToWire,
+     .from_wire = modeFromWire},
+    {.name = "t_durable",
+     .id = v1::PARAMETER_T_DURABLE,
+     .kind = P::Number,
+     .max = 10.0,
+     .unit = "s",
+     .help = "thumb + finger contact needed for a secure grasp",
+     .field = &Params::t_durable},
+    {.name = "t_release",
+     .id = v1::PARAMETER_T_RELEASE,
+     .kind = P::Number,
+     .max = 10.0,
+     .unit = "s",
+     .help = "loss of that contact needed to release it",
+     .field = &Params::t_release},
+    {.name = "mu_over",
+     .id = v1::PARAMETER_MU_OVER,
+     .kind = P::Choice,
+     .help = "what mu measures over: the last tau of the sensor's path (tangential motion over "
+             "depth, both over tau), or the previous tick (step, the paper's: its slide/hold "
+             "threshold then scales with the device and tick rates)",
+     .choices = kMuOver,
+     .get = getChoice<&Params::mu_over>,
+     .set = setChoice<&Params::mu_over>,
+     .to_wire = muOverToWire,
+     .from_wire = muOverFromWire},
+    {.name = "tau",
+     .id = v1::PARAMETER_TAU,
+     .kind = P::Number,
+     .min = 0.001,
+     .max = model::kMaxTau,
+     .unit = "s",
+     .help = "mu's reference interval with mu_over = tau (the paper's step at ~20 Hz: 0.05)",
+     .field = &Params::tau},
+    {.name = "epsilon",
+     .id = v1::PARAMETER_EPSILON,
+     .kind = P::Number,
+     .min = 1e-12,
+     .max = 1e-2,
+     .unit = "m",
+     .help = "mu's depth (Fc, over tau: the most of Fc and the push) at or below it makes mu "
+             "infinite",
+     .field = &Params::epsilon},
+    {.name = "rho",
+     .id = v1::PARAMETER_RHO,
+     .kind = P::Number,
+     .min = 1e-6,
+     .max = 1.0,
+     .unit = "m",
+     .help = "lever-arm floor of the inverse-square weighting",
+     .field = &Params::rho},
+    {.name = "tangency_tolerance",
+     .id = v1::PARAMETER_TANGENCY_TOLERANCE,
+     .kind = P::Number,
+     .min = 1e-9,
+     .max = 1e-3,
+     .unit = "m",
+     .help = "posture-correction root-find tolerance",
+     .field = &Params::tangency_tolerance},
 };
 
 template <typename Rows> std::string joinNames(const Rows& rows, std::string_view last_sep) {
@@ -107,32 +236,31 @@ std::string parameterNames() {
     return joinNames(kTable, ", ");
 }
 
-std::optional<model::Mode> modeFromName(std::string_view name) {
-    for (const auto& m : kModes)
-        if (m.name == name)
-            return m.mode;
+std::optional<int> choiceFromName(const ParameterSpec& spec, std::string_view name) {
+    for (const auto& c : spec.choices)
+        if (c.name == name)
+            return c.value;
     return std::nullopt;
+}
+
+std::string_view choiceName(const ParameterSpec& spec, int value) {
+    for (const auto& c : spec.choices)
+        if (c.value == value)
+            return c.name;
+    return "?";
+}
+
+std::optional<model::Mode> modeFromName(std::string_view name) {
+    const auto v = choiceFromName(*findParameter(v1::PARAMETER_MODE), name);
+    return v ? std::optional<model::Mode>(static_cast<model::Mode>(*v)) : std::nullopt;
 }
 
 std::string_view modeName(model::Mode mode) {
-    for (const auto& m : kModes)
-        if (m.mode == mode)
-            return m.name;
-    return "?";
-}
-
-std::optional<model::MomentWeighting> weightingFromName(std::string_view name) {
-    for (const auto& w : kWeightings)
-        if (w.name == name)
-            return w.weighting;
-    return std::nullopt;
+    return choiceName(*findParameter(v1::PARAMETER_MODE), static_cast<int>(mode));
 }
 
 std::string_view weightingName(model::MomentWeighting weighting) {
-    for (const auto& w : kWeightings)
-        if (w.weighting == weighting)
-            return w.name;
-    return "?";
+    return choiceName(*findParameter(v1::PARAMETER_WEIGHTING), static_cast<int>(weighting));
 }
 
 std::string expectation(const ParameterSpec& spec) {
@@ -140,10 +268,8 @@ std::string expectation(const ParameterSpec& spec) {
     case ParameterKind::Number:
         return "a number in [" + number(spec.min) + ", " + number(spec.max) + "]" +
                (spec.unit.empty() ? "" : " " + std::string(spec.unit));
-    case ParameterKind::Mode:
-        return joinNames(kModes, " or ");
-    case ParameterKind::Weighting:
-        return joinNames(kWeightings, " or ");
+    case ParameterKind::Choice:
+        return joinNames(spec.choices, " or ");
     }
     return {};
 }
@@ -168,18 +294,11 @@ v1::SetParameter parseParameter(std::string_view name, std::string_view text,
         set.set_number(*v);
         break;
     }
-    case ParameterKind::Mode: {
-        const auto mode = modeFromName(text);
-        if (!mode)
+    case ParameterKind::Choice: {
+        const auto v = choiceFromName(*spec, text);
+        if (!v)
             throw bad();
-        set.set_mode(protocol::toProto(*mode));
-        break;
-    }
-    case ParameterKind::Weighting: {
-        const auto w = weightingFromName(text);
-        if (!w)
-            throw bad();
-        set.set_weighting(protocol::toProto(*w));
+        spec->to_wire(*v, set);
         break;
     }
     }
@@ -219,22 +338,11 @@ std::string applyParameter(const v1::SetParameter& set, model::Params& params,
         params.*(spec->field) = v;
         return {};
     }
-    case ParameterKind::Mode: {
-        const auto mode = set.value_case() == v1::SetParameter::kMode
-                              ? protocol::fromProto(set.mode())
-                              : std::nullopt;
-        if (!mode)
+    case ParameterKind::Choice: {
+        const auto v = spec->from_wire(set);
+        if (!v)
             return expected;
-        params.mode = *mode;
-        return {};
-    }
-    case ParameterKind::Weighting: {
-        const auto w = set.value_case() == v1::SetParameter::kWeighting
-                           ? protocol::fromProto(set.weighting())
-                           : std::nullopt;
-        if (!w)
-            return expected;
-        params.weighting = *w;
+        spec->set(params, *v);
         return {};
     }
     }
@@ -245,10 +353,8 @@ std::string valueText(const ParameterSpec& spec, const model::Params& params) {
     switch (spec.kind) {
     case ParameterKind::Number:
         return number(params.*(spec.field));
-    case ParameterKind::Mode:
-        return std::string(modeName(params.mode));
-    case ParameterKind::Weighting:
-        return std::string(weightingName(params.weighting));
+    case ParameterKind::Choice:
+        return std::string(choiceName(spec, spec.get(params)));
     }
     return {};
 }

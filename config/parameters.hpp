@@ -13,7 +13,13 @@
 namespace handd::config {
 
 // What a parameter's value is: a number in a closed range, or one of an enum's names.
-enum class ParameterKind { Number, Mode, Weighting };
+enum class ParameterKind { Number, Choice };
+
+// One name of a choice and the enum value it stands for.
+struct ChoiceName {
+    std::string_view name;
+    int value;
+};
 
 // A row of the table. The config file's [model] keys, `handctl set`, the control that
 // applies them, the status and the docs' parameter list all read these rows.
@@ -23,9 +29,15 @@ struct ParameterSpec {
     ParameterKind kind;
     double min = 0.0; // Number: accepted range, both ends included
     double max = 0.0;
-    std::string_view unit; // "m", "s", or empty
-    std::string_view help;
+    std::string_view unit = {}; // "m", "s", or empty
+    std::string_view help = {};
     double model::Params::*field = nullptr; // Number: the field it sets
+    // Choice: its names (the first is listed first), the field as an int, and its wire value.
+    std::span<const ChoiceName> choices = {};
+    int (*get)(const model::Params&) = nullptr;
+    void (*set)(model::Params&, int) = nullptr;
+    void (*to_wire)(int, v1::SetParameter&) = nullptr;
+    std::optional<int> (*from_wire)(const v1::SetParameter&) = nullptr;
 };
 
 std::span<const ParameterSpec> parameters();
@@ -33,10 +45,11 @@ const ParameterSpec* findParameter(std::string_view name);
 const ParameterSpec* findParameter(v1::Parameter id);
 std::string parameterNames(); // "mu_max, kt, ..." for messages
 
-// The one spelling of the enums' names: contact | grasp | coupled, inverse-square | paper.
+// The one spelling of a choice's names ("coupled", "inverse-square", "tau", "mean").
+std::optional<int> choiceFromName(const ParameterSpec& spec, std::string_view name);
+std::string_view choiceName(const ParameterSpec& spec, int value);
 std::optional<model::Mode> modeFromName(std::string_view name);
 std::string_view modeName(model::Mode mode);
-std::optional<model::MomentWeighting> weightingFromName(std::string_view name);
 std::string_view weightingName(model::MomentWeighting weighting);
 
 // "expected a number in [0, 100]" and the like, for every error about this parameter.

@@ -20,7 +20,8 @@ namespace {
 
 using tomlread::Where;
 
-constexpr double kMaxRateHz = 20000.0;
+// The model sizes µ's path memory for this rate (model::kMaxTickHz).
+constexpr double kMaxRateHz = model::kMaxTickHz;
 
 // `where` is the flag ("--rate") or "FILE: key": the same checks serve both sources.
 [[noreturn]] void bad(const std::string& where, std::string_view expected) {
@@ -66,20 +67,12 @@ void applyModelTable(const toml::table& table, std::string_view file, Options& o
                 o.mu_max = v;
             break;
         }
-        case config::ParameterKind::Mode: {
+        case config::ParameterKind::Choice: {
             const std::string text = tomlread::string(node, at);
-            const auto mode = config::modeFromName(text);
-            if (!mode)
+            const auto v = config::choiceFromName(*spec, text);
+            if (!v)
                 tomlread::fail(at, expected + " (got \"" + text + "\")");
-            o.params.mode = *mode;
-            break;
-        }
-        case config::ParameterKind::Weighting: {
-            const std::string text = tomlread::string(node, at);
-            const auto w = config::weightingFromName(text);
-            if (!w)
-                tomlread::fail(at, expected + " (got \"" + text + "\")");
-            o.params.weighting = *w;
+            spec->set(o.params, *v);
             break;
         }
         }

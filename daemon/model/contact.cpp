@@ -11,7 +11,8 @@ char transitionLetter(Transition t) {
     return letters[static_cast<int>(t)];
 }
 
-ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double epsilon) {
+ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double epsilon,
+                              const MuReference& reference) {
     const Vec3& n = memory.prev_normal;
     ContactProfile profile;
     profile.fc = glm::dot(n, memory.prev_corrected - p);
@@ -19,37 +20,54 @@ ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double 
     const Vec3 moved = p - memory.prev_measured;
     profile.ft = moved - glm::dot(n, moved) * n;
     profile.ft_norm = glm::length(profile.ft);
-    profile.mu = profile.fc > epsilon ? profile.ft_norm / profile.fc
-                                      : std::numeric_limits<double>::infinity();
+    const Vec3& m = reference.motion;
+    const double inward = -glm::dot(n, m);
+    profile.ft_reference_norm = glm::length(m + inward * n);
+    profile.fc_reference = reference.interval ? std::max(profile.fc, inward) : profile.fc;
+    profile.mu = profile.fc_reference > epsilon ? profile.ft_reference_norm / profile.fc_reference
+                                                : std::numeric_limits<double>::infinity();
     return profile;
+}
+
+ContactProfile contactProfile(const SensorMemory& memory, const Vec3& p, double epsilon) {
+    return contactProfile(memory, p, epsilon, MuReference{p - memory.prev_measured, false});
+}
+
+SensorDecision firstPenetration(const Object& object, int index, const Vec3& p) {
+    SensorDecision decision;
+    decision.transition = Transition::B;
+    decision.next = SensorState::Correction;
+    decision.object = index;
+    decision.first_normal = query(object, p).normal;
+    return decision;
 }
 
 SensorDecision decideSensor(const SensorMemory& memory, const Vec3& p, double radius,
                             std::span<const Object> objects, const Params& params,
                             std::span<const double> bounds) {
-    SensorDecision decision;
     if (memory.state == SensorState::Free) {
         double distance = 0.0;
         const int hit = deepestPenetrated(objects, p, radius, distance, bounds);
         if (hit < 0) {
+            SensorDecision decision;
             decision.transition = Transition::A;
             return decision;
         }
-        // B: first penetration; no profile yet, corrected along the local normal.
-        decision.transition = Transition::B;
-        decision.next = SensorState::Correction;
-        decision.object = hit;
-        decision.first_normal = query(objects[static_cast<std::size_t>(hit)], p).normal;
-        return decision;
+        return firstPenetration(objects[static_cast<std::size_t>(hit)], hit, p);
     }
+    return decideAttached(memory, p, radius, objects[static_cast<std::size_t>(memory.object)],
+                          params, MuReference{p - memory.prev_measured, false});
+}
 
-    const Object& object = objects[static_cast<std::size_t>(memory.object)];
+SensorDecision decideAttached(const SensorMemory& memory, const Vec3& p, double radius,
+                              const Object& object, const Params& params,
+                              const MuReference& reference) {
+    SensorDecision decision;
     const bool colliding = signedDistance(object, p) < radius;
-    const ContactProfile profile = contactProfile(memory, p, params.epsilon);
+    const ContactProfile profile = contactProfile(memory, p, params.epsilon, reference);
     const bool holds = profile.mu < object.mu_max;
     decision.profile = profile;
     decision.object = memory.object;
-
     if (memory.state == SensorState::Correction) {
         if (!colliding) {
             decision.transition = Transition::D;

@@ -59,9 +59,9 @@ Vec3 localY(const Quat& q) {
 }
 
 // Frames of one finger from its geometry and its four angles (world_from_wrist applied).
-void chain(const FingerGeometry& g, const Pose& world_from_wrist, const double* a,
-           std::array<Pose, kSegmentsPerFinger + 1>& frames) {
-    const Pose abduction{Vec3{0.0}, glm::angleAxis(a[kAbduction], kAxisZ)};
+void chain(const FingerGeometry& g, double abduction_sense, const Pose& world_from_wrist,
+           const double* a, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+    const Pose abduction{Vec3{0.0}, glm::angleAxis(abduction_sense * a[kAbduction], kAxisZ)};
     Pose frame = world_from_wrist * g.wrist_from_base * abduction;
     frame.orientation = turnAboutX(frame.orientation, a[kFlex0]);
     frames[0] = frame;
@@ -76,7 +76,40 @@ void chain(const FingerGeometry& g, const Pose& world_from_wrist, const double* 
 
 } // namespace
 
-HandGeometry HandGeometry::defaults(bool palm_sensors) {
+static HandGeometry rightDefaults(bool palm_sensors);
+
+Vec3 mirrored(const Vec3& v) {
+    return Vec3{-v.x, v.y, v.z};
+}
+
+// M R M for M = diag(-1, 1, 1): the quaternion (w, x, y, z) becomes (w, x, -y, -z).
+Pose mirrored(const Pose& pose) {
+    const Quat& q = pose.orientation;
+    return Pose{mirrored(pose.position), Quat{q.w, q.x, -q.y, -q.z}};
+}
+
+HandGeometry onSide(const HandGeometry& hand, Side side) {
+    if (hand.side == side) {
+        return hand;
+    }
+    HandGeometry out = hand;
+    out.side = side;
+    for (FingerGeometry& g : out.fingers) {
+        g.wrist_from_base = mirrored(g.wrist_from_base);
+    }
+    out.tracker_from_wrist = mirrored(hand.tracker_from_wrist);
+    for (int s = 0; s < out.sensor_count; ++s) {
+        out.sensors[s].wrist_position = mirrored(out.sensors[s].wrist_position);
+    }
+    return out;
+}
+
+HandGeometry HandGeometry::defaults(bool palm_sensors, Side side) {
+    return onSide(rightDefaults(palm_sensors), side);
+}
+
+// The right hand of docs/model-hand.md; a left one is its mirror image.
+static HandGeometry rightDefaults(bool palm_sensors) {
     HandGeometry h;
     h.fingers[kThumb] = thumb();
     h.fingers[kIndex] = longFinger({0.025, 0.095, 0.0}, 0.045, 0.025, 0.020, true);
@@ -125,7 +158,8 @@ JointAngles clampToLimits(const HandGeometry& hand, const JointAngles& angles) {
 void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& angles, int finger,
                       std::array<Pose, kSegmentsPerFinger + 1>& frames) {
-    chain(hand.fingers[finger], world_from_wrist, &angles[jointIndex(finger, 0)], frames);
+    chain(hand.fingers[finger], abductionSense(hand.side), world_from_wrist,
+          &angles[jointIndex(finger, 0)], frames);
 }
 
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,

@@ -30,17 +30,35 @@ struct SensorSpec {
 };
 
 // Wrist frame: origin at the wrist centre, +y distal (towards the fingertips), +z palmar
-// (out of the palm), +x radial (towards the thumb) for a right hand; a left hand mirrors x.
+// (out of the palm), +x radial (towards the thumb) for a right hand; a left hand mirrors x,
+// so its +x is ulnar and the frame stays right-handed. A left hand is the mirror image of a
+// right one in the wrist's x = 0 plane: base positions and palm sensors mirrored, base frames
+// conjugated by the mirror, and the abduction joints turning the other way about their z so
+// that one set of (anatomical) joint angles gives mirror-image postures.
 struct HandGeometry {
     std::array<FingerGeometry, kFingers> fingers{};
     Pose tracker_from_wrist; // fixed offset from the tracker's sensor to the wrist
     std::array<SensorSpec, kMaxSensors> sensors{};
     int sensor_count = 0;
+    Side side = Side::Right;
 
     // Adult hand of about 19 cm (documented in docs/model.md). Finger sensors are
     // 0..14, three per finger in finger order; palm sensors, if asked, follow.
-    static HandGeometry defaults(bool palm_sensors = false);
+    static HandGeometry defaults(bool palm_sensors = false, Side side = Side::Right);
 };
+
+// The same hand on `side`: unchanged when it is already there, else its mirror image.
+HandGeometry onSide(const HandGeometry& hand, Side side);
+
+// The mirror in a frame's x = 0 plane, of a point and of a rigid transform (M T M, a proper
+// rotation again). Mirroring world and hand together mirrors everything the model computes.
+Vec3 mirrored(const Vec3& v);
+Pose mirrored(const Pose& pose);
+
+// +1 for a right hand, -1 for a left: the sense of abduction about the base frame's z.
+inline double abductionSense(Side side) {
+    return side == Side::Left ? -1.0 : 1.0;
+}
 
 inline constexpr int fingerSensorIndex(int finger, int segment) {
     return finger * kSensorsPerFinger + segment;

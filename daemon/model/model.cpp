@@ -23,7 +23,7 @@ TickResult makeResult(const State& state) {
 }
 
 void resetContacts(State& state) {
-    state.sensors.fill(SensorMemory{});
+    state.sensors.fill(SensorContacts{});
     for (GraspMemory& g : state.grasp) {
         g = GraspMemory{};
     }
@@ -43,11 +43,13 @@ void carryGraspedObjects(State& state, const Pose& world_from_wrist) {
         Pose& pose = state.objects[i].world_from_object;
         pose = increment * pose;
         pose.orientation = glm::normalize(pose.orientation);
-        for (SensorMemory& m : state.sensors) {
-            if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
-                m.prev_measured = increment.apply(m.prev_measured);
-                m.prev_corrected = increment.apply(m.prev_corrected);
-                m.prev_normal = increment.rotate(m.prev_normal);
+        for (SensorContacts& contacts : state.sensors) {
+            for (SensorMemory& m : contacts) {
+                if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
+                    m.prev_measured = increment.apply(m.prev_measured);
+                    m.prev_corrected = increment.apply(m.prev_corrected);
+                    m.prev_normal = increment.rotate(m.prev_normal);
+                }
             }
         }
     }
@@ -78,10 +80,14 @@ void handSphere(const HandGeometry& hand, const HandPose& pose, Vec3& centre, do
 }
 
 // One tick's working space beside State: on the stack, so the step allocates nothing.
+// decisions[s][j]: sensor s's contact j, its attached contacts first, then new ones (B).
 struct StepScratch {
     Pose world_from_wrist;
-    std::array<SensorDecision, kMaxSensors> decisions{};
+    std::array<std::array<SensorDecision, kMaxContactsPerSensor>, kMaxSensors> decisions;
+    std::array<int, kMaxSensors> decision_count{};
+    std::array<int, kMaxSensors> attached_count{}; // decisions of contacts held before the tick
     std::array<PostureTarget, kMaxSensors> targets{};
+    PostureOutcome posture;
 };
 
 // Measure: the measured posture, every object's start pose and bound; in `grasp` and
@@ -105,21 +111,104 @@ void measure(const Model& model, State& state, const TickInput& input, TickResul
     }
 }
 
-// Decide: every sensor's transition against the objects as they stand, before any moves,
-// so the result does not depend on sensor order; displacements are summed per object.
-void decide(const Model& model, State& state, const TickResult& result, StepScratch& tick) {
-    const std::span<const Object> objects(state.objects);
-    const std::span<const double> bounds(state.bounds);
+// µ's reference for one contact: the step's motion (p − p̄) in the paper's form; else the
+// motion over the last tau of the path, in the wrist frame when a secure grasp carries the
+// object (the carry already moved p̄, c̄ and n̄ the same way).
+MuReference muReference(const Model& model, const State& state, const StepScratch& tick, int sensor,
+                        const SensorMemory& m, const Vec3& p, double now) {
+    const Params& params = model.params;
+    if (params.mu_over == MuOver::Step) {
+        return MuReference{p - m.prev_measured, false};
+    }
+    const bool carried =
+        params.mode != Mode::Contact &&
+        state.grasp[static_cast<std::size_t>(m.object)].state == GraspState::SecureGrasp;
+    if (carried) {
+        return MuReference{
+            tick.world_from_wrist.rotate(state.wrist_paths.motion(sensor, now, params.tau)), true};
+    }
+    return MuReference{state.world_paths.motion(sensor, now, params.tau), true};
+}
+
+// New contacts (B) of one sensor: the objects it now collides with and had no contact with at
+// the start of the tick, deepest first, as many as it has room for. An object it just left
+// (D, H) is among those it had, so a still-colliding sensor comes back through B next tick.
+void newContacts(const Model& model, const State& state, int s, const Vec3& p, StepScratch& tick) {
+    const SensorContacts& contacts = state.sensors[static_cast<std::size_t>(s)];
+    const double r = model.hand.sensors[static_cast<std::size_t>(s)].radius;
+    auto& decisions = tick.decisions[static_cast<std::size_t>(s)];
+    int& n = tick.decision_count[static_cast<std::size_t>(s)];
+    const int attached = n;
+    std::array<double, kMaxContactsPerSensor> depth{};
+    for (std::size_t o = 0; o < state.objects.size(); ++o) {
+        const Vec3 gap = p - state.objects[o].world_from_object.position;
+        const double reach = state.bounds[o] + r;
+        if (glm::dot(gap, gap) >= reach * reach) {
+            continue;
+        }
+        const double phi = signedDistance(state.objects[o], p);
+        if (phi >= r) {
+            continue;
+        }
+        bool known = false;
+        for (const SensorMemory& m : contacts) {
+            known = known || (m.state != SensorState::Free && m.object == static_cast<int>(o));
+        }
+        if (known) {
+            continue;
+        }
+        // Insertion into the new ones, deepest first; the shallowest falls off when full.
+        int at = n;
+        while (at > attached && depth[static_cast<std::size_t>(at - 1)] > phi) {
+            --at;
+        }
+        if (at >= kMaxContactsPerSensor) {
+            continue;
+        }
+        for (int j = std::min(n, kMaxContactsPerSensor - 1); j > at; --j) {
+            decisions[static_cast<std::size_t>(j)] = decisions[static_cast<std::size_t>(j - 1)];
+            depth[static_cast<std::size_t>(j)] = depth[static_cast<std::size_t>(j - 1)];
+        }
+        decisions[static_cast<std::size_t>(at)] =
+            firstPenetration(state.objects[o], static_cast<int>(o), p);
+        depth[static_cast<std::size_t>(at)] = phi;
+        n = std::min(n + 1, kMaxContactsPerSensor);
+    }
+}
+
+// Decide: every contact's transition against the objects as they stand, before any moves, so
+// the result does not depend on sensor order; displacements are summed per object.
+void decide(const Model& model, State& state, const TickInput& input, const TickResult& result,
+            StepScratch& tick) {
+    const Pose wrist_from_world = tick.world_from_wrist.inverse();
     for (int s = 0; s < model.hand.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
         const Vec3& p = result.measured_pose.sensor_centre[i];
-        SensorDecision& d = tick.decisions[i];
-        d = decideSensor(state.sensors[i], p, model.hand.sensors[i].radius, objects, model.params,
-                         bounds);
-        if (d.emits && model.params.mode != Mode::Grasp) {
-            const std::size_t o = static_cast<std::size_t>(d.object);
-            state.scratch[o].sum.add(state.objects[o].world_from_object.position,
-                                     d.application_point, d.displacement, model.params);
+        state.world_paths.record(s, input.time_s, p);
+        state.wrist_paths.record(s, input.time_s, wrist_from_world.apply(p));
+        int& n = tick.decision_count[i];
+        n = 0;
+        for (const SensorMemory& m : state.sensors[i]) {
+            if (m.state == SensorState::Free) {
+                break;
+            }
+            const Object& object = state.objects[static_cast<std::size_t>(m.object)];
+            tick.decisions[i][static_cast<std::size_t>(n++)] =
+                decideAttached(m, p, model.hand.sensors[i].radius, object, model.params,
+                               muReference(model, state, tick, s, m, p, input.time_s));
+        }
+        tick.attached_count[i] = n;
+        newContacts(model, state, s, p, tick);
+        if (model.params.mode == Mode::Grasp) {
+            continue;
+        }
+        for (int j = 0; j < n; ++j) {
+            const SensorDecision& d = tick.decisions[i][static_cast<std::size_t>(j)];
+            if (d.emits) {
+                const std::size_t o = static_cast<std::size_t>(d.object);
+                state.scratch[o].sum.add(state.objects[o].world_from_object.position,
+                                         d.application_point, d.displacement, model.params);
+            }
         }
     }
 }
@@ -156,42 +245,86 @@ void anchorContact(const Object& object, const ObjectScratch& scratch, const Sen
     m.prev_corrected = anchor + r * normal;
 }
 
-// Correct locations: after the moves, every sensor's corrected centre becomes the next tick's
-// reference (contact-model.md §5), and the posture correction's target.
+// The next memory of one contact after its decision: its corrected location on the moved
+// object (contact-model.md §5), and p̄ = p.
+SensorMemory nextMemory(const State& state, const SensorDecision& d, const SensorMemory& before,
+                        const Vec3& p, double r) {
+    SensorMemory m = before;
+    const std::size_t o = static_cast<std::size_t>(d.object);
+    if (d.next == SensorState::Contact) {
+        anchorContact(state.objects[o], state.scratch[o], d, p, r, m);
+    } else {
+        const Vec3 along = d.transition == Transition::B ? d.first_normal : m.prev_normal;
+        correctAlongNormal(state.objects[o], p, along, r, m);
+    }
+    m.state = d.next;
+    m.object = d.object;
+    m.prev_measured = p;
+    return m;
+}
+
+// Correct locations: after the moves, every contact's corrected centre becomes the next
+// tick's reference, and the sensor's contacts are rebuilt in order (released ones dropped).
+// The primary contact (or, for a sensor now FREE, its first decision) fills the result.
 void correctLocations(const Model& model, State& state, TickResult& result, StepScratch& tick) {
     for (int s = 0; s < model.hand.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
-        const SensorDecision& d = tick.decisions[i];
         const Vec3& p = result.measured_pose.sensor_centre[i];
         const double r = model.hand.sensors[i].radius;
-        SensorMemory& m = state.sensors[i];
         SensorResult& out = result.sensors[i];
+        PostureTarget& target = tick.targets[i];
         out = SensorResult{};
-        out.transition = d.transition;
         out.measured_centre = p;
-        out.profile = d.profile;
-        if (d.emits) {
-            out.displacement = d.displacement;
+        out.corrected_centre = p;
+        target = PostureTarget{};
+        const int n = tick.decision_count[i];
+        if (n == 0) {
+            out.transition = Transition::A;
         }
-        if (d.next == SensorState::Free) {
-            m = SensorMemory{};
-            out.corrected_centre = p;
-            tick.targets[i] = PostureTarget{};
-            continue;
+        SensorContacts next{};
+        int kept = 0;
+        for (int j = 0; j < n; ++j) {
+            const SensorDecision& d = tick.decisions[i][static_cast<std::size_t>(j)];
+            if (j == 0) {
+                out.transition = d.transition;
+                out.profile = d.profile;
+            }
+            if (d.next == SensorState::Free) {
+                continue;
+            }
+            // Attached decisions come first, in the order of state.sensors[i]; new ones start
+            // from an empty memory.
+            const SensorMemory before = j < tick.attached_count[i]
+                                            ? state.sensors[i][static_cast<std::size_t>(j)]
+                                            : SensorMemory{};
+            const SensorMemory m = nextMemory(state, d, before, p, r);
+            next[static_cast<std::size_t>(kept)] = m;
+            if (kept == 0) {
+                out.transition = d.transition;
+                out.profile = d.profile;
+                out.displacement = d.emits ? d.displacement : Vec3(0.0);
+                out.corrected_centre = m.prev_corrected;
+                out.normal = m.prev_normal;
+                target = PostureTarget{m.state, m.object, m.prev_corrected};
+            } else {
+                ContactResult& c = out.also[static_cast<std::size_t>(out.also_count++)];
+                c.state = m.state;
+                c.transition = d.transition;
+                c.object = m.object;
+                c.object_id = state.objects[static_cast<std::size_t>(m.object)].id;
+                c.corrected_centre = m.prev_corrected;
+                c.normal = m.prev_normal;
+                c.profile = d.profile;
+                c.displacement = d.emits ? d.displacement : Vec3(0.0);
+                target.also[static_cast<std::size_t>(target.also_count++)] = m.object;
+            }
+            ++kept;
         }
-        const std::size_t o = static_cast<std::size_t>(d.object);
-        if (d.next == SensorState::Contact) {
-            anchorContact(state.objects[o], state.scratch[o], d, p, r, m);
-        } else {
-            const Vec3 along = d.transition == Transition::B ? d.first_normal : m.prev_normal;
-            correctAlongNormal(state.objects[o], p, along, r, m);
+        if (n > 0 && kept == 0) {
+            const SensorDecision& d = tick.decisions[i][0];
+            out.displacement = d.emits ? d.displacement : Vec3(0.0);
         }
-        m.state = d.next;
-        m.object = d.object;
-        m.prev_measured = p;
-        out.corrected_centre = m.prev_corrected;
-        out.normal = m.prev_normal;
-        tick.targets[i] = PostureTarget{m.state, m.object, m.prev_corrected};
+        state.sensors[i] = next;
     }
 }
 
@@ -202,14 +335,15 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
     Vec3 hand_centre;
     double hand_radius = 0.0;
     handSphere(model.hand, result.measured_pose, hand_centre, hand_radius);
-    // Which fingers hold each object, from one pass over the finger sensors.
+    // Which fingers hold each object, from one pass over the finger sensors' contacts.
     for (int f = 0; f < kFingers; ++f) {
         for (int k = 0; k < kSensorsPerFinger; ++k) {
-            const SensorMemory& m =
-                state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))];
-            if (m.state != SensorState::Free) {
-                state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
-                    static_cast<std::uint8_t>(1u << f);
+            for (const SensorMemory& m :
+                 state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))]) {
+                if (m.state != SensorState::Free) {
+                    state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
+                        static_cast<std::uint8_t>(1u << f);
+                }
             }
         }
     }
@@ -229,19 +363,19 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
 
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.
 void correctHandPosture(const Model& model, const State& state, TickResult& result,
-                        const StepScratch& tick) {
+                        StepScratch& tick) {
     const HandGeometry& hand = model.hand;
     const std::span<const Object> objects(state.objects);
     const std::span<const double> bounds(state.bounds);
     const auto sensor_count = static_cast<std::size_t>(hand.sensor_count);
-    PostureOutcome outcome;
     correctPosture(hand, tick.world_from_wrist, result.measured_angles, objects,
                    std::span<const PostureTarget>(tick.targets.data(), sensor_count),
-                   model.params.tangency_tolerance, result.corrected_angles, outcome, bounds);
+                   model.params.tangency_tolerance, result.corrected_angles, tick.posture, bounds);
     forwardKinematics(hand, tick.world_from_wrist, result.corrected_angles, result.corrected_pose);
     for (std::size_t i = 0; i < sensor_count; ++i) {
         SensorResult& out = result.sensors[i];
-        const SensorMemory& m = state.sensors[i];
+        const SensorMemory& m = state.sensors[i][0];
+        out.limit_reached = tick.posture.limit_reached[i];
         out.state = m.state;
         out.object = m.object;
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
@@ -274,7 +408,7 @@ void reportObjects(const State& state, TickResult& result) {
 void step(const Model& model, State& state, const TickInput& input, TickResult& result) {
     StepScratch tick;
     measure(model, state, input, result, tick);
-    decide(model, state, result, tick);
+    decide(model, state, input, result, tick);
     moveObjects(model, state);
     correctLocations(model, state, result, tick);
     updateGrasps(model, state, input, result);

@@ -7,6 +7,7 @@
 #include "daemon/model/hand.hpp"
 #include "daemon/model/motion.hpp"
 #include "daemon/model/params.hpp"
+#include "daemon/model/path.hpp"
 #include "daemon/model/shape.hpp"
 
 namespace handd::model {
@@ -35,13 +36,21 @@ struct ObjectScratch {
     std::uint8_t touching_fingers = 0; // bit f: a sensor of finger f holds it, after the tick
 };
 
+// One sensor's contacts: the attached ones first, in the order they were made (the first is
+// the primary, which the frame's sensor fields describe); the rest FREE.
+using SensorContacts = std::array<SensorMemory, kMaxContactsPerSensor>;
+
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
 struct State {
     std::vector<Object> objects;
     std::vector<GraspMemory> grasp;
     std::vector<ObjectScratch> scratch;
     std::vector<double> bounds; // boundingRadius() of each object, refreshed every tick
-    std::array<SensorMemory, kMaxSensors> sensors{};
+    std::array<SensorContacts, kMaxSensors> sensors{};
+    // µ's reference motion (mu_over = tau): each sensor's measured path in world, and in the
+    // wrist frame for the contacts a secure grasp carries (the hand-frame reading of §7).
+    SensorPaths world_paths;
+    SensorPaths wrist_paths;
     Pose prev_world_from_wrist;
     bool has_prev = false;
     std::uint64_t ticks = 0;
@@ -56,6 +65,19 @@ struct TickInput {
     JointAngles measured{}; // calibrated, radians
 };
 
+// A contact of a sensor with one more object than its primary one.
+struct ContactResult {
+    SensorState state = SensorState::Free;
+    Transition transition = Transition::None;
+    int object = -1;
+    int object_id = -1;
+    Vec3 corrected_centre{0.0};
+    Vec3 normal{0.0};
+    ContactProfile profile;
+    Vec3 displacement{0.0};
+};
+
+// A sensor: its primary contact in the fields below, further ones in `also`.
 struct SensorResult {
     SensorState state = SensorState::Free;
     Transition transition = Transition::None;
@@ -68,6 +90,9 @@ struct SensorResult {
     ContactProfile profile;            // zero when the sensor was FREE
     Vec3 displacement{0.0};            // d, zero when not emitted
     double residual_penetration = 0.0; // m, of the displayed centre, >= 0
+    bool limit_reached = false;        // a joint limit stopped its posture correction
+    std::array<ContactResult, kMaxContactsPerSensor - 1> also{};
+    int also_count = 0;
 };
 
 struct ObjectResult {

@@ -35,15 +35,20 @@ void MotionSum::add(const Vec3& centre, const Vec3& application_point, const Vec
     }
     v += d;
     omega += glm::cross(arm, d) * weight;
+    ++contacts;
 }
 
 bool applyMotion(const MotionSum& sum, const Params& params, Pose& world_from_object) {
     if (sum.v == Vec3(0.0) && sum.omega == Vec3(0.0)) {
         return false;
     }
-    world_from_object.position += params.kt * sum.v;
-    world_from_object.orientation =
-        glm::normalize(rotationFromVector(params.kr * sum.omega) * world_from_object.orientation);
+    // The mean is the least-squares compromise of what each contact asks for alone: the
+    // translation closest to every d_i, the rotation closest to every weighted moment.
+    const double share =
+        params.torsor == Torsor::Mean && sum.contacts > 1 ? 1.0 / sum.contacts : 1.0;
+    world_from_object.position += (params.kt * share) * sum.v;
+    world_from_object.orientation = glm::normalize(
+        rotationFromVector((params.kr * share) * sum.omega) * world_from_object.orientation);
     return true;
 }
 

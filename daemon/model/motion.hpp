@@ -16,13 +16,15 @@ Vec3 vectorFromRotation(const Quat& q);
 struct MotionSum {
     Vec3 v{0.0};
     Vec3 omega{0.0};
+    int contacts = 0; // contacts that emitted a displacement on it, zero ones included
 
     void add(const Vec3& centre, const Vec3& application_point, const Vec3& d,
              const Params& params);
 };
 
-// o <- o + kt v, R <- Rot(kr w) R. Returns false and leaves the pose bitwise untouched
-// when the sum is exactly zero (a still hand must not even renormalise the quaternion).
+// o <- o + kt v, R <- Rot(kr w) R, with v and w divided by the number of contacts under
+// Torsor::Mean. Returns false and leaves the pose bitwise untouched when the sum is exactly
+// zero (a still hand must not even renormalise the quaternion).
 bool applyMotion(const MotionSum& sum, const Params& params, Pose& world_from_object);
 
 } // namespace handd::model

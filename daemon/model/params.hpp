@@ -16,6 +16,25 @@ enum class MomentWeighting : std::uint8_t {
     InverseSquare, // w_i = 1 / max(|q_i - o|^2, rho^2): dimensionless rotation gain
 };
 
+// What µ compares with the depth Fc: the sensor's tangential motion since the previous tick
+// (the paper's, so its slide/hold threshold is a speed that scales with the tick and device
+// rates), or over the last tau seconds of its measured path (the paper's step at ~20 Hz for
+// tau = 50 ms, whatever the rates).
+enum class MuOver : std::uint8_t {
+    Step, // Ft since the previous tick
+    Tau,  // tangential motion over the last tau of the measured path
+};
+
+// How the sensors' displacements on one object combine into its kinematic torsor (§4).
+enum class Torsor : std::uint8_t {
+    Sum,  // the paper's vectorial sums: N contacts moving together move it N times as far
+    Mean, // averaged over the contacts acting on it (kt and kr on top)
+};
+
+// Bounds that size State once: µ's path memory covers the longest tau at the fastest tick.
+inline constexpr double kMaxTau = 0.1;        // s
+inline constexpr double kMaxTickHz = 20000.0; // the loop's accepted maximum (handd --rate)
+
 // Static friction of an object that does not give its own.
 inline constexpr double kDefaultMuMax = 0.5;
 
@@ -30,6 +49,9 @@ struct Params {
     double t_release = 0.050; // s: loss of that contact needed to release it
     Mode mode = Mode::Coupled;
     double tangency_tolerance = 1e-5; // m: posture-correction root-find tolerance
+    MuOver mu_over = MuOver::Tau;
+    double tau = 0.050; // s: µ's reference interval (mu_over = tau), at most kMaxTau
+    Torsor torsor = Torsor::Mean;
 };
 
 } // namespace handd::model

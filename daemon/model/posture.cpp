@@ -19,20 +19,41 @@ struct SceneView {
 constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
 constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
 
+// The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
+// sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
+// only once it is clear of every one, and folding stops at the first it meets.
+struct ObjectSet {
+    std::array<const Object*, kMaxContactsPerSensor> objects{};
+    int count = 0;
+
+    void add(const Object& o) {
+        if (count < kMaxContactsPerSensor) {
+            objects[static_cast<std::size_t>(count++)] = &o;
+        }
+    }
+    double distance(const Vec3& x) const {
+        double d = signedDistance(*objects[0], x);
+        for (int i = 1; i < count; ++i) {
+            d = std::min(d, signedDistance(*objects[static_cast<std::size_t>(i)], x));
+        }
+        return d;
+    }
+};
+
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
 // moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
 // one rotation and one distance query instead of the finger's whole chain.
 struct JointSearch {
-    const Object& object;
+    const ObjectSet& objects;
     double radius;
     Pose joint_frame; // frame of the joint's segment at angle theta0
     double theta0 = 0.0;
     Vec3 sensor_local{0.0}; // the sensor in that frame
     double arm = 0.0;       // its distance from the joint axis
 
-    JointSearch(const Object& obj, double r, const Frames& frames, int segment, int sensor_segment,
-                double angle)
-        : object(obj)
+    JointSearch(const ObjectSet& set, double r, const Frames& frames, int segment,
+                int sensor_segment, double angle)
+        : objects(set)
         , radius(r)
         , joint_frame(frames[segment])
         , theta0(angle)
@@ -49,7 +70,7 @@ struct JointSearch {
         const double s = std::sin(theta - theta0);
         const Vec3& v = sensor_local;
         const Vec3 turned(v.x, c * v.y - s * v.z, s * v.y + c * v.z);
-        return signedDistance(object, joint_frame.apply(turned)) - radius;
+        return objects.distance(joint_frame.apply(turned)) - radius;
     }
 };
 
@@ -146,7 +167,7 @@ double proximalPenetration(const SceneView& scene, const HandGeometry& hand, con
 // the abduction joint moves the sensor. Kept only when it reduces this sensor's penetration
 // without pushing any proximal sensor of the finger deeper (abduction moves them all).
 void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
-                   const Object& object, const Vec3& desired, int finger, int k, double radius,
+                   const ObjectSet& object, const Vec3& desired, int finger, int k, double radius,
                    JointAngles& angles, Frames& frames) {
     const FingerGeometry& g = hand.fingers[finger];
     const Pose world_from_base = world_from_wrist * g.wrist_from_base;
@@ -163,23 +184,62 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
     const int joint = jointIndex(finger, kAbduction);
     const JointLimit& lim = g.limits[kAbduction];
     const double old_angle = angles[joint];
-    const double new_angle =
-        std::clamp(old_angle + std::atan2(lateral, distance), lim.lower, lim.upper);
+    // A left hand's abduction turns the other way about its base z (hand.hpp).
+    const double turn = abductionSense(hand.side) * std::atan2(lateral, distance);
+    const double new_angle = std::clamp(old_angle + turn, lim.lower, lim.upper);
     if (new_angle == old_angle) {
         return;
     }
-    const double before_self = radius - signedDistance(object, centre);
+    const double before_self = radius - object.distance(centre);
     const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k);
     angles[joint] = new_angle;
     Frames trial;
     fingerKinematics(hand, world_from_wrist, angles, finger, trial);
-    const double after_self = radius - signedDistance(object, trial[k + 1].position);
+    const double after_self = radius - object.distance(trial[k + 1].position);
     const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k);
     if (after_self < before_self && after_prox <= before_prox) {
         frames = trial;
     } else {
         angles[joint] = old_angle;
     }
+}
+
+// The objects a sensor at `centre` is corrected out of (see ObjectSet); empty when none.
+ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, const Vec3& centre,
+                         double r, bool attached) {
+    ObjectSet set;
+    if (attached) {
+        set.add(scene.objects[static_cast<std::size_t>(target.object)]);
+        for (int i = 0; i < target.also_count; ++i) {
+            const int o = target.also[static_cast<std::size_t>(i)];
+            if (o >= 0 && o < static_cast<int>(scene.objects.size())) {
+                set.add(scene.objects[static_cast<std::size_t>(o)]);
+            }
+        }
+        return set;
+    }
+    double phi = 0.0;
+    const int deepest = deepestPenetrated(scene.objects, centre, r, phi, scene.bounds);
+    if (deepest < 0) {
+        return set;
+    }
+    set.add(scene.objects[static_cast<std::size_t>(deepest)]);
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        if (static_cast<int>(o) == deepest) {
+            continue;
+        }
+        if (!scene.bounds.empty()) {
+            const Vec3 gap = centre - scene.objects[o].world_from_object.position;
+            const double reach = scene.bounds[o] + r;
+            if (glm::dot(gap, gap) >= reach * reach) {
+                continue; // the bounding sphere is out of reach: no signed distance needed
+            }
+        }
+        if (signedDistance(scene.objects[o], centre) < r) {
+            set.add(scene.objects[o]);
+        }
+    }
+    return set;
 }
 
 // Corrects one sensor of one finger (one iteration of the paper's inner loop).
@@ -191,35 +251,30 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
     const Vec3 centre = frames[k + 1].position;
     const bool attached = target.state != SensorState::Free && target.object >= 0 &&
                           target.object < static_cast<int>(scene.objects.size());
-    int object = attached ? target.object : -1;
-    double phi = 0.0;
-    if (object < 0) {
-        object = deepestPenetrated(scene.objects, centre, r, phi, scene.bounds);
-        if (object < 0) {
-            return; // a FREE sensor touching nothing
-        }
-    } else {
-        phi = signedDistance(scene.objects[object], centre);
+    const ObjectSet set = objectsToClear(scene, target, centre, r, attached);
+    if (set.count == 0) {
+        return; // a FREE sensor touching nothing
     }
-    const Object& obj = scene.objects[object];
+    double phi = set.distance(centre);
     const int joint = jointIndex(finger, kFlex0 + k);
     const JointLimit& lim = hand.fingers[finger].limits[kFlex0 + k];
     bool found = false;
 
     if (phi < r) {
         if (hand.fingers[finger].lateral_opening) {
-            // A FREE sensor has no exact correction: push it out along the local normal.
+            // A FREE sensor has no exact correction: push it out along the local normal of
+            // the deepest object. An attached one realises its primary contact's.
             Vec3 desired = target.corrected_centre;
             if (!attached) {
-                const SurfaceQuery q = query(obj, centre);
+                const SurfaceQuery q = query(*set.objects[0], centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, scene, obj, desired, finger, k, r, angles,
+            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles,
                           frames);
-            phi = signedDistance(obj, frames[k + 1].position);
+            phi = set.distance(frames[k + 1].position);
         }
         if (phi < r) {
-            const JointSearch search(obj, r, frames, k, k, angles[joint]);
+            const JointSearch search(set, r, frames, k, k, angles[joint]);
             angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
             outcome.limit_reached[sensor] = !found;
             fingerKinematics(hand, world_from_wrist, angles, finger, frames);
@@ -227,7 +282,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
         // so folding never swings a finger at an object it cannot reach.
-        const JointSearch search(obj, r, frames, k, k, angles[joint]);
+        const JointSearch search(set, r, frames, k, k, angles[joint]);
         const double folded =
             tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
         if (found) {

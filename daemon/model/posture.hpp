@@ -11,8 +11,11 @@ namespace handd::model {
 // What the correction needs to know of each sensor after this tick's automaton.
 struct PostureTarget {
     SensorState state = SensorState::Free;
-    int object = -1;            // attached object, -1 when FREE
-    Vec3 corrected_centre{0.0}; // c̄' (exact corrected location)
+    int object = -1;            // attached object (the primary contact's), -1 when FREE
+    Vec3 corrected_centre{0.0}; // c̄' of the primary contact (exact corrected location)
+    // Further objects the sensor is attached to; it is corrected out of all of them.
+    std::array<int, kMaxContactsPerSensor - 1> also{};
+    int also_count = 0;
 };
 
 struct PostureOutcome {

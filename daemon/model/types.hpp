@@ -33,6 +33,10 @@ inline bool operator==(const Pose& a, const Pose& b) {
     return a.position == b.position && a.orientation == b.orientation;
 }
 
+// Which hand. Joint angles are anatomical for both (positive flexion curls, positive abduction
+// moves a long finger ulnarly), so one posture is the mirror image of itself on the other side.
+enum class Side : std::uint8_t { Right, Left };
+
 enum Finger : int { kThumb = 0, kIndex = 1, kMiddle = 2, kRing = 3, kLittle = 4 };
 inline constexpr int kFingers = 5;
 

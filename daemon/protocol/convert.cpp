@@ -68,6 +68,44 @@ v1::MomentWeighting toProto(model::MomentWeighting w) {
     return v1::MOMENT_WEIGHTING_UNSPECIFIED;
 }
 
+v1::MuOver toProto(model::MuOver m) {
+    return m == model::MuOver::Step ? v1::MU_OVER_STEP : v1::MU_OVER_TAU;
+}
+
+v1::Torsor toProto(model::Torsor t) {
+    return t == model::Torsor::Sum ? v1::TORSOR_SUM : v1::TORSOR_MEAN;
+}
+
+v1::HandSide toProto(model::Side s) {
+    return s == model::Side::Left ? v1::HAND_SIDE_LEFT : v1::HAND_SIDE_RIGHT;
+}
+
+std::optional<model::MuOver> fromProto(v1::MuOver m) {
+    switch (m) {
+    case v1::MU_OVER_STEP:
+        return model::MuOver::Step;
+    case v1::MU_OVER_TAU:
+        return model::MuOver::Tau;
+    default:
+        return std::nullopt;
+    }
+}
+
+std::optional<model::Torsor> fromProto(v1::Torsor t) {
+    switch (t) {
+    case v1::TORSOR_SUM:
+        return model::Torsor::Sum;
+    case v1::TORSOR_MEAN:
+        return model::Torsor::Mean;
+    default:
+        return std::nullopt;
+    }
+}
+
+model::Side fromProto(v1::HandSide s) {
+    return s == v1::HAND_SIDE_LEFT ? model::Side::Left : model::Side::Right;
+}
+
 void toProto(const model::Params& p, v1::Params& out) {
     out.set_epsilon(p.epsilon);
     out.set_kt(p.kt);
@@ -79,6 +117,9 @@ void toProto(const model::Params& p, v1::Params& out) {
     out.set_mode(toProto(p.mode));
     out.set_tangency_tolerance(p.tangency_tolerance);
     out.set_mu_max(p.mu_max);
+    out.set_mu_over(toProto(p.mu_over));
+    out.set_tau(p.tau);
+    out.set_torsor(toProto(p.torsor));
 }
 
 model::Params fromProto(const v1::Params& p) {
@@ -97,6 +138,12 @@ model::Params fromProto(const v1::Params& p) {
     // Recordings older than the field have no default friction: the model never reads it.
     if (p.mu_max() > 0.0)
         m.mu_max = p.mu_max();
+    // Recordings older than these fields ran the paper's per-step µ and plain sums; replaying
+    // them that way reproduces their frames.
+    m.mu_over = fromProto(p.mu_over()).value_or(model::MuOver::Step);
+    if (p.tau() > 0.0)
+        m.tau = p.tau();
+    m.torsor = fromProto(p.torsor()).value_or(model::Torsor::Sum);
     return m;
 }
 

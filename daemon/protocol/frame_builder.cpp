@@ -55,6 +55,24 @@ void fillSensor(int index, const model::SensorResult& s, v1::SensorFrame& out) {
     toProto(s.profile.ft, *out.mutable_ft());
     out.set_mu(s.profile.mu);
     out.set_residual_penetration(s.residual_penetration);
+    out.set_limit_reached(s.limit_reached);
+    out.set_ft_reference_norm(s.profile.ft_reference_norm);
+    auto* also = out.mutable_also();
+    for (int j = 0; j < s.also_count; ++j) {
+        const model::ContactResult& c = s.also[static_cast<std::size_t>(j)];
+        v1::SensorContact& m = *slot(also, j);
+        m.set_object_id(c.object_id);
+        m.set_state(toProto(c.state));
+        m.set_transition(toProto(c.transition));
+        toProto(c.corrected_centre, *m.mutable_corrected_centre());
+        toProto(c.normal, *m.mutable_normal());
+        m.set_fc(c.profile.fc);
+        m.set_fn(c.profile.fn);
+        m.set_ft_norm(c.profile.ft_norm);
+        m.set_ft_reference_norm(c.profile.ft_reference_norm);
+        m.set_mu(c.profile.mu);
+    }
+    truncate(also, s.also_count);
 }
 
 void fillObject(const model::ObjectResult& o, v1::ObjectFrame& out) {
@@ -135,6 +153,7 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
         fm.set_lateral_opening(g.lateral_opening);
     }
     toProto(model.hand.tracker_from_wrist, *hand.mutable_tracker_from_wrist());
+    hand.set_side(toProto(model.hand.side));
     for (int i = 0; i < model.hand.sensor_count && i < model::kMaxSensors; ++i) {
         const auto& s = model.hand.sensors[i];
         auto& sm = *hand.add_sensors();

@@ -11,7 +11,9 @@
 namespace handd::protocol {
 
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 0;
+inline constexpr std::uint32_t kProtocolMinor =
+    1; // 1: HandModel.side, Params mu_over/tau/torsor, SensorFrame
+       // limit_reached/ft_reference_norm/also
 
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {

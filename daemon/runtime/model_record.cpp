@@ -73,6 +73,7 @@ public:
         return p;
     }
     bool done() const { return !failed_ && pos_ == in_.size(); }
+    bool more() const { return !failed_ && pos_ < in_.size(); }
 
 private:
     std::string_view in_;
@@ -104,6 +105,8 @@ std::string encodeHand(const model::HandGeometry& hand) {
         w.vec3(spec.wrist_position);
         w.f64(spec.radius);
     }
+    // Appended last, so recordings made before hands had a side (right) still decode.
+    w.u8(static_cast<std::uint8_t>(hand.side));
     return w.take();
 }
 
@@ -135,6 +138,13 @@ bool decodeHand(std::string_view payload, model::HandGeometry& out) {
         if (spec.finger >= model::kFingers || spec.segment >= model::kSegmentsPerFinger) {
             return false;
         }
+    }
+    if (r.more()) {
+        const std::uint8_t side = r.u8();
+        if (side > static_cast<std::uint8_t>(model::Side::Left)) {
+            return false;
+        }
+        hand.side = static_cast<model::Side>(side);
     }
     if (!r.done()) {
         return false;

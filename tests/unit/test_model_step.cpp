@@ -69,16 +69,47 @@ TEST(ModelStep, PressedBoxIsPushedAlongTheNormalAndNeverPulledBack) {
     EXPECT_GT(pushed, 0.99 * max_pushed);
 }
 
+// Bit for bit, field by field: the structs' padding bytes carry nothing.
+template <typename T> bool sameBits(const T& a, const T& b) {
+    return std::memcmp(&a, &b, sizeof(T)) == 0;
+}
+
+bool sameProfile(const ContactProfile& a, const ContactProfile& b) {
+    return sameBits(a.fc, b.fc) && sameBits(a.fn, b.fn) && sameBits(a.ft, b.ft) &&
+           sameBits(a.ft_norm, b.ft_norm) && sameBits(a.ft_reference_norm, b.ft_reference_norm) &&
+           sameBits(a.fc_reference, b.fc_reference) && sameBits(a.mu, b.mu);
+}
+
+bool sameSensor(const SensorResult& a, const SensorResult& b) {
+    bool same = a.state == b.state && a.transition == b.transition && a.object == b.object &&
+                a.object_id == b.object_id && sameBits(a.measured_centre, b.measured_centre) &&
+                sameBits(a.corrected_centre, b.corrected_centre) &&
+                sameBits(a.displayed_centre, b.displayed_centre) && sameBits(a.normal, b.normal) &&
+                sameProfile(a.profile, b.profile) && sameBits(a.displacement, b.displacement) &&
+                sameBits(a.residual_penetration, b.residual_penetration) &&
+                a.limit_reached == b.limit_reached && a.also_count == b.also_count;
+    for (int j = 0; same && j < a.also_count; ++j) {
+        const ContactResult& x = a.also[static_cast<std::size_t>(j)];
+        const ContactResult& y = b.also[static_cast<std::size_t>(j)];
+        same = x.state == y.state && x.transition == y.transition && x.object == y.object &&
+               x.object_id == y.object_id && sameBits(x.corrected_centre, y.corrected_centre) &&
+               sameBits(x.normal, y.normal) && sameProfile(x.profile, y.profile) &&
+               sameBits(x.displacement, y.displacement);
+    }
+    return same;
+}
+
 TEST(ModelStep, TwoRunsOfTheSameInputAreBitwiseEqual) {
     ScenarioRunner a("demo");
     ScenarioRunner b("demo");
     for (int i = 0; i < 6000; ++i) {
         a.tick();
         b.tick();
-        ASSERT_EQ(std::memcmp(a.result.sensors.data(), b.result.sensors.data(),
-                              sizeof(SensorResult) * kMaxSensors),
-                  0)
-            << "tick " << i;
+        for (int s = 0; s < kMaxSensors; ++s) {
+            ASSERT_TRUE(sameSensor(a.result.sensors[static_cast<std::size_t>(s)],
+                                   b.result.sensors[static_cast<std::size_t>(s)]))
+                << "tick " << i << " sensor " << s;
+        }
         ASSERT_EQ(std::memcmp(&a.result.corrected_pose, &b.result.corrected_pose, sizeof(HandPose)),
                   0);
         ASSERT_EQ(std::memcmp(a.result.objects.data(), b.result.objects.data(),
@@ -127,8 +158,10 @@ TEST(ModelStep, ResetContactsFreesEverySensor) {
     run.runUntil(0.5);
     ASSERT_LT(countState(run.result, SensorState::Free), run.result.sensor_count);
     resetContacts(run.state);
-    for (const SensorMemory& m : run.state.sensors) {
-        EXPECT_EQ(m.state, SensorState::Free);
+    for (const SensorContacts& contacts : run.state.sensors) {
+        for (const SensorMemory& m : contacts) {
+            EXPECT_EQ(m.state, SensorState::Free);
+        }
     }
     run.tick();
     EXPECT_EQ(run.result.sensors[fingerSensorIndex(kIndex, 2)].transition, Transition::B);
