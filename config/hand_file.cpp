@@ -106,8 +106,9 @@ void finger(const toml::table& table, const Where& at, model::HandGeometry& hand
 
 } // namespace
 
-model::HandGeometry parseHandGeometry(std::string_view text, std::string_view source_name) {
+HandFile parseHandFile(std::string_view text, std::string_view source_name) {
     const toml::table root = tomlread::parse(text, source_name);
+    HandFile file;
     const Where top{source_name, ""};
     // palm_sensors changes the sensor list, so it is read before anything that sizes it.
     bool palm = false;
@@ -128,6 +129,14 @@ model::HandGeometry parseHandGeometry(std::string_view text, std::string_view so
     for (const auto& [key, node] : root) {
         const Where here = sub(top, key.str());
         if (key == "palm_sensors" || key == "sensor_radius") {
+            continue;
+        }
+        if (key == "side") {
+            const std::string side = tomlread::string(node, here);
+            if (side != "left" && side != "right") {
+                tomlread::fail(here, "\"left\" or \"right\" (got \"" + side + "\")");
+            }
+            file.side = side == "left" ? model::Side::Left : model::Side::Right;
             continue;
         }
         if (key == "tracker_from_wrist") {
@@ -158,15 +167,24 @@ model::HandGeometry parseHandGeometry(std::string_view text, std::string_view so
                 finger(*table.as_table(), at, hand, f);
             }
         } else {
-            tomlread::fail(here, "no such key (known: palm_sensors, sensor_radius, "
+            tomlread::fail(here, "no such key (known: side, palm_sensors, sensor_radius, "
                                  "tracker_from_wrist, [finger.NAME])");
         }
     }
-    return hand;
+    file.hand = model::onSide(hand, file.side.value_or(model::Side::Right));
+    return file;
+}
+
+HandFile loadHandFile(const std::string& path) {
+    return parseHandFile(tomlread::readFile(path), path);
+}
+
+model::HandGeometry parseHandGeometry(std::string_view text, std::string_view source_name) {
+    return parseHandFile(text, source_name).hand;
 }
 
 model::HandGeometry loadHandGeometry(const std::string& path) {
-    return parseHandGeometry(tomlread::readFile(path), path);
+    return loadHandFile(path).hand;
 }
 
 } // namespace handd::config

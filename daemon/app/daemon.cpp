@@ -48,7 +48,7 @@ std::vector<model::Object> startingScene(const Options& o, const Devices& d, std
         return scene;
     }
     if (!d.scenario.empty()) {
-        scene = sim::makeScenario(d.scenario)->scene();
+        scene = sim::makeScenario(d.scenario, d.scenario_side)->scene();
         if (o.mu_max)
             for (auto& object : scene)
                 object.mu_max = *o.mu_max;
@@ -80,7 +80,7 @@ public:
     SceneRewind(const Devices& devices, const Options& options) {
         if (devices.scenario.empty() || !options.scene.empty() || devices.recording)
             return;
-        const auto scenario = sim::makeScenario(devices.scenario);
+        const auto scenario = sim::makeScenario(devices.scenario, devices.scenario_side);
         duration_s_ = scenario->duration();
         for (const model::Object& object : scenario->scene()) {
             model::Object o = object;
@@ -129,13 +129,29 @@ private:
     runtime::Runtime& rt_;
 };
 
+// The hand: the hand file's geometry (or the default one) on the side the hand file gives,
+// else the side the glove reports, else right. A hand file and a glove that disagree are a
+// configuration error: the model would mirror every posture the glove reads.
+model::HandGeometry handFor(const Options& options, const Devices& devices) {
+    config::HandFile file{model::HandGeometry::defaults(), std::nullopt};
+    if (!options.hand_file.empty())
+        file = config::loadHandFile(options.hand_file);
+    if (file.side && devices.glove_side && *file.side != *devices.glove_side)
+        throw config::ConfigError(options.hand_file + ": side: the file says " +
+                                  (*file.side == model::Side::Left ? "left" : "right") + " but " +
+                                  options.glove_origin + " " + options.glove + " is a " +
+                                  (*devices.glove_side == model::Side::Left ? "left" : "right") +
+                                  " glove");
+    return model::onSide(file.hand,
+                         file.side.value_or(devices.glove_side.value_or(model::Side::Right)));
+}
+
 // The runtime on the devices (or the recording) the options name, with its model and scene.
 std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& devices) {
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
     config.realtime_priority = static_cast<int>(options.realtime_priority);
-    config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
-                                                  : config::loadHandGeometry(options.hand_file);
+    config.model.hand = handFor(options, devices);
     if (!options.calibration_file.empty())
         config.calibration = config::loadCalibration(options.calibration_file);
     config.model.params = options.params;

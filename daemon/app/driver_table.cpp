@@ -1,8 +1,11 @@
 // The table from a device spec ("sim:demo", "replay:FILE") to the driver that serves it.
 #include "daemon/app/driver_table.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <functional>
 #include <stdexcept>
+#include <vector>
 
 #include "config/config_error.hpp"
 #include "daemon/sim/scenario.hpp"
@@ -12,15 +15,42 @@ namespace handd::app {
 namespace {
 
 struct Spec {
-    std::string kind; // before the first ':'
-    std::string arg;  // after it; empty when absent
+    std::string text;  // as given, for messages
+    std::string kind;  // before the first ':'
+    std::string arg;   // after it, up to a '?'; empty when absent
+    std::string query; // after the '?': key=value pairs joined by '&'
 };
 
 Spec split(const std::string& spec) {
-    const auto colon = spec.find(':');
+    const auto mark = spec.find('?');
+    const std::string base = spec.substr(0, mark);
+    const std::string query = mark == std::string::npos ? "" : spec.substr(mark + 1);
+    const auto colon = base.find(':');
     if (colon == std::string::npos)
-        return {spec, ""};
-    return {spec.substr(0, colon), spec.substr(colon + 1)};
+        return {spec, base, "", query};
+    return {spec, base.substr(0, colon), base.substr(colon + 1), query};
+}
+
+struct KeyValue {
+    std::string key, value;
+};
+
+// "a=1&b=2" as its pairs, in order; a pair without '=' or with an empty key is refused,
+// naming where the spec came from and the spec.
+std::vector<KeyValue> queryPairs(const Spec& spec, const std::string& origin) {
+    std::vector<KeyValue> pairs;
+    std::size_t start = 0;
+    while (start < spec.query.size()) {
+        const std::size_t end = std::min(spec.query.find('&', start), spec.query.size());
+        const std::string item = spec.query.substr(start, end - start);
+        const auto eq = item.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw config::ConfigError(origin + ": " + spec.text + ": expected key=value, got \"" +
+                                      item + "\"");
+        pairs.push_back({item.substr(0, eq), item.substr(eq + 1)});
+        start = end + 1;
+    }
+    return pairs;
 }
 
 std::string scenarioList() {
@@ -38,6 +68,53 @@ std::string simScenario(const Spec& spec, const std::string& origin) {
     return name;
 }
 
+// A sim spec's keys, one row each. Both rates are accepted in either spec, so that the same
+// string can be given to --glove and --tracker; each device takes its own.
+struct SimKey {
+    const char* key;
+    const char* expected;
+    bool (*apply)(const std::string& value, sim::SimOptions& o);
+};
+
+bool rate(const std::string& value, double& out) {
+    double v = 0.0;
+    const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
+    if (r.ec != std::errc() || r.ptr != value.data() + value.size() || !(v >= 1.0 && v <= 2000.0))
+        return false;
+    out = v;
+    return true;
+}
+
+constexpr SimKey kSimKeys[] = {
+    {"glove_hz", "a glove rate in Hz in [1, 2000]",
+     [](const std::string& v, sim::SimOptions& o) { return rate(v, o.glove_hz); }},
+    {"tracker_hz", "a tracker rate in Hz in [1, 2000]",
+     [](const std::string& v, sim::SimOptions& o) { return rate(v, o.tracker_hz); }},
+    {"side", "left or right",
+     [](const std::string& v, sim::SimOptions& o) {
+         o.side = v == "left" ? model::Side::Left : model::Side::Right;
+         return v == "left" || v == "right";
+     }},
+};
+
+sim::SimOptions simOptions(const Spec& spec, const std::string& origin) {
+    sim::SimOptions options;
+    options.scenario = simScenario(spec, origin);
+    for (const KeyValue& kv : queryPairs(spec, origin)) {
+        const SimKey* row = nullptr;
+        for (const SimKey& k : kSimKeys)
+            if (kv.key == k.key)
+                row = &k;
+        if (!row)
+            throw config::ConfigError(origin + ": " + spec.text + ": unknown key \"" + kv.key +
+                                      "\" (known: glove_hz, tracker_hz, side)");
+        if (!row->apply(kv.value, options))
+            throw config::ConfigError(origin + ": " + spec.text + ": " + kv.key + ": expected " +
+                                      row->expected + ", got \"" + kv.value + "\"");
+    }
+    return options;
+}
+
 // One row per driver kind. A real device adds a row here; the runtime never names drivers.
 struct Row {
     const char* kind;
@@ -49,10 +126,10 @@ const std::vector<Row>& table() {
     static const std::vector<Row> rows{
         {"sim",
          [](const Spec& s, const std::string& origin) {
-             return sim::makeGlove(simScenario(s, origin));
+             return sim::makeGlove(simOptions(s, origin));
          },
          [](const Spec& s, const std::string& origin) {
-             return sim::makeTracker(simScenario(s, origin));
+             return sim::makeTracker(simOptions(s, origin));
          }},
     };
     return rows;
@@ -95,10 +172,21 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
     if (!devices.tracker)
         throw config::ConfigError(tracker_origin + ": expected a tracker spec " +
                                   std::string(kSpecHelp) + ", got \"" + tracker_spec + "\"");
-    if (tracker.kind == "sim")
-        devices.scenario = simScenario(tracker, tracker_origin);
-    else if (glove.kind == "sim")
-        devices.scenario = simScenario(glove, glove_origin);
+    // One hand plays both devices: a left glove with a right tracker would mirror nothing.
+    if (glove.kind == "sim" && tracker.kind == "sim" &&
+        simOptions(glove, glove_origin).side != simOptions(tracker, tracker_origin).side)
+        throw config::ConfigError(tracker_origin + ": " + tracker_spec + ": side differs from " +
+                                  glove_origin + " " + glove_spec +
+                                  " (give the same side=... to both)");
+    if (tracker.kind == "sim" || glove.kind == "sim") {
+        const bool from_tracker = tracker.kind == "sim";
+        const sim::SimOptions o =
+            from_tracker ? simOptions(tracker, tracker_origin) : simOptions(glove, glove_origin);
+        devices.scenario = o.scenario;
+        devices.scenario_side = o.side;
+    }
+    if (glove.kind == "sim")
+        devices.glove_side = simOptions(glove, glove_origin).side;
     return devices;
 }
 

@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/model/types.hpp"
 #include "drivers/replay/recording.hpp"
 #include "handd/drivers/glove_driver.hpp"
 #include "handd/drivers/tracker_driver.hpp"
@@ -17,6 +18,12 @@ struct Devices {
     std::unique_ptr<drivers::TrackerDriver> tracker;
     std::optional<drivers::replay::Recording> recording;
     std::string scenario; // a sim scenario whose built-in scene is the default; may be empty
+    model::Side scenario_side = model::Side::Right; // the hand that plays it
+    // The hand the glove says it is worn on, when it says (the sim glove always does). Real
+    // gloves will say through GloveDriver::handedness() (5DT USB PID, CyberGlove `?R`); the
+    // row that opens them fills this from it, and the daemon takes the hand's side from here
+    // when the hand file says nothing.
+    std::optional<model::Side> glove_side;
 };
 
 // Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec.
@@ -24,6 +31,7 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
                     const std::string& tracker_spec, const std::string& tracker_origin);
 
 // For --help and error messages.
-inline constexpr const char* kSpecHelp = "sim, sim:SCENARIO or replay:FILE";
+inline constexpr const char* kSpecHelp =
+    "sim, sim:SCENARIO[?glove_hz=H&tracker_hz=H&side=left|right] or replay:FILE";
 
 } // namespace handd::app

@@ -3,6 +3,8 @@
 #include <cmath>
 
 #include "daemon/model/motion.hpp"
+#include "daemon/sim/finger_scenarios.hpp"
+#include "daemon/sim/mirror.hpp"
 #include "daemon/sim/pinch.hpp"
 #include "daemon/sim/placement.hpp"
 #include "daemon/sim/script.hpp"
@@ -12,13 +14,6 @@ namespace handd::sim {
 using model::Vec3;
 
 namespace {
-
-// Orientation whose local x and z axes are the given unit vectors (z is kept exact).
-model::Quat frameFromAxes(const Vec3& x_hint, const Vec3& z) {
-    const Vec3 y = glm::normalize(glm::cross(z, x_hint));
-    const Vec3 x = glm::cross(y, z);
-    return glm::normalize(glm::quat_cast(model::Mat3(x, y, z)));
-}
 
 model::Object makeObject(int id, model::ShapeKind kind, const Vec3& position,
                          const model::Quat& orientation) {
@@ -30,11 +25,16 @@ model::Object makeObject(int id, model::ShapeKind kind, const Vec3& position,
 }
 
 // Squeeze, roll one way, let go, come back, grip again, roll again: the pinch of Fig. 12/13.
-std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch, double travel) {
+// The tips travel 10 mm each way, a no-slip turn of 0.4 rad for the 25 mm sphere; they move
+// on straight lines, so they come out of a turning object by about travel² / 2(R + r) (1.5 mm
+// for the sphere), and each squeezes 3 mm in so that the grip holds to the end of the roll.
+std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch) {
     auto s = std::make_unique<ScriptedScenario>();
     s->base_angles = pinch.angles;
-    constexpr double open = 0.010;      // m: each tip clear of the object
-    constexpr double squeeze = -0.0025; // m: each tip inside it
+    const PinchMotion m;
+    const double open = m.open;
+    const double squeeze = m.squeeze;
+    const double travel = m.travel;
     s->tracks.push_back({pinch.open,
                          {{0.0, open},
                           {0.8, squeeze},
@@ -61,7 +61,7 @@ std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch, double travel
 std::unique_ptr<Scenario> rollSphere() {
     const model::HandGeometry hand = model::HandGeometry::defaults();
     const Pinch pinch = makePinch(hand, 0.025);
-    auto s = pinchAndRoll(pinch, 0.008);
+    auto s = pinchAndRoll(pinch);
     s->name_ = "roll-sphere";
     s->description_ = "Fig. 13: a sphere pinched by thumb and index rolls as the tips move "
                       "in opposite directions";
@@ -74,47 +74,80 @@ std::unique_ptr<Scenario> rollSphere() {
 
 std::unique_ptr<Scenario> orientCylinder() {
     const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.012);
-    auto s = pinchAndRoll(pinch, 0.008);
+    const Pinch pinch = makePinch(hand, PinchedObject{0.012, 0.045});
+    auto s = pinchAndRoll(pinch);
     s->name_ = "orient-cylinder";
     s->description_ = "Fig. 12: a thin cylinder held by thumb and index turns about its axis "
                       "under opposite tangential finger motions";
-    const Vec3 axis = glm::normalize(glm::cross(pinch.axis, pinch.tangent));
-    model::Object rod =
-        makeObject(1, model::ShapeKind::Cylinder, pinch.centre, frameFromAxes(pinch.axis, axis));
+    model::Object rod = makeObject(1, model::ShapeKind::Cylinder, pinch.centre, pinch.orientation);
     rod.shape.radius = pinch.radius;
     rod.shape.half_height = 0.045;
     s->scene_.push_back(rod);
     return s;
 }
 
-std::unique_ptr<Scenario> pressRelease() {
+// Both tips grip a sphere and move sideways together, 10 mm and back: a pinch moved rigidly
+// carries the object with it, as far as the fingers go (Torsor::Mean; the paper's sums carry
+// it twice as far).
+std::unique_ptr<Scenario> pinchTranslate() {
     const model::HandGeometry hand = model::HandGeometry::defaults();
+    const Pinch pinch = makePinch(hand, 0.025);
+    const PinchMotion m;
     auto s = std::make_unique<ScriptedScenario>();
-    s->name_ = "press-release";
-    s->description_ = "The index presses a box, which slides away along the normal, then "
-                      "withdraws: the box is never pulled back";
-    s->base_angles = restPosture(hand);
-    const int tip = model::fingerSensorIndex(model::kIndex, 2);
-    const std::size_t mcp =
-        static_cast<std::size_t>(model::jointIndex(model::kIndex, model::kFlex0));
-    s->base_angles[mcp] = 0.3;
-    model::JointAngles touch = s->base_angles;
-    touch[mcp] += 0.25;
-    model::JointAngles ahead = touch;
-    ahead[mcp] += 1e-4;
-    const Vec3 at = sensorInWrist(hand, touch, tip);
-    const Vec3 motion = glm::normalize(sensorInWrist(hand, ahead, tip) - at);
-    const double half = 0.03;
-    const double r = hand.sensors[static_cast<std::size_t>(tip)].radius;
-    model::Object box = makeObject(1, model::ShapeKind::Box, at + motion * (r + half),
-                                   frameFromAxes(Vec3(1, 0, 0), -motion));
-    box.shape.half_extents = Vec3(half);
-    s->scene_.push_back(box);
-    model::JointAngles flex{};
-    flex[mcp] = 1.0;
-    s->tracks.push_back({flex, {{0.0, 0.0}, {1.5, 0.45}, {2.0, 0.45}, {3.2, 0.0}}});
-    s->duration_ = 4.0;
+    s->name_ = "pinch-translate";
+    s->description_ = "Thumb and index grip a sphere and move sideways together: it follows "
+                      "them one to one";
+    s->base_angles = pinch.angles;
+    s->tracks.push_back(
+        {pinch.open, {{0.0, m.open}, {0.8, m.squeeze}, {4.4, m.squeeze}, {5.0, m.open}}});
+    s->tracks.push_back(
+        {pinch.slide, {{0.0, 0.0}, {1.2, 0.0}, {2.4, m.travel}, {2.8, m.travel}, {4.0, 0.0}}});
+    model::Object ball =
+        makeObject(1, model::ShapeKind::Sphere, pinch.centre, model::Quat(1, 0, 0, 0));
+    ball.shape.radius = pinch.radius;
+    s->scene_.push_back(ball);
+    s->duration_ = 5.5;
+    return s;
+}
+
+// The pinch of Fig. 13 with the index alone stroking the sphere, 10 mm along its surface:
+// fast (10 mm in 0.15 s, some 7 cm/s: µ over tau = 50 ms near 1 at 3 mm deep), so it slides
+// and the sphere hardly turns; then, gripping again, slowly (10 mm in 1.5 s: µ near 0.1), so it
+// holds and rolls the sphere on the still thumb. Under the paper's per-step µ the fast stroke
+// would hold at 100 Hz (µ near 0.2) and slide at 20 Hz: this is the case where that shows.
+std::unique_ptr<Scenario> slideSphere() {
+    const model::HandGeometry hand = model::HandGeometry::defaults();
+    const Pinch pinch = makePinch(hand, 0.025);
+    const PinchMotion m;
+    auto s = std::make_unique<ScriptedScenario>();
+    s->name_ = "slide-sphere";
+    s->description_ = "The index strokes a pinched sphere fast (it slides over it), then slowly "
+                      "(it holds and rolls it on the thumb)";
+    s->base_angles = pinch.angles;
+    s->tracks.push_back({pinch.open,
+                         {{0.0, m.open},
+                          {0.8, m.squeeze},
+                          {1.8, m.squeeze},
+                          {2.3, m.open},
+                          {2.8, m.open},
+                          {3.4, m.squeeze},
+                          {5.6, m.squeeze},
+                          {6.1, m.open}}});
+    s->tracks.push_back({pinch.stroke,
+                         {{0.0, 0.0},
+                          {1.2, 0.0},
+                          {1.35, m.travel},
+                          {2.3, m.travel},
+                          {2.8, 0.0},
+                          {3.8, 0.0},
+                          {5.3, m.travel},
+                          {6.1, m.travel},
+                          {6.6, 0.0}}});
+    model::Object ball =
+        makeObject(1, model::ShapeKind::Sphere, pinch.centre, model::Quat(1, 0, 0, 0));
+    ball.shape.radius = pinch.radius;
+    s->scene_.push_back(ball);
+    s->duration_ = 7.0;
     return s;
 }
 
@@ -214,8 +247,29 @@ private:
     double duration_ = 0.0;
 };
 
-constexpr std::array<std::string_view, 6> kNames = {
-    "roll-sphere", "orient-cylinder", "press-release", "grasp-and-carry", "still-hand", "demo"};
+// The registry: every scenario by name, in the order --help and the docs list them.
+struct Entry {
+    std::string_view name;
+    std::unique_ptr<Scenario> (*make)();
+};
+constexpr std::array<Entry, 9> kScenarios{{
+    {"roll-sphere", rollSphere},
+    {"orient-cylinder", orientCylinder},
+    {"pinch-translate", pinchTranslate},
+    {"press-release", [] { return std::unique_ptr<Scenario>(pressRelease()); }},
+    {"press-two-boxes", [] { return std::unique_ptr<Scenario>(pressTwoBoxes()); }},
+    {"slide-sphere", slideSphere},
+    {"grasp-and-carry", graspAndCarry},
+    {"still-hand", stillHand},
+    {"demo", [] { return std::unique_ptr<Scenario>(std::make_unique<Demo>()); }},
+}};
+
+constexpr std::array<std::string_view, kScenarios.size()> kNames = [] {
+    std::array<std::string_view, kScenarios.size()> out{};
+    for (std::size_t i = 0; i < kScenarios.size(); ++i)
+        out[i] = kScenarios[i].name;
+    return out;
+}();
 
 } // namespace
 
@@ -224,19 +278,15 @@ std::span<const std::string_view> scenarioNames() {
 }
 
 std::unique_ptr<Scenario> makeScenario(std::string_view name) {
-    if (name == "roll-sphere")
-        return rollSphere();
-    if (name == "orient-cylinder")
-        return orientCylinder();
-    if (name == "press-release")
-        return pressRelease();
-    if (name == "grasp-and-carry")
-        return graspAndCarry();
-    if (name == "still-hand")
-        return stillHand();
-    if (name == "demo")
-        return std::make_unique<Demo>();
+    for (const Entry& e : kScenarios)
+        if (e.name == name)
+            return e.make();
     return nullptr;
+}
+
+std::unique_ptr<Scenario> makeScenario(std::string_view name, model::Side side) {
+    auto right = makeScenario(name);
+    return side == model::Side::Left ? mirror(std::move(right)) : std::move(right);
 }
 
 } // namespace handd::sim

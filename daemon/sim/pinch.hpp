@@ -13,9 +13,31 @@ struct Pinch {
     model::Vec3 tangent{0.0};    // unit, perpendicular to axis: the index's sideways motion
     model::JointAngles open{};   // per metre: both tips move apart along axis
     model::JointAngles roll{};   // per metre: index along +tangent, thumb along -tangent
+    model::JointAngles slide{};  // per metre: both tips along +tangent (the pinch carried)
+    model::JointAngles stroke{}; // per metre: the index alone along +tangent, the thumb still
+    model::Quat orientation{1, 0, 0, 0}; // wrist_from_object: x = axis, z = axis x tangent
 };
 
-// Builds a pinch around an object of about `radius`; the other fingers are kept clear.
+// What is pinched: a sphere of `radius`, or a cylinder of that radius and half-height whose
+// axis is the pinch's axis x tangent (turned by opposite tip motions, Fig. 12).
+struct PinchedObject {
+    double radius = 0.025;
+    double half_height = 0.0; // > 0: a cylinder
+};
+
+// How far the script moves the pinch: the tips open and squeeze along the axis between
+// `open` (clear) and `squeeze` (inside, < 0), and travel up to `travel` along the tangent.
+struct PinchMotion {
+    double open = 0.010;
+    double squeeze = -0.003;
+    double travel = 0.010;
+};
+
+// Builds a pinch around the object that every posture of the motion keeps every sensor but
+// the two tips clear of; the search picks the centre with the widest clearance.
+Pinch makePinch(const model::HandGeometry& hand, const PinchedObject& object,
+                const PinchMotion& motion = {});
+// The sphere of `radius`.
 Pinch makePinch(const model::HandGeometry& hand, double radius);
 
 // The hand at rest, fingers slightly spread and lifted out of the way.

@@ -6,6 +6,12 @@ namespace handd::sim {
 using model::JointAngles;
 using model::Vec3;
 
+model::Quat frameFromAxes(const Vec3& x_hint, const Vec3& z) {
+    const Vec3 y = glm::normalize(glm::cross(z, x_hint));
+    const Vec3 x = glm::cross(y, z);
+    return glm::normalize(glm::quat_cast(model::Mat3(x, y, z)));
+}
+
 Vec3 sensorInWrist(const model::HandGeometry& hand, const JointAngles& angles, int sensor) {
     return model::sensorCentre(hand, model::Pose{}, angles, sensor);
 }

@@ -5,6 +5,9 @@
 
 namespace handd::sim {
 
+// Orientation whose local x and z axes are the given unit vectors (z is kept exact).
+model::Quat frameFromAxes(const model::Vec3& x_hint, const model::Vec3& z);
+
 // Centre of a sensor in the wrist frame.
 model::Vec3 sensorInWrist(const model::HandGeometry& hand, const model::JointAngles& angles,
                           int sensor);

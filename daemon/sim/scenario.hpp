@@ -19,11 +19,16 @@ public:
     virtual double duration() const = 0;                  // s; looping scripts repeat after it
     virtual std::vector<model::Object> scene() const = 0; // objects at t = 0
     virtual model::Pose worldFromTracker(double t) const = 0;
-    virtual model::JointAngles angles(double t) const = 0; // calibrated, radians
+    virtual model::JointAngles angles(double t) const = 0;          // calibrated, radians
+    virtual model::Side side() const { return model::Side::Right; } // the hand that plays it
+    // The hand that plays it: the default hand on its side.
+    model::HandGeometry hand() const { return model::HandGeometry::defaults(false, side()); }
 };
 
-// Names: roll-sphere, orient-cylinder, press-release, grasp-and-carry, still-hand, demo.
+// Names: see scenarioNames() (docs/model.md lists them). nullptr when unknown.
 std::span<const std::string_view> scenarioNames();
-std::unique_ptr<Scenario> makeScenario(std::string_view name); // nullptr when unknown
+std::unique_ptr<Scenario> makeScenario(std::string_view name);
+// The scenario for a hand: the right-handed one, or its mirror image for the left hand.
+std::unique_ptr<Scenario> makeScenario(std::string_view name, model::Side side);
 
 } // namespace handd::sim

@@ -1,4 +1,5 @@
 // The simulated glove and tracker: sample a scenario at the device rate on their own threads.
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -9,11 +10,30 @@
 namespace handd::sim {
 namespace {
 
-std::unique_ptr<sim::Scenario> needScenario(std::string_view name) {
-    auto scenario = sim::makeScenario(name);
+std::unique_ptr<sim::Scenario> needScenario(std::string_view name, model::Side side) {
+    auto scenario = sim::makeScenario(name, side);
     if (!scenario)
         throw std::invalid_argument("unknown scenario '" + std::string(name) + "'");
     return scenario;
+}
+
+// The spec back as text, with what differs from the defaults ("sim:roll-sphere?glove_hz=50").
+std::string specText(const SimOptions& o) {
+    const SimOptions defaults;
+    std::ostringstream out;
+    out << "sim:" << o.scenario;
+    char sep = '?';
+    if (o.glove_hz != defaults.glove_hz) {
+        out << sep << "glove_hz=" << o.glove_hz;
+        sep = '&';
+    }
+    if (o.tracker_hz != defaults.tracker_hz) {
+        out << sep << "tracker_hz=" << o.tracker_hz;
+        sep = '&';
+    }
+    if (o.side == model::Side::Left)
+        out << sep << "side=left";
+    return out.str();
 }
 
 double scenarioTime(std::int64_t t_ns) {
@@ -22,13 +42,14 @@ double scenarioTime(std::int64_t t_ns) {
 
 class SimGlove final : public drivers::GloveDriver {
 public:
-    SimGlove(std::string_view scenario, model::GloveLayout layout, double rate_hz)
-        : scenario_(needScenario(scenario))
+    SimGlove(const SimOptions& options, model::GloveLayout layout)
+        : scenario_(needScenario(options.scenario, options.side))
+        , spec_(specText(options))
         , calibration_(model::Calibration::defaults(layout))
-        , rate_hz_(rate_hz) {}
+        , rate_hz_(options.glove_hz) {}
     ~SimGlove() override { stop(); }
 
-    std::string spec() const override { return "sim:" + std::string(scenario_->name()); }
+    std::string spec() const override { return spec_; }
     std::string layout() const override {
         return std::string(model::layoutName(calibration_.layout));
     }
@@ -51,6 +72,7 @@ public:
 
 private:
     std::unique_ptr<sim::Scenario> scenario_;
+    std::string spec_;
     model::Calibration calibration_;
     double rate_hz_;
     std::uint64_t seq_ = 0;
@@ -59,12 +81,13 @@ private:
 
 class SimTracker final : public drivers::TrackerDriver {
 public:
-    SimTracker(std::string_view scenario, double rate_hz)
-        : scenario_(needScenario(scenario))
-        , rate_hz_(rate_hz) {}
+    explicit SimTracker(const SimOptions& options)
+        : scenario_(needScenario(options.scenario, options.side))
+        , spec_(specText(options))
+        , rate_hz_(options.tracker_hz) {}
     ~SimTracker() override { stop(); }
 
-    std::string spec() const override { return "sim:" + std::string(scenario_->name()); }
+    std::string spec() const override { return spec_; }
 
     void start(drivers::TrackerSink sink) override {
         simOriginNs();
@@ -83,6 +106,7 @@ public:
 
 private:
     std::unique_ptr<sim::Scenario> scenario_;
+    std::string spec_;
     double rate_hz_;
     std::uint64_t seq_ = 0;
     PeriodicThread thread_;
@@ -90,13 +114,28 @@ private:
 
 } // namespace
 
+std::unique_ptr<drivers::GloveDriver> makeGlove(const SimOptions& options,
+                                                model::GloveLayout layout) {
+    return std::make_unique<SimGlove>(options, layout);
+}
+
+std::unique_ptr<drivers::TrackerDriver> makeTracker(const SimOptions& options) {
+    return std::make_unique<SimTracker>(options);
+}
+
 std::unique_ptr<drivers::GloveDriver> makeGlove(std::string_view scenario,
                                                 model::GloveLayout layout, double rate_hz) {
-    return std::make_unique<SimGlove>(scenario, layout, rate_hz);
+    SimOptions options;
+    options.scenario = std::string(scenario);
+    options.glove_hz = rate_hz;
+    return makeGlove(options, layout);
 }
 
 std::unique_ptr<drivers::TrackerDriver> makeTracker(std::string_view scenario, double rate_hz) {
-    return std::make_unique<SimTracker>(scenario, rate_hz);
+    SimOptions options;
+    options.scenario = std::string(scenario);
+    options.tracker_hz = rate_hz;
+    return makeTracker(options);
 }
 
 std::int64_t scenarioOriginNs() {

@@ -3,6 +3,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <string_view>
 
 #include "daemon/model/calibration.hpp"
@@ -11,8 +12,19 @@
 
 namespace handd::sim {
 
+// What a sim spec says: "sim:SCENARIO?glove_hz=H&tracker_hz=H&side=left" (docs/model.md).
+struct SimOptions {
+    std::string scenario = "demo";
+    double glove_hz = 100.0;
+    double tracker_hz = 120.0;
+    model::Side side = model::Side::Right; // the hand that plays it (a mirrored scenario)
+};
+
 // Both throw std::invalid_argument when the scenario is unknown. Scenario time is shared by
 // every simulated device of the process, so a glove and a tracker play the same instant.
+std::unique_ptr<drivers::GloveDriver>
+makeGlove(const SimOptions& options, model::GloveLayout layout = model::GloveLayout::CyberGlove22);
+std::unique_ptr<drivers::TrackerDriver> makeTracker(const SimOptions& options);
 std::unique_ptr<drivers::GloveDriver>
 makeGlove(std::string_view scenario, model::GloveLayout layout = model::GloveLayout::CyberGlove22,
           double rate_hz = 100.0);
