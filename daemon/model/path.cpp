@@ -23,12 +23,14 @@ const PathPoint& SensorPaths::point(int sensor, std::size_t age) const {
 
 void SensorPaths::record(int sensor, double t, const Vec3& p) {
     const auto s = static_cast<std::size_t>(sensor);
+    const double since = count_[s] == 0 ? t : seen_[s];
+    seen_[s] = t;
     if (count_[s] > 0 && point(sensor, 0).p == p) {
         return;
     }
     latest_[s] = count_[s] == 0 ? 0 : (latest_[s] + 1) % capacity_;
     count_[s] = std::min(count_[s] + 1, capacity_);
-    points_[s * capacity_ + latest_[s]] = PathPoint{t, p};
+    points_[s * capacity_ + latest_[s]] = PathPoint{t, since, p};
 }
 
 Vec3 SensorPaths::at(int sensor, double s, double ramp) const {
@@ -52,7 +54,7 @@ Vec3 SensorPaths::at(int sensor, double s, double ramp) const {
         return before.p;
     }
     const PathPoint& after = point(sensor, lo - 1);
-    const double start = std::max(before.t, after.t - ramp);
+    const double start = std::max(before.t, std::min(after.t - ramp, after.since));
     if (s <= start) {
         return before.p;
     }

@@ -8,9 +8,11 @@
 
 namespace handd::model {
 
-// One point of a path: the tick time at which the measured centre took this value.
+// One point of a path: the tick time at which the measured centre took this value, and the
+// time of the tick before it, when it was last seen at the previous value.
 struct PathPoint {
     double t = 0.0;
+    double since = 0.0;
     Vec3 p{0.0};
 };
 
@@ -28,8 +30,9 @@ public:
     // latest distinct sample), or zero once it has not moved for `tau` by time `now`.
     // Between points the path is linear (a first-order hold), except that a point after a
     // still spell ramps in over at most tau / 2: the finger started moving within a device
-    // period of it, not at the last change long before. Before the oldest point the path
-    // is taken to be at the oldest point.
+    // period of it, not at the last change long before. A point after a gap in the ticks
+    // (a late loop skipping deadlines) ramps in over the whole gap, since the finger moved
+    // all through it unseen. Before the oldest point the path is at the oldest point.
     Vec3 motion(int sensor, double now, double tau) const;
 
     void clear();
@@ -43,6 +46,7 @@ private:
     std::vector<PathPoint> points_;
     std::array<std::size_t, kMaxSensors> latest_{}; // slot of the latest point
     std::array<std::size_t, kMaxSensors> count_{};
+    std::array<double, kMaxSensors> seen_{}; // time of the sensor's previous record()
 };
 
 } // namespace handd::model

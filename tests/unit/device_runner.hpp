@@ -69,6 +69,12 @@ struct DeviceRunner {
         ++ticks;
     }
 
+    // A loop late by `seconds`: the deadlines in between are skipped, as the live source
+    // does; the devices go on sampling meanwhile.
+    void stall(double seconds) {
+        ticks += static_cast<std::uint64_t>(std::llround(seconds * rates.tick_hz));
+    }
+
     void runUntil(double t) {
         while (time() < t) {
             tick();

@@ -123,6 +123,34 @@ INSTANTIATE_TEST_SUITE_P(
         return name + "_" + std::to_string(static_cast<int>(std::get<1>(param_info.param))) + "Hz";
     });
 
+// A loop that falls behind skips deadlines (the live source): a 150 ms gap in the ticks
+// during the roll must not read as a 150 ms jump in 50 ms and make the tips slide.
+TEST(RateIndependence, ALateLoopDoesNotMakeTheContactsSlide) {
+    DeviceRunner run("roll-sphere", Mode::Contact, Rates{});
+    run.runUntil(1.2);
+    const Quat before = run.state.objects[0].world_from_object.orientation;
+    int held = 0, ticks = 0;
+    for (double stall_at : {1.5, 1.8, 2.1}) {
+        while (run.time() < stall_at) {
+            run.tick();
+            ++ticks;
+            held +=
+                run.result.sensors[fingerSensorIndex(kIndex, 2)].state == SensorState::Contact &&
+                run.result.sensors[fingerSensorIndex(kThumb, 2)].state == SensorState::Contact;
+        }
+        run.stall(0.15);
+    }
+    run.runUntil(2.5);
+    DeviceRunner smooth("roll-sphere", Mode::Contact, Rates{});
+    smooth.runUntil(2.5);
+    const auto angle = [&](const DeviceRunner& r) {
+        return glm::length(vectorFromRotation(r.state.objects[0].world_from_object.orientation *
+                                              glm::conjugate(before)));
+    };
+    EXPECT_EQ(held, ticks);
+    EXPECT_NEAR(angle(run), angle(smooth), 0.02 * angle(smooth));
+}
+
 // The paper's per-step µ, for contrast: the fast stroke of slide-sphere holds at one glove
 // rate and slides at another, so the sphere ends elsewhere.
 TEST(RateDependence, ThePerStepMuMakesTheFastStrokeDependOnTheGloveRate) {
