@@ -59,6 +59,9 @@ t_release = 0.1
 epsilon = 2e-6
 rho = 0.004
 tangency_tolerance = 2e-5
+tau = 0.08
+mu_over = "step"
+torsor = "sum"
 )");
     const auto out = parse({"--config", path});
     ASSERT_TRUE(out.options) << out.output;
@@ -80,6 +83,9 @@ tangency_tolerance = 2e-5
     EXPECT_EQ(o.params.epsilon, 2e-6);
     EXPECT_EQ(o.params.rho, 0.004);
     EXPECT_EQ(o.params.tangency_tolerance, 2e-5);
+    EXPECT_EQ(o.params.tau, 0.08);
+    EXPECT_EQ(o.params.mu_over, model::MuOver::Step);
+    EXPECT_EQ(o.params.torsor, model::Torsor::Sum);
 }
 
 TEST(Config, FlagsOverrideFile) {
@@ -122,6 +128,9 @@ TEST(Config, BadValuesNameFileAndKey) {
         {"[model]\nweighting = \"linear\"\n",
          ": model.weighting: expected inverse-square or paper (got \"linear\")"},
         {"[model]\nrho = 2\n", ": model.rho: expected a number in [1e-06, 1] m"},
+        {"[model]\ntau = 0.5\n", ": model.tau: expected a number in [0.001, 0.1] s"},
+        {"[model]\nmu_over = \"often\"\n", ": model.mu_over: expected tau or step (got \"often\")"},
+        {"[model]\ntorsor = \"max\"\n", ": model.torsor: expected mean or sum (got \"max\")"},
         {"[model]\nfriction = 1\n", ": model.friction: expected no such key (known: mu_max"},
     };
     for (const auto& c : cases) {

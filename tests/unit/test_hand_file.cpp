@@ -53,6 +53,27 @@ sensor_radius = [0.007, 0.0065, 0.006]
     EXPECT_EQ(h.tracker_from_wrist.orientation.z, 1.0); // normalised
 }
 
+// side = "left" mirrors what the file describes (its numbers are anatomical, +x radial);
+// without it the file leaves the side to the glove.
+TEST(HandFile, SideMirrorsTheHandAndIsLeftOpenWhenUnsaid) {
+    const HandFile left = parseHandFile("side = \"left\"\n[finger.index]\nsegments = "
+                                        "[0.05, 0.03, 0.02]\n",
+                                        "hand.toml");
+    ASSERT_EQ(left.side, model::Side::Left);
+    EXPECT_EQ(left.hand.side, model::Side::Left);
+    EXPECT_EQ(left.hand.fingers[model::kIndex].segment_length[0], 0.05);
+    EXPECT_EQ(
+        left.hand.fingers[model::kIndex].wrist_from_base.position,
+        model::mirrored(HandGeometry::defaults().fingers[model::kIndex].wrist_from_base.position));
+    const HandFile unsaid = parseHandFile("", "hand.toml");
+    EXPECT_FALSE(unsaid.side);
+    EXPECT_EQ(unsaid.hand.side, model::Side::Right);
+    EXPECT_EQ(parseHandFile("side = \"right\"", "hand.toml").side, model::Side::Right);
+    EXPECT_NE(errorOf("side = \"both\"").find("hand.toml: side: expected \"left\" or \"right\""),
+              std::string::npos)
+        << errorOf("side = \"both\"");
+}
+
 TEST(HandFile, ErrorsNameTheKeyAndTheExpectation) {
     EXPECT_NE(errorOf("[finger.pinky]\nsegments = [1,1,1]").find("finger.pinky"),
               std::string::npos);

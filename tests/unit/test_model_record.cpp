@@ -29,6 +29,21 @@ TEST(ModelRecord, HandRoundTripsBitForBit) {
     }
 }
 
+// The side travels with the hand; a payload from before hands had a side is a right hand.
+TEST(ModelRecord, HandSideRoundTripsAndOldPayloadsAreRight) {
+    const model::HandGeometry left = model::HandGeometry::defaults(false, model::Side::Left);
+    model::HandGeometry back;
+    const std::string bytes = encodeHand(left);
+    ASSERT_TRUE(decodeHand(bytes, back));
+    EXPECT_EQ(back.side, model::Side::Left);
+    EXPECT_EQ(back.fingers[model::kThumb].wrist_from_base,
+              left.fingers[model::kThumb].wrist_from_base);
+    const std::string old = encodeHand(model::HandGeometry::defaults()).substr(0, bytes.size() - 1);
+    back = left;
+    ASSERT_TRUE(decodeHand(old, back));
+    EXPECT_EQ(back.side, model::Side::Right);
+}
+
 TEST(ModelRecord, CalibrationRoundTripsBitForBit) {
     model::Calibration c = model::Calibration::defaults(model::GloveLayout::FiveDT14);
     c.gain[3] = 1.0 / 7.0;

@@ -79,6 +79,46 @@ TEST(Parameters, ModeAndWeightingByTheirOneSpelling) {
               "mode: expected contact, grasp or coupled");
 }
 
+// Every choice row: each of its names parses, applies and reads back; a value of another
+// parameter's kind is refused on the wire, naming the parameter and its names.
+TEST(Parameters, EveryChoiceRowTakesEachOfItsNames) {
+    int rows = 0;
+    for (const auto& spec : config::parameters()) {
+        if (spec.kind != config::ParameterKind::Choice)
+            continue;
+        ++rows;
+        SCOPED_TRACE(std::string(spec.name));
+        ASSERT_GE(spec.choices.size(), 2u);
+        for (const auto& choice : spec.choices) {
+            model::Params params;
+            auto objects = twoObjects();
+            EXPECT_EQ(config::applyParameter(config::parseParameter(spec.name, choice.name), params,
+                                             objects),
+                      "");
+            EXPECT_EQ(spec.get(params), choice.value);
+            EXPECT_EQ(config::valueText(spec, params), choice.name);
+        }
+        EXPECT_THROW(config::parseParameter(spec.name, "no-such-choice"), std::invalid_argument);
+        v1::SetParameter wrong;
+        wrong.set_parameter(spec.id);
+        wrong.set_number(1.0);
+        model::Params params;
+        auto objects = twoObjects();
+        EXPECT_EQ(config::applyParameter(wrong, params, objects),
+                  std::string(spec.name) + ": expected " + config::expectation(spec));
+    }
+    EXPECT_EQ(rows, 4); // weighting, torsor, mode, mu_over
+    model::Params params;
+    auto objects = twoObjects();
+    ASSERT_EQ(config::applyParameter(config::parseParameter("mu_over", "step"), params, objects),
+              "");
+    EXPECT_EQ(params.mu_over, model::MuOver::Step);
+    ASSERT_EQ(config::applyParameter(config::parseParameter("torsor", "sum"), params, objects), "");
+    EXPECT_EQ(params.torsor, model::Torsor::Sum);
+    // tau's range is what the model sized its path memory for.
+    EXPECT_EQ(config::findParameter("tau")->max, model::kMaxTau);
+}
+
 TEST(Parameters, MuMaxSetsEveryObjectOrOneObject) {
     model::Params params;
     auto objects = twoObjects();

@@ -66,6 +66,9 @@ TEST_F(FrameTest, EverySensorCarriesItsStateAndProfile) {
         EXPECT_EQ(w.fn(), s.profile.fn);
         EXPECT_EQ(w.ft_norm(), s.profile.ft_norm);
         EXPECT_EQ(w.residual_penetration(), s.residual_penetration);
+        EXPECT_EQ(w.limit_reached(), s.limit_reached);
+        EXPECT_EQ(w.ft_reference_norm(), s.profile.ft_reference_norm);
+        EXPECT_EQ(w.also_size(), s.also_count);
         if (std::isinf(s.profile.mu)) {
             EXPECT_TRUE(std::isinf(w.mu()));
         } else {
@@ -150,6 +153,61 @@ TEST(Welcome, CarriesHandSceneAndClock) {
     EXPECT_EQ(w.scene().objects(0).shape().kind(), v1::SHAPE_KIND_CYLINDER);
     EXPECT_EQ(w.scene().objects(0).shape().radius(), run.state.objects[0].shape.radius);
     EXPECT_EQ(w.params().mode(), v1::MODE_COUPLED);
+}
+
+// A sensor on two objects streams the second contact beside the first.
+TEST(Frame, ASensorOnTwoObjectsCarriesBoth) {
+    ScenarioRunner run("press-two-boxes", model::Mode::Contact);
+    run.runUntil(1.2);
+    const model::SensorResult& s = run.result.sensors[model::fingerSensorIndex(model::kIndex, 2)];
+    ASSERT_EQ(s.also_count, 1);
+    v1::Frame frame;
+    buildFrame(run.model, run.result, FrameTiming{}, frame);
+    const v1::SensorFrame& w = frame.sensors(model::fingerSensorIndex(model::kIndex, 2));
+    ASSERT_EQ(w.also_size(), 1);
+    EXPECT_EQ(w.also(0).object_id(), s.also[0].object_id);
+    EXPECT_NE(w.also(0).object_id(), w.object_id());
+    EXPECT_EQ(w.also(0).state(), toProto(s.also[0].state));
+    EXPECT_EQ(w.also(0).fc(), s.also[0].profile.fc);
+    expectVec(w.also(0).corrected_centre(), s.also[0].corrected_centre);
+    expectVec(w.also(0).normal(), s.also[0].normal);
+    // Once it lets go, the list empties again (the frame is reused).
+    run.runUntil(3.9);
+    buildFrame(run.model, run.result, FrameTiming{}, frame);
+    EXPECT_EQ(frame.sensors(model::fingerSensorIndex(model::kIndex, 2)).also_size(), 0);
+}
+
+TEST(Welcome, SaysWhichHand) {
+    ScenarioRunner right("roll-sphere");
+    EXPECT_EQ(buildWelcome(right.model, right.state.objects, WelcomeInfo{}).hand().side(),
+              v1::HAND_SIDE_RIGHT);
+    right.model.hand = model::HandGeometry::defaults(false, model::Side::Left);
+    const v1::Welcome w = buildWelcome(right.model, right.state.objects, WelcomeInfo{});
+    EXPECT_EQ(w.hand().side(), v1::HAND_SIDE_LEFT);
+    EXPECT_EQ(w.protocol_minor(), kProtocolMinor);
+    EXPECT_GE(kProtocolMinor, 1u) << "side, mu_over, tau, torsor and the sensor fields are minor 1";
+}
+
+// Params both ways; a recording made before mu_over, tau and torsor existed replays with what
+// that version ran: the per-step mu and the plain sums.
+TEST(Convert, ParamsRoundTripAndOldRecordingsMeanThePapersForms) {
+    model::Params p;
+    p.tau = 0.08;
+    p.mu_over = model::MuOver::Tau;
+    p.torsor = model::Torsor::Mean;
+    v1::Params w;
+    toProto(p, w);
+    const model::Params back = fromProto(w);
+    EXPECT_EQ(back.tau, 0.08);
+    EXPECT_EQ(back.mu_over, model::MuOver::Tau);
+    EXPECT_EQ(back.torsor, model::Torsor::Mean);
+    w.clear_mu_over();
+    w.clear_tau();
+    w.clear_torsor();
+    const model::Params old = fromProto(w);
+    EXPECT_EQ(old.mu_over, model::MuOver::Step);
+    EXPECT_EQ(old.torsor, model::Torsor::Sum);
+    EXPECT_EQ(old.tau, model::Params{}.tau);
 }
 
 TEST(Convert, ObjectsRoundTripAndBadOnesAreRefused) {
