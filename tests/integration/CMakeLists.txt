@@ -1,5 +1,5 @@
 # Integration tests: the real handd and handlog binaries over real sockets.
-add_library(handd_test_daemon STATIC daemon_process.cpp)
+add_library(handd_test_daemon STATIC daemon_process.cpp frame_analysis.cpp)
 handd_expose(handd_test_daemon ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd_test_daemon PUBLIC handd_client)
 target_compile_definitions(handd_test_daemon PUBLIC

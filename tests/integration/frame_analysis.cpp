@@ -1,0 +1,125 @@
+// Reading what a real handd run published (--record-frames) and measuring it like the paper.
+#include "tests/integration/frame_analysis.hpp"
+
+#include <cstdlib>
+#include <fstream>
+#include <iterator>
+#include <stdexcept>
+
+#include <sys/wait.h>
+
+#include "wire/framing.hpp"
+
+namespace handd::testing {
+
+namespace {
+
+struct Q {
+    double w, x, y, z;
+};
+
+Q product(Q a, Q b) {
+    return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z,
+            a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+            a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x,
+            a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+Q conj(Q q) {
+    return {q.w, -q.x, -q.y, -q.z};
+}
+
+Q of(const v1::Quat& q) {
+    return {q.w(), q.x(), q.y(), q.z()};
+}
+
+V3 rotate(Q q, V3 v) {
+    const Q r = product(product(q, {0.0, v.x, v.y, v.z}), conj(q));
+    return {r.x, r.y, r.z};
+}
+
+} // namespace
+
+V3 turned(const v1::Quat& from, const v1::Quat& to) {
+    Q d = product(of(to), conj(of(from)));
+    if (d.w < 0.0)
+        d = {-d.w, -d.x, -d.y, -d.z};
+    const V3 axis{d.x, d.y, d.z};
+    const double s = norm(axis);
+    if (s < 1e-15)
+        return 2.0 * axis;
+    return (2.0 * std::atan2(s, d.w) / s) * axis;
+}
+
+V3 rotated(const v1::Quat& q, V3 v) {
+    return rotate(of(q), v);
+}
+
+V3 inFrame(const v1::Pose& pose, V3 world_point) {
+    return rotate(conj(of(pose.orientation())), world_point - of(pose.position()));
+}
+
+std::vector<v1::Frame> readFrames(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in)
+        throw std::runtime_error("cannot read " + path);
+    std::vector<v1::Frame> frames;
+    std::string bytes;
+    while (wire::readDelimited(in, 1 << 24, bytes) == wire::StreamStatus::Message) {
+        v1::Frame f;
+        if (!f.ParseFromString(bytes))
+            throw std::runtime_error(path + ": a frame does not parse");
+        frames.push_back(std::move(f));
+    }
+    return frames;
+}
+
+int runHandd(const std::string& args, const std::string& log) {
+    const int status =
+        std::system((std::string(HANDD_BIN) + " " + args + " >" + log + " 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+bool touching(const v1::SensorFrame& s) {
+    return s.state() == v1::SENSOR_STATE_CORRECTION || s.state() == v1::SENSOR_STATE_CONTACT;
+}
+
+std::vector<Window> grips(const std::vector<v1::Frame>& frames, int a, int b,
+                          std::size_t min_frames) {
+    std::vector<Window> out;
+    std::size_t start = 0;
+    bool in = false;
+    for (std::size_t k = 0; k <= frames.size(); ++k) {
+        const bool both =
+            k < frames.size() && touching(frames[k].sensors(a)) && touching(frames[k].sensors(b));
+        if (both && !in)
+            start = k;
+        if (!both && in && k - start >= min_frames)
+            out.push_back({start, k});
+        in = both;
+    }
+    return out;
+}
+
+V3 noSlipRolled(const std::vector<v1::Frame>& frames, Window w, int a, int b) {
+    V3 rolled;
+    for (std::size_t k = w.begin + 1; k < w.end; ++k) {
+        const v1::SensorFrame& a0 = frames[k - 1].sensors(a);
+        const v1::SensorFrame& b0 = frames[k - 1].sensors(b);
+        const v1::SensorFrame& a1 = frames[k].sensors(a);
+        const v1::SensorFrame& b1 = frames[k].sensors(b);
+        const auto along = [](V3 d, V3 n) { return d - dot(d, n) * n; };
+        const V3 axis = unit(of(a0.measured_centre()) - of(b0.measured_centre()));
+        const V3 rel = along(of(a1.measured_centre()) - of(a0.measured_centre()), of(a0.normal())) -
+                       along(of(b1.measured_centre()) - of(b0.measured_centre()), of(b0.normal()));
+        rolled = rolled + 0.5 * cross(axis, rel);
+    }
+    return rolled;
+}
+
+} // namespace handd::testing
