@@ -59,8 +59,7 @@ std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch) {
 }
 
 std::unique_ptr<Scenario> rollSphere() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.025);
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.025, 0.0});
     auto s = pinchAndRoll(pinch);
     s->name_ = "roll-sphere";
     s->description_ = "Fig. 13: a sphere pinched by thumb and index rolls as the tips move "
@@ -73,8 +72,7 @@ std::unique_ptr<Scenario> rollSphere() {
 }
 
 std::unique_ptr<Scenario> orientCylinder() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, PinchedObject{0.012, 0.045});
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.012, 0.045});
     auto s = pinchAndRoll(pinch);
     s->name_ = "orient-cylinder";
     s->description_ = "Fig. 12: a thin cylinder held by thumb and index turns about its axis "
@@ -90,8 +88,7 @@ std::unique_ptr<Scenario> orientCylinder() {
 // carries the object with it, as far as the fingers go (Torsor::Mean; the paper's sums carry
 // it twice as far).
 std::unique_ptr<Scenario> pinchTranslate() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.025);
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.025, 0.0});
     const PinchMotion m;
     auto s = std::make_unique<ScriptedScenario>();
     s->name_ = "pinch-translate";
@@ -116,8 +113,7 @@ std::unique_ptr<Scenario> pinchTranslate() {
 // holds and rolls the sphere on the still thumb. Under the paper's per-step µ the fast stroke
 // would hold at 100 Hz (µ near 0.2) and slide at 20 Hz: this is the case where that shows.
 std::unique_ptr<Scenario> slideSphere() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.025);
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.025, 0.0});
     const PinchMotion m;
     auto s = std::make_unique<ScriptedScenario>();
     s->name_ = "slide-sphere";
@@ -152,8 +148,7 @@ std::unique_ptr<Scenario> slideSphere() {
 }
 
 std::unique_ptr<Scenario> graspAndCarry() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.02);
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.02, 0.0});
     auto s = std::make_unique<ScriptedScenario>();
     s->name_ = "grasp-and-carry";
     s->description_ = "Thumb and index grip a sphere for a secure grasp; the wrist carries it "
@@ -174,8 +169,7 @@ std::unique_ptr<Scenario> graspAndCarry() {
 }
 
 std::unique_ptr<Scenario> stillHand() {
-    const model::HandGeometry hand = model::HandGeometry::defaults();
-    const Pinch pinch = makePinch(hand, 0.025);
+    const Pinch& pinch = defaultHandPinch(PinchedObject{0.025, 0.0});
     auto s = std::make_unique<ScriptedScenario>();
     s->name_ = "still-hand";
     s->description_ = "Thumb and index rest deep inside a sphere and do not move: nothing moves";

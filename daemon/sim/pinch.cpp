@@ -2,6 +2,8 @@
 #include "daemon/sim/pinch.hpp"
 
 #include <algorithm>
+#include <deque>
+#include <mutex>
 
 #include "daemon/model/shape.hpp"
 #include "daemon/sim/placement.hpp"
@@ -175,6 +177,18 @@ Pinch makePinch(const model::HandGeometry& hand, const PinchedObject& object,
         }
     }
     return best;
+}
+
+const Pinch& defaultHandPinch(const PinchedObject& object) {
+    static std::mutex mutex;
+    static std::deque<std::pair<PinchedObject, Pinch>> found; // a deque keeps references valid
+    const std::lock_guard lock(mutex);
+    for (const auto& [what, pinch] : found) {
+        if (what.radius == object.radius && what.half_height == object.half_height) {
+            return pinch;
+        }
+    }
+    return found.emplace_back(object, makePinch(model::HandGeometry::defaults(), object)).second;
 }
 
 } // namespace handd::sim

@@ -40,6 +40,11 @@ Pinch makePinch(const model::HandGeometry& hand, const PinchedObject& object,
 // The sphere of `radius`.
 Pinch makePinch(const model::HandGeometry& hand, double radius);
 
+// The pinch of the default hand for `object` and the default motion, searched once per
+// process: the search is most of the cost of making a pinch scenario (handd makes each one
+// for the scene and for each simulated device, the tests many times). Thread-safe.
+const Pinch& defaultHandPinch(const PinchedObject& object);
+
 // The hand at rest, fingers slightly spread and lifted out of the way.
 model::JointAngles restPosture(const model::HandGeometry& hand);
 
