@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/log/log.hpp"
 #include "daemon/model/params.hpp"
 #include "daemon/server/server_config.hpp"
 
@@ -33,9 +34,12 @@ struct Options {
     // The server's limits, its own defaults unless the config file says otherwise (its
     // listen endpoints and token are filled in at start from the fields here).
     server::ServerConfig server;
-    std::int64_t io_threads = 0; // 0: half the cores, 1..4
-    std::string record_frames;   // test aid, hidden flag
+    std::int64_t io_threads = 0;        // 0: half the cores, 1..4
+    std::string record_frames;          // test aid, hidden flag
+    std::uint64_t fail_after_ticks = 0; // test aid, hidden flag: the loop throws at this tick
     bool status = false;
+    log::Level log_level = log::Level::Info; // reloadable
+    log::Target log_target = log::Target::Auto;
     double duration_s = 0.0;      // 0: until a signal
     model::Params params;         // mode and the [model] table
     std::optional<double> mu_max; // [model] mu_max: objects' friction

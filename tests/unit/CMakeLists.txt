@@ -2,12 +2,14 @@
 # `// links: lib...` line under its header comment (handd_model and GoogleTest always), so a
 # test sees exactly the modules it says it uses, like any other target.
 # Helpers shared by several unit tests (tests/unit/*.hpp).
+find_package(spdlog REQUIRED) # test_log drives the spdlog bridge
 add_library(handd_test_unit INTERFACE)
 handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 
 # The ThreadSanitizer build (make test-tsan) runs the tests whose threads share memory: the
-# runtime's loop, slots, queue and frame ring, and the server.
-set(handd_tsan_tests test_runtime test_runtime_slot test_frame_pool test_server test_send_batch)
+# runtime's loop, slots, queue and frame ring, the server, and the log pipeline.
+set(handd_tsan_tests test_runtime test_runtime_slot test_frame_pool test_server test_send_batch
+    test_log)
 
 file(GLOB unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS unit_tests)
@@ -24,6 +26,12 @@ foreach(src IN LISTS unit_tests)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE handd_model handd_test_unit ${links} GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE HANDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # Driver tests: those with the harness run against handd-fake.
+    file(STRINGS ${src} uses_fake REGEX "driver_harness.hpp|fake_process.hpp" LIMIT_COUNT 1)
+    if(uses_fake)
+        target_compile_definitions(${name} PRIVATE HANDD_FAKE_BIN="$<TARGET_FILE:handd-fake>")
+        add_dependencies(${name} handd-fake)
+    endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endforeach()
 

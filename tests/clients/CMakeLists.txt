@@ -1,0 +1,59 @@
+# Tests of the clients: handlog's JSON emitter, handview's scene and snapshots, the Python
+# client against the real daemon.
+find_package(nlohmann_json REQUIRED)
+
+add_executable(test_frame_json test_frame_json.cpp)
+target_link_libraries(test_frame_json PRIVATE handd_frame_json handd_client
+    nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_frame_json PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_frame_json DISCOVERY_TIMEOUT 60)
+
+# handview: the pure scene step and the stream sources (no GL), then snapshots of the real
+# binary against recordings and the real daemon.
+add_library(handd_view_testing STATIC scenario_daemon.cpp snapshot_check.cpp)
+handd_expose(handd_view_testing ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handd_view_testing PUBLIC handd_client handd_view_scene handd_view_image)
+target_compile_definitions(handd_view_testing PRIVATE HANDD_BIN="$<TARGET_FILE:handd>")
+
+add_executable(test_handlog_cli test_handlog_cli.cpp)
+target_link_libraries(test_handlog_cli PRIVATE handd_view_testing handd_frame_json
+    nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_handlog_cli PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>"
+    HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(test_handlog_cli handlog handd)
+gtest_discover_tests(test_handlog_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+
+add_executable(test_view_scene test_view_scene.cpp)
+target_link_libraries(test_view_scene PRIVATE handd_view_stream GTest::gtest_main)
+target_compile_definitions(test_view_scene PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_view_scene DISCOVERY_TIMEOUT 60)
+
+add_executable(test_view_stream test_view_stream.cpp)
+target_link_libraries(test_view_stream PRIVATE handd_view_stream handd_view_testing GTest::gtest_main)
+target_compile_definitions(test_view_stream PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(test_view_stream handd)
+gtest_discover_tests(test_view_stream DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+
+add_executable(test_view_snapshot test_view_snapshot.cpp)
+target_link_libraries(test_view_snapshot PRIVATE handd_view_testing GTest::gtest_main)
+target_compile_definitions(test_view_snapshot PRIVATE
+    HANDVIEW_BIN="$<TARGET_FILE:handview>" HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(test_view_snapshot handview handd)
+gtest_discover_tests(test_view_snapshot DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180 LABELS integration)
+
+# The Python client and its examples against the real daemon, with Debian's python3 (the
+# one python3-protobuf is for) when it is there.
+find_program(HANDD_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT HANDD_PYTHON3)
+    find_program(HANDD_PYTHON3 python3)
+endif()
+execute_process(COMMAND ${HANDD_PYTHON3} -c "import google.protobuf"
+    RESULT_VARIABLE python_protobuf_missing OUTPUT_QUIET ERROR_QUIET)
+if(python_protobuf_missing)
+    message(FATAL_ERROR "${HANDD_PYTHON3} has no google.protobuf: install python3-protobuf "
+                        "(scripts/install-deps does)")
+endif()
+add_test(NAME python_client
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py)
+set_tests_properties(python_client PROPERTIES TIMEOUT 180 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples")
