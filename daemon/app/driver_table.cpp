@@ -185,8 +185,17 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
         devices.scenario = o.scenario;
         devices.scenario_side = o.side;
     }
-    if (glove.kind == "sim")
-        devices.glove_side = simOptions(glove, glove_origin).side;
+    // The glove's side, from whatever glove it is, when it already knows at opening.
+    switch (devices.glove->handedness()) {
+    case drivers::Handedness::Left:
+        devices.glove_side = model::Side::Left;
+        break;
+    case drivers::Handedness::Right:
+        devices.glove_side = model::Side::Right;
+        break;
+    case drivers::Handedness::Unknown:
+        break;
+    }
     return devices;
 }
 

@@ -19,10 +19,10 @@ struct Devices {
     std::optional<drivers::replay::Recording> recording;
     std::string scenario; // a sim scenario whose built-in scene is the default; may be empty
     model::Side scenario_side = model::Side::Right; // the hand that plays it
-    // The hand the glove says it is worn on, when it says (the sim glove always does). Real
-    // gloves will say through GloveDriver::handedness() (5DT USB PID, CyberGlove `?R`); the
-    // row that opens them fills this from it, and the daemon takes the hand's side from here
-    // when the hand file says nothing.
+    // The hand the glove says it is worn on (GloveDriver::handedness()) when it knows at
+    // opening: the sim glove always does; a real glove (5DT USB PID, CyberGlove `?R`) only
+    // once it has asked. The daemon takes the hand's side from here when the hand file says
+    // nothing.
     std::optional<model::Side> glove_side;
 };
 

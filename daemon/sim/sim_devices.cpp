@@ -46,8 +46,13 @@ public:
         : scenario_(needScenario(options.scenario, options.side))
         , spec_(specText(options))
         , calibration_(model::Calibration::defaults(layout))
-        , rate_hz_(options.glove_hz) {}
+        , rate_hz_(options.glove_hz)
+        , side_(options.side) {}
     ~SimGlove() override { stop(); }
+
+    drivers::Handedness handedness() const override {
+        return side_ == model::Side::Left ? drivers::Handedness::Left : drivers::Handedness::Right;
+    }
 
     std::string spec() const override { return spec_; }
     std::string layout() const override {
@@ -75,6 +80,7 @@ private:
     std::string spec_;
     model::Calibration calibration_;
     double rate_hz_;
+    model::Side side_;
     std::uint64_t seq_ = 0;
     PeriodicThread thread_;
 };

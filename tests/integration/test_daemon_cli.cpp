@@ -105,6 +105,29 @@ TEST(DaemonCli, BadHandFileNamesFileAndKey) {
     EXPECT_NE(run.output.find(hand + ": finger.index.segments"), std::string::npos) << run.output;
 }
 
+// The hand's side: a hand file that says left with a right glove is refused, naming the file
+// and both sides; so are a glove and a tracker played by different hands.
+TEST(DaemonCli, HandFileAndGloveOnDifferentSidesAreRefused) {
+    const std::string hand = writeTemp("left_hand.toml", "side = \"left\"\n");
+    Outcome run = handd("--hand " + hand + " --glove sim:roll-sphere --tracker sim:roll-sphere " +
+                        privateListen("cli_side") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(hand + ": side: the file says left but --glove sim:roll-sphere is "
+                                     "a right glove"),
+              std::string::npos)
+        << run.output;
+    run = handd("--glove 'sim:roll-sphere?side=left' --tracker sim:roll-sphere " +
+                privateListen("cli_side") + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find("--tracker: sim:roll-sphere: side differs"), std::string::npos)
+        << run.output;
+    // The same side everywhere runs.
+    run = handd("--hand " + hand +
+                " --glove 'sim:still-hand?side=left' --tracker 'sim:still-hand?side=left' " +
+                privateListen("cli_side") + " --duration 0.2");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
 TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
     const std::string cal = writeTemp("other_glove.toml", "layout = \"5dt5\"\n");
     const Outcome run =
