@@ -152,6 +152,28 @@ void optionalVec3(bool has, const char (&key)[N], const v1::Vec3& v, std::string
     vec3(v, out);
 }
 
+void contact(const v1::SensorContact& c, std::string& out) {
+    put(out, "{\"objectId\":");
+    appendJsonInt(c.object_id(), out);
+    put(out, ",\"state\":");
+    enums().sensor_state.append(c.state(), out);
+    put(out, ",\"transition\":");
+    enums().transition.append(c.transition(), out);
+    optionalVec3(c.has_corrected_centre(), ",\"correctedCentre\":", c.corrected_centre(), out);
+    optionalVec3(c.has_normal(), ",\"normal\":", c.normal(), out);
+    put(out, ",\"fc\":");
+    number(c.fc(), out);
+    put(out, ",\"fn\":");
+    number(c.fn(), out);
+    put(out, ",\"ftNorm\":");
+    number(c.ft_norm(), out);
+    put(out, ",\"ftReferenceNorm\":");
+    number(c.ft_reference_norm(), out);
+    put(out, ",\"mu\":");
+    number(c.mu(), out);
+    out += '}';
+}
+
 void sensor(const v1::SensorFrame& s, std::string& out) {
     put(out, "{\"index\":");
     appendJsonInt(s.index(), out);
@@ -176,6 +198,14 @@ void sensor(const v1::SensorFrame& s, std::string& out) {
     number(s.mu(), out);
     put(out, ",\"residualPenetration\":");
     number(s.residual_penetration(), out);
+    if (s.limit_reached())
+        put(out, ",\"limitReached\":true");
+    else
+        put(out, ",\"limitReached\":false");
+    put(out, ",\"ftReferenceNorm\":");
+    number(s.ft_reference_norm(), out);
+    put(out, ",\"also\":");
+    list(s.also(), out, contact);
     out += '}';
 }
 
@@ -260,7 +290,21 @@ std::vector<MessageSpec> expectedSchema() {
           {11, "ftNorm", FD::TYPE_DOUBLE, false},
           {12, "ft", FD::TYPE_MESSAGE, false, vec},
           {13, "mu", FD::TYPE_DOUBLE, false},
-          {14, "residualPenetration", FD::TYPE_DOUBLE, false}}},
+          {14, "residualPenetration", FD::TYPE_DOUBLE, false},
+          {15, "limitReached", FD::TYPE_BOOL, false},
+          {16, "ftReferenceNorm", FD::TYPE_DOUBLE, false},
+          {17, "also", FD::TYPE_MESSAGE, true, v1::SensorContact::descriptor()}}},
+        {v1::SensorContact::descriptor(),
+         {{1, "objectId", FD::TYPE_INT32, false},
+          {2, "state", FD::TYPE_ENUM, false, nullptr, v1::SensorState_descriptor()},
+          {3, "transition", FD::TYPE_ENUM, false, nullptr, v1::Transition_descriptor()},
+          {4, "correctedCentre", FD::TYPE_MESSAGE, false, vec},
+          {5, "normal", FD::TYPE_MESSAGE, false, vec},
+          {6, "fc", FD::TYPE_DOUBLE, false},
+          {7, "fn", FD::TYPE_DOUBLE, false},
+          {8, "ftNorm", FD::TYPE_DOUBLE, false},
+          {9, "ftReferenceNorm", FD::TYPE_DOUBLE, false},
+          {10, "mu", FD::TYPE_DOUBLE, false}}},
         {v1::ObjectFrame::descriptor(),
          {{1, "id", FD::TYPE_INT32, false},
           {2, "worldFromObject", FD::TYPE_MESSAGE, false, pose_d},
