@@ -53,7 +53,7 @@ std::vector<model::Object> startingScene(const Options& o, const Devices& d, std
         return scene;
     }
     if (!d.scenario.empty()) {
-        scene = sim::makeScenario(d.scenario)->scene();
+        scene = sim::makeScenario(d.scenario, d.scenario_side)->scene();
         if (o.mu_max)
             for (auto& object : scene)
                 object.mu_max = *o.mu_max;
@@ -83,13 +83,37 @@ private:
     runtime::Runtime& rt_;
 };
 
+// The hand: the hand file's geometry (or the default one) on the side the hand file gives,
+// else the side the glove reports, else right. A hand file and a glove that disagree are a
+// configuration error: the model would mirror every posture the glove reads.
+// The hand file (the defaults when none is given), its side checked against the glove's
+// when the glove knows it at opening.
+config::HandFile handFile(const Options& options, const Devices& devices) {
+    config::HandFile file{model::HandGeometry::defaults(), std::nullopt};
+    if (!options.hand_file.empty())
+        file = config::loadHandFile(options.hand_file);
+    if (file.side && devices.glove_side && *file.side != *devices.glove_side)
+        throw config::ConfigError(options.hand_file + ": side: the file says " +
+                                  (*file.side == model::Side::Left ? "left" : "right") + " but " +
+                                  options.glove_origin + " " + options.glove + " is a " +
+                                  (*devices.glove_side == model::Side::Left ? "left" : "right") +
+                                  " glove");
+    return file;
+}
+
+// The model's hand: on the file's side, else the glove's, else right.
+model::HandGeometry handFor(const config::HandFile& file, const Devices& devices) {
+    return model::onSide(file.hand,
+                         file.side.value_or(devices.glove_side.value_or(model::Side::Right)));
+}
+
 // The runtime on the devices (or the recording) the options name, with its model and scene.
-std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& devices) {
+std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& devices,
+                                              const config::HandFile& hand_file) {
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
     config.realtime_priority = static_cast<int>(options.realtime_priority);
-    config.model.hand = options.hand_file.empty() ? model::HandGeometry::defaults()
-                                                  : config::loadHandGeometry(options.hand_file);
+    config.model.hand = handFor(hand_file, devices);
     // The sensor's mounting belongs to the rig ([tracker]); a hand file's is the fallback.
     const TrackerOptions& tracker = options.tracker_placement;
     if (tracker.tracker_from_wrist)
@@ -167,7 +191,8 @@ int run(const Options& options, int argc, char** argv) {
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
     SceneRewind rewind(devices, options);
-    std::unique_ptr<runtime::Runtime> rt = makeRuntime(options, devices);
+    const config::HandFile hand_file = handFile(options, devices);
+    std::unique_ptr<runtime::Runtime> rt = makeRuntime(options, devices, hand_file);
     RuntimeHooks hooks(*rt);
     server::Server server(serverConfig(options), hooks);
     server.start();
@@ -180,7 +205,7 @@ int run(const Options& options, int argc, char** argv) {
              server.publishEvent(event);
          }});
     rt->start();
-    MainLoop(options, argc, argv, *rt, server, rewind, device_states).run();
+    MainLoop(options, argc, argv, *rt, server, rewind, device_states, hand_file.side).run();
     // The loop first: recorders are flushed and closed once it has stopped ticking.
     rt->stop();
     server.stop();

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "daemon/model/types.hpp"
 #include "drivers/replay/recording.hpp"
 #include "handd/drivers/glove_driver.hpp"
 #include "handd/drivers/tracker_driver.hpp"
@@ -18,6 +19,12 @@ struct Devices {
     std::unique_ptr<drivers::TrackerDriver> tracker;
     std::optional<drivers::replay::Recording> recording;
     std::string scenario; // a sim scenario whose built-in scene is the default; may be empty
+    model::Side scenario_side = model::Side::Right; // the hand that plays it
+    // The hand the glove says it is worn on (GloveDriver::handedness()) when it knows at
+    // opening: the sim glove always does; a real glove (5DT USB PID, CyberGlove `?R`) only
+    // once it has asked. The daemon takes the hand's side from here when the hand file says
+    // nothing.
+    std::optional<model::Side> glove_side;
 };
 
 // Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec; a
@@ -28,8 +35,9 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
 
 // For --help and error messages.
 inline constexpr const char* kSpecHelp =
-    "sim, sim:SCENARIO, replay:FILE or a device (cyberglove:PATH, 5dt:PATH, 5dt-usb, flock:PATH, "
-    "fastrak:PATH, liberty-usb, patriot-usb, trakstar-usb)";
+    "sim, sim:SCENARIO[?glove_hz=H&tracker_hz=H&side=left|right], replay:FILE or a device "
+    "(cyberglove:PATH, 5dt:PATH, 5dt-usb, flock:PATH, fastrak:PATH, liberty-usb, patriot-usb, "
+    "trakstar-usb)";
 
 // Every spec form with each driver's keys (drivers::describeKeys), for --help.
 std::string deviceSpecHelp();

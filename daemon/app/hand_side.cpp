@@ -6,27 +6,27 @@
 
 namespace handd::app {
 
-drivers::Handedness chooseHandSide(std::optional<drivers::Handedness> hand_file,
+namespace {
+
+drivers::Handedness handedness(model::Side side) {
+    return side == model::Side::Left ? drivers::Handedness::Left : drivers::Handedness::Right;
+}
+
+} // namespace
+
+drivers::Handedness chooseHandSide(std::optional<model::Side> hand_file,
                                    drivers::Handedness glove) {
-    if (hand_file && *hand_file != drivers::Handedness::Unknown)
-        return *hand_file;
+    if (hand_file)
+        return handedness(*hand_file);
     if (glove != drivers::Handedness::Unknown)
         return glove;
     return drivers::Handedness::Right;
 }
 
-std::optional<model::HandGeometry> handOnSide(const model::HandGeometry& hand,
-                                              drivers::Handedness side) {
-    if (side == drivers::Handedness::Left)
-        return std::nullopt;
-    return hand;
-}
-
-GloveSideWatch::GloveSideWatch(model::HandGeometry hand,
-                               std::optional<drivers::Handedness> hand_file_side)
+GloveSideWatch::GloveSideWatch(model::HandGeometry hand, std::optional<model::Side> hand_file_side)
     : hand_(std::move(hand))
     , file_side_(hand_file_side)
-    , current_(chooseHandSide(hand_file_side, drivers::Handedness::Unknown)) {}
+    , current_(handedness(hand_.side)) {}
 
 void GloveSideWatch::poll(runtime::Runtime& rt) {
     const drivers::Handedness reported = rt.gloveHandedness();
@@ -42,15 +42,10 @@ void GloveSideWatch::poll(runtime::Runtime& rt) {
     }
     if (side == current_)
         return;
-    const auto hand = handOnSide(hand_, side);
-    if (!hand) {
-        log::app().warn("the glove reports a {} hand, but this build's hand model is {}-handed "
-                        "only: the model's hand stays {}",
-                        drivers::handednessName(side), drivers::handednessName(current_),
-                        drivers::handednessName(current_));
-        return;
-    }
-    const v1::ControlReply reply = rt.replaceHand(*hand);
+    // Mirrored from the geometry the runtime started with, whichever side that was on.
+    const model::HandGeometry hand = model::onSide(
+        hand_, side == drivers::Handedness::Left ? model::Side::Left : model::Side::Right);
+    const v1::ControlReply reply = rt.replaceHand(hand);
     if (!reply.ok()) {
         log::app().warn("the glove reports a {} hand; the model's hand was not replaced: {}",
                         drivers::handednessName(side), reply.message());

@@ -42,7 +42,8 @@ sigset_t daemonSignals() {
 }
 
 MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
-                   server::Server& server, SceneRewind& rewind, DeviceStates& devices)
+                   server::Server& server, SceneRewind& rewind, DeviceStates& devices,
+                   std::optional<model::Side> hand_file_side)
     : options_(std::move(options))
     , argc_(argc)
     , argv_(argv)
@@ -50,7 +51,7 @@ MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
     , server_(server)
     , rewind_(rewind)
     , devices_(devices)
-    , side_(rt.hand(), std::nullopt)
+    , side_(rt.hand(), hand_file_side)
     , watchdog_(watchdogInterval(notifier_)) {
     v1::Control status;
     status.mutable_status();

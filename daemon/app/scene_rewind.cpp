@@ -12,7 +12,7 @@ namespace handd::app {
 SceneRewind::SceneRewind(const Devices& devices, const Options& options) {
     if (devices.scenario.empty() || !options.scene.empty() || devices.recording)
         return;
-    const auto scenario = sim::makeScenario(devices.scenario);
+    const auto scenario = sim::makeScenario(devices.scenario, devices.scenario_side);
     duration_s_ = scenario->duration();
     scene_ = scenario->scene();
     mu_max_ = options.mu_max;

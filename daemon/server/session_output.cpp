@@ -212,8 +212,10 @@ void Session::wrote() {
     uncharge(inflight_charged_);
     inflight_charged_ = 0;
     inflight_.clear();
-    // Caught up: a whole write went out with no frame lost since the one before.
-    if (lost_total_ == lost_at_write_)
+    // Caught up: a whole write went out with no frame lost since the one before, and nothing
+    // waits behind it. A loop stalled on a busy machine makes no frames for a while, so no
+    // loss in one write's time alone says nothing of a reader that lags for good.
+    if (lost_total_ == lost_at_write_ && frames_.empty())
         losing_since_.reset();
     lost_at_write_ = lost_total_;
 }

@@ -154,7 +154,8 @@ TEST_F(Snapshot, DaemonOnRollSphereAfter1500Frames) {
     ASSERT_EQ(f.sensors_size(), 15);
     EXPECT_FALSE(f.has_measured()) << "handview asks only for what it draws";
     EXPECT_EQ(f.openxr_joints_size(), 0);
-    EXPECT_EQ(f.seq() % 16, 0u) << "display rate: every 16th tick of 1 kHz for 60 Hz";
+    // The display rate is the daemon's max_rate_hz spacing now, not a decimation that would
+    // put every frame on a multiple of 16 (tests/clients/test_view_stream.cpp checks it).
     EXPECT_GE(f.seq(), 1500u);
 }
 

@@ -138,7 +138,11 @@ TEST(Reliability, GarbageOfEveryKindLeavesAHealthyClientWhole) {
             close(fd);
     }
     EXPECT_EQ(connected, 10000);
+    // On a fast machine the garbage is over within a second: the healthy reader reads on
+    // past it for at least 500 ms and 1000 frames in all, so that a gap would show.
     std::this_thread::sleep_for(500ms);
+    for (int i = 0; i < 100 && healthy.frames() <= 1000u; ++i)
+        std::this_thread::sleep_for(100ms);
     healthy.stop();
     EXPECT_FALSE(healthy.ended()) << d.log().substr(0, 2000);
     EXPECT_GT(healthy.frames(), 1000u);
