@@ -137,8 +137,10 @@ private:
     std::size_t charged_ = 0;          // bytes of frames held, charged to the budget
     std::size_t inflight_charged_ = 0; // of which in flight
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
-    std::optional<Clock::time_point> losing_since_;    // losing frames, not caught up since
-    std::uint64_t lost_total_ = 0, lost_at_write_ = 0; // losses ever, and at the last write
+    // The start of the current losing spell (losses less than kCaughtUpAfter apart) and its
+    // latest loss; a spell longer than slow_consumer_timeout is a slow consumer.
+    std::optional<Clock::time_point> losing_since_;
+    Clock::time_point last_loss_{};
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;

@@ -14,6 +14,8 @@ namespace {
 constexpr std::size_t kMaxControlLane = 1024; // replies/events waiting: more is a dead reader
 constexpr std::size_t kMaxBatch = 64;         // messages gathered into one write
 constexpr auto kLinger = std::chrono::milliseconds(500); // after Goodbye, wait for the FIN
+// No loss for this long ends a losing spell: longer than a loop's stall on a busy machine.
+constexpr auto kCaughtUpAfter = std::chrono::milliseconds(250);
 
 wire::SharedBytes goodbyeBytes(v1::GoodbyeReason reason, const std::string& text) {
     v1::ServerMessage m;
@@ -43,10 +45,15 @@ void Session::lose(std::uint64_t seq) {
         first_lost_ = seq;
     last_lost_ = seq;
     ++lost_;
-    ++lost_total_;
     ctx_.countDropped(1);
-    if (!losing_since_)
-        losing_since_ = Clock::now();
+    // A reader that loses nothing for kCaughtUpAfter has caught up: the next loss starts a
+    // new spell. Judged by time, not by a write that went out whole, since a loop stalled on
+    // a busy machine makes no frames for a while and lets a reader that lags for good look
+    // caught up between two of them.
+    const Clock::time_point now = Clock::now();
+    if (!losing_since_ || now - last_loss_ > kCaughtUpAfter)
+        losing_since_ = now;
+    last_loss_ = now;
 }
 
 void Session::dropOldest() {
@@ -212,12 +219,6 @@ void Session::wrote() {
     uncharge(inflight_charged_);
     inflight_charged_ = 0;
     inflight_.clear();
-    // Caught up: a whole write went out with no frame lost since the one before, and nothing
-    // waits behind it. A loop stalled on a busy machine makes no frames for a while, so no
-    // loss in one write's time alone says nothing of a reader that lags for good.
-    if (lost_total_ == lost_at_write_ && frames_.empty())
-        losing_since_.reset();
-    lost_at_write_ = lost_total_;
 }
 
 void Session::writeAsync(std::size_t written) {

@@ -63,10 +63,14 @@ int slowSubscriber(const DaemonProcess& d, int contents_mask) {
 
 TEST(Memory, SlowReadersOfEveryContentsSubsetStayWithinTheBudget) {
     constexpr std::size_t kBudget = 8u << 20;
-    DaemonProcess d({"--config", configFile("budget.toml", "queued_bytes_budget = 8388608\n"
-                                                           "session_queue_bytes = 1048576\n"
-                                                           "slow_consumer_timeout_ms = 600000\n"
-                                                           "write_timeout_ms = 600000\n")});
+    // Under ASan 31 contents subsets encoded at 1 kHz take both cores and the status client's
+    // handshake times out; at 250 Hz the readers are still several times too slow.
+    DaemonProcess d({"--config",
+                     configFile("budget.toml", "queued_bytes_budget = 8388608\n"
+                                               "session_queue_bytes = 1048576\n"
+                                               "slow_consumer_timeout_ms = 600000\n"
+                                               "write_timeout_ms = 600000\n"),
+                     "--rate", kAsan ? "250" : "1000"});
     std::this_thread::sleep_for(500ms);
     const std::size_t rss_start = rssKb(d.pid());
     std::vector<int> fds;

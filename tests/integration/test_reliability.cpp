@@ -80,6 +80,17 @@ private:
     std::atomic<std::uint64_t> frames_{0}, gaps_{0}, drop_events_{0};
 };
 
+#ifdef HANDD_SANITIZER_SLOWDOWN
+constexpr int kSlowdown = HANDD_SANITIZER_SLOWDOWN;
+#else
+constexpr int kSlowdown = 1;
+#endif
+#ifdef HANDD_ASAN
+constexpr bool kAsan = true;
+#else
+constexpr bool kAsan = false;
+#endif
+
 std::string varint(std::uint64_t v) {
     std::string out;
     wire::appendVarint(v, out);
@@ -148,7 +159,15 @@ TEST(Reliability, GarbageOfEveryKindLeavesAHealthyClientWhole) {
     EXPECT_GT(healthy.frames(), 1000u);
     EXPECT_EQ(healthy.gaps(), 0u);
     EXPECT_EQ(healthy.dropEvents(), 0u);
-    EXPECT_EQ(handctlStatus(d), 0);
+    // The garbage sessions are the daemon's own uid too (this test's), so they may fill the
+    // own-uid reserve until their Goodbye's linger ends: handctl is served once they are gone.
+    int handctl = -1;
+    for (int i = 0; i < 20 && handctl != 0; ++i) {
+        if (i > 0)
+            std::this_thread::sleep_for(500ms);
+        handctl = handctlStatus(d);
+    }
+    EXPECT_EQ(handctl, 0);
 }
 
 // Slots held without a word, or with a byte now and then, are taken back by the deadlines.
@@ -220,8 +239,9 @@ TEST(Reliability, SilentAndDrippingConnectionsAreDroppedWithinTheirDeadlines) {
             h.ended = true;
             --open;
             const auto lived = Clock::now() - h.since;
-            // The deadline, the 500 ms linger after Goodbye, and slack for a loaded machine.
-            EXPECT_LT(lived, (h.dripping ? 2500ms : 1500ms) + 500ms + 6s);
+            // The deadline, the 500 ms linger after Goodbye, and slack for a loaded machine
+            // (more under a sanitizer).
+            EXPECT_LT(lived, (h.dripping ? 2500ms : 1500ms) + 500ms + 6s * kSlowdown);
         }
     }
     EXPECT_EQ(open, 0u) << "connections still held after 20 s";
@@ -264,5 +284,6 @@ TEST(Reliability, ConnectDisconnectCyclesLeakNeitherDescriptorsNorMemory) {
         std::this_thread::sleep_for(100ms);
     }
     EXPECT_EQ(fds_after, fds);
-    EXPECT_LT(rssKb(d.pid()), rss + 8 * 1024) << "RSS grew from " << rss << " kB";
+    if (!kAsan) // ASan's quarantine holds freed memory: RSS says nothing then
+        EXPECT_LT(rssKb(d.pid()), rss + 8 * 1024) << "RSS grew from " << rss << " kB";
 }
