@@ -284,6 +284,7 @@ TEST(Reliability, ConnectDisconnectCyclesLeakNeitherDescriptorsNorMemory) {
         std::this_thread::sleep_for(100ms);
     }
     EXPECT_EQ(fds_after, fds);
-    if (!kAsan) // ASan's quarantine holds freed memory: RSS says nothing then
+    if (!kAsan) { // ASan's quarantine holds freed memory: RSS says nothing then
         EXPECT_LT(rssKb(d.pid()), rss + 8 * 1024) << "RSS grew from " << rss << " kB";
+    }
 }
