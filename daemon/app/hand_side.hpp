@@ -14,8 +14,7 @@ namespace handd::app {
 
 // The side the model's hand takes: the hand file's when it sets one, else the glove's when
 // it has reported one (CyberGlove `?R`, 5DT info), else right.
-drivers::Handedness chooseHandSide(std::optional<model::Side> hand_file,
-                                   drivers::Handedness glove);
+drivers::Handedness chooseHandSide(std::optional<model::Side> hand_file, drivers::Handedness glove);
 
 // A glove reports its side only once its start-up has run (after the hand was built), and a
 // replugged glove may be another one: serve() polls this every 100 ms, and it replaces the

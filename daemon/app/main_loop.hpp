@@ -26,8 +26,7 @@ public:
     // `argv` is parsed again on SIGHUP: the same flags over the config file as it is now.
     // `hand_file_side`: the side the hand file sets, which a glove's report does not override.
     MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt, server::Server& server,
-             SceneRewind& rewind, DeviceStates& devices,
-             std::optional<model::Side> hand_file_side);
+             SceneRewind& rewind, DeviceStates& devices, std::optional<model::Side> hand_file_side);
 
     // READY=1, then until SIGINT/SIGTERM, --duration or the end of a replay.
     void run();
