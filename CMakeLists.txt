@@ -12,6 +12,7 @@ option(HANDD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(HANDD_TSAN "Build with ThreadSanitizer (make test-tsan)" OFF)
 option(HANDD_TESTS "Build the test suite" ON)
 option(HANDD_BENCH "Build the benchmarks" ON)
+option(HANDD_LLD "Link with lld when the compiler can use it" ON)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wpedantic)
 if(HANDD_WERROR)
@@ -37,6 +38,16 @@ if(HANDD_TSAN)
     # Tests that pace themselves on the clock slow down by this factor under TSan.
     add_compile_definitions(HANDD_SANITIZER_SLOWDOWN=4)
     add_link_options(-fsanitize=thread)
+endif()
+
+# lld links the hundred-odd test executables in a third of GNU ld's time (half a minute of
+# each build of `make test`, more under ASan); the binaries are the same otherwise.
+if(HANDD_LLD)
+    include(CheckLinkerFlag)
+    check_linker_flag(CXX -fuse-ld=lld HANDD_HAVE_LLD)
+    if(HANDD_HAVE_LLD)
+        add_link_options(-fuse-ld=lld)
+    endif()
 endif()
 
 find_package(glm REQUIRED)

@@ -1,6 +1,24 @@
 # The test suite (GoogleTest via CTest) and the benchmarks.
 find_package(GTest REQUIRED)
 include(GoogleTest)
+
+# One precompiled header for every GoogleTest executable (handd_test_pch(TARGET)): GoogleTest,
+# the protocol's classes and the shared standard headers are a quarter of a test's compile.
+# It defines none of the tests' own macros: GCC and clang accept a macro defined beside a
+# PCH, clang refuses one defined differently.
+add_library(handd_test_pch OBJECT pch/test_pch.cpp)
+target_link_libraries(handd_test_pch PRIVATE handd_proto GTest::gtest)
+target_precompile_headers(handd_test_pch PRIVATE pch/test_pch.hpp)
+# GCC 12 forgets, for code from a PCH, that the standard headers are system headers: their
+# known false positives at -O2 (std::string's memcpy, GCC PR 105651 and kin) then fail the
+# build of the test code. They stay on for everything else; the tests' own out-of-bounds
+# accesses are ASan's to find, in the clang build, where every test runs.
+set(handd_gcc_pch_warnings -Wno-array-bounds -Wno-stringop-overflow -Wno-restrict)
+function(handd_test_pch target)
+    target_precompile_headers(${target} REUSE_FROM handd_test_pch)
+    target_compile_options(${target} PRIVATE
+        "$<$<CXX_COMPILER_ID:GNU>:${handd_gcc_pch_warnings}>")
+endfunction()
 if(HANDD_TSAN)
     add_subdirectory(unit) # the threaded tests only (tests/unit/CMakeLists.txt)
 else()

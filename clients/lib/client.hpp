@@ -10,6 +10,7 @@
 
 #include "handd/v1/handd.pb.h"
 #include "wire/endpoint.hpp"
+#include "wire/version.hpp"
 
 namespace handd::client {
 
@@ -44,8 +45,8 @@ wire::Endpoint parseEndpoint(std::string_view text);
 // max_rate_hz applied to a LATEST one.
 v1::Subscription helloSubscription(const Options& options);
 
-// The protocol minor this library speaks (2: Subscription.max_rate_hz).
-inline constexpr std::uint32_t kProtocolMinor = 2;
+// The protocol minor this library speaks (wire/version.hpp).
+using wire::kProtocolMinor;
 
 class Client {
 public:

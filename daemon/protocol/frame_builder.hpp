@@ -8,15 +8,12 @@
 
 #include "daemon/model/model.hpp"
 #include "handd/v1/handd.pb.h"
+#include "wire/version.hpp"
 
 namespace handd::protocol {
 
-inline constexpr std::uint32_t kProtocolMajor = 1;
-// Minor 1: sample staleness, device state and handedness, calibration replies; 2:
-// Subscription.max_rate_hz, ServerStatus.frames_conflated; 3: HandModel.side, Params
-// mu_over/tau/torsor, SensorFrame limit_reached/ft_reference_norm/also (docs/protocol.md,
-// Versioning).
-inline constexpr std::uint32_t kProtocolMinor = 3;
+using wire::kProtocolMajor;
+using wire::kProtocolMinor;
 
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {

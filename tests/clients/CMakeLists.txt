@@ -3,6 +3,7 @@
 find_package(nlohmann_json REQUIRED)
 
 add_executable(test_frame_json test_frame_json.cpp)
+handd_test_pch(test_frame_json)
 target_link_libraries(test_frame_json PRIVATE handd_frame_json handd_client
     nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_frame_json PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
@@ -16,6 +17,7 @@ target_link_libraries(handd_view_testing PUBLIC handd_client handd_view_scene ha
 target_compile_definitions(handd_view_testing PRIVATE HANDD_BIN="$<TARGET_FILE:handd>")
 
 add_executable(test_handlog_cli test_handlog_cli.cpp)
+handd_test_pch(test_handlog_cli)
 target_link_libraries(test_handlog_cli PRIVATE handd_view_testing handd_frame_json
     nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_handlog_cli PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>"
@@ -24,17 +26,20 @@ add_dependencies(test_handlog_cli handlog handd)
 gtest_discover_tests(test_handlog_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 
 add_executable(test_view_scene test_view_scene.cpp)
+handd_test_pch(test_view_scene)
 target_link_libraries(test_view_scene PRIVATE handd_view_stream GTest::gtest_main)
 target_compile_definitions(test_view_scene PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_view_scene DISCOVERY_TIMEOUT 60)
 
 add_executable(test_view_stream test_view_stream.cpp)
+handd_test_pch(test_view_stream)
 target_link_libraries(test_view_stream PRIVATE handd_view_stream handd_view_testing GTest::gtest_main)
 target_compile_definitions(test_view_stream PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(test_view_stream handd)
 gtest_discover_tests(test_view_stream DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 
 add_executable(test_view_snapshot test_view_snapshot.cpp)
+handd_test_pch(test_view_snapshot)
 target_link_libraries(test_view_snapshot PRIVATE handd_view_testing GTest::gtest_main)
 target_compile_definitions(test_view_snapshot PRIVATE
     HANDVIEW_BIN="$<TARGET_FILE:handview>" HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
@@ -56,4 +61,4 @@ endif()
 add_test(NAME python_client
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py)
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 LABELS integration
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples;HANDD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -20,6 +20,7 @@ from handd_client.framing import DelimitedReader, FramingError, encode_varint
 
 HANDD = os.environ.get("HANDD_BIN", "handd")
 EXAMPLES = os.environ.get("HANDD_EXAMPLES", "")
+SOURCE = os.environ.get("HANDD_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def free_port():
@@ -129,6 +130,47 @@ class Daemon(unittest.TestCase):
                 self.assertFalse(f.HasField("measured"))
                 self.assertEqual(len(f.openxr_joints), 0)
             self.assertTrue(all(b.seq > a.seq for a, b in zip(frames, frames[1:])))
+
+    def test_latest_at_a_display_rate_and_the_newest_frame_after_a_pause(self):
+        sub = handd_client.subscription(contents=["objects"], max_rate_hz=50)
+        with handd_client.Client(self.tcp, subscription=sub) as c:
+            self.assertEqual(c.welcome.subscription.max_rate_hz, 50)
+            frames = []
+            for f in c.frames(timeout=3.0):
+                frames.append(f)
+                if len(frames) == 26:
+                    break
+            # 25 intervals of 20 ms at 50 Hz: 0.5 s of ticks, not 25 consecutive ticks.
+            span_s = (frames[-1].tick_monotonic_ns - frames[0].tick_monotonic_ns) / 1e9
+            self.assertGreater(span_s, 0.45)
+            self.assertLess(span_s, 0.75)
+            self.assertTrue(all(b.seq - a.seq >= 15 for a, b in zip(frames, frames[1:])))
+        with self.assertRaises(ValueError):
+            handd_client.subscription(max_rate_hz=-1)
+        with self.assertRaises(ValueError):
+            handd_client.subscription(every_frame=True, max_rate_hz=60)
+        # Every tick wanted, then 300 ms without reading: over TCP frames wait in this side's
+        # receive buffer. newest skips them: the frame it yields is younger than the pause,
+        # the plain one is not.
+        with handd_client.Client(self.tcp, subscription=handd_client.subscription(
+                contents=["objects"])) as c:
+            next(c.frames(timeout=3.0))
+            time.sleep(0.3)
+            plain = next(c.frames(timeout=3.0))
+            age_plain_ms = (time.monotonic_ns() - plain.tick_monotonic_ns) / 1e6
+            next(c.frames(timeout=3.0))
+            time.sleep(0.3)
+            newest = next(c.frames(timeout=3.0, newest=True))
+            age_newest_ms = (time.monotonic_ns() - newest.tick_monotonic_ns) / 1e6
+            self.assertGreater(age_plain_ms, 200, "the pause left no frame waiting")
+            self.assertLess(age_newest_ms, 100)
+
+    def test_protocol_version_is_the_trees(self):
+        text = open(os.path.join(SOURCE, "wire", "version.hpp")).read()
+        self.assertIn("kProtocolMajor = %d;" % handd_client.PROTOCOL_MAJOR, text)
+        self.assertIn("kProtocolMinor = %d;" % handd_client.PROTOCOL_MINOR, text)
+        with handd_client.Client(self.tcp) as c:
+            self.assertEqual(c.welcome.protocol_minor, handd_client.PROTOCOL_MINOR)
 
     def test_every_frame_over_unix_has_no_gaps_and_events_arrive(self):
         sub = handd_client.subscription(every_frame=True)

@@ -13,6 +13,7 @@ file(GLOB integration_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*
 foreach(src IN LISTS integration_tests)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
+    handd_test_pch(${name})
     target_link_libraries(${name} PRIVATE handd_test_daemon handd_client GTest::gtest_main)
     add_dependencies(${name} handd handlog handctl handd-fake)
     # The device tests compute the angles and poses they expect with the model's own code.

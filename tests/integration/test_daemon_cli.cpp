@@ -15,7 +15,7 @@ struct Outcome {
     std::string output; // stdout and stderr
 };
 
-Outcome handd(const std::string& args) {
+Outcome runHandd(const std::string& args) {
     const std::string command = std::string(HANDD_BIN) + " " + args + " 2>&1";
     Outcome run;
     FILE* pipe = popen(command.c_str(), "r");
@@ -42,26 +42,26 @@ std::string privateListen(const std::string& name) {
 } // namespace
 
 TEST(DaemonCli, Version) {
-    const Outcome run = handd("--version");
+    const Outcome run = runHandd("--version");
     EXPECT_EQ(run.exit_code, 0);
     EXPECT_EQ(run.output.rfind("handd ", 0), 0u) << run.output;
 }
 
 TEST(DaemonCli, UnknownFlagExits2) {
-    const Outcome run = handd("--frobnicate");
+    const Outcome run = runHandd("--frobnicate");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("--frobnicate"), std::string::npos) << run.output;
 }
 
 TEST(DaemonCli, BadFlagValueNamesTheFlag) {
-    const Outcome run = handd("--rate -3");
+    const Outcome run = runHandd("--rate -3");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("--rate"), std::string::npos) << run.output;
 }
 
 TEST(DaemonCli, BadConfigKeyNamesFileAndKey) {
     const auto config = writeTemp("cli_bad.toml", "rate = 100\nglvoe = \"sim\"\n");
-    const Outcome run = handd("--config " + config);
+    const Outcome run = runHandd("--config " + config);
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(config + ": glvoe: expected no such key"), std::string::npos)
         << run.output;
@@ -70,7 +70,7 @@ TEST(DaemonCli, BadConfigKeyNamesFileAndKey) {
 TEST(DaemonCli, BadSceneValueNamesFileAndKey) {
     const auto scene = writeTemp("cli_scene.toml", "[[object]]\nid = 1\nshape = \"sphere\"\n"
                                                    "radius = -0.1\nposition = [0, 0, 0]\n");
-    const Outcome run = handd("--scene " + scene + " " + privateListen("cli_scene"));
+    const Outcome run = runHandd("--scene " + scene + " " + privateListen("cli_scene"));
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(scene + ": object[0].radius: expected a positive number"),
               std::string::npos)
@@ -80,27 +80,28 @@ TEST(DaemonCli, BadSceneValueNamesFileAndKey) {
 TEST(DaemonCli, SceneFromConfigNamesTheScene) {
     const auto scene = writeTemp("cli_scene2.toml", "[[object]]\nid = 1\nshape = \"cone\"\n");
     const auto config = writeTemp("cli_scene2_cfg.toml", "scene = \"" + scene + "\"\n");
-    const Outcome run = handd("--config " + config + " " + privateListen("cli_scene2"));
+    const Outcome run = runHandd("--config " + config + " " + privateListen("cli_scene2"));
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(scene + ": object[0].shape"), std::string::npos) << run.output;
 }
 
 TEST(DaemonCli, UnknownDeviceSpecNamesItsOrigin) {
-    Outcome run = handd("--glove cyberglove9000 " + privateListen("cli_dev"));
+    Outcome run = runHandd("--glove cyberglove9000 " + privateListen("cli_dev"));
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("--glove: expected a glove spec"), std::string::npos) << run.output;
-    run = handd("--tracker sim:no-such-scenario " + privateListen("cli_dev"));
+    run = runHandd("--tracker sim:no-such-scenario " + privateListen("cli_dev"));
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("--tracker: expected a scenario name"), std::string::npos)
         << run.output;
-    run = handd("--glove replay:/nonexistent.rec --tracker sim " + privateListen("cli_dev"));
+    run = runHandd("--glove replay:/nonexistent.rec --tracker sim " + privateListen("cli_dev"));
     EXPECT_EQ(run.exit_code, 2);
 }
 
 TEST(DaemonCli, BadHandFileNamesFileAndKey) {
     const std::string hand =
         writeTemp("bad_hand.toml", "[finger.index]\nsegments = [0.04, 0, 0.02]\n");
-    const Outcome run = handd("--hand " + hand + " " + privateListen("cli_hand") + " --duration 5");
+    const Outcome run =
+        runHandd("--hand " + hand + " " + privateListen("cli_hand") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(hand + ": finger.index.segments"), std::string::npos) << run.output;
 }
@@ -109,29 +110,30 @@ TEST(DaemonCli, BadHandFileNamesFileAndKey) {
 // and both sides; so are a glove and a tracker played by different hands.
 TEST(DaemonCli, HandFileAndGloveOnDifferentSidesAreRefused) {
     const std::string hand = writeTemp("left_hand.toml", "side = \"left\"\n");
-    Outcome run = handd("--hand " + hand + " --glove sim:roll-sphere --tracker sim:roll-sphere " +
-                        privateListen("cli_side") + " --duration 5");
+    Outcome run =
+        runHandd("--hand " + hand + " --glove sim:roll-sphere --tracker sim:roll-sphere " +
+                 privateListen("cli_side") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(hand + ": side: the file says left but --glove sim:roll-sphere is "
                                      "a right glove"),
               std::string::npos)
         << run.output;
-    run = handd("--glove 'sim:roll-sphere?side=left' --tracker sim:roll-sphere " +
-                privateListen("cli_side") + " --duration 5");
+    run = runHandd("--glove 'sim:roll-sphere?side=left' --tracker sim:roll-sphere " +
+                   privateListen("cli_side") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("--tracker: sim:roll-sphere: side differs"), std::string::npos)
         << run.output;
     // The same side everywhere runs.
-    run = handd("--hand " + hand +
-                " --glove 'sim:still-hand?side=left' --tracker 'sim:still-hand?side=left' " +
-                privateListen("cli_side") + " --duration 0.2");
+    run = runHandd("--hand " + hand +
+                   " --glove 'sim:still-hand?side=left' --tracker 'sim:still-hand?side=left' " +
+                   privateListen("cli_side") + " --duration 0.2");
     EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
 TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
     const std::string cal = writeTemp("other_glove.toml", "layout = \"5dt5\"\n");
     const Outcome run =
-        handd("--calibration " + cal + " " + privateListen("cli_cal") + " --duration 5");
+        runHandd("--calibration " + cal + " " + privateListen("cli_cal") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("layout 5dt5"), std::string::npos) << run.output;
     EXPECT_NE(run.output.find("cyberglove22"), std::string::npos) << run.output;
@@ -141,7 +143,7 @@ TEST(DaemonCli, ShortAuthTokenIsRefused) {
     const std::string token = writeTemp("short_token", "abc\n");
     chmod(token.c_str(), 0600);
     const Outcome run =
-        handd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
+        runHandd("--auth-token-file " + token + " " + privateListen("cli_tok") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find("128 bits"), std::string::npos) << run.output;
 }
@@ -149,13 +151,13 @@ TEST(DaemonCli, ShortAuthTokenIsRefused) {
 TEST(DaemonCli, BadServerKeyNamesFileAndKey) {
     const std::string config = writeTemp("bad_server.toml", "[server]\nwrite_timeout_ms = 1\n");
     const Outcome run =
-        handd("--config " + config + " " + privateListen("cli_srv") + " --duration 5");
+        runHandd("--config " + config + " " + privateListen("cli_srv") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
     EXPECT_NE(run.output.find(config + ": server.write_timeout_ms"), std::string::npos)
         << run.output;
 }
 
 TEST(DaemonCli, RunsForItsDurationAndExitsZero) {
-    const Outcome run = handd("--duration 0.5 --rate 500 " + privateListen("cli_run"));
+    const Outcome run = runHandd("--duration 0.5 --rate 500 " + privateListen("cli_run"));
     EXPECT_EQ(run.exit_code, 0) << run.output;
 }

@@ -37,10 +37,13 @@ v1::ServerStatus serverStatus(const DaemonProcess& d) {
     client::Client c;
     client::Options o;
     o.subscription.set_no_frames(true);
+    // The io thread is busy encoding and writing for the slow readers: on a loaded CI host
+    // under ASan its Welcome has taken over the default 5 s.
+    o.timeout = 30s;
     c.connect(d.unix(), o);
     v1::Control status;
     status.mutable_status();
-    return c.control(status).status().server();
+    return c.control(status, 30s).status().server();
 }
 
 // A raw EVERY_FRAME subscriber that reads `bytes_per_tick` every 10 ms: a slow reader.

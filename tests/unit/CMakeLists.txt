@@ -24,6 +24,7 @@ foreach(src IN LISTS unit_tests)
     string(REGEX REPLACE "^// links:[ ]*" "" links "${links}")
     separate_arguments(links)
     add_executable(${name} ${src})
+    handd_test_pch(${name})
     target_link_libraries(${name} PRIVATE handd_model handd_test_unit ${links} GTest::gtest_main)
     target_compile_definitions(${name} PRIVATE HANDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # Driver tests: those with the harness run against handd-fake.

@@ -185,7 +185,7 @@ TEST(Welcome, SaysWhichHand) {
     const v1::Welcome w = buildWelcome(right.model, right.state.objects, WelcomeInfo{});
     EXPECT_EQ(w.hand().side(), v1::HAND_SIDE_LEFT);
     EXPECT_EQ(w.protocol_minor(), kProtocolMinor);
-    EXPECT_GE(kProtocolMinor, 1u) << "side, mu_over, tau, torsor and the sensor fields are minor 1";
+    EXPECT_GE(kProtocolMinor, 3u) << "side, mu_over, tau, torsor and the sensor fields are minor 3";
 }
 
 // Params both ways; a recording made before mu_over, tau and torsor existed replays with what

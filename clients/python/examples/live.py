@@ -41,12 +41,20 @@ def main():
     ap.add_argument("--count", type=int, default=0, help="stop after N frames (0: never)")
     args = ap.parse_args()
 
-    # Only what is printed, decimated to the rate (the tick rate comes with the Welcome,
-    # 1 kHz assumed for the Hello).
-    decimation = max(1, int(round(1000.0 / args.rate))) if args.rate > 0 else 1
-    sub = handd_client.subscription(contents=["sensors", "objects"], decimation=decimation)
+    # Only what is printed, at the rate printed: LATEST at max_rate_hz, each frame the newest
+    # when due. A daemon older than protocol minor 2 ignores the rate (its Welcome echoes 0):
+    # then a decimation from its tick rate instead.
+    def connect(sub):
+        return handd_client.Client(args.connect, name="live.py", subscription=sub)
+
+    contents = ["sensors", "objects"]
     try:
-        client = handd_client.Client(args.connect, name="live.py", subscription=sub)
+        client = connect(handd_client.subscription(contents=contents, max_rate_hz=args.rate))
+        if args.rate > 0 and client.welcome.subscription.max_rate_hz == 0:
+            tick_hz = client.welcome.tick_rate_hz or 1000.0
+            client.close()
+            client = connect(handd_client.subscription(
+                contents=contents, decimation=max(1, int(round(tick_hz / args.rate)))))
     except handd_client.ClientError as e:
         print("live.py: %s" % e, file=sys.stderr)
         return 1
@@ -55,14 +63,16 @@ def main():
         print("connected to handd %s at %.0f Hz; clock offset %+.3f ms (rtt %.3f ms)" % (
             client.welcome.daemon_version, client.welcome.tick_rate_hz, offset / 1e6, rtt / 1e6))
         n = 0
-        for m in client.messages(timeout=5.0):
-            if m.HasField("event"):
-                print("event", str(m.event).replace("\n", " "))
-            elif m.HasField("frame"):
-                print(line(m.frame), flush=True)
-                n += 1
-                if args.count and n >= args.count:
-                    return 0
+
+        def event(e):
+            print("event", str(e).replace("\n", " "))
+
+        # newest: printing is slower than reading, so each line is the newest frame received.
+        for frame in client.frames(timeout=5.0, on_event=event, newest=True):
+            print(line(frame), flush=True)
+            n += 1
+            if args.count and n >= args.count:
+                return 0
         if client.goodbye is not None:
             print("live.py: server said goodbye: %s" % client.goodbye.message, file=sys.stderr)
     return 0 if n else 1

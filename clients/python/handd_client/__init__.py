@@ -5,7 +5,7 @@ The messages are protobuf's, from the generated ``handd_pb2`` module (built by C
 docs/protocol.md, implemented in :mod:`handd_client.framing`.
 """
 
-from .client import Client, ClientError, ControlRefused, subscription
+from .client import PROTOCOL_MAJOR, PROTOCOL_MINOR, Client, ClientError, ControlRefused, subscription
 from .endpoint import parse_endpoint
 from .framing import DelimitedReader, FramingError, encode_delimited, encode_varint
 
@@ -17,6 +17,6 @@ except ImportError as e:  # pragma: no cover - a source checkout without a build
         "PYTHONPATH=<build>/clients/python") from e
 
 __all__ = [
-    "Client", "ClientError", "ControlRefused", "subscription", "parse_endpoint",
+    "PROTOCOL_MAJOR", "PROTOCOL_MINOR", "Client", "ClientError", "ControlRefused", "subscription", "parse_endpoint",
     "DelimitedReader", "FramingError", "encode_delimited", "encode_varint", "handd_pb2",
 ]

@@ -27,6 +27,11 @@ PARAMETERS = {
 }
 
 
+# The protocol this package speaks; the same as wire/version.hpp (its test checks).
+PROTOCOL_MAJOR = 1
+PROTOCOL_MINOR = 3
+
+
 class ClientError(Exception):
     """Connection, handshake or protocol trouble; ``goodbye`` is the server's, if any."""
 
@@ -43,9 +48,17 @@ class ControlRefused(ClientError):
         self.reply = reply
 
 
-def subscription(contents=(), decimation=0, every_frame=False, no_frames=False):
+def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, max_rate_hz=0.0):
     """A Subscription: contents by name ('measured', 'corrected', 'sensors', 'objects',
-    'openxr'; none means all), every Nth tick, LATEST (default) or EVERY_FRAME delivery."""
+    'openxr'; none means all), every Nth tick, LATEST (default) or EVERY_FRAME delivery.
+
+    ``max_rate_hz`` (LATEST only, protocol minor 2): at most that many frames a second, each
+    the newest when due; what a display or a printer wants. A daemon older than minor 2
+    ignores it (its Welcome's subscription then says 0)."""
+    if max_rate_hz < 0 or max_rate_hz != max_rate_hz:
+        raise ValueError("max_rate_hz must be 0 (every tick) or positive, not %r" % max_rate_hz)
+    if max_rate_hz > 0 and every_frame:
+        raise ValueError("max_rate_hz is for LATEST delivery; EVERY_FRAME sends every tick")
     s = pb.Subscription()
     for c in contents:
         if c not in CONTENTS:
@@ -54,6 +67,7 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False):
     s.decimation = decimation
     s.delivery = pb.DELIVERY_EVERY_FRAME if every_frame else pb.DELIVERY_LATEST
     s.no_frames = no_frames
+    s.max_rate_hz = max_rate_hz
     return s
 
 
@@ -85,8 +99,8 @@ class Client:
         except OSError as e:
             raise ClientError("connect %s: %s" % (endpoint or "tcp://127.0.0.1:7464", e)) from e
         hello = pb.ClientMessage()
-        hello.hello.protocol_major = 1
-        hello.hello.protocol_minor = 1
+        hello.hello.protocol_major = PROTOCOL_MAJOR
+        hello.hello.protocol_minor = PROTOCOL_MINOR
         hello.hello.client_name = name
         if subscription is not None:
             hello.hello.subscription.CopyFrom(subscription)
@@ -187,13 +201,58 @@ class Client:
                 return
             yield m
 
-    def frames(self, timeout=None, on_event=None):
-        """Frames only; events go to ``on_event(event)`` if given."""
+    def frames(self, timeout=None, on_event=None, newest=False):
+        """Frames only; events go to ``on_event(event)`` if given, in order.
+
+        ``newest``: each frame yielded is the newest this client has received by then: the
+        older frames already in the socket are skipped (their events still go to
+        ``on_event``). What a LATEST reader that draws or prints slower than it receives
+        wants, as clients/lib does (docs/protocol.md, "How LATEST bounds a frame's age")."""
         for m in self.messages(timeout):
-            if m.HasField("frame"):
-                yield m.frame
-            elif m.HasField("event") and on_event is not None:
-                on_event(m.event)
+            if m.HasField("event"):
+                if on_event is not None:
+                    on_event(m.event)
+                continue
+            if not m.HasField("frame"):
+                continue
+            frame = m.frame
+            if newest:
+                for later in self._available():
+                    if later.HasField("frame"):
+                        frame = later.frame
+                    elif later.HasField("event") and on_event is not None:
+                        on_event(later.event)
+            yield frame
+
+    # At most this much is read ahead by one frames(newest=True) step: a stream faster than
+    # this process cannot keep it reading for ever.
+    _READ_AHEAD_BYTES = 1 << 20
+
+    def _available(self):
+        """The messages already received or waiting in the socket, without blocking."""
+        while self._pending:
+            yield self._pending.popleft()
+        read = 0
+        while self._sock is not None and read < self._READ_AHEAD_BYTES:
+            try:
+                data = self._sock.recv(65536, socket.MSG_DONTWAIT)
+            except (BlockingIOError, InterruptedError):
+                break
+            except OSError:
+                break  # the next blocking read reports it
+            if not data:
+                break  # closed: the next blocking read says so
+            self._reader.feed(data)
+            read += len(data)
+        while True:
+            body = self._reader.next()
+            if body is None:
+                return
+            m = pb.ServerMessage()
+            m.ParseFromString(body)
+            if m.HasField("goodbye"):
+                self.goodbye = m.goodbye
+            yield m
 
     def _await(self, wanted, timeout, what):
         # Other messages read meanwhile wait in _pending: nothing of the stream is lost.

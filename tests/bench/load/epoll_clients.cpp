@@ -59,6 +59,7 @@ void drain(Conn& c, int epfd, const Window& w) {
             if (c.stats.failed)
                 return fail(c, epfd, c.stats.error);
         }
+        c.stats.endRead();
         if (static_cast<std::size_t>(n) < kChunk)
             return;
     }

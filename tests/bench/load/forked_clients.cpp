@@ -15,7 +15,7 @@ namespace handd::load {
 namespace {
 
 struct ResultHeader {
-    std::uint64_t frames, gaps, dropped, bytes, latencies;
+    std::uint64_t frames, gaps, dropped, bytes, latencies, newest;
     double cpu_s; // this child's CPU inside the window
     std::int32_t failed;
     char error[124];
@@ -56,6 +56,7 @@ void child(const ClientPlan& plan, int index, const Window& w, const std::string
             Reader::Status st;
             while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed)
                 s.record(scanServerMessage(msg), at, w);
+            s.endRead();
             if (st == Reader::Status::TooLarge || st == Reader::Status::BadLength) {
                 s.failed = true;
                 s.error = "message over the size cap or bad length";
@@ -64,12 +65,13 @@ void child(const ClientPlan& plan, int index, const Window& w, const std::string
         ::close(fd);
     }
     const double cpu_s = cpu_at_start < 0 ? 0.0 : processCpuSeconds() - cpu_at_start;
-    ResultHeader h{s.frames, s.gaps,           s.dropped, s.bytes, s.latency_ns.size(),
-                   cpu_s,    s.failed ? 1 : 0, {}};
+    ResultHeader h{s.frames,           s.gaps, s.dropped,        s.bytes, s.latency_ns.size(),
+                   s.newest_ns.size(), cpu_s,  s.failed ? 1 : 0, {}};
     std::snprintf(h.error, sizeof(h.error), "%s", s.error.c_str());
     if (FILE* f = std::fopen(file.c_str(), "wb")) {
         std::fwrite(&h, sizeof(h), 1, f);
         std::fwrite(s.latency_ns.data(), sizeof(std::int64_t), s.latency_ns.size(), f);
+        std::fwrite(s.newest_ns.data(), sizeof(std::int64_t), s.newest_ns.size(), f);
         std::fclose(f);
     }
 }
@@ -78,7 +80,8 @@ ClientStats readResult(const std::string& file, double& cpu_s) {
     ClientStats s;
     ResultHeader h{};
     FILE* f = std::fopen(file.c_str(), "rb");
-    if (!f || std::fread(&h, sizeof(h), 1, f) != 1 || h.latencies > 100'000'000) {
+    if (!f || std::fread(&h, sizeof(h), 1, f) != 1 || h.latencies > 100'000'000 ||
+        h.newest > h.latencies) {
         s.failed = true;
         s.error = "child left no result";
     } else {
@@ -91,8 +94,12 @@ ClientStats readResult(const std::string& file, double& cpu_s) {
         h.error[sizeof(h.error) - 1] = 0;
         s.error = h.error;
         s.latency_ns.resize(h.latencies);
-        if (std::fread(s.latency_ns.data(), sizeof(std::int64_t), h.latencies, f) != h.latencies)
+        s.newest_ns.resize(h.newest);
+        if (std::fread(s.latency_ns.data(), sizeof(std::int64_t), h.latencies, f) != h.latencies ||
+            std::fread(s.newest_ns.data(), sizeof(std::int64_t), h.newest, f) != h.newest) {
             s.latency_ns.clear();
+            s.newest_ns.clear();
+        }
     }
     if (f)
         std::fclose(f);

@@ -33,22 +33,22 @@ std::string deliveryLabel(const RunResult& r) {
 
 void printRow(const RunResult& r, const Summary& c, const std::string& deliv, const char* jit99,
               const char* jitmax, const char* missed, const std::string& notes) {
-    std::printf("%-5s %-5s %-6s %-8s %4d | %8.1f %8.1f %8.1f %8.1f | %7.1f %7.1f | %7.1f %7.1f | "
-                "%6llu %6llu | %6.1f %7.1f %7.1f | %6.1f | %6s %6s %6s %6.0f | %s\n",
+    std::printf("%-5s %-5s %-6s %-8s %4d | %8.1f %8.1f %8.1f %8.1f | %8.1f | %7.1f %7.1f | %7.1f "
+                "%7.1f | %6llu %6llu | %6.1f %7.1f %7.1f | %6.1f | %6s %6s %6s %6.0f | %s\n",
                 r.transport.c_str(), r.mode.c_str(), r.placement.c_str(), deliv.c_str(), c.clients,
-                c.p50_us, c.p99_us, c.p999_us, c.max_us, c.first_p50_us, c.last_p50_us, c.fps_mean,
-                c.fps_min, static_cast<unsigned long long>(c.gaps),
+                c.p50_us, c.p99_us, c.p999_us, c.max_us, c.newest_p99_us, c.first_p50_us,
+                c.last_p50_us, c.fps_mean, c.fps_min, static_cast<unsigned long long>(c.gaps),
                 static_cast<unsigned long long>(c.dropped), r.cpu_percent,
                 static_cast<double>(r.rss_kib) / 1024.0, static_cast<double>(r.hwm_kib) / 1024.0,
                 r.load_cpu_percent, jit99, jitmax, missed, c.bytes_per_frame, notes.c_str());
 }
 
 void printTable(const std::vector<RunResult>& runs) {
-    std::printf("%-5s %-5s %-6s %-8s %4s | %8s %8s %8s %8s | %7s %7s | %7s %7s | %6s %6s | %6s "
-                "%7s %7s | %6s | %6s %6s %6s %6s | %s\n",
+    std::printf("%-5s %-5s %-6s %-8s %4s | %8s %8s %8s %8s | %8s | %7s %7s | %7s %7s | %6s %6s | "
+                "%6s %7s %7s | %6s | %6s %6s %6s %6s | %s\n",
                 "trans", "mode", "place", "deliv", "N", "p50us", "p99us", "p99.9us", "maxus",
-                "1st50", "last50", "fps/cl", "fpsmin", "gaps", "drops", "cpu%", "rssMiB", "hwmMiB",
-                "ldcpu%", "jit99", "jitmax", "missed", "B/frm", "notes");
+                "new99us", "1st50", "last50", "fps/cl", "fpsmin", "gaps", "drops", "cpu%", "rssMiB",
+                "hwmMiB", "ldcpu%", "jit99", "jitmax", "missed", "B/frm", "notes");
     for (const auto& r : runs) {
         const auto& c = r.clients;
         std::string notes = r.error;
@@ -71,7 +71,9 @@ void printTable(const std::vector<RunResult>& runs) {
                                       : "loggers beside the row above");
     }
     std::printf("latency: frame age at receipt, CLOCK_MONOTONIC after the read() minus "
-                "Frame.tick_monotonic_ns.\ndeliv: every = EVERY_FRAME, latest = LATEST every tick, "
+                "Frame.tick_monotonic_ns, every frame read.\nnew99us: p99 of the newest frame of "
+                "each read() only, the one a conflating client (clients/lib, handview) draws.\n"
+                "deliv: every = EVERY_FRAME, latest = LATEST every tick, "
                 "lat@R = LATEST at most R Hz, +every = the EVERY_FRAME loggers of the same run.\n"
                 "1st50/last50: the median latency of the client served first / last.\n"
                 "cpu%%: the daemon's; ldcpu%%: the clients' (the load process, or the sum of "
@@ -105,12 +107,15 @@ void printGoals(const std::vector<RunResult>& runs) {
             std::printf("Goals of 64 forked LATEST clients wanting every tick (issue 11), %s:\n",
                         r.placement.c_str());
             line("p99 age <= 2 ms (median run)", c.p99_us <= 2000,
-                 std::to_string(c.p99_us) + " us");
+                 std::to_string(c.p99_us) + " us every frame read; " +
+                     std::to_string(c.newest_p99_us) + " us the newest of each read");
         }
         if (r.mode == "fork" && r.delivery == "latest" && r.max_rate_hz > 0 &&
             r.loggers.clients > 0) {
             std::printf("Goals of the lab mix (issue 11), %s:\n", r.placement.c_str());
-            line("renderers p99 age <= 1 ms", c.p99_us <= 1000, std::to_string(c.p99_us) + " us");
+            line("renderers p99 age <= 1 ms", c.p99_us <= 1000,
+                 std::to_string(c.p99_us) + " us every frame read; " +
+                     std::to_string(c.newest_p99_us) + " us the newest of each read");
             line("loggers 0 gaps, 0 drops", r.loggers.gaps == 0 && r.loggers.dropped == 0,
                  std::to_string(r.loggers.gaps) + " gaps, " + std::to_string(r.loggers.dropped) +
                      " dropped");
@@ -163,7 +168,9 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
             "\"failed_clients\": %d, "
             "\"window_s\": %.3f,\n     \"latency_us\": {\"p50\": %.1f, \"p99\": %.1f, "
             "\"p999\": %.1f, \"max\": %.1f, \"first_client_p50\": %.1f, \"last_client_p50\": "
-            "%.1f},\n     \"frames_per_client_per_s\": {\"mean\": %.1f, "
+            "%.1f},\n     \"newest_per_read_age_us\": {\"p50\": %.1f, \"p99\": %.1f, \"p999\": "
+            "%.1f},"
+            "\n     \"frames_per_client_per_s\": {\"mean\": %.1f, "
             "\"min\": %.1f}, \"bytes_per_frame\": %.0f, \"frames\": %llu, \"seq_gaps\": %llu, "
             "\"frames_dropped\": %llu,\n"
             "     \"daemon\": {\"cpu_percent_of_core\": %.1f, \"vmrss_kib\": %ld, "
@@ -172,10 +179,11 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
             jsonString(r.transport).c_str(), jsonString(r.mode).c_str(),
             jsonString(r.placement).c_str(), jsonString(r.delivery).c_str(), r.max_rate_hz,
             c.clients, c.failed, r.window_s, c.p50_us, c.p99_us, c.p999_us, c.max_us,
-            c.first_p50_us, c.last_p50_us, c.fps_mean, c.fps_min, c.bytes_per_frame,
-            static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.gaps),
-            static_cast<unsigned long long>(c.dropped), r.cpu_percent, r.rss_kib, r.hwm_kib,
-            r.daemon_alive ? "true" : "false", r.load_cpu_percent);
+            c.first_p50_us, c.last_p50_us, c.newest_p50_us, c.newest_p99_us, c.newest_p999_us,
+            c.fps_mean, c.fps_min, c.bytes_per_frame, static_cast<unsigned long long>(c.frames),
+            static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.dropped),
+            r.cpu_percent, r.rss_kib, r.hwm_kib, r.daemon_alive ? "true" : "false",
+            r.load_cpu_percent);
         if (r.loop.lines)
             std::fprintf(f,
                          "{\"status_lines\": %d, \"jitter_p99_us\": %.0f, \"jitter_max_us\": "

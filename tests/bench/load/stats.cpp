@@ -30,6 +30,7 @@ void ClientStats::record(const Scanned& m, std::int64_t now_ns, const Window& w)
             if (last_seq != 0 && m.seq > last_seq + 1)
                 gaps += m.seq - last_seq - 1;
             latency_ns.push_back(now_ns - m.tick_monotonic_ns);
+            read_newest_ns_ = now_ns - m.tick_monotonic_ns;
         }
         last_seq = m.seq;
         break;
@@ -50,6 +51,12 @@ void ClientStats::record(const Scanned& m, std::int64_t now_ns, const Window& w)
     }
 }
 
+void ClientStats::endRead() {
+    if (read_newest_ns_ >= 0)
+        newest_ns.push_back(read_newest_ns_);
+    read_newest_ns_ = -1;
+}
+
 namespace {
 
 double percentileUs(const std::vector<std::int64_t>& sorted, double q) {
@@ -64,7 +71,7 @@ double percentileUs(const std::vector<std::int64_t>& sorted, double q) {
 Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     Summary s;
     s.clients = static_cast<int>(clients.size());
-    std::vector<std::int64_t> all;
+    std::vector<std::int64_t> all, newest;
     double fps_sum = 0.0;
     std::uint64_t bytes = 0;
     s.fps_min = clients.empty() ? 0.0 : 1e18;
@@ -77,6 +84,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
             s.last_p50_us = std::max(s.last_p50_us, percentileUs(own, 0.50));
         }
         all.insert(all.end(), c.latency_ns.begin(), c.latency_ns.end());
+        newest.insert(newest.end(), c.newest_ns.begin(), c.newest_ns.end());
         const double fps = static_cast<double>(c.frames) / window_s;
         fps_sum += fps;
         s.fps_min = std::min(s.fps_min, fps);
@@ -99,6 +107,10 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     s.p99_us = percentileUs(all, 0.99);
     s.p999_us = percentileUs(all, 0.999);
     s.max_us = all.empty() ? 0.0 : static_cast<double>(all.back()) / 1000.0;
+    std::sort(newest.begin(), newest.end());
+    s.newest_p50_us = percentileUs(newest, 0.50);
+    s.newest_p99_us = percentileUs(newest, 0.99);
+    s.newest_p999_us = percentileUs(newest, 0.999);
     return s;
 }
 

@@ -24,14 +24,24 @@ struct ClientStats {
     bool failed = false;        // connect error, Goodbye, bad message, EOF
     std::string error;
     std::vector<std::int64_t> latency_ns; // one per frame inside the window
+    // One per read() that completed frames inside the window: the newest one's age, the
+    // frame a client that conflates (clients/lib, handview) draws; the others it skips.
+    std::vector<std::int64_t> newest_ns;
 
     // Accounts one message received at `now_ns`.
     void record(const Scanned& m, std::int64_t now_ns, const Window& w);
+    // After the messages one read() completed: notes the newest frame's age.
+    void endRead();
+
+private:
+    std::int64_t read_newest_ns_ = -1;
 };
 
 struct Summary {
     int clients = 0, failed = 0;
     double p50_us = 0, p99_us = 0, p999_us = 0, max_us = 0;
+    // The same of the newest frame of each read (ClientStats::newest_ns).
+    double newest_p50_us = 0, newest_p99_us = 0, newest_p999_us = 0;
     // The median latency of the client served first and of the one served last: what the
     // first write of a tick costs, and what each further client adds.
     double first_p50_us = 0, last_p50_us = 0;

@@ -1,0 +1,15 @@
+// The protocol version this tree speaks: the daemon's Welcome and every client's Hello.
+#pragma once
+
+#include <cstdint>
+
+namespace handd::wire {
+
+inline constexpr std::uint32_t kProtocolMajor = 1;
+// Minor 1: sample staleness, device state and handedness, calibration replies; 2:
+// Subscription.max_rate_hz, ServerStatus.frames_conflated; 3: HandModel.side, Params
+// mu_over/tau/torsor, SensorFrame limit_reached/ft_reference_norm/also (docs/protocol.md,
+// Versioning). The Python client (clients/python) says the same minor.
+inline constexpr std::uint32_t kProtocolMinor = 3;
+
+} // namespace handd::wire
