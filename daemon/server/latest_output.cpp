@@ -37,9 +37,10 @@ void Session::limitKernelQueue() {
 }
 
 // Bytes this session was sent that still wait in the kernel: for TCP those not yet sent
-// (SIOCOUTQNSD: sent ones sit in the peer's receive buffer, which the peer sizes; clients/lib
-// keeps it small for LATEST), for a Unix socket those the peer has not yet read (SIOCOUTQ:
-// its skbs are charged to the sender until read). An ioctl that fails says nothing waits.
+// (SIOCOUTQNSD: sent ones sit in the peer's receive buffer, out of the server's sight;
+// clients/lib reads all of it and keeps the newest), for a Unix socket those the peer has not
+// yet read (SIOCOUTQ: its skbs are charged to the sender until read). An ioctl that fails
+// says nothing waits.
 std::size_t Session::kernelQueued() const {
     int bytes = 0;
     const unsigned long request = peer_key_.unix_peer ? SIOCOUTQ : SIOCOUTQNSD;

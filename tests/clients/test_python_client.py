@@ -158,15 +158,20 @@ class Daemon(unittest.TestCase):
             time.sleep(0.3)
             plain = next(c.frames(timeout=3.0))
             age_plain_ms = (time.monotonic_ns() - plain.tick_monotonic_ns) / 1e6
-            next(c.frames(timeout=3.0))
+            before = next(c.frames(timeout=3.0))
             time.sleep(0.3)
             newest = next(c.frames(timeout=3.0, newest=True))
             age_newest_ms = (time.monotonic_ns() - newest.tick_monotonic_ns) / 1e6
             self.assertGreater(age_plain_ms, 200, "the pause left no frame waiting")
             self.assertLess(age_newest_ms, 100)
+            # It stopped at what had arrived: about the pause's 300 ticks on, not a reading
+            # on and on while the stream flows.
+            self.assertGreater(newest.seq - before.seq, 200)
+            self.assertLess(newest.seq - before.seq, 1000)
 
     def test_protocol_version_is_the_trees(self):
-        text = open(os.path.join(SOURCE, "wire", "version.hpp")).read()
+        with open(os.path.join(SOURCE, "wire", "version.hpp")) as f:
+            text = f.read()
         self.assertIn("kProtocolMajor = %d;" % handd_client.PROTOCOL_MAJOR, text)
         self.assertIn("kProtocolMinor = %d;" % handd_client.PROTOCOL_MINOR, text)
         with handd_client.Client(self.tcp) as c:

@@ -233,9 +233,13 @@ class Client:
         while self._pending:
             yield self._pending.popleft()
         read = 0
+        if self._sock is not None:
+            # Non-blocking: with a timeout set, Python waits for data before any recv, even
+            # one with MSG_DONTWAIT. _read sets the timeout again before it reads.
+            self._sock.settimeout(0.0)
         while self._sock is not None and read < self._READ_AHEAD_BYTES:
             try:
-                data = self._sock.recv(65536, socket.MSG_DONTWAIT)
+                data = self._sock.recv(65536)
             except (BlockingIOError, InterruptedError):
                 break
             except OSError:
