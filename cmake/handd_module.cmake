@@ -52,3 +52,12 @@ function(handd_expose target dir)
         target_include_directories(${target} PUBLIC ${stage})
     endif()
 endfunction()
+
+# handd_cli_source(FILE...): files of the current folder that parse a command line with
+# CLI11 and do little else. CLI11 is header-only; optimising its code takes 10-25 s per file
+# (GCC -O2, clang ASan -O1) against 5-6 s unoptimised, and parsing runs once at start-up:
+# these files are compiled at -O0 in every build.
+function(handd_cli_source)
+    set_source_files_properties(${ARGN} DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+                                PROPERTIES COMPILE_OPTIONS -O0)
+endfunction()

@@ -11,3 +11,4 @@ handd_module(handd_app ${CMAKE_CURRENT_SOURCE_DIR}
             handd_drivers_flock handd_drivers_fastrak handd_drivers_polhemus_usb
             handd_drivers_trakstar CLI11::CLI11 PkgConfig::LIBSYSTEMD)
 target_compile_definitions(handd_app PRIVATE HANDD_VERSION="${PROJECT_VERSION}")
+handd_cli_source(options.cpp)

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <asio.hpp>
 #include <netinet/in.h>
@@ -29,6 +30,10 @@ namespace {
 using Protocol = asio::generic::stream_protocol;
 using ProtocolAcceptor = asio::basic_socket_acceptor<Protocol>;
 constexpr std::size_t kMaxPendingFrames = 1024; // loop-to-io hand-off bound
+// Frames fanned out by one io handler: between two such steps the thread's other work (reads,
+// replies, timers) runs, so a thread that fell behind still answers a handctl within a step
+// (tens of ms) rather than after the whole backlog.
+constexpr std::size_t kDrainStep = 16;
 
 // A Unix socket path left by a dead daemon is removed; one a live daemon answers on is not.
 void claimUnixPath(const std::string& path) {
@@ -117,9 +122,9 @@ class Shard final : public SessionContext {
 public:
     explicit Shard(Shared& shared)
         : shared_(shared)
-        , batch_(shared.config.io_uring) {
-        pending_.reserve(kMaxPendingFrames);
-        draining_.reserve(kMaxPendingFrames);
+        , batch_(shared.config.io_uring)
+        , pending_(kMaxPendingFrames) {
+        draining_.reserve(kDrainStep);
     }
 
     // ------------------------------------------------ SessionContext
@@ -175,16 +180,21 @@ public:
     void closeAll() { sessions_.closeAll(DisconnectReason::Shutdown); }
 
     // ------------------------------------------------ called from the loop thread
+    // A fixed ring (no allocation on the loop thread). When the io thread is a whole ring
+    // behind, the oldest frame goes: each EVERY_FRAME session sees the gap in the seqs it is
+    // offered and tells its client (Session::deliverFrame).
     void publish(const std::shared_ptr<const v1::Frame>& frame) {
         bool post = false;
         {
             std::lock_guard lock(pending_mutex_);
-            if (pending_.size() >= kMaxPendingFrames) {
-                // The io thread is far behind: losing the oldest keeps the loop free.
-                pending_.erase(pending_.begin());
-                ++shared_.frames_dropped;
+            if (pending_count_ == kMaxPendingFrames) {
+                pending_[pending_head_].reset();
+                ++handoff_lost_;
+                pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+                --pending_count_;
             }
-            pending_.push_back(frame);
+            pending_[(pending_head_ + pending_count_) % kMaxPendingFrames] = frame;
+            ++pending_count_;
             post = !drain_posted_;
             drain_posted_ = true;
         }
@@ -217,17 +227,35 @@ public:
     asio::io_context io;
 
 private:
+    // Up to kDrainStep frames, oldest first, then again (posted) while any wait.
     void drain() {
+        std::uint64_t lost = 0;
         {
             std::lock_guard lock(pending_mutex_);
-            draining_.swap(pending_);
-            drain_posted_ = false;
+            lost = std::exchange(handoff_lost_, 0);
+            while (pending_count_ > 0 && draining_.size() < kDrainStep) {
+                draining_.push_back(std::move(pending_[pending_head_]));
+                pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+                --pending_count_;
+            }
         }
+        if (lost > 0)
+            log::server().warn("io thread {} frames behind: {} frames dropped for every session "
+                               "(each EVERY_FRAME client is told)",
+                               kMaxPendingFrames, lost);
         for (const auto& f : draining_)
             sessions_.fanOutFrame(*f, &batch_);
         if (batch_.backend() != SendBatch::Backend::IoUring)
             shared_.io_uring_writes = false; // the ring failed in use; the batch said why
         draining_.clear();
+        bool more = false;
+        {
+            std::lock_guard lock(pending_mutex_);
+            more = pending_count_ > 0;
+            drain_posted_ = more;
+        }
+        if (more)
+            asio::post(io, [this] { drain(); });
     }
 
     Shared& shared_;
@@ -236,7 +264,9 @@ private:
     SessionManager sessions_;
     SendBatch batch_;
     std::mutex pending_mutex_;
-    std::vector<std::shared_ptr<const v1::Frame>> pending_;
+    std::vector<std::shared_ptr<const v1::Frame>> pending_; // ring of kMaxPendingFrames
+    std::size_t pending_head_ = 0, pending_count_ = 0;
+    std::uint64_t handoff_lost_ = 0; // since the last drain step, for the log
     std::vector<std::shared_ptr<const v1::Frame>> draining_;
     bool drain_posted_ = false;
 };

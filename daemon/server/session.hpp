@@ -84,6 +84,7 @@ private:
     void uncharge(std::size_t bytes);
     void dropOldest();
     void lose(std::uint64_t seq);
+    void noteLost(std::uint64_t first, std::uint64_t last, std::uint64_t count);
     void releaseQueued();
     void maybeWrite(SendBatch* batch = nullptr);
     void gatherFrames();
@@ -136,7 +137,10 @@ private:
     std::deque<std::pair<std::uint64_t, wire::SharedBytes>> frames_;
     std::size_t charged_ = 0;          // bytes of frames held, charged to the budget
     std::size_t inflight_charged_ = 0; // of which in flight
+    // Frames lost since the last FramesDropped went out: how many, the lowest and highest seq.
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
+    std::uint64_t last_offered_seq_ = 0; // the newest seq fanned out to this session
+
     // The start of the current losing spell (losses less than kCaughtUpAfter apart) and its
     // latest loss; a spell longer than slow_consumer_timeout is a slow consumer.
     std::optional<Clock::time_point> losing_since_;

@@ -1,5 +1,6 @@
 // One client connection, its output side: the frame queues against the byte budget, the
 // reply lane, the writes (batched or through Asio) and the graceful close.
+#include <algorithm>
 #include <cerrno>
 #include <system_error>
 
@@ -41,11 +42,7 @@ void Session::uncharge(std::size_t bytes) {
 }
 
 void Session::lose(std::uint64_t seq) {
-    if (lost_ == 0)
-        first_lost_ = seq;
-    last_lost_ = seq;
-    ++lost_;
-    ctx_.countDropped(1);
+    noteLost(seq, seq, 1);
     // A reader that loses nothing for kCaughtUpAfter has caught up: the next loss starts a
     // new spell. Judged by time, not by a write that went out whole, since a loop stalled on
     // a busy machine makes no frames for a while and lets a reader that lags for good look
@@ -54,6 +51,13 @@ void Session::lose(std::uint64_t seq) {
     if (!losing_since_ || now - last_loss_ > kCaughtUpAfter)
         losing_since_ = now;
     last_loss_ = now;
+}
+
+void Session::noteLost(std::uint64_t first, std::uint64_t last, std::uint64_t count) {
+    first_lost_ = lost_ == 0 ? first : std::min(first_lost_, first);
+    last_lost_ = lost_ == 0 ? last : std::max(last_lost_, last);
+    lost_ += count;
+    ctx_.countDropped(count);
 }
 
 void Session::dropOldest() {
@@ -98,6 +102,12 @@ void Session::deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::
             ctx_.countDropped(1); // the budget is spent: a renderer skips this frame
         }
     } else {
+        // Frames the server lost before the fan-out (its hand-off overflowed): a gap in
+        // what this session is offered. Not the client's fault, so no slow-consumer spell.
+        const std::uint64_t d = std::max<std::uint32_t>(1, sub_.decimation);
+        if (last_offered_seq_ != 0 && seq > last_offered_seq_ + d)
+            noteLost(last_offered_seq_ + d, seq - d, (seq - last_offered_seq_) / d - 1);
+        last_offered_seq_ = seq;
         // Room by the session's own bounds first, then by the shared budget: the oldest go.
         while (!frames_.empty() &&
                (frames_.size() >= c.every_frame_queue || charged_ + size > c.session_queue_bytes))

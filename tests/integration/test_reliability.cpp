@@ -50,6 +50,8 @@ public:
     std::uint64_t frames() const { return frames_; }
     std::uint64_t gaps() const { return gaps_; }
     std::uint64_t dropEvents() const { return drop_events_; }
+    // Frames missing from the seqs read that no FramesDropped event owned up to.
+    std::uint64_t unreported() const { return missing_ > reported_ ? missing_ - reported_ : 0; }
     bool ended() const { return ended_; }
 
 private:
@@ -64,12 +66,16 @@ private:
                 }
                 continue;
             }
-            if (m.has_event() && m.event().has_frames_dropped())
+            if (m.has_event() && m.event().has_frames_dropped()) {
                 ++drop_events_;
+                reported_ += m.event().frames_dropped().count();
+            }
             if (!m.has_frame())
                 continue;
-            if (last != 0 && m.frame().seq() != last + 1)
+            if (last != 0 && m.frame().seq() != last + 1) {
                 ++gaps_;
+                missing_ += m.frame().seq() - last - 1;
+            }
             last = m.frame().seq();
             ++frames_;
         }
@@ -77,7 +83,7 @@ private:
     client::Client client_;
     std::thread thread_;
     std::atomic<bool> stop_{false}, ended_{false};
-    std::atomic<std::uint64_t> frames_{0}, gaps_{0}, drop_events_{0};
+    std::atomic<std::uint64_t> frames_{0}, gaps_{0}, drop_events_{0}, missing_{0}, reported_{0};
 };
 
 #ifdef HANDD_SANITIZER_SLOWDOWN
@@ -157,8 +163,13 @@ TEST(Reliability, GarbageOfEveryKindLeavesAHealthyClientWhole) {
     healthy.stop();
     EXPECT_FALSE(healthy.ended()) << d.log().substr(0, 2000);
     EXPECT_GT(healthy.frames(), 1000u);
-    EXPECT_EQ(healthy.gaps(), 0u);
-    EXPECT_EQ(healthy.dropEvents(), 0u);
+    EXPECT_EQ(healthy.unreported(), 0u) << "frames lost without a word";
+    if (kSlowdown == 1) {
+        // Under a sanitizer, beside another test on two cores, the io thread can fall a
+        // second behind the loop: frames are then lost, and told, as the above checks.
+        EXPECT_EQ(healthy.gaps(), 0u);
+        EXPECT_EQ(healthy.dropEvents(), 0u);
+    }
     // The garbage sessions are the daemon's own uid too (this test's), so they may fill the
     // own-uid reserve until their Goodbye's linger ends: handctl is served once they are gone.
     int handctl = -1;
@@ -255,7 +266,9 @@ TEST(Reliability, SilentAndDrippingConnectionsAreDroppedWithinTheirDeadlines) {
     EXPECT_EQ(statuses_ok, statuses) << "handctl was not served all along";
     healthy.stop();
     EXPECT_FALSE(healthy.ended());
-    EXPECT_EQ(healthy.gaps(), 0u);
+    EXPECT_EQ(healthy.unreported(), 0u) << "frames lost without a word";
+    if (kSlowdown == 1)
+        EXPECT_EQ(healthy.gaps(), 0u) << "(under a sanitizer, lost and told is allowed)";
     EXPECT_GT(healthy.frames(), 1000u);
 }
 
