@@ -39,7 +39,7 @@ $(ASAN)/build.ninja: | deps
 		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
 		-DHANDD_BENCH=OFF
 
-# ThreadSanitizer at -O1 (what its documentation suggests; compiles a quarter faster than -O2).
+# ThreadSanitizer at -O1: what its documentation suggests, and quicker to compile than -O2.
 $(TSAN)/build.ninja: | deps
 	cmake -S . -B $(TSAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHANDD_WERROR=ON -DHANDD_TSAN=ON \
