@@ -267,8 +267,9 @@ TEST(Reliability, SilentAndDrippingConnectionsAreDroppedWithinTheirDeadlines) {
     healthy.stop();
     EXPECT_FALSE(healthy.ended());
     EXPECT_EQ(healthy.unreported(), 0u) << "frames lost without a word";
-    if (kSlowdown == 1)
+    if (kSlowdown == 1) {
         EXPECT_EQ(healthy.gaps(), 0u) << "(under a sanitizer, lost and told is allowed)";
+    }
     EXPECT_GT(healthy.frames(), 1000u);
 }
 
