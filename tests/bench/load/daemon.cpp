@@ -27,10 +27,14 @@ struct StatusLine {
     unsigned long long missed = 0;
 };
 
-// "tick 1000.0 Hz p99 12us max 40us missed 0 | ..." (daemon/runtime/status_line.cpp).
+// "glove ... | tracker ... | tick 1000.0 Hz p99 12us max 40us missed 0 | ..."
+// (daemon/app/status_line.cpp): the devices' parts come first, the loop's starts at "tick ".
 bool parseStatus(const std::string& line, StatusLine& s) {
-    return std::sscanf(line.c_str(), "tick %lf Hz p99 %lfus max %lfus missed %llu", &s.rate, &s.p99,
-                       &s.max, &s.missed) == 4;
+    const auto at = line.find("tick ");
+    if (at == std::string::npos)
+        return false;
+    return std::sscanf(line.c_str() + at, "tick %lf Hz p99 %lfus max %lfus missed %llu", &s.rate,
+                       &s.p99, &s.max, &s.missed) == 4;
 }
 
 void sleepMs(int ms) {
