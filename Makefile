@@ -39,7 +39,7 @@ $(ASAN)/build.ninja: | deps
 		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
 		-DHANDD_BENCH=OFF
 
-# ThreadSanitizer at -O1: what its documentation suggests, and quicker to compile than -O2.
+# ThreadSanitizer at -O1: what its documentation suggests, and a sixth less compile than -O2.
 $(TSAN)/build.ninja: | deps
 	cmake -S . -B $(TSAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHANDD_WERROR=ON -DHANDD_TSAN=ON \
@@ -65,7 +65,7 @@ test-asan: deps $(ASAN)/build.ninja
 # ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt).
 test-tsan: deps $(TSAN)/build.ninja
 	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests
-	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j 1
+	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS)
 
 # The ASan run includes each fuzz target's short run (CTest label fuzz, HANDD_FUZZ_SECONDS).
 test: test-release test-asan test-tsan
