@@ -188,10 +188,8 @@ public:
         {
             std::lock_guard lock(pending_mutex_);
             if (pending_count_ == kMaxPendingFrames) {
-                pending_[pending_head_].reset();
+                takeOldest(); // released here, outside the loop's hot data
                 ++handoff_lost_;
-                pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
-                --pending_count_;
             }
             pending_[(pending_head_ + pending_count_) % kMaxPendingFrames] = frame;
             ++pending_count_;
@@ -227,17 +225,22 @@ public:
     asio::io_context io;
 
 private:
+    // The ring's oldest frame, its slot emptied. Under pending_mutex_.
+    std::shared_ptr<const v1::Frame> takeOldest() {
+        auto frame = std::move(pending_[pending_head_]);
+        pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
+        --pending_count_;
+        return frame;
+    }
+
     // Up to kDrainStep frames, oldest first, then again (posted) while any wait.
     void drain() {
         std::uint64_t lost = 0;
         {
             std::lock_guard lock(pending_mutex_);
             lost = std::exchange(handoff_lost_, 0);
-            while (pending_count_ > 0 && draining_.size() < kDrainStep) {
-                draining_.push_back(std::move(pending_[pending_head_]));
-                pending_head_ = (pending_head_ + 1) % kMaxPendingFrames;
-                --pending_count_;
-            }
+            while (pending_count_ > 0 && draining_.size() < kDrainStep)
+                draining_.push_back(takeOldest());
         }
         if (lost > 0)
             log::server().warn("io thread {} frames behind: {} frames dropped for every session "

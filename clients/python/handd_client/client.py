@@ -152,11 +152,7 @@ class Client:
         while True:
             body = self._reader.next()
             if body is not None:
-                m = pb.ServerMessage()
-                m.ParseFromString(body)
-                if m.HasField("goodbye"):
-                    self.goodbye = m.goodbye
-                return m
+                return self._parse(body)
             if self._sock is None:
                 raise ClientError("connection closed", self.goodbye)
             if deadline is not None:
@@ -252,11 +248,15 @@ class Client:
             body = self._reader.next()
             if body is None:
                 return
-            m = pb.ServerMessage()
-            m.ParseFromString(body)
-            if m.HasField("goodbye"):
-                self.goodbye = m.goodbye
-            yield m
+            yield self._parse(body)
+
+    def _parse(self, body):
+        """One ServerMessage from its bytes; a Goodbye is kept for ``goodbye``."""
+        m = pb.ServerMessage()
+        m.ParseFromString(body)
+        if m.HasField("goodbye"):
+            self.goodbye = m.goodbye
+        return m
 
     def _await(self, wanted, timeout, what):
         # Other messages read meanwhile wait in _pending: nothing of the stream is lost.

@@ -97,6 +97,11 @@ void printSpread(const std::vector<RunResult>& reps) {
 }
 
 void printGoals(const std::vector<RunResult>& runs) {
+    // The goal is judged on every frame read; the frame a conflating client draws beside it.
+    auto ages = [](const Summary& c) {
+        return std::to_string(c.p99_us) + " us every frame read; " +
+               std::to_string(c.newest_p99_us) + " us the newest of each read";
+    };
     auto line = [](const char* what, bool ok, const std::string& got) {
         std::printf("  %-40s %-4s %s\n", what, ok ? "PASS" : "FAIL", got.c_str());
     };
@@ -106,16 +111,12 @@ void printGoals(const std::vector<RunResult>& runs) {
             r.loggers.clients == 0) {
             std::printf("Goals of 64 forked LATEST clients wanting every tick (issue 11), %s:\n",
                         r.placement.c_str());
-            line("p99 age <= 2 ms (median run)", c.p99_us <= 2000,
-                 std::to_string(c.p99_us) + " us every frame read; " +
-                     std::to_string(c.newest_p99_us) + " us the newest of each read");
+            line("p99 age <= 2 ms (median run)", c.p99_us <= 2000, ages(c));
         }
         if (r.mode == "fork" && r.delivery == "latest" && r.max_rate_hz > 0 &&
             r.loggers.clients > 0) {
             std::printf("Goals of the lab mix (issue 11), %s:\n", r.placement.c_str());
-            line("renderers p99 age <= 1 ms", c.p99_us <= 1000,
-                 std::to_string(c.p99_us) + " us every frame read; " +
-                     std::to_string(c.newest_p99_us) + " us the newest of each read");
+            line("renderers p99 age <= 1 ms", c.p99_us <= 1000, ages(c));
             line("loggers 0 gaps, 0 drops", r.loggers.gaps == 0 && r.loggers.dropped == 0,
                  std::to_string(r.loggers.gaps) + " gaps, " + std::to_string(r.loggers.dropped) +
                      " dropped");
