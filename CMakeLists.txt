@@ -13,6 +13,7 @@ option(HANDD_TSAN "Build with ThreadSanitizer (make test-tsan)" OFF)
 option(HANDD_TESTS "Build the test suite" ON)
 option(HANDD_BENCH "Build the benchmarks" ON)
 option(HANDD_LLD "Link with lld when the compiler can use it" ON)
+option(HANDD_UNITY "Compile each library module as unity batches (cmake/handd_module.cmake)" ON)
 
 add_compile_options(-Wall -Wextra -Wshadow -Wpedantic)
 if(HANDD_WERROR)

@@ -17,10 +17,6 @@ constexpr std::array<std::string_view, model::kFingers> kFingerNames = {"thumb",
 constexpr std::array<std::string_view, model::kJointsPerFinger> kJointNames = {"abduction", "flex0",
                                                                                "flex1", "flex2"};
 
-Where sub(const Where& at, std::string_view key) {
-    return Where{at.file, at.key.empty() ? std::string(key) : at.key + "." + std::string(key)};
-}
-
 model::Vec3 vec3(const toml::node& node, const Where& at) {
     const auto v = tomlread::numbers<3>(node, at);
     return model::Vec3(v[0], v[1], v[2]);

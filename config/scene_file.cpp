@@ -36,12 +36,8 @@ bool keyAllowed(model::ShapeKind kind, std::string_view key) {
 const toml::node& required(const toml::table& table, std::string_view key, const Where& at) {
     const toml::node* node = table.get(key);
     if (!node)
-        tomlread::fail(Where{at.file, at.key + "." + std::string(key)}, "a value (missing key)");
+        tomlread::fail(tomlread::sub(at, key), "a value (missing key)");
     return *node;
-}
-
-Where sub(const Where& at, std::string_view key) {
-    return Where{at.file, at.key + "." + std::string(key)};
 }
 
 model::Object parseObject(const toml::table& table, const Where& at, double default_mu) {

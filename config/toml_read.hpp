@@ -15,6 +15,11 @@ struct Where {
     std::string key;
 };
 
+// The place of `key` inside `at` ("object.id"; a key at the top level is its own name).
+inline Where sub(const Where& at, std::string_view key) {
+    return Where{at.file, at.key.empty() ? std::string(key) : at.key + "." + std::string(key)};
+}
+
 [[noreturn]] void fail(const Where& where, std::string_view expected);
 
 double number(const toml::node& node, const Where& where);      // integer or float

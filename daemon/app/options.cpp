@@ -133,6 +133,8 @@ const ServerKey kServerKeys[] = {
     {"auth_backoff_ms", 0, 60'000, setMs<&SC::auth_backoff>},
     {"max_queued_pongs", 1, 4'096, setSize<&SC::max_queued_pongs>},
     {"io_threads", 0, 64, [](Options& o, std::int64_t v) { o.io_threads = v; }},
+    {"io_realtime_priority", 0, 99,
+     [](Options& o, std::int64_t v) { o.server.io_realtime_priority = static_cast<int>(v); }},
 };
 
 std::string serverKeyNames() {

@@ -51,6 +51,8 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
           text(b.server.every_frame_queue));
     check("server.max_clients", text(a.server.max_clients), text(b.server.max_clients));
     check("server.io_threads", text(a.io_threads), text(b.io_threads));
+    check("server.io_realtime_priority", text(a.server.io_realtime_priority),
+          text(b.server.io_realtime_priority));
     check("server.io_uring", text(a.server.io_uring), text(b.server.io_uring));
 }
 

@@ -4,9 +4,6 @@
 #include <algorithm>
 #include <cstring>
 
-#include <pthread.h>
-#include <sched.h>
-
 #include "config/config_error.hpp"
 #include "daemon/log/log.hpp"
 #include "daemon/protocol/convert.hpp"
@@ -17,6 +14,7 @@
 #include "daemon/runtime/model_record.hpp"
 #include "daemon/runtime/replay_source.hpp"
 #include "wire/clock/clock.hpp"
+#include "wire/clock/thread_priority.hpp"
 
 namespace handd::runtime {
 
@@ -165,12 +163,10 @@ LoopSnapshot Runtime::snapshot() {
 // other work delay a tick by milliseconds. Refused without CAP_SYS_NICE or an RLIMIT_RTPRIO
 // allowance; the loop then runs at normal priority, which is said once.
 static void raiseLoopPriority(int priority) {
+    wire::nameThread("handd-loop");
     if (priority <= 0)
         return;
-    sched_param param{};
-    param.sched_priority = priority;
-    const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    if (err != 0)
+    if (const int err = wire::raiseThreadToFifo(priority); err != 0)
         log::runtime().warn("loop: SCHED_FIFO priority {} refused ({}); running at normal "
                             "priority, expect more jitter under load",
                             priority, std::strerror(err));

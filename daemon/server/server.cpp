@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <future>
 #include <list>
@@ -22,6 +23,7 @@
 #include "daemon/server/peer_key.hpp"
 #include "daemon/server/session.hpp"
 #include "daemon/server/session_manager.hpp"
+#include "wire/clock/thread_priority.hpp"
 
 namespace handd::server {
 
@@ -118,6 +120,19 @@ struct Shared {
 // One io thread and the sessions it owns. Sessions are spread over the shards, so the
 // writes of one tick run on several cores at once; each shard encodes a frame once per
 // subscription variant its own sessions use.
+// Refused (no CAP_SYS_NICE) the io threads run at normal priority; the first one says so.
+void raiseIoPriority(int priority, int index) {
+    const int err = wire::raiseThreadToFifo(priority);
+    if (index != 0 || priority <= 0)
+        return;
+    if (err != 0)
+        log::server().warn("io threads: SCHED_FIFO priority {} refused ({}); frames to local "
+                           "clients may wait for a scheduler slice under load",
+                           priority, std::strerror(err));
+    else
+        log::server().info("io threads: SCHED_FIFO priority {}", priority);
+}
+
 class Shard final : public SessionContext {
 public:
     explicit Shard(Shared& shared)
@@ -203,8 +218,10 @@ public:
         asio::post(io, [this, bytes = std::move(bytes)] { sessions_.fanOut(bytes); });
     }
 
-    void run() {
-        thread_ = std::thread([this] {
+    void run(int index) {
+        thread_ = std::thread([this, index] {
+            wire::nameThread("handd-io" + std::to_string(index));
+            raiseIoPriority(shared_.config.io_realtime_priority, index);
             try {
                 io.run();
             } catch (const std::exception& e) {
@@ -305,8 +322,8 @@ public:
             adopt(listener);
         for (auto& a : acceptors_)
             accept(a);
-        for (auto& shard : shards_)
-            shard->run();
+        for (std::size_t i = 0; i < shards_.size(); ++i)
+            shards_[i]->run(static_cast<int>(i));
         started_ = true;
     }
 

@@ -64,6 +64,10 @@ struct ServerConfig {
     // Set: any peer presenting it in Control.auth_token may too.
     std::string auth_token;
     int io_threads = 1; // shards of sessions, each with its own io thread
+    // SCHED_FIFO priority of the io threads (0: normal scheduling). Below the loop's 20, so a
+    // tick never waits for a fan-out; above every normal process, so 64 local renderers
+    // cannot hold a frame back for a scheduler slice (docs/performance-load.md).
+    int io_realtime_priority = 10;
     // A tick's frame writes go out in one io_uring submission per shard (sendmsg each when
     // false, or when the kernel refuses io_uring).
     bool io_uring = true;

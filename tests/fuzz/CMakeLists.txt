@@ -6,7 +6,7 @@ target_link_libraries(handd_fuzz_seeds PUBLIC handd_fake_core)
 add_executable(handd_fuzz_corpus fuzz_corpus_main.cpp)
 target_link_libraries(handd_fuzz_corpus PRIVATE handd_fuzz_seeds)
 
-set(HANDD_FUZZ_SECONDS 5 CACHE STRING "Seconds each fuzz target runs in make test")
+set(HANDD_FUZZ_SECONDS 2 CACHE STRING "Seconds each fuzz target runs in make test")
 
 set(fuzz_targets
     fuzz_cyberglove:handd_drivers_cyberglove

@@ -1,7 +1,9 @@
 // handd as systemd runs it, through the real binary: notify (READY, STATUS, WATCHDOG, STOPPING),
-// socket activation, SIGHUP reload (good and bad), SIGTERM with a recording, SIGPIPE.
+// socket activation, SIGHUP reload (good and bad), SIGTERM with a recording, SIGPIPE, the
+// threads' names and real-time priorities.
 #include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -10,6 +12,7 @@
 
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <sched.h>
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <sys/wait.h>
@@ -447,4 +450,67 @@ TEST(Service, SigpipeOnAClosedStderrIsIgnored) {
     handd::v1::ServerMessage m;
     EXPECT_TRUE(c.next(m, 5000ms));
     EXPECT_EQ(stop(pid, SIGTERM), 0);
+}
+
+namespace {
+
+struct ThreadSched {
+    int policy = -1, priority = -1;
+};
+
+// The scheduling of the daemon's thread named `name` (policy -1: no such thread).
+ThreadSched threadNamed(pid_t pid, const std::string& name) {
+    const std::string tasks = "/proc/" + std::to_string(pid) + "/task";
+    std::error_code ec;
+    for (const auto& entry : std::filesystem::directory_iterator(tasks, ec)) {
+        std::string comm = slurp(entry.path().string() + "/comm");
+        if (!comm.empty() && comm.back() == '\n')
+            comm.pop_back();
+        if (comm != name)
+            continue;
+        const pid_t tid = std::stoi(entry.path().filename().string());
+        sched_param param{};
+        ThreadSched out;
+        out.policy = sched_getscheduler(tid);
+        if (sched_getparam(tid, &param) == 0)
+            out.priority = param.sched_priority;
+        return out;
+    }
+    return {};
+}
+
+} // namespace
+
+// [server] io_realtime_priority reaches the io thread, below the loop's priority; where the
+// daemon may not use SCHED_FIFO (no CAP_SYS_NICE) both threads say so and run normally; 0
+// leaves the io thread normal whatever the loop gets.
+TEST(Service, IoThreadsRunAtTheirRealtimePriorityBelowTheLoop) {
+    const std::string dir = tempDir();
+    std::ofstream(dir + "/rt.toml") << "[server]\nio_realtime_priority = 7\n";
+    std::ofstream(dir + "/off.toml") << "[server]\nio_realtime_priority = 0\n";
+    DaemonProcess rt({"--config", dir + "/rt.toml", "--realtime-priority", "15"});
+    ASSERT_TRUE(eventually([&] {
+        return threadNamed(rt.pid(), "handd-loop").policy >= 0 &&
+               threadNamed(rt.pid(), "handd-io0").policy >= 0;
+    })) << rt.log();
+    const ThreadSched loop = threadNamed(rt.pid(), "handd-loop");
+    const ThreadSched io = threadNamed(rt.pid(), "handd-io0");
+    if (loop.policy == SCHED_FIFO) {
+        EXPECT_EQ(loop.priority, 15);
+        EXPECT_EQ(io.policy, SCHED_FIFO);
+        EXPECT_EQ(io.priority, 7);
+        EXPECT_TRUE(eventually([&] {
+            return rt.log().find("io threads: SCHED_FIFO priority 7\n") != std::string::npos;
+        })) << rt.log();
+    } else {
+        EXPECT_EQ(io.policy, SCHED_OTHER);
+        EXPECT_TRUE(eventually([&] {
+            return rt.log().find("io threads: SCHED_FIFO priority 7 refused") != std::string::npos;
+        })) << rt.log();
+    }
+    DaemonProcess off({"--config", dir + "/off.toml"});
+    ASSERT_TRUE(eventually([&] { return threadNamed(off.pid(), "handd-io0").policy >= 0; }))
+        << off.log();
+    EXPECT_EQ(threadNamed(off.pid(), "handd-io0").policy, SCHED_OTHER);
+    EXPECT_EQ(off.log().find("io threads: SCHED_FIFO"), std::string::npos) << off.log();
 }

@@ -182,6 +182,7 @@ write_timeout_ms = 500
 every_frame_queue = 100
 max_clients = 8
 io_uring = false
+io_realtime_priority = 5
 )");
     const auto out = parse({"--config", config});
     ASSERT_TRUE(out.options) << out.output;
@@ -193,11 +194,13 @@ io_uring = false
     EXPECT_EQ(out.options->server.every_frame_queue, 100u);
     EXPECT_EQ(out.options->server.max_clients, 8u);
     EXPECT_FALSE(out.options->server.io_uring);
+    EXPECT_EQ(out.options->server.io_realtime_priority, 5);
     // The defaults are the server's own, not a second copy.
     const server::ServerConfig defaults;
     EXPECT_TRUE(parse({}).options->server.io_uring);
     EXPECT_EQ(parse({}).options->server.max_clients, defaults.max_clients);
     EXPECT_EQ(parse({}).options->server.write_timeout, defaults.write_timeout);
+    EXPECT_EQ(parse({}).options->server.io_realtime_priority, 10);
     // Flags override the file.
     const auto flags = parse({"--config", config, "--hand", "h.toml", "--calibration", "c.toml"});
     ASSERT_TRUE(flags.options);
@@ -219,4 +222,9 @@ TEST(Config, ServerKeysAreBounded) {
     EXPECT_EQ(not_bool.exit_code, 2);
     EXPECT_NE(not_bool.output.find("server.io_uring: expected true or false"), std::string::npos)
         << not_bool.output;
+    const auto rt =
+        parse({"--config", writeTemp("bad_rt.toml", "[server]\nio_realtime_priority = 100\n")});
+    EXPECT_EQ(rt.exit_code, 2);
+    EXPECT_NE(rt.output.find("server.io_realtime_priority"), std::string::npos) << rt.output;
+    EXPECT_NE(rt.output.find("0..99"), std::string::npos) << rt.output;
 }

@@ -63,6 +63,7 @@ TEST(ExampleConfig, LoadsThroughTheOptionParserWithTheDefaults) {
     EXPECT_EQ(o.server.write_timeout, defaults.server.write_timeout);
     EXPECT_EQ(o.server.every_frame_queue, defaults.server.every_frame_queue);
     EXPECT_EQ(o.server.io_uring, defaults.server.io_uring);
+    EXPECT_EQ(o.server.io_realtime_priority, defaults.server.io_realtime_priority);
     EXPECT_EQ(o.log_level, log::Level::Info);
     EXPECT_EQ(o.log_target, log::Target::Auto);
     for (const config::ParameterSpec& spec : config::parameters())
