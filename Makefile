@@ -57,10 +57,12 @@ test-release: deps $(RELEASE)/build.ninja
 	cmake --build $(RELEASE) -j $(JOBS)
 	cd $(RELEASE) && ctest $(CTEST_ARGS)
 
+# Every test but the real-time fidelity ones (label fidelity, tests/integration/CMakeLists.txt),
+# whose figures need a daemon that keeps its rate: the release run has them.
 test-asan: deps $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS)
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -LE fidelity
 
 # ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt).
 test-tsan: deps $(TSAN)/build.ninja

@@ -14,10 +14,15 @@ target_precompile_headers(handd_test_pch PRIVATE pch/test_pch.hpp)
 # build of the test code. They stay on for everything else; the tests' own out-of-bounds
 # accesses are ASan's to find, in the clang build, where every test runs.
 set(handd_gcc_pch_warnings -Wno-array-bounds -Wno-stringop-overflow -Wno-restrict)
-# The tests' own code at -O1 in the release build: what they test (the libraries, handd,
-# handd-fake) stays at -O2, while a test's compile takes half the CPU it takes at -O2
-# (test_server.cpp 7.0 -> 3.7 s). Both the PCH and its users, which must agree.
-set(handd_test_optimisation "$<$<CONFIG:RelWithDebInfo,Release>:-O1>")
+# The tests' own code unoptimised, except under ThreadSanitizer (-O1, as it advises): what
+# they test (the libraries, handd, handd-fake) keeps its build's optimisation, and the test
+# files compile in 30 % less time (81 of them, -j2: 137 s at -O2, 114 s at -O1, 96 s at -O0).
+# Both the PCH and its users: they must agree on __OPTIMIZE__.
+if(HANDD_TSAN)
+    set(handd_test_optimisation "")
+else()
+    set(handd_test_optimisation -O0)
+endif()
 target_compile_options(handd_test_pch PRIVATE ${handd_test_optimisation})
 function(handd_test_pch target)
     target_precompile_headers(${target} REUSE_FROM handd_test_pch)

@@ -20,5 +20,14 @@ foreach(src IN LISTS integration_tests)
     if(name STREQUAL "test_devices")
         target_link_libraries(${name} PRIVATE handd_model handd_config)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+    # The paper's behaviours through handd in real time (label fidelity): their figures are
+    # those of a daemon that keeps its 1 kHz, which the release build does and a sanitizer
+    # build, at several times the CPU per tick beside other tests, may not. make test runs
+    # them in the release build; the same scenarios run in-process under ASan
+    # (test_paper_scenarios, test_left_hand, test_rate_independence).
+    set(labels integration)
+    if(name STREQUAL "test_paper_e2e")
+        list(APPEND labels fidelity)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS "${labels}")
 endforeach()

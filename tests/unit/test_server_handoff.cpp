@@ -3,7 +3,9 @@
 // links: handd_server handd_client handd_wire
 #include <atomic>
 #include <filesystem>
+#include <memory>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -61,11 +63,17 @@ TEST(ServerHandoff, FramesLostBeforeTheFanOutAreReportedToEveryFrameClients) {
     client::Client handctl;
     handctl.connect("unix:" + sock, control_only);
 
-    // 20,000 frames as fast as the publisher can: far more than the hand-off's 1024 in the
-    // time the io thread writes a few hundred.
+    // 20,000 frames as fast as the publisher can: made beforehand, so the burst takes a few
+    // ms, far more than the hand-off's 1024 in the time even a real-time io thread on a
+    // core of its own writes a few hundred.
     constexpr std::uint64_t kFrames = 20000;
+    std::vector<std::shared_ptr<v1::Frame>> burst;
+    burst.reserve(kFrames);
     for (std::uint64_t seq = 1; seq <= kFrames; ++seq)
-        server.publish(frame(seq));
+        burst.push_back(frame(seq));
+    for (const auto& f : burst)
+        server.publish(f);
+    burst.clear();
     v1::Control status;
     status.mutable_status();
     EXPECT_TRUE(handctl.control(status, 10s).ok());
