@@ -175,6 +175,10 @@ public:
     void countControlRefused() override { ++shared_.control_refused; }
     void countPingUnanswered() override { ++shared_.pings_unanswered; }
     ServerStats stats() const override { return shared_.stats(); }
+    std::uint64_t publishedSeq() const override {
+        std::lock_guard lock(pending_mutex_);
+        return published_seq_;
+    }
 
     // ------------------------------------------------ called from the shard's own thread
     void adopt(std::shared_ptr<Session> session) {
@@ -202,6 +206,7 @@ public:
         bool post = false;
         {
             std::lock_guard lock(pending_mutex_);
+            published_seq_ = frame->seq();
             if (pending_count_ == kMaxPendingFrames) {
                 takeOldest(); // released here, outside the loop's hot data
                 ++handoff_lost_;
@@ -283,10 +288,11 @@ private:
     std::thread thread_;
     SessionManager sessions_;
     SendBatch batch_;
-    std::mutex pending_mutex_;
+    mutable std::mutex pending_mutex_;
     std::vector<std::shared_ptr<const v1::Frame>> pending_; // ring of kMaxPendingFrames
     std::size_t pending_head_ = 0, pending_count_ = 0;
-    std::uint64_t handoff_lost_ = 0; // since the last drain step, for the log
+    std::uint64_t handoff_lost_ = 0;  // since the last drain step, for the log
+    std::uint64_t published_seq_ = 0; // the newest frame given to publish()
     std::vector<std::shared_ptr<const v1::Frame>> draining_;
     bool drain_posted_ = false;
 };

@@ -209,7 +209,7 @@ void Session::onHello(const v1::Hello& hello) {
             if (self->closing_ || self->closed_)
                 return;
             self->deliver(std::move(bytes));
-            self->streaming_ = true;
+            self->startStreaming();
         });
     });
 }

@@ -70,6 +70,7 @@ private:
     void processInput();
     void onInput(ClientInput input);
     void onHello(const v1::Hello& hello);
+    void startStreaming();
     void onControl(const v1::Control& control, const std::string& reply_error);
     void onPing(const v1::Ping& ping);
     void refuseControl(const v1::Control& control);
@@ -139,7 +140,9 @@ private:
     std::size_t inflight_charged_ = 0; // of which in flight
     // Frames lost since the last FramesDropped went out: how many, the lowest and highest seq.
     std::uint64_t lost_ = 0, first_lost_ = 0, last_lost_ = 0;
-    std::uint64_t last_offered_seq_ = 0; // the newest seq fanned out to this session
+    // The newest seq on this session's decimation grid that it was offered, or that was
+    // published before it started streaming: a gap after it is a loss to report.
+    std::uint64_t last_offered_seq_ = 0;
 
     // The start of the current losing spell (losses less than kCaughtUpAfter apart) and its
     // latest loss; a spell longer than slow_consumer_timeout is a slow consumer.

@@ -1,6 +1,7 @@
 // What a session needs from the server around it (kept abstract so sessions stay small).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 
 #include "daemon/server/auth_backoff.hpp"
@@ -29,6 +30,9 @@ public:
     virtual void countControlRefused() = 0;
     virtual void countPingUnanswered() = 0;
     virtual ServerStats stats() const = 0;
+    // The seq of the newest frame the loop has handed to this shard (0: none yet). Frames
+    // after it are owed to a session that starts streaming now, lost ones included.
+    virtual std::uint64_t publishedSeq() const = 0;
 };
 
 } // namespace handd::server

@@ -79,6 +79,15 @@ void Session::releaseQueued() {
 
 // ---------------------------------------------------------------- queues
 
+// Every frame published from now on is owed to this session: the mark is the newest one
+// published so far, rounded down to the session's decimation grid.
+void Session::startStreaming() {
+    streaming_ = true;
+    const std::uint64_t d = std::max<std::uint32_t>(1, sub_.decimation);
+    const std::uint64_t published = ctx_.publishedSeq();
+    last_offered_seq_ = published - published % d;
+}
+
 void Session::deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::SharedBytes& bytes,
                            SendBatch* batch) {
     if (!wantsFrames())
@@ -104,10 +113,12 @@ void Session::deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::
     } else {
         // Frames the server lost before the fan-out (its hand-off overflowed): a gap in
         // what this session is offered. Not the client's fault, so no slow-consumer spell.
+        // Frames published before the session streamed, still in the hand-off, come too
+        // (older than the mark: no gap, and the mark stays).
         const std::uint64_t d = std::max<std::uint32_t>(1, sub_.decimation);
-        if (last_offered_seq_ != 0 && seq > last_offered_seq_ + d)
+        if (seq > last_offered_seq_ + d)
             noteLost(last_offered_seq_ + d, seq - d, (seq - last_offered_seq_) / d - 1);
-        last_offered_seq_ = seq;
+        last_offered_seq_ = std::max(last_offered_seq_, seq);
         // Room by the session's own bounds first, then by the shared budget: the oldest go.
         while (!frames_.empty() &&
                (frames_.size() >= c.every_frame_queue || charged_ + size > c.session_queue_bytes))
