@@ -25,9 +25,10 @@ foreach(src IN LISTS integration_tests)
     # build, at several times the CPU per tick beside other tests, may not. make test runs
     # them in the release build; the same scenarios run in-process under ASan
     # (test_paper_scenarios, test_left_hand, test_rate_independence).
-    set(labels integration)
+    # One label each: gtest_discover_tests passes a list's items as separate properties.
+    set(label integration)
     if(name STREQUAL "test_paper_e2e")
-        list(APPEND labels fidelity)
+        set(label fidelity)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS "${labels}")
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS ${label})
 endforeach()
