@@ -117,11 +117,8 @@ struct Shared {
     }
 };
 
-// One io thread and the sessions it owns. Sessions are spread over the shards, so the
-// writes of one tick run on several cores at once; each shard encodes a frame once per
-// subscription variant its own sessions use.
 // Refused (no CAP_SYS_NICE) the io threads run at normal priority; the first one says so.
-void raiseIoPriority(int priority, int index) {
+static void raiseIoPriority(int priority, int index) {
     const int err = wire::raiseThreadToFifo(priority);
     if (index != 0 || priority <= 0)
         return;
@@ -133,6 +130,9 @@ void raiseIoPriority(int priority, int index) {
         log::server().info("io threads: SCHED_FIFO priority {}", priority);
 }
 
+// One io thread and the sessions it owns. Sessions are spread over the shards, so the
+// writes of one tick run on several cores at once; each shard encodes a frame once per
+// subscription variant its own sessions use.
 class Shard final : public SessionContext {
 public:
     explicit Shard(Shared& shared)
