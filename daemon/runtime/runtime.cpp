@@ -163,7 +163,6 @@ LoopSnapshot Runtime::snapshot() {
 // other work delay a tick by milliseconds. Refused without CAP_SYS_NICE or an RLIMIT_RTPRIO
 // allowance; the loop then runs at normal priority, which is said once.
 static void raiseLoopPriority(int priority) {
-    wire::nameThread("handd-loop");
     if (priority <= 0)
         return;
     if (const int err = wire::raiseThreadToFifo(priority); err != 0)
@@ -219,6 +218,7 @@ void Runtime::warnIfLate(const LoopSnapshot& s) {
 }
 
 void Runtime::runLoop() {
+    wire::nameThread("handd-loop");
     raiseLoopPriority(config_.realtime_priority);
     const auto period_ns = static_cast<std::int64_t>(1e9 / config_.rate_hz);
     const std::int64_t start_ns = wire::monotonicNs();
