@@ -39,6 +39,8 @@ v1::Subscription helloSubscription(const Options& options) {
     v1::Subscription s = options.subscription;
     if (latest(s) && !(s.max_rate_hz() > 0.0) && options.max_rate_hz > 0.0)
         s.set_max_rate_hz(options.max_rate_hz);
+    if (latest(s) && options.pace_latest)
+        s.set_paced(true);
     return s;
 }
 
@@ -55,6 +57,7 @@ public:
     std::deque<v1::ServerMessage> lookahead; // read past a conflated frame, not yet returned
     std::uint64_t conflated = 0;
     bool conflating = false; // LATEST and conflate_latest, from the handshake on
+    bool pacing = false;     // the Welcome's subscription is paced: FrameRead after each frame
 
     void open(const wire::Endpoint& ep) {
         socket = std::make_unique<Protocol::socket>(io);
@@ -150,6 +153,25 @@ public:
     }
 
     bool next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
+        if (!nextUnpaced(out, timeout, raw))
+            return false;
+        if (pacing && out.has_frame())
+            frameRead(out.frame().seq());
+        return true;
+    }
+
+    // Paced LATEST: the server writes the next frame once this says the last one was read. A
+    // failed send is left to the reads, which see the connection end.
+    void frameRead(std::uint64_t seq) {
+        v1::ClientMessage m;
+        m.mutable_frame_read()->set_seq(seq);
+        const auto bytes = wire::encodeDelimited(m);
+        std::error_code ignored;
+        if (socket)
+            asio::write(*socket, asio::buffer(bytes->data(), bytes->size()), ignored);
+    }
+
+    bool nextUnpaced(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
         if (!lookahead.empty() && !raw) {
             out = std::move(lookahead.front());
             lookahead.pop_front();
@@ -250,6 +272,7 @@ public:
             if (reply.has_welcome()) {
                 welcome = reply.welcome();
                 conflating = options.conflate_latest && latest(options.subscription);
+                pacing = welcome.subscription().paced();
                 return;
             }
         }
@@ -271,6 +294,7 @@ void Client::reconnect() {
     impl_->goodbye.reset();
     impl_->lookahead.clear();
     impl_->conflating = false;
+    impl_->pacing = false;
     impl_->open(parseEndpoint(impl_->endpoint));
     impl_->handshake();
 }

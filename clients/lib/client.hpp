@@ -30,6 +30,14 @@ struct Options {
     // buffer, old after a pause: without this, a client would read those one by one. Only
     // when next() is not asked for the raw bytes. false: every frame as it came.
     bool conflate_latest = true;
+    // LATEST: ask for a paced subscription (protocol minor 4): the server writes a frame only
+    // once next() has returned the one before (next() says FrameRead for each frame it
+    // returns), so at most one frame is ever on its way, over any network, and after a stall
+    // the first frame read is one the server wrote at its first tick after the last read.
+    // It costs the server a read per frame: on loopback, where conflate_latest already keeps
+    // the client on the newest frame, it bought no lower age (docs/performance-load.md), so it
+    // is off by default. A server of minor 3 or older echoes no `paced`: frames come unpaced.
+    bool pace_latest = false;
     // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting; 0: the kernel's.
     // Small ones (8 KiB) made loopback TCP drop and retransmit at 1 kHz: conflate instead.
     int latest_receive_buffer_bytes = 0;
@@ -42,7 +50,7 @@ struct Options {
 wire::Endpoint parseEndpoint(std::string_view text);
 
 // The subscription a Hello carries for `options`: its subscription, with the default
-// max_rate_hz applied to a LATEST one.
+// max_rate_hz and pace_latest applied to a LATEST one.
 v1::Subscription helloSubscription(const Options& options);
 
 // The protocol minor this library speaks (wire/version.hpp).

@@ -51,6 +51,12 @@ ClientInput decodeClientMessage(std::string_view bytes, bool hello_seen) {
     case v1::ClientMessage::kPing:
         in.kind = ClientInput::Kind::Ping;
         return in;
+    case v1::ClientMessage::kFrameRead:
+        if (!hello_seen)
+            return refused(v1::GOODBYE_REASON_PROTOCOL_VIOLATION, "send Hello before FrameRead",
+                           DisconnectReason::ProtocolViolation);
+        in.kind = ClientInput::Kind::FrameRead;
+        return in;
     case v1::ClientMessage::kControl:
         if (!hello_seen)
             return refused(v1::GOODBYE_REASON_PROTOCOL_VIOLATION, "send Hello before Control",

@@ -1,5 +1,4 @@
-// A LATEST session's output bounds: a small send buffer, one frame in the kernel at a time,
-// and max_rate_hz; what cannot be written yet waits in user space, where a newer frame replaces it.
+// What bounds a LATEST session's frame age: the kernel's queue, max_rate_hz, the client's reads.
 #include <algorithm>
 #include <cmath>
 
@@ -65,6 +64,10 @@ bool Session::takeLatest() {
         latest_due_ = now - latest_tick_ns_ >= kRetryNs / 2 && latestDue(now);
     }
     retry_fired_ = false;
+    // Paced: not before the client's FrameRead for the frame written last (no retry: until it
+    // comes, the client is not ready for another, and a newer frame replaces this one).
+    if (awaiting_read_)
+        return false;
     if (!latest_due_ || kernelQueued() > 0) {
         armRetry();
         return false;
@@ -88,6 +91,27 @@ bool Session::takeLatest() {
     }
     latest_due_ = false;
     return true;
+}
+
+// Paced: the frame just taken is between the server and the client until it says so.
+void Session::latestWritten() {
+    if (!sub_.paced)
+        return;
+    written_seq_ = latest_seq_;
+    awaiting_read_ = true;
+}
+
+// The client has read up to `seq`. Reading the last frame written (or claiming a later one)
+// frees the session for the next, which goes with the next tick's batch: a frame newer than
+// the one held, and one write among the tick's instead of one of its own (writing the held
+// frame at once cost more CPU and gave older frames at 64 clients a tick). The retry timer
+// sends the held one should no tick come. An older seq, or an unpaced session, changes nothing.
+void Session::onFrameRead(std::uint64_t seq) {
+    if (!sub_.paced || !awaiting_read_ || seq < written_seq_)
+        return;
+    awaiting_read_ = false;
+    if (latest_)
+        armRetry();
 }
 
 void Session::armRetry() {

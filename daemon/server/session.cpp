@@ -131,6 +131,8 @@ void Session::onInput(ClientInput input) {
         return onHello(input.message.hello());
     case ClientInput::Kind::Ping:
         return onPing(input.message.ping());
+    case ClientInput::Kind::FrameRead:
+        return onFrameRead(input.message.frame_read().seq());
     case ClientInput::Kind::Control:
         return onControl(input.message.control(), input.reply_error);
     case ClientInput::Kind::Ignored:
@@ -187,10 +189,11 @@ void Session::onHello(const v1::Hello& hello) {
     hello_seen_ = true;
     name_ = hello.client_name();
     sub_ = fromHello(hello.subscription());
-    log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}{}", id_, peer_, name_,
+    log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}{}{}", id_, peer_, name_,
                        sub_.decimation, sub_.every_frame ? "every frame" : "latest",
                        sub_.max_rate_hz > 0 ? " at most " + std::to_string(sub_.max_rate_hz) + " Hz"
                                             : std::string(),
+                       sub_.paced ? ", paced by its reads" : "",
                        sub_.no_frames ? ", no frames" : "");
     if (!sub_.every_frame && !sub_.no_frames)
         limitKernelQueue();

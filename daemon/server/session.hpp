@@ -73,6 +73,7 @@ private:
     void startStreaming();
     void onControl(const v1::Control& control, const std::string& reply_error);
     void onPing(const v1::Ping& ping);
+    void onFrameRead(std::uint64_t seq);
     void refuseControl(const v1::Control& control);
     void controlAnswered(wire::SharedBytes reply);
     bool authorised(const v1::Control& control) const;
@@ -91,6 +92,7 @@ private:
     void gatherFrames();
     // ---- latest_output.cpp: what bounds a LATEST session's age
     void limitKernelQueue();
+    void latestWritten();
     bool latestDue(std::int64_t tick_ns) const;
     bool takeLatest();
     std::size_t kernelQueued() const;
@@ -130,6 +132,10 @@ private:
     wire::SharedBytes latest_;
     bool latest_due_ = false; // by max_rate_hz; only a due frame counts as conflated
     std::int64_t latest_tick_ns_ = 0;
+    std::uint64_t latest_seq_ = 0;
+    // Paced: the seq of the last frame written, and whether the client has yet to say it read it.
+    std::uint64_t written_seq_ = 0;
+    bool awaiting_read_ = false;
     std::int64_t next_due_ns_ = 0; // CLOCK_MONOTONIC: the next frame of a max_rate_hz session
     std::uint64_t conflated_ = 0;
     bool retry_armed_ = false; // a held LATEST frame is looked at again without a tick

@@ -107,6 +107,7 @@ void Session::deliverFrame(std::uint64_t seq, std::int64_t tick_ns, const wire::
         if (charge(size)) {
             latest_ = bytes;
             latest_tick_ns_ = tick_ns;
+            latest_seq_ = seq;
         } else {
             ctx_.countDropped(1); // the budget is spent: a renderer skips this frame
         }
@@ -159,6 +160,7 @@ void Session::gatherFrames() {
         inflight_.push_back(std::move(latest_));
         latest_.reset();
         ++inflight_frames_;
+        latestWritten();
     }
     if (lost_ > 0) {
         // Tell the logger what it lost before the frames that follow the gap.

@@ -27,6 +27,7 @@ SessionSubscription fromHello(const v1::Subscription& requested) {
     const double rate = requested.max_rate_hz();
     if (!sub.every_frame && rate > 0.0) // NaN fails the comparison: no limit
         sub.max_rate_hz = std::isinf(rate) ? 0.0 : std::max(rate, kMinMaxRateHz);
+    sub.paced = !sub.every_frame && !sub.no_frames && requested.paced();
     return sub;
 }
 
@@ -39,6 +40,7 @@ v1::Subscription toProto(const SessionSubscription& sub) {
     out.set_delivery(sub.every_frame ? v1::DELIVERY_EVERY_FRAME : v1::DELIVERY_LATEST);
     out.set_no_frames(sub.no_frames);
     out.set_max_rate_hz(sub.max_rate_hz);
+    out.set_paced(sub.paced);
     return out;
 }
 

@@ -22,6 +22,8 @@ struct SessionSubscription {
     bool no_frames = false;
     // LATEST only (0 for EVERY_FRAME and when not asked): frames a second at most.
     double max_rate_hz = 0;
+    // LATEST only: a frame is written only once the client said it read the one before.
+    bool paced = false;
 };
 
 // Bounds and normalises what a client asked for.

@@ -169,6 +169,30 @@ class Daemon(unittest.TestCase):
             self.assertGreater(newest.seq - before.seq, 200)
             self.assertLess(newest.seq - before.seq, 1000)
 
+    def test_paced_latest_leaves_one_frame_waiting_after_a_pause(self):
+        # Paced (minor 4): the client says FrameRead for each frame it parses, and the daemon
+        # writes the next only then. After 300 ms without reading, one frame waited (written
+        # at the tick after the last read), and the one after it is fresh, 300 ticks on: not
+        # the next seq, as a plain reader of an unpaced TCP stream gets.
+        sub = handd_client.subscription(contents=["objects"], paced=True)
+        with handd_client.Client(self.tcp, subscription=sub) as c:
+            self.assertTrue(c.welcome.subscription.paced)
+            frames = c.frames(timeout=3.0)
+            next(frames)
+            time.sleep(0.3)
+            waited = next(frames)
+            age_waited_ms = (time.monotonic_ns() - waited.tick_monotonic_ns) / 1e6
+            fresh = next(frames)
+            age_fresh_ms = (time.monotonic_ns() - fresh.tick_monotonic_ns) / 1e6
+            self.assertGreater(age_waited_ms, 200, "no frame was held for the pause")
+            self.assertLess(age_fresh_ms, 100)
+            self.assertGreater(fresh.seq - waited.seq, 200)
+            # And a stream, one FrameRead a frame.
+            seqs = [next(frames).seq for _ in range(50)]
+            self.assertEqual(seqs, sorted(set(seqs)))
+        with self.assertRaises(ValueError):
+            handd_client.subscription(every_frame=True, paced=True)
+
     def test_protocol_version_is_the_trees(self):
         with open(os.path.join(SOURCE, "wire", "version.hpp")) as f:
             text = f.read()

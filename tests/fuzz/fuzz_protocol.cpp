@@ -44,9 +44,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
                 const auto sub = server::fromHello(in.message.hello().subscription());
                 fuzz::require(sub.decimation >= 1 && sub.decimation <= server::kMaxDecimation);
                 fuzz::require((sub.contents & ~server::kAllContents) == 0 && sub.contents != 0);
+                fuzz::require(!sub.paced || (!sub.every_frame && !sub.no_frames));
                 hello_seen = true;
                 break;
             }
+            case ClientInput::Kind::FrameRead:
+                fuzz::require(hello_seen && in.message.has_frame_read());
+                break;
             case ClientInput::Kind::Control: {
                 fuzz::require(hello_seen);
                 const auto& control = in.message.control();

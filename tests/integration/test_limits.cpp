@@ -221,6 +221,58 @@ TEST(Limits, APingBurstIsAnsweredBoundedAndTheClientStays) {
     EXPECT_GT(c.ping().server().monotonic_ns(), 0);
 }
 
+// FrameRead is a client's word only: before Hello it is a protocol violation; a burst of them
+// that lie (seqs never sent, UINT64_MAX, 0) neither drops the client nor stops its stream, and
+// on a session that is not paced it changes nothing.
+TEST(Limits, FrameReadsBeforeHelloLyingOrUnaskedAreBounded) {
+    DaemonProcess d;
+    const int early = connectTcp(d.port());
+    ASSERT_GE(early, 0);
+    v1::ClientMessage read;
+    read.mutable_frame_read()->set_seq(1);
+    ASSERT_TRUE(sendAll(early, delimited(read)));
+    const auto ending = awaitEnding(early, std::chrono::steady_clock::now() + 5s);
+    ::close(early);
+    ASSERT_TRUE(ending.goodbye.has_value());
+    EXPECT_EQ(ending.goodbye->reason(), v1::GOODBYE_REASON_PROTOCOL_VIOLATION);
+    EXPECT_NE(ending.goodbye->message().find("Hello before FrameRead"), std::string::npos);
+
+    std::string burst;
+    for (int i = 0; i < 30000; ++i) {
+        read.mutable_frame_read()->set_seq(i % 3 == 0 ? UINT64_MAX : i % 3 == 1 ? 0 : i);
+        burst += delimited(read);
+    }
+    for (const bool paced : {true, false}) {
+        SCOPED_TRACE(paced ? "paced LATEST" : "EVERY_FRAME");
+        client::Client c;
+        client::Options o;
+        o.pace_latest = paced;
+        o.max_rate_hz = 0;
+        if (!paced)
+            o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+        c.connect(d.tcp(), o);
+        EXPECT_EQ(c.welcome().subscription().paced(), paced);
+        c.sendRaw(burst);
+        std::uint64_t last = 0;
+        int frames = 0, gaps = 0;
+        v1::ServerMessage m;
+        while (frames < 300 && c.next(m, 3000ms)) {
+            if (m.has_event() && m.event().has_frames_dropped())
+                last = m.event().frames_dropped().last_seq(); // told: not a gap
+            if (m.has_frame()) {
+                gaps += last != 0 && m.frame().seq() != last + 1 ? 1 : 0;
+                last = m.frame().seq();
+                ++frames;
+            }
+        }
+        EXPECT_EQ(frames, 300) << "the stream stopped";
+        EXPECT_FALSE(c.goodbye().has_value());
+        if (!paced) {
+            EXPECT_EQ(gaps, 0) << "EVERY_FRAME lost frames untold";
+        }
+    }
+}
+
 // 2000 wrong guesses in a burst: a few answered at once, the rest held back, one log line.
 TEST(Limits, FailedAuthorisationsBackOffAndAreLoggedOnce) {
     const std::string token = writeFile("good.token", "0123456789abcdef0123456789abcdef\n", 0600);

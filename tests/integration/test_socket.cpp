@@ -145,6 +145,33 @@ TEST_F(Daemon, TwoClientsSeeTheSameSequenceNumbers) {
     EXPECT_GT(common, 100);
 }
 
+// Paced LATEST through handd over TCP (clients/lib, pace_latest): after a 300 ms pause the
+// library finds one frame waiting, written at the tick after its last read, and the frame
+// after it is the newest, not the next seq; the frames held meanwhile are counted as conflated.
+TEST_F(Daemon, PacedLatestOverTcpHoldsOneFrameThroughAPause) {
+    client::Client c;
+    client::Options o;
+    o.max_rate_hz = 0;
+    o.pace_latest = true;
+    o.conflate_latest = false; // one frame at a time, as a client of its own would read
+    c.connect(daemon_->tcp(), o);
+    ASSERT_TRUE(c.welcome().subscription().paced());
+    ASSERT_EQ(readFrames(c, 10).size(), 10u);
+    client::Client local;
+    local.connect(daemon_->unix());
+    v1::Control status;
+    status.mutable_status();
+    const auto conflated_before = local.control(status).status().server().frames_conflated();
+    std::this_thread::sleep_for(300ms);
+    const auto after = readFrames(c, 2);
+    ASSERT_EQ(after.size(), 2u);
+    const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+    EXPECT_GT(now - after[0].tick_monotonic_ns(), 200'000'000LL) << "nothing was held";
+    EXPECT_LT(now - after[1].tick_monotonic_ns(), 100'000'000LL);
+    EXPECT_GT(after[1].seq(), after[0].seq() + 200);
+    EXPECT_GT(local.control(status).status().server().frames_conflated(), conflated_before + 200);
+}
+
 TEST_F(Daemon, NonReaderIsDroppedWhileReaderGetsEveryFrame) {
     client::Client reader, stalled, admin;
     reader.connect(daemon_->tcp(), everyFrame("reader"));

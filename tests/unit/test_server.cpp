@@ -5,7 +5,12 @@
 #include <optional>
 #include <thread>
 
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include "clients/lib/client.hpp"
@@ -110,6 +115,104 @@ protected:
     std::thread publisher_;
     std::atomic<bool> stop_{false};
     std::atomic<std::uint64_t> published_{0}; // the newest seq handed to the server
+};
+
+// A LATEST client written by hand, so that the test, not a library, says when FrameRead goes.
+class RawLatest {
+public:
+    RawLatest(const std::string& endpoint, bool paced)
+        : reader_(1 << 20) {
+        const auto ep = wire::Endpoint::parse(endpoint);
+        if (ep.kind == wire::Endpoint::Tcp) {
+            fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+            sockaddr_in sa{};
+            sa.sin_family = AF_INET;
+            sa.sin_port = htons(ep.port);
+            sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+            connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) == 0;
+        } else {
+            fd_ = ::socket(AF_UNIX, SOCK_STREAM, 0);
+            sockaddr_un sa{};
+            sa.sun_family = AF_UNIX;
+            std::snprintf(sa.sun_path, sizeof(sa.sun_path), "%s", ep.path.c_str());
+            connected_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)) == 0;
+        }
+        v1::ClientMessage m;
+        auto& hello = *m.mutable_hello();
+        hello.set_protocol_major(1);
+        hello.set_protocol_minor(wire::kProtocolMinor);
+        hello.mutable_subscription()->set_delivery(v1::DELIVERY_LATEST);
+        hello.mutable_subscription()->set_paced(paced);
+        send(m);
+        v1::ServerMessage reply;
+        while (next(reply, 2000ms * kSlowdown))
+            if (reply.has_welcome()) {
+                welcome = reply.welcome();
+                break;
+            }
+    }
+    ~RawLatest() { ::close(fd_); }
+    RawLatest(const RawLatest&) = delete;
+    RawLatest& operator=(const RawLatest&) = delete;
+
+    bool connected() const { return connected_ && welcome.session_id() != 0; }
+    void frameRead(std::uint64_t seq) {
+        v1::ClientMessage m;
+        m.mutable_frame_read()->set_seq(seq);
+        send(m);
+    }
+    // The next frame within `timeout`; events and replies are skipped.
+    std::optional<v1::Frame> frame(std::chrono::milliseconds timeout) {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        v1::ServerMessage m;
+        for (auto left = timeout; left.count() > 0;
+             left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                 until - std::chrono::steady_clock::now()))
+            if (next(m, left) && m.has_frame())
+                return m.frame();
+        return std::nullopt;
+    }
+    // Every frame that arrives within `wait`, without saying FrameRead for any.
+    std::vector<v1::Frame> framesWithin(std::chrono::milliseconds wait) {
+        std::vector<v1::Frame> out;
+        const auto until = std::chrono::steady_clock::now() + wait;
+        while (std::chrono::steady_clock::now() < until)
+            if (auto f = frame(std::chrono::duration_cast<std::chrono::milliseconds>(
+                    until - std::chrono::steady_clock::now())))
+                out.push_back(*f);
+        return out;
+    }
+
+    v1::Welcome welcome;
+
+private:
+    void send(const v1::ClientMessage& m) {
+        const auto bytes = wire::encodeDelimited(m);
+        EXPECT_EQ(::send(fd_, bytes->data(), bytes->size(), MSG_NOSIGNAL),
+                  static_cast<ssize_t>(bytes->size()));
+    }
+    bool next(v1::ServerMessage& out, std::chrono::milliseconds timeout) {
+        const auto until = std::chrono::steady_clock::now() + timeout;
+        for (;;) {
+            std::string_view message;
+            if (reader_.next(message) == wire::DelimitedReader::Status::Message)
+                return out.ParseFromArray(message.data(), static_cast<int>(message.size()));
+            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                until - std::chrono::steady_clock::now());
+            pollfd p{fd_, POLLIN, 0};
+            if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0)
+                return false;
+            char* space = reader_.space(1 << 16);
+            const ssize_t n = ::recv(fd_, space, 1 << 16, 0);
+            if (n <= 0)
+                return false;
+            reader_.commit(static_cast<std::size_t>(n));
+        }
+    }
+
+    int fd_ = -1;
+    bool connected_ = false;
+    wire::DelimitedReader reader_;
 };
 
 client::Options everyFrame() {
@@ -416,6 +519,47 @@ TEST_P(ServerTest, LatestReaderAfterAPauseGetsTheNewestFrame) {
     EXPECT_EQ(server_->stats().frames_dropped, 0u);
 }
 
+// Paced LATEST (minor 4): after a frame is written, nothing more is until the client says
+// FrameRead for it, over TCP as over the Unix socket; then the newest frame goes at once, not
+// the one after the last read. An older seq frees nothing. Unpaced over TCP, by contrast, the
+// frames of a pause sit in the client's receive buffer.
+TEST_P(ServerTest, PacedLatestWritesAFrameOnlyOnceTheLastOneWasRead) {
+    for (const std::string& endpoint : {tcp_, "unix:" + sock_}) {
+        SCOPED_TRACE(endpoint);
+        RawLatest c(endpoint, true);
+        ASSERT_TRUE(c.connected());
+        EXPECT_TRUE(c.welcome.subscription().paced());
+        const auto first = c.frame(2000ms * kSlowdown);
+        ASSERT_TRUE(first.has_value());
+        const auto conflated_before = server_->stats().frames_conflated;
+        EXPECT_TRUE(c.framesWithin(200ms * kSlowdown).empty())
+            << "frames written before the first was read";
+        const std::uint64_t published_at_read = published_;
+        c.frameRead(first->seq());
+        const auto second = c.frame(2000ms * kSlowdown);
+        ASSERT_TRUE(second.has_value()) << "no frame after FrameRead";
+        EXPECT_GE(second->seq() + 5, published_at_read) << "not the newest when read";
+        EXPECT_GT(second->seq(), first->seq() + 100 / kSlowdown);
+        c.frameRead(first->seq()); // older than the frame written: still awaited
+        EXPECT_TRUE(c.framesWithin(100ms * kSlowdown).empty());
+        // Said for each: a stream, one frame at a time, in order.
+        std::uint64_t last = second->seq();
+        for (int i = 0; i < 20; ++i) {
+            c.frameRead(last);
+            const auto f = c.frame(2000ms * kSlowdown);
+            ASSERT_TRUE(f.has_value()) << "stream stopped after " << i << " frames";
+            EXPECT_GT(f->seq(), last);
+            last = f->seq();
+        }
+        EXPECT_GT(server_->stats().frames_conflated, conflated_before + 100 / kSlowdown);
+    }
+    RawLatest unpaced(tcp_, false);
+    ASSERT_TRUE(unpaced.connected());
+    EXPECT_FALSE(unpaced.welcome.subscription().paced());
+    ASSERT_TRUE(unpaced.frame(2000ms * kSlowdown).has_value());
+    EXPECT_GE(unpaced.framesWithin(200ms * kSlowdown).size(), 2u);
+}
+
 // max_rate_hz: at most one frame per interval (7/8 of one, on the tick grid), each the newest
 // when due; EVERY_FRAME ignores it.
 TEST_P(ServerTest, MaxRateDecimatesLatestByTime) {
@@ -468,6 +612,30 @@ TEST(ClientOptions, LatestDefaultsToTheDisplayRate) {
     o.subscription.set_delivery(v1::DELIVERY_LATEST);
     o.subscription.set_no_frames(true);
     EXPECT_EQ(client::helloSubscription(o).max_rate_hz(), 0.0);
+}
+
+// Paced LATEST when asked (pace_latest); the library then says FrameRead for each frame it
+// returns, so a client reading with next() alone gets a stream, and an unpaced one too.
+TEST_P(ServerTest, TheLibraryPacesLatestWhenAskedAndKeepsTheStreamGoing) {
+    client::Options o;
+    EXPECT_FALSE(client::helloSubscription(o).paced());
+    o.pace_latest = true;
+    EXPECT_TRUE(client::helloSubscription(o).paced());
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    EXPECT_FALSE(client::helloSubscription(o).paced());
+    for (const bool paced : {true, false}) {
+        SCOPED_TRACE(paced ? "paced" : "unpaced");
+        client::Client c;
+        client::Options latest;
+        latest.max_rate_hz = 0;
+        latest.pace_latest = paced;
+        c.connect(tcp_, latest);
+        EXPECT_EQ(c.welcome().subscription().paced(), paced);
+        const auto f = frames(c, 100);
+        ASSERT_EQ(f.size(), 100u);
+        for (std::size_t i = 1; i < f.size(); ++i)
+            ASSERT_GT(f[i].seq(), f[i - 1].seq());
+    }
 }
 
 // A reader that pauses until its socket is full (32 KB frames at 1 kHz), then resumes well

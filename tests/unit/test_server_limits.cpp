@@ -150,6 +150,19 @@ TEST(ClientInput, ControlNeedsHelloACommandAndABoundedScene) {
     EXPECT_NE(in.reply_error.find("more than 1024 objects"), std::string::npos);
 }
 
+// FrameRead (minor 4) after Hello only; its seq, any value, goes to the session unchanged.
+TEST(ClientInput, FrameReadNeedsHello) {
+    v1::ClientMessage m;
+    m.mutable_frame_read()->set_seq(UINT64_MAX);
+    const auto early = decodeClientMessage(delimitedBody(m), false);
+    EXPECT_EQ(early.kind, ClientInput::Kind::Refused);
+    EXPECT_EQ(early.why, DisconnectReason::ProtocolViolation);
+    EXPECT_NE(early.text.find("Hello before FrameRead"), std::string::npos);
+    const auto in = decodeClientMessage(delimitedBody(m), true);
+    ASSERT_EQ(in.kind, ClientInput::Kind::FrameRead);
+    EXPECT_EQ(in.message.frame_read().seq(), UINT64_MAX);
+}
+
 TEST(ClientInput, GarbageAndFramingErrorsAreRefusedWithTheirReason) {
     const std::string garbage = "\xff\xff\xff\xff\x0f garbage";
     EXPECT_EQ(decodeClientMessage(garbage, true).reason, v1::GOODBYE_REASON_MALFORMED);

@@ -29,7 +29,7 @@ PARAMETERS = {
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
-PROTOCOL_MINOR = 3
+PROTOCOL_MINOR = 4
 
 
 class ClientError(Exception):
@@ -48,13 +48,21 @@ class ControlRefused(ClientError):
         self.reply = reply
 
 
-def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, max_rate_hz=0.0):
+def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, max_rate_hz=0.0,
+                 paced=False):
     """A Subscription: contents by name ('measured', 'corrected', 'sensors', 'objects',
     'openxr'; none means all), every Nth tick, LATEST (default) or EVERY_FRAME delivery.
 
     ``max_rate_hz`` (LATEST only, protocol minor 2): at most that many frames a second, each
     the newest when due; what a display or a printer wants. A daemon older than minor 2
-    ignores it (its Welcome's subscription then says 0)."""
+    ignores it (its Welcome's subscription then says 0).
+
+    ``paced`` (LATEST only, minor 4): the client says FrameRead for each frame it parses, and
+    the server writes the next one only then, so at most one frame is ever on its way and a
+    reader that falls behind gets no backlog (docs/protocol.md, "How LATEST bounds a frame's
+    age"). The Welcome says whether the daemon applies it; this client then acts on it."""
+    if paced and every_frame:
+        raise ValueError("paced is for LATEST delivery; EVERY_FRAME sends every tick")
     if max_rate_hz < 0 or max_rate_hz != max_rate_hz:
         raise ValueError("max_rate_hz must be 0 (every tick) or positive, not %r" % max_rate_hz)
     if max_rate_hz > 0 and every_frame:
@@ -68,6 +76,7 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
     s.delivery = pb.DELIVERY_EVERY_FRAME if every_frame else pb.DELIVERY_LATEST
     s.no_frames = no_frames
     s.max_rate_hz = max_rate_hz
+    s.paced = paced
     return s
 
 
@@ -87,6 +96,7 @@ class Client:
         self._reader = DelimitedReader(max_message_bytes)
         self._pending = collections.deque()  # read while waiting for a reply
         self._next_request = 1
+        self._paced = False  # from the Welcome: FrameRead after each frame parsed
         family, address = parse_endpoint(endpoint)
         try:
             if family == socket.AF_UNIX:
@@ -114,6 +124,7 @@ class Client:
                 raise ClientError("server said goodbye: " + m.goodbye.message, m.goodbye)
             if m.HasField("welcome"):
                 self.welcome = m.welcome
+                self._paced = m.welcome.subscription.paced
                 return
 
     # -- plumbing
@@ -256,7 +267,25 @@ class Client:
         m.ParseFromString(body)
         if m.HasField("goodbye"):
             self.goodbye = m.goodbye
+        elif self._paced and m.HasField("frame"):
+            self._frame_read(m.frame.seq)
         return m
+
+    def _frame_read(self, seq):
+        """Paced: the server writes the next frame once told this one was read. A failed
+        send is left to the next read, which sees the connection end."""
+        if self._sock is None:
+            return
+        read = pb.ClientMessage()
+        read.frame_read.seq = seq
+        # Blocking, whatever the read in progress set: a FrameRead lost would stop the stream.
+        was = self._sock.gettimeout()
+        try:
+            self._sock.settimeout(None)
+            self._sock.sendall(encode_delimited(read))
+            self._sock.settimeout(was)
+        except OSError:
+            pass
 
     def _await(self, wanted, timeout, what):
         # Other messages read meanwhile wait in _pending: nothing of the stream is lost.

@@ -16,8 +16,10 @@ struct Conn {
     int fd = -1;
     Reader reader;
     ClientStats stats;
-    explicit Conn(std::size_t cap)
-        : reader(cap) {}
+    Delivery delivery;
+    Conn(std::size_t cap, Delivery d)
+        : reader(cap)
+        , delivery(d) {}
 };
 
 void fail(Conn& c, int epfd, const std::string& why) {
@@ -49,17 +51,23 @@ void drain(Conn& c, int epfd, const Window& w) {
         if (now >= w.start_ns && now < w.end_ns)
             c.stats.bytes += static_cast<std::uint64_t>(n);
         std::string_view msg;
+        std::uint64_t newest = 0;
         for (;;) {
             const auto st = c.reader.next(msg);
             if (st == Reader::Status::NeedMore)
                 break;
             if (st != Reader::Status::Message)
                 return fail(c, epfd, "message over the size cap or bad length");
-            c.stats.record(scanServerMessage(msg), now, w);
+            const Scanned scanned = scanServerMessage(msg);
+            if (scanned.kind == Scanned::Frame)
+                newest = scanned.seq;
+            c.stats.record(scanned, now, w);
             if (c.stats.failed)
                 return fail(c, epfd, c.stats.error);
         }
         c.stats.endRead();
+        if (!acknowledgeRead(c.fd, c.delivery, newest))
+            return fail(c, epfd, std::string("FrameRead: ") + std::strerror(errno));
         if (static_cast<std::size_t>(n) < kChunk)
             return;
     }
@@ -72,7 +80,7 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
     const int epfd = ::epoll_create1(EPOLL_CLOEXEC);
     std::vector<std::unique_ptr<Conn>> conns;
     for (int i = 0; i < plan.total(); ++i) {
-        auto c = std::make_unique<Conn>(plan.max_message_bytes);
+        auto c = std::make_unique<Conn>(plan.max_message_bytes, plan.deliveryOf(i));
         c->fd = connectTo(plan.target, plan.rcvbufOf(i));
         const std::string hello = encodeHello("handd_load", plan.contents, plan.deliveryOf(i));
         if (c->fd < 0 || !writeAll(c->fd, hello)) {

@@ -54,9 +54,18 @@ void child(const ClientPlan& plan, int index, const Window& w, const std::string
                 s.bytes += static_cast<std::uint64_t>(n);
             std::string_view msg;
             Reader::Status st;
-            while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed)
-                s.record(scanServerMessage(msg), at, w);
+            std::uint64_t newest = 0;
+            while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed) {
+                const Scanned scanned = scanServerMessage(msg);
+                if (scanned.kind == Scanned::Frame)
+                    newest = scanned.seq;
+                s.record(scanned, at, w);
+            }
             s.endRead();
+            if (!s.failed && !acknowledgeRead(fd, plan.deliveryOf(index), newest)) {
+                s.failed = true;
+                s.error = std::string("FrameRead: ") + std::strerror(errno);
+            }
             if (st == Reader::Status::TooLarge || st == Reader::Status::BadLength) {
                 s.failed = true;
                 s.error = "message over the size cap or bad length";

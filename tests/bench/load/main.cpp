@@ -36,6 +36,7 @@ struct Args {
     std::vector<std::string> daemon_args; // --daemon-arg, in order
     std::string delivery = "every";       // every | latest
     double max_rate_hz = 0;               // LATEST: at most this many frames a second
+    bool paced = false;                   // LATEST: FrameRead after each read (pace_latest)
     int loggers = 0;                      // EVERY_FRAME clients beside every run's clients
     int latest_rcvbuf = 0;                // 0: the kernel's, as clients/lib by default
     std::string preset;
@@ -57,7 +58,9 @@ const char* kUsage =
     "raises its admission limits to 4096 clients (all of the tool's come from 127.0.0.1).\n"
     "Delivery: [--delivery every|latest] [--max-rate HZ] (LATEST at most HZ frames a second,\n"
     "0: every tick) [--loggers N] (N more EVERY_FRAME clients in every run, reported apart)\n"
-    "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients; default 0: the kernel's).\n"
+    "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients; default 0: the kernel's)\n"
+    "[--paced on|off] (LATEST clients say FrameRead after each read that held a frame, and\n"
+    "the server writes the next only then: clients/lib's pace_latest; default off).\n"
     "Clients read every frame as it comes (no conflation of their own): the age measured is\n"
     "the server's and the scheduler's.\n"
     "Presets (options after one override it):\n"
@@ -175,7 +178,11 @@ Args parse(int argc, char** argv) {
             a.loggers = std::stoi(v);
         else if (k == "--latest-rcvbuf")
             a.latest_rcvbuf = std::stoi(v);
-        else
+        else if (k == "--paced") {
+            if (v != "on" && v != "off")
+                throw std::invalid_argument("--paced takes on or off, not " + v);
+            a.paced = v == "on";
+        } else
             throw std::invalid_argument("unknown option " + k);
     }
     if (a.daemon.empty())
@@ -269,6 +276,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
     r.placement = placement;
     r.delivery = a.delivery;
     r.max_rate_hz = a.delivery == "latest" ? a.max_rate_hz : 0;
+    r.paced = a.delivery == "latest" && a.paced;
     const bool pinned = placement == "pinned";
     r.clients.clients = clients;
     DaemonConfig dc;
@@ -288,7 +296,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         Placement place(pinned);
         ClientPlan plan;
         plan.clients = clients;
-        plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz};
+        plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz, a.paced};
         plan.loggers = a.loggers;
         plan.latest_rcvbuf = a.latest_rcvbuf;
         plan.contents = contentIds(a.contents);

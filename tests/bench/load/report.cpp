@@ -25,9 +25,9 @@ std::string deliveryLabel(const RunResult& r) {
         return "every";
     char buf[32];
     if (r.max_rate_hz > 0)
-        std::snprintf(buf, sizeof(buf), "lat@%g", r.max_rate_hz);
+        std::snprintf(buf, sizeof(buf), "lat@%g%s", r.max_rate_hz, r.paced ? "p" : "");
     else
-        std::snprintf(buf, sizeof(buf), "latest");
+        std::snprintf(buf, sizeof(buf), "latest%s", r.paced ? "-p" : "");
     return buf;
 }
 
@@ -74,7 +74,8 @@ void printTable(const std::vector<RunResult>& runs) {
                 "Frame.tick_monotonic_ns, every frame read.\nnew99us: p99 of the newest frame of "
                 "each read() only, the one a conflating client (clients/lib, handview) draws.\n"
                 "deliv: every = EVERY_FRAME, latest = LATEST every tick, "
-                "lat@R = LATEST at most R Hz, +every = the EVERY_FRAME loggers of the same run.\n"
+                "lat@R = LATEST at most R Hz, -p / p: paced (FrameRead after each read), "
+                "+every = the EVERY_FRAME loggers of the same run.\n"
                 "1st50/last50: the median latency of the client served first / last.\n"
                 "cpu%%: the daemon's; ldcpu%%: the clients' (the load process, or the sum of "
                 "its children).\njit99/jitmax/missed: the daemon's --status line (worst "
@@ -165,7 +166,7 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
         std::fprintf(
             f,
             "    {\"transport\": %s, \"mode\": %s, \"placement\": %s, \"delivery\": %s, "
-            "\"max_rate_hz\": %g, \"clients\": %d, "
+            "\"max_rate_hz\": %g, \"paced\": %s, \"clients\": %d, "
             "\"failed_clients\": %d, "
             "\"window_s\": %.3f,\n     \"latency_us\": {\"p50\": %.1f, \"p99\": %.1f, "
             "\"p999\": %.1f, \"max\": %.1f, \"first_client_p50\": %.1f, \"last_client_p50\": "
@@ -179,12 +180,12 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
             "\"loop\": ",
             jsonString(r.transport).c_str(), jsonString(r.mode).c_str(),
             jsonString(r.placement).c_str(), jsonString(r.delivery).c_str(), r.max_rate_hz,
-            c.clients, c.failed, r.window_s, c.p50_us, c.p99_us, c.p999_us, c.max_us,
-            c.first_p50_us, c.last_p50_us, c.newest_p50_us, c.newest_p99_us, c.newest_p999_us,
-            c.fps_mean, c.fps_min, c.bytes_per_frame, static_cast<unsigned long long>(c.frames),
-            static_cast<unsigned long long>(c.gaps), static_cast<unsigned long long>(c.dropped),
-            r.cpu_percent, r.rss_kib, r.hwm_kib, r.daemon_alive ? "true" : "false",
-            r.load_cpu_percent);
+            r.paced ? "true" : "false", c.clients, c.failed, r.window_s, c.p50_us, c.p99_us,
+            c.p999_us, c.max_us, c.first_p50_us, c.last_p50_us, c.newest_p50_us, c.newest_p99_us,
+            c.newest_p999_us, c.fps_mean, c.fps_min, c.bytes_per_frame,
+            static_cast<unsigned long long>(c.frames), static_cast<unsigned long long>(c.gaps),
+            static_cast<unsigned long long>(c.dropped), r.cpu_percent, r.rss_kib, r.hwm_kib,
+            r.daemon_alive ? "true" : "false", r.load_cpu_percent);
         if (r.loop.lines)
             std::fprintf(f,
                          "{\"status_lines\": %d, \"jitter_p99_us\": %.0f, \"jitter_max_us\": "

@@ -15,8 +15,9 @@ struct RunResult {
     std::string placement; // free (the scheduler's), pinned (daemon on CPU 0, clients elsewhere)
     std::string delivery = "every"; // "every", or "latest" (at most max_rate_hz; 0: every tick)
     double max_rate_hz = 0;
-    Summary clients; // the `clients` of the plan (the renderers of a mix)
-    Summary loggers; // EVERY_FRAME loggers beside them; clients == 0: none
+    bool paced = false; // LATEST paced by the clients' FrameRead
+    Summary clients;    // the `clients` of the plan (the renderers of a mix)
+    Summary loggers;    // EVERY_FRAME loggers beside them; clients == 0: none
     double window_s = 0;
     double cpu_percent = 0;      // the daemon's, of one core
     double load_cpu_percent = 0; // the clients' (this process or its children), of one core

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "handd/v1/handd.pb.h"
+#include "wire/version.hpp"
 
 namespace handd::load {
 namespace {
@@ -148,15 +149,28 @@ std::string encodeHello(const std::string& name, const std::vector<int>& content
     v1::ClientMessage m;
     auto* hello = m.mutable_hello();
     hello->set_protocol_major(1);
-    hello->set_protocol_minor(2);
+    hello->set_protocol_minor(wire::kProtocolMinor);
     hello->set_client_name(name);
     auto* sub = hello->mutable_subscription();
     sub->set_delivery(delivery.every_frame ? v1::DELIVERY_EVERY_FRAME : v1::DELIVERY_LATEST);
-    if (!delivery.every_frame)
+    if (!delivery.every_frame) {
         sub->set_max_rate_hz(delivery.max_rate_hz);
+        sub->set_paced(delivery.paced);
+    }
     for (int c : contents)
         sub->add_contents(static_cast<v1::Content>(c));
     return *wire::encodeDelimited(m);
+}
+
+std::string encodeFrameRead(std::uint64_t seq) {
+    v1::ClientMessage m;
+    m.mutable_frame_read()->set_seq(seq);
+    return *wire::encodeDelimited(m);
+}
+
+bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq) {
+    return !delivery.paced || delivery.every_frame || seq == 0 ||
+           writeAll(fd, encodeFrameRead(seq));
 }
 
 bool writeAll(int fd, std::string_view bytes) {

@@ -22,15 +22,24 @@ struct Target {
 // (TCP only), as clients/lib does for LATEST subscriptions.
 int connectTo(const Target& target, int rcvbuf = 0);
 
-// What a client asks for: EVERY_FRAME, or LATEST at most `max_rate_hz` (0: every tick).
+// What a client asks for: EVERY_FRAME, or LATEST at most `max_rate_hz` (0: every tick),
+// paced (a FrameRead after each read that held a frame, as clients/lib does) or not.
 struct Delivery {
     bool every_frame = true;
     double max_rate_hz = 0;
+    bool paced = false;
 };
 
 // Hello, varint-delimited, ready to write. `contents` empty: all.
 std::string encodeHello(const std::string& name, const std::vector<int>& contents,
                         const Delivery& delivery);
+
+// FrameRead{seq}, varint-delimited: the client has read up to `seq`.
+std::string encodeFrameRead(std::uint64_t seq);
+
+// After a read whose newest frame was `seq` (0: it held none): a paced client says so.
+// False when the write failed.
+bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq);
 
 // Writes all of `bytes` on a blocking fd; false on error.
 bool writeAll(int fd, std::string_view bytes);
