@@ -24,6 +24,7 @@ struct AppOptions {
     RenderOptions render;
     bool overlay = true;
     double display_hz = 0.0; // 0: the monitor's (60 offscreen)
+    bool paced = false;      // paced LATEST (client::Options::pace_latest)
 };
 
 int runWindow(const AppOptions& options);

@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
     app.add_flag("--no-overlay", no_overlay, "no text");
     app.add_option("--display-rate", o.display_hz,
                    "frames per second to subscribe to (default: the monitor's, 60 offscreen)");
+    app.add_flag("--paced", o.paced,
+                 "the daemon writes a frame only once the last one was read (protocol minor 4): "
+                 "no backlog over a slow link");
     CLI11_PARSE(app, argc, argv);
     try {
         if (!size.empty())

@@ -21,6 +21,7 @@ constexpr double kOffscreenDisplayHz = 60.0;
 std::pair<Snapshot, SourceStatus> liveFrame(const AppOptions& o) {
     LiveOptions live;
     live.endpoint = o.connect;
+    live.paced = o.paced;
     live.wants.display_hz = o.display_hz > 0.0 ? o.display_hz : kOffscreenDisplayHz;
     live.wants.style = o.scene.style;
     live.wants.ghost = o.scene.ghost;

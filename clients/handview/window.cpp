@@ -210,7 +210,8 @@ int runWindow(const AppOptions& o) {
     app.wants.style = o.scene.style;
     app.wants.ghost = o.scene.ghost;
     if (o.replay.empty())
-        app.source = std::make_unique<LiveStream>(LiveOptions{o.connect, app.wants});
+        app.source = std::make_unique<LiveStream>(
+            LiveOptions{.endpoint = o.connect, .wants = app.wants, .paced = o.paced});
     else
         app.source = std::make_unique<ReplayStream>(o.replay);
     glfwSetWindowUserPointer(w, &app);

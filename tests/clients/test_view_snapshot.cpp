@@ -161,10 +161,11 @@ TEST_F(Snapshot, DaemonOnRollSphereAfter1500Frames) {
 
 TEST_F(Snapshot, DaemonContactSensorsShowGreen) {
     // roll-sphere opens its fingers part of the time; still-hand keeps thumb and index in
-    // the sphere, so the daemon's CONTACT sensors are certainly in the picture.
+    // the sphere, so the daemon's CONTACT sensors are certainly in the picture. Paced
+    // (--paced): the frame 300 ticks in comes on handview's own FrameReads.
     handd::testing::ScenarioDaemon daemon("still-hand");
     v1::Frame f;
-    const auto r = snapshot("--connect " + daemon.tcp() + " --after-frames 300", "", &f);
+    const auto r = snapshot("--connect " + daemon.tcp() + " --after-frames 300 --paced", "", &f);
     EXPECT_GE(count(f, v1::SENSOR_STATE_CONTACT), 2);
     EXPECT_TRUE(r.states_checked.count(v1::SENSOR_STATE_CONTACT));
     EXPECT_GE(r.object_points, 100);

@@ -70,6 +70,20 @@ TEST(LiveStream, SubscribesAtDisplayRateForWhatItDraws) {
     }));
 }
 
+// --paced: the daemon applies it, and the stream flows on handview's FrameReads.
+TEST(LiveStream, PacedSubscriptionStreamsOnItsReads) {
+    handd::testing::ScenarioDaemon daemon("roll-sphere");
+    LiveOptions o;
+    o.endpoint = daemon.tcp();
+    o.wants.display_hz = 90.0;
+    o.paced = true;
+    LiveStream stream(o);
+    ASSERT_TRUE(waitFor([&] { return stream.latest() && stream.latest()->number >= 30; }))
+        << stream.status().connection;
+    EXPECT_TRUE(stream.latest()->welcome->subscription().paced());
+    EXPECT_EQ(stream.latest()->welcome->subscription().delivery(), v1::DELIVERY_LATEST);
+}
+
 TEST(LiveStream, ReconnectsWhenTheDaemonRestartsAndSaysSo) {
     const int port = handd::testing::freeTcpPort();
     auto daemon = std::make_unique<handd::testing::ScenarioDaemon>("still-hand", port);

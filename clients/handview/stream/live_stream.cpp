@@ -125,6 +125,7 @@ bool LiveStream::session(client::Client& c, std::string& lost) {
     }
     client::Options o;
     o.client_name = "handview";
+    o.pace_latest = options_.paced; // set once, before the thread: read without the lock
     o.timeout = 2000ms;
     o.subscription = displaySubscription(wants);
     c.connect(options_.endpoint, o);

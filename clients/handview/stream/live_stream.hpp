@@ -21,6 +21,7 @@ struct LiveOptions {
     std::string endpoint; // "" the default TCP endpoint
     DisplayWants wants;
     std::chrono::milliseconds retry{500}; // between connection attempts
+    bool paced = false; // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
 };
 
 class LiveStream : public FrameSource {
