@@ -520,9 +520,9 @@ TEST_P(ServerTest, LatestReaderAfterAPauseGetsTheNewestFrame) {
 }
 
 // Paced LATEST (minor 4): after a frame is written, nothing more is until the client says
-// FrameRead for it, over TCP as over the Unix socket; then the newest frame goes at once, not
-// the one after the last read. An older seq frees nothing. Unpaced over TCP, by contrast, the
-// frames of a pause sit in the client's receive buffer.
+// FrameRead for it, over TCP as over the Unix socket; then the newest frame goes with the next
+// tick, not the one after the last read. An older seq frees nothing. Unpaced over TCP, by contrast,
+// the frames of a pause sit in the client's receive buffer.
 TEST_P(ServerTest, PacedLatestWritesAFrameOnlyOnceTheLastOneWasRead) {
     for (const std::string& endpoint : {tcp_, "unix:" + sock_}) {
         SCOPED_TRACE(endpoint);

@@ -51,22 +51,19 @@ void drain(Conn& c, int epfd, const Window& w) {
         if (now >= w.start_ns && now < w.end_ns)
             c.stats.bytes += static_cast<std::uint64_t>(n);
         std::string_view msg;
-        std::uint64_t newest = 0;
+        const std::uint64_t seq_before = c.stats.last_seq;
         for (;;) {
             const auto st = c.reader.next(msg);
             if (st == Reader::Status::NeedMore)
                 break;
             if (st != Reader::Status::Message)
                 return fail(c, epfd, "message over the size cap or bad length");
-            const Scanned scanned = scanServerMessage(msg);
-            if (scanned.kind == Scanned::Frame)
-                newest = scanned.seq;
-            c.stats.record(scanned, now, w);
+            c.stats.record(scanServerMessage(msg), now, w);
             if (c.stats.failed)
                 return fail(c, epfd, c.stats.error);
         }
         c.stats.endRead();
-        if (!acknowledgeRead(c.fd, c.delivery, newest))
+        if (!acknowledgeRead(c.fd, c.delivery, seq_before, c.stats.last_seq))
             return fail(c, epfd, std::string("FrameRead: ") + std::strerror(errno));
         if (static_cast<std::size_t>(n) < kChunk)
             return;

@@ -54,15 +54,11 @@ void child(const ClientPlan& plan, int index, const Window& w, const std::string
                 s.bytes += static_cast<std::uint64_t>(n);
             std::string_view msg;
             Reader::Status st;
-            std::uint64_t newest = 0;
-            while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed) {
-                const Scanned scanned = scanServerMessage(msg);
-                if (scanned.kind == Scanned::Frame)
-                    newest = scanned.seq;
-                s.record(scanned, at, w);
-            }
+            const std::uint64_t seq_before = s.last_seq;
+            while ((st = reader.next(msg)) == Reader::Status::Message && !s.failed)
+                s.record(scanServerMessage(msg), at, w);
             s.endRead();
-            if (!s.failed && !acknowledgeRead(fd, plan.deliveryOf(index), newest)) {
+            if (!s.failed && !acknowledgeRead(fd, plan.deliveryOf(index), seq_before, s.last_seq)) {
                 s.failed = true;
                 s.error = std::string("FrameRead: ") + std::strerror(errno);
             }

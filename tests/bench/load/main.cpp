@@ -296,7 +296,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         Placement place(pinned);
         ClientPlan plan;
         plan.clients = clients;
-        plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz, a.paced};
+        plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz, r.paced};
         plan.loggers = a.loggers;
         plan.latest_rcvbuf = a.latest_rcvbuf;
         plan.contents = contentIds(a.contents);

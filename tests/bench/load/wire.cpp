@@ -153,10 +153,9 @@ std::string encodeHello(const std::string& name, const std::vector<int>& content
     hello->set_client_name(name);
     auto* sub = hello->mutable_subscription();
     sub->set_delivery(delivery.every_frame ? v1::DELIVERY_EVERY_FRAME : v1::DELIVERY_LATEST);
-    if (!delivery.every_frame) {
+    if (!delivery.every_frame)
         sub->set_max_rate_hz(delivery.max_rate_hz);
-        sub->set_paced(delivery.paced);
-    }
+    sub->set_paced(delivery.paced);
     for (int c : contents)
         sub->add_contents(static_cast<v1::Content>(c));
     return *wire::encodeDelimited(m);
@@ -168,9 +167,9 @@ std::string encodeFrameRead(std::uint64_t seq) {
     return *wire::encodeDelimited(m);
 }
 
-bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq) {
-    return !delivery.paced || delivery.every_frame || seq == 0 ||
-           writeAll(fd, encodeFrameRead(seq));
+bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq_before,
+                     std::uint64_t last_seq) {
+    return !delivery.paced || last_seq == seq_before || writeAll(fd, encodeFrameRead(last_seq));
 }
 
 bool writeAll(int fd, std::string_view bytes) {

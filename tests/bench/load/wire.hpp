@@ -23,7 +23,7 @@ struct Target {
 int connectTo(const Target& target, int rcvbuf = 0);
 
 // What a client asks for: EVERY_FRAME, or LATEST at most `max_rate_hz` (0: every tick),
-// paced (a FrameRead after each read that held a frame, as clients/lib does) or not.
+// paced (LATEST only: a FrameRead after each read that held a frame, as clients/lib does).
 struct Delivery {
     bool every_frame = true;
     double max_rate_hz = 0;
@@ -37,9 +37,11 @@ std::string encodeHello(const std::string& name, const std::vector<int>& content
 // FrameRead{seq}, varint-delimited: the client has read up to `seq`.
 std::string encodeFrameRead(std::uint64_t seq);
 
-// After a read whose newest frame was `seq` (0: it held none): a paced client says so.
-// False when the write failed.
-bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq);
+// After a read: a paced client says FrameRead for the newest frame it read, `last_seq`
+// (ClientStats::last_seq), if the read held one (last_seq moved from `seq_before`). False
+// when the write failed.
+bool acknowledgeRead(int fd, const Delivery& delivery, std::uint64_t seq_before,
+                     std::uint64_t last_seq);
 
 // Writes all of `bytes` on a blocking fd; false on error.
 bool writeAll(int fd, std::string_view bytes);
