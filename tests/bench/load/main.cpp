@@ -46,13 +46,16 @@ const char* kUsage =
     "usage: handd_load --daemon PATH [--json PATH] [--rate HZ] [--warmup S] [--duration S]\n"
     "                  [--clients 1,16,64,256] [--fork-clients 16,64] [--transports tcp,unix]\n"
     "                  [--contents all|measured,corrected,sensors,objects,openxr]\n"
-    "                  [--repeat N] [--placement free,pinned] [--daemon-arg ARG]...\n"
+    "                  [--repeat N] [--placement free,pinned,daemon0]\n"
+    "                  [--daemon-arg ARG]...\n"
     "Starts the daemon afresh for every run (EVERY_FRAME subscribers, loopback/Unix only),\n"
     "measures warm-up then duration seconds, and always stops the daemon it started.\n"
     "Each configuration runs --repeat times (default 3); the table shows the run with the\n"
     "median p99 latency, the JSON every run. Placement free leaves the daemon and the\n"
     "clients to the scheduler; pinned runs the daemon on CPU 0 and the clients on the\n"
-    "other CPUs (needs 2 or more), as clients on other cores or hosts would be.\n"
+    "other CPUs (needs 2 or more), as clients on other cores or hosts would be;\n"
+    "daemon0 runs the daemon on CPU 0 and leaves the clients free, as CPUAffinity=0\n"
+    "in the daemon's unit does beside local clients (not among the defaults).\n"
     "--daemon-arg adds one argument to every daemon's command line, e.g.\n"
     "--daemon-arg --config --daemon-arg FILE. Without a --config the daemon gets one that\n"
     "raises its admission limits to 4096 clients (all of the tool's come from 127.0.0.1).\n"
@@ -199,12 +202,14 @@ Args parse(int argc, char** argv) {
     if (a.loggers < 0 || a.loggers > 256 || a.latest_rcvbuf < 0)
         throw std::invalid_argument("--loggers 0..256, --latest-rcvbuf >= 0");
     for (const auto& p : a.placements)
-        if (p != "free" && p != "pinned")
-            throw std::invalid_argument("--placement takes free and/or pinned, not " + p);
-    if (::sysconf(_SC_NPROCESSORS_ONLN) < 2)
+        if (p != "free" && p != "pinned" && p != "daemon0")
+            throw std::invalid_argument("--placement takes free, pinned and/or daemon0, not " + p);
+    if (::sysconf(_SC_NPROCESSORS_ONLN) < 2) {
         std::erase(a.placements, std::string("pinned"));
+        std::erase(a.placements, std::string("daemon0"));
+    }
     if (a.placements.empty())
-        throw std::invalid_argument("--placement pinned needs 2 or more CPUs");
+        throw std::invalid_argument("--placement pinned and daemon0 need 2 or more CPUs");
     return a;
 }
 
@@ -277,7 +282,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
     r.delivery = a.delivery;
     r.max_rate_hz = a.delivery == "latest" ? a.max_rate_hz : 0;
     r.paced = a.delivery == "latest" && a.paced;
-    const bool pinned = placement == "pinned";
+    const bool pinned = placement == "pinned"; // the clients too, on the other CPUs
     r.clients.clients = clients;
     DaemonConfig dc;
     dc.path = a.daemon;
@@ -287,7 +292,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
                   std::to_string(clients) + ".log";
     dc.rate_hz = a.rate;
     dc.lifetime_s = a.warmup + a.duration + 20; // ends itself even if we are killed -9
-    dc.cpu = pinned ? 0 : -1;
+    dc.cpu = pinned || placement == "daemon0" ? 0 : -1;
     dc.extra_args = a.daemon_args;
     std::filesystem::remove(dc.unix_path);
     try {

@@ -33,7 +33,7 @@ std::string deliveryLabel(const RunResult& r) {
 
 void printRow(const RunResult& r, const Summary& c, const std::string& deliv, const char* jit99,
               const char* jitmax, const char* missed, const std::string& notes) {
-    std::printf("%-5s %-5s %-6s %-8s %4d | %8.1f %8.1f %8.1f %8.1f | %8.1f | %7.1f %7.1f | %7.1f "
+    std::printf("%-5s %-5s %-7s %-8s %4d | %8.1f %8.1f %8.1f %8.1f | %8.1f | %7.1f %7.1f | %7.1f "
                 "%7.1f | %6llu %6llu | %6.1f %7.1f %7.1f | %6.1f | %6s %6s %6s %6.0f | %s\n",
                 r.transport.c_str(), r.mode.c_str(), r.placement.c_str(), deliv.c_str(), c.clients,
                 c.p50_us, c.p99_us, c.p999_us, c.max_us, c.newest_p99_us, c.first_p50_us,
@@ -44,7 +44,7 @@ void printRow(const RunResult& r, const Summary& c, const std::string& deliv, co
 }
 
 void printTable(const std::vector<RunResult>& runs) {
-    std::printf("%-5s %-5s %-6s %-8s %4s | %8s %8s %8s %8s | %8s | %7s %7s | %7s %7s | %6s %6s | "
+    std::printf("%-5s %-5s %-7s %-8s %4s | %8s %8s %8s %8s | %8s | %7s %7s | %7s %7s | %6s %6s | "
                 "%6s %7s %7s | %6s | %6s %6s %6s %6s | %s\n",
                 "trans", "mode", "place", "deliv", "N", "p50us", "p99us", "p99.9us", "maxus",
                 "new99us", "1st50", "last50", "fps/cl", "fpsmin", "gaps", "drops", "cpu%", "rssMiB",

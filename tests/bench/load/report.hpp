@@ -12,7 +12,8 @@ namespace handd::load {
 struct RunResult {
     std::string transport; // tcp, unix
     std::string mode;      // epoll (one process), fork (a process per client)
-    std::string placement; // free (the scheduler's), pinned (daemon on CPU 0, clients elsewhere)
+    std::string placement; // free (the scheduler's), pinned (daemon on CPU 0, clients elsewhere),
+                           // daemon0 (daemon on CPU 0, clients free)
     std::string delivery = "every"; // "every", or "latest" (at most max_rate_hz; 0: every tick)
     double max_rate_hz = 0;
     bool paced = false; // LATEST paced by the clients' FrameRead
