@@ -1,6 +1,7 @@
 // handd_floor's command line: the part of handd's that handd_load passes, plus its own.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -12,8 +13,8 @@ struct Args {
     double rate_hz = 1000;
     double duration_s = 30;
     int fifo_priority = 20; // SCHED_FIFO of the one thread, as handd's loop; 0: normal
-    std::size_t frame_bytes =
-        6332; // each frame as written, framing included (handd's, all contents)
+    // Each frame as written, framing included: handd's with all contents.
+    std::size_t frame_bytes = 6332;
 };
 
 // Throws std::invalid_argument with the reason. handd's --glove, --tracker, --config take a

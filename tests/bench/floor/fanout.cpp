@@ -154,6 +154,8 @@ const std::string& Fanout::encode(std::uint64_t seq, std::int64_t tick_ns) {
     f->set_tick_monotonic_ns(tick_ns);
     frame_.clear();
     wire::appendDelimited(m, frame_);
+    // The padding adds its tag (3 bytes) and length (2) and lengthens both length prefixes
+    // by one: 8 bytes besides itself, within a byte or two of the size asked for.
     if (frame_.size() + 8 < args_.frame_bytes) {
         const std::size_t pad = args_.frame_bytes - frame_.size() - 8;
         f->GetReflection()->MutableUnknownFields(f)->AddLengthDelimited(15000, std::string(pad, 0));
