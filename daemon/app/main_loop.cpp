@@ -119,8 +119,11 @@ void MainLoop::everyWake(std::int64_t now_ns) {
         const auto stats = server_.stats();
         v1::Control status;
         status.mutable_status();
-        std::fprintf(stderr, "%s%s\n", deviceLine(rt_.control(status).status()).c_str(),
-                     statusLine(rt_.snapshot(), {stats.clients, stats.frames_dropped}).c_str());
+        std::fprintf(
+            stderr, "%s%s\n", deviceLine(rt_.control(status).status()).c_str(),
+            statusLine(rt_.snapshot(), {stats.clients, stats.frames_dropped, stats.written_frames,
+                                        stats.written_p99_ns, stats.written_max_ns})
+                .c_str());
     }
     if (devices_.changed() || now_ns >= next_service_status_ns_) {
         next_service_status_ns_ = now_ns + kServiceStatusNs;

@@ -44,11 +44,16 @@ std::string deviceLine(const v1::Status& status) {
 
 std::string statusLine(const runtime::LoopSnapshot& s, const ServerCounts& server) {
     std::string line = fmt::format(
-        "tick {:.1f} Hz p99 {}us max {}us missed {} | clients {} drops {} rec-drops {} | "
-        "FREE {} CORR {} CONT {}",
+        "tick {:.1f} Hz p99 {}us max {}us missed {} | clients {} drops {} rec-drops {} | ",
         s.measured_rate_hz, s.jitter_p99_ns / 1000, s.jitter_max_ns / 1000, s.missed,
-        server.clients, server.frames_dropped, s.record_drops, s.sensor_states[0],
-        s.sensor_states[1], s.sensor_states[2]);
+        server.clients, server.frames_dropped, s.record_drops);
+    // The daemon's own part of a frame's age: from its tick to its last write issued.
+    line += server.written_frames == 0
+                ? std::string("written - | ")
+                : fmt::format("written p99 {}us max {}us | ", server.written_p99_ns / 1000,
+                              server.written_max_ns / 1000);
+    line += fmt::format("FREE {} CORR {} CONT {}", s.sensor_states[0], s.sensor_states[1],
+                        s.sensor_states[2]);
     if (s.has_object)
         line += fmt::format(" | obj {} at ({:.3f}, {:.3f}, {:.3f})", s.object_id,
                             s.object_position[0], s.object_position[1], s.object_position[2]);

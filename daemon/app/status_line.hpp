@@ -12,10 +12,12 @@ namespace handd::app {
 struct ServerCounts {
     std::size_t clients = 0;
     std::uint64_t frames_dropped = 0;
+    std::uint64_t written_frames = 0; // ServerStats::written_*: 0, none in the last seconds
+    std::int64_t written_p99_ns = 0, written_max_ns = 0;
 };
 
-// e.g. "tick 1000.0 Hz p99 42us missed 0 | clients 1 drops 0 | FREE 12 CORR 1 CONT 2 |
-// obj 1 at (0.010, 0.000, 0.050) | grasp FREE_HAND"
+// e.g. "tick 1000.0 Hz p99 42us missed 0 | clients 1 drops 0 rec-drops 0 | written p99 80us
+// max 310us | FREE 12 CORR 1 CONT 2 | obj 1 at (0.010, 0.000, 0.050) | grasp FREE_HAND"
 std::string statusLine(const runtime::LoopSnapshot& s, const ServerCounts& server);
 
 // The devices' part, put before it: e.g. "glove streaming 100 Hz 0 resyncs | tracker LOST

@@ -23,6 +23,8 @@
 #include "daemon/server/peer_key.hpp"
 #include "daemon/server/session.hpp"
 #include "daemon/server/session_manager.hpp"
+#include "daemon/server/write_timing.hpp"
+#include "wire/clock/clock.hpp"
 #include "wire/clock/thread_priority.hpp"
 
 namespace handd::server {
@@ -244,6 +246,7 @@ public:
     }
 
     const SendBatch& batch() const { return batch_; }
+    const WriteTiming& writeTiming() const { return write_timing_; }
     asio::io_context io;
 
 private:
@@ -269,7 +272,8 @@ private:
                                "(each EVERY_FRAME client is told)",
                                kMaxPendingFrames, lost);
         for (const auto& f : draining_)
-            sessions_.fanOutFrame(*f, &batch_);
+            if (sessions_.fanOutFrame(*f, &batch_) > 0)
+                write_timing_.record(f->tick_monotonic_ns(), wire::monotonicNs());
         if (batch_.backend() != SendBatch::Backend::IoUring)
             shared_.io_uring_writes = false; // the ring failed in use; the batch said why
         draining_.clear();
@@ -288,6 +292,7 @@ private:
     std::thread thread_;
     SessionManager sessions_;
     SendBatch batch_;
+    WriteTiming write_timing_; // this io thread's only
     mutable std::mutex pending_mutex_;
     std::vector<std::shared_ptr<const v1::Frame>> pending_; // ring of kMaxPendingFrames
     std::size_t pending_head_ = 0, pending_count_ = 0;
@@ -306,7 +311,21 @@ public:
             shards_.push_back(std::make_unique<Shard>(shared_));
     }
 
-    ServerStats stats() const { return shared_.stats(); }
+    ServerStats stats() const {
+        ServerStats s = shared_.stats();
+        // The slowest shard's: a tick's frame has reached every client once all shards wrote.
+        const std::int64_t now = wire::monotonicNs();
+        for (const auto& shard : shards_) {
+            const auto w = shard->writeTiming().last(now);
+            if (w.frames == 0)
+                continue;
+            s.written_frames += w.frames;
+            s.written_p50_ns = std::max(s.written_p50_ns, w.p50_ns);
+            s.written_p99_ns = std::max(s.written_p99_ns, w.p99_ns);
+            s.written_max_ns = std::max(s.written_max_ns, w.max_ns);
+        }
+        return s;
+    }
 
     // ------------------------------------------------ lifecycle
     void start() {

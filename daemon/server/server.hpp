@@ -37,6 +37,11 @@ struct ServerStats {
     std::size_t queued_bytes = 0;       // frame bytes sessions hold, against the budget
     std::size_t queued_bytes_budget = 0;
     std::map<std::string, std::uint64_t> disconnects; // by reason name
+    // How long after its tick each frame's writes were all issued, over the last second
+    // (daemon/server/write_timing.hpp), the slowest io thread's; written_frames 0: no frame
+    // went to any client in the last two seconds.
+    std::uint64_t written_frames = 0;
+    std::int64_t written_p50_ns = 0, written_p99_ns = 0, written_max_ns = 0;
 };
 
 class Server {

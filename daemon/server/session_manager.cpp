@@ -20,11 +20,12 @@ bool SessionManager::remove(const Session& session) {
     return true;
 }
 
-void SessionManager::fanOutFrame(const v1::Frame& frame, SendBatch* batch) {
+std::size_t SessionManager::fanOutFrame(const v1::Frame& frame, SendBatch* batch) {
     // Contents masks have 6 bits: a table indexed by mask caches this tick's encodings.
     std::array<wire::SharedBytes, 64> by_mask{};
     // Copy: a delivery may end a session, which removes it from sessions_.
     const auto sessions = sessions_;
+    std::size_t offered = 0;
     for (const auto& s : sessions) {
         if (!s->wantsFrames())
             continue;
@@ -35,9 +36,11 @@ void SessionManager::fanOutFrame(const v1::Frame& frame, SendBatch* batch) {
         if (!bytes)
             bytes = encodeFrameMessage(frame, sub.contents);
         s->deliverFrame(frame.seq(), frame.tick_monotonic_ns(), bytes, batch);
+        ++offered;
     }
     if (batch)
         batch->flush();
+    return offered;
 }
 
 void SessionManager::fanOut(const wire::SharedBytes& message) {

@@ -15,8 +15,9 @@ public:
     std::size_t size() const { return sessions_.size(); }
 
     // Encodes the frame once per distinct contents mask among the sessions due for it. With
-    // a batch, every session's write joins it and goes out in one flush at the end.
-    void fanOutFrame(const v1::Frame& frame, SendBatch* batch = nullptr);
+    // a batch, every session's write joins it and goes out in one flush at the end. Returns
+    // how many sessions were offered the frame.
+    std::size_t fanOutFrame(const v1::Frame& frame, SendBatch* batch = nullptr);
     void fanOut(const wire::SharedBytes& message); // to every session past its handshake
     void goodbyeAll(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
     void closeAll(DisconnectReason why);

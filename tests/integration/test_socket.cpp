@@ -328,3 +328,47 @@ TEST(Status, RightAfterStartShowsTheDevicesConnected) {
     }
     EXPECT_GT(reply.status().loop().measured_rate_hz(), 500.0);
 }
+
+// The status line's "written" part is the daemon's own share of a frame's age, from its tick
+// to its last write issued: none with no client, then a second's p99 and max once one reads.
+TEST(DaemonStatusLine, SaysHowLongAfterItsTickEachFrameWasWritten) {
+    DaemonProcess d({"--status"});
+    const auto statusLines = [&] {
+        std::vector<std::string> out;
+        std::istringstream in(d.log());
+        for (std::string line; std::getline(in, line);)
+            if (line.find("| tick ") != std::string::npos)
+                out.push_back(line);
+        return out;
+    };
+    for (int i = 0; i < 40 && statusLines().empty(); ++i)
+        std::this_thread::sleep_for(100ms);
+    ASSERT_FALSE(statusLines().empty()) << d.log();
+    EXPECT_NE(statusLines().front().find("| written - |"), std::string::npos)
+        << statusLines().front();
+
+    client::Client c;
+    c.connect(d.tcp(), everyFrame("written"));
+    const std::size_t before = statusLines().size();
+    // Frames for long enough that a whole 1 s window closes and a status line reports it.
+    const auto end = std::chrono::steady_clock::now() + 2500ms;
+    v1::ServerMessage m;
+    std::size_t frames = 0;
+    while (std::chrono::steady_clock::now() < end && c.next(m, 1000ms))
+        frames += m.has_frame() ? 1 : 0;
+    EXPECT_GT(frames, 1000u);
+    const auto lines = statusLines();
+    ASSERT_GT(lines.size(), before + 1) << d.log();
+    long p99 = -1, max = -1;
+    for (std::size_t i = before; i < lines.size(); ++i) {
+        const auto at = lines[i].find("| written p99 ");
+        if (at != std::string::npos &&
+            std::sscanf(lines[i].c_str() + at, "| written p99 %ldus max %ldus", &p99, &max) == 2)
+            break;
+    }
+    ASSERT_GE(p99, 0) << "no status line with a written window:\n" << d.log();
+    // One client on loopback: issued within the second, never before the tick.
+    EXPECT_GT(max, 0);
+    EXPECT_LE(p99, max);
+    EXPECT_LT(max, 1'000'000);
+}
