@@ -320,7 +320,6 @@ public:
             if (w.frames == 0)
                 continue;
             s.written_frames += w.frames;
-            s.written_p50_ns = std::max(s.written_p50_ns, w.p50_ns);
             s.written_p99_ns = std::max(s.written_p99_ns, w.p99_ns);
             s.written_max_ns = std::max(s.written_max_ns, w.max_ns);
         }

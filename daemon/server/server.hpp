@@ -41,7 +41,7 @@ struct ServerStats {
     // (daemon/server/write_timing.hpp), the slowest io thread's; written_frames 0: no frame
     // went to any client in the last two seconds.
     std::uint64_t written_frames = 0;
-    std::int64_t written_p50_ns = 0, written_p99_ns = 0, written_max_ns = 0;
+    std::int64_t written_p99_ns = 0, written_max_ns = 0;
 };
 
 class Server {

@@ -4,28 +4,23 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <stdexcept>
 #include <vector>
 
-#include <pthread.h>
-#include <sched.h>
 #include <sys/epoll.h>
 #include <sys/timerfd.h>
 #include <unistd.h>
 
 #include "tests/bench/floor/args.hpp"
 #include "tests/bench/floor/fanout.hpp"
+#include "wire/clock/clock.hpp"
+#include "wire/clock/thread_priority.hpp"
 
 namespace {
 
 volatile std::sig_atomic_t g_stop = 0;
 
-std::int64_t monotonicNs() {
-    timespec ts{};
-    ::clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using handd::wire::monotonicNs;
 
 // The status line handd prints, with the figures handd_load reads from it (its loop part).
 struct LateTicks {
@@ -50,12 +45,9 @@ struct LateTicks {
 };
 
 int run(const handd::floor::Args& args) {
-    if (args.fifo_priority > 0) {
-        const sched_param sp{args.fifo_priority};
-        if (const int e = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &sp))
-            std::fprintf(stderr, "handd_floor: SCHED_FIFO %d refused (%s); normal priority\n",
-                         args.fifo_priority, std::strerror(e));
-    }
+    if (const int e = handd::wire::raiseThreadToFifo(args.fifo_priority))
+        std::fprintf(stderr, "handd_floor: SCHED_FIFO %d refused (%s); normal priority\n",
+                     args.fifo_priority, std::strerror(e));
     handd::floor::Fanout fanout(args);
     const int ep = ::epoll_create1(EPOLL_CLOEXEC);
     const int timer = ::timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
