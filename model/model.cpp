@@ -5,6 +5,8 @@
 #include "model/grasp.hpp"
 #include "model/posture.hpp"
 
+#include <bit>
+#include <cstdint>
 #include <memory>
 #include <type_traits>
 
@@ -24,6 +26,7 @@ State makeState(const Model& model, std::vector<Object> objects) {
 TickResult makeResult(const State& state) {
     TickResult result;
     result.objects.resize(state.objects.size());
+    result.changed_objects.resize(state.objects.size());
     return result;
 }
 
@@ -417,14 +420,38 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
     }
 }
 
-// Each object's pose and this tick's increments, for the frame.
+bool sameBits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+bool sameBits(const Vec3& a, const Vec3& b) {
+    return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
+}
+
+// Bit for bit, so that -0.0 after 0.0 counts as a change: a client kept up to date by the
+// changes holds exactly the daemon's values.
+bool sameBits(const ObjectResult& a, const ObjectResult& b) {
+    const Pose& p = a.world_from_object;
+    const Pose& q = b.world_from_object;
+    return a.id == b.id && a.grasp == b.grasp && sameBits(p.position, q.position) &&
+           sameBits(p.orientation.w, q.orientation.w) &&
+           sameBits(p.orientation.x, q.orientation.x) &&
+           sameBits(p.orientation.y, q.orientation.y) &&
+           sameBits(p.orientation.z, q.orientation.z) &&
+           sameBits(a.linear_increment, b.linear_increment) &&
+           sameBits(a.angular_increment, b.angular_increment);
+}
+
+// Each object's pose and this tick's increments, for the frame, and which of them changed.
 void reportObjects(const State& state, TickResult& result) {
     NearCursor near(state);
+    const bool all = !result.objects_reported;
+    result.changed_count = 0;
     for (std::size_t o = 0; o < state.objects.size(); ++o) {
         const Object& object = state.objects[o];
         // An object that is no candidate did not move: it started the tick where it is.
         const Pose& start = near.next(o) ? state.scratch[o].start : object.world_from_object;
-        ObjectResult& out = result.objects[o];
+        ObjectResult out;
         out.id = object.id;
         out.world_from_object = object.world_from_object;
         out.grasp = state.grasp[o].state;
@@ -433,7 +460,13 @@ void reportObjects(const State& state, TickResult& result) {
                                     ? Vec3(0.0)
                                     : vectorFromRotation(object.world_from_object.orientation *
                                                          glm::conjugate(start.orientation));
+        if (all || !sameBits(out, result.objects[o])) {
+            result.changed_objects[static_cast<std::size_t>(result.changed_count++)] =
+                static_cast<int>(o);
+            result.objects[o] = out;
+        }
     }
+    result.objects_reported = true;
 }
 
 } // namespace

@@ -119,6 +119,12 @@ struct TickResult {
     int sensor_count = 0;
     std::array<SensorResult, kMaxSensors> sensors{};
     std::vector<ObjectResult> objects;
+    // Scene indices, ascending, of the objects whose ObjectResult is not bit for bit the one
+    // this result held before the step (every object on a result's first step):
+    // changed_objects[0, changed_count). What a frame of object deltas carries.
+    std::vector<int> changed_objects;
+    int changed_count = 0;
+    bool objects_reported = false; // a step has filled `objects` (makeResult: false)
 };
 
 // Sizes a result for a state; do it once, outside the loop.

@@ -8,6 +8,7 @@
 
 #include "daemon/sim/scenario.hpp"
 #include "model/broad_phase.hpp"
+#include "tests/unit/harness/grid_sweep.hpp"
 #include "tests/unit/harness/object_grid.hpp"
 #include "tests/unit/harness/scenario_runner.hpp"
 
@@ -86,22 +87,6 @@ std::vector<Object> grid(int cols, int rows) {
     return handd::testing::objectGrid(cols, rows);
 }
 
-// The hand sweeps over the grid, fingers curling and opening, so objects come into reach,
-// are pushed and grasped, and leave it again.
-TickInput sweep(int tick) {
-    const double t = tick * 1e-3;
-    TickInput input;
-    input.time_s = t;
-    input.world_from_tracker.position = Vec3(0.25 * t, 0.05 * std::sin(3.0 * t), 0.002 * t);
-    input.world_from_tracker.orientation = glm::angleAxis(0.3 * std::sin(2.0 * t), Vec3(0, 0, 1));
-    for (int f = 0; f < kFingers; ++f) {
-        for (int k = 0; k < 3; ++k) {
-            input.measured[jointIndex(f, kFlex0 + k)] = 0.6 * (1.0 - std::cos(4.0 * t + f));
-        }
-    }
-    return input;
-}
-
 void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
     Model model;
     model.hand = HandGeometry::defaults(true);
@@ -114,7 +99,7 @@ void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
     int touching = 0;
     int fewest = static_cast<int>(culled.objects.size());
     for (int i = 0; i < ticks; ++i) {
-        const TickInput input = sweep(i);
+        const TickInput input = handd::testing::gridSweep(i);
         step(model, culled, input, a);
         step(model, reference, input, b);
         const std::string diff = difference(a, b);
