@@ -51,9 +51,9 @@ struct FileKind {
     std::uint64_t max_bytes;
 };
 inline constexpr FileKind kConfigFile{"config file", 256u << 10};
-// 1024 objects (model::bounds::kMaxSceneObjects) written out at length, each with a comment
-// line, are 399 KiB.
-inline constexpr FileKind kSceneFile{"scene file", 2u << 20};
+// 16,384 objects (model::bounds::kMaxSceneObjects) written out at length, each with a comment
+// line, are 6.3 MiB.
+inline constexpr FileKind kSceneFile{"scene file", 8u << 20};
 inline constexpr FileKind kHandFile{"hand file", 256u << 10};
 inline constexpr FileKind kCalibrationFile{"calibration file", 256u << 10};
 

@@ -16,7 +16,7 @@ inline constexpr double kMaxPosition = 100.0; // m from the origin (hand offsets
 inline constexpr double kMaxJointLimit = kPi; // rad: every limit within [-pi, pi]
 inline constexpr double kMaxGain = 1e6;       // calibration gains and offsets, in magnitude
 inline constexpr double kMaxMu = 100.0;       // the parameter table's mu_max bound
-inline constexpr int kMaxSceneObjects = 1024;
+inline constexpr int kMaxSceneObjects = 16384;
 
 // Each returns "" when the value is within bounds, else "KEY: expected ..." with the key
 // as the hand/scene file spells it (the caller prefixes file or message).

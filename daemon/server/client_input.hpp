@@ -14,7 +14,8 @@
 namespace handd::server {
 
 // Largest LoadScene the server passes on (docs/protocol.md); the runtime checks each object.
-inline constexpr int kMaxSceneObjects = 1024;
+// The model's limit (model::bounds::kMaxSceneObjects), which this module does not see.
+inline constexpr int kMaxSceneObjects = 16384;
 // Longest client name kept (the rest is cut).
 inline constexpr std::size_t kMaxClientName = 64;
 

@@ -25,9 +25,9 @@ struct ServerConfig {
     std::vector<InheritedListener> inherited;
     // Largest message read from a peer not (yet) authorised for Control; more drops it.
     std::size_t max_message_bytes = 64 * 1024;
-    // Largest message from an authorised peer: room for the largest scene (1024 objects of
-    // at most ~160 encoded bytes each) with margin.
-    std::size_t max_control_message_bytes = 512 * 1024;
+    // Largest message from an authorised peer: room for the largest scene (16,384 objects of
+    // at most ~160 encoded bytes each, 2.5 MiB) with margin.
+    std::size_t max_control_message_bytes = 4 * 1024 * 1024;
     std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
     // SO_SNDBUF of each client socket; 0 leaves the kernel's autotuning (up to tcp_wmem's
     // maximum, several MB per slow client, outside the frame budget).

@@ -51,8 +51,9 @@ std::string sceneFile(const std::string& name, int objects) {
         text += "[[object]]\nid = " + std::to_string(i) +
                 "\nshape = \"box\"\nhalf_extents = [0.0123456789, 0.0223456789, 0.0323456789]\n"
                 "position = [" +
-                std::to_string(1.0 + i * 0.0712345) +
-                ", 0.5123456789, 0.2123456789]\norientation = [0.9238795325, 0.0, 0.3826834323, "
+                std::to_string(1.0 + (i % 128) * 0.0712345) + ", " +
+                std::to_string(0.5123456789 + (i / 128) * 0.0712345) +
+                ", 0.2123456789]\norientation = [0.9238795325, 0.0, 0.3826834323, "
                 "0.0]\nmu_max = 0.7123456789\n";
     return writeFile(name, text);
 }
@@ -350,23 +351,38 @@ TEST(Limits, ListeningBeyondLoopbackIsWarned) {
     EXPECT_NE(out.find("beyond loopback"), std::string::npos) << out;
 }
 
-// The documented maximum scene (1024 objects, over 64 KiB as a LoadScene) loads through
-// handctl on the Unix socket and over TCP with a token; one more object is refused.
+// The documented maximum scene (16,384 objects, 1.9 MB as a LoadScene, a 3.3 MB file) loads
+// through handctl on the Unix socket and over TCP with a token; one more object is refused.
 TEST(Limits, TheMaximumSceneLoadsThroughHandctl) {
     const std::string token = writeFile("scene.token", "0123456789abcdef0123456789abcdef\n", 0600);
     DaemonProcess d({"--auth-token-file", token});
-    const std::string big = sceneFile("max_scene.toml", 1024);
+    // An authorised peer (same uid, Unix socket) may send up to 4 MiB, the largest scene with
+    // room to spare (checked before that scene makes every frame large); a message over it drops
+    // the session as too large before it is read.
+    const int unix_fd = connectUnix(d.socketPath());
+    ASSERT_GE(unix_fd, 0);
+    sendAll(unix_fd, helloBytes());
+    std::string over_cap; // a length prefix of 4 MiB + 1, then the start of a body
+    for (std::uint64_t n = 4u * 1024 * 1024 + 1; n != 0; n >>= 7)
+        over_cap += static_cast<char>((n & 0x7f) | (n >= 0x80 ? 0x80 : 0));
+    over_cap += std::string(4096, '\0');
+    sendAll(unix_fd, over_cap);
+    const Ending over = awaitEnding(unix_fd, Clock::now() + 5s);
+    close(unix_fd);
+    ASSERT_TRUE(over.goodbye.has_value());
+    EXPECT_EQ(over.goodbye->reason(), v1::GOODBYE_REASON_MESSAGE_TOO_LARGE);
+    const std::string big = sceneFile("max_scene.toml", 16384);
     std::string out;
     EXPECT_EQ(handctl("--connect " + d.unix() + " scene load " + big, &out), 0) << out;
-    EXPECT_NE(out.find("1024 objects"), std::string::npos) << out;
+    EXPECT_NE(out.find("16384 objects"), std::string::npos) << out;
     EXPECT_EQ(handctl("--connect tcp://127.0.0.1:" + std::to_string(d.port()) + " --token-file " +
                           token + " scene load " + big,
                       &out),
               0)
         << out;
     EXPECT_EQ(
-        handctl("--connect " + d.unix() + " scene load " + sceneFile("over.toml", 1025), &out), 2);
-    EXPECT_NE(out.find("at most 1024 objects"), std::string::npos) << out;
+        handctl("--connect " + d.unix() + " scene load " + sceneFile("over.toml", 16385), &out), 2);
+    EXPECT_NE(out.find("at most 16384 objects"), std::string::npos) << out;
     // A peer not authorised may not send 64 KiB and more.
     const int fd = connectTcp(d.port());
     sendAll(fd, helloBytes());

@@ -152,14 +152,14 @@ TEST(SceneFile, MissingFileNamesIt) {
     }
 }
 
-// The [[object]] headers are counted before toml++ parses anything: 1025 of them are refused
+// The [[object]] headers are counted before toml++ parses anything: 16,385 of them are refused
 // by their count although the text would fail to parse further on.
 TEST(SceneFile, TooManyObjectsAreCountedBeforeTheParse) {
     std::string text;
-    for (int i = 0; i < 1025; ++i)
+    for (int i = 0; i < 16385; ++i)
         text += (i % 2 ? "  [[ object ]]\n" : "[[object]]\n");
     text += "id = = 1\n";
-    EXPECT_EQ(errorOf(text), "scene.toml: object: expected at most 1024 objects (got 1025)");
+    EXPECT_EQ(errorOf(text), "scene.toml: object: expected at most 16384 objects (got 16385)");
     EXPECT_EQ(handd::config::countObjectHeaders("[[object]]\n# [[object]]\nx = \"[[object]]\"\n"
                                                 "[[objects]]\n[object]\n\t[[object]] # c\n"),
               2u);

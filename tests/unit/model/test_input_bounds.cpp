@@ -41,8 +41,8 @@ std::string sceneOf(int n) {
     std::string text;
     for (int i = 0; i < n; ++i)
         text += "[[object]]\nid = " + std::to_string(i) +
-                "\nshape = \"sphere\"\nradius = 0.01\nposition = [" + std::to_string(i) +
-                "e-2, 0.0, 0.0]\n";
+                "\nshape = \"sphere\"\nradius = 0.01\nposition = [" + std::to_string(i % 128) +
+                "e-2, " + std::to_string(i / 128) + "e-2, 0.0]\n";
     return text;
 }
 
@@ -99,9 +99,9 @@ TEST(SceneBounds, FileWithAHugeBoxNamesTheKey) {
 }
 
 TEST(SceneBounds, TheDocumentedMaximumLoadsAndOneMoreIsRefused) {
-    EXPECT_EQ(config::parseScene(sceneOf(1024), "max.toml", 1.0).size(), 1024u);
-    const std::string e = errorOf([] { config::parseScene(sceneOf(1025), "big.toml", 1.0); });
-    EXPECT_NE(e.find("big.toml: object: expected at most 1024 objects (got 1025)"),
+    EXPECT_EQ(config::parseScene(sceneOf(16384), "max.toml", 1.0).size(), 16384u);
+    const std::string e = errorOf([] { config::parseScene(sceneOf(16385), "big.toml", 1.0); });
+    EXPECT_NE(e.find("big.toml: object: expected at most 16384 objects (got 16385)"),
               std::string::npos)
         << e;
 }

@@ -12,6 +12,7 @@
 #include <dlfcn.h>
 #include <pthread.h>
 
+#include "model/bounds.hpp"
 #include "model/tracker_filter.hpp"
 #include "tests/unit/harness/object_grid.hpp"
 #include "tests/unit/harness/scenario_runner.hpp"
@@ -129,11 +130,12 @@ TEST(ModelAllocation, StepAllocatesNothingAndTakesNoLock) {
     }
 }
 
-// A scene at the scene limit (1024 objects, a grid of the three shapes) under a hand that
+// A scene at the scene limit (16,384 objects, a grid of the three shapes) under a hand that
 // sweeps across it: the broad phase's candidates change every few ticks, within the storage
 // makeState reserved.
 TEST(ModelAllocation, StepOnALargeSceneAllocatesNothingAndTakesNoLock) {
-    std::vector<Object> objects = handd::testing::objectGrid(32, 32);
+    std::vector<Object> objects = handd::testing::objectGrid(128, 128);
+    ASSERT_EQ(objects.size(), std::size_t{bounds::kMaxSceneObjects});
     Model model;
     model.hand = HandGeometry::defaults(true);
     State state = makeState(model, std::move(objects));
@@ -150,7 +152,7 @@ TEST(ModelAllocation, StepOnALargeSceneAllocatesNothingAndTakesNoLock) {
         }
     }
     int touching = 0;
-    int fewest = 1024;
+    int fewest = bounds::kMaxSceneObjects;
     int most = 0;
     const long locks_before = g_locks.load();
     const long before = g_allocations.load();

@@ -24,7 +24,8 @@ v1::Control sceneOf(int objects, int first_id = 1) {
         o->set_id(first_id + i);
         o->mutable_shape()->set_kind(v1::SHAPE_KIND_SPHERE);
         o->mutable_shape()->set_radius(0.02);
-        o->mutable_world_from_object()->mutable_position()->set_x(1.0 + 0.05 * i);
+        o->mutable_world_from_object()->mutable_position()->set_x(1.0 + 0.05 * (i % 128));
+        o->mutable_world_from_object()->mutable_position()->set_y(0.05 * (i / 128));
         o->mutable_world_from_object()->mutable_orientation()->set_w(1.0);
         o->set_mu_max(0.5);
     }
@@ -89,9 +90,9 @@ TEST(PrepareScene, RefusesWhatTheLoopWouldHaveRefused) {
     EXPECT_FALSE(runtime::prepareScene(flat.load_scene(), error));
     EXPECT_EQ(error.rfind("objects[1]: ", 0), 0u) << error;
 
-    EXPECT_FALSE(runtime::prepareScene(sceneOf(1025).load_scene(), error));
-    EXPECT_EQ(error, "scene has more than 1024 objects");
-    EXPECT_TRUE(runtime::prepareScene(sceneOf(1024).load_scene(), error)) << error;
+    EXPECT_FALSE(runtime::prepareScene(sceneOf(16385).load_scene(), error));
+    EXPECT_EQ(error, "scene has more than 16384 objects");
+    EXPECT_TRUE(runtime::prepareScene(sceneOf(16384).load_scene(), error)) << error;
 }
 
 TEST(RuntimeSceneLoads, BeyondTheBurstAreRefusedWithWhenToRetry) {

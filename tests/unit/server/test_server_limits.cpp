@@ -147,7 +147,7 @@ TEST(ClientInput, ControlNeedsHelloACommandAndABoundedScene) {
     for (int i = 0; i <= kMaxSceneObjects; ++i)
         m.mutable_control()->mutable_load_scene()->add_objects()->set_id(i);
     in = decodeClientMessage(delimitedBody(m), true);
-    EXPECT_NE(in.reply_error.find("more than 1024 objects"), std::string::npos);
+    EXPECT_EQ(in.reply_error, "scene has more than 16384 objects");
 }
 
 // FrameRead (minor 4) after Hello only; its seq, any value, goes to the session unchanged.
