@@ -92,7 +92,7 @@ TEST(FileGuards, AtStartWhatIsNotARegularFileOrIsTooLargeIsExit2) {
     ASSERT_EQ(symlink("/dev/zero", zero.c_str()), 0);
     const std::string big_config = dir + "/big.toml", big_scene = dir + "/big_scene.toml";
     std::ofstream(big_config) << "[model]\nkr = 0.5\n#" << std::string(300 * 1024, 'c') << "\n";
-    std::ofstream(big_scene) << paddedScene((2u << 20) + 1);
+    std::ofstream(big_scene) << paddedScene((8u << 20) + 1);
     const std::string not_regular = ": not a regular file (";
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"--scene " + sub, sub + not_regular + "a directory) (scene from --scene)"},
@@ -109,7 +109,7 @@ TEST(FileGuards, AtStartWhatIsNotARegularFileOrIsTooLargeIsExit2) {
         {"--config " + big_config,
          big_config + ": 307219 bytes, more than the 256 KiB a config file may have"},
         {"--scene " + big_scene,
-         big_scene + ": 2097153 bytes, more than the 2 MiB a scene file may have"},
+         big_scene + ": 8388609 bytes, more than the 8 MiB a scene file may have"},
     };
     for (const auto& [args, expect] : cases) {
         int status = 0;
@@ -236,10 +236,10 @@ TEST_F(ReloadGuard, OversizedConfigAndSceneAreRefusedAndNothingApplied) {
 
     std::ofstream(config_, std::ios::trunc) << "[model]\nkr = 0.25\n";
     const std::string scene = daemon_->dir() + "/scene.toml";
-    std::ofstream(scene, std::ios::trunc) << paddedScene((2u << 20) + 1);
+    std::ofstream(scene, std::ios::trunc) << paddedScene((8u << 20) + 1);
     sighup();
     ASSERT_TRUE(reloadOutcomes(2)) << daemon_->log();
-    EXPECT_NE(daemon_->log().find(scene + ": 2097153 bytes, more than the 2 MiB a scene file"),
+    EXPECT_NE(daemon_->log().find(scene + ": 8388609 bytes, more than the 8 MiB a scene file"),
               std::string::npos)
         << daemon_->log();
     EXPECT_TRUE(krIs("0.5")) << status();
