@@ -18,7 +18,55 @@ bool unitRotation(const Quat& q) {
     return std::abs(glm::dot(q, q) - 1.0) <= 1e-6;
 }
 
+// The grid's answer to the loop below: the same objects (those held, those in a secure grasp,
+// those whose bounding sphere comes within reach), found among the cells near the wrist and
+// sorted into index order.
+void findInGrid(State& state, const Vec3& centre, double reach) {
+    const std::uint32_t mark = nextMark(state.near_stamp, state.near_mark);
+    int count = 0;
+    const auto add = [&](int o) {
+        std::uint32_t& stamp = state.near_stamp[static_cast<std::size_t>(o)];
+        if (stamp != mark) {
+            stamp = mark;
+            state.near[static_cast<std::size_t>(count++)] = o;
+        }
+    };
+    for (const SensorContacts& contacts : state.sensors) {
+        for (const SensorMemory& m : contacts) {
+            if (m.state != SensorState::Free) {
+                add(m.object);
+            }
+        }
+    }
+    for (int i = 0; i < state.grasping_count; ++i) {
+        const int o = state.grasping[static_cast<std::size_t>(i)];
+        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::SecureGrasp) {
+            add(o);
+        }
+    }
+    state.grid.visit(centre, reach + kSlack, [&](int o) {
+        const auto i = static_cast<std::size_t>(o);
+        const Vec3 gap = state.objects[i].world_from_object.position - centre;
+        const double bound = state.bounds[i];
+        const double limit = reach + bound + kSlack;
+        if (!(bound >= 0.0) || !(glm::dot(gap, gap) >= limit * limit)) {
+            add(o);
+        }
+    });
+    std::sort(state.near.begin(), state.near.begin() + count);
+    state.near_count = count;
+    state.near_stamped = true;
+}
+
 } // namespace
+
+std::uint32_t nextMark(std::vector<std::uint32_t>& stamps, std::uint32_t& mark) {
+    if (++mark == 0) {
+        std::fill(stamps.begin(), stamps.end(), 0u);
+        mark = 1;
+    }
+    return mark;
+}
 
 double handReach(const HandGeometry& hand) {
     constexpr double kNone = std::numeric_limits<double>::infinity();
@@ -80,6 +128,12 @@ void findNearObjects(const Model& model, State& state, const Pose& world_from_wr
         }
     }
     const Vec3 centre = world_from_wrist.position;
+    state.near_stamped = false;
+    if (state.grid.built() && std::isfinite(reach) && std::isfinite(centre.x) &&
+        std::isfinite(centre.y) && std::isfinite(centre.z)) {
+        findInGrid(state, centre, reach);
+        return;
+    }
     int count = 0;
     for (std::size_t o = 0; o < state.objects.size(); ++o) {
         const Vec3 gap = state.objects[o].world_from_object.position - centre;

@@ -18,6 +18,10 @@ double handReach(const HandGeometry& hand);
 void findNearObjects(const Model& model, State& state, const Pose& world_from_wrist,
                      const HandPose& measured);
 
+// The next mark of a stamp array: a value no entry holds (on wrap-around, every entry is
+// cleared first).
+std::uint32_t nextMark(std::vector<std::uint32_t>& stamps, std::uint32_t& mark);
+
 // The scene as this tick's queries see it: the objects, their radii, the broad phase's list.
 SceneView nearScene(const State& state);
 

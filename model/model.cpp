@@ -5,7 +5,9 @@
 #include "model/grasp.hpp"
 #include "model/posture.hpp"
 
+#include <algorithm>
 #include <bit>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <type_traits>
@@ -19,7 +21,18 @@ State makeState(const Model& model, std::vector<Object> objects) {
     state.scratch.resize(objects.size());
     state.bounds.resize(objects.size());
     state.near.resize(objects.size());
+    state.near_stamp.assign(objects.size(), 0u);
+    state.visit_stamp.assign(objects.size(), 0u);
+    state.visit.resize(objects.size());
+    state.grasping.resize(objects.size());
+    state.in_grasping.assign(objects.size(), 0);
     state.objects = std::move(objects);
+    for (std::size_t i = 0; i < state.objects.size(); ++i) {
+        state.bounds[i] = boundingRadius(state.objects[i].shape);
+    }
+    if (state.objects.size() >= kGridObjects) {
+        state.grid.build(state.objects, state.bounds);
+    }
     return state;
 }
 
@@ -30,6 +43,8 @@ TickResult makeResult(const State& state) {
     return result;
 }
 
+// The grasping list keeps its entries: the next step visits them, reports their grasp's
+// change and drops them.
 void resetContacts(State& state) {
     state.sensors.fill(SensorContacts{});
     for (GraspMemory& g : state.grasp) {
@@ -119,7 +134,7 @@ struct StepScratch {
     PostureOutcome posture;
 };
 
-// Measure: the measured posture, every object's bound, the broad phase, and each candidate's
+// Measure: the measured posture, the broad phase, and each candidate's
 // start pose (only candidates can move, so only their scratch is used); in `grasp` and
 // `coupled` modes the objects held securely then travel with the wrist.
 void measure(const Model& model, State& state, const TickInput& input, TickResult& result,
@@ -128,9 +143,6 @@ void measure(const Model& model, State& state, const TickInput& input, TickResul
     tick.world_from_wrist = input.world_from_tracker * hand.tracker_from_wrist;
     result.measured_angles = clampToLimits(hand, input.measured);
     forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose);
-    for (std::size_t i = 0; i < state.objects.size(); ++i) {
-        state.bounds[i] = boundingRadius(state.objects[i].shape);
-    }
     findNearObjects(model, state, tick.world_from_wrist, result.measured_pose);
     const SceneView near = nearScene(state);
     forEachObject(near, [&](std::size_t i) {
@@ -381,20 +393,72 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
             }
         }
     }
-    NearCursor near(state);
-    for (std::size_t o = 0; o < state.objects.size(); ++o) {
-        const Object& object = state.objects[o];
+    const auto spheresMeet = [&](std::size_t o) {
         const double reach = hand_radius + state.bounds[o];
-        const Vec3 gap = hand_centre - object.world_from_object.position;
+        const Vec3 gap = hand_centre - state.objects[o].world_from_object.position;
+        return glm::dot(gap, gap) < reach * reach;
+    };
+    const auto grasp = [&](std::size_t o, bool candidate) {
         GraspEvidence evidence;
-        evidence.spheres_meet = glm::dot(gap, gap) < reach * reach;
+        evidence.spheres_meet = spheresMeet(o);
         // Only a candidate can be touched; another's scratch is from an earlier tick.
-        const std::uint8_t fingers = near.next(o) ? state.scratch[o].touching_fingers : 0;
+        const std::uint8_t fingers = candidate ? state.scratch[o].touching_fingers : 0;
         const bool thumb = (fingers & (1u << kThumb)) != 0;
         const bool others = (fingers & ~(1u << kThumb)) != 0;
         evidence.thumb_and_finger = thumb && others;
         updateGrasp(state.grasp[o], evidence, input.time_s, model.params);
+        if (state.grasp[o].state != GraspState::FreeHand && state.in_grasping[o] == 0) {
+            state.in_grasping[o] = 1;
+            state.grasping[static_cast<std::size_t>(state.grasping_count++)] = static_cast<int>(o);
+        }
+    };
+    state.visit_count = -1; // every object
+    if (state.near_stamped && std::isfinite(hand_radius) && std::isfinite(hand_centre.x) &&
+        std::isfinite(hand_centre.y) && std::isfinite(hand_centre.z)) {
+        // An object FREE_HAND whose sphere misses the hand's stays so (updateGrasp): only the
+        // candidates, the objects grasped and those the hand's sphere meets need a look.
+        const std::uint32_t mark = nextMark(state.visit_stamp, state.visit_mark);
+        int count = 0;
+        const auto add = [&](int o) {
+            std::uint32_t& stamp = state.visit_stamp[static_cast<std::size_t>(o)];
+            if (stamp != mark) {
+                stamp = mark;
+                state.visit[static_cast<std::size_t>(count++)] = o;
+            }
+        };
+        for (int i = 0; i < state.near_count; ++i) {
+            add(state.near[static_cast<std::size_t>(i)]);
+        }
+        for (int i = 0; i < state.grasping_count; ++i) {
+            add(state.grasping[static_cast<std::size_t>(i)]);
+        }
+        state.grid.visit(hand_centre, hand_radius, [&](int o) {
+            if (spheresMeet(static_cast<std::size_t>(o))) {
+                add(o);
+            }
+        });
+        for (int i = 0; i < count; ++i) {
+            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
+            grasp(o, state.near_stamp[o] == state.near_mark);
+        }
+        state.visit_count = count;
+    } else {
+        NearCursor near(state);
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            grasp(o, near.next(o));
+        }
     }
+    // Drop the entries back to FREE_HAND.
+    int kept = 0;
+    for (int i = 0; i < state.grasping_count; ++i) {
+        const int o = state.grasping[static_cast<std::size_t>(i)];
+        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::FreeHand) {
+            state.in_grasping[static_cast<std::size_t>(o)] = 0;
+        } else {
+            state.grasping[static_cast<std::size_t>(kept++)] = o;
+        }
+    }
+    state.grasping_count = kept;
 }
 
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.
@@ -442,31 +506,78 @@ bool sameBits(const ObjectResult& a, const ObjectResult& b) {
            sameBits(a.angular_increment, b.angular_increment);
 }
 
+// Object o's pose and this tick's increments, into the result when they changed.
+void reportObject(const State& state, std::size_t o, bool candidate, bool all, TickResult& result) {
+    const Object& object = state.objects[o];
+    // An object that is no candidate did not move: it started the tick where it is.
+    const Pose& start = candidate ? state.scratch[o].start : object.world_from_object;
+    ObjectResult out;
+    out.id = object.id;
+    out.world_from_object = object.world_from_object;
+    out.grasp = state.grasp[o].state;
+    out.linear_increment = object.world_from_object.position - start.position;
+    out.angular_increment = object.world_from_object == start
+                                ? Vec3(0.0)
+                                : vectorFromRotation(object.world_from_object.orientation *
+                                                     glm::conjugate(start.orientation));
+    if (all || !sameBits(out, result.objects[o])) {
+        result.changed_objects[static_cast<std::size_t>(result.changed_count++)] =
+            static_cast<int>(o);
+        result.objects[o] = out;
+    }
+}
+
 // Each object's pose and this tick's increments, for the frame, and which of them changed.
-void reportObjects(const State& state, TickResult& result) {
-    NearCursor near(state);
-    const bool all = !result.objects_reported;
-    result.changed_count = 0;
-    for (std::size_t o = 0; o < state.objects.size(); ++o) {
-        const Object& object = state.objects[o];
-        // An object that is no candidate did not move: it started the tick where it is.
-        const Pose& start = near.next(o) ? state.scratch[o].start : object.world_from_object;
-        ObjectResult out;
-        out.id = object.id;
-        out.world_from_object = object.world_from_object;
-        out.grasp = state.grasp[o].state;
-        out.linear_increment = object.world_from_object.position - start.position;
-        out.angular_increment = object.world_from_object == start
-                                    ? Vec3(0.0)
-                                    : vectorFromRotation(object.world_from_object.orientation *
-                                                         glm::conjugate(start.orientation));
-        if (all || !sameBits(out, result.objects[o])) {
-            result.changed_objects[static_cast<std::size_t>(result.changed_count++)] =
-                static_cast<int>(o);
-            result.objects[o] = out;
+// With the grid, only the objects visited by the grasp update and those that changed in the
+// last report can have changed: an object that stayed out of reach kept its pose, its
+// increments were zero already (else it changed then), and its grasp stayed FREE_HAND.
+void reportObjects(State& state, TickResult& result) {
+    const bool all = !result.objects_reported || state.reported_to != &result;
+    if (!all && state.visit_count >= 0) {
+        const std::uint32_t mark = state.visit_mark;
+        int count = state.visit_count;
+        for (int i = 0; i < result.changed_count; ++i) {
+            const int o = result.changed_objects[static_cast<std::size_t>(i)];
+            std::uint32_t& stamp = state.visit_stamp[static_cast<std::size_t>(o)];
+            if (stamp != mark) {
+                stamp = mark;
+                state.visit[static_cast<std::size_t>(count++)] = o;
+            }
+        }
+        std::sort(state.visit.begin(), state.visit.begin() + count);
+        result.changed_count = 0;
+        for (int i = 0; i < count; ++i) {
+            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
+            reportObject(state, o, state.near_stamp[o] == state.near_mark, false, result);
+        }
+    } else {
+        result.changed_count = 0;
+        NearCursor near(state);
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            reportObject(state, o, near.next(o), all, result);
         }
     }
     result.objects_reported = true;
+    state.reported_to = &result;
+}
+
+// The grid follows the objects that may have moved: the candidates (every object without the
+// broad phase, or when all were candidates).
+void followObjects(State& state) {
+    if (!state.grid.built()) {
+        return;
+    }
+    if (state.near_stamped) {
+        for (int i = 0; i < state.near_count; ++i) {
+            const int o = state.near[static_cast<std::size_t>(i)];
+            state.grid.update(
+                o, state.objects[static_cast<std::size_t>(o)].world_from_object.position);
+        }
+        return;
+    }
+    for (std::size_t o = 0; o < state.objects.size(); ++o) {
+        state.grid.update(static_cast<int>(o), state.objects[o].world_from_object.position);
+    }
 }
 
 } // namespace
@@ -481,6 +592,7 @@ void step(const Model& model, State& state, const TickInput& input, TickResult& 
     updateGrasps(model, state, input, result);
     correctHandPosture(model, state, result, tick);
     reportObjects(state, result);
+    followObjects(state);
 
     result.time_s = input.time_s;
     result.tick = state.ticks++;

@@ -6,6 +6,7 @@
 #include "model/contact.hpp"
 #include "model/hand.hpp"
 #include "model/motion.hpp"
+#include "model/object_grid.hpp"
 #include "model/params.hpp"
 #include "model/path.hpp"
 #include "model/shape.hpp"
@@ -41,17 +42,34 @@ struct ObjectScratch {
 // the primary, which the frame's sensor fields describe); the rest FREE.
 using SensorContacts = std::array<SensorMemory, kMaxContactsPerSensor>;
 
+struct TickResult;
+
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
 struct State {
     std::vector<Object> objects;
     std::vector<GraspMemory> grasp;
     std::vector<ObjectScratch> scratch;
-    std::vector<double> bounds; // boundingRadius() of each object, refreshed every tick
+    std::vector<double> bounds; // boundingRadius() of each object (shapes never change)
     // The broad phase's candidates of this tick (model/broad_phase.hpp): near[0, near_count),
     // sized for every object so that the step never grows it.
     std::vector<int> near;
     int near_count = 0;
     bool broad_phase = true; // false: every query visits every object (the tests' reference)
+    // Scenes of kGridObjects and more: the objects' spatial hash, so that a tick visits the
+    // objects near the hand, those it holds and those that changed, never the whole scene.
+    ObjectGrid grid;
+    std::vector<std::uint32_t> near_stamp;  // == near_mark: a candidate this tick
+    std::vector<std::uint32_t> visit_stamp; // == visit_mark: in visit[] this tick
+    std::uint32_t near_mark = 0;
+    std::uint32_t visit_mark = 0;
+    std::vector<int> visit; // the objects the grasp update and the report look at this tick
+    int visit_count = 0;
+    // The objects whose grasp memory may not be FREE_HAND: grasping[0, grasping_count).
+    std::vector<int> grasping;
+    std::vector<std::uint8_t> in_grasping;
+    int grasping_count = 0;
+    bool near_stamped = false; // this tick's candidates came from the grid (near_stamp is set)
+    const TickResult* reported_to = nullptr; // the result the last step reported into
     std::array<SensorContacts, kMaxSensors> sensors{};
     // µ's reference motion (mu_over = tau): each sensor's measured path in world, and in the
     // wrist frame for the contacts a secure grasp carries (the hand-frame reading of §7).
@@ -61,6 +79,10 @@ struct State {
     bool has_prev = false;
     std::uint64_t ticks = 0;
 };
+
+// From this many objects on, the broad phase and the per-object bookkeeping use the grid;
+// below, a loop over every object is as cheap and the small scenes keep it.
+inline constexpr std::size_t kGridObjects = 256;
 
 State makeState(const Model& model, std::vector<Object> objects);
 

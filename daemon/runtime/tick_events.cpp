@@ -51,7 +51,12 @@ void TickEvents::sceneChanged(std::span<const model::Object> objects, std::uint6
 }
 
 void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns) {
-    for (std::size_t i = 0; i < result.objects.size() && i < grasp_.size(); ++i) {
+    // A grasp that changed changed its object's result: the step names every such object.
+    for (int c = 0; c < result.changed_count; ++c) {
+        const auto i =
+            static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(c)]);
+        if (i >= result.objects.size() || i >= grasp_.size())
+            continue;
         const model::GraspState now_state = result.objects[i].grasp;
         if (now_state == grasp_[i])
             continue;

@@ -29,12 +29,16 @@ void objects1000(benchmark::State& bs) {
 void objects10000(benchmark::State& bs) {
     run(bs, bench::objects10000());
 }
+void contact15Scene10000(benchmark::State& bs) {
+    run(bs, bench::contact15Scene10000());
+}
 
 BENCHMARK(free15)->Name("ModelStep/free15");
 BENCHMARK(contact15)->Name("ModelStep/contact15");
 BENCHMARK(objects100)->Name("ModelStep/objects100");
 BENCHMARK(objects1000)->Name("ModelStep/objects1000");
 BENCHMARK(objects10000)->Name("ModelStep/objects10000");
+BENCHMARK(contact15Scene10000)->Name("ModelStep/contact15_scene10000");
 
 } // namespace
 } // namespace handd::model::bench

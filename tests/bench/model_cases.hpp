@@ -100,4 +100,28 @@ inline Bench objects10000() {
     return objectsGrid(100, 100);
 }
 
+// contact15's slab, every sensor in CONTACT, in a scene of 10,000 objects: the slab and a
+// 100 x 100 grid less one of small objects from 0.35 m beside the wrist outwards, beyond the
+// hand's reach (what a large scene costs a hand busy with one object).
+inline Bench contact15Scene10000() {
+    std::vector<Object> objects{box(1, Vec3(0.0, 0.1, 0.014), Vec3(0.2, 0.2, 0.018))};
+    for (int i = 0; i < 100; ++i) {
+        for (int j = 0; j < 100 && objects.size() < 10000; ++j) {
+            Object o =
+                box(2 + 100 * i + j, Vec3(0.35 + 0.025 * i, -1.25 + 0.025 * j, 0.012), Vec3(0.006));
+            o.shape.kind = static_cast<ShapeKind>((i + j) % 3);
+            o.shape.radius = 0.006;
+            o.shape.half_height = 0.006;
+            objects.push_back(o);
+        }
+    }
+    Bench b(std::move(objects), JointAngles{});
+    b.model.params.kt = 0.0; // as contact15: the slab held still
+    b.model.params.kr = 0.0;
+    for (int i = 0; i < 10; ++i) {
+        b.step();
+    }
+    return b;
+}
+
 } // namespace handd::model::bench

@@ -11,17 +11,19 @@ int main(int argc, char** argv) {
     using namespace handd::model::bench;
     if (argc != 3) {
         std::fprintf(stderr,
-                     "usage: %s free15|contact15|objects100|objects1000|objects10000 STEPS\n",
+                     "usage: %s free15|contact15|objects100|objects1000|objects10000|"
+                     "contact15_scene10000 STEPS\n",
                      argv[0]);
         return 2;
     }
     const long steps = std::strtol(argv[2], nullptr, 10);
-    Bench (*make)() = std::strcmp(argv[1], "free15") == 0         ? free15
-                      : std::strcmp(argv[1], "contact15") == 0    ? contact15
-                      : std::strcmp(argv[1], "objects100") == 0   ? objects100
-                      : std::strcmp(argv[1], "objects1000") == 0  ? objects1000
-                      : std::strcmp(argv[1], "objects10000") == 0 ? objects10000
-                                                                  : nullptr;
+    Bench (*make)() = std::strcmp(argv[1], "free15") == 0                 ? free15
+                      : std::strcmp(argv[1], "contact15") == 0            ? contact15
+                      : std::strcmp(argv[1], "objects100") == 0           ? objects100
+                      : std::strcmp(argv[1], "objects1000") == 0          ? objects1000
+                      : std::strcmp(argv[1], "objects10000") == 0         ? objects10000
+                      : std::strcmp(argv[1], "contact15_scene10000") == 0 ? contact15Scene10000
+                                                                          : nullptr;
     if (make == nullptr || steps <= 0) {
         std::fprintf(stderr, "%s: unknown case %s or bad step count %s\n", argv[0], argv[1],
                      argv[2]);

@@ -87,6 +87,18 @@ std::vector<Object> grid(int cols, int rows) {
     return handd::testing::objectGrid(cols, rows);
 }
 
+// The scene with enough objects far away (3 m on) that the step uses the grid.
+std::vector<Object> padded(std::vector<Object> scene, bool pad) {
+    for (int i = 0; pad && scene.size() < kGridObjects + 44; ++i) {
+        Object o;
+        o.id = 1000 + i;
+        o.shape.radius = 0.01;
+        o.world_from_object.position = Vec3(3.0 + 0.05 * (i % 17), 0.05 * (i / 17), 0.0);
+        scene.push_back(o);
+    }
+    return scene;
+}
+
 void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
     Model model;
     model.hand = HandGeometry::defaults(true);
@@ -144,25 +156,34 @@ TEST(BroadPhase, AHeldObjectOutOfReachStaysACandidate) {
     slab.shape.kind = ShapeKind::Box;
     slab.shape.half_extents = Vec3(0.2, 0.2, 0.018);
     slab.world_from_object.position = Vec3(0.0, 0.1, 0.014);
-    State culled = makeState(model, {slab});
-    State reference = makeState(model, {slab});
-    reference.broad_phase = false;
-    TickResult a = makeResult(culled);
-    TickResult b = makeResult(reference);
-    for (int i = 0; i < 40; ++i) {
-        TickInput input;
-        input.time_s = i * 1e-3;
-        input.world_from_tracker.position = Vec3((i % 2) * 1e-4, 0.0, 0.0);
-        if (i == 20) {
-            ASSERT_NE(a.sensors[0].state, SensorState::Free);
-            culled.objects[0].world_from_object.position.x += 1.0;
-            reference.objects[0].world_from_object.position.x += 1.0;
+    for (const bool pad : {false, true}) {
+        SCOPED_TRACE(pad ? "with the grid" : "small scene");
+        State culled = makeState(model, padded({slab}, pad));
+        State reference = makeState(model, padded({slab}, pad));
+        reference.broad_phase = false;
+        TickResult a = makeResult(culled);
+        TickResult b = makeResult(reference);
+        for (int i = 0; i < 40; ++i) {
+            TickInput input;
+            input.time_s = i * 1e-3;
+            input.world_from_tracker.position = Vec3((i % 2) * 1e-4, 0.0, 0.0);
+            if (i == 20) {
+                ASSERT_NE(a.sensors[0].state, SensorState::Free);
+                // Moved between steps, so the grid is told (the step's own moves it follows).
+                culled.objects[0].world_from_object.position.x += 1.0;
+                reference.objects[0].world_from_object.position.x += 1.0;
+                if (culled.grid.built()) {
+                    culled.grid.update(0, culled.objects[0].world_from_object.position);
+                    reference.grid.update(0, reference.objects[0].world_from_object.position);
+                }
+            }
+            step(model, culled, input, a);
+            step(model, reference, input, b);
+            ASSERT_EQ(difference(a, b), "") << "tick " << i;
         }
-        step(model, culled, input, a);
-        step(model, reference, input, b);
-        ASSERT_EQ(difference(a, b), "") << "tick " << i;
+        EXPECT_NE(a.objects[0].linear_increment, Vec3(0.0)) << "the far slab was still pushed";
+        EXPECT_EQ(culled.grid.built(), pad);
     }
-    EXPECT_NE(a.objects[0].linear_increment, Vec3(0.0)) << "the far slab was still pushed";
 }
 
 // A secure grasp carries its object with the wrist whatever lies between them (here it lies
@@ -173,22 +194,32 @@ TEST(BroadPhase, AnObjectInASecureGraspIsCarriedFromOutOfReach) {
     model.params.mode = Mode::Coupled;
     Object ball;
     ball.world_from_object.position = Vec3(1.0, 0.0, 0.0);
-    State culled = makeState(model, {ball});
-    State reference = makeState(model, {ball});
-    reference.broad_phase = false;
-    TickResult a = makeResult(culled);
-    TickResult b = makeResult(reference);
-    for (int i = 0; i < 5; ++i) {
-        TickInput input;
-        input.time_s = i * 1e-3;
-        input.world_from_tracker.position = Vec3(0.01 * i, 0.0, 0.0);
-        step(model, culled, input, a);
-        step(model, reference, input, b);
-        ASSERT_EQ(difference(a, b), "") << "tick " << i;
-        culled.grasp[0].state = GraspState::SecureGrasp;
-        reference.grasp[0].state = GraspState::SecureGrasp;
+    for (const bool pad : {false, true}) {
+        SCOPED_TRACE(pad ? "with the grid" : "small scene");
+        State culled = makeState(model, padded({ball}, pad));
+        State reference = makeState(model, padded({ball}, pad));
+        reference.broad_phase = false;
+        TickResult a = makeResult(culled);
+        TickResult b = makeResult(reference);
+        for (int i = 0; i < 5; ++i) {
+            TickInput input;
+            input.time_s = i * 1e-3;
+            input.world_from_tracker.position = Vec3(0.01 * i, 0.0, 0.0);
+            step(model, culled, input, a);
+            step(model, reference, input, b);
+            ASSERT_EQ(difference(a, b), "") << "tick " << i;
+            culled.grasp[0].state = GraspState::SecureGrasp;
+            reference.grasp[0].state = GraspState::SecureGrasp;
+            // Set from outside the step: listed as the step lists the grasps it makes.
+            for (State* st : {&culled, &reference}) {
+                if (st->in_grasping[0] == 0) {
+                    st->in_grasping[0] = 1;
+                    st->grasping[static_cast<std::size_t>(st->grasping_count++)] = 0;
+                }
+            }
+        }
+        EXPECT_NEAR(a.objects[0].world_from_object.position.x, 1.04, 1e-12) << "carried 4 cm";
     }
-    EXPECT_NEAR(a.objects[0].world_from_object.position.x, 1.04, 1e-12) << "carried 4 cm";
 }
 
 // The candidates: in index order, every object within reach, few of a large scene.
@@ -212,6 +243,87 @@ TEST(BroadPhase, CandidatesAreTheObjectsWithinReachInIndexOrder) {
     for (int i = 1; i < state.near_count; ++i) {
         EXPECT_LT(state.near[static_cast<std::size_t>(i - 1)],
                   state.near[static_cast<std::size_t>(i)]);
+    }
+}
+
+// Every object is where the grid looks for it after each step: a ball carried a metre by a
+// secure grasp (through ten cells) and the objects the sweep pushes.
+TEST(BroadPhase, TheGridFollowsEveryObjectTheStepMoves) {
+    const auto expectFound = [](const State& state, int tick) {
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            bool found = false;
+            state.grid.visit(state.objects[o].world_from_object.position, 0.0,
+                             [&](int i) { found = found || i == static_cast<int>(o); });
+            ASSERT_TRUE(found) << "object " << o << " at tick " << tick;
+        }
+    };
+    Model model;
+    model.hand = HandGeometry::defaults();
+    model.params.mode = Mode::Coupled;
+    Object ball;
+    ball.world_from_object.position = Vec3(0.0, 0.05, 0.0);
+    State state = makeState(model, padded({ball}, true));
+    TickResult result = makeResult(state);
+    for (int i = 0; i < 101; ++i) {
+        TickInput input;
+        input.time_s = i * 1e-3;
+        input.world_from_tracker.position = Vec3(0.01 * i, 0.0, 0.0);
+        step(model, state, input, result);
+        expectFound(state, i);
+        state.grasp[0].state = GraspState::SecureGrasp;
+        if (state.in_grasping[0] == 0) {
+            state.in_grasping[0] = 1;
+            state.grasping[static_cast<std::size_t>(state.grasping_count++)] = 0;
+        }
+    }
+    EXPECT_NEAR(state.objects[0].world_from_object.position.x, 1.0, 1e-9) << "carried 1 m";
+    State swept = makeState(model, grid(40, 25));
+    TickResult r = makeResult(swept);
+    for (int i = 0; i < 2000; ++i) {
+        step(model, swept, handd::testing::gridSweep(i), r);
+        if (i % 100 == 0) {
+            expectFound(swept, i);
+        }
+    }
+}
+
+// In a scene of 10,000 with one object under the hand, a tick looks at that one object: the
+// broad phase finds it alone, the grasp update and the report visit it alone, and nothing
+// changes once it lies still.
+TEST(BroadPhase, ALargeSceneTickVisitsOnlyTheObjectsNearTheHand) {
+    Model model;
+    model.hand = HandGeometry::defaults();
+    model.params.kt = 0.0;
+    model.params.kr = 0.0;
+    Object slab;
+    slab.id = 1;
+    slab.shape.kind = ShapeKind::Box;
+    slab.shape.half_extents = Vec3(0.2, 0.2, 0.018);
+    slab.world_from_object.position = Vec3(0.0, 0.1, 0.014);
+    std::vector<Object> scene{slab};
+    for (Object o : grid(100, 100)) {
+        o.id += 2;
+        o.world_from_object.position += Vec3(0.45, -1.25, 0.0); // beyond the hand's reach
+        if (scene.size() < 10000)
+            scene.push_back(o);
+    }
+    State state = makeState(model, std::move(scene));
+    TickResult result = makeResult(state);
+    ASSERT_TRUE(state.grid.built());
+    for (int i = 0; i < 20; ++i) {
+        TickInput input;
+        input.time_s = i * 1e-3;
+        input.world_from_tracker.position = Vec3((i % 2) * 1e-4, 0.0, 0.0);
+        step(model, state, input, result);
+        if (i == 0) {
+            EXPECT_EQ(result.changed_count, 10000) << "a result's first step reports every object";
+            continue;
+        }
+        EXPECT_EQ(state.near_count, 1);
+        EXPECT_EQ(state.near[0], 0);
+        EXPECT_EQ(state.visit_count, 1);
+        EXPECT_EQ(result.changed_count, 0) << "tick " << i;
+        EXPECT_EQ(result.sensors[0].state, SensorState::Contact);
     }
 }
 

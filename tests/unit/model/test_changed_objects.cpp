@@ -70,7 +70,13 @@ TEST(ChangedObjects, EachStepNamesExactlyTheObjectsThatDiffer) {
         int stopped = 0; // named with zero increments: a move ended, or a grasp changed
         for (int tick = 1; tick < 2000; ++tick) {
             const std::vector<ObjectResult> before = result.objects;
-            step(model, state, handd::testing::gridSweep(tick), result);
+            TickInput input = handd::testing::gridSweep(tick);
+            if (tick % 500 >= 490) {
+                // The hand leaves at once: what it pushed last tick is out of its reach now,
+                // and still changes (its increments fall to zero).
+                input.world_from_tracker.position += Vec3(5.0, 0.0, 0.0);
+            }
+            step(model, state, input, result);
             std::set<int> expected;
             for (std::size_t o = 0; o < before.size(); ++o) {
                 if (differ(before[o], result.objects[o])) {
