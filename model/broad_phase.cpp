@@ -22,15 +22,8 @@ bool unitRotation(const Quat& q) {
 // those whose bounding sphere comes within reach), found among the cells near the wrist and
 // sorted into index order.
 void findInGrid(State& state, const Vec3& centre, double reach) {
-    const std::uint32_t mark = nextMark(state.near_stamp, state.near_mark);
-    int count = 0;
-    const auto add = [&](int o) {
-        std::uint32_t& stamp = state.near_stamp[static_cast<std::size_t>(o)];
-        if (stamp != mark) {
-            stamp = mark;
-            state.near[static_cast<std::size_t>(count++)] = o;
-        }
-    };
+    MarkedList near(state.near, state.near_stamp, nextMark(state.near_stamp, state.near_mark));
+    const auto add = [&](int o) { near.add(o); };
     for (const SensorContacts& contacts : state.sensors) {
         for (const SensorMemory& m : contacts) {
             if (m.state != SensorState::Free) {
@@ -53,8 +46,8 @@ void findInGrid(State& state, const Vec3& centre, double reach) {
             add(o);
         }
     });
-    std::sort(state.near.begin(), state.near.begin() + count);
-    state.near_count = count;
+    std::sort(state.near.begin(), state.near.begin() + near.count());
+    state.near_count = near.count();
     state.near_stamped = true;
 }
 

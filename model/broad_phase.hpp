@@ -22,6 +22,32 @@ void findNearObjects(const Model& model, State& state, const Pose& world_from_wr
 // cleared first).
 std::uint32_t nextMark(std::vector<std::uint32_t>& stamps, std::uint32_t& mark);
 
+// Fills list[first, ...) with objects, each once however often it is added: its stamp is set
+// to `mark` when it is added (a mark from nextMark(), or the same one to extend a list).
+class MarkedList {
+public:
+    MarkedList(std::vector<int>& list, std::vector<std::uint32_t>& stamps, std::uint32_t mark,
+               int first = 0)
+        : list_(list)
+        , stamps_(stamps)
+        , mark_(mark)
+        , count_(first) {}
+    void add(int o) {
+        std::uint32_t& stamp = stamps_[static_cast<std::size_t>(o)];
+        if (stamp != mark_) {
+            stamp = mark_;
+            list_[static_cast<std::size_t>(count_++)] = o;
+        }
+    }
+    int count() const { return count_; }
+
+private:
+    std::vector<int>& list_;
+    std::vector<std::uint32_t>& stamps_;
+    std::uint32_t mark_;
+    int count_;
+};
+
 // The scene as this tick's queries see it: the objects, their radii, the broad phase's list.
 SceneView nearScene(const State& state);
 

@@ -417,15 +417,9 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
         std::isfinite(hand_centre.y) && std::isfinite(hand_centre.z)) {
         // An object FREE_HAND whose sphere misses the hand's stays so (updateGrasp): only the
         // candidates, the objects grasped and those the hand's sphere meets need a look.
-        const std::uint32_t mark = nextMark(state.visit_stamp, state.visit_mark);
-        int count = 0;
-        const auto add = [&](int o) {
-            std::uint32_t& stamp = state.visit_stamp[static_cast<std::size_t>(o)];
-            if (stamp != mark) {
-                stamp = mark;
-                state.visit[static_cast<std::size_t>(count++)] = o;
-            }
-        };
+        MarkedList visit(state.visit, state.visit_stamp,
+                         nextMark(state.visit_stamp, state.visit_mark));
+        const auto add = [&](int o) { visit.add(o); };
         for (int i = 0; i < state.near_count; ++i) {
             add(state.near[static_cast<std::size_t>(i)]);
         }
@@ -437,11 +431,11 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
                 add(o);
             }
         });
-        for (int i = 0; i < count; ++i) {
+        for (int i = 0; i < visit.count(); ++i) {
             const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
             grasp(o, state.near_stamp[o] == state.near_mark);
         }
-        state.visit_count = count;
+        state.visit_count = visit.count();
     } else {
         NearCursor near(state);
         for (std::size_t o = 0; o < state.objects.size(); ++o) {
@@ -534,16 +528,11 @@ void reportObject(const State& state, std::size_t o, bool candidate, bool all, T
 void reportObjects(State& state, TickResult& result) {
     const bool all = !result.objects_reported || state.reported_to != &result;
     if (!all && state.visit_count >= 0) {
-        const std::uint32_t mark = state.visit_mark;
-        int count = state.visit_count;
+        MarkedList visit(state.visit, state.visit_stamp, state.visit_mark, state.visit_count);
         for (int i = 0; i < result.changed_count; ++i) {
-            const int o = result.changed_objects[static_cast<std::size_t>(i)];
-            std::uint32_t& stamp = state.visit_stamp[static_cast<std::size_t>(o)];
-            if (stamp != mark) {
-                stamp = mark;
-                state.visit[static_cast<std::size_t>(count++)] = o;
-            }
+            visit.add(result.changed_objects[static_cast<std::size_t>(i)]);
         }
+        const int count = visit.count();
         std::sort(state.visit.begin(), state.visit.begin() + count);
         result.changed_count = 0;
         for (int i = 0; i < count; ++i) {

@@ -87,6 +87,31 @@ std::vector<Object> grid(int cols, int rows) {
     return handd::testing::objectGrid(cols, rows);
 }
 
+// The same scene stepped with the broad phase and, as the reference, without.
+struct CulledAndReference {
+    State culled;
+    State reference;
+    TickResult a;
+    TickResult b;
+    CulledAndReference(const Model& model, const std::vector<Object>& scene)
+        : culled(makeState(model, scene))
+        , reference(makeState(model, scene)) {
+        reference.broad_phase = false;
+        a = makeResult(culled);
+        b = makeResult(reference);
+    }
+};
+
+// A secure grasp set from outside the step, listed as the step lists the grasps it makes.
+void forceSecureGrasp(State& state, int o) {
+    const auto i = static_cast<std::size_t>(o);
+    state.grasp[i].state = GraspState::SecureGrasp;
+    if (state.in_grasping[i] == 0) {
+        state.in_grasping[i] = 1;
+        state.grasping[static_cast<std::size_t>(state.grasping_count++)] = o;
+    }
+}
+
 // The scene with enough objects far away (3 m on) that the step uses the grid.
 std::vector<Object> padded(std::vector<Object> scene, bool pad) {
     for (int i = 0; pad && scene.size() < kGridObjects + 44; ++i) {
@@ -158,11 +183,11 @@ TEST(BroadPhase, AHeldObjectOutOfReachStaysACandidate) {
     slab.world_from_object.position = Vec3(0.0, 0.1, 0.014);
     for (const bool pad : {false, true}) {
         SCOPED_TRACE(pad ? "with the grid" : "small scene");
-        State culled = makeState(model, padded({slab}, pad));
-        State reference = makeState(model, padded({slab}, pad));
-        reference.broad_phase = false;
-        TickResult a = makeResult(culled);
-        TickResult b = makeResult(reference);
+        CulledAndReference run(model, padded({slab}, pad));
+        State& culled = run.culled;
+        State& reference = run.reference;
+        TickResult& a = run.a;
+        TickResult& b = run.b;
         for (int i = 0; i < 40; ++i) {
             TickInput input;
             input.time_s = i * 1e-3;
@@ -196,11 +221,11 @@ TEST(BroadPhase, AnObjectInASecureGraspIsCarriedFromOutOfReach) {
     ball.world_from_object.position = Vec3(1.0, 0.0, 0.0);
     for (const bool pad : {false, true}) {
         SCOPED_TRACE(pad ? "with the grid" : "small scene");
-        State culled = makeState(model, padded({ball}, pad));
-        State reference = makeState(model, padded({ball}, pad));
-        reference.broad_phase = false;
-        TickResult a = makeResult(culled);
-        TickResult b = makeResult(reference);
+        CulledAndReference run(model, padded({ball}, pad));
+        State& culled = run.culled;
+        State& reference = run.reference;
+        TickResult& a = run.a;
+        TickResult& b = run.b;
         for (int i = 0; i < 5; ++i) {
             TickInput input;
             input.time_s = i * 1e-3;
@@ -208,15 +233,8 @@ TEST(BroadPhase, AnObjectInASecureGraspIsCarriedFromOutOfReach) {
             step(model, culled, input, a);
             step(model, reference, input, b);
             ASSERT_EQ(difference(a, b), "") << "tick " << i;
-            culled.grasp[0].state = GraspState::SecureGrasp;
-            reference.grasp[0].state = GraspState::SecureGrasp;
-            // Set from outside the step: listed as the step lists the grasps it makes.
-            for (State* st : {&culled, &reference}) {
-                if (st->in_grasping[0] == 0) {
-                    st->in_grasping[0] = 1;
-                    st->grasping[static_cast<std::size_t>(st->grasping_count++)] = 0;
-                }
-            }
+            forceSecureGrasp(culled, 0);
+            forceSecureGrasp(reference, 0);
         }
         EXPECT_NEAR(a.objects[0].world_from_object.position.x, 1.04, 1e-12) << "carried 4 cm";
     }
@@ -270,11 +288,7 @@ TEST(BroadPhase, TheGridFollowsEveryObjectTheStepMoves) {
         input.world_from_tracker.position = Vec3(0.01 * i, 0.0, 0.0);
         step(model, state, input, result);
         expectFound(state, i);
-        state.grasp[0].state = GraspState::SecureGrasp;
-        if (state.in_grasping[0] == 0) {
-            state.in_grasping[0] = 1;
-            state.grasping[static_cast<std::size_t>(state.grasping_count++)] = 0;
-        }
+        forceSecureGrasp(state, 0);
     }
     EXPECT_NEAR(state.objects[0].world_from_object.position.x, 1.0, 1e-9) << "carried 1 m";
     State swept = makeState(model, grid(40, 25));
