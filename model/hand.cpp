@@ -58,20 +58,27 @@ Vec3 localY(const Quat& q) {
                 2.0 * (q.y * q.z + q.w * q.x)};
 }
 
-// Frames of one finger from its geometry and its four angles (world_from_wrist applied).
-void chain(const FingerGeometry& g, double abduction_sense, const Pose& world_from_wrist,
-           const double* a, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
-    const Pose abduction{Vec3{0.0}, glm::angleAxis(abduction_sense * a[kAbduction], kAxisZ)};
-    Pose frame = world_from_wrist * g.wrist_from_base * abduction;
-    frame.orientation = turnAboutX(frame.orientation, a[kFlex0]);
-    frames[0] = frame;
-    for (int k = 0; k < kSegmentsPerFinger; ++k) {
+// Segments k = from.. of one finger: `frame` is segment from's frame at its proximal joint
+// (flexion applied); each segment's end is the next one's joint.
+void chainFrom(const FingerGeometry& g, const double* a, Pose frame, int from,
+               std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+    frames[from] = frame;
+    for (int k = from; k < kSegmentsPerFinger; ++k) {
         frame.position += g.segment_length[k] * localY(frame.orientation);
         if (k + 1 < kSegmentsPerFinger) {
             frame.orientation = turnAboutX(frame.orientation, a[kFlex0 + k + 1]);
         }
         frames[k + 1] = frame;
     }
+}
+
+// Frames of one finger from its geometry and its four angles (world_from_wrist applied).
+void chain(const FingerGeometry& g, double abduction_sense, const Pose& world_from_wrist,
+           const double* a, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+    const Pose abduction{Vec3{0.0}, glm::angleAxis(abduction_sense * a[kAbduction], kAxisZ)};
+    Pose frame = world_from_wrist * g.wrist_from_base * abduction;
+    frame.orientation = turnAboutX(frame.orientation, a[kFlex0]);
+    chainFrom(g, a, frame, 0, frames);
 }
 
 } // namespace
@@ -160,6 +167,16 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       std::array<Pose, kSegmentsPerFinger + 1>& frames) {
     chain(hand.fingers[finger], abductionSense(hand.side), world_from_wrist,
           &angles[jointIndex(finger, 0)], frames);
+}
+
+void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
+                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+    const double* a = &angles[jointIndex(finger, 0)];
+    // The same operations as chain()'s from segment flex on, so the frames are bit for bit
+    // those of the whole chain: segment flex's joint is where segment flex - 1 ends.
+    const Pose frame{frames[flex].position,
+                     turnAboutX(frames[flex - 1].orientation, a[kFlex0 + flex])};
+    chainFrom(hand.fingers[finger], a, frame, flex, frames);
 }
 
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,

@@ -84,6 +84,12 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& angles, int finger,
                       std::array<Pose, kSegmentsPerFinger + 1>& frames);
 
+// The frames of one finger again after only its flexion joint `flex` (1 or 2: kFlex0 + flex)
+// changed: frames[0, flex) and frames[flex].position stand, the rest follow, bit for bit as
+// fingerKinematics would give them.
+void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
+                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames);
+
 // Centre of one sensor (any kind) for a given posture.
 Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist, const JointAngles& angles,
                   int sensor);

@@ -400,10 +400,10 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
     const HandGeometry& hand = model.hand;
     const SceneView scene = nearScene(state);
     const auto sensor_count = static_cast<std::size_t>(hand.sensor_count);
-    correctPostureIn(hand, tick.world_from_wrist, result.measured_angles, scene,
-                     std::span<const PostureTarget>(tick.targets.data(), sensor_count),
-                     model.params.tangency_tolerance, result.corrected_angles, tick.posture);
-    forwardKinematics(hand, tick.world_from_wrist, result.corrected_angles, result.corrected_pose);
+    correctPostureFrom(hand, result.measured_pose, result.measured_angles, scene,
+                       std::span<const PostureTarget>(tick.targets.data(), sensor_count),
+                       model.params.tangency_tolerance, result.corrected_angles,
+                       result.corrected_pose, tick.posture);
     for (std::size_t i = 0; i < sensor_count; ++i) {
         SensorResult& out = result.sensors[i];
         const SensorMemory& m = state.sensors[i][0];
@@ -413,7 +413,9 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
         out.displayed_centre = result.corrected_pose.sensor_centre[i];
         out.residual_penetration =
-            penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
+            tick.posture.penetration_known[i]
+                ? tick.posture.penetration[i]
+                : penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
     }
 }
 

@@ -20,23 +20,42 @@ constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
 // The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
 // sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
 // only once it is clear of every one, and folding stops at the first it meets.
+// Each object's inverse pose is taken once: a root find queries the same few objects a
+// dozen times (signedDistance() computes the same inverse, so the distances are the same).
 struct ObjectSet {
     std::array<const Object*, kMaxContactsPerSensor> objects{};
+    std::array<Pose, kMaxContactsPerSensor> object_from_world{};
     int count = 0;
 
     void add(const Object& o) {
         if (count < kMaxContactsPerSensor) {
+            object_from_world[static_cast<std::size_t>(count)] = o.world_from_object.inverse();
             objects[static_cast<std::size_t>(count++)] = &o;
         }
     }
+    double distanceTo(int i, const Vec3& x) const {
+        const auto k = static_cast<std::size_t>(i);
+        return signedDistanceLocal(objects[k]->shape, object_from_world[k].apply(x));
+    }
     double distance(const Vec3& x) const {
-        double d = signedDistance(*objects[0], x);
+        double d = distanceTo(0, x);
         for (int i = 1; i < count; ++i) {
-            d = std::min(d, signedDistance(*objects[static_cast<std::size_t>(i)], x));
+            d = std::min(d, distanceTo(i, x));
         }
         return d;
     }
 };
+
+// After joint kFlex0 + k of `finger` changed: the frames from segment k on (all of them for
+// k = 0, whose joint follows the abduction).
+void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
+                   const JointAngles& angles, int finger, int k, Frames& frames) {
+    if (k == 0) {
+        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+    } else {
+        fingerKinematicsAfter(hand, angles, finger, k, frames);
+    }
+}
 
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
 // moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
@@ -275,7 +294,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             const JointSearch search(set, r, frames, k, k, angles[joint]);
             angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
             outcome.limit_reached[sensor] = !found;
-            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
         }
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
@@ -285,7 +304,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
         if (found) {
             angles[joint] = folded;
-            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
         }
     }
 }
@@ -305,7 +324,20 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& measured, const SceneView& scene,
                       std::span<const PostureTarget> targets, double tolerance,
                       JointAngles& corrected, PostureOutcome& outcome) {
+    HandPose measured_pose;
+    forwardKinematics(hand, world_from_wrist, measured, measured_pose);
+    HandPose corrected_pose;
+    correctPostureFrom(hand, measured_pose, measured, scene, targets, tolerance, corrected,
+                       corrected_pose, outcome);
+}
+
+void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
+                        const JointAngles& measured, const SceneView& scene,
+                        std::span<const PostureTarget> targets, double tolerance,
+                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+    const Pose& world_from_wrist = measured_pose.world_from_wrist;
     corrected = measured;
+    corrected_pose = measured_pose; // the fingers the pass leaves alone, and the palm
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
     for (int f = 0; f < kFingers; ++f) {
@@ -320,8 +352,7 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
         if (first < 0) {
             continue;
         }
-        Frames frames;
-        fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+        Frames frames = measured_pose.bone[f];
         const double measured_worst =
             proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger);
         // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
@@ -345,22 +376,44 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
         // A proximal fix can push a distal sensor deeper than anything measured, and that
         // sensor's own joint may be unable to free it: keep the latest stage of the pass that
         // penetrates no more than the measured finger, and flag the sensors it leaves colliding.
+        // The pass leaves `frames` at its last stage, so that one needs no kinematics.
         for (int m = stages - 1; m >= 0; --m) {
-            for (int j = 0; j < kJointsPerFinger; ++j) {
-                corrected[jointIndex(f, j)] = stage[m][j];
+            if (m < stages - 1) {
+                for (int j = 0; j < kJointsPerFinger; ++j) {
+                    corrected[jointIndex(f, j)] = stage[m][j];
+                }
+                fingerKinematics(hand, world_from_wrist, corrected, f, frames);
             }
-            fingerKinematics(hand, world_from_wrist, corrected, f, frames);
-            if (m == 0 || proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger) <=
-                              measured_worst) {
-                for (int k = first + m; k < kSensorsPerFinger; ++k) {
+            std::array<double, kSensorsPerFinger> depth{};
+            double worst = 0.0; // as proximalPenetration() takes it
+            for (int k = 0; k < kSensorsPerFinger; ++k) {
+                const double r = hand.sensors[fingerSensorIndex(f, k)].radius;
+                depth[k] = penetrationIn(scene, frames[k + 1].position, r);
+                worst = std::max(worst, depth[k]);
+            }
+            if (m == 0 || worst <= measured_worst) {
+                for (int k = 0; k < kSensorsPerFinger; ++k) {
                     const int s = fingerSensorIndex(f, k);
-                    if (penetrationIn(scene, frames[k + 1].position, hand.sensors[s].radius) >
-                        0.0) {
+                    if (k >= first + m && depth[k] > 0.0) {
                         outcome.limit_reached[s] = true;
+                    }
+                    // The displayed centre's depth, when sensor s is this one's.
+                    const SensorSpec& spec = hand.sensors[s];
+                    if (spec.finger == f && spec.segment == k) {
+                        outcome.penetration[s] = depth[k];
+                        outcome.penetration_known[s] = true;
                     }
                 }
                 break;
             }
+        }
+        corrected_pose.bone[f] = frames;
+    }
+    for (int s = 0; s < hand.sensor_count; ++s) {
+        const SensorSpec& spec = hand.sensors[s];
+        if (spec.finger >= 0) {
+            corrected_pose.sensor_centre[s] =
+                corrected_pose.bone[spec.finger][spec.segment + 1].position;
         }
     }
 }

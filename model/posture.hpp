@@ -20,6 +20,9 @@ struct PostureTarget {
 
 struct PostureOutcome {
     std::array<bool, kMaxSensors> limit_reached{}; // a joint limit stopped this sensor's fix
+    // penetration(): its corrected centre's depth, where the pass already took it
+    std::array<double, kMaxSensors> penetration{};
+    std::array<bool, kMaxSensors> penetration_known{};
 };
 
 // Starts from `measured` and writes the corrected angles. Only finger sensors drive it;
@@ -34,6 +37,14 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& measured, const SceneView& scene,
                       std::span<const PostureTarget> targets, double tolerance,
                       JointAngles& corrected, PostureOutcome& outcome);
+
+// The same from the measured posture's kinematics (forwardKinematics() of `measured` from
+// measured_pose.world_from_wrist), also writing the corrected posture's: bit for bit what
+// forwardKinematics() gives for `corrected`.
+void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
+                        const JointAngles& measured, const SceneView& scene,
+                        std::span<const PostureTarget> targets, double tolerance,
+                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome);
 
 // Penetration depth of a sphere at `centre` with `radius` into the deepest object, >= 0.
 // `bounds`, when given, holds each object's boundingRadius() (see deepestPenetrated).

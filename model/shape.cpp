@@ -103,8 +103,40 @@ SurfaceQuery queryLocal(const Shape& shape, const Vec3& p) {
     return SurfaceQuery{};
 }
 
+// queryLocal()'s distance alone, by the same operations (so the same value, bit for bit),
+// without the closest point and normal: the root finds ask for nothing else.
 double signedDistanceLocal(const Shape& shape, const Vec3& p) {
-    return queryLocal(shape, p).distance;
+    switch (shape.kind) {
+    case ShapeKind::Sphere:
+        return glm::length(p) - shape.radius;
+    case ShapeKind::Cylinder: {
+        const double rho = std::sqrt(p.x * p.x + p.y * p.y);
+        const double dr = rho - shape.radius;
+        const double dz = std::abs(p.z) - shape.half_height;
+        if (dr > 0.0 || dz > 0.0) {
+            const double er = dr > 0.0 ? dr : 0.0;
+            const double ez = dz > 0.0 ? dz : 0.0;
+            return std::sqrt(er * er + ez * ez);
+        }
+        return dz >= dr ? dz : dr;
+    }
+    case ShapeKind::Box: {
+        const Vec3& h = shape.half_extents;
+        const Vec3 q = glm::abs(p) - h;
+        if (q.x > 0.0 || q.y > 0.0 || q.z > 0.0) {
+            return glm::length(p - glm::clamp(p, -h, h));
+        }
+        int k = 2;
+        if (q.y > q[k]) {
+            k = 1;
+        }
+        if (q.x > q[k]) {
+            k = 0;
+        }
+        return q[k];
+    }
+    }
+    return 0.0;
 }
 
 // Radius of the smallest origin-centred sphere containing the shape.

@@ -1,0 +1,208 @@
+// The step's shortcuts give bit for bit what the plain computations they replace give.
+// links: handd_sim
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "model/posture.hpp"
+#include "tests/unit/harness/scenario_runner.hpp"
+
+namespace handd::model {
+namespace {
+
+using handd::testing::ScenarioRunner;
+
+bool same(double a, double b) {
+    return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same(const Vec3& a, const Vec3& b) {
+    return same(a.x, b.x) && same(a.y, b.y) && same(a.z, b.z);
+}
+bool same(const Pose& a, const Pose& b) {
+    return same(a.position, b.position) && same(a.orientation.w, b.orientation.w) &&
+           same(a.orientation.x, b.orientation.x) && same(a.orientation.y, b.orientation.y) &&
+           same(a.orientation.z, b.orientation.z);
+}
+
+JointAngles randomAngles(const HandGeometry& hand, std::mt19937& rng) {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    JointAngles a{};
+    for (int f = 0; f < kFingers; ++f) {
+        for (int j = 0; j < kJointsPerFinger; ++j) {
+            const JointLimit l = hand.fingers[f].limits[j];
+            a[jointIndex(f, j)] = l.lower + unit(rng) * (l.upper - l.lower);
+        }
+    }
+    return a;
+}
+
+Pose randomPose(std::mt19937& rng) {
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    return Pose{Vec3{unit(rng), unit(rng), unit(rng)},
+                glm::normalize(Quat{unit(rng), unit(rng), unit(rng), unit(rng)})};
+}
+
+// Only joint kFlex0 + flex changed: the frames from there on, as the whole chain gives them.
+TEST(StepShortcuts, FingerKinematicsAfterOneJointIsTheWholeChainBitwise) {
+    std::mt19937 rng(7u);
+    std::uniform_real_distribution<double> turn(-1.0, 1.0);
+    for (Side side : {Side::Right, Side::Left}) {
+        const HandGeometry hand = HandGeometry::defaults(false, side);
+        for (int trial = 0; trial < 200; ++trial) {
+            const Pose wrist = randomPose(rng);
+            JointAngles a = randomAngles(hand, rng);
+            for (int f = 0; f < kFingers; ++f) {
+                for (int flex = 1; flex < kSegmentsPerFinger; ++flex) {
+                    std::array<Pose, kSegmentsPerFinger + 1> frames;
+                    fingerKinematics(hand, wrist, a, f, frames);
+                    a[jointIndex(f, kFlex0 + flex)] += turn(rng);
+                    fingerKinematicsAfter(hand, a, f, flex, frames);
+                    std::array<Pose, kSegmentsPerFinger + 1> whole;
+                    fingerKinematics(hand, wrist, a, f, whole);
+                    for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                        ASSERT_TRUE(same(frames[k], whole[k]))
+                            << "finger " << f << " flex " << flex << " frame " << k;
+                    }
+                }
+            }
+        }
+    }
+}
+
+// The distance alone is queryLocal()'s distance, inside, outside, on faces, edges and axes.
+TEST(StepShortcuts, SignedDistanceLocalIsTheQuerysDistanceBitwise) {
+    std::mt19937 rng(11u);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::vector<Shape> shapes(3);
+    shapes[0].kind = ShapeKind::Sphere;
+    shapes[1].kind = ShapeKind::Cylinder;
+    shapes[1].radius = 0.03;
+    shapes[1].half_height = 0.05;
+    shapes[2].kind = ShapeKind::Box;
+    shapes[2].half_extents = Vec3{0.02, 0.04, 0.03};
+    // Exact coordinates on the surfaces and axes, besides random ones, exercise every branch.
+    const std::array<double, 9> grid{-0.05, -0.04, -0.03, -0.02, 0.0, 0.02, 0.03, 0.04, 0.05};
+    for (const Shape& shape : shapes) {
+        int inside = 0;
+        for (double x : grid) {
+            for (double y : grid) {
+                for (double z : grid) {
+                    const Vec3 p{x, y, z};
+                    ASSERT_TRUE(same(signedDistanceLocal(shape, p), queryLocal(shape, p).distance))
+                        << static_cast<int>(shape.kind) << " at " << x << " " << y << " " << z;
+                }
+            }
+        }
+        for (int i = 0; i < 20000; ++i) {
+            const Vec3 p = 0.08 * Vec3{unit(rng), unit(rng), unit(rng)};
+            const double d = signedDistanceLocal(shape, p);
+            ASSERT_TRUE(same(d, queryLocal(shape, p).distance)) << static_cast<int>(shape.kind);
+            inside += d < 0.0;
+        }
+        EXPECT_GT(inside, 500) << "the sample reaches inside the shape";
+    }
+}
+
+// The corrected posture's kinematics and penetrations from the correction are those that
+// forwardKinematics() and penetrationIn() give for the corrected angles.
+TEST(StepShortcuts, CorrectedPoseAndDepthsAreTheKinematicsOfTheCorrectedAnglesBitwise) {
+    std::mt19937 rng(13u);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    const HandGeometry hand = HandGeometry::defaults(true);
+    int corrected_fingers = 0;
+    int deep = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const Pose wrist = Pose{Vec3{0.01 * unit(rng), 0.0, 0.0}, Quat{1.0, 0.0, 0.0, 0.0}};
+        const JointAngles measured = randomAngles(hand, rng);
+        Object o;
+        o.shape.kind = static_cast<ShapeKind>(trial % 3);
+        o.shape.radius = 0.01 + 0.03 * unit(rng);
+        o.shape.half_extents = Vec3{0.02 + 0.03 * unit(rng), 0.02 + 0.03 * unit(rng), 0.02};
+        o.world_from_object =
+            Pose{Vec3{-0.04 + 0.1 * unit(rng), 0.08 + 0.1 * unit(rng), -0.01 + 0.08 * unit(rng)},
+                 glm::normalize(Quat{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, 0.3})};
+        const std::vector<Object> objects{o};
+        const SceneView scene{objects, {}, {}, false};
+        HandPose measured_pose;
+        forwardKinematics(hand, wrist, measured, measured_pose);
+        std::array<PostureTarget, kMaxSensors> targets{};
+        for (int s = 0; s < hand.sensor_count; ++s) {
+            const Vec3 p = measured_pose.sensor_centre[s];
+            if (penetrationIn(scene, p, hand.sensors[s].radius) > 0.0) {
+                const SurfaceQuery q = query(o, p);
+                targets[s] =
+                    PostureTarget{SensorState::Correction, 0, q.closest + 0.008 * q.normal};
+            }
+        }
+        const std::span<const PostureTarget> span(targets.data(), hand.sensor_count);
+        JointAngles plain;
+        PostureOutcome plain_outcome;
+        correctPostureIn(hand, wrist, measured, scene, span, 1e-5, plain, plain_outcome);
+        JointAngles corrected;
+        HandPose pose;
+        PostureOutcome outcome;
+        correctPostureFrom(hand, measured_pose, measured, scene, span, 1e-5, corrected, pose,
+                           outcome);
+        HandPose reference;
+        forwardKinematics(hand, wrist, corrected, reference);
+        for (int j = 0; j < kJoints; ++j) {
+            ASSERT_TRUE(same(corrected[j], plain[j])) << "trial " << trial << " joint " << j;
+        }
+        corrected_fingers += corrected != measured;
+        ASSERT_TRUE(same(pose.world_from_wrist, reference.world_from_wrist));
+        for (int f = 0; f < kFingers; ++f) {
+            for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                ASSERT_TRUE(same(pose.bone[f][k], reference.bone[f][k]))
+                    << "trial " << trial << " finger " << f << " frame " << k;
+            }
+        }
+        for (int s = 0; s < hand.sensor_count; ++s) {
+            ASSERT_TRUE(same(pose.sensor_centre[s], reference.sensor_centre[s])) << s;
+            EXPECT_EQ(outcome.limit_reached[s], plain_outcome.limit_reached[s]) << s;
+            if (outcome.penetration_known[s]) {
+                const double depth =
+                    penetrationIn(scene, reference.sensor_centre[s], hand.sensors[s].radius);
+                ASSERT_TRUE(same(outcome.penetration[s], depth)) << "trial " << trial << " " << s;
+                deep += depth > 0.0;
+            }
+        }
+    }
+    EXPECT_GT(corrected_fingers, 100); // the sample really exercises the correction
+    EXPECT_GT(deep, 10);               // and depths the correction could not clear
+}
+
+// The step's frame: the corrected pose is the corrected angles' kinematics, and each
+// residual penetration that of its displayed centre, through a scenario's contacts.
+TEST(StepShortcuts, StepsCorrectedPoseAndResidualsAreThePlainOnesBitwise) {
+    for (const char* name : {"roll-sphere", "orient-cylinder", "press-two-boxes"}) {
+        ScenarioRunner run(name, Mode::Coupled);
+        int touching = 0;
+        while (run.time() < 4.0) {
+            run.tick();
+            const TickResult& r = run.result;
+            HandPose reference;
+            forwardKinematics(run.model.hand, r.measured_pose.world_from_wrist, r.corrected_angles,
+                              reference);
+            const SceneView scene{run.state.objects, {}, {}, false};
+            for (int s = 0; s < r.sensor_count; ++s) {
+                ASSERT_TRUE(same(r.corrected_pose.sensor_centre[s], reference.sensor_centre[s]));
+                const double depth = penetrationIn(scene, r.sensors[s].displayed_centre,
+                                                   run.model.hand.sensors[s].radius);
+                ASSERT_TRUE(same(r.sensors[s].residual_penetration, depth))
+                    << name << " t=" << run.time() << " sensor " << s;
+                touching += r.sensors[s].state != SensorState::Free;
+            }
+            for (int f = 0; f < kFingers; ++f) {
+                for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                    ASSERT_TRUE(same(r.corrected_pose.bone[f][k], reference.bone[f][k]));
+                }
+            }
+        }
+        EXPECT_GT(touching, 1000) << name;
+    }
+}
+
+} // namespace
+} // namespace handd::model
