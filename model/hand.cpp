@@ -1,6 +1,7 @@
 // Hand geometry defaults (adult right hand, ~19 cm) and allocation-free forward kinematics.
 #include "model/hand.hpp"
 
+#include <bit>
 #include <cmath>
 
 #include <algorithm>
@@ -44,11 +45,18 @@ FingerGeometry thumb() {
     return g;
 }
 
-// q * (rotation about local x by angle): the product written out, since the chain does
-// little else and the general product and angleAxis cost twice as much.
-Quat turnAboutX(const Quat& q, double angle) {
-    const double c = std::cos(0.5 * angle);
-    const double s = std::sin(0.5 * angle);
+// cos and sin of half an angle: what a joint's rotation is made of.
+struct PlainTurns {
+    HalfTurn operator()(int /*joint*/, double angle) const {
+        return HalfTurn{std::cos(0.5 * angle), std::sin(0.5 * angle)};
+    }
+};
+
+// q * (rotation about local x by the angle of `t`): the product written out, since the
+// chain does little else and the general product and angleAxis cost twice as much.
+Quat turnAboutX(const Quat& q, const HalfTurn& t) {
+    const double c = t.c;
+    const double s = t.s;
     return Quat{q.w * c - q.x * s, q.x * c + q.w * s, q.y * c + q.z * s, q.z * c - q.y * s};
 }
 
@@ -58,27 +66,34 @@ Vec3 localY(const Quat& q) {
                 2.0 * (q.y * q.z + q.w * q.x)};
 }
 
-// Segments k = from.. of one finger: `frame` is segment from's frame at its proximal joint
-// (flexion applied); each segment's end is the next one's joint.
-void chainFrom(const FingerGeometry& g, const double* a, Pose frame, int from,
-               std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+// Segments k = from.. of finger `finger`: `frame` is segment from's frame at its proximal
+// joint (flexion applied); each segment's end is the next one's joint.
+template <typename Turns>
+void chainFrom(const FingerGeometry& g, int finger, const double* a, Pose frame, int from,
+               std::array<Pose, kSegmentsPerFinger + 1>& frames, Turns&& turns) {
     frames[from] = frame;
     for (int k = from; k < kSegmentsPerFinger; ++k) {
         frame.position += g.segment_length[k] * localY(frame.orientation);
         if (k + 1 < kSegmentsPerFinger) {
-            frame.orientation = turnAboutX(frame.orientation, a[kFlex0 + k + 1]);
+            const int slot = kFlex0 + k + 1;
+            frame.orientation =
+                turnAboutX(frame.orientation, turns(jointIndex(finger, slot), a[slot]));
         }
         frames[k + 1] = frame;
     }
 }
 
 // Frames of one finger from its geometry and its four angles (world_from_wrist applied).
-void chain(const FingerGeometry& g, double abduction_sense, const Pose& world_from_wrist,
-           const double* a, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
-    const Pose abduction{Vec3{0.0}, glm::angleAxis(abduction_sense * a[kAbduction], kAxisZ)};
+template <typename Turns>
+void chain(const FingerGeometry& g, int finger, double abduction_sense,
+           const Pose& world_from_wrist, const double* a,
+           std::array<Pose, kSegmentsPerFinger + 1>& frames, Turns&& turns) {
+    // glm::angleAxis(abduction_sense * a, z), its sin and cos from `turns`.
+    const HalfTurn ab = turns(jointIndex(finger, kAbduction), abduction_sense * a[kAbduction]);
+    const Pose abduction{Vec3{0.0}, Quat{ab.c, kAxisZ * ab.s}};
     Pose frame = world_from_wrist * g.wrist_from_base * abduction;
-    frame.orientation = turnAboutX(frame.orientation, a[kFlex0]);
-    chainFrom(g, a, frame, 0, frames);
+    frame.orientation = turnAboutX(frame.orientation, turns(jointIndex(finger, kFlex0), a[kFlex0]));
+    chainFrom(g, finger, a, frame, 0, frames, turns);
 }
 
 } // namespace
@@ -165,8 +180,8 @@ JointAngles clampToLimits(const HandGeometry& hand, const JointAngles& angles) {
 void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& angles, int finger,
                       std::array<Pose, kSegmentsPerFinger + 1>& frames) {
-    chain(hand.fingers[finger], abductionSense(hand.side), world_from_wrist,
-          &angles[jointIndex(finger, 0)], frames);
+    chain(hand.fingers[finger], finger, abductionSense(hand.side), world_from_wrist,
+          &angles[jointIndex(finger, 0)], frames, PlainTurns{});
 }
 
 void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
@@ -175,21 +190,50 @@ void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, 
     // The same operations as chain()'s from segment flex on, so the frames are bit for bit
     // those of the whole chain: segment flex's joint is where segment flex - 1 ends.
     const Pose frame{frames[flex].position,
-                     turnAboutX(frames[flex - 1].orientation, a[kFlex0 + flex])};
-    chainFrom(hand.fingers[finger], a, frame, flex, frames);
+                     turnAboutX(frames[flex - 1].orientation,
+                                PlainTurns{}(jointIndex(finger, kFlex0 + flex), a[kFlex0 + flex]))};
+    chainFrom(hand.fingers[finger], finger, a, frame, flex, frames, PlainTurns{});
 }
 
-void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                       const JointAngles& angles, HandPose& out) {
+HalfTurn JointTurnCache::operator()(int joint, double angle) {
+    const auto j = static_cast<std::size_t>(joint);
+    // Compared bit for bit: -0 and +0 have sines of their own sign.
+    const auto bits = std::bit_cast<std::uint64_t>(angle);
+    if (!known_[j] || bits_[j] != bits) {
+        turn_[j] = PlainTurns{}(joint, angle);
+        bits_[j] = bits;
+        known_[j] = true;
+    }
+    return turn_[j];
+}
+
+namespace {
+
+template <typename Turns>
+void handKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                    const JointAngles& angles, HandPose& out, Turns&& turns) {
     out.world_from_wrist = world_from_wrist;
     for (int f = 0; f < kFingers; ++f) {
-        fingerKinematics(hand, world_from_wrist, angles, f, out.bone[f]);
+        chain(hand.fingers[f], f, abductionSense(hand.side), world_from_wrist,
+              &angles[jointIndex(f, 0)], out.bone[f], turns);
     }
     for (int s = 0; s < hand.sensor_count; ++s) {
         const SensorSpec& spec = hand.sensors[s];
         out.sensor_centre[s] = spec.finger < 0 ? world_from_wrist.apply(spec.wrist_position)
                                                : out.bone[spec.finger][spec.segment + 1].position;
     }
+}
+
+} // namespace
+
+void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                       const JointAngles& angles, HandPose& out) {
+    handKinematics(hand, world_from_wrist, angles, out, PlainTurns{});
+}
+
+void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                       const JointAngles& angles, HandPose& out, JointTurnCache& turns) {
+    handKinematics(hand, world_from_wrist, angles, out, turns);
 }
 
 Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist, const JointAngles& angles,

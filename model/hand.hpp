@@ -79,6 +79,29 @@ struct HandPose {
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                        const JointAngles& angles, HandPose& out);
 
+// cos and sin of half a joint's angle, what its rotation is made of.
+struct HalfTurn {
+    double c = 1.0;
+    double s = 0.0;
+};
+
+// Each joint's HalfTurn for the angle it last had: a glove sample held over several ticks
+// (a glove at 100 Hz, the step at 1 kHz) then needs no sin or cos. The same values as
+// computed afresh, so the kinematics are the same bit for bit.
+class JointTurnCache {
+public:
+    HalfTurn operator()(int joint, double angle);
+
+private:
+    std::array<std::uint64_t, kJoints> bits_{};
+    std::array<HalfTurn, kJoints> turn_{};
+    std::array<bool, kJoints> known_{};
+};
+
+// The same, the turns taken from (and kept in) `turns`.
+void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                       const JointAngles& angles, HandPose& out, JointTurnCache& turns);
+
 // Frames of one finger only, for the posture correction's root finds.
 void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& angles, int finger,

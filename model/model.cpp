@@ -5,6 +5,7 @@
 #include "model/grasp.hpp"
 #include "model/posture.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <type_traits>
 
@@ -124,7 +125,8 @@ void measure(const Model& model, State& state, const TickInput& input, TickResul
     const HandGeometry& hand = model.hand;
     tick.world_from_wrist = input.world_from_tracker * hand.tracker_from_wrist;
     result.measured_angles = clampToLimits(hand, input.measured);
-    forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose);
+    forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose,
+                      state.measured_turns);
     for (std::size_t i = 0; i < state.objects.size(); ++i) {
         state.bounds[i] = boundingRadius(state.objects[i].shape);
     }
@@ -294,6 +296,30 @@ SensorMemory nextMemory(const State& state, const SensorDecision& d, const Senso
     return m;
 }
 
+// `out = SensorResult{}`, field by field, the further contacts only as far as the last tick
+// filled them (the rest are as constructed): the whole struct is 552 bytes, 15 or 20
+// of them a tick, and a frame reads only also[0, also_count).
+void resetResult(SensorResult& out) {
+    static_assert(sizeof(SensorResult) == 552, "a new SensorResult field: reset it here");
+    const int used = std::clamp(out.also_count, 0, static_cast<int>(out.also.size()));
+    for (int j = 0; j < used; ++j) {
+        out.also[static_cast<std::size_t>(j)] = ContactResult{};
+    }
+    out.state = SensorState::Free;
+    out.transition = Transition::None;
+    out.object = -1;
+    out.object_id = -1;
+    out.measured_centre = Vec3(0.0);
+    out.corrected_centre = Vec3(0.0);
+    out.displayed_centre = Vec3(0.0);
+    out.normal = Vec3(0.0);
+    out.profile = ContactProfile{};
+    out.displacement = Vec3(0.0);
+    out.residual_penetration = 0.0;
+    out.limit_reached = false;
+    out.also_count = 0;
+}
+
 // Correct locations: after the moves, every contact's corrected centre becomes the next
 // tick's reference, and the sensor's contacts are rebuilt in order (released ones dropped).
 // The primary contact (or, for a sensor now FREE, its first decision) fills the result.
@@ -304,7 +330,7 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
         const double r = model.hand.sensors[i].radius;
         SensorResult& out = result.sensors[i];
         PostureTarget& target = tick.targets[i];
-        out = SensorResult{};
+        resetResult(out);
         out.measured_centre = p;
         out.corrected_centre = p;
         target = PostureTarget{};
@@ -355,7 +381,10 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             const SensorDecision& d = get(tick.decisions[i], 0);
             out.displacement = d.emits ? d.displacement : Vec3(0.0);
         }
-        state.sensors[i] = next;
+        // With no decision the sensor had no contact, so its memories are all FREE already.
+        if (n > 0) {
+            state.sensors[i] = next;
+        }
     }
 }
 

@@ -57,6 +57,7 @@ struct State {
     // wrist frame for the contacts a secure grasp carries (the hand-frame reading of §7).
     SensorPaths world_paths;
     SensorPaths wrist_paths;
+    JointTurnCache measured_turns; // the measured posture's joint rotations
     Pose prev_world_from_wrist;
     bool has_prev = false;
     std::uint64_t ticks = 0;

@@ -2,8 +2,10 @@
 // links: handd_sim
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "model/posture.hpp"
@@ -202,6 +204,117 @@ TEST(StepShortcuts, StepsCorrectedPoseAndResidualsAreThePlainOnesBitwise) {
         }
         EXPECT_GT(touching, 1000) << name;
     }
+}
+
+// The cached turns are the fresh ones: repeated angles, both zeros, a NaN, both hands.
+TEST(StepShortcuts, JointTurnCacheGivesTheFreshKinematicsBitwise) {
+    std::mt19937 rng(17u);
+    for (Side side : {Side::Right, Side::Left}) {
+        const HandGeometry hand = HandGeometry::defaults(true, side);
+        JointTurnCache cache;
+        JointAngles a = randomAngles(hand, rng);
+        int reused = 0;
+        for (int trial = 0; trial < 400; ++trial) {
+            const int j = trial % kJoints;
+            switch (trial % 5) {
+            case 0:
+                a = randomAngles(hand, rng);
+                break;
+            case 1:
+                a[j] = 0.0;
+                break;
+            case 2:
+                a[(trial - 1) % kJoints] = -0.0; // the joint the last trial set to +0
+                break;
+            case 3:
+                a[j] = trial % 7 == 0 ? std::nan("") : a[j];
+                break;
+            default:
+                ++reused; // the same angles again
+            }
+            const Pose wrist = randomPose(rng);
+            HandPose cached;
+            HandPose plain;
+            forwardKinematics(hand, wrist, a, cached, cache);
+            forwardKinematics(hand, wrist, a, plain);
+            for (int f = 0; f < kFingers; ++f) {
+                for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                    ASSERT_TRUE(same(cached.bone[f][k], plain.bone[f][k]) ||
+                                std::isnan(a[jointIndex(f, 0)]) ||
+                                std::isnan(a[jointIndex(f, 1)]) ||
+                                std::isnan(a[jointIndex(f, 2)]) || std::isnan(a[jointIndex(f, 3)]))
+                        << "trial " << trial << " finger " << f << " frame " << k;
+                }
+            }
+        }
+        EXPECT_GT(reused, 50);
+    }
+    // The sine of half of -0 is -0: a cache that took -0 for +0 would give +0.
+    JointTurnCache cache;
+    EXPECT_FALSE(std::signbit(cache(3, 0.0).s));
+    EXPECT_TRUE(std::signbit(cache(3, -0.0).s));
+    EXPECT_TRUE(same(cache(3, 0.25).s, std::sin(0.125)));
+    EXPECT_TRUE(same(cache(3, 0.25).c, std::cos(0.125)));
+}
+
+void expectSameSensor(const SensorResult& a, const SensorResult& b, const std::string& where) {
+    EXPECT_EQ(a.state, b.state) << where;
+    EXPECT_EQ(a.transition, b.transition) << where;
+    EXPECT_EQ(a.object, b.object) << where;
+    EXPECT_EQ(a.object_id, b.object_id) << where;
+    EXPECT_TRUE(same(a.measured_centre, b.measured_centre)) << where;
+    EXPECT_TRUE(same(a.corrected_centre, b.corrected_centre)) << where;
+    EXPECT_TRUE(same(a.displayed_centre, b.displayed_centre)) << where;
+    EXPECT_TRUE(same(a.normal, b.normal)) << where;
+    EXPECT_TRUE(same(a.profile.fc, b.profile.fc) && same(a.profile.fn, b.profile.fn) &&
+                same(a.profile.ft, b.profile.ft) && same(a.profile.ft_norm, b.profile.ft_norm) &&
+                same(a.profile.ft_reference_norm, b.profile.ft_reference_norm) &&
+                same(a.profile.fc_reference, b.profile.fc_reference) &&
+                same(a.profile.mu, b.profile.mu))
+        << where;
+    EXPECT_TRUE(same(a.displacement, b.displacement)) << where;
+    EXPECT_TRUE(same(a.residual_penetration, b.residual_penetration)) << where;
+    EXPECT_EQ(a.limit_reached, b.limit_reached) << where;
+    EXPECT_EQ(a.also_count, b.also_count) << where;
+    // Every further contact, used or not: the unused ones as constructed.
+    for (std::size_t j = 0; j < a.also.size(); ++j) {
+        const ContactResult& x = a.also[j];
+        const ContactResult& y = b.also[j];
+        EXPECT_TRUE(x.state == y.state && x.transition == y.transition && x.object == y.object &&
+                    x.object_id == y.object_id && same(x.corrected_centre, y.corrected_centre) &&
+                    same(x.normal, y.normal) && same(x.profile.fc, y.profile.fc) &&
+                    same(x.profile.mu, y.profile.mu) && same(x.displacement, y.displacement))
+            << where << " also " << j;
+    }
+}
+
+// A result reused tick after tick (each sensor's reset in place) is the result a fresh one
+// gets, including the further contacts a sensor had and lost.
+TEST(StepShortcuts, AReusedResultIsAFreshOneBitwise) {
+    ScenarioRunner run("press-two-boxes", Mode::Contact);
+    ScenarioRunner fresh("press-two-boxes", Mode::Contact);
+    int several = 0;
+    int lost = 0;
+    int before = 0;
+    while (run.time() < 6.0) {
+        run.tick();
+        fresh.result = makeResult(fresh.state);
+        fresh.tick();
+        int also = 0;
+        for (int s = 0; s < run.result.sensor_count; ++s) {
+            expectSameSensor(run.result.sensors[s], fresh.result.sensors[s],
+                             "t=" + std::to_string(run.time()) + " sensor " + std::to_string(s));
+            also += run.result.sensors[s].also_count;
+        }
+        several += also > 0;
+        lost += also < before;
+        before = also;
+        if (::testing::Test::HasFailure()) {
+            return;
+        }
+    }
+    EXPECT_GT(several, 100) << "sensors touched both boxes";
+    EXPECT_GT(lost, 0) << "and let one go";
 }
 
 } // namespace
