@@ -17,7 +17,10 @@ void SensorPaths::clear() {
 
 const PathPoint& SensorPaths::point(int sensor, std::size_t age) const {
     const auto s = static_cast<std::size_t>(sensor);
-    const std::size_t slot = (latest_[s] + capacity_ - age) % capacity_;
+    // (latest - age) mod capacity, age < capacity, without a division: at() looks a dozen
+    // points up per query.
+    const std::size_t latest = latest_[s];
+    const std::size_t slot = age <= latest ? latest - age : latest + capacity_ - age;
     return points_[s * capacity_ + slot];
 }
 
@@ -28,7 +31,7 @@ void SensorPaths::record(int sensor, double t, const Vec3& p) {
     if (count_[s] > 0 && point(sensor, 0).p == p) {
         return;
     }
-    latest_[s] = count_[s] == 0 ? 0 : (latest_[s] + 1) % capacity_;
+    latest_[s] = count_[s] == 0 || latest_[s] + 1 == capacity_ ? 0 : latest_[s] + 1;
     count_[s] = std::min(count_[s] + 1, capacity_);
     points_[s * capacity_ + latest_[s]] = PathPoint{t, since, p};
 }
