@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <memory>
+#include <new>
 #include <type_traits>
 
 namespace handd::model {
@@ -202,7 +203,8 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p, S
             set(decisions, j, get(decisions, j - 1));
             depth[static_cast<std::size_t>(j)] = depth[static_cast<std::size_t>(j - 1)];
         }
-        set(decisions, at, firstPenetration(state.objects[o], static_cast<int>(o), p));
+        ::new (&decisions[static_cast<std::size_t>(at)].d)
+            SensorDecision(firstPenetration(state.objects[o], static_cast<int>(o), p));
         depth[static_cast<std::size_t>(at)] = phi;
         n = std::min(n + 1, kMaxContactsPerSensor);
     });
@@ -225,7 +227,9 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
                 break;
             }
             const Object& object = state.objects[static_cast<std::size_t>(m.object)];
-            set(tick.decisions[i], n++,
+            // Constructed in its slot: a copy of the returned decision would cost more than
+            // the store-to-load forwarding it stalls on.
+            ::new (&tick.decisions[i][static_cast<std::size_t>(n++)].d) SensorDecision(
                 decideAttached(m, p, model.hand.sensors[i].radius, object, model.params,
                                muReference(model, state, tick, s, m, p, input.time_s)));
         }
@@ -278,11 +282,10 @@ void anchorContact(const Object& object, const ObjectScratch& scratch, const Sen
     m.prev_corrected = anchor + r * normal;
 }
 
-// The next memory of one contact after its decision: its corrected location on the moved
+// One contact's memory, in place, after its decision: its corrected location on the moved
 // object (docs/contact-model.md §5), and p̄ = p.
-SensorMemory nextMemory(const State& state, const SensorDecision& d, const SensorMemory& before,
-                        const Vec3& p, double r) {
-    SensorMemory m = before;
+void advanceMemory(const State& state, const SensorDecision& d, const Vec3& p, double r,
+                   SensorMemory& m) {
     const std::size_t o = static_cast<std::size_t>(d.object);
     if (d.next == SensorState::Contact) {
         anchorContact(state.objects[o], state.scratch[o], d, p, r, m);
@@ -293,7 +296,6 @@ SensorMemory nextMemory(const State& state, const SensorDecision& d, const Senso
     m.state = d.next;
     m.object = d.object;
     m.prev_measured = p;
-    return m;
 }
 
 // `out = SensorResult{}`, field by field, the further contacts only as far as the last tick
@@ -333,12 +335,18 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
         resetResult(out);
         out.measured_centre = p;
         out.corrected_centre = p;
-        target = PostureTarget{};
+        target.state = SensorState::Free;
+        target.object = -1;
+        target.corrected_centre = Vec3(0.0);
+        target.also_count = 0; // also[] is read only below also_count
         const int n = tick.decision_count[i];
         if (n == 0) {
             out.transition = Transition::A;
         }
-        SensorContacts next{};
+        // The memories are rebuilt in place, in order: the memory kept k-th comes from
+        // decision j >= k, so each is read before anything is written over it.
+        SensorContacts& memories = state.sensors[i];
+        const int attached = tick.attached_count[i];
         int kept = 0;
         for (int j = 0; j < n; ++j) {
             const SensorDecision& d = get(tick.decisions[i], j);
@@ -351,18 +359,22 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             }
             // Attached decisions come first, in the order of state.sensors[i]; new ones start
             // from an empty memory.
-            const SensorMemory before = j < tick.attached_count[i]
-                                            ? state.sensors[i][static_cast<std::size_t>(j)]
-                                            : SensorMemory{};
-            const SensorMemory m = nextMemory(state, d, before, p, r);
-            next[static_cast<std::size_t>(kept)] = m;
+            SensorMemory& m = memories[static_cast<std::size_t>(kept)];
+            if (j >= attached) {
+                m = SensorMemory{};
+            } else if (kept != j) {
+                m = memories[static_cast<std::size_t>(j)];
+            }
+            advanceMemory(state, d, p, r, m);
             if (kept == 0) {
                 out.transition = d.transition;
                 out.profile = d.profile;
                 out.displacement = d.emits ? d.displacement : Vec3(0.0);
                 out.corrected_centre = m.prev_corrected;
                 out.normal = m.prev_normal;
-                target = PostureTarget{m.state, m.object, m.prev_corrected};
+                target.state = m.state;
+                target.object = m.object;
+                target.corrected_centre = m.prev_corrected;
             } else {
                 ContactResult& c = out.also[static_cast<std::size_t>(out.also_count++)];
                 c.state = m.state;
@@ -381,9 +393,10 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             const SensorDecision& d = get(tick.decisions[i], 0);
             out.displacement = d.emits ? d.displacement : Vec3(0.0);
         }
-        // With no decision the sensor had no contact, so its memories are all FREE already.
-        if (n > 0) {
-            state.sensors[i] = next;
+        // Released ones: FREE again. Those past `attached` were FREE before the tick (a
+        // sensor's memories are its contacts first, then FREE ones as constructed).
+        for (int k = kept; k < attached; ++k) {
+            memories[static_cast<std::size_t>(k)] = SensorMemory{};
         }
     }
 }
