@@ -58,36 +58,57 @@ void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
 }
 
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
-// moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
-// one rotation and one distance query instead of the finger's whole chain.
+// moves the sensor on a circle fixed by the frames of the moment: in each object's frame the
+// sensor is at centre + cos(t) u + sin(t) w for a turn t, so an evaluation is a sin and cos,
+// two multiply-adds and a distance, instead of the finger's chain or two rotations.
 struct JointSearch {
+    struct Circle {
+        Vec3 centre{0.0}; // the sensor's circle, in one object's frame
+        Vec3 u{0.0};
+        Vec3 w{0.0};
+    };
     const ObjectSet& objects;
     double radius;
-    Pose joint_frame; // frame of the joint's segment at angle theta0
     double theta0 = 0.0;
-    Vec3 sensor_local{0.0}; // the sensor in that frame
-    double arm = 0.0;       // its distance from the joint axis
+    double arm = 0.0; // the sensor's distance from the joint axis
+    std::array<Circle, kMaxContactsPerSensor> circles{};
 
     JointSearch(const ObjectSet& set, double r, const Frames& frames, int segment,
                 int sensor_segment, double angle)
         : objects(set)
         , radius(r)
-        , joint_frame(frames[segment])
-        , theta0(angle)
-        , sensor_local(frames[segment].inverse().apply(frames[sensor_segment + 1].position))
-        , arm(std::sqrt(sensor_local.y * sensor_local.y + sensor_local.z * sensor_local.z)) {}
+        , theta0(angle) {
+        // The sensor in the joint's frame, v, turns about local x: (v.x, c v.y - s v.z,
+        // s v.y + c v.z) = a + c b + s d.
+        const Pose& joint = frames[segment];
+        const Vec3 v = joint.inverse().apply(frames[sensor_segment + 1].position);
+        arm = std::sqrt(v.y * v.y + v.z * v.z);
+        const Vec3 a = joint.apply(Vec3{v.x, 0.0, 0.0});
+        const Vec3 b = joint.rotate(Vec3{0.0, v.y, v.z});
+        const Vec3 d = joint.rotate(Vec3{0.0, -v.z, v.y});
+        for (int i = 0; i < set.count; ++i) {
+            const Pose& from_world = set.object_from_world[static_cast<std::size_t>(i)];
+            circles[static_cast<std::size_t>(i)] =
+                Circle{from_world.apply(a), from_world.rotate(b), from_world.rotate(d)};
+        }
+    }
 
     // The largest turn that cannot cross tangency from a gap g: the sensor runs on a circle
     // of radius `arm` and a distance changes no faster than the point moving it.
     double safeTurn(double g) const { return arm > 0.0 ? std::abs(g) / arm : 0.0; }
 
-    // phi - r of the sensor with the joint at `theta` (the chain turns it about local x).
+    // phi - r of the sensor with the joint at `theta`: the smallest over the objects.
     double gap(JointAngles& /*angles*/, int /*joint*/, double theta) const {
         const double c = std::cos(theta - theta0);
         const double s = std::sin(theta - theta0);
-        const Vec3& v = sensor_local;
-        const Vec3 turned(v.x, c * v.y - s * v.z, s * v.y + c * v.z);
-        return objects.distance(joint_frame.apply(turned)) - radius;
+        double d = 0.0;
+        for (int i = 0; i < objects.count; ++i) {
+            const Circle& k = circles[static_cast<std::size_t>(i)];
+            const double here = signedDistanceLocal(
+                objects.objects[static_cast<std::size_t>(i)]->shape, k.centre + c * k.u + s * k.w);
+            d = i == 0 ? here : std::min(d, here);
+        }
+        return d - radius;
     }
 };
 
@@ -96,8 +117,9 @@ struct JointSearch {
 // folding onto it), refined to tangency on the non-penetrating side.
 // found = false when no sign change exists before the limit (unfolding then returns the
 // least penetrating angle swept, folding the start).
+// g_start: the gap at the start, which the caller has (its distance query at the sensor).
 double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
-                    bool to_outside, double tolerance, bool& found) {
+                    bool to_outside, double tolerance, double g_start, bool& found) {
     const double start = angles[joint];
     // Unfolding decreases the angle, folding increases it; a joint already at or past the
     // limit in that direction stays where it is.
@@ -109,7 +131,7 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
     auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
     double prev = start;
-    double g_prev = s.gap(angles, joint, start);
+    double g_prev = g_start;
     double next = start;
     double g_next = g_prev;
     // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
@@ -292,7 +314,8 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
         }
         if (phi < r) {
             const JointSearch search(set, r, frames, k, k, angles[joint]);
-            angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
+            angles[joint] =
+                tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
             outcome.limit_reached[sensor] = !found;
             refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
         }
@@ -301,7 +324,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
         // so folding never swings a finger at an object it cannot reach.
         const JointSearch search(set, r, frames, k, k, angles[joint]);
         const double folded =
-            tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
+            tangentAngle(search, angles, joint, lim.upper, false, tolerance, phi - r, found);
         if (found) {
             angles[joint] = folded;
             refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
