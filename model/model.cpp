@@ -309,12 +309,8 @@ void resetResult(SensorResult& out) {
     }
     out.state = SensorState::Free;
     out.transition = Transition::None;
-    out.object = -1;
-    out.object_id = -1;
-    out.measured_centre = Vec3(0.0);
-    out.corrected_centre = Vec3(0.0);
-    out.displayed_centre = Vec3(0.0);
-    out.normal = Vec3(0.0);
+    out.object = out.object_id = -1;
+    out.measured_centre = out.corrected_centre = out.displayed_centre = out.normal = Vec3(0.0);
     out.profile = ContactProfile{};
     out.displacement = Vec3(0.0);
     out.residual_penetration = 0.0;
@@ -333,8 +329,7 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
         SensorResult& out = result.sensors[i];
         PostureTarget& target = tick.targets[i];
         resetResult(out);
-        out.measured_centre = p;
-        out.corrected_centre = p;
+        out.measured_centre = out.corrected_centre = p;
         target.state = SensorState::Free;
         target.object = -1;
         target.corrected_centre = Vec3(0.0);
