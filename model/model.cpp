@@ -3,13 +3,13 @@
 
 #include "model/broad_phase.hpp"
 #include "model/grasp.hpp"
+#include "model/object_pass.hpp"
 #include "model/posture.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cmath>
-#include <cstdint>
 #include <memory>
+#include <new>
 #include <type_traits>
 
 namespace handd::model {
@@ -87,21 +87,6 @@ void correctAlongNormal(const Object& object, const Vec3& p, const Vec3& normal,
     memory.prev_normal = query(object, memory.prev_corrected).normal;
 }
 
-// Hand bounding sphere over the measured sensors: centroid and farthest reach.
-void handSphere(const HandGeometry& hand, const HandPose& pose, Vec3& centre, double& radius) {
-    centre = Vec3(0.0);
-    for (int s = 0; s < hand.sensor_count; ++s) {
-        centre += pose.sensor_centre[static_cast<std::size_t>(s)];
-    }
-    centre /= static_cast<double>(hand.sensor_count);
-    radius = 0.0;
-    for (int s = 0; s < hand.sensor_count; ++s) {
-        const std::size_t i = static_cast<std::size_t>(s);
-        radius =
-            std::max(radius, glm::length(pose.sensor_centre[i] - centre) + hand.sensors[i].radius);
-    }
-}
-
 // A decision's storage, left unconstructed: zeroing all kMaxSensors × kMaxContactsPerSensor
 // of them cost a free hand over a third of its step, yet a tick reads only the first
 // decision_count[s] of sensor s, and decide() writes each of those first (set()).
@@ -142,7 +127,8 @@ void measure(const Model& model, State& state, const TickInput& input, TickResul
     const HandGeometry& hand = model.hand;
     tick.world_from_wrist = input.world_from_tracker * hand.tracker_from_wrist;
     result.measured_angles = clampToLimits(hand, input.measured);
-    forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose);
+    forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose,
+                      state.measured_turns);
     findNearObjects(model, state, tick.world_from_wrist, result.measured_pose);
     const SceneView near = nearScene(state);
     forEachObject(near, [&](std::size_t i) {
@@ -215,7 +201,8 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p, S
             set(decisions, j, get(decisions, j - 1));
             depth[static_cast<std::size_t>(j)] = depth[static_cast<std::size_t>(j - 1)];
         }
-        set(decisions, at, firstPenetration(state.objects[o], static_cast<int>(o), p));
+        ::new (&decisions[static_cast<std::size_t>(at)].d)
+            SensorDecision(firstPenetration(state.objects[o], static_cast<int>(o), p));
         depth[static_cast<std::size_t>(at)] = phi;
         n = std::min(n + 1, kMaxContactsPerSensor);
     });
@@ -238,7 +225,9 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
                 break;
             }
             const Object& object = state.objects[static_cast<std::size_t>(m.object)];
-            set(tick.decisions[i], n++,
+            // Constructed in its slot: a copy of the returned decision would cost more than
+            // the store-to-load forwarding it stalls on.
+            ::new (&tick.decisions[i][static_cast<std::size_t>(n++)].d) SensorDecision(
                 decideAttached(m, p, model.hand.sensors[i].radius, object, model.params,
                                muReference(model, state, tick, s, m, p, input.time_s)));
         }
@@ -291,11 +280,10 @@ void anchorContact(const Object& object, const ObjectScratch& scratch, const Sen
     m.prev_corrected = anchor + r * normal;
 }
 
-// The next memory of one contact after its decision: its corrected location on the moved
+// One contact's memory, in place, after its decision: its corrected location on the moved
 // object (docs/contact-model.md §5), and p̄ = p.
-SensorMemory nextMemory(const State& state, const SensorDecision& d, const SensorMemory& before,
-                        const Vec3& p, double r) {
-    SensorMemory m = before;
+void advanceMemory(const State& state, const SensorDecision& d, const Vec3& p, double r,
+                   SensorMemory& m) {
     const std::size_t o = static_cast<std::size_t>(d.object);
     if (d.next == SensorState::Contact) {
         anchorContact(state.objects[o], state.scratch[o], d, p, r, m);
@@ -306,7 +294,26 @@ SensorMemory nextMemory(const State& state, const SensorDecision& d, const Senso
     m.state = d.next;
     m.object = d.object;
     m.prev_measured = p;
-    return m;
+}
+
+// `out = SensorResult{}`, field by field, the further contacts only as far as the last tick
+// filled them (the rest are as constructed): the whole struct is 552 bytes, 15 or 20
+// of them a tick, and a frame reads only also[0, also_count).
+void resetResult(SensorResult& out) {
+    static_assert(sizeof(SensorResult) == 552, "a new SensorResult field: reset it here");
+    const int used = std::clamp(out.also_count, 0, static_cast<int>(out.also.size()));
+    for (int j = 0; j < used; ++j) {
+        out.also[static_cast<std::size_t>(j)] = ContactResult{};
+    }
+    out.state = SensorState::Free;
+    out.transition = Transition::None;
+    out.object = out.object_id = -1;
+    out.measured_centre = out.corrected_centre = out.displayed_centre = out.normal = Vec3(0.0);
+    out.profile = ContactProfile{};
+    out.displacement = Vec3(0.0);
+    out.residual_penetration = 0.0;
+    out.limit_reached = false;
+    out.also_count = 0;
 }
 
 // Correct locations: after the moves, every contact's corrected centre becomes the next
@@ -319,15 +326,20 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
         const double r = model.hand.sensors[i].radius;
         SensorResult& out = result.sensors[i];
         PostureTarget& target = tick.targets[i];
-        out = SensorResult{};
-        out.measured_centre = p;
-        out.corrected_centre = p;
-        target = PostureTarget{};
+        resetResult(out);
+        out.measured_centre = out.corrected_centre = p;
+        target.state = SensorState::Free;
+        target.object = -1;
+        target.corrected_centre = Vec3(0.0);
+        target.also_count = 0; // also[] is read only below also_count
         const int n = tick.decision_count[i];
         if (n == 0) {
             out.transition = Transition::A;
         }
-        SensorContacts next{};
+        // The memories are rebuilt in place, in order: the memory kept k-th comes from
+        // decision j >= k, so each is read before anything is written over it.
+        SensorContacts& memories = state.sensors[i];
+        const int attached = tick.attached_count[i];
         int kept = 0;
         for (int j = 0; j < n; ++j) {
             const SensorDecision& d = get(tick.decisions[i], j);
@@ -340,18 +352,22 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             }
             // Attached decisions come first, in the order of state.sensors[i]; new ones start
             // from an empty memory.
-            const SensorMemory before = j < tick.attached_count[i]
-                                            ? state.sensors[i][static_cast<std::size_t>(j)]
-                                            : SensorMemory{};
-            const SensorMemory m = nextMemory(state, d, before, p, r);
-            next[static_cast<std::size_t>(kept)] = m;
+            SensorMemory& m = memories[static_cast<std::size_t>(kept)];
+            if (j >= attached) {
+                m = SensorMemory{};
+            } else if (kept != j) {
+                m = memories[static_cast<std::size_t>(j)];
+            }
+            advanceMemory(state, d, p, r, m);
             if (kept == 0) {
                 out.transition = d.transition;
                 out.profile = d.profile;
                 out.displacement = d.emits ? d.displacement : Vec3(0.0);
                 out.corrected_centre = m.prev_corrected;
                 out.normal = m.prev_normal;
-                target = PostureTarget{m.state, m.object, m.prev_corrected};
+                target.state = m.state;
+                target.object = m.object;
+                target.corrected_centre = m.prev_corrected;
             } else {
                 ContactResult& c = out.also[static_cast<std::size_t>(out.also_count++)];
                 c.state = m.state;
@@ -370,89 +386,12 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             const SensorDecision& d = get(tick.decisions[i], 0);
             out.displacement = d.emits ? d.displacement : Vec3(0.0);
         }
-        state.sensors[i] = next;
-    }
-}
-
-// Grasp: the hand-level automaton per object, from the bounding spheres and which fingers
-// hold it.
-void updateGrasps(const Model& model, State& state, const TickInput& input,
-                  const TickResult& result) {
-    Vec3 hand_centre;
-    double hand_radius = 0.0;
-    handSphere(model.hand, result.measured_pose, hand_centre, hand_radius);
-    // Which fingers hold each object, from one pass over the finger sensors' contacts.
-    for (int f = 0; f < kFingers; ++f) {
-        for (int k = 0; k < kSensorsPerFinger; ++k) {
-            for (const SensorMemory& m :
-                 state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))]) {
-                if (m.state != SensorState::Free) {
-                    state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
-                        static_cast<std::uint8_t>(1u << f);
-                }
-            }
+        // Released ones: FREE again. Those past `attached` were FREE before the tick (a
+        // sensor's memories are its contacts first, then FREE ones as constructed).
+        for (int k = kept; k < attached; ++k) {
+            memories[static_cast<std::size_t>(k)] = SensorMemory{};
         }
     }
-    const auto spheresMeet = [&](std::size_t o) {
-        const double reach = hand_radius + state.bounds[o];
-        const Vec3 gap = hand_centre - state.objects[o].world_from_object.position;
-        return glm::dot(gap, gap) < reach * reach;
-    };
-    const auto grasp = [&](std::size_t o, bool candidate) {
-        GraspEvidence evidence;
-        evidence.spheres_meet = spheresMeet(o);
-        // Only a candidate can be touched; another's scratch is from an earlier tick.
-        const std::uint8_t fingers = candidate ? state.scratch[o].touching_fingers : 0;
-        const bool thumb = (fingers & (1u << kThumb)) != 0;
-        const bool others = (fingers & ~(1u << kThumb)) != 0;
-        evidence.thumb_and_finger = thumb && others;
-        updateGrasp(state.grasp[o], evidence, input.time_s, model.params);
-        if (state.grasp[o].state != GraspState::FreeHand && state.in_grasping[o] == 0) {
-            state.in_grasping[o] = 1;
-            state.grasping[static_cast<std::size_t>(state.grasping_count++)] = static_cast<int>(o);
-        }
-    };
-    state.visit_count = -1; // every object
-    if (state.near_stamped && std::isfinite(hand_radius) && std::isfinite(hand_centre.x) &&
-        std::isfinite(hand_centre.y) && std::isfinite(hand_centre.z)) {
-        // An object FREE_HAND whose sphere misses the hand's stays so (updateGrasp): only the
-        // candidates, the objects grasped and those the hand's sphere meets need a look.
-        MarkedList visit(state.visit, state.visit_stamp,
-                         nextMark(state.visit_stamp, state.visit_mark));
-        const auto add = [&](int o) { visit.add(o); };
-        for (int i = 0; i < state.near_count; ++i) {
-            add(state.near[static_cast<std::size_t>(i)]);
-        }
-        for (int i = 0; i < state.grasping_count; ++i) {
-            add(state.grasping[static_cast<std::size_t>(i)]);
-        }
-        state.grid.visit(hand_centre, hand_radius, [&](int o) {
-            if (spheresMeet(static_cast<std::size_t>(o))) {
-                add(o);
-            }
-        });
-        for (int i = 0; i < visit.count(); ++i) {
-            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
-            grasp(o, state.near_stamp[o] == state.near_mark);
-        }
-        state.visit_count = visit.count();
-    } else {
-        NearCursor near(state);
-        for (std::size_t o = 0; o < state.objects.size(); ++o) {
-            grasp(o, near.next(o));
-        }
-    }
-    // Drop the entries back to FREE_HAND.
-    int kept = 0;
-    for (int i = 0; i < state.grasping_count; ++i) {
-        const int o = state.grasping[static_cast<std::size_t>(i)];
-        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::FreeHand) {
-            state.in_grasping[static_cast<std::size_t>(o)] = 0;
-        } else {
-            state.grasping[static_cast<std::size_t>(kept++)] = o;
-        }
-    }
-    state.grasping_count = kept;
 }
 
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.
@@ -461,10 +400,10 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
     const HandGeometry& hand = model.hand;
     const SceneView scene = nearScene(state);
     const auto sensor_count = static_cast<std::size_t>(hand.sensor_count);
-    correctPostureIn(hand, tick.world_from_wrist, result.measured_angles, scene,
-                     std::span<const PostureTarget>(tick.targets.data(), sensor_count),
-                     model.params.tangency_tolerance, result.corrected_angles, tick.posture);
-    forwardKinematics(hand, tick.world_from_wrist, result.corrected_angles, result.corrected_pose);
+    correctPostureFrom(hand, result.measured_pose, result.measured_angles, scene,
+                       std::span<const PostureTarget>(tick.targets.data(), sensor_count),
+                       model.params.tangency_tolerance, result.corrected_angles,
+                       result.corrected_pose, tick.posture);
     for (std::size_t i = 0; i < sensor_count; ++i) {
         SensorResult& out = result.sensors[i];
         const SensorMemory& m = state.sensors[i][0];
@@ -474,98 +413,9 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
         out.displayed_centre = result.corrected_pose.sensor_centre[i];
         out.residual_penetration =
-            penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
-    }
-}
-
-bool sameBits(double a, double b) {
-    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
-}
-
-bool sameBits(const Vec3& a, const Vec3& b) {
-    return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
-}
-
-// Bit for bit, so that -0.0 after 0.0 counts as a change: a client kept up to date by the
-// changes holds exactly the daemon's values.
-bool sameBits(const ObjectResult& a, const ObjectResult& b) {
-    const Pose& p = a.world_from_object;
-    const Pose& q = b.world_from_object;
-    return a.id == b.id && a.grasp == b.grasp && sameBits(p.position, q.position) &&
-           sameBits(p.orientation.w, q.orientation.w) &&
-           sameBits(p.orientation.x, q.orientation.x) &&
-           sameBits(p.orientation.y, q.orientation.y) &&
-           sameBits(p.orientation.z, q.orientation.z) &&
-           sameBits(a.linear_increment, b.linear_increment) &&
-           sameBits(a.angular_increment, b.angular_increment);
-}
-
-// Object o's pose and this tick's increments, into the result when they changed.
-void reportObject(const State& state, std::size_t o, bool candidate, bool all, TickResult& result) {
-    const Object& object = state.objects[o];
-    // An object that is no candidate did not move: it started the tick where it is.
-    const Pose& start = candidate ? state.scratch[o].start : object.world_from_object;
-    ObjectResult out;
-    out.id = object.id;
-    out.world_from_object = object.world_from_object;
-    out.grasp = state.grasp[o].state;
-    out.linear_increment = object.world_from_object.position - start.position;
-    out.angular_increment = object.world_from_object == start
-                                ? Vec3(0.0)
-                                : vectorFromRotation(object.world_from_object.orientation *
-                                                     glm::conjugate(start.orientation));
-    if (all || !sameBits(out, result.objects[o])) {
-        result.changed_objects[static_cast<std::size_t>(result.changed_count++)] =
-            static_cast<int>(o);
-        result.objects[o] = out;
-    }
-}
-
-// Each object's pose and this tick's increments, for the frame, and which of them changed.
-// With the grid, only the objects visited by the grasp update and those that changed in the
-// last report can have changed: an object that stayed out of reach kept its pose, its
-// increments were zero already (else it changed then), and its grasp stayed FREE_HAND.
-void reportObjects(State& state, TickResult& result) {
-    const bool all = !result.objects_reported || state.reported_to != &result;
-    if (!all && state.visit_count >= 0) {
-        MarkedList visit(state.visit, state.visit_stamp, state.visit_mark, state.visit_count);
-        for (int i = 0; i < result.changed_count; ++i) {
-            visit.add(result.changed_objects[static_cast<std::size_t>(i)]);
-        }
-        const int count = visit.count();
-        std::sort(state.visit.begin(), state.visit.begin() + count);
-        result.changed_count = 0;
-        for (int i = 0; i < count; ++i) {
-            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
-            reportObject(state, o, state.near_stamp[o] == state.near_mark, false, result);
-        }
-    } else {
-        result.changed_count = 0;
-        NearCursor near(state);
-        for (std::size_t o = 0; o < state.objects.size(); ++o) {
-            reportObject(state, o, near.next(o), all, result);
-        }
-    }
-    result.objects_reported = true;
-    state.reported_to = &result;
-}
-
-// The grid follows the objects that may have moved: the candidates (every object without the
-// broad phase, or when all were candidates).
-void followObjects(State& state) {
-    if (!state.grid.built()) {
-        return;
-    }
-    if (state.near_stamped) {
-        for (int i = 0; i < state.near_count; ++i) {
-            const int o = state.near[static_cast<std::size_t>(i)];
-            state.grid.update(
-                o, state.objects[static_cast<std::size_t>(o)].world_from_object.position);
-        }
-        return;
-    }
-    for (std::size_t o = 0; o < state.objects.size(); ++o) {
-        state.grid.update(static_cast<int>(o), state.objects[o].world_from_object.position);
+            tick.posture.penetration_known[i]
+                ? tick.posture.penetration[i]
+                : penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
     }
 }
 

@@ -20,55 +20,95 @@ constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
 // The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
 // sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
 // only once it is clear of every one, and folding stops at the first it meets.
+// Each object's inverse pose is taken once: a root find queries the same few objects a
+// dozen times (signedDistance() computes the same inverse, so the distances are the same).
 struct ObjectSet {
     std::array<const Object*, kMaxContactsPerSensor> objects{};
+    std::array<Pose, kMaxContactsPerSensor> object_from_world{};
     int count = 0;
 
     void add(const Object& o) {
         if (count < kMaxContactsPerSensor) {
+            object_from_world[static_cast<std::size_t>(count)] = o.world_from_object.inverse();
             objects[static_cast<std::size_t>(count++)] = &o;
         }
     }
+    double distanceTo(int i, const Vec3& x) const {
+        const auto k = static_cast<std::size_t>(i);
+        return signedDistanceLocal(objects[k]->shape, object_from_world[k].apply(x));
+    }
     double distance(const Vec3& x) const {
-        double d = signedDistance(*objects[0], x);
+        double d = distanceTo(0, x);
         for (int i = 1; i < count; ++i) {
-            d = std::min(d, signedDistance(*objects[static_cast<std::size_t>(i)], x));
+            d = std::min(d, distanceTo(i, x));
         }
         return d;
     }
 };
 
+// After joint kFlex0 + k of `finger` changed: the frames from segment k on (all of them for
+// k = 0, whose joint follows the abduction).
+void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
+                   const JointAngles& angles, int finger, int k, Frames& frames) {
+    if (k == 0) {
+        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+    } else {
+        fingerKinematicsAfter(hand, angles, finger, k, frames);
+    }
+}
+
 // Everything a root find on one flexion joint of one finger needs. Turning that joint
-// moves the sensor on a circle fixed by the frames of the moment, so each evaluation is
-// one rotation and one distance query instead of the finger's whole chain.
+// moves the sensor on a circle fixed by the frames of the moment: in each object's frame the
+// sensor is at centre + cos(t) u + sin(t) w for a turn t, so an evaluation is a sin and cos,
+// two multiply-adds and a distance, instead of the finger's chain or two rotations.
 struct JointSearch {
+    struct Circle {
+        Vec3 centre{0.0}; // the sensor's circle, in one object's frame
+        Vec3 u{0.0};
+        Vec3 w{0.0};
+    };
     const ObjectSet& objects;
     double radius;
-    Pose joint_frame; // frame of the joint's segment at angle theta0
     double theta0 = 0.0;
-    Vec3 sensor_local{0.0}; // the sensor in that frame
-    double arm = 0.0;       // its distance from the joint axis
+    double arm = 0.0; // the sensor's distance from the joint axis
+    std::array<Circle, kMaxContactsPerSensor> circles{};
 
     JointSearch(const ObjectSet& set, double r, const Frames& frames, int segment,
                 int sensor_segment, double angle)
         : objects(set)
         , radius(r)
-        , joint_frame(frames[segment])
-        , theta0(angle)
-        , sensor_local(frames[segment].inverse().apply(frames[sensor_segment + 1].position))
-        , arm(std::sqrt(sensor_local.y * sensor_local.y + sensor_local.z * sensor_local.z)) {}
+        , theta0(angle) {
+        // The sensor in the joint's frame, v, turns about local x: (v.x, c v.y - s v.z,
+        // s v.y + c v.z) = a + c b + s d.
+        const Pose& joint = frames[segment];
+        const Vec3 v = joint.inverse().apply(frames[sensor_segment + 1].position);
+        arm = std::sqrt(v.y * v.y + v.z * v.z);
+        const Vec3 a = joint.apply(Vec3{v.x, 0.0, 0.0});
+        const Vec3 b = joint.rotate(Vec3{0.0, v.y, v.z});
+        const Vec3 d = joint.rotate(Vec3{0.0, -v.z, v.y});
+        for (int i = 0; i < set.count; ++i) {
+            const Pose& from_world = set.object_from_world[static_cast<std::size_t>(i)];
+            circles[static_cast<std::size_t>(i)] =
+                Circle{from_world.apply(a), from_world.rotate(b), from_world.rotate(d)};
+        }
+    }
 
     // The largest turn that cannot cross tangency from a gap g: the sensor runs on a circle
     // of radius `arm` and a distance changes no faster than the point moving it.
     double safeTurn(double g) const { return arm > 0.0 ? std::abs(g) / arm : 0.0; }
 
-    // phi - r of the sensor with the joint at `theta` (the chain turns it about local x).
+    // phi - r of the sensor with the joint at `theta`: the smallest over the objects.
     double gap(JointAngles& /*angles*/, int /*joint*/, double theta) const {
         const double c = std::cos(theta - theta0);
         const double s = std::sin(theta - theta0);
-        const Vec3& v = sensor_local;
-        const Vec3 turned(v.x, c * v.y - s * v.z, s * v.y + c * v.z);
-        return objects.distance(joint_frame.apply(turned)) - radius;
+        double d = 0.0;
+        for (int i = 0; i < objects.count; ++i) {
+            const Circle& k = circles[static_cast<std::size_t>(i)];
+            const double here = signedDistanceLocal(
+                objects.objects[static_cast<std::size_t>(i)]->shape, k.centre + c * k.u + s * k.w);
+            d = i == 0 ? here : std::min(d, here);
+        }
+        return d - radius;
     }
 };
 
@@ -77,8 +117,9 @@ struct JointSearch {
 // folding onto it), refined to tangency on the non-penetrating side.
 // found = false when no sign change exists before the limit (unfolding then returns the
 // least penetrating angle swept, folding the start).
+// g_start: the gap at the start, which the caller has (its distance query at the sensor).
 double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
-                    bool to_outside, double tolerance, bool& found) {
+                    bool to_outside, double tolerance, double g_start, bool& found) {
     const double start = angles[joint];
     // Unfolding decreases the angle, folding increases it; a joint already at or past the
     // limit in that direction stays where it is.
@@ -90,7 +131,7 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
     auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
     double prev = start;
-    double g_prev = s.gap(angles, joint, start);
+    double g_prev = g_start;
     double next = start;
     double g_next = g_prev;
     // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
@@ -273,19 +314,20 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
         }
         if (phi < r) {
             const JointSearch search(set, r, frames, k, k, angles[joint]);
-            angles[joint] = tangentAngle(search, angles, joint, lim.lower, true, tolerance, found);
+            angles[joint] =
+                tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
             outcome.limit_reached[sensor] = !found;
-            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
         }
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
         // so folding never swings a finger at an object it cannot reach.
         const JointSearch search(set, r, frames, k, k, angles[joint]);
         const double folded =
-            tangentAngle(search, angles, joint, lim.upper, false, tolerance, found);
+            tangentAngle(search, angles, joint, lim.upper, false, tolerance, phi - r, found);
         if (found) {
             angles[joint] = folded;
-            fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
         }
     }
 }
@@ -305,7 +347,20 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& measured, const SceneView& scene,
                       std::span<const PostureTarget> targets, double tolerance,
                       JointAngles& corrected, PostureOutcome& outcome) {
+    HandPose measured_pose;
+    forwardKinematics(hand, world_from_wrist, measured, measured_pose);
+    HandPose corrected_pose;
+    correctPostureFrom(hand, measured_pose, measured, scene, targets, tolerance, corrected,
+                       corrected_pose, outcome);
+}
+
+void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
+                        const JointAngles& measured, const SceneView& scene,
+                        std::span<const PostureTarget> targets, double tolerance,
+                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+    const Pose& world_from_wrist = measured_pose.world_from_wrist;
     corrected = measured;
+    corrected_pose = measured_pose; // the fingers the pass leaves alone, and the palm
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
     for (int f = 0; f < kFingers; ++f) {
@@ -320,8 +375,7 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
         if (first < 0) {
             continue;
         }
-        Frames frames;
-        fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+        Frames frames = measured_pose.bone[f];
         const double measured_worst =
             proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger);
         // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
@@ -345,22 +399,44 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
         // A proximal fix can push a distal sensor deeper than anything measured, and that
         // sensor's own joint may be unable to free it: keep the latest stage of the pass that
         // penetrates no more than the measured finger, and flag the sensors it leaves colliding.
+        // The pass leaves `frames` at its last stage, so that one needs no kinematics.
         for (int m = stages - 1; m >= 0; --m) {
-            for (int j = 0; j < kJointsPerFinger; ++j) {
-                corrected[jointIndex(f, j)] = stage[m][j];
+            if (m < stages - 1) {
+                for (int j = 0; j < kJointsPerFinger; ++j) {
+                    corrected[jointIndex(f, j)] = stage[m][j];
+                }
+                fingerKinematics(hand, world_from_wrist, corrected, f, frames);
             }
-            fingerKinematics(hand, world_from_wrist, corrected, f, frames);
-            if (m == 0 || proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger) <=
-                              measured_worst) {
-                for (int k = first + m; k < kSensorsPerFinger; ++k) {
+            std::array<double, kSensorsPerFinger> depth{};
+            double worst = 0.0; // as proximalPenetration() takes it
+            for (int k = 0; k < kSensorsPerFinger; ++k) {
+                const double r = hand.sensors[fingerSensorIndex(f, k)].radius;
+                depth[k] = penetrationIn(scene, frames[k + 1].position, r);
+                worst = std::max(worst, depth[k]);
+            }
+            if (m == 0 || worst <= measured_worst) {
+                for (int k = 0; k < kSensorsPerFinger; ++k) {
                     const int s = fingerSensorIndex(f, k);
-                    if (penetrationIn(scene, frames[k + 1].position, hand.sensors[s].radius) >
-                        0.0) {
+                    if (k >= first + m && depth[k] > 0.0) {
                         outcome.limit_reached[s] = true;
+                    }
+                    // The displayed centre's depth, when sensor s is this one's.
+                    const SensorSpec& spec = hand.sensors[s];
+                    if (spec.finger == f && spec.segment == k) {
+                        outcome.penetration[s] = depth[k];
+                        outcome.penetration_known[s] = true;
                     }
                 }
                 break;
             }
+        }
+        corrected_pose.bone[f] = frames;
+    }
+    for (int s = 0; s < hand.sensor_count; ++s) {
+        const SensorSpec& spec = hand.sensors[s];
+        if (spec.finger >= 0) {
+            corrected_pose.sensor_centre[s] =
+                corrected_pose.bone[spec.finger][spec.segment + 1].position;
         }
     }
 }

@@ -1,0 +1,205 @@
+// The step's per-object passes: the grasp automata, the report of what changed, the grid's follow.
+#include "model/object_pass.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "model/broad_phase.hpp"
+#include "model/grasp.hpp"
+
+namespace handd::model {
+
+namespace {
+
+// Hand bounding sphere over the measured sensors: centroid and farthest reach.
+void handSphere(const HandGeometry& hand, const HandPose& pose, Vec3& centre, double& radius) {
+    centre = Vec3(0.0);
+    for (int s = 0; s < hand.sensor_count; ++s) {
+        centre += pose.sensor_centre[static_cast<std::size_t>(s)];
+    }
+    centre /= static_cast<double>(hand.sensor_count);
+    radius = 0.0;
+    for (int s = 0; s < hand.sensor_count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        radius =
+            std::max(radius, glm::length(pose.sensor_centre[i] - centre) + hand.sensors[i].radius);
+    }
+}
+
+bool sameBits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+bool sameBits(const Vec3& a, const Vec3& b) {
+    return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
+}
+
+// Bit for bit, so that -0.0 after 0.0 counts as a change: a client kept up to date by the
+// changes holds exactly the daemon's values.
+bool sameBits(const ObjectResult& a, const ObjectResult& b) {
+    const Pose& p = a.world_from_object;
+    const Pose& q = b.world_from_object;
+    return a.id == b.id && a.grasp == b.grasp && sameBits(p.position, q.position) &&
+           sameBits(p.orientation.w, q.orientation.w) &&
+           sameBits(p.orientation.x, q.orientation.x) &&
+           sameBits(p.orientation.y, q.orientation.y) &&
+           sameBits(p.orientation.z, q.orientation.z) &&
+           sameBits(a.linear_increment, b.linear_increment) &&
+           sameBits(a.angular_increment, b.angular_increment);
+}
+
+// Object o's pose and this tick's increments, into the result when they changed.
+void reportObject(const State& state, std::size_t o, bool candidate, bool all, TickResult& result) {
+    const Object& object = state.objects[o];
+    // An object that is no candidate did not move: it started the tick where it is.
+    const Pose& start = candidate ? state.scratch[o].start : object.world_from_object;
+    ObjectResult out;
+    out.id = object.id;
+    out.world_from_object = object.world_from_object;
+    out.grasp = state.grasp[o].state;
+    out.linear_increment = object.world_from_object.position - start.position;
+    out.angular_increment = object.world_from_object == start
+                                ? Vec3(0.0)
+                                : vectorFromRotation(object.world_from_object.orientation *
+                                                     glm::conjugate(start.orientation));
+    if (all || !sameBits(out, result.objects[o])) {
+        result.changed_objects[static_cast<std::size_t>(result.changed_count++)] =
+            static_cast<int>(o);
+        result.objects[o] = out;
+    }
+}
+
+} // namespace
+
+// Grasp: the hand-level automaton per object, from the bounding spheres and which fingers
+// hold it.
+void updateGrasps(const Model& model, State& state, const TickInput& input,
+                  const TickResult& result) {
+    Vec3 hand_centre;
+    double hand_radius = 0.0;
+    handSphere(model.hand, result.measured_pose, hand_centre, hand_radius);
+    // Which fingers hold each object, from one pass over the finger sensors' contacts.
+    for (int f = 0; f < kFingers; ++f) {
+        for (int k = 0; k < kSensorsPerFinger; ++k) {
+            for (const SensorMemory& m :
+                 state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))]) {
+                if (m.state != SensorState::Free) {
+                    state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
+                        static_cast<std::uint8_t>(1u << f);
+                }
+            }
+        }
+    }
+    const auto spheresMeet = [&](std::size_t o) {
+        const double reach = hand_radius + state.bounds[o];
+        const Vec3 gap = hand_centre - state.objects[o].world_from_object.position;
+        return glm::dot(gap, gap) < reach * reach;
+    };
+    const auto grasp = [&](std::size_t o, bool candidate) {
+        GraspEvidence evidence;
+        evidence.spheres_meet = spheresMeet(o);
+        // Only a candidate can be touched; another's scratch is from an earlier tick.
+        const std::uint8_t fingers = candidate ? state.scratch[o].touching_fingers : 0;
+        const bool thumb = (fingers & (1u << kThumb)) != 0;
+        const bool others = (fingers & ~(1u << kThumb)) != 0;
+        evidence.thumb_and_finger = thumb && others;
+        updateGrasp(state.grasp[o], evidence, input.time_s, model.params);
+        if (state.grasp[o].state != GraspState::FreeHand && state.in_grasping[o] == 0) {
+            state.in_grasping[o] = 1;
+            state.grasping[static_cast<std::size_t>(state.grasping_count++)] = static_cast<int>(o);
+        }
+    };
+    state.visit_count = -1; // every object
+    if (state.near_stamped && std::isfinite(hand_radius) && std::isfinite(hand_centre.x) &&
+        std::isfinite(hand_centre.y) && std::isfinite(hand_centre.z)) {
+        // An object FREE_HAND whose sphere misses the hand's stays so (updateGrasp): only the
+        // candidates, the objects grasped and those the hand's sphere meets need a look.
+        MarkedList visit(state.visit, state.visit_stamp,
+                         nextMark(state.visit_stamp, state.visit_mark));
+        const auto add = [&](int o) { visit.add(o); };
+        for (int i = 0; i < state.near_count; ++i) {
+            add(state.near[static_cast<std::size_t>(i)]);
+        }
+        for (int i = 0; i < state.grasping_count; ++i) {
+            add(state.grasping[static_cast<std::size_t>(i)]);
+        }
+        state.grid.visit(hand_centre, hand_radius, [&](int o) {
+            if (spheresMeet(static_cast<std::size_t>(o))) {
+                add(o);
+            }
+        });
+        for (int i = 0; i < visit.count(); ++i) {
+            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
+            grasp(o, state.near_stamp[o] == state.near_mark);
+        }
+        state.visit_count = visit.count();
+    } else {
+        NearCursor near(state);
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            grasp(o, near.next(o));
+        }
+    }
+    // Drop the entries back to FREE_HAND.
+    int kept = 0;
+    for (int i = 0; i < state.grasping_count; ++i) {
+        const int o = state.grasping[static_cast<std::size_t>(i)];
+        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::FreeHand) {
+            state.in_grasping[static_cast<std::size_t>(o)] = 0;
+        } else {
+            state.grasping[static_cast<std::size_t>(kept++)] = o;
+        }
+    }
+    state.grasping_count = kept;
+}
+
+// Each object's pose and this tick's increments, for the frame, and which of them changed.
+// With the grid, only the objects visited by the grasp update and those that changed in the
+// last report can have changed: an object that stayed out of reach kept its pose, its
+// increments were zero already (else it changed then), and its grasp stayed FREE_HAND.
+void reportObjects(State& state, TickResult& result) {
+    const bool all = !result.objects_reported || state.reported_to != &result;
+    if (!all && state.visit_count >= 0) {
+        MarkedList visit(state.visit, state.visit_stamp, state.visit_mark, state.visit_count);
+        for (int i = 0; i < result.changed_count; ++i) {
+            visit.add(result.changed_objects[static_cast<std::size_t>(i)]);
+        }
+        const int count = visit.count();
+        std::sort(state.visit.begin(), state.visit.begin() + count);
+        result.changed_count = 0;
+        for (int i = 0; i < count; ++i) {
+            const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
+            reportObject(state, o, state.near_stamp[o] == state.near_mark, false, result);
+        }
+    } else {
+        result.changed_count = 0;
+        NearCursor near(state);
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            reportObject(state, o, near.next(o), all, result);
+        }
+    }
+    result.objects_reported = true;
+    state.reported_to = &result;
+}
+
+// The grid follows the objects that may have moved: the candidates (every object without the
+// broad phase, or when all were candidates).
+void followObjects(State& state) {
+    if (!state.grid.built()) {
+        return;
+    }
+    if (state.near_stamped) {
+        for (int i = 0; i < state.near_count; ++i) {
+            const int o = state.near[static_cast<std::size_t>(i)];
+            state.grid.update(
+                o, state.objects[static_cast<std::size_t>(o)].world_from_object.position);
+        }
+        return;
+    }
+    for (std::size_t o = 0; o < state.objects.size(); ++o) {
+        state.grid.update(static_cast<int>(o), state.objects[o].world_from_object.position);
+    }
+}
+
+} // namespace handd::model
