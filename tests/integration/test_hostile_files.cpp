@@ -92,15 +92,16 @@ TEST(HostileFiles, AbsurdHandLimitsAreRefusedNamingFileAndKey) {
 }
 
 TEST(HostileFiles, AScenePastTheMaximumIsRefused) {
-    const std::string scene = temp("scene5000.toml");
+    const std::string scene = temp("scene20000.toml");
     std::ofstream out(scene);
-    for (int i = 0; i < 5000; ++i)
+    for (int i = 0; i < 20000; ++i)
         out << "[[object]]\nid = " << i << "\nshape = \"sphere\"\nradius = 0.01\nposition = ["
-            << i * 0.01 << ", 0.0, 1.0]\n";
+            << (i % 128) * 0.01 << ", " << (i / 128) * 0.01 << ", 1.0]\n";
     out.close();
-    const Outcome run = runHandd("--scene " + scene + " --duration 5 " + listen("scene5000"));
+    const Outcome run = runHandd("--scene " + scene + " --duration 5 " + listen("scene20000"));
     EXPECT_EQ(run.exit_code, 2) << run.output;
-    EXPECT_NE(run.output.find("at most 1024 objects (got 5000)"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("at most 16384 objects (got 20000)"), std::string::npos)
+        << run.output;
 }
 
 TEST(HostileFiles, ARecordingDeclaringA4GiBBlockIsAClearError) {
