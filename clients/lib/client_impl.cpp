@@ -12,6 +12,7 @@
 #include <asio.hpp>
 
 #include "clients/lib/frame_check.hpp"
+#include "clients/lib/object_scan.hpp"
 
 namespace handd::client {
 
@@ -64,7 +65,7 @@ void Client::Impl::handshake() {
     v1::ClientMessage m;
     auto& hello = *m.mutable_hello();
     hello.set_protocol_major(protocol_major);
-    hello.set_protocol_minor(kProtocolMinor);
+    hello.set_protocol_minor(protocol_minor);
     hello.set_client_name(options.client_name);
     *hello.mutable_subscription() = helloSubscription(options);
     send(*wire::encodeDelimited(m));
@@ -84,6 +85,7 @@ void Client::Impl::handshake() {
             welcome = reply.welcome();
             conflating = options.conflate_latest && latestDelivery(options.subscription);
             pacing = welcome.subscription().paced();
+            keeping_scene = carriesObjects(helloSubscription(options));
             return;
         }
     }
@@ -107,15 +109,53 @@ bool Client::Impl::next(v1::ServerMessage& out, std::chrono::milliseconds timeou
     return true;
 }
 
-// Paced LATEST: the server writes the next frame once this says the last one was read. A
-// failed send is left to the reads, which see the connection end.
+// Paced LATEST: the server writes the next frame once this says the last one was read.
 void Client::Impl::frameRead(std::uint64_t seq) {
     v1::ClientMessage m;
     m.mutable_frame_read()->set_seq(seq);
-    const auto bytes = wire::encodeDelimited(m);
+    sendQuietly(m);
+}
+
+// A failed send is left to the reads, which see the connection end.
+void Client::Impl::sendQuietly(const v1::ClientMessage& message) {
+    const auto bytes = wire::encodeDelimited(message);
     std::error_code ignored;
     if (socket)
         asio::write(*socket, asio::buffer(bytes->data(), bytes->size()), ignored);
+}
+
+// A change missed (a frame's base is not the frame before) is mended by the next COMPLETE
+// frame, which a daemon of minor 8 sends when asked; asked once, not at every frame after.
+void Client::Impl::observe(const v1::Frame& frame) {
+    if (!keeping_scene)
+        return;
+    const auto update = scene.apply(frame);
+    if (update == KeptScene::Update::Replaced)
+        scene_requested = false;
+    else if (update == KeptScene::Update::Lost)
+        requestScene();
+}
+
+void Client::Impl::requestScene() {
+    if (scene_requested || welcome.protocol_minor() < 8)
+        return;
+    v1::ClientMessage m;
+    m.mutable_scene_request();
+    sendQuietly(m);
+    scene_requested = true;
+}
+
+// A frame conflation drops carries changes the next one does not repeat: its objects are read.
+void Client::Impl::observeUnparsed(std::string_view frame_message) {
+    if (!keeping_scene)
+        return;
+    if (scanFrameObjects(frame_message, scan_frame_, scan_bytes_)) {
+        observe(scan_frame_);
+        return;
+    }
+    // Unreadable, as a parse would have found had anyone read it: its changes are unknown.
+    scene.invalidate();
+    requestScene();
 }
 
 bool Client::Impl::nextUnpaced(v1::ServerMessage& out, std::chrono::milliseconds timeout,
@@ -161,6 +201,8 @@ bool Client::Impl::nextMessage(v1::ServerMessage& out, std::chrono::milliseconds
         const auto status = reader->next(message);
         if (status == wire::DelimitedReader::Status::Message) {
             parse(message, out);
+            if (out.has_frame())
+                observe(out.frame());
             if (raw) {
                 raw->clear();
                 wire::appendVarint(message.size(), *raw);
@@ -209,6 +251,8 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
             if (status != wire::DelimitedReader::Status::Message)
                 throw std::runtime_error("server sent a bad or oversized length prefix");
             if (certainlyFrame(message)) {
+                if (newest)
+                    observeUnparsed(*newest);
                 newest = message;
                 newest_in_out = false;
                 continue;
@@ -216,6 +260,9 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
             v1::ServerMessage parsed;
             parse(message, parsed);
             if (parsed.has_frame()) {
+                if (newest)
+                    observeUnparsed(*newest);
+                observe(parsed.frame());
                 out = std::move(parsed);
                 newest.reset();
                 newest_in_out = true;
@@ -230,6 +277,7 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
         }
         if (newest) {
             parse(*newest, out);
+            observe(out.frame());
             return true;
         }
         if (newest_in_out)

@@ -13,6 +13,7 @@
 #include <asio/io_context.hpp>
 
 #include "handd/client.hpp"
+#include "handd/scene.hpp"
 #include "wire/endpoint.hpp"
 #include "wire/framing.hpp"
 #include "wire/version.hpp"
@@ -37,7 +38,8 @@ struct Client::Impl {
     std::unique_ptr<Protocol::socket> socket;
     std::string endpoint;
     Options options;
-    std::uint32_t protocol_major = kProtocolMajor; // another one only through the test seam
+    std::uint32_t protocol_major = kProtocolMajor; // others only through the test seam
+    std::uint32_t protocol_minor = kProtocolMinor;
     v1::Welcome welcome;
     std::optional<v1::Goodbye> goodbye;
     std::unique_ptr<wire::DelimitedReader> reader;
@@ -45,6 +47,11 @@ struct Client::Impl {
     std::deque<v1::ServerMessage> lookahead; // read, not yet returned by next()
     bool conflating = false;                 // LATEST and conflate_latest, from the handshake on
     bool pacing = false; // the Welcome's subscription is paced: FrameRead after each frame
+    // The objects of every frame read, dropped ones included (scene.hpp); only when the
+    // subscription's frames carry objects.
+    KeptScene scene;
+    bool keeping_scene = false;
+    bool scene_requested = false; // since the table lost track: once until a COMPLETE frame
 
     void open(const wire::Endpoint& ep);
     void handshake();
@@ -66,6 +73,13 @@ private:
     bool waitReadable(std::chrono::milliseconds timeout);
     bool drainSocket();
     void frameRead(std::uint64_t seq);
+    // Every frame read goes through one of these, in the order they came.
+    void observe(const v1::Frame& frame);
+    void observeUnparsed(std::string_view frame_message);
+    void requestScene();
+    void sendQuietly(const v1::ClientMessage& message);
+    v1::Frame scan_frame_;
+    std::string scan_bytes_;
     template <typename Wanted>
     v1::ServerMessage awaitReply(std::chrono::milliseconds timeout, Wanted wanted,
                                  const char* what);

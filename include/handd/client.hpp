@@ -11,13 +11,14 @@
 #include <string_view>
 #include <vector>
 
+#include "handd/scene.hpp"
 #include "handd/v1/handd.pb.h"
 
 namespace handd::client {
 
 // The protocol this library speaks (docs/protocol.md, Versioning): its Hello says it.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 7;
+inline constexpr std::uint32_t kProtocolMinor = 8;
 
 // A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
 inline constexpr double kDefaultMaxRateHz = 60.0;
@@ -51,6 +52,15 @@ struct Options {
     // The daemon's --auth-token-file token, put into every Control whose own is empty.
     // Control over TCP needs it; a Unix-socket peer of the daemon's own user needs none.
     std::string auth_token;
+    // Minor 8 (object deltas, docs/protocol.md): a daemon sends a frame's objects whole
+    // (objects_scope COMPLETE) only now and then, and otherwise only those that changed
+    // (CHANGED). The Client keeps the whole scene from them (scene()). true: next() hands out
+    // every frame with every object in `objects`, scene order, from that table, as frames of
+    // a daemon before minor 8 had them: code that reads frame.objects() sees the whole scene.
+    // It costs a copy of the scene per CHANGED frame returned. false: the objects as the frame
+    // carried them (for loggers of large scenes: what changed), the whole scene in scene().
+    // Either way `raw` bytes are as received.
+    bool complete_objects = true;
     // How long status(), setParameter(), loadScene(), resetContacts() and calibrate() wait
     // for their reply.
     std::chrono::milliseconds reply_timeout{5000};
@@ -102,6 +112,13 @@ public:
               std::string* raw = nullptr);
 
     void send(const v1::ClientMessage& message);
+
+    // Every object of the scene, kept from every frame read (those conflation or control()
+    // dropped included), as of the newest frame read: the one next() returned last, or one
+    // read after it while control() or ping() waited. current() false: a change was missed,
+    // and the Client has asked the daemon (SceneRequest, once) for the whole scene, which its
+    // next frame brings. Empty when the subscription's frames carry no objects.
+    const KeptScene& scene() const;
 
     // Sends a Control (with Options::auth_token unless it has a token) and waits for its
     // reply, which it returns whatever it says. Frames read meanwhile are dropped (the
