@@ -63,6 +63,12 @@ add_test(NAME python_client
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 LABELS integration
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples;HANDD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
+# The Python client's kept scene (object deltas), on hand-built frames and a scripted server.
+add_test(NAME python_client_scene
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_scene.py)
+set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
+
 # The shipped handd_pb2.py is protoc's output for the tree's proto/ (clients/python/CMakeLists.txt).
 add_test(NAME python_pb2_matches_proto
     COMMAND ${CMAKE_COMMAND}

@@ -7,6 +7,7 @@ import time
 from . import handd_pb2 as pb
 from .endpoint import parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
+from .scene import LOST, REPLACED, KeptScene, carries_objects, frame_objects
 
 CONTENTS = {
     "measured": pb.CONTENT_MEASURED_HAND,
@@ -34,7 +35,7 @@ PARAMETERS = {
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
-PROTOCOL_MINOR = 7
+PROTOCOL_MINOR = 8
 
 
 class ClientError(Exception):
@@ -95,11 +96,24 @@ class Client:
     ``scene`` is the daemon's scene (a pb.Scene): the Welcome's, then that of each
     SceneChanged event (protocol minor 5) as the stream hands it out, so that it is the scene
     of the frames that follow (docs/protocol.md, "Scene changes").
+
+    ``kept_scene`` (a scene.KeptScene, protocol minor 8) is every object's frame (pose,
+    increments, grasp) kept from the frames read, those that ``frames(newest=True)`` or a
+    wait for a reply skipped included: a daemon of minor 8 sends only the objects that
+    changed since the frame before (docs/protocol.md, "Object deltas"). When it loses track
+    (``kept_scene.current`` False) the client asks the daemon for the whole scene, once.
+    ``complete_objects`` (default True): the frames handed out carry every object, in scene
+    order, from it, as before minor 8; False: the objects as the frame carried them (for
+    large scenes: what changed), the whole scene in ``kept_scene``.
     """
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
-                 max_message_bytes=16 * 1024 * 1024, auth_token=""):
+                 max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True):
         self.endpoint = endpoint
+        self.complete_objects = complete_objects
+        self.kept_scene = KeptScene()
+        self._keeping = False  # from the Welcome: the frames carry objects
+        self._scene_requested = False
         self.auth_token = auth_token
         self.goodbye = None
         self._reader = DelimitedReader(max_message_bytes)
@@ -135,6 +149,8 @@ class Client:
                 self.welcome = m.welcome
                 self.scene = m.welcome.scene
                 self._paced = m.welcome.subscription.paced
+                self._keeping = carries_objects(
+                    subscription if subscription is not None else pb.Subscription())
                 return
 
     # -- plumbing
@@ -201,10 +217,22 @@ class Client:
 
     def next_message(self, timeout=None):
         """The next ServerMessage (frame, event, pong, reply, goodbye); None on timeout.
-        Raises ClientError once the connection has ended (``goodbye`` says why, if known)."""
+        Raises ClientError once the connection has ended (``goodbye`` says why, if known).
+        A frame has every object when ``complete_objects``."""
+        m = self._next_message(timeout)
+        if m is not None and m.HasField("frame"):
+            self._complete(m.frame)
+        return m
+
+    def _next_message(self, timeout):
         if self._pending:
             return self._pending.popleft()
         return self._read(timeout)
+
+    def _complete(self, frame):
+        if (self.complete_objects and self._keeping and self.kept_scene.seq > 0
+                and frame.objects_scope == pb.OBJECTS_SCOPE_CHANGED):
+            self.kept_scene.fill(frame)
 
     def messages(self, timeout=None):
         """Frames and events (and anything else the server sends) until the connection ends
@@ -225,7 +253,13 @@ class Client:
         older frames already in the socket are skipped (their events still go to
         ``on_event``). What a LATEST reader that draws or prints slower than it receives
         wants, as clients/lib does (docs/protocol.md, "How LATEST bounds a frame's age")."""
-        for m in self.messages(timeout):
+        while True:
+            try:
+                m = self._next_message(timeout)
+            except ClientError:
+                return
+            if m is None:
+                return
             if m.HasField("event"):
                 if on_event is not None:
                     on_event(m.event)
@@ -235,6 +269,7 @@ class Client:
             frame = m.frame
             if newest:
                 frame = self._newest(frame, on_event)
+            self._complete(frame)
             yield frame
 
     def _newest(self, frame, on_event):
@@ -246,8 +281,13 @@ class Client:
         for later in self._available():
             if isinstance(later, bytes):
                 if only_records_of(later, pb.ServerMessage.FRAME_FIELD_NUMBER):
+                    if unparsed is not None:
+                        self._skipped(unparsed)  # its object changes still count
                     unparsed = later
                     continue
+                if unparsed is not None:
+                    # Perhaps a frame, whose changes come after the unparsed one's.
+                    frame, unparsed = self._parse(unparsed).frame, None
                 later = self._parse(later)
             if later.HasField("frame"):
                 frame, unparsed = later.frame, None
@@ -296,22 +336,56 @@ class Client:
             # As soon as it is read, also while waiting for a reply: the frames after it
             # carry the new objects.
             self.scene = m.event.scene_changed.scene
-        elif self._paced and m.HasField("frame"):
-            self._frame_read(m.frame.seq)
+        elif m.HasField("frame"):
+            self._observe(m.frame)
+            if self._paced:
+                self._frame_read(m.frame.seq)
         return m
 
-    def _frame_read(self, seq):
-        """Paced: the server writes the next frame once told this one was read. A failed
-        send is left to the next read, which sees the connection end."""
-        if self._sock is None:
+    def _skipped(self, body):
+        """A frame skipped unparsed: its objects, for the kept scene."""
+        if not self._keeping:
             return
+        f = frame_objects(body)
+        if f is None:  # unreadable: its changes are unknown
+            self.kept_scene.current = False
+            self._request_scene()
+        else:
+            self._observe(f)
+
+    def _observe(self, frame):
+        if not self._keeping:
+            return
+        update = self.kept_scene.apply(frame)
+        if update == REPLACED:
+            self._scene_requested = False
+        elif update == LOST:
+            self._request_scene()
+
+    def _request_scene(self):
+        """Once until the next COMPLETE frame; only a daemon of minor 8 knows the request."""
+        if self._scene_requested or self.welcome.protocol_minor < 8:
+            return
+        m = pb.ClientMessage()
+        m.scene_request.SetInParent()
+        self._scene_requested = True
+        self._send_quietly(m)
+
+    def _frame_read(self, seq):
+        """Paced: the server writes the next frame once told this one was read."""
         read = pb.ClientMessage()
         read.frame_read.seq = seq
+        self._send_quietly(read)
+
+    def _send_quietly(self, message):
+        """A failed send is left to the next read, which sees the connection end."""
+        if self._sock is None:
+            return
         # Blocking, whatever the read in progress set: a FrameRead lost would stop the stream.
         was = self._sock.gettimeout()
         try:
             self._sock.settimeout(None)
-            self._sock.sendall(encode_delimited(read))
+            self._sock.sendall(encode_delimited(message))
             self._sock.settimeout(was)
         except OSError:
             pass
