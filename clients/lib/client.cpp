@@ -105,9 +105,7 @@ void Client::reconnect() {
     impl_->lookahead.clear();
     impl_->conflating = false;
     impl_->pacing = false;
-    impl_->scene.clear();
-    impl_->keeping_scene = false;
-    impl_->scene_requested = false;
+    impl_->resetScene();
     impl_->open(parseEndpoint(impl_->endpoint));
     impl_->handshake();
 }
@@ -134,11 +132,8 @@ const std::optional<v1::Goodbye>& Client::goodbye() const {
 bool Client::next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
     if (!impl_->next(out, timeout, raw))
         return false;
-    // COMPLETE and UNSPECIFIED frames have every object already; a CHANGED one before any
-    // COMPLETE (no table to fill it from) is left as it came.
-    if (out.has_frame() && impl_->options.complete_objects && impl_->keeping_scene &&
-        out.frame().objects_scope() == v1::OBJECTS_SCOPE_CHANGED && impl_->scene.seq() > 0)
-        impl_->scene.fill(*out.mutable_frame());
+    if (out.has_frame())
+        impl_->handOut(*out.mutable_frame());
     return true;
 }
 

@@ -1,6 +1,7 @@
 // The client's socket: connect, handshake, reads (the conflating one of LATEST), writes.
 #include "clients/lib/client_impl.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <stdexcept>
 
@@ -130,10 +131,59 @@ void Client::Impl::observe(const v1::Frame& frame) {
     if (!keeping_scene)
         return;
     const auto update = scene.apply(frame);
-    if (update == KeptScene::Update::Replaced)
+    ++observed_since_handout_;
+    if (update == KeptScene::Update::Replaced) {
         scene_requested = false;
-    else if (update == KeptScene::Update::Lost)
+        replaced_since_handout_ = true;
+        changed_since_handout_.clear();
+    } else if (update == KeptScene::Update::Applied) {
+        for (const auto& o : frame.objects())
+            changed_since_handout_.push_back(scene.indexOf(o.id()));
+    } else if (update == KeptScene::Update::Lost) {
         requestScene();
+    }
+}
+
+void Client::Impl::resetScene() {
+    scene.clear();
+    keeping_scene = false;
+    scene_requested = false;
+    observed_since_handout_ = 0;
+    changed_since_handout_.clear();
+    replaced_since_handout_ = false;
+    handed_out_seq_ = 0;
+}
+
+void Client::Impl::handOut(v1::Frame& frame) {
+    if (!keeping_scene)
+        return;
+    const bool missed = observed_since_handout_ > 1; // frames read that were not handed out
+    const bool replaced = replaced_since_handout_;
+    observed_since_handout_ = 0;
+    replaced_since_handout_ = false;
+    const std::uint64_t before = handed_out_seq_;
+    handed_out_seq_ = frame.seq();
+    // COMPLETE and UNSPECIFIED frames have every object already; a CHANGED one before any
+    // COMPLETE (no table to fill it from), or while the table is not current, is left as it
+    // came (but for complete_objects: the last poses known).
+    if (frame.objects_scope() != v1::OBJECTS_SCOPE_CHANGED || scene.seq() == 0) {
+        changed_since_handout_.clear();
+        return;
+    }
+    if (options.complete_objects || (missed && replaced && scene.current())) {
+        scene.fill(frame);
+    } else if (missed && scene.current()) {
+        // The changes of the frames not handed out, at their newest, with this one's.
+        auto& positions = changed_since_handout_;
+        std::sort(positions.begin(), positions.end());
+        positions.erase(std::unique(positions.begin(), positions.end()), positions.end());
+        auto* out = frame.mutable_objects();
+        out->Clear();
+        for (const int i : positions)
+            out->Add()->CopyFrom(scene.objects().Get(i));
+        frame.set_objects_base_seq(before);
+    }
+    changed_since_handout_.clear();
 }
 
 void Client::Impl::requestScene() {

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <asio/generic/stream_protocol.hpp>
 #include <asio/io_context.hpp>
@@ -53,6 +54,12 @@ struct Client::Impl {
     bool keeping_scene = false;
     bool scene_requested = false; // since the table lost track: once until a COMPLETE frame
 
+    // A frame next() hands out: with every object (Options::complete_objects), or as a delta
+    // on the frame it handed out before, those it never handed out (conflated, or read while
+    // a control waited) folded in.
+    void handOut(v1::Frame& frame);
+    void resetScene(); // a new session
+
     void open(const wire::Endpoint& ep);
     void handshake();
     void send(std::string_view bytes);
@@ -80,6 +87,12 @@ private:
     void sendQuietly(const v1::ClientMessage& message);
     v1::Frame scan_frame_;
     std::string scan_bytes_;
+    // Since the last frame handed out: the frames observed, the positions in `scene` their
+    // CHANGED objects took, whether one replaced the scene.
+    int observed_since_handout_ = 0;
+    std::vector<int> changed_since_handout_;
+    bool replaced_since_handout_ = false;
+    std::uint64_t handed_out_seq_ = 0;
     template <typename Wanted>
     v1::ServerMessage awaitReply(std::chrono::milliseconds timeout, Wanted wanted,
                                  const char* what);

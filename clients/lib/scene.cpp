@@ -55,6 +55,11 @@ const v1::ObjectFrame* KeptScene::find(std::int32_t id) const {
     return it == index_.end() ? nullptr : &objects_.Get(it->second);
 }
 
+int KeptScene::indexOf(std::int32_t id) const {
+    const auto it = index_.find(id);
+    return it == index_.end() ? -1 : it->second;
+}
+
 void KeptScene::fill(v1::Frame& frame) const {
     auto* out = frame.mutable_objects();
     const int n = objects_.size();

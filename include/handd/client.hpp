@@ -57,9 +57,12 @@ struct Options {
     // (CHANGED). The Client keeps the whole scene from them (scene()). true: next() hands out
     // every frame with every object in `objects`, scene order, from that table, as frames of
     // a daemon before minor 8 had them: code that reads frame.objects() sees the whole scene.
-    // It costs a copy of the scene per CHANGED frame returned. false: the objects as the frame
-    // carried them (for loggers of large scenes: what changed), the whole scene in scene().
-    // Either way `raw` bytes are as received.
+    // It costs a copy of the scene per CHANGED frame returned. false (loggers of large
+    // scenes): a CHANGED frame lists the objects that changed since the frame next() returned
+    // before, which its objects_base_seq names; the changes of frames next() did not return
+    // (conflated, or read while control() waited) are folded in, and a COMPLETE frame among
+    // those makes the frame COMPLETE. The whole scene is in scene(). Either way `raw` bytes
+    // are as received.
     bool complete_objects = true;
     // How long status(), setParameter(), loadScene(), resetContacts() and calibrate() wait
     // for their reply.

@@ -50,6 +50,8 @@ public:
     const google::protobuf::RepeatedPtrField<v1::ObjectFrame>& objects() const { return objects_; }
     // The object of that id, or null.
     const v1::ObjectFrame* find(std::int32_t id) const;
+    // Its position in objects(), or -1.
+    int indexOf(std::int32_t id) const;
 
     // `frame.objects` replaced by the table's objects, every one, in scene order; the scope
     // COMPLETE when the table is current (objects_base_seq 0), else left as the frame had it.

@@ -75,6 +75,10 @@ public:
                 pose(*w.mutable_filtered());
             w.set_filter_on(coin());
         }
+        // Minor 8: the scope, unknown values (a newer minor) included, and the base.
+        f.set_objects_scope(static_cast<v1::ObjectsScope>(count(4)));
+        if (coin())
+            f.set_objects_base_seq(anyU64());
         return f;
     }
 

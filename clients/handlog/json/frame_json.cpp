@@ -48,6 +48,7 @@ struct Enums {
     EnumNames sensor_state{v1::SensorState_descriptor()};
     EnumNames transition{v1::Transition_descriptor()};
     EnumNames grasp{v1::GraspState_descriptor()};
+    EnumNames objects_scope{v1::ObjectsScope_descriptor()};
 };
 
 const Enums& enums() {
@@ -354,7 +355,9 @@ std::vector<MessageSpec> expectedSchema() {
           {10, "sensors", FD::TYPE_MESSAGE, true, v1::SensorFrame::descriptor()},
           {11, "objects", FD::TYPE_MESSAGE, true, v1::ObjectFrame::descriptor()},
           {12, "openxrJoints", FD::TYPE_MESSAGE, true, v1::JointPose::descriptor()},
-          {13, "wrist", FD::TYPE_MESSAGE, false, v1::WristPoses::descriptor()}}},
+          {13, "wrist", FD::TYPE_MESSAGE, false, v1::WristPoses::descriptor()},
+          {14, "objectsScope", FD::TYPE_ENUM, false, nullptr, v1::ObjectsScope_descriptor()},
+          {15, "objectsBaseSeq", FD::TYPE_UINT64, false}}},
     };
 }
 
@@ -433,6 +436,10 @@ void appendFrameJson(const v1::Frame& f, std::string& out) {
         put(out, ",\"wrist\":");
         wrist(f.wrist(), out);
     }
+    put(out, ",\"objectsScope\":");
+    enums().objects_scope.append(f.objects_scope(), out);
+    put(out, ",\"objectsBaseSeq\":");
+    appendJsonQuotedUint(f.objects_base_seq(), out);
     out += '}';
 }
 

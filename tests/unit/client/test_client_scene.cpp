@@ -29,6 +29,12 @@ std::string frameMessage(const v1::Frame& f) {
     return *wire::encodeDelimited(m);
 }
 
+std::string eventMessage() {
+    v1::ServerMessage m;
+    m.mutable_event()->set_monotonic_ns(42);
+    return *wire::encodeDelimited(m);
+}
+
 // Accepts one client, reads its Hello, writes a Welcome of `minor` and `script` in one write,
 // then keeps what the client sends until it closes (at most 5 s).
 class ScriptedServer {
@@ -227,4 +233,50 @@ TEST(ClientScene, NoObjectsInTheSubscriptionNoScene) {
     ASSERT_TRUE(c.next(m, 2s));
     EXPECT_TRUE(c.scene().objects().empty());
     EXPECT_FALSE(c.scene().current());
+}
+
+// Without complete_objects, what next() returns is a delta on the frame it returned before:
+// the changes of the frames conflation dropped are folded in, each object at its newest.
+TEST(ClientScene, WithoutCompleteObjectsDroppedChangesAreFoldedIn) {
+    const std::string script =
+        frameMessage(completeFrame(1, {objectAt(1, 1), objectAt(2, 1), objectAt(3, 1)})) +
+        eventMessage() + // conflation stops at it: frame 1 is returned alone
+        frameMessage(changedFrame(2, 1, {objectAt(3, 2)})) +
+        frameMessage(changedFrame(3, 2, {objectAt(1, 3), objectAt(3, 3)})) +
+        frameMessage(changedFrame(4, 3, {})) + eventMessage() +
+        frameMessage(changedFrame(5, 4, {objectAt(2, 5)}));
+    ScriptedServer server(script);
+    client::Options o;
+    o.complete_objects = false;
+    client::Client c;
+    c.connect(server.endpoint(), o);
+    v1::ServerMessage m;
+    ASSERT_TRUE(c.next(m, 2s));
+    EXPECT_EQ(m.frame().seq(), 1u);
+    ASSERT_TRUE(c.next(m, 2s));
+    ASSERT_TRUE(m.has_event());
+    ASSERT_TRUE(c.next(m, 2s));
+    // 2 and 3 dropped for 4, which changed nothing itself; in scene order, based on 1.
+    EXPECT_EQ(bytesOf(m.frame()), bytesOf(changedFrame(4, 1, {objectAt(1, 3), objectAt(3, 3)})));
+    ASSERT_TRUE(c.next(m, 2s));
+    ASSERT_TRUE(m.has_event());
+    ASSERT_TRUE(c.next(m, 2s)); // nothing dropped: as sent
+    EXPECT_EQ(bytesOf(m.frame()), bytesOf(changedFrame(5, 4, {objectAt(2, 5)})));
+}
+
+// A COMPLETE frame among those dropped (a new scene): the frame returned is COMPLETE.
+TEST(ClientScene, WithoutCompleteObjectsADroppedCompleteFrameMakesItComplete) {
+    const std::string script = frameMessage(completeFrame(1, {objectAt(1, 1), objectAt(2, 1)})) +
+                               eventMessage() + frameMessage(completeFrame(2, {objectAt(7, 2)})) +
+                               frameMessage(changedFrame(3, 2, {}));
+    ScriptedServer server(script);
+    client::Options o;
+    o.complete_objects = false;
+    client::Client c;
+    c.connect(server.endpoint(), o);
+    v1::ServerMessage m;
+    ASSERT_TRUE(c.next(m, 2s));
+    ASSERT_TRUE(c.next(m, 2s));
+    ASSERT_TRUE(c.next(m, 2s));
+    EXPECT_EQ(bytesOf(m.frame()), bytesOf(completeFrame(3, {objectAt(7, 2)})));
 }
