@@ -21,6 +21,9 @@ struct LiveOptions {
     double rate_hz = 0.0;              // 0: every tick
     std::string record;                // "" none
     std::vector<v1::Content> contents; // empty: everything
+    // Every object of the scene in each frame printed (JSON `objects`, CSV cells), from the
+    // scene kept from the deltas; else what each frame carries (docs/protocol.md, deltas).
+    bool all_objects = false;
 };
 
 // "measured,corrected,sensors,objects,openxr" -> the Content values, in that order.
@@ -28,7 +31,8 @@ struct LiveOptions {
 std::vector<v1::Content> parseContents(std::string_view list);
 
 int runLive(const LiveOptions& options);
-int runPlay(const std::string& file);
-int runConvert(const std::string& file, const std::string& csv_out);
+// `all_objects`: as LiveOptions::all_objects, from the scene kept through the recording.
+int runPlay(const std::string& file, bool all_objects = false);
+int runConvert(const std::string& file, const std::string& csv_out, bool all_objects = false);
 
 } // namespace handd::handlog

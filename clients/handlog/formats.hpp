@@ -1,8 +1,11 @@
 // How handlog prints frames: canonical protobuf JSON lines, or a CSV table.
 #pragma once
 
+#include <cstddef>
 #include <ostream>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "handd/v1/handd.pb.h"
@@ -13,16 +16,22 @@ namespace handd::handlog {
 // frame has the same keys (Frames by the fast emitter, see json/frame_json.hpp).
 std::string jsonLine(const google::protobuf::Message& message);
 
-// CSV columns follow the Welcome: its sensor count and its scene's object ids.
+// CSV columns follow the Welcome: its sensor count and its scene's object ids, then
+// `objects_scope`. A row has the cells of the objects its frame carries: every object of the
+// scene when the scope is `complete` (empty cells: an object the frame's scene lacks), only
+// those that changed since the row before when it is `changed` (empty cells: unchanged).
+// A row costs what its frame carries, plus a comma per empty cell.
 class CsvTable {
 public:
     explicit CsvTable(const v1::Welcome& welcome);
     void header(std::ostream& out) const;
-    void row(const v1::Frame& frame, std::ostream& out) const;
+    void row(const v1::Frame& frame, std::ostream& out);
 
 private:
     int sensors_ = 0;
     std::vector<int> object_ids_;
+    std::unordered_map<int, std::size_t> column_of_; // object id -> its place in object_ids_
+    std::vector<std::pair<std::size_t, const v1::ObjectFrame*>> carried_; // one row's, scratch
 };
 
 } // namespace handd::handlog

@@ -32,6 +32,9 @@ client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
                                                                    : v1::DELIVERY_LATEST);
     c.subscription.set_decimation(decimation);
     c.max_rate_hz = 0; // a logger, not a display: the latest at each read, however fast
+    // What changed since the frame printed before, unless every object is asked for: a row of
+    // a 10,000-object scene then costs what moved.
+    c.complete_objects = o.all_objects;
     for (const auto content : o.contents)
         c.subscription.add_contents(content);
     return c;

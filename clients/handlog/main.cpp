@@ -19,6 +19,11 @@ int main(int argc, char** argv) {
     app.add_flag("--every-frame", live.every_frame, "every frame (else the latest at each read)");
     app.add_option("--rate", live.rate_hz, "frames per second wanted (maps to a decimation)");
     app.add_option("--record", live.record, "write the received frames to FILE");
+    const char* all_objects_help =
+        "every object of the scene in each frame (JSON objects, CSV cells), kept from the "
+        "object deltas; else only those that changed since the frame before (the whole scene "
+        "in the first frame and after a scene change); costs the whole scene per frame";
+    app.add_flag("--all-objects", live.all_objects, all_objects_help);
     std::string contents;
     app.add_option("--contents", contents,
                    "what frames carry, comma-separated: measured,corrected,sensors,objects,"
@@ -35,19 +40,23 @@ int main(int argc, char** argv) {
     std::string play_file;
     auto* play = app.add_subcommand("play", "print a recording as JSON lines");
     play->add_option("FILE", play_file, "recording")->required();
+    bool play_all = false;
+    play->add_flag("--all-objects", play_all, all_objects_help);
 
     std::string convert_file, convert_csv;
     auto* convert = app.add_subcommand("convert", "convert a recording to CSV");
     convert->add_option("FILE", convert_file, "recording")->required();
     convert->add_option("--csv", convert_csv, "CSV file to write")->required();
+    bool convert_all = false;
+    convert->add_flag("--all-objects", convert_all, all_objects_help);
     app.require_subcommand(0, 1);
 
     CLI11_PARSE(app, argc, argv);
     try {
         if (*play)
-            return runPlay(play_file);
+            return runPlay(play_file, play_all);
         if (*convert)
-            return runConvert(convert_file, convert_csv);
+            return runConvert(convert_file, convert_csv, convert_all);
         live.contents = parseContents(contents);
         live.format =
             csv ? Format::Csv : (json || live.record.empty() ? Format::Json : Format::None);

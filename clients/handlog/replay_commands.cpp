@@ -13,18 +13,41 @@
 #include "clients/handlog/json/frame_json.hpp"
 #include "clients/handlog/output.hpp"
 #include "clients/handlog/progress_bar.hpp"
+#include "handd/scene.hpp"
 #include "recording/session/session_recording.hpp"
 
 namespace handd::handlog {
 
+namespace {
+
+// The scene kept through a recording's frames, as the live client keeps it: a recording of a
+// daemon of minor 8 holds deltas, each on the frame recorded before it.
+class RecordedScene {
+public:
+    RecordedScene(const v1::Welcome& welcome, bool all_objects)
+        : keeping_(all_objects && client::carriesObjects(welcome.subscription())) {}
+    void frame(v1::Frame& f) {
+        if (keeping_)
+            scene_.applyAndFill(f);
+    }
+
+private:
+    bool keeping_;
+    client::KeptScene scene_;
+};
+
+} // namespace
+
 // As the live logger prints: frames on stdout, events (a scene change among them) on stderr
 // as ServerMessage lines.
-int runPlay(const std::string& file) {
+int runPlay(const std::string& file, bool all_objects) {
     recording::SessionRecordingReader reader(file);
+    RecordedScene scene(reader.welcome(), all_objects);
     v1::ServerMessage m;
     StdoutBuffer out;
     while (reader.next(m) && out.ok())
         if (m.has_frame()) {
+            scene.frame(*m.mutable_frame());
             appendJsonLine(m.frame(), out.text());
             out.endLine();
         } else if (m.has_event()) {
@@ -40,8 +63,9 @@ int runPlay(const std::string& file) {
 
 // The CSV file through the same checked buffer as stdout: a full disk is an error, exit 1,
 // not a table silently cut short.
-int runConvert(const std::string& file, const std::string& csv_out) {
+int runConvert(const std::string& file, const std::string& csv_out, bool all_objects) {
     recording::SessionRecordingReader reader(file);
+    RecordedScene scene(reader.welcome(), all_objects);
     const int fd = ::open(csv_out.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0666);
     if (fd < 0)
         throw std::runtime_error("cannot create '" + csv_out + "': " + std::strerror(errno));
@@ -57,6 +81,7 @@ int runConvert(const std::string& file, const std::string& csv_out) {
         while (out.ok() && reader.next(m)) {
             if (!m.has_frame())
                 continue;
+            scene.frame(*m.mutable_frame());
             table.row(m.frame(), row);
             out.append(row.view());
             row.str({});

@@ -55,6 +55,13 @@ const v1::ObjectFrame* KeptScene::find(std::int32_t id) const {
     return it == index_.end() ? nullptr : &objects_.Get(it->second);
 }
 
+KeptScene::Update KeptScene::applyAndFill(v1::Frame& frame) {
+    const Update update = apply(frame);
+    if (frame.objects_scope() == v1::OBJECTS_SCOPE_CHANGED && seq_ > 0)
+        fill(frame);
+    return update;
+}
+
 int KeptScene::indexOf(std::int32_t id) const {
     const auto it = index_.find(id);
     return it == index_.end() ? -1 : it->second;

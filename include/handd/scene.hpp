@@ -58,6 +58,9 @@ public:
     // Reuses the frame's own ObjectFrames, so a frame handed back every time allocates nothing
     // once it has held a whole scene.
     void fill(v1::Frame& frame) const;
+    // apply(), then fill() a CHANGED frame once the table has had a COMPLETE one: a reader
+    // of a recording hands each frame through this to see every object in it.
+    Update applyAndFill(v1::Frame& frame);
 
 private:
     google::protobuf::RepeatedPtrField<v1::ObjectFrame> objects_;

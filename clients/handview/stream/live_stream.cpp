@@ -124,6 +124,7 @@ bool LiveStream::session(client::Client& c, std::string& lost) {
     o.client_name = "handview";
     o.pace_latest = options_.paced; // set once, before the thread: read without the lock
     o.timeout = 2000ms;
+    o.complete_objects = true; // every object drawn, from the scene kept from the deltas
     o.subscription = displaySubscription(wants);
     c.connect(options_.endpoint, o);
     // A daemon older than protocol minor 2 ignores max_rate_hz: ask again with a decimation,

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "clients/handview/stream/scene_tracker.hpp"
+#include "handd/scene.hpp"
 #include "recording/session/session_recording.hpp"
 
 namespace handd::view {
@@ -88,6 +89,8 @@ bool ReplayStream::pass() {
     }
     SceneTracker scene; // the recorded scene changes, as the live stream follows them
     scene.reset(welcome_);
+    // A recording of a daemon of minor 8 holds object deltas: every object is drawn.
+    client::KeptScene objects;
     while (reader.next(m)) {
         if (m.has_event()) {
             if (m.event().has_scene_changed())
@@ -98,6 +101,7 @@ bool ReplayStream::pass() {
         }
         if (!m.has_frame())
             continue;
+        objects.applyAndFill(*m.mutable_frame());
         const std::int64_t tick = m.frame().tick_monotonic_ns();
         if (!base_tick) {
             base_tick = tick;
@@ -147,6 +151,7 @@ RecordedFrame recordedFrameAfter(const std::string& path, std::uint64_t after) {
     recording::SessionRecordingReader reader(path);
     SceneTracker scene;
     scene.reset(std::make_shared<const v1::Welcome>(reader.welcome()));
+    client::KeptScene objects;
     RecordedFrame out;
     out.reached = false;
     v1::ServerMessage m;
@@ -157,6 +162,7 @@ RecordedFrame recordedFrameAfter(const std::string& path, std::uint64_t after) {
             scene.changed(m.event().scene_changed());
         if (!m.has_frame())
             continue;
+        objects.applyAndFill(*m.mutable_frame());
         if (!first)
             first = m.frame().seq();
         out.snapshot.welcome = scene.forFrame(m.frame().seq());
