@@ -23,4 +23,10 @@ void connectAsMajor(client::Client& client, std::string_view endpoint, std::uint
     client.connect(endpoint, options);
 }
 
+void connectAsMinor(client::Client& client, std::string_view endpoint, std::uint32_t minor,
+                    const client::Options& options) {
+    client::TestSeam::impl(client).protocol_minor = minor;
+    client.connect(endpoint, options);
+}
+
 } // namespace handd::testing

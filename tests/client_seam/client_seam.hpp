@@ -1,5 +1,5 @@
 // What only tests may do with a Client: send bytes that are no valid message, speak another
-// protocol major.
+// protocol major or an older minor.
 #pragma once
 
 #include <cstdint>
@@ -14,6 +14,11 @@ void sendRaw(client::Client& client, std::string_view bytes);
 
 // connect() with a Hello of protocol major `major` (the daemon refuses any but its own).
 void connectAsMajor(client::Client& client, std::string_view endpoint, std::uint32_t major,
+                    const client::Options& options = {});
+
+// connect() with a Hello of protocol minor `minor`: a client of an older minor (before 8, a
+// daemon sends it every object in every frame).
+void connectAsMinor(client::Client& client, std::string_view endpoint, std::uint32_t minor,
                     const client::Options& options = {});
 
 } // namespace handd::testing

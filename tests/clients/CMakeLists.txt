@@ -46,6 +46,17 @@ target_compile_definitions(test_view_stream PRIVATE HANDD_TEST_DATA="${PROJECT_S
 add_dependencies(test_view_stream handd)
 gtest_discover_tests(test_view_stream DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 
+# Every client's kept scene against the daemon's object deltas, compared with a client of
+# minor 7 (tests/client_seam) at the same seq.
+add_executable(test_client_deltas test_client_deltas.cpp)
+handd_test_pch(test_client_deltas)
+target_link_libraries(test_client_deltas PRIVATE handd_view_stream handd_view_testing
+    handd_client_seam handd_frame_json handd_recording_session nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+target_compile_definitions(test_client_deltas PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>")
+add_dependencies(test_client_deltas handlog handd)
+gtest_discover_tests(test_client_deltas DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+
 add_executable(test_view_snapshot test_view_snapshot.cpp)
 handd_test_pch(test_view_snapshot)
 target_link_libraries(test_view_snapshot PRIVATE handd_view_testing GTest::gtest_main)
