@@ -88,6 +88,12 @@ add_test(NAME python_client_scene
 set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
 
+# ... and against the real daemon's object deltas, compared with a client of minor 7.
+add_test(NAME python_client_deltas
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_deltas.py)
+set_tests_properties(python_client_deltas PROPERTIES TIMEOUT 120 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>")
+
 # The shipped handd_pb2.py is protoc's output for the tree's proto/ (clients/python/CMakeLists.txt).
 add_test(NAME python_pb2_matches_proto
     COMMAND ${CMAKE_COMMAND}

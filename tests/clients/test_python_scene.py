@@ -225,6 +225,20 @@ class ClientScene(unittest.TestCase):
             self.assertEqual(raw(c.kept_scene.find(1)), raw(obj(1, 1)))
         server.finish()
 
+    def test_without_complete_objects_skipped_changes_are_folded_in(self):
+        server = ScriptedServer([
+            complete(1, [obj(1, 1), obj(2, 1), obj(3, 1)]),
+            changed(2, 1, [obj(3, 2)]),
+            changed(3, 2, [obj(1, 3), obj(3, 3)]),
+            changed(4, 3, []),
+        ])
+        with handd_client.Client(server.endpoint(), complete_objects=False) as c:
+            frame = next(c.frames(timeout=2.0))  # frame 1 alone, as sent
+            self.assertEqual(frame.seq, 1)
+            frame = next(c.frames(timeout=2.0, newest=True))  # 2 and 3 skipped for 4
+            self.assertEqual(raw(frame), raw(changed(4, 1, [obj(1, 3), obj(3, 3)])))
+        server.finish()
+
     def test_a_missed_change_asks_for_the_scene_once(self):
         server = ScriptedServer([
             complete(1, [obj(1, 1), obj(2, 1)]),

@@ -7,7 +7,7 @@ import time
 from . import handd_pb2 as pb
 from .endpoint import parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
-from .scene import LOST, REPLACED, KeptScene, carries_objects, frame_objects
+from .scene import APPLIED, LOST, REPLACED, KeptScene, carries_objects, frame_objects
 
 CONTENTS = {
     "measured": pb.CONTENT_MEASURED_HAND,
@@ -103,8 +103,10 @@ class Client:
     changed since the frame before (docs/protocol.md, "Object deltas"). When it loses track
     (``kept_scene.current`` False) the client asks the daemon for the whole scene, once.
     ``complete_objects`` (default True): the frames handed out carry every object, in scene
-    order, from it, as before minor 8; False: the objects as the frame carried them (for
-    large scenes: what changed), the whole scene in ``kept_scene``.
+    order, from it, as before minor 8; False (for large scenes): a CHANGED frame lists the
+    objects that changed since the frame handed out before (its ``objects_base_seq``), the
+    changes of frames skipped or read while waiting for a reply folded in; the whole scene
+    is in ``kept_scene``.
     """
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
@@ -114,6 +116,9 @@ class Client:
         self.kept_scene = KeptScene()
         self._keeping = False  # from the Welcome: the frames carry objects
         self._scene_requested = False
+        # Since the last frame handed out: frames observed, ids their changes named, whether
+        # one replaced the scene; and that frame's seq.
+        self._observed, self._changed, self._replaced, self._handed_out = 0, set(), False, 0
         self.auth_token = auth_token
         self.goodbye = None
         self._reader = DelimitedReader(max_message_bytes)
@@ -230,9 +235,22 @@ class Client:
         return self._read(timeout)
 
     def _complete(self, frame):
-        if (self.complete_objects and self._keeping and self.kept_scene.seq > 0
-                and frame.objects_scope == pb.OBJECTS_SCOPE_CHANGED):
-            self.kept_scene.fill(frame)
+        """A frame handed out: every object (complete_objects), or a delta on the frame handed
+        out before, the changes of frames read and not handed out folded in."""
+        if not self._keeping:
+            return
+        missed, replaced, changed = self._observed > 1, self._replaced, self._changed
+        before, self._handed_out = self._handed_out, frame.seq
+        self._observed, self._changed, self._replaced = 0, set(), False
+        s = self.kept_scene
+        if frame.objects_scope != pb.OBJECTS_SCOPE_CHANGED or s.seq == 0:
+            return
+        if self.complete_objects or (missed and replaced and s.current):
+            s.fill(frame)
+        elif missed and s.current:
+            del frame.objects[:]
+            frame.objects.extend(o for o in s.objects if o.id in changed)
+            frame.objects_base_seq = before
 
     def messages(self, timeout=None):
         """Frames and events (and anything else the server sends) until the connection ends
@@ -357,8 +375,12 @@ class Client:
         if not self._keeping:
             return
         update = self.kept_scene.apply(frame)
+        self._observed += 1
         if update == REPLACED:
             self._scene_requested = False
+            self._replaced, self._changed = True, set()
+        elif update == APPLIED:
+            self._changed.update(o.id for o in frame.objects)
         elif update == LOST:
             self._request_scene()
 
