@@ -7,8 +7,9 @@
     import pandas; pandas.read_csv("frames.csv")
     import numpy; numpy.load("frames.npy")      # fields as in the CSV header
 
-The columns are those of `handlog convert`: seq, tick, time_s, tick_monotonic_ns,
-glove_age_ns, tracker_age_ns, then per sensor sI_state, sI_transition, sI_object, sI_mu,
+The columns are those of `handlog convert --all-objects` without its last, objects_scope
+(every row here has every object, which the client keeps from the object deltas): seq, tick,
+time_s, tick_monotonic_ns, glove_age_ns, tracker_age_ns, then per sensor sI_state, sI_transition, sI_object, sI_mu,
 sI_penetration, then per object oID_x, oID_y, oID_z, oID_qw, oID_qx, oID_qy, oID_qz,
 oID_grasp. States are short names in the CSV (FREE, CONTACT, ...) and enum numbers in the
 array; mu is inf when Fc is zero. Every frame is asked for (EVERY_FRAME delivery) and a
