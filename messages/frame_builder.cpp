@@ -92,7 +92,7 @@ v1::HandPart partOf(int finger) {
 } // namespace
 
 void buildFrame(const model::Model& model, const model::TickResult& result,
-                const FrameTiming& timing, v1::Frame& out) {
+                const FrameTiming& timing, v1::Frame& out, FrameObjects which) {
     out.set_seq(timing.seq);
     out.set_tick(result.tick);
     out.set_time_s(result.time_s);
@@ -119,9 +119,23 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
 
     auto* objects = out.mutable_objects();
     const int m = static_cast<int>(result.objects.size());
-    for (int i = 0; i < m; ++i)
-        fillObject(result.objects[i], *slot(objects, i));
-    truncate(objects, m);
+    const int changed = std::clamp(result.changed_count, 0, m);
+    if (which == FrameObjects::All || changed == m) {
+        for (int i = 0; i < m; ++i)
+            fillObject(result.objects[static_cast<std::size_t>(i)], *slot(objects, i));
+        truncate(objects, m);
+        out.set_objects_scope(v1::OBJECTS_SCOPE_COMPLETE);
+        out.clear_objects_base_seq();
+    } else {
+        for (int k = 0; k < changed; ++k) {
+            const auto i =
+                static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(k)]);
+            fillObject(result.objects[i], *slot(objects, k));
+        }
+        truncate(objects, changed);
+        out.set_objects_scope(v1::OBJECTS_SCOPE_CHANGED);
+        out.set_objects_base_seq(timing.seq - 1);
+    }
 
     std::array<XrJoint, kOpenXrJoints> joints;
     openXrJoints(model.hand, result.corrected_pose, joints);

@@ -39,11 +39,20 @@ struct WelcomeInfo {
     std::vector<v1::DeviceStatus> devices; // as the session starts
 };
 
+// Which objects a frame lists (docs/protocol.md, "Object deltas").
+enum class FrameObjects {
+    // Those the step changed (result.changed_objects): OBJECTS_SCOPE_CHANGED since the frame
+    // before (seq - 1), or COMPLETE when that is every object (a result's first step).
+    Changed,
+    All, // every object: OBJECTS_SCOPE_COMPLETE
+};
+
 // Fills every field of `out` (all contents); reuses its repeated fields' storage, so a
 // Frame kept across ticks allocates nothing once warm. The server strips what a
-// subscription does not ask for.
+// subscription does not ask for, and writes every object for the sessions that need them.
 void buildFrame(const model::Model& model, const model::TickResult& result,
-                const FrameTiming& timing, v1::Frame& out);
+                const FrameTiming& timing, v1::Frame& out,
+                FrameObjects objects = FrameObjects::Changed);
 
 v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Object> objects,
                          const WelcomeInfo& info);

@@ -15,9 +15,11 @@ FrameRecorder::~FrameRecorder() {
     stop();
 }
 
-void FrameRecorder::push(std::shared_ptr<const v1::Frame> frame) {
-    if (!queue_.tryPush(std::move(frame)))
-        drops_.fetch_add(1, std::memory_order_relaxed);
+bool FrameRecorder::push(std::shared_ptr<const v1::Frame> frame) {
+    if (queue_.tryPush(std::move(frame)))
+        return true;
+    drops_.fetch_add(1, std::memory_order_relaxed);
+    return false;
 }
 
 bool FrameRecorder::drainOnce() {
@@ -29,8 +31,15 @@ bool FrameRecorder::drainOnce() {
             sink_.put({}); // lost, and counted, without serialising it
             continue;
         }
+        // Every field but the objects as they came, then every object as the mirror has it.
+        objects_.apply(**frame);
+        scratch_.CopyFrom(**frame);
+        scratch_.clear_objects();
+        scratch_.set_objects_scope(v1::OBJECTS_SCOPE_COMPLETE);
+        scratch_.clear_objects_base_seq();
         body.clear();
-        (*frame)->SerializeToString(&body);
+        scratch_.SerializeToString(&body);
+        objects_.appendObjects(0, body);
         bytes_.clear();
         wire::appendVarint(body.size(), bytes_);
         bytes_ += body;

@@ -323,8 +323,17 @@ void Runtime::tickOnce(const TickInputs& in) {
     glove_is_stale_ = timing.glove_stale;
     std::shared_ptr<v1::Frame> frame = frames_.acquire();
     messages::buildFrame(model_, result_, timing, *frame);
-    if (frame_recorder_)
-        frame_recorder_->push(frame);
+    if (frame_recorder_) {
+        // After a frame the recorder lost, its mirror of the objects is behind: it is given
+        // this tick's frame with every object (built again, rare), from which it goes on.
+        if (!record_every_object_)
+            record_every_object_ = !frame_recorder_->push(frame);
+        else {
+            std::shared_ptr<v1::Frame> whole = frames_.acquire();
+            messages::buildFrame(model_, result_, timing, *whole, messages::FrameObjects::All);
+            record_every_object_ = !frame_recorder_->push(std::move(whole));
+        }
+    }
     if (publishers_.frame)
         publishers_.frame(std::move(frame));
 

@@ -202,6 +202,8 @@ private:
 
     std::unique_ptr<InputRecorder> input_recorder_;
     std::unique_ptr<FrameRecorder> frame_recorder_;
+    // The recorder lost a frame (or has none yet): its next one lists every object.
+    bool record_every_object_ = true;
     std::atomic<bool> running_{false};
     std::atomic<bool> finished_{false};
     std::atomic<std::uint64_t> heartbeat_{0}; // written by the loop thread only

@@ -57,6 +57,12 @@ ClientInput decodeClientMessage(std::string_view bytes, bool hello_seen) {
                            DisconnectReason::ProtocolViolation);
         in.kind = ClientInput::Kind::FrameRead;
         return in;
+    case v1::ClientMessage::kSceneRequest:
+        if (!hello_seen)
+            return refused(v1::GOODBYE_REASON_PROTOCOL_VIOLATION, "send Hello before SceneRequest",
+                           DisconnectReason::ProtocolViolation);
+        in.kind = ClientInput::Kind::SceneRequest;
+        return in;
     case v1::ClientMessage::kControl:
         if (!hello_seen)
             return refused(v1::GOODBYE_REASON_PROTOCOL_VIOLATION, "send Hello before Control",

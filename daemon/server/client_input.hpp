@@ -20,12 +20,13 @@ inline constexpr std::size_t kMaxClientName = 64;
 
 struct ClientInput {
     enum class Kind {
-        Hello,     // message.hello(): a first Hello of this major
-        Control,   // message.control(): after Hello; `reply_error` set when refused unasked
-        Ping,      // message.ping()
-        FrameRead, // message.frame_read(): after Hello
-        Ignored,   // a variant of a newer minor version
-        Refused,   // Goodbye(reason, text) and close: `why` counts it
+        Hello,        // message.hello(): a first Hello of this major
+        Control,      // message.control(): after Hello; `reply_error` set when refused unasked
+        Ping,         // message.ping()
+        FrameRead,    // message.frame_read(): after Hello
+        SceneRequest, // message.scene_request() (minor 8): after Hello
+        Ignored,      // a variant of a newer minor version
+        Refused,      // Goodbye(reason, text) and close: `why` counts it
     };
     Kind kind = Kind::Ignored;
     v1::ClientMessage message;

@@ -6,11 +6,12 @@
 namespace handd::server {
 
 EveryFrameQueue::EveryFrameQueue(FrameAccount& account, std::size_t max_frames,
-                                 std::size_t max_bytes, std::uint32_t decimation)
+                                 std::size_t max_bytes, std::uint32_t decimation, bool chained)
     : account_(account)
     , max_frames_(max_frames)
     , max_bytes_(max_bytes)
-    , decimation_(std::max<std::uint32_t>(1, decimation)) {}
+    , decimation_(std::max<std::uint32_t>(1, decimation))
+    , chained_(chained) {}
 
 void EveryFrameQueue::startAt(std::uint64_t published_seq) {
     last_offered_seq_ = published_seq - published_seq % decimation_;
@@ -27,8 +28,19 @@ std::uint64_t EveryFrameQueue::offer(std::uint64_t seq, wire::SharedBytes bytes,
     if (seq > last_offered_seq_ + d)
         noteLost(last_offered_seq_ + d, seq - d, (seq - last_offered_seq_) / d - 1);
     last_offered_seq_ = std::max(last_offered_seq_, seq);
-    // Room by the session's own bounds first, then by the shared budget: the oldest go.
     const std::size_t size = bytes->size();
+    if (chained_) {
+        const bool room = frames_.empty() ||
+                          (frames_.size() < max_frames_ && account_.held() + size <= max_bytes_);
+        if (room && account_.charge(size)) {
+            frames_.emplace_back(seq, std::move(bytes));
+            last_queued_seq_ = seq;
+        } else {
+            lose(seq, now);
+        }
+        return lost_in_offer_;
+    }
+    // Room by the session's own bounds first, then by the shared budget: the oldest go.
     while (!frames_.empty() &&
            (frames_.size() >= max_frames_ || account_.held() + size > max_bytes_))
         dropOldest(now);
@@ -37,9 +49,10 @@ std::uint64_t EveryFrameQueue::offer(std::uint64_t seq, wire::SharedBytes bytes,
         dropOldest(now);
         charged = account_.charge(size);
     }
-    if (charged)
+    if (charged) {
         frames_.emplace_back(seq, std::move(bytes));
-    else
+        last_queued_seq_ = seq;
+    } else
         lose(seq, now);
     return lost_in_offer_;
 }
@@ -52,6 +65,9 @@ wire::SharedBytes EveryFrameQueue::pop() {
 
 std::optional<EveryFrameQueue::Loss> EveryFrameQueue::takeLoss() {
     if (lost_.count == 0)
+        return std::nullopt;
+    // Chained, the frames lost came after those still queued: the report follows them.
+    if (chained_ && !frames_.empty() && frames_.front().first < lost_.first_seq)
         return std::nullopt;
     return std::exchange(lost_, Loss{});
 }

@@ -17,6 +17,11 @@ namespace handd::server {
 // frame count, by the session's bytes (the account's held(), in-flight frames included) and by
 // the shared budget; on overflow the oldest frames go. Every frame lost, to overflow or to a gap
 // in the seqs offered, is counted for the client's next FramesDropped report.
+//
+// Chained (a session of object deltas: each frame lists the objects changed since the one
+// queued before it), a frame queued is never dropped, since the next depends on it: on
+// overflow the frame offered is lost instead, the session's next frame is written since the
+// last one queued (lastQueuedSeq), and the loss is reported once the frames before it went.
 class EveryFrameQueue {
 public:
     using Clock = std::chrono::steady_clock;
@@ -28,7 +33,7 @@ public:
     };
 
     EveryFrameQueue(FrameAccount& account, std::size_t max_frames, std::size_t max_bytes,
-                    std::uint32_t decimation);
+                    std::uint32_t decimation, bool chained = false);
     ~EveryFrameQueue() { clear(); }
     EveryFrameQueue(const EveryFrameQueue&) = delete;
     EveryFrameQueue& operator=(const EveryFrameQueue&) = delete;
@@ -44,6 +49,8 @@ public:
         return losing_since_ && now - *losing_since_ > timeout;
     }
 
+    // The seq of the newest frame that went into the queue (0: none yet).
+    std::uint64_t lastQueuedSeq() const { return last_queued_seq_; }
     bool empty() const { return frames_.empty(); }
     std::size_t size() const { return frames_.size(); }
     // The oldest frame, out of the queue; its bytes stay charged to the account (in flight)
@@ -62,6 +69,8 @@ private:
     FrameAccount& account_;
     std::size_t max_frames_, max_bytes_;
     std::uint64_t decimation_;
+    bool chained_;
+    std::uint64_t last_queued_seq_ = 0;
     std::deque<std::pair<std::uint64_t, wire::SharedBytes>> frames_;
     Loss lost_;
     std::uint64_t lost_in_offer_ = 0;

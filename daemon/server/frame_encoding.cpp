@@ -32,6 +32,8 @@ bool keepField(std::uint64_t field, ContentMask contents) {
     case v1::Frame::kSensorsFieldNumber:
         return has(v1::CONTENT_SENSORS);
     case v1::Frame::kObjectsFieldNumber:
+    case v1::Frame::kObjectsScopeFieldNumber:
+    case v1::Frame::kObjectsBaseSeqFieldNumber:
         return has(v1::CONTENT_OBJECTS);
     case v1::Frame::kOpenxrJointsFieldNumber:
         return has(v1::CONTENT_OPENXR_JOINTS);
@@ -139,6 +141,92 @@ wire::SharedBytes frameSubsetMessage(const wire::SharedBytes& whole, ContentMask
     return out;
 }
 
+wire::SharedBytes objectsFrameMessage(const wire::SharedBytes& whole, ContentMask contents,
+                                      const wire::ObjectMirror& mirror, std::uint64_t base,
+                                      bool* complete_out) {
+    if ((contents & (1u << v1::CONTENT_OBJECTS)) == 0)
+        return frameSubsetMessage(whole, contents);
+    const std::string_view body = frameBody(*whole);
+    auto kept = [&](std::uint64_t f) {
+        return f != v1::Frame::kObjectsFieldNumber && f != v1::Frame::kObjectsScopeFieldNumber &&
+               f != v1::Frame::kObjectsBaseSeqFieldNumber && keepField(f, contents);
+    };
+    std::size_t size = mirror.objectsBytes(base) + 2 + 1 + 10; // scope, base's tag and varint
+    std::uint64_t field = 0;
+    std::string_view bytes;
+    for (std::string_view rest = body; nextField(rest, field, bytes);)
+        if (kept(field))
+            size += bytes.size();
+    std::string frame;
+    frame.reserve(size);
+    // In field order, the objects where they were: a parser takes any order, a reader of the
+    // bytes need not.
+    bool objects_written = false;
+    std::size_t listed = 0;
+    auto writeObjects = [&] {
+        objects_written = true;
+        listed = mirror.appendObjects(base, frame);
+    };
+    for (std::string_view rest = body; nextField(rest, field, bytes);) {
+        if (!objects_written && field > v1::Frame::kObjectsFieldNumber)
+            writeObjects();
+        if (kept(field))
+            frame.append(bytes);
+    }
+    if (!objects_written)
+        writeObjects();
+    const bool complete = listed == mirror.size();
+    if (complete_out)
+        *complete_out = complete;
+    frame.push_back(static_cast<char>(v1::Frame::kObjectsScopeFieldNumber << 3));
+    wire::appendVarint(complete ? v1::OBJECTS_SCOPE_COMPLETE : v1::OBJECTS_SCOPE_CHANGED, frame);
+    if (!complete) {
+        frame.push_back(static_cast<char>(v1::Frame::kObjectsBaseSeqFieldNumber << 3));
+        wire::appendVarint(base, frame);
+    }
+    const std::size_t envelope = 1 + varintSize(frame.size()) + frame.size();
+    auto out = std::make_shared<std::string>();
+    out->reserve(varintSize(envelope) + envelope);
+    wire::appendVarint(envelope, *out);
+    out->push_back(kFrameTag);
+    wire::appendVarint(frame.size(), *out);
+    out->append(frame);
+    return out;
+}
+
+wire::SharedBytes FrameEncodings::getObjects(std::uint64_t publication, const v1::Frame& frame,
+                                             ContentMask contents, const wire::ObjectMirror& mirror,
+                                             std::uint64_t base) {
+    const ContentMask mask = contents & kAllContents;
+    Slot& slot = slots_[publication % kDepth];
+    std::lock_guard lock(slot.mutex);
+    const bool own = publication != 0 && slot.publication <= publication;
+    if (own && slot.publication != publication) {
+        slot.publication = publication;
+        slot.by_mask.fill(nullptr);
+        slot.objects.clear();
+    }
+    if (own)
+        for (const auto& o : slot.objects)
+            if (o.base == base && o.mask == mask)
+                return o.bytes;
+    wire::SharedBytes whole = own ? slot.by_mask[kAllContents] : nullptr;
+    if (!whole) {
+        whole = encodeFrameMessage(frame);
+        made_.fetch_add(1, std::memory_order_relaxed);
+        if (own)
+            slot.by_mask[kAllContents] = whole;
+    }
+    bool complete = false;
+    wire::SharedBytes bytes = objectsFrameMessage(whole, mask, mirror, base, &complete);
+    made_.fetch_add(1, std::memory_order_relaxed);
+    if (complete)
+        complete_.fetch_add(1, std::memory_order_relaxed);
+    if (own && slot.objects.size() < kObjectEncodings)
+        slot.objects.push_back({base, mask, bytes});
+    return bytes;
+}
+
 wire::SharedBytes FrameEncodings::get(std::uint64_t publication, const v1::Frame& frame,
                                       ContentMask contents) {
     Slot& slot = slots_[publication % kDepth];
@@ -148,6 +236,7 @@ wire::SharedBytes FrameEncodings::get(std::uint64_t publication, const v1::Frame
             return make(nullptr, frame, contents); // a newer frame has the slot
         slot.publication = publication;
         slot.by_mask.fill(nullptr);
+        slot.objects.clear();
     }
     return make(&slot, frame, contents);
 }

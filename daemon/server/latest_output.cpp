@@ -58,11 +58,23 @@ LatestFrame::Verdict Session::latestGate() {
 void Session::gatherLatest() {
     if (!latest_->holding() || latestGate() != LatestFrame::Verdict::Write)
         return;
-    if (!latest_->encoded() &&
-        !latest_->attach(frameSubsetMessage(encodeFrameMessage(latest_->frame()), sub_.contents))) {
-        server_.counters.frames_dropped.fetch_add(1, std::memory_order_relaxed);
-        return;
+    if (!latest_->encoded()) {
+        const v1::Frame& frame = latest_->frame();
+        const FrameNeed need = frameNeed(frame);
+        wire::SharedBytes bytes;
+        if (!need.objects)
+            bytes = frameSubsetMessage(encodeFrameMessage(frame), sub_.contents);
+        else if (shard_.objects().seq() == frame.seq())
+            bytes = shard_.objectsFrame(frame, sub_.contents, need.base);
+        // else the mirror went past the frame (never, encodeHeldNow): it is skipped, a newer
+        // one follows
+        if (!bytes || !latest_->attach(std::move(bytes))) {
+            latest_->clear();
+            server_.counters.frames_dropped.fetch_add(1, std::memory_order_relaxed);
+            return;
+        }
     }
+    frameGiven(latest_->seq());
     inflight_.push_back(latest_->take(shard_.groupsRates()));
     inflight_charged_ += inflight_.back()->size();
     ++inflight_frames_;

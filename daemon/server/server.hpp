@@ -31,6 +31,14 @@ struct ServerStats {
     std::uint64_t frames_dropped = 0;   // EVERY_FRAME overflow losses, all sessions
     std::uint64_t frames_conflated = 0; // LATEST frames replaced before they were sent
     std::uint64_t frames_encoded = 0;   // encodings made, whole frames and subsets, all shards
+    // Of them, frames with every object written from a shard's mirror of the scene: sessions'
+    // first frames, after a SceneRequest, every frame of a session before minor 8 (once per
+    // publication and contents, whatever the number of sessions).
+    std::uint64_t frames_complete = 0;
+    std::uint64_t scene_requests = 0; // SceneRequest messages read, all sessions
+    // An io thread's mirror of the objects caught up with the loop's, the frames it skipped
+    // (none of its sessions wanted them) or lost (it fell a whole hand-off ring behind).
+    std::uint64_t object_resyncs = 0;
     // Frames an io thread was not woken for, none of its sessions wanting them (its sessions'
     // display rates, or none streaming), summed over the io threads.
     std::uint64_t frames_skipped = 0;

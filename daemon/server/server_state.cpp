@@ -14,6 +14,9 @@ ServerStats ServerState::stats() const {
     s.frames_dropped = c.frames_dropped;
     s.frames_conflated = c.frames_conflated;
     s.frames_encoded = encodings.made();
+    s.frames_complete = encodings.completeMade();
+    s.scene_requests = c.scene_requests;
+    s.object_resyncs = c.object_resyncs;
     s.frames_skipped = c.frames_skipped;
     s.writes_deferred = c.writes_deferred;
     s.write_path =

@@ -24,7 +24,7 @@ struct ServerCounters {
     std::atomic<std::size_t> clients{0};
     std::atomic<std::uint64_t> frames_published{0}, frames_sent{0}, frames_dropped{0},
         frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0},
-        pings_unanswered{0}, frames_skipped{0};
+        pings_unanswered{0}, frames_skipped{0}, scene_requests{0}, object_resyncs{0};
     std::atomic<bool> io_uring_writes{false}; // every shard's batch on io_uring
 };
 

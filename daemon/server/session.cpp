@@ -162,6 +162,8 @@ void Session::onInput(ClientInput input) {
         return onPing(input.message.ping());
     case ClientInput::Kind::FrameRead:
         return onFrameRead(input.message.frame_read().seq());
+    case ClientInput::Kind::SceneRequest:
+        return onSceneRequest();
     case ClientInput::Kind::Control:
         return onControl(input.message.control(), input.reply_error);
     case ClientInput::Kind::Ignored:
@@ -220,6 +222,7 @@ void Session::onHello(const v1::Hello& hello) {
     hello_seen_ = true;
     name_ = hello.client_name();
     sub_ = fromHello(hello.subscription());
+    deltas_ = hello.protocol_minor() >= kDeltasMinor;
     log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}{}{}", id_, peer_, name_,
                        sub_.decimation, sub_.every_frame ? "every frame" : "latest",
                        sub_.max_rate_hz > 0 ? " at most " + std::to_string(sub_.max_rate_hz) + " Hz"
@@ -228,7 +231,7 @@ void Session::onHello(const v1::Hello& hello) {
                        sub_.no_frames ? ", no frames" : "");
     if (sub_.every_frame)
         every_.emplace(account_, config_.every_frame_queue, config_.session_queue_bytes,
-                       sub_.decimation);
+                       sub_.decimation, deltas_);
     else if (!sub_.no_frames) {
         latest_.emplace(account_, sub_.max_rate_hz, id_, sub_.paced);
         limitKernelQueue();

@@ -45,6 +45,18 @@ public:
         Write, // wants the frame's bytes for its contents now: deliverFrame
     };
     Offer offerFrame(const std::shared_ptr<const v1::Frame>& frame);
+    // Which bytes of a frame it is given (docs/protocol.md, Object deltas): the frame as the
+    // loop made it (`objects` false: it lists every object, or the objects changed since the
+    // frame this session was given last), or one with its objects from the shard's mirror,
+    // those changed after `base` (0: every object; a session's first frame, a SceneRequest's,
+    // every frame of a session before minor 8).
+    struct FrameNeed {
+        bool objects = false;
+        std::uint64_t base = 0;
+    };
+    FrameNeed frameNeed(const v1::Frame& frame) const;
+    // The first minor whose sessions are sent object deltas.
+    static constexpr std::uint32_t kDeltasMinor = 8;
     // The earliest tick time (CLOCK_MONOTONIC) of a frame this session may want: 0 for any
     // frame, kNoFrameWanted for none. Frames before it need not even wake the io thread.
     static constexpr std::int64_t kNoFrameWanted = std::numeric_limits<std::int64_t>::max();
@@ -118,6 +130,14 @@ private:
     LatestFrame::Verdict latestGate();
     void gatherLatest();
     void onFrameRead(std::uint64_t seq);
+    // ---- session_deltas.cpp: object deltas
+    void onSceneRequest();
+    // Frame `seq` went to this session (queued whole, or taken to be written): the next lists
+    // the objects changed since it.
+    void frameGiven(std::uint64_t seq);
+    // A LATEST frame of a decimated session waits encoded: the off-grid frames that follow
+    // it move the shard's mirror on, which then no longer is the frame's.
+    void encodeHeldNow(const v1::Frame& frame);
 
     Socket socket_;
     SessionContext& shard_;
@@ -159,7 +179,10 @@ private:
     std::optional<EveryFrameQueue> every_; // EVERY_FRAME sessions, from the Hello on
     std::optional<LatestFrame> latest_;    // LATEST ones
     std::uint64_t conflated_ = 0;
-    bool looking_again_ = false; // lookAgain() runs: a held frame may be due by the clock
+    bool deltas_ = false;              // Hello's minor >= kDeltasMinor
+    std::uint64_t last_frame_seq_ = 0; // the frame given last (frameGiven), 0: none yet
+    bool scene_requested_ = false;     // the next frame given lists every object
+    bool looking_again_ = false;       // lookAgain() runs: a held frame may be due by the clock
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;

@@ -5,6 +5,7 @@
 
 #include "daemon/server/disconnect_reason.hpp"
 #include "daemon/server/server_state.hpp"
+#include "wire/object_mirror.hpp"
 
 namespace handd::server {
 
@@ -31,6 +32,14 @@ public:
     virtual bool groupsRates() const = 0;
     // The session closed: the shard lets it go and counts why.
     virtual void sessionEnded(Session& session, DisconnectReason reason) = 0;
+    // The scene's objects as of the frame being fanned out (the last one the io thread took).
+    virtual const wire::ObjectMirror& objects() const = 0;
+    // That frame with its objects from objects(), changed after `base` (0: all), not kept
+    // for other sessions (the fan-out shares them through FrameEncodings::getObjects).
+    wire::SharedBytes objectsFrame(const v1::Frame& frame, ContentMask contents,
+                                   std::uint64_t base) {
+        return state_.encodings.getObjects(0, frame, contents, objects(), base);
+    }
 
 protected:
     ~SessionContext() = default;

@@ -49,7 +49,7 @@ void SessionManager::compact() {
 
 std::size_t SessionManager::fanOutFrame(const std::shared_ptr<const v1::Frame>& frame,
                                         std::uint64_t publication, FrameEncodings& encodings,
-                                        SendBatch* batch) {
+                                        const wire::ObjectMirror& objects, SendBatch* batch) {
     // Contents masks have 6 bits: a table indexed by mask keeps this tick's encodings at
     // hand, so the shared ones are looked up once per mask.
     std::array<wire::SharedBytes, 64> by_mask{};
@@ -58,6 +58,14 @@ std::size_t SessionManager::fanOutFrame(const std::shared_ptr<const v1::Frame>& 
         if (s.offerFrame(frame) != Session::Offer::Write)
             return;
         const ContentMask mask = s.subscription().contents & 63u;
+        const Session::FrameNeed need = s.frameNeed(*frame);
+        if (need.objects) {
+            s.deliverFrame(frame->seq(),
+                           encodings.getObjects(publication, *frame, mask, objects, need.base),
+                           batch);
+            ++given;
+            return;
+        }
         auto& bytes = by_mask[mask];
         if (!bytes)
             bytes = encodings.get(publication, *frame, mask);

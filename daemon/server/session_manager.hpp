@@ -19,11 +19,13 @@ public:
 
     // Asks every session whether it wants the frame now, before anything is encoded; then
     // gives each that does the frame's bytes for its contents, encoded once per publication
-    // and mask for every shard (`encodings`). With a batch, every write joins it and goes out
-    // in one flush at the end. Returns how many sessions were given the frame.
+    // and mask for every shard (`encodings`); a session that needs its objects from the
+    // mirror (Session::frameNeed) gets them from `objects`, the scene as of this frame. With a
+    // batch, every write joins it and goes out in one flush at the end. Returns how many
+    // sessions were given the frame.
     std::size_t fanOutFrame(const std::shared_ptr<const v1::Frame>& frame,
                             std::uint64_t publication, FrameEncodings& encodings,
-                            SendBatch* batch = nullptr);
+                            const wire::ObjectMirror& objects, SendBatch* batch = nullptr);
     void fanOut(const wire::SharedBytes& message); // to every session past its handshake
     void goodbyeAll(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
     void closeAll(DisconnectReason why);

@@ -80,9 +80,11 @@ Session::Offer Session::offerFrame(const std::shared_ptr<const v1::Frame>& frame
         server_.counters.frames_conflated.fetch_add(1, std::memory_order_relaxed);
     }
     // Writing (Asio finishing a partial write): its completion looks at the frame again.
-    if (writing_ || closed_)
-        return Offer::Held;
-    return latestGate() == LatestFrame::Verdict::Write ? Offer::Write : Offer::Held;
+    if (!writing_ && !closed_ && latestGate() == LatestFrame::Verdict::Write)
+        return Offer::Write;
+    if (sub_.decimation > 1)
+        encodeHeldNow(*frame);
+    return Offer::Held;
 }
 
 void Session::deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes, SendBatch* batch) {
@@ -96,6 +98,8 @@ void Session::deliverFrame(std::uint64_t seq, const wire::SharedBytes& bytes, Se
     const Clock::time_point now = Clock::now();
     if (const std::uint64_t lost = every_->offer(seq, bytes, now); lost > 0)
         server_.counters.frames_dropped.fetch_add(lost, std::memory_order_relaxed);
+    if (every_->lastQueuedSeq() == seq)
+        frameGiven(seq);
     if (every_->losingLongerThan(config_.slow_consumer_timeout, now))
         return goodbye(v1::GOODBYE_REASON_SLOW_CONSUMER,
                        "lost frames for " + std::to_string(config_.slow_consumer_timeout.count()) +
@@ -126,10 +130,13 @@ void Session::gatherFrames() {
         return gatherLatest();
     if (!every_)
         return;
-    // Tell the logger what it lost before the frames that follow the gap.
-    if (const auto loss = every_->takeLoss())
-        inflight_.push_back(framesDroppedBytes(*loss));
-    while (!every_->empty() && inflight_.size() < kMaxBatch) {
+    // Tell the logger what it lost before the frames that follow the gap (chained, the gap
+    // may follow frames still queued: takeLoss says when).
+    while (inflight_.size() < kMaxBatch) {
+        if (const auto loss = every_->takeLoss())
+            inflight_.push_back(framesDroppedBytes(*loss));
+        if (every_->empty() || inflight_.size() >= kMaxBatch)
+            break;
         inflight_.push_back(every_->pop());
         inflight_charged_ += inflight_.back()->size();
         ++inflight_frames_;

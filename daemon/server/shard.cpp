@@ -93,10 +93,13 @@ void Shard::publish(const std::shared_ptr<const v1::Frame>& frame, std::uint64_t
     {
         std::lock_guard lock(pending_mutex_);
         published_seq_ = frame->seq();
+        loop_objects_.apply(*frame);
         if (!drain_posted_ && frame->tick_monotonic_ns() < wake_at_) {
             // Wanted by none: what waits in the ring is only the frames skipped before.
-            while (pending_count_ > 0)
+            while (pending_count_ > 0) {
                 takeOldest();
+                objects_behind_ = true;
+            }
             pending_[pending_head_] = Pending{frame, publication, nullptr};
             pending_count_ = 1;
             state().counters.frames_skipped.fetch_add(1, std::memory_order_relaxed);
@@ -105,6 +108,7 @@ void Shard::publish(const std::shared_ptr<const v1::Frame>& frame, std::uint64_t
         if (pending_count_ == kMaxPendingFrames) {
             takeOldest(); // released here, outside the loop's hot data
             ++handoff_lost_;
+            objects_behind_ = true;
         }
         pending_[(pending_head_ + pending_count_) % kMaxPendingFrames] =
             Pending{frame, publication, nullptr};
@@ -176,12 +180,28 @@ Shard::Pending Shard::takeOldest() {
     return p;
 }
 
+// A frame the io thread never took was let go: its objects are not in objects_. Only the
+// newest frame of the ring stays, and objects_ becomes loop_objects_, which is at that frame
+// (the objects changed since objects_'s frame are copied, the whole scene if it was
+// replaced). The frames let go here are lost to every session as the skipped ones were: an
+// EVERY_FRAME session sees the gap, the next frame of any session lists the objects changed
+// since its last. Under pending_mutex_.
+void Shard::catchUpObjects() {
+    while (pending_count_ > 1)
+        takeOldest();
+    objects_.catchUp(loop_objects_);
+    objects_behind_ = false;
+    state().counters.object_resyncs.fetch_add(1, std::memory_order_relaxed);
+}
+
 // Up to kDrainStep frames and events, in the order published, then again (posted) while
 // any wait.
 void Shard::drain() {
     std::uint64_t lost = 0;
     {
         std::lock_guard lock(pending_mutex_);
+        if (objects_behind_)
+            catchUpObjects();
         lost = std::exchange(handoff_lost_, 0);
         while (draining_.size() < kDrainStep) {
             if (!messages_.empty() && messages_.front().after_frames <= frames_in_) {
@@ -199,9 +219,12 @@ void Shard::drain() {
                            "(each EVERY_FRAME client is told)",
                            kMaxPendingFrames, lost);
     for (const auto& p : draining_) {
-        if (!p.frame)
+        if (!p.frame) {
             sessions_.fanOut(p.message);
-        else if (sessions_.fanOutFrame(p.frame, p.publication, state().encodings, &batch_) > 0)
+            continue;
+        }
+        objects_.apply(*p.frame);
+        if (sessions_.fanOutFrame(p.frame, p.publication, state().encodings, objects_, &batch_) > 0)
             write_timing_.record(p.frame->tick_monotonic_ns(), os::monotonicNs());
     }
     if (batch_.backend() != SendBatch::Backend::IoUring)

@@ -51,6 +51,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             case ClientInput::Kind::FrameRead:
                 fuzz::require(hello_seen && in.message.has_frame_read());
                 break;
+            case ClientInput::Kind::SceneRequest:
+                fuzz::require(hello_seen && in.message.has_scene_request());
+                break;
             case ClientInput::Kind::Control: {
                 fuzz::require(hello_seen);
                 const auto& control = in.message.control();

@@ -12,6 +12,7 @@
 #include "daemon/runtime/runtime.hpp"
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/sim_devices.hpp"
+#include "wire/object_mirror.hpp"
 
 using namespace handd;
 using namespace std::chrono_literals;
@@ -21,7 +22,8 @@ namespace {
 struct Captured {
     std::mutex m;
     std::vector<std::uint64_t> seqs;
-    std::size_t objects_in_last = 0;
+    std::size_t objects_in_last = 0; // in the scene as the frames' deltas left it
+    wire::ObjectMirror objects;
 };
 
 std::unique_ptr<runtime::Runtime> makeRuntime(Captured& captured) {
@@ -34,7 +36,8 @@ std::unique_ptr<runtime::Runtime> makeRuntime(Captured& captured) {
     rt->setPublishers({[&captured](std::shared_ptr<const v1::Frame> f) {
                            std::lock_guard lock(captured.m);
                            captured.seqs.push_back(f->seq());
-                           captured.objects_in_last = static_cast<std::size_t>(f->objects_size());
+                           captured.objects.apply(*f);
+                           captured.objects_in_last = captured.objects.size();
                        },
                        {}});
     return rt;

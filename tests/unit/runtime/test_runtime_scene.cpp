@@ -14,6 +14,7 @@
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/sim_devices.hpp"
 #include "recording/input/input_recording.hpp"
+#include "wire/object_mirror.hpp"
 
 using namespace handd;
 using namespace std::chrono_literals;
@@ -23,7 +24,8 @@ namespace {
 // What the loop published, in its order: frames (their seq and object ids) and scene changes.
 struct Published {
     std::uint64_t seq = 0; // a frame's; 0 for a scene change
-    std::vector<int> ids;  // the frame's objects, or the new scene's
+    std::vector<int> ids;  // the scene's objects as the frames' deltas left it, or the new scene's
+    v1::ObjectsScope scope = v1::OBJECTS_SCOPE_UNSPECIFIED; // a frame's
     std::optional<v1::SceneChanged> scene;
 };
 
@@ -33,9 +35,14 @@ public:
         return {[this](std::shared_ptr<const v1::Frame> f) {
                     Published p;
                     p.seq = f->seq();
-                    for (const auto& o : f->objects())
-                        p.ids.push_back(o.id());
+                    p.scope = f->objects_scope();
                     std::lock_guard lock(m_);
+                    objects_.apply(*f);
+                    for (std::size_t i = 0; i < objects_.size(); ++i) {
+                        v1::ObjectFrame o;
+                        objects_.object(i, o);
+                        p.ids.push_back(o.id());
+                    }
                     entries_.push_back(std::move(p));
                 },
                 [this](const v1::Event& e) {
@@ -62,6 +69,7 @@ public:
 private:
     std::mutex m_;
     std::vector<Published> entries_;
+    wire::ObjectMirror objects_; // the frames list the objects that changed
 };
 
 bool waitFor(const std::function<bool()>& done) {
@@ -112,6 +120,7 @@ void expectOneChangeBeforeItsFrames(const std::vector<Published>& entries) {
     ASSERT_NE(change, entries.begin()) << "frames of the old scene came first";
     ASSERT_NE(change + 1, entries.end()) << "no frame after the change";
     EXPECT_EQ((change + 1)->seq, change->scene->first_seq());
+    EXPECT_EQ((change + 1)->scope, v1::OBJECTS_SCOPE_COMPLETE) << "the new scene's first frame";
     for (auto it = entries.begin(); it != change; ++it)
         EXPECT_EQ(it->ids, std::vector<int>{1}) << "frame " << it->seq;
     for (auto it = change + 1; it != entries.end(); ++it)

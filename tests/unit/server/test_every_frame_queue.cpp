@@ -166,3 +166,43 @@ TEST(EveryFrameQueue, ALosingSpellEndsAfterAQuarterSecondWithoutLoss) {
     EXPECT_FALSE(q.losingLongerThan(10s, t + 1s));
     EXPECT_TRUE(q.losingLongerThan(500ms, t + 1s));
 }
+
+// A session of object deltas: each frame depends on the one queued before it, so overflow
+// loses the frame offered, never one queued; the loss is told once the frames before it went.
+TEST(EveryFrameQueue, ChainedOverflowLosesTheFrameOfferedAndTellsAfterTheQueued) {
+    FrameBudget budget(1 << 20);
+    FrameAccount account(budget);
+    EveryFrameQueue q(account, 3, 1 << 20, 1, /*chained=*/true);
+    q.startAt(0);
+    for (std::uint64_t seq = 1; seq <= 3; ++seq)
+        EXPECT_EQ(q.offer(seq, bytes(10 * seq), kT0), 0u);
+    EXPECT_EQ(q.lastQueuedSeq(), 3u);
+    EXPECT_EQ(q.offer(4, bytes(40), kT0), 1u);
+    EXPECT_EQ(q.offer(5, bytes(50), kT0), 1u);
+    EXPECT_EQ(q.lastQueuedSeq(), 3u) << "the next frame is written since 3";
+    EXPECT_FALSE(q.takeLoss()) << "frames 1-3 go before the report of 4-5";
+    EXPECT_EQ(q.pop()->size(), 10u);
+    EXPECT_EQ(q.pop()->size(), 20u);
+    EXPECT_FALSE(q.takeLoss());
+    EXPECT_EQ(q.pop()->size(), 30u);
+    const auto loss = q.takeLoss();
+    ASSERT_TRUE(loss);
+    EXPECT_EQ(loss->count, 2u);
+    EXPECT_EQ(loss->first_seq, 4u);
+    EXPECT_EQ(loss->last_seq, 5u);
+    account.releaseAll();
+    EXPECT_EQ(q.offer(6, bytes(60), kT0), 0u);
+    EXPECT_EQ(q.lastQueuedSeq(), 6u);
+}
+
+TEST(EveryFrameQueue, ChainedBudgetSpentLosesTheFrameOfferedToo) {
+    FrameBudget budget(100);
+    FrameAccount account(budget);
+    EveryFrameQueue q(account, 64, 1 << 20, 1, true);
+    q.startAt(0);
+    EXPECT_EQ(q.offer(1, bytes(60), kT0), 0u);
+    EXPECT_EQ(q.offer(2, bytes(60), kT0), 1u) << "no room: 2 is lost, 1 stays";
+    EXPECT_EQ(q.size(), 1u);
+    EXPECT_EQ(q.lastQueuedSeq(), 1u);
+    EXPECT_EQ(popAllSizes(q), (std::vector<std::size_t>{60}));
+}
