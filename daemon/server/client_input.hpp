@@ -14,18 +14,20 @@
 namespace handd::server {
 
 // Largest LoadScene the server passes on (docs/protocol.md); the runtime checks each object.
-inline constexpr int kMaxSceneObjects = 1024;
+// The model's limit (model::bounds::kMaxSceneObjects), which this module does not see.
+inline constexpr int kMaxSceneObjects = 16384;
 // Longest client name kept (the rest is cut).
 inline constexpr std::size_t kMaxClientName = 64;
 
 struct ClientInput {
     enum class Kind {
-        Hello,     // message.hello(): a first Hello of this major
-        Control,   // message.control(): after Hello; `reply_error` set when refused unasked
-        Ping,      // message.ping()
-        FrameRead, // message.frame_read(): after Hello
-        Ignored,   // a variant of a newer minor version
-        Refused,   // Goodbye(reason, text) and close: `why` counts it
+        Hello,        // message.hello(): a first Hello of this major
+        Control,      // message.control(): after Hello; `reply_error` set when refused unasked
+        Ping,         // message.ping()
+        FrameRead,    // message.frame_read(): after Hello
+        SceneRequest, // message.scene_request() (minor 8): after Hello
+        Ignored,      // a variant of a newer minor version
+        Refused,      // Goodbye(reason, text) and close: `why` counts it
     };
     Kind kind = Kind::Ignored;
     v1::ClientMessage message;
