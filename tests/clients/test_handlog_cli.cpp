@@ -74,11 +74,30 @@ TEST(HandlogCli, ContentsAskOnlyForWhatIsNamed) {
         const auto& f = frames[i];
         EXPECT_EQ(std::stoull(f["seq"].get<std::string>()), first + i) << "every frame, in order";
         EXPECT_EQ(f["sensors"].size(), 15u);
-        EXPECT_EQ(f["objects"].size(), 1u);
+        // The sphere in the first frame, then only when it moved (object deltas, minor 8), but
+        // for a frame of the scenario starting over (a new scene: COMPLETE).
+        if (i == 0)
+            EXPECT_EQ(f["objectsScope"], "OBJECTS_SCOPE_COMPLETE");
+        else
+            EXPECT_NE(f["objectsScope"], "OBJECTS_SCOPE_UNSPECIFIED");
+        EXPECT_LE(f["objects"].size(), 1u);
+        if (i == 0) {
+            EXPECT_EQ(f["objects"].size(), 1u);
+        }
         EXPECT_FALSE(f.contains("measured"));
         EXPECT_FALSE(f.contains("corrected"));
         EXPECT_TRUE(f["openxrJoints"].empty());
         EXPECT_TRUE(f.contains("glove")) << "sample ages are always there";
+    }
+    // --all-objects: the sphere in every frame, from the scene handlog keeps.
+    const auto whole = lines(runHandlog("--connect " + daemon.tcp() +
+                                        " --json --every-frame --count 200 --contents objects "
+                                        "--all-objects")
+                                 .out);
+    ASSERT_EQ(whole.size(), 200u);
+    for (const auto& f : whole) {
+        EXPECT_EQ(f["objectsScope"], "OBJECTS_SCOPE_COMPLETE");
+        EXPECT_EQ(f["objects"].size(), 1u);
     }
     const auto all = lines(runHandlog("--connect " + daemon.tcp() + " --count 1").out);
     ASSERT_EQ(all.size(), 1u);
@@ -166,9 +185,11 @@ TEST(HandlogCli, PrintsAndRecordsASceneChange) {
     const std::string err = dir + "handlog-scene-" + tag + ".err";
     const std::string rec = dir + "handlog-scene-" + tag + ".hdr";
     handd::testing::ScenarioDaemon daemon("still-hand", 0, {"--listen", "unix:" + sock});
-    const std::string command = std::string(HANDLOG_BIN) + " --connect " + daemon.tcp() +
-                                " --json --every-frame --count 1500 --contents objects --record " +
-                                rec + " 2>" + err;
+    const std::string command =
+        std::string(HANDLOG_BIN) + " --connect " + daemon.tcp() +
+        " --json --every-frame --count 1500 --contents objects --all-objects"
+        " --record " +
+        rec + " 2>" + err;
     FILE* p = popen(command.c_str(), "r");
     ASSERT_NE(p, nullptr);
     // Its first frame printed: handlog streams the starting scene.
