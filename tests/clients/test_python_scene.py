@@ -141,7 +141,7 @@ class ScriptedServer:
     """One client on a Unix socket: its Hello read, a Welcome of ``minor`` and the script
     written at once, then what it sends kept until it closes."""
 
-    def __init__(self, script, minor=handd_client.PROTOCOL_MINOR):
+    def __init__(self, script, minor=handd_client.PROTOCOL_MINOR, tail=None):
         self.dir = tempfile.mkdtemp(prefix="handd-py-scene-")
         self.path = os.path.join(self.dir, "s.sock")
         self.listener = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
@@ -152,6 +152,8 @@ class ScriptedServer:
         welcome.welcome.protocol_minor = minor
         self.stream = handd_client.encode_delimited(welcome) + b"".join(
             handd_client.encode_delimited(pb.ServerMessage(frame=f)) for f in script)
+        if tail is not None:
+            self.stream += handd_client.encode_delimited(tail)
         self.received = []
         self.thread = threading.Thread(target=self.serve)
         self.thread.start()
@@ -237,6 +239,26 @@ class ClientScene(unittest.TestCase):
             self.assertEqual(frame.seq, 1)
             frame = next(c.frames(timeout=2.0, newest=True))  # 2 and 3 skipped for 4
             self.assertEqual(raw(frame), raw(changed(4, 1, [obj(1, 3), obj(3, 3)])))
+        server.finish()
+
+    def test_frames_read_while_waiting_for_a_reply_count_when_handed_out(self):
+        # The Pong comes after three frames: they wait, and each is handed out as of itself.
+        pong = pb.ServerMessage()
+        pong.pong.client_time_ns = 0
+        server = ScriptedServer([
+            complete(1, [obj(1, 1), obj(2, 1)]),
+            changed(2, 1, [obj(1, 2)]),
+            changed(3, 2, [obj(2, 3)]),
+        ], tail=pong)
+        with handd_client.Client(server.endpoint()) as c:
+            with self.assertRaises(handd_client.ClientError):
+                c.ping(timeout=0.5)  # the scripted Pong's time is not this one's
+            self.assertEqual(c.kept_scene.seq, 0)  # nothing handed out yet
+            frames = c.frames(timeout=2.0)
+            self.assertEqual(raw(next(frames)), raw(complete(1, [obj(1, 1), obj(2, 1)])))
+            f2 = next(frames)
+            self.assertEqual(raw(f2), raw(complete(2, [obj(1, 2), obj(2, 1)])))
+            self.assertEqual(raw(next(frames)), raw(complete(3, [obj(1, 2), obj(2, 3)])))
         server.finish()
 
     def test_a_missed_change_asks_for_the_scene_once(self):

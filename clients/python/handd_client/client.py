@@ -98,15 +98,15 @@ class Client:
     of the frames that follow (docs/protocol.md, "Scene changes").
 
     ``kept_scene`` (a scene.KeptScene, protocol minor 8) is every object's frame (pose,
-    increments, grasp) kept from the frames read, those that ``frames(newest=True)`` or a
-    wait for a reply skipped included: a daemon of minor 8 sends only the objects that
+    increments, grasp) kept from the frames handed out and those ``frames(newest=True)``
+    skipped, as of the newest of them (frames read while waiting for a reply wait, as
+    events do, and count when they are handed out): a daemon of minor 8 sends only the objects that
     changed since the frame before (docs/protocol.md, "Object deltas"). When it loses track
     (``kept_scene.current`` False) the client asks the daemon for the whole scene, once.
     ``complete_objects`` (default True): the frames handed out carry every object, in scene
     order, from it, as before minor 8; False (for large scenes): a CHANGED frame lists the
     objects that changed since the frame handed out before (its ``objects_base_seq``), the
-    changes of frames skipped or read while waiting for a reply folded in; the whole scene
-    is in ``kept_scene``.
+    changes of frames skipped folded in; the whole scene is in ``kept_scene``.
     """
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
@@ -230,9 +230,10 @@ class Client:
         return m
 
     def _next_message(self, timeout):
-        if self._pending:
-            return self._pending.popleft()
-        return self._read(timeout)
+        m = self._pending.popleft() if self._pending else self._read(timeout)
+        if m is not None and m.HasField("frame"):
+            self._observe(m.frame)  # handed out or skipped now, in the order they came
+        return m
 
     def _complete(self, frame):
         """A frame handed out: every object (complete_objects), or a delta on the frame handed
@@ -306,12 +307,17 @@ class Client:
                 if unparsed is not None:
                     # Perhaps a frame, whose changes come after the unparsed one's.
                     frame, unparsed = self._parse(unparsed).frame, None
+                    self._observe(frame)
                 later = self._parse(later)
             if later.HasField("frame"):
+                self._observe(later.frame)
                 frame, unparsed = later.frame, None
             elif later.HasField("event") and on_event is not None:
                 on_event(later.event)
-        return self._parse(unparsed).frame if unparsed is not None else frame
+        if unparsed is not None:
+            frame = self._parse(unparsed).frame
+            self._observe(frame)
+        return frame
 
     # At most this much is read ahead by one frames(newest=True) step: a stream faster than
     # this process cannot keep it reading for ever.
@@ -354,10 +360,8 @@ class Client:
             # As soon as it is read, also while waiting for a reply: the frames after it
             # carry the new objects.
             self.scene = m.event.scene_changed.scene
-        elif m.HasField("frame"):
-            self._observe(m.frame)
-            if self._paced:
-                self._frame_read(m.frame.seq)
+        elif self._paced and m.HasField("frame"):
+            self._frame_read(m.frame.seq)
         return m
 
     def _skipped(self, body):
