@@ -7,7 +7,7 @@ import time
 from . import handd_pb2 as pb
 from .endpoint import parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
-from .scene import APPLIED, LOST, REPLACED, KeptScene, carries_objects, frame_objects
+from .scene import SceneStream, carries_objects
 
 CONTENTS = {
     "measured": pb.CONTENT_MEASURED_HAND,
@@ -113,12 +113,8 @@ class Client:
                  max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True):
         self.endpoint = endpoint
         self.complete_objects = complete_objects
-        self.kept_scene = KeptScene()
-        self._keeping = False  # from the Welcome: the frames carry objects
-        self._scene_requested = False
-        # Since the last frame handed out: frames observed, ids their changes named, whether
-        # one replaced the scene; and that frame's seq.
-        self._observed, self._changed, self._replaced, self._handed_out = 0, set(), False, 0
+        self._deltas = SceneStream(self._request_scene)
+        self.kept_scene = self._deltas.scene
         self.auth_token = auth_token
         self.goodbye = None
         self._reader = DelimitedReader(max_message_bytes)
@@ -154,7 +150,7 @@ class Client:
                 self.welcome = m.welcome
                 self.scene = m.welcome.scene
                 self._paced = m.welcome.subscription.paced
-                self._keeping = carries_objects(
+                self._deltas.keeping = carries_objects(
                     subscription if subscription is not None else pb.Subscription())
                 return
 
@@ -226,32 +222,14 @@ class Client:
         A frame has every object when ``complete_objects``."""
         m = self._next_message(timeout)
         if m is not None and m.HasField("frame"):
-            self._complete(m.frame)
+            self._deltas.hand_out(m.frame, self.complete_objects)
         return m
 
     def _next_message(self, timeout):
         m = self._pending.popleft() if self._pending else self._read(timeout)
         if m is not None and m.HasField("frame"):
-            self._observe(m.frame)  # handed out or skipped now, in the order they came
+            self._deltas.observe(m.frame)  # handed out or skipped now, in the order they came
         return m
-
-    def _complete(self, frame):
-        """A frame handed out: every object (complete_objects), or a delta on the frame handed
-        out before, the changes of frames read and not handed out folded in."""
-        if not self._keeping:
-            return
-        missed, replaced, changed = self._observed > 1, self._replaced, self._changed
-        before, self._handed_out = self._handed_out, frame.seq
-        self._observed, self._changed, self._replaced = 0, set(), False
-        s = self.kept_scene
-        if frame.objects_scope != pb.OBJECTS_SCOPE_CHANGED or s.seq == 0:
-            return
-        if self.complete_objects or (missed and replaced and s.current):
-            s.fill(frame)
-        elif missed and s.current:
-            del frame.objects[:]
-            frame.objects.extend(o for o in s.objects if o.id in changed)
-            frame.objects_base_seq = before
 
     def messages(self, timeout=None):
         """Frames and events (and anything else the server sends) until the connection ends
@@ -288,7 +266,7 @@ class Client:
             frame = m.frame
             if newest:
                 frame = self._newest(frame, on_event)
-            self._complete(frame)
+            self._deltas.hand_out(frame, self.complete_objects)
             yield frame
 
     def _newest(self, frame, on_event):
@@ -301,22 +279,22 @@ class Client:
             if isinstance(later, bytes):
                 if only_records_of(later, pb.ServerMessage.FRAME_FIELD_NUMBER):
                     if unparsed is not None:
-                        self._skipped(unparsed)  # its object changes still count
+                        self._deltas.skipped(unparsed)  # its object changes still count
                     unparsed = later
                     continue
                 if unparsed is not None:
                     # Perhaps a frame, whose changes come after the unparsed one's.
                     frame, unparsed = self._parse(unparsed).frame, None
-                    self._observe(frame)
+                    self._deltas.observe(frame)
                 later = self._parse(later)
             if later.HasField("frame"):
-                self._observe(later.frame)
+                self._deltas.observe(later.frame)
                 frame, unparsed = later.frame, None
             elif later.HasField("event") and on_event is not None:
                 on_event(later.event)
         if unparsed is not None:
             frame = self._parse(unparsed).frame
-            self._observe(frame)
+            self._deltas.observe(frame)
         return frame
 
     # At most this much is read ahead by one frames(newest=True) step: a stream faster than
@@ -364,38 +342,12 @@ class Client:
             self._frame_read(m.frame.seq)
         return m
 
-    def _skipped(self, body):
-        """A frame skipped unparsed: its objects, for the kept scene."""
-        if not self._keeping:
-            return
-        f = frame_objects(body)
-        if f is None:  # unreadable: its changes are unknown
-            self.kept_scene.current = False
-            self._request_scene()
-        else:
-            self._observe(f)
-
-    def _observe(self, frame):
-        if not self._keeping:
-            return
-        update = self.kept_scene.apply(frame)
-        self._observed += 1
-        if update == REPLACED:
-            self._scene_requested = False
-            self._replaced, self._changed = True, set()
-        elif update == APPLIED:
-            self._changed.update(o.id for o in frame.objects)
-        elif update == LOST:
-            self._request_scene()
-
     def _request_scene(self):
-        """Once until the next COMPLETE frame; only a daemon of minor 8 knows the request."""
-        if self._scene_requested or self.welcome.protocol_minor < 8:
-            return
-        m = pb.ClientMessage()
-        m.scene_request.SetInParent()
-        self._scene_requested = True
-        self._send_quietly(m)
+        """Only a daemon of minor 8 knows the request (SceneStream asks once a loss)."""
+        if self.welcome.protocol_minor >= 8:
+            m = pb.ClientMessage()
+            m.scene_request.SetInParent()
+            self._send_quietly(m)
 
     def _frame_read(self, seq):
         """Paced: the server writes the next frame once told this one was read."""

@@ -73,6 +73,67 @@ class KeptScene:
             frame.objects_base_seq = 0
 
 
+class SceneStream:
+    """A session's kept scene and what the frames handed out need of it: ``observe`` every
+    frame handed out or skipped parsed, ``skipped`` the bytes of one skipped unparsed, in the
+    order they came; ``hand_out`` each frame handed out. ``request()`` asks the daemon for
+    the whole scene, once a loss until a COMPLETE frame."""
+
+    def __init__(self, request):
+        self.scene = KeptScene()
+        self.keeping = False  # the session's frames carry objects
+        self._request, self._requested = request, False
+        # Since the last frame handed out: frames observed, ids their changes named, whether
+        # one replaced the scene; and that frame's seq.
+        self._observed, self._changed, self._replaced, self._handed_out = 0, set(), False, 0
+
+    def observe(self, frame):
+        if not self.keeping:
+            return
+        update = self.scene.apply(frame)
+        self._observed += 1
+        if update == REPLACED:
+            self._requested = False
+            self._replaced, self._changed = True, set()
+        elif update == APPLIED:
+            self._changed.update(o.id for o in frame.objects)
+        elif update == LOST:
+            self._lost()
+
+    def skipped(self, body):
+        if not self.keeping:
+            return
+        f = frame_objects(body)
+        if f is None:  # unreadable: its changes are unknown
+            self.scene.current = False
+            self._lost()
+        else:
+            self.observe(f)
+
+    def _lost(self):
+        if not self._requested:
+            self._requested = True
+            self._request()
+
+    def hand_out(self, frame, complete_objects):
+        """Every object (``complete_objects``), or a delta on the frame handed out before,
+        the changes of frames skipped since folded in."""
+        if not self.keeping:
+            return
+        missed, replaced, changed = self._observed > 1, self._replaced, self._changed
+        before, self._handed_out = self._handed_out, frame.seq
+        self._observed, self._changed, self._replaced = 0, set(), False
+        s = self.scene
+        if frame.objects_scope != pb.OBJECTS_SCOPE_CHANGED or s.seq == 0:
+            return
+        if complete_objects or (missed and replaced and s.current):
+            s.fill(frame)
+        elif missed and s.current:
+            del frame.objects[:]
+            frame.objects.extend(o for o in s.objects if o.id in changed)
+            frame.objects_base_seq = before
+
+
 def _copy(o):
     c = pb.ObjectFrame()
     c.CopyFrom(o)
