@@ -20,6 +20,10 @@ foreach(src IN LISTS integration_tests)
     if(name MATCHES "^test_device")
         target_link_libraries(${name} PRIVATE handd_model handd_config)
     endif()
+    # The object deltas' test writes a scenario's scene, read with the unit tests' raw peer.
+    if(name STREQUAL "test_object_deltas")
+        target_link_libraries(${name} PRIVATE handd_sim handd_model handd_test_unit)
+    endif()
     # The paper's behaviours through handd in real time (label fidelity): their figures are
     # those of a daemon that keeps its 1 kHz, which the release build does and a sanitizer
     # build, at several times the CPU per tick beside other tests, may not. make test runs

@@ -63,19 +63,16 @@ DaemonProcess::DaemonProcess(std::vector<std::string> extra_args) {
     port_ = freePort();
     std::ofstream(dir_ + "/scene.toml") << kScene;
 
-    std::vector<std::string> args = {HANDD_BIN,
-                                     "--listen",
-                                     "tcp://127.0.0.1:" + std::to_string(port_),
-                                     "--listen",
-                                     "unix:" + socket_,
-                                     "--scene",
-                                     dir_ + "/scene.toml",
-                                     "--mode",
-                                     "coupled"};
-    // The simulated devices and 1 kHz unless the test names its own.
+    std::vector<std::string> args = {
+        HANDD_BIN,  "--listen",        "tcp://127.0.0.1:" + std::to_string(port_),
+        "--listen", "unix:" + socket_, "--mode",
+        "coupled"};
+    // The simulated devices, 1 kHz and the two-object scene unless the test names its own.
     auto given = [&](const char* flag) {
         return std::find(extra_args.begin(), extra_args.end(), flag) != extra_args.end();
     };
+    if (!given("--scene"))
+        args.insert(args.end(), {"--scene", dir_ + "/scene.toml"});
     if (!given("--rate"))
         args.insert(args.end(), {"--rate", "1000"});
     if (!given("--glove"))

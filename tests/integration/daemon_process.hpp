@@ -10,8 +10,9 @@ namespace handd::testing {
 
 class DaemonProcess {
 public:
-    // Writes a two-object scene, starts handd with it and waits until it accepts. The devices
-    // are sim:roll-sphere unless `extra_args` has --glove / --tracker.
+    // Writes a two-object scene, starts handd with it (unless `extra_args` has a --scene) and
+    // waits until it accepts. The devices are sim:roll-sphere unless `extra_args` has --glove
+    // / --tracker.
     explicit DaemonProcess(std::vector<std::string> extra_args = {});
     ~DaemonProcess();
     DaemonProcess(const DaemonProcess&) = delete;

@@ -12,7 +12,7 @@ handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 set(handd_tsan_tests test_runtime test_runtime_scene test_scene_load test_recorders
     test_runtime_slot test_bounded_queue test_frame_pool test_server test_server_latest
     test_send_batch test_log test_server_handoff test_frame_encoding test_server_fanout
-    test_reload_worker)
+    test_reload_worker test_server_deltas)
 
 file(GLOB_RECURSE unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS unit_tests)

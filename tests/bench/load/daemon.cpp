@@ -55,10 +55,13 @@ void Daemon::start() {
     const std::string unix_ep = "unix:" + config_.unix_path;
     const std::string rate = std::to_string(config_.rate_hz);
     const std::string life = std::to_string(config_.lifetime_s);
+    const std::string sim = "sim:" + config_.scenario;
     std::vector<const char*> argv = {config_.path.c_str(), "--listen",  tcp.c_str(),  "--listen",
                                      unix_ep.c_str(),      "--rate",    rate.c_str(), "--glove",
-                                     "sim:demo",           "--tracker", "sim:demo",   "--status",
+                                     sim.c_str(),          "--tracker", sim.c_str(),  "--status",
                                      "--duration",         life.c_str()};
+    if (!config_.scene.empty())
+        argv.insert(argv.end(), {"--scene", config_.scene.c_str()});
     for (const auto& extra : config_.extra_args)
         argv.push_back(extra.c_str());
     argv.push_back(nullptr);

@@ -18,6 +18,8 @@ struct DaemonConfig {
     double lifetime_s = 30; // --duration: it stops by itself even if we die
     int cpu = -1;           // >= 0: the daemon and all its threads run on this CPU only
     std::vector<std::string> extra_args; // appended to its command line
+    std::string scenario = "demo";       // sim:SCENARIO for both devices
+    std::string scene;                   // --scene FILE, unless empty (the scenario's)
 };
 
 // Loop figures from the --status lines printed inside the measured window.

@@ -19,6 +19,7 @@
 #include "tests/bench/load/clients.hpp"
 #include "tests/bench/load/daemon.hpp"
 #include "tests/bench/load/report.hpp"
+#include "tests/bench/load/scene.hpp"
 
 namespace {
 
@@ -39,6 +40,8 @@ struct Args {
     bool paced = false;                   // LATEST: FrameRead after each read (pace_latest)
     int loggers = 0;                      // EVERY_FRAME clients beside every run's clients
     int latest_rcvbuf = 0;                // 0: the kernel's, as clients/lib by default
+    std::string scenario = "demo";        // sim:SCENARIO of both devices
+    int scene_objects = 0;                // > 0: a scene of this many objects (writeLargeScene)
     std::string preset;
 };
 
@@ -72,7 +75,13 @@ const char* kUsage =
     "  --preset latest-64   64 forked LATEST clients wanting every tick, TCP, free, 5 runs\n"
     "  --preset every-64    64 EVERY_FRAME clients in one epoll process, TCP, free, 5 runs\n"
     "  --preset latest-64-60hz  64 LATEST viewers at 60 Hz in one epoll process, TCP, free,\n"
-    "                       5 runs (what the daemon spends on display-rate viewers)\n";
+    "                       5 runs (what the daemon spends on display-rate viewers)\n"
+    "  --preset objects-10k 16 LATEST viewers at 60 Hz + 4 EVERY_FRAME loggers in one epoll\n"
+    "                       process, TCP, free, 5 runs, a scene of 10,000 objects of which\n"
+    "                       the hand rolls one (sim:roll-sphere), handview's contents\n"
+    "                       (corrected,sensors,objects): frame bytes, drops\n"
+    "Scene: [--scenario NAME] (sim:NAME for both devices, default demo) [--scene-objects N]\n"
+    "(N > 0: the scenario's objects and static spheres out of reach, N in all, as --scene)\n";
 
 // Sets what a preset stands for; the options after it on the command line still apply.
 void applyPreset(Args& a, const std::string& name) {
@@ -82,6 +91,9 @@ void applyPreset(Args& a, const std::string& name) {
     a.repeat = 5;
     a.loggers = 0;
     a.max_rate_hz = 0;
+    a.contents = "all";
+    a.scenario = "demo";
+    a.scene_objects = 0;
     if (name == "lab-mix") {
         a.clients = {};
         a.fork_clients = {64};
@@ -101,9 +113,19 @@ void applyPreset(Args& a, const std::string& name) {
         a.fork_clients = {};
         a.delivery = "latest";
         a.max_rate_hz = 60;
+    } else if (name == "objects-10k") {
+        a.clients = {16};
+        a.fork_clients = {};
+        a.delivery = "latest";
+        a.max_rate_hz = 60;
+        a.loggers = 4;
+        a.scenario = "roll-sphere";
+        a.scene_objects = 10'000;
+        a.contents = "corrected,sensors,objects"; // handview's (clients/handview/stream)
     } else {
         throw std::invalid_argument("unknown preset " + name +
-                                    " (lab-mix, latest-64, every-64, latest-64-60hz)");
+                                    " (lab-mix, latest-64, every-64, latest-64-60hz, "
+                                    "objects-10k)");
     }
 }
 
@@ -187,6 +209,10 @@ Args parse(int argc, char** argv) {
             a.max_rate_hz = std::stod(v);
         else if (k == "--loggers")
             a.loggers = std::stoi(v);
+        else if (k == "--scenario")
+            a.scenario = v;
+        else if (k == "--scene-objects")
+            a.scene_objects = std::stoi(v);
         else if (k == "--latest-rcvbuf")
             a.latest_rcvbuf = std::stoi(v);
         else if (k == "--paced") {
@@ -207,6 +233,8 @@ Args parse(int argc, char** argv) {
         throw std::invalid_argument("--delivery takes every or latest, not " + a.delivery);
     if (!(a.max_rate_hz >= 0 && a.max_rate_hz <= 100'000))
         throw std::invalid_argument("--max-rate 0..100000");
+    if (a.scene_objects < 0 || a.scene_objects > 16'384)
+        throw std::invalid_argument("--scene-objects 0..16384");
     if (a.loggers < 0 || a.loggers > 256 || a.latest_rcvbuf < 0)
         throw std::invalid_argument("--loggers 0..256, --latest-rcvbuf >= 0");
     for (const auto& p : a.placements)
@@ -302,6 +330,9 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
     dc.lifetime_s = a.warmup + a.duration + 20; // ends itself even if we are killed -9
     dc.cpu = pinned || placement == "daemon0" ? 0 : -1;
     dc.extra_args = a.daemon_args;
+    dc.scenario = a.scenario;
+    if (a.scene_objects > 0)
+        dc.scene = dir + "/scene.toml";
     std::filesystem::remove(dc.unix_path);
     try {
         Daemon daemon(dc);
@@ -312,6 +343,8 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz, r.paced};
         plan.loggers = a.loggers;
         plan.latest_rcvbuf = a.latest_rcvbuf;
+        // A frame with every object of a large scene (a session's first) is over 1 MB.
+        plan.max_message_bytes = std::size_t{8} << 20;
         plan.contents = contentIds(a.contents);
         plan.target.unix_socket = transport == "unix";
         plan.target.port = dc.port;
@@ -369,6 +402,14 @@ int main(int argc, char** argv) {
         std::ofstream(limits) << "[server]\nmax_clients = 4096\nmax_tcp_clients = 4096\n"
                                  "max_unix_clients = 4096\nmax_clients_per_peer = 4096\n";
         a.daemon_args.insert(a.daemon_args.begin(), {"--config", limits});
+    }
+    if (a.scene_objects > 0) {
+        try {
+            writeLargeScene(dir + "/scene.toml", a.scenario, a.scene_objects);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "handd_load: %s\n", e.what());
+            return 1;
+        }
     }
     // On a shared machine one run can be an outlier either way: each configuration runs
     // a.repeat times and the run with the median p99 stands for it.

@@ -126,6 +126,26 @@ void printGoals(const std::vector<RunResult>& runs) {
         }
     }
     for (const auto& r : runs) {
+        if (r.mode != "epoll" || r.delivery != "latest" || r.loggers.clients == 0)
+            continue;
+        // The large scene's (--preset objects-10k): what moves is all a frame carries.
+        const auto& c = r.clients;
+        const auto& l = r.loggers;
+        std::printf("Goals of %d LATEST viewers + %d EVERY_FRAME loggers, %s:\n", c.clients,
+                    l.clients, r.placement.c_str());
+        const std::uint32_t most = std::max(c.frame_bytes_max, l.frame_bytes_max);
+        line("frame bytes median and max < 4 kB",
+             most < 4096 && c.frame_bytes_p50 < 4096 && l.frame_bytes_p50 < 4096,
+             "viewers " + std::to_string(c.frame_bytes_p50) + " / " +
+                 std::to_string(c.frame_bytes_max) + " B, loggers " +
+                 std::to_string(l.frame_bytes_p50) + " / " + std::to_string(l.frame_bytes_max) +
+                 " B (median / max)");
+        line("loggers 0 gaps, 0 drops", l.gaps == 0 && l.dropped == 0 && l.failed == 0,
+             std::to_string(l.gaps) + " gaps, " + std::to_string(l.dropped) + " dropped");
+        line("viewers 0 drops, none failed", c.dropped == 0 && c.failed == 0,
+             std::to_string(c.dropped) + " dropped, " + std::to_string(c.failed) + " failed");
+    }
+    for (const auto& r : runs) {
         if (r.delivery != "every")
             continue;
         if (r.transport != "tcp" || r.mode != "epoll" || r.clients.clients != 64)
@@ -207,6 +227,11 @@ bool writeJson(const std::string& path, const RunSettings& st, const std::vector
                          static_cast<unsigned long long>(l.gaps),
                          static_cast<unsigned long long>(l.dropped));
         }
+        std::fprintf(f,
+                     ",\n     \"frame_bytes\": {\"clients_p50\": %u, \"clients_max\": %u, "
+                     "\"loggers_p50\": %u, \"loggers_max\": %u}",
+                     c.frame_bytes_p50, c.frame_bytes_max, r.loggers.frame_bytes_p50,
+                     r.loggers.frame_bytes_max);
         std::fprintf(f, ", \"error\": %s}%s\n",
                      jsonString(r.error + (c.failed ? " " + c.first_error : "")).c_str(),
                      i + 1 < runs.size() ? "," : "");

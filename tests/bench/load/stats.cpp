@@ -30,6 +30,7 @@ void ClientStats::record(const Scanned& m, std::int64_t now_ns, const Window& w)
             if (last_seq != 0 && m.seq > last_seq + 1)
                 gaps += m.seq - last_seq - 1;
             latency_ns.push_back(now_ns - m.tick_monotonic_ns);
+            frame_bytes.push_back(static_cast<std::uint32_t>(m.bytes));
             read_newest_ns_ = now_ns - m.tick_monotonic_ns;
         }
         last_seq = m.seq;
@@ -72,6 +73,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     Summary s;
     s.clients = static_cast<int>(clients.size());
     std::vector<std::int64_t> all, newest;
+    std::vector<std::uint32_t> sizes;
     double fps_sum = 0.0;
     std::uint64_t bytes = 0;
     s.fps_min = clients.empty() ? 0.0 : 1e18;
@@ -85,6 +87,7 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
         }
         all.insert(all.end(), c.latency_ns.begin(), c.latency_ns.end());
         newest.insert(newest.end(), c.newest_ns.begin(), c.newest_ns.end());
+        sizes.insert(sizes.end(), c.frame_bytes.begin(), c.frame_bytes.end());
         const double fps = static_cast<double>(c.frames) / window_s;
         fps_sum += fps;
         s.fps_min = std::min(s.fps_min, fps);
@@ -107,6 +110,11 @@ Summary summarise(std::vector<ClientStats>& clients, double window_s) {
     s.p99_us = percentileUs(all, 0.99);
     s.p999_us = percentileUs(all, 0.999);
     s.max_us = all.empty() ? 0.0 : static_cast<double>(all.back()) / 1000.0;
+    std::sort(sizes.begin(), sizes.end());
+    if (!sizes.empty()) {
+        s.frame_bytes_p50 = sizes[sizes.size() / 2];
+        s.frame_bytes_max = sizes.back();
+    }
     std::sort(newest.begin(), newest.end());
     s.newest_p50_us = percentileUs(newest, 0.50);
     s.newest_p99_us = percentileUs(newest, 0.99);

@@ -27,6 +27,7 @@ struct ClientStats {
     // One per read() that completed frames inside the window: the newest one's age, the
     // frame a client that conflates (clients/lib, handview) draws; the others it skips.
     std::vector<std::int64_t> newest_ns;
+    std::vector<std::uint32_t> frame_bytes; // one per frame inside the window (epoll clients)
 
     // Accounts one message received at `now_ns`.
     void record(const Scanned& m, std::int64_t now_ns, const Window& w);
@@ -48,6 +49,8 @@ struct Summary {
     double fps_min = 0, fps_mean = 0; // frames per client per second
     std::uint64_t frames = 0, gaps = 0, dropped = 0;
     double bytes_per_frame = 0;
+    // Frame messages' sizes (ClientStats::frame_bytes; 0 when none were kept).
+    std::uint32_t frame_bytes_p50 = 0, frame_bytes_max = 0;
     std::string first_error;
 };
 

@@ -186,6 +186,7 @@ bool writeAll(int fd, std::string_view bytes) {
 
 Scanned scanServerMessage(std::string_view msg) {
     Scanned out;
+    out.bytes = msg.size();
     for (Cursor c = cursor(msg); c.more();) {
         const std::uint64_t tag = c.varint();
         if (tag == (2 << 3 | 2))

@@ -52,6 +52,7 @@ struct Scanned {
     std::uint64_t seq = 0;
     std::int64_t tick_monotonic_ns = 0;
     std::uint64_t dropped = 0; // FramesDropped.count
+    std::size_t bytes = 0;     // the ServerMessage's, without its length prefix
 };
 Scanned scanServerMessage(std::string_view msg);
 
