@@ -28,7 +28,7 @@ gtest_discover_tests(test_handlog_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 12
 add_executable(test_handlog_deltas test_handlog_deltas.cpp)
 handd_test_pch(test_handlog_deltas)
 target_link_libraries(test_handlog_deltas PRIVATE handd_frame_json handd_recording_session
-    nlohmann_json::nlohmann_json GTest::gtest_main)
+    handd_view_stream nlohmann_json::nlohmann_json GTest::gtest_main)
 target_compile_definitions(test_handlog_deltas PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>")
 add_dependencies(test_handlog_deltas handlog)
 gtest_discover_tests(test_handlog_deltas DISCOVERY_TIMEOUT 60)

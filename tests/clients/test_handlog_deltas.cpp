@@ -1,6 +1,7 @@
 // handlog on a recording of object deltas (hand-built, as a daemon of minor 8 sends them):
 // play and convert write what each frame carries and say its scope; with --all-objects every
-// object of the scene kept through the recording, exactly the complete frames.
+// object of the scene kept through the recording, exactly the complete frames; handview's
+// replay draws every object.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,7 @@
 #include <unistd.h>
 
 #include "clients/handlog/json/frame_json.hpp"
+#include "clients/handview/stream/replay_stream.hpp"
 #include "recording/session/session_recording.hpp"
 
 using namespace handd;
@@ -198,5 +200,17 @@ TEST(HandlogDeltas, AllObjectsAfterAGapKeepsTheLastKnownPoses) {
     EXPECT_EQ(last["objectsScope"], "OBJECTS_SCOPE_CHANGED") << "not current: not complete";
     ASSERT_EQ(last["objects"].size(), 3u);
     EXPECT_EQ(last["objects"][0]["worldFromObject"]["position"]["x"], 6.0); // frame 1's
+    std::filesystem::remove(file);
+}
+
+// handview --replay (and its snapshots) draws a recorded frame with every object.
+TEST(HandlogDeltas, HandviewReplaysEveryObject) {
+    const auto r = deltas();
+    const auto file = writeRecording(r.sent, "deltas-view");
+    const auto got = view::recordedFrameAfter(file, 3);
+    EXPECT_TRUE(got.reached);
+    EXPECT_EQ(got.snapshot.frame.SerializeAsString(), r.complete[3].SerializeAsString());
+    EXPECT_EQ(view::recordedFrameAfter(file, 1).snapshot.frame.SerializeAsString(),
+              r.complete[1].SerializeAsString());
     std::filesystem::remove(file);
 }
