@@ -84,7 +84,10 @@ TEST_F(Daemon, WelcomeCarriesHandModelAndScene) {
 TEST_F(Daemon, HandlogJsonLinesParseAsFrames) {
     int status = -1;
     const std::string out = handd::testing::runCommand(
-        std::string(HANDLOG_BIN) + " --connect " + daemon_->tcp() + " --json --count 5", status);
+        // Every object in every line (else, from minor 8, only those that moved).
+        std::string(HANDLOG_BIN) + " --connect " + daemon_->tcp() +
+            " --json --count 5 --all-objects",
+        status);
     EXPECT_EQ(status, 0);
     std::istringstream lines(out);
     std::string line;
@@ -115,6 +118,7 @@ TEST_F(Daemon, HandlogCsvHasHeaderAndRows) {
     EXPECT_EQ(header.rfind("seq,tick,time_s", 0), 0u);
     EXPECT_NE(header.find("s14_state"), std::string::npos);
     EXPECT_NE(header.find("o2_grasp"), std::string::npos);
+    EXPECT_EQ(header.substr(header.size() - 14), ",objects_scope");
     int rows = 0;
     const auto commas = std::count(header.begin(), header.end(), ',');
     while (std::getline(lines, row)) {
