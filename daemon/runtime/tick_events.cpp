@@ -2,6 +2,8 @@
 // the scene was replaced.
 #include "daemon/runtime/tick_events.hpp"
 
+#include <algorithm>
+
 #include "daemon/log/log.hpp"
 #include "messages/convert.hpp"
 #include "messages/frame_builder.hpp"
@@ -50,8 +52,17 @@ void TickEvents::sceneChanged(std::span<const model::Object> objects, std::uint6
         publish_(messages::buildSceneChanged(objects, first_seq, now_ns));
 }
 
+// Only the objects the step changed can have a new grasp state (it is part of what changed
+// means; every object on a result's first step, as after resetObjects): in a large scene
+// that is a few of thousands.
 void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns) {
-    for (std::size_t i = 0; i < result.objects.size() && i < grasp_.size(); ++i) {
+    const int changed =
+        std::min(result.changed_count, static_cast<int>(result.changed_objects.size()));
+    for (int k = 0; k < changed; ++k) {
+        const auto i =
+            static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(k)]);
+        if (i >= result.objects.size() || i >= grasp_.size())
+            continue;
         const model::GraspState now_state = result.objects[i].grasp;
         if (now_state == grasp_[i])
             continue;
