@@ -140,6 +140,34 @@ TEST_P(DeltasTest, EveryFrameFirstTheSceneThenWhatChanged) {
     }
 }
 
+// Loggers that got the frame before share the loop's frame: one encoding a publication for
+// all of them, none made from a mirror after their first frames.
+TEST_P(DeltasTest, LoggersShareTheLoopsEncoding) {
+    std::vector<std::unique_ptr<DeltaPeer>> loggers;
+    for (int i = 0; i < 4; ++i)
+        loggers.push_back(std::make_unique<DeltaPeer>(endpoint_, DeltaPeer::Options{}));
+    for (auto& l : loggers)
+        ASSERT_EQ(check(*l, 5).size(), 5u);
+    const auto start = server_->stats();
+    // Each read on its own thread: a logger left unread would lose frames (then its next
+    // frame is made from the mirror, rightly).
+    std::vector<std::thread> readers;
+    std::vector<std::size_t> got(loggers.size());
+    for (std::size_t i = 0; i < loggers.size(); ++i)
+        readers.emplace_back([&, i] { got[i] = check(*loggers[i], 200).size(); });
+    for (auto& t : readers)
+        t.join();
+    const auto end = server_->stats();
+    for (const auto n : got)
+        ASSERT_EQ(n, 200u);
+    const auto published = end.frames_published - start.frames_published;
+    EXPECT_EQ(end.frames_complete, start.frames_complete) << "no frame from a mirror";
+    EXPECT_LE(end.frames_encoded - start.frames_encoded, published + 4)
+        << "one encoding a frame for the four";
+    for (auto& l : loggers)
+        EXPECT_EQ(l->scene.complete, 1);
+}
+
 TEST_P(DeltasTest, AMinorSevenSessionGetsEveryObjectEveryFrame) {
     DeltaPeer old(endpoint_, {.minor = 7});
     ASSERT_TRUE(old.connected());
