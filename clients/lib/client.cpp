@@ -105,6 +105,7 @@ void Client::reconnect() {
     impl_->lookahead.clear();
     impl_->conflating = false;
     impl_->pacing = false;
+    impl_->resetScene();
     impl_->open(parseEndpoint(impl_->endpoint));
     impl_->handshake();
 }
@@ -129,7 +130,15 @@ const std::optional<v1::Goodbye>& Client::goodbye() const {
 }
 
 bool Client::next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
-    return impl_->next(out, timeout, raw);
+    if (!impl_->next(out, timeout, raw))
+        return false;
+    if (out.has_frame())
+        impl_->handOut(*out.mutable_frame());
+    return true;
+}
+
+const KeptScene& Client::scene() const {
+    return impl_->scene;
 }
 
 void Client::send(const v1::ClientMessage& message) {

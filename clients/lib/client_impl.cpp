@@ -1,6 +1,7 @@
 // The client's socket: connect, handshake, reads (the conflating one of LATEST), writes.
 #include "clients/lib/client_impl.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <stdexcept>
 
@@ -12,6 +13,7 @@
 #include <asio.hpp>
 
 #include "clients/lib/frame_check.hpp"
+#include "clients/lib/object_scan.hpp"
 
 namespace handd::client {
 
@@ -64,7 +66,7 @@ void Client::Impl::handshake() {
     v1::ClientMessage m;
     auto& hello = *m.mutable_hello();
     hello.set_protocol_major(protocol_major);
-    hello.set_protocol_minor(kProtocolMinor);
+    hello.set_protocol_minor(protocol_minor);
     hello.set_client_name(options.client_name);
     *hello.mutable_subscription() = helloSubscription(options);
     send(*wire::encodeDelimited(m));
@@ -84,6 +86,7 @@ void Client::Impl::handshake() {
             welcome = reply.welcome();
             conflating = options.conflate_latest && latestDelivery(options.subscription);
             pacing = welcome.subscription().paced();
+            keeping_scene = carriesObjects(helloSubscription(options));
             return;
         }
     }
@@ -107,15 +110,102 @@ bool Client::Impl::next(v1::ServerMessage& out, std::chrono::milliseconds timeou
     return true;
 }
 
-// Paced LATEST: the server writes the next frame once this says the last one was read. A
-// failed send is left to the reads, which see the connection end.
+// Paced LATEST: the server writes the next frame once this says the last one was read.
 void Client::Impl::frameRead(std::uint64_t seq) {
     v1::ClientMessage m;
     m.mutable_frame_read()->set_seq(seq);
-    const auto bytes = wire::encodeDelimited(m);
+    sendQuietly(m);
+}
+
+// A failed send is left to the reads, which see the connection end.
+void Client::Impl::sendQuietly(const v1::ClientMessage& message) {
+    const auto bytes = wire::encodeDelimited(message);
     std::error_code ignored;
     if (socket)
         asio::write(*socket, asio::buffer(bytes->data(), bytes->size()), ignored);
+}
+
+// A change missed (a frame's base is not the frame before) is mended by the next COMPLETE
+// frame, which a daemon of minor 8 sends when asked; asked once, not at every frame after.
+void Client::Impl::observe(const v1::Frame& frame) {
+    if (!keeping_scene)
+        return;
+    const auto update = scene.apply(frame);
+    ++observed_since_handout_;
+    if (update == KeptScene::Update::Replaced) {
+        scene_requested = false;
+        replaced_since_handout_ = true;
+        changed_since_handout_.clear();
+    } else if (update == KeptScene::Update::Applied) {
+        for (const auto& o : frame.objects())
+            changed_since_handout_.push_back(scene.indexOf(o.id()));
+    } else if (update == KeptScene::Update::Lost) {
+        requestScene();
+    }
+}
+
+void Client::Impl::resetScene() {
+    scene.clear();
+    keeping_scene = false;
+    scene_requested = false;
+    observed_since_handout_ = 0;
+    changed_since_handout_.clear();
+    replaced_since_handout_ = false;
+    handed_out_seq_ = 0;
+}
+
+void Client::Impl::handOut(v1::Frame& frame) {
+    if (!keeping_scene)
+        return;
+    const bool missed = observed_since_handout_ > 1; // frames read that were not handed out
+    const bool replaced = replaced_since_handout_;
+    observed_since_handout_ = 0;
+    replaced_since_handout_ = false;
+    const std::uint64_t before = handed_out_seq_;
+    handed_out_seq_ = frame.seq();
+    // COMPLETE and UNSPECIFIED frames have every object already; a CHANGED one before any
+    // COMPLETE (no table to fill it from), or while the table is not current, is left as it
+    // came (but for complete_objects: the last poses known).
+    if (frame.objects_scope() != v1::OBJECTS_SCOPE_CHANGED || scene.seq() == 0) {
+        changed_since_handout_.clear();
+        return;
+    }
+    if (options.complete_objects || (missed && replaced && scene.current())) {
+        scene.fill(frame);
+    } else if (missed && scene.current()) {
+        // The changes of the frames not handed out, at their newest, with this one's.
+        auto& positions = changed_since_handout_;
+        std::sort(positions.begin(), positions.end());
+        positions.erase(std::unique(positions.begin(), positions.end()), positions.end());
+        auto* out = frame.mutable_objects();
+        out->Clear();
+        for (const int i : positions)
+            out->Add()->CopyFrom(scene.objects().Get(i));
+        frame.set_objects_base_seq(before);
+    }
+    changed_since_handout_.clear();
+}
+
+void Client::Impl::requestScene() {
+    if (scene_requested || welcome.protocol_minor() < 8)
+        return;
+    v1::ClientMessage m;
+    m.mutable_scene_request();
+    sendQuietly(m);
+    scene_requested = true;
+}
+
+// A frame conflation drops carries changes the next one does not repeat: its objects are read.
+void Client::Impl::observeUnparsed(std::string_view frame_message) {
+    if (!keeping_scene)
+        return;
+    if (scanFrameObjects(frame_message, scan_frame_, scan_bytes_)) {
+        observe(scan_frame_);
+        return;
+    }
+    // Unreadable, as a parse would have found had anyone read it: its changes are unknown.
+    scene.invalidate();
+    requestScene();
 }
 
 bool Client::Impl::nextUnpaced(v1::ServerMessage& out, std::chrono::milliseconds timeout,
@@ -161,6 +251,8 @@ bool Client::Impl::nextMessage(v1::ServerMessage& out, std::chrono::milliseconds
         const auto status = reader->next(message);
         if (status == wire::DelimitedReader::Status::Message) {
             parse(message, out);
+            if (out.has_frame())
+                observe(out.frame());
             if (raw) {
                 raw->clear();
                 wire::appendVarint(message.size(), *raw);
@@ -209,6 +301,8 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
             if (status != wire::DelimitedReader::Status::Message)
                 throw std::runtime_error("server sent a bad or oversized length prefix");
             if (certainlyFrame(message)) {
+                if (newest)
+                    observeUnparsed(*newest);
                 newest = message;
                 newest_in_out = false;
                 continue;
@@ -216,6 +310,9 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
             v1::ServerMessage parsed;
             parse(message, parsed);
             if (parsed.has_frame()) {
+                if (newest)
+                    observeUnparsed(*newest);
+                observe(parsed.frame());
                 out = std::move(parsed);
                 newest.reset();
                 newest_in_out = true;
@@ -230,6 +327,7 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
         }
         if (newest) {
             parse(*newest, out);
+            observe(out.frame());
             return true;
         }
         if (newest_in_out)

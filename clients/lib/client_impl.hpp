@@ -8,11 +8,13 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <asio/generic/stream_protocol.hpp>
 #include <asio/io_context.hpp>
 
 #include "handd/client.hpp"
+#include "handd/scene.hpp"
 #include "wire/endpoint.hpp"
 #include "wire/framing.hpp"
 #include "wire/version.hpp"
@@ -37,7 +39,8 @@ struct Client::Impl {
     std::unique_ptr<Protocol::socket> socket;
     std::string endpoint;
     Options options;
-    std::uint32_t protocol_major = kProtocolMajor; // another one only through the test seam
+    std::uint32_t protocol_major = kProtocolMajor; // others only through the test seam
+    std::uint32_t protocol_minor = kProtocolMinor;
     v1::Welcome welcome;
     std::optional<v1::Goodbye> goodbye;
     std::unique_ptr<wire::DelimitedReader> reader;
@@ -45,6 +48,17 @@ struct Client::Impl {
     std::deque<v1::ServerMessage> lookahead; // read, not yet returned by next()
     bool conflating = false;                 // LATEST and conflate_latest, from the handshake on
     bool pacing = false; // the Welcome's subscription is paced: FrameRead after each frame
+    // The objects of every frame read, dropped ones included (scene.hpp); only when the
+    // subscription's frames carry objects.
+    KeptScene scene;
+    bool keeping_scene = false;
+    bool scene_requested = false; // since the table lost track: once until a COMPLETE frame
+
+    // A frame next() hands out: with every object (Options::complete_objects), or as a delta
+    // on the frame it handed out before, those it never handed out (conflated, or read while
+    // a control waited) folded in.
+    void handOut(v1::Frame& frame);
+    void resetScene(); // a new session
 
     void open(const wire::Endpoint& ep);
     void handshake();
@@ -66,6 +80,19 @@ private:
     bool waitReadable(std::chrono::milliseconds timeout);
     bool drainSocket();
     void frameRead(std::uint64_t seq);
+    // Every frame read goes through one of these, in the order they came.
+    void observe(const v1::Frame& frame);
+    void observeUnparsed(std::string_view frame_message);
+    void requestScene();
+    void sendQuietly(const v1::ClientMessage& message);
+    v1::Frame scan_frame_;
+    std::string scan_bytes_;
+    // Since the last frame handed out: the frames observed, the positions in `scene` their
+    // CHANGED objects took, whether one replaced the scene.
+    int observed_since_handout_ = 0;
+    std::vector<int> changed_since_handout_;
+    bool replaced_since_handout_ = false;
+    std::uint64_t handed_out_seq_ = 0;
     template <typename Wanted>
     v1::ServerMessage awaitReply(std::chrono::milliseconds timeout, Wanted wanted,
                                  const char* what);

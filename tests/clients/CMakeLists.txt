@@ -25,6 +25,14 @@ target_compile_definitions(test_handlog_cli PRIVATE HANDLOG_BIN="$<TARGET_FILE:h
 add_dependencies(test_handlog_cli handlog handd)
 gtest_discover_tests(test_handlog_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 
+add_executable(test_handlog_deltas test_handlog_deltas.cpp)
+handd_test_pch(test_handlog_deltas)
+target_link_libraries(test_handlog_deltas PRIVATE handd_frame_json handd_recording_session
+    handd_view_stream nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(test_handlog_deltas PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>")
+add_dependencies(test_handlog_deltas handlog)
+gtest_discover_tests(test_handlog_deltas DISCOVERY_TIMEOUT 60)
+
 add_executable(test_view_scene test_view_scene.cpp)
 handd_test_pch(test_view_scene)
 target_link_libraries(test_view_scene PRIVATE handd_view_stream GTest::gtest_main)
@@ -37,6 +45,17 @@ target_link_libraries(test_view_stream PRIVATE handd_view_stream handd_view_test
 target_compile_definitions(test_view_stream PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(test_view_stream handd)
 gtest_discover_tests(test_view_stream DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
+
+# Every client's kept scene against the daemon's object deltas, compared with a client of
+# minor 7 (tests/client_seam) at the same seq.
+add_executable(test_client_deltas test_client_deltas.cpp)
+handd_test_pch(test_client_deltas)
+target_link_libraries(test_client_deltas PRIVATE handd_view_stream handd_view_testing
+    handd_client_seam handd_frame_json handd_recording_session nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+target_compile_definitions(test_client_deltas PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>")
+add_dependencies(test_client_deltas handlog handd)
+gtest_discover_tests(test_client_deltas DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)
 
 add_executable(test_view_snapshot test_view_snapshot.cpp)
 handd_test_pch(test_view_snapshot)
@@ -62,6 +81,18 @@ add_test(NAME python_client
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_client.py)
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 LABELS integration
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples;HANDD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+
+# The Python client's kept scene (object deltas), on hand-built frames and a scripted server.
+add_test(NAME python_client_scene
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_scene.py)
+set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
+
+# ... and against the real daemon's object deltas, compared with a client of minor 7.
+add_test(NAME python_client_deltas
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_deltas.py)
+set_tests_properties(python_client_deltas PROPERTIES TIMEOUT 120 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>")
 
 # The shipped handd_pb2.py is protoc's output for the tree's proto/ (clients/python/CMakeLists.txt).
 add_test(NAME python_pb2_matches_proto
