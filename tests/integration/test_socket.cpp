@@ -94,9 +94,21 @@ TEST_F(Daemon, HandlogJsonLinesParseAsFrames) {
         v1::Frame f;
         ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(line, &f).ok()) << line;
         EXPECT_EQ(f.sensors_size(), 15);
-        ASSERT_EQ(f.objects_size(), 2);
-        EXPECT_EQ(f.objects(0).id(), 1);
-        EXPECT_EQ(f.objects(1).id(), 2);
+        // The objects as the frame carried them (protocol minor 8): every one in the first
+        // frame, then those that changed since the frame before, in scene order.
+        if (n == 0 || f.objects_scope() != v1::OBJECTS_SCOPE_CHANGED) {
+            ASSERT_EQ(f.objects_size(), 2) << line;
+            EXPECT_EQ(f.objects(0).id(), 1);
+            EXPECT_EQ(f.objects(1).id(), 2);
+        } else {
+            EXPECT_EQ(f.objects_base_seq(), last) << line;
+            ASSERT_LE(f.objects_size(), 2) << line;
+            for (int i = 0; i < f.objects_size(); ++i)
+                EXPECT_TRUE(f.objects(i).id() == 1 || f.objects(i).id() == 2) << line;
+            if (f.objects_size() == 2) {
+                EXPECT_LT(f.objects(0).id(), f.objects(1).id()) << "scene order";
+            }
+        }
         EXPECT_GT(f.seq(), last);
         last = f.seq();
         ++n;
