@@ -343,7 +343,7 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         plan.delivery = Delivery{a.delivery == "every", a.max_rate_hz, r.paced};
         plan.loggers = a.loggers;
         plan.latest_rcvbuf = a.latest_rcvbuf;
-        // A frame with every object of a large scene (a session's first) is over 1 MB.
+        // A frame with every object of a large scene (a session's first) may be over 1 MB.
         plan.max_message_bytes = std::size_t{8} << 20;
         plan.contents = contentIds(a.contents);
         plan.target.unix_socket = transport == "unix";
