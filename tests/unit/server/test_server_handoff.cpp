@@ -101,20 +101,29 @@ TEST(ServerHandoff, FramesLostBeforeTheFanOutAreReportedToEveryFrameClients) {
 
     std::uint64_t received = 0, reported = 0, last_seq = 0;
     v1::ServerMessage m;
-    while (last_seq < kFrames && logger.next(m, 5000ms)) {
-        if (m.has_frame()) {
-            EXPECT_GT(m.frame().seq(), last_seq);
-            last_seq = m.frame().seq();
-            ++received;
+    const auto read = [&](std::uint64_t until, std::chrono::milliseconds wait) {
+        while (last_seq < until && received + reported < until && logger.next(m, wait)) {
+            if (m.has_frame()) {
+                EXPECT_GT(m.frame().seq(), last_seq);
+                last_seq = m.frame().seq();
+                ++received;
+            }
+            if (m.has_event() && m.event().has_frames_dropped()) {
+                const auto& d = m.event().frames_dropped();
+                EXPECT_LE(d.first_seq(), d.last_seq());
+                EXPECT_LE(d.count(), d.last_seq() - d.first_seq() + 1);
+                reported += d.count();
+            }
         }
-        if (m.has_event() && m.event().has_frames_dropped()) {
-            const auto& d = m.event().frames_dropped();
-            EXPECT_LE(d.first_seq(), d.last_seq());
-            EXPECT_LE(d.count(), d.last_seq() - d.first_seq() + 1);
-            reported += d.count();
-        }
-    }
-    EXPECT_EQ(last_seq, kFrames) << "the newest frame is never the one lost";
+    };
+    read(kFrames, 1000ms);
+    // A logger of deltas keeps the frames it queued and loses those offered while its queue is
+    // full (each queued frame is a delta on the one before), so on a slow host the burst's
+    // newest may be among the lost: one frame more shows that the stream goes on after them.
+    server.publish(frame(kFrames + 1));
+    read(kFrames + 1, 5000ms);
+    EXPECT_EQ(last_seq, kFrames + 1) << "the stream goes on after the losses";
+    --received; // the frame after the burst
     EXPECT_GT(reported, 0u) << "the burst did not overflow the hand-off: it tested nothing";
     EXPECT_EQ(received + reported, kFrames)
         << received << " received, " << reported << " reported lost: the rest went silently";
