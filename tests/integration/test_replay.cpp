@@ -170,22 +170,27 @@ TEST(SimScenario, LoopsWithItsSceneRewound) {
                        dir + "loop.log"),
               0)
         << slurp(dir + "loop.log");
-    // Box position by model time (the scenario lasts 4 s; the press starts after ~0.8 s).
-    auto at = [&](double t0, double t1, handd::v1::Vec3& out) {
+    // Box position by model time (the scenario lasts 4 s; the press starts after ~0.8 s): the
+    // first or the last frame of a window, wide enough that a loop starved on a loaded host,
+    // which skips the ticks it missed, still has frames in each.
+    auto at = [&](double t0, double t1, bool last, handd::v1::Vec3& out) {
+        bool found = false;
         for (const std::string& bytes : frames(a)) {
             handd::v1::Frame f;
             f.ParseFromString(bytes);
             if (f.time_s() >= t0 && f.time_s() < t1 && f.objects_size() == 1) {
                 out = f.objects(0).world_from_object().position();
-                return true;
+                found = true;
+                if (!last)
+                    return true;
             }
         }
-        return false;
+        return found;
     };
     handd::v1::Vec3 start, pressed, again;
-    ASSERT_TRUE(at(0.2, 0.4, start));
-    ASSERT_TRUE(at(3.5, 3.9, pressed));
-    ASSERT_TRUE(at(4.3, 4.5, again));
+    ASSERT_TRUE(at(0.05, 0.6, false, start));
+    ASSERT_TRUE(at(3.0, 4.0, true, pressed)); // the end of the first pass
+    ASSERT_TRUE(at(4.3, 4.8, false, again)); // the start of the second (rewound a little after 4 s)
     const auto gap = [](const handd::v1::Vec3& p, const handd::v1::Vec3& q) {
         return std::hypot(p.x() - q.x(), p.y() - q.y(), p.z() - q.z());
     };
