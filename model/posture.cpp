@@ -78,14 +78,19 @@ struct JointSearch {
         : objects(set)
         , radius(r)
         , theta0(angle) {
-        // The sensor in the joint's frame, v, turns about local x: (v.x, c v.y - s v.z,
-        // s v.y + c v.z) = a + c b + s d.
+        // The sensor sits at the end of its segment, v = (0, length, 0) in the joint's frame,
+        // and turns about local x: (0, c l, s l) = a + c b + s d with a the joint, b and d its
+        // frame's y and z axes times l.
         const Pose& joint = frames[segment];
-        const Vec3 v = joint.inverse().apply(frames[sensor_segment + 1].position);
-        arm = std::sqrt(v.y * v.y + v.z * v.z);
-        const Vec3 a = joint.apply(Vec3{v.x, 0.0, 0.0});
-        const Vec3 b = joint.rotate(Vec3{0.0, v.y, v.z});
-        const Vec3 d = joint.rotate(Vec3{0.0, -v.z, v.y});
+        const Vec3 end = frames[sensor_segment + 1].position - joint.position;
+        arm = glm::length(end);
+        const Quat& q = joint.orientation;
+        const Vec3 a = joint.position;
+        const Vec3 b =
+            arm * Vec3{2.0 * (q.x * q.y - q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z),
+                       2.0 * (q.y * q.z + q.w * q.x)};
+        const Vec3 d = arm * Vec3{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x),
+                                  1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
         for (int i = 0; i < set.count; ++i) {
             const Pose& from_world = set.object_from_world[static_cast<std::size_t>(i)];
             circles[static_cast<std::size_t>(i)] =
