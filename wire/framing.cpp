@@ -16,6 +16,15 @@ void appendVarint(std::uint64_t value, std::string& out) {
     out.push_back(static_cast<char>(value));
 }
 
+std::size_t varintSize(std::uint64_t value) {
+    std::size_t n = 1;
+    while (value >= 0x80) {
+        value >>= 7;
+        ++n;
+    }
+    return n;
+}
+
 int decodeVarint(std::string_view bytes, std::uint64_t& value) {
     value = 0;
     for (int i = 0; i < kMaxVarintBytes; ++i) {

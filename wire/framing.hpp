@@ -16,6 +16,8 @@ using SharedBytes = std::shared_ptr<const std::string>;
 
 // Appends the varint of `value` to `out`.
 void appendVarint(std::uint64_t value, std::string& out);
+// The bytes appendVarint writes for `value`.
+std::size_t varintSize(std::uint64_t value);
 
 // The varint at the start of `bytes`: its length in bytes (1..10) with `value` set, 0 when
 // `bytes` ends inside it, -1 when it is no varint (more than 10 bytes).

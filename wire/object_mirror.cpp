@@ -7,19 +7,6 @@
 
 namespace handd::wire {
 
-namespace {
-
-std::size_t varintSize(std::uint64_t value) {
-    std::size_t n = 1;
-    while (value >= 0x80) {
-        value >>= 7;
-        ++n;
-    }
-    return n;
-}
-
-} // namespace
-
 void ObjectMirror::set(std::size_t index, const v1::ObjectFrame& object, std::uint64_t seq) {
     Entry& e = entries_[index];
     e.id = object.id();

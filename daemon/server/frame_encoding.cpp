@@ -8,17 +8,10 @@ namespace handd::server {
 
 namespace {
 
+using wire::varintSize;
+
 // ServerMessage.frame is field 2, length-delimited: tag byte (2 << 3) | 2.
 constexpr char kFrameTag = 0x12;
-
-std::size_t varintSize(std::uint64_t value) {
-    std::size_t n = 1;
-    while (value >= 0x80) {
-        value >>= 7;
-        ++n;
-    }
-    return n;
-}
 
 // The Frame fields each content stands for; other fields (seq, times, sample ages, and any
 // field of a newer minor) are always kept.

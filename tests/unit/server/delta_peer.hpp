@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include "handd/v1/handd.pb.h"
+#include "tests/unit/server/fd_messages.hpp"
 #include "wire/endpoint.hpp"
 #include "wire/framing.hpp"
 
@@ -140,21 +141,7 @@ private:
         ::send(fd_, bytes->data(), bytes->size(), MSG_NOSIGNAL);
     }
     bool next(v1::ServerMessage& out, std::chrono::steady_clock::time_point until) {
-        for (;;) {
-            std::string_view message;
-            if (reader_.next(message) == wire::DelimitedReader::Status::Message)
-                return out.ParseFromArray(message.data(), static_cast<int>(message.size()));
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                until - std::chrono::steady_clock::now());
-            pollfd p{fd_, POLLIN, 0};
-            if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0)
-                return false;
-            char* space = reader_.space(1 << 16);
-            const ssize_t n = ::recv(fd_, space, 1 << 16, 0);
-            if (n <= 0)
-                return false;
-            reader_.commit(static_cast<std::size_t>(n));
-        }
+        return nextServerMessage(fd_, reader_, out, until);
     }
 
     int fd_ = -1;

@@ -17,6 +17,7 @@
 
 #include "daemon/server/server.hpp"
 #include "handd/client.hpp"
+#include "tests/unit/server/fd_messages.hpp"
 #include "wire/framing.hpp"
 #include "wire/version.hpp"
 
@@ -196,22 +197,7 @@ private:
                   static_cast<ssize_t>(bytes->size()));
     }
     bool next(v1::ServerMessage& out, std::chrono::milliseconds timeout) {
-        const auto until = std::chrono::steady_clock::now() + timeout;
-        for (;;) {
-            std::string_view message;
-            if (reader_.next(message) == wire::DelimitedReader::Status::Message)
-                return out.ParseFromArray(message.data(), static_cast<int>(message.size()));
-            const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-                until - std::chrono::steady_clock::now());
-            pollfd p{fd_, POLLIN, 0};
-            if (left.count() <= 0 || ::poll(&p, 1, static_cast<int>(left.count())) <= 0)
-                return false;
-            char* space = reader_.space(1 << 16);
-            const ssize_t n = ::recv(fd_, space, 1 << 16, 0);
-            if (n <= 0)
-                return false;
-            reader_.commit(static_cast<std::size_t>(n));
-        }
+        return nextServerMessage(fd_, reader_, out, std::chrono::steady_clock::now() + timeout);
     }
 
     int fd_ = -1;
