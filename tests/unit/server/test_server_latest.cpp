@@ -143,10 +143,11 @@ TEST_P(ServerTest, MaxRateDecimatesLatestByTime) {
     auto f = frames(c, 12);
     ASSERT_EQ(f.size(), 12u);
     for (std::size_t i = 1; i < f.size(); ++i) {
-        // 20 ms interval: 17.5 ms at least by the frames' own times; every tick: 1 ms (times
-        // the sanitizers' slowdown of the publisher, so fewer seqs an interval under them).
+        // 20 ms interval: 17.5 ms at least by the frames' own times, where every tick's frame
+        // would be 1 ms apart. (Not by seqs: a publisher starved on a loaded host, under a
+        // sanitizer, may publish a single frame in 20 ms, seen once in a full ASan run.)
         EXPECT_GE(f[i].tick_monotonic_ns() - f[i - 1].tick_monotonic_ns(), 17'500'000LL) << i;
-        EXPECT_GT(f[i].seq(), f[i - 1].seq() + 5 / kSlowdown) << i;
+        EXPECT_GT(f[i].seq(), f[i - 1].seq()) << i;
     }
     // The newest when due: the frame read is no older than the interval plus slack.
     const auto read_at = std::chrono::steady_clock::now().time_since_epoch().count();
