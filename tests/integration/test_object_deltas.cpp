@@ -14,6 +14,7 @@
 #include "daemon/sim/scenario.hpp"
 #include "handd/client.hpp"
 #include "tests/integration/daemon_process.hpp"
+#include "tests/unit/harness/scene_toml.hpp"
 #include "tests/unit/server/delta_peer.hpp"
 
 using namespace handd;
@@ -23,12 +24,6 @@ using namespace std::chrono_literals;
 namespace {
 
 constexpr int kStatic = 30; // objects beside the scenario's, out of the hand's reach
-
-std::string number(double v) {
-    char buf[40];
-    std::snprintf(buf, sizeof(buf), "%.17g", v);
-    return buf;
-}
 
 // press-two-boxes' scene (the index pushes both boxes) and kStatic spheres far off.
 std::string writeScene(const std::string& dir) {
@@ -44,26 +39,8 @@ std::string writeScene(const std::string& dir) {
     const std::string path = dir + "/deltas.toml";
     std::ofstream out(path);
     for (const auto& o : objects) {
-        const auto& p = o.world_from_object.position;
-        const auto& q = o.world_from_object.orientation;
-        out << "[[object]]\nid = " << o.id << "\n";
-        switch (o.shape.kind) {
-        case model::ShapeKind::Sphere:
-            out << "shape = \"sphere\"\nradius = " << number(o.shape.radius) << "\n";
-            break;
-        case model::ShapeKind::Cylinder:
-            out << "shape = \"cylinder\"\nradius = " << number(o.shape.radius)
-                << "\nhalf_height = " << number(o.shape.half_height) << "\n";
-            break;
-        case model::ShapeKind::Box:
-            out << "shape = \"box\"\nhalf_extents = [" << number(o.shape.half_extents.x) << ", "
-                << number(o.shape.half_extents.y) << ", " << number(o.shape.half_extents.z)
-                << "]\n";
-            break;
-        }
-        out << "position = [" << number(p.x) << ", " << number(p.y) << ", " << number(p.z)
-            << "]\norientation = [" << number(q.w) << ", " << number(q.x) << ", " << number(q.y)
-            << ", " << number(q.z) << "]\nmu_max = " << number(o.mu_max) << "\n\n";
+        handd::testing::writeSceneObject(out, o);
+        out << "\n";
     }
     return path;
 }
