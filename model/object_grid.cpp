@@ -51,10 +51,6 @@ void ObjectGrid::build(std::span<const Object> objects, std::span<const double> 
     }
 }
 
-void ObjectGrid::clear() {
-    *this = ObjectGrid{};
-}
-
 void ObjectGrid::update(int o, const Vec3& position) {
     const auto i = static_cast<std::size_t>(o);
     const Cell before = cell_[i];

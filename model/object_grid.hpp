@@ -23,7 +23,6 @@ public:
     void build(std::span<const Object> objects, std::span<const double> bounds);
     // Object o is now at `position` (its bound unchanged).
     void update(int o, const Vec3& position);
-    void clear();
 
     // Calls f(o) once for each object that may lie within `radius` of `centre` (radius >= 0,
     // finite): those in the cells near it, and every object on the list.
