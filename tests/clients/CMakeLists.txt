@@ -51,7 +51,7 @@ gtest_discover_tests(test_view_stream DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 12
 add_executable(test_client_deltas test_client_deltas.cpp)
 handd_test_pch(test_client_deltas)
 target_link_libraries(test_client_deltas PRIVATE handd_view_stream handd_view_testing
-    handd_client_seam handd_frame_json handd_recording_session nlohmann_json::nlohmann_json
+    handd_client_seam handd_test_unit handd_frame_json handd_recording_session nlohmann_json::nlohmann_json
     GTest::gtest_main)
 target_compile_definitions(test_client_deltas PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>")
 add_dependencies(test_client_deltas handlog handd)

@@ -12,8 +12,6 @@
 #include <sstream>
 #include <thread>
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <sys/wait.h>
@@ -26,20 +24,13 @@
 #include "recording/session/session_recording.hpp"
 #include "tests/client_seam/client_seam.hpp"
 #include "tests/clients/scenario_daemon.hpp"
+#include "tests/unit/client/scene_frames.hpp"
 
 using namespace handd;
 using namespace std::chrono_literals;
 namespace {
 
-// Bit for bit: the same bytes (deterministic serialisation of the same values).
-std::string bytesOf(const google::protobuf::Message& m) {
-    std::string out;
-    google::protobuf::io::StringOutputStream stream(&out);
-    google::protobuf::io::CodedOutputStream coded(&stream);
-    coded.SetSerializationDeterministic(true);
-    m.SerializeToCodedStream(&coded);
-    return out;
-}
+using handd::testing::bytesOf;
 
 std::string runCommand(const std::string& command, int& status) {
     std::string out;
