@@ -13,7 +13,11 @@ FUZZ_SECONDS ?= 600
 FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus \
 	fuzz_trakstar fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config fuzz_recording \
 	fuzz_protocol
-CTEST_ARGS ?= --output-on-failure --timeout 300 -j $(JOBS)
+# Most tests wait on sockets, pipes and timers (the release run keeps under half of two cores
+# busy at -j 2), so CTest runs twice as many at once as there are cores; the real-time fidelity
+# tests, whose figures need a daemon that keeps its rate, run after them at one per core.
+TEST_JOBS  ?= $(shell echo $$(( $(JOBS) * 2 )))
+CTEST_ARGS ?= --output-on-failure --timeout 300
 
 .PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench \
 	deb format clean
@@ -54,19 +58,20 @@ run: build
 
 test-release: deps $(RELEASE)/build.ninja
 	cmake --build $(RELEASE) -j $(JOBS)
-	cd $(RELEASE) && ctest $(CTEST_ARGS)
+	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity
+	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(JOBS) -L fidelity
 
 # Every test but the real-time fidelity ones (label fidelity, tests/integration/CMakeLists.txt),
 # whose figures need a daemon that keeps its rate: the release run has them.
 test-asan: deps $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -LE fidelity
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity
 
 # ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt).
 test-tsan: deps $(TSAN)/build.ninja
 	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests
-	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS)
+	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j $(JOBS)
 
 # The ASan run includes each fuzz target's short run (CTest label fuzz, HANDD_FUZZ_SECONDS).
 test: test-release test-asan test-tsan
@@ -79,7 +84,7 @@ fuzz: deps $(ASAN)/build.ninja
 
 test-fuzz: deps $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS) --target $(FUZZ_TARGETS) handd_fuzz_corpus
-	cd $(ASAN) && ctest $(CTEST_ARGS) -L fuzz
+	cd $(ASAN) && ctest $(CTEST_ARGS) -j $(JOBS) -L fuzz
 
 # A Debian package (CPack): binaries, units, sysusers, tmpfiles, config (docs/service.md).
 $(DEB)/build.ninja: | deps

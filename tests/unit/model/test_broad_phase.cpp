@@ -150,11 +150,18 @@ void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
     EXPECT_LT(fewest, static_cast<int>(culled.objects.size())) << "the broad phase culled";
 }
 
-TEST(BroadPhase, SweepOverAGridIsBitForBitTheSameInEveryMode) {
-    for (const Mode mode : {Mode::Contact, Mode::Grasp, Mode::Coupled}) {
-        SCOPED_TRACE(static_cast<int>(mode));
-        expectSameAsEveryObject(mode, grid(40, 25), 2000);
-    }
+// One test per mode, so that CTest runs the three sweeps (the longest unit tests under ASan)
+// side by side.
+TEST(BroadPhase, SweepOverAGridInContactModeIsBitForBitTheSame) {
+    expectSameAsEveryObject(Mode::Contact, grid(40, 25), 2000);
+}
+
+TEST(BroadPhase, SweepOverAGridInGraspModeIsBitForBitTheSame) {
+    expectSameAsEveryObject(Mode::Grasp, grid(40, 25), 2000);
+}
+
+TEST(BroadPhase, SweepOverAGridInCoupledModeIsBitForBitTheSame) {
+    expectSameAsEveryObject(Mode::Coupled, grid(40, 25), 2000);
 }
 
 TEST(BroadPhase, EveryScenarioIsBitForBitTheSame) {
