@@ -104,17 +104,20 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
                *out.mutable_tracker());
 
     v1::WristPoses& wrist = *out.mutable_wrist();
-    toProto(timing.raw_world_from_tracker * model.hand.tracker_from_wrist, *wrist.mutable_raw());
-    toProto(result.measured_pose.world_from_wrist, *wrist.mutable_filtered());
+    toProto(timing.raw_world_from_tracker * model.hands[0].tracker_from_wrist,
+            *wrist.mutable_raw());
+    toProto(result.hands[0].measured_pose.world_from_wrist, *wrist.mutable_filtered());
     wrist.set_filter_on(timing.tracker_filtered);
 
-    fillHand(result.measured_angles, result.measured_pose, *out.mutable_measured());
-    fillHand(result.corrected_angles, result.corrected_pose, *out.mutable_corrected());
+    fillHand(result.hands[0].measured_angles, result.hands[0].measured_pose,
+             *out.mutable_measured());
+    fillHand(result.hands[0].corrected_angles, result.hands[0].corrected_pose,
+             *out.mutable_corrected());
 
     auto* sensors = out.mutable_sensors();
-    const int n = std::clamp(result.sensor_count, 0, model::kMaxSensors);
+    const int n = std::clamp(result.hands[0].sensor_count, 0, model::kMaxSensors);
     for (int i = 0; i < n; ++i)
-        fillSensor(i, result.sensors[i], *slot(sensors, i));
+        fillSensor(i, result.hands[0].sensors[i], *slot(sensors, i));
     truncate(sensors, n);
 
     auto* objects = out.mutable_objects();
@@ -138,7 +141,7 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
     }
 
     std::array<XrJoint, kOpenXrJoints> joints;
-    openXrJoints(model.hand, result.corrected_pose, joints);
+    openXrJoints(model.hands[0], result.hands[0].corrected_pose, joints);
     auto* xr = out.mutable_openxr_joints();
     for (int i = 0; i < kOpenXrJoints; ++i) {
         auto* j = slot(xr, i);
@@ -161,7 +164,7 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
 
     auto& hand = *w.mutable_hand();
     for (int f = 0; f < model::kFingers; ++f) {
-        const auto& g = model.hand.fingers[f];
+        const auto& g = model.hands[0].fingers[f];
         auto& fm = *hand.add_fingers();
         fm.set_part(partOf(f));
         toProto(g.wrist_from_base, *fm.mutable_wrist_from_base());
@@ -174,10 +177,10 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
         }
         fm.set_lateral_opening(g.lateral_opening);
     }
-    toProto(model.hand.tracker_from_wrist, *hand.mutable_tracker_from_wrist());
-    hand.set_side(toProto(model.hand.side));
-    for (int i = 0; i < model.hand.sensor_count && i < model::kMaxSensors; ++i) {
-        const auto& s = model.hand.sensors[i];
+    toProto(model.hands[0].tracker_from_wrist, *hand.mutable_tracker_from_wrist());
+    hand.set_side(toProto(model.hands[0].side));
+    for (int i = 0; i < model.hands[0].sensor_count && i < model::kMaxSensors; ++i) {
+        const auto& s = model.hands[0].sensors[i];
         auto& sm = *hand.add_sensors();
         sm.set_index(i);
         sm.set_part(partOf(s.finger));

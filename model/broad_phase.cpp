@@ -19,33 +19,39 @@ bool unitRotation(const Quat& q) {
 }
 
 // The grid's answer to the loop below: the same objects (those held, those in a secure grasp,
-// those whose bounding sphere comes within reach), found among the cells near the wrist and
-// sorted into index order.
-void findInGrid(State& state, const Vec3& centre, double reach) {
+// those whose bounding sphere comes within either hand's reach), found among the cells near
+// each wrist and sorted into index order.
+void findInGrid(State& state, std::span<const Vec3> centres, std::span<const double> reaches) {
     MarkedList near(state.near, state.near_stamp, nextMark(state.near_stamp, state.near_mark));
     const auto add = [&](int o) { near.add(o); };
-    for (const SensorContacts& contacts : state.sensors) {
-        for (const SensorMemory& m : contacts) {
-            if (m.state != SensorState::Free) {
-                add(m.object);
+    for (int h = 0; h < state.hand_count; ++h) {
+        for (const SensorContacts& contacts : state.hands[static_cast<std::size_t>(h)].sensors) {
+            for (const SensorMemory& m : contacts) {
+                if (m.state != SensorState::Free) {
+                    add(m.object);
+                }
             }
         }
     }
     for (int i = 0; i < state.grasping_count; ++i) {
         const int o = state.grasping[static_cast<std::size_t>(i)];
-        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::SecureGrasp) {
+        if (holderOf(state, static_cast<std::size_t>(o)) >= 0) {
             add(o);
         }
     }
-    state.grid.visit(centre, reach + kSlack, [&](int o) {
-        const auto i = static_cast<std::size_t>(o);
-        const Vec3 gap = state.objects[i].world_from_object.position - centre;
-        const double bound = state.bounds[i];
-        const double limit = reach + bound + kSlack;
-        if (!(bound >= 0.0) || !(glm::dot(gap, gap) >= limit * limit)) {
-            add(o);
-        }
-    });
+    for (std::size_t h = 0; h < centres.size(); ++h) {
+        const Vec3 centre = centres[h];
+        const double reach = reaches[h];
+        state.grid.visit(centre, reach + kSlack, [&](int o) {
+            const auto i = static_cast<std::size_t>(o);
+            const Vec3 gap = state.objects[i].world_from_object.position - centre;
+            const double bound = state.bounds[i];
+            const double limit = reach + bound + kSlack;
+            if (!(bound >= 0.0) || !(glm::dot(gap, gap) >= limit * limit)) {
+                add(o);
+            }
+        });
+    }
     std::sort(state.near.begin(), state.near.begin() + near.count());
     state.near_count = near.count();
     state.near_stamped = true;
@@ -98,46 +104,77 @@ double handReach(const HandGeometry& hand) {
     return reach;
 }
 
-void findNearObjects(const Model& model, State& state, const Pose& world_from_wrist,
-                     const HandPose& measured) {
+void findNearObjects(const Model& model, State& state, int hand_count, const TickResult& result) {
     if (!state.broad_phase) {
         return;
     }
-    double reach = handReach(model.hand);
-    if (!unitRotation(world_from_wrist.orientation)) {
-        reach = std::numeric_limits<double>::infinity();
-    }
-    for (int s = 0; s < model.hand.sensor_count; ++s) {
-        const Vec3& p = measured.sensor_centre[static_cast<std::size_t>(s)];
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+    const auto hands = static_cast<std::size_t>(hand_count);
+    std::array<Vec3, kMaxHands> centres;
+    std::array<double, kMaxHands> reaches;
+    bool finite = true;
+    for (std::size_t h = 0; h < hands; ++h) {
+        const HandGeometry& hand = model.hands[h];
+        double reach = handReach(hand);
+        const Pose& world_from_wrist = state.hands[h].world_from_wrist;
+        if (!unitRotation(world_from_wrist.orientation)) {
             reach = std::numeric_limits<double>::infinity();
         }
-    }
-    for (const SensorContacts& contacts : state.sensors) {
-        for (const SensorMemory& m : contacts) {
-            if (m.state != SensorState::Free) {
-                state.scratch[static_cast<std::size_t>(m.object)].held = true;
+        for (int s = 0; s < hand.sensor_count; ++s) {
+            const Vec3& p =
+                result.hands[h].measured_pose.sensor_centre[static_cast<std::size_t>(s)];
+            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
+                reach = std::numeric_limits<double>::infinity();
             }
         }
+        for (const SensorContacts& contacts : state.hands[h].sensors) {
+            for (const SensorMemory& m : contacts) {
+                if (m.state != SensorState::Free) {
+                    state.scratch[static_cast<std::size_t>(m.object)].held = true;
+                }
+            }
+        }
+        const Vec3 centre = world_from_wrist.position;
+        centres[h] = centre;
+        reaches[h] = reach;
+        finite = finite && std::isfinite(reach) && std::isfinite(centre.x) &&
+                 std::isfinite(centre.y) && std::isfinite(centre.z);
     }
-    const Vec3 centre = world_from_wrist.position;
     state.near_stamped = false;
-    if (state.grid.built() && std::isfinite(reach) && std::isfinite(centre.x) &&
-        std::isfinite(centre.y) && std::isfinite(centre.z)) {
-        findInGrid(state, centre, reach);
+    if (state.grid.built() && finite) {
+        findInGrid(state, std::span<const Vec3>(centres.data(), hands),
+                   std::span<const double>(reaches.data(), hands));
         return;
     }
     int count = 0;
+    if (hands == 1) { // the loop below for one hand, without its loops over hands
+        const Vec3 centre = centres[0];
+        const double reach = reaches[0];
+        const std::vector<GraspMemory>& grasp = state.hands[0].grasp;
+        for (std::size_t o = 0; o < state.objects.size(); ++o) {
+            const Vec3 gap = state.objects[o].world_from_object.position - centre;
+            const double bound = state.bounds[o];
+            const double limit = reach + bound + kSlack;
+            const bool carried = grasp[o].state == GraspState::SecureGrasp;
+            if (state.scratch[o].held || carried || !(bound >= 0.0) ||
+                !(glm::dot(gap, gap) >= limit * limit)) {
+                state.near[static_cast<std::size_t>(count++)] = static_cast<int>(o);
+            }
+        }
+        state.near_count = count;
+        return;
+    }
     for (std::size_t o = 0; o < state.objects.size(); ++o) {
-        const Vec3 gap = state.objects[o].world_from_object.position - centre;
         const double bound = state.bounds[o];
-        const double limit = reach + bound + kSlack;
         // A secure grasp may carry its object before the sensors look at it (a candidate
         // whatever the mode, which is only more than needed).
-        const bool carried = state.grasp[o].state == GraspState::SecureGrasp;
-        // The distance test is written as the narrow phase's culls are, so that NaN is kept.
-        if (state.scratch[o].held || carried || !(bound >= 0.0) ||
-            !(glm::dot(gap, gap) >= limit * limit)) {
+        bool candidate = state.scratch[o].held || holderOf(state, o) >= 0 || !(bound >= 0.0);
+        for (std::size_t h = 0; h < hands && !candidate; ++h) {
+            const Vec3 gap = state.objects[o].world_from_object.position - centres[h];
+            const double limit = reaches[h] + bound + kSlack;
+            // The distance test is written as the narrow phase's culls are, so that NaN is kept.
+            candidate = !(glm::dot(gap, gap) >= limit * limit);
+        }
+        if (candidate) {
             state.near[static_cast<std::size_t>(count++)] = static_cast<int>(o);
         }
     }

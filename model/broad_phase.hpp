@@ -10,13 +10,13 @@ namespace handd::model {
 // the angles. +inf when the geometry is not a rigid chain of unit rotations (no culling).
 double handReach(const HandGeometry& hand);
 
-// Fills state.near with the objects whose bounding sphere comes within the hand's reach of
-// the wrist, every object a sensor holds a contact with and every object in a secure grasp
-// (only those can move in the step), in increasing index order. Called before the carry. Without a
-// trustworthy reach (non-finite measured sensors, a wrist rotation that is not a unit quaternion)
-// every object is a candidate.
-void findNearObjects(const Model& model, State& state, const Pose& world_from_wrist,
-                     const HandPose& measured);
+// Fills state.near with the objects whose bounding sphere comes within a hand's reach of its
+// wrist, every object a sensor of either hand holds a contact with and every object in a
+// secure grasp (only those can move in the step), in increasing index order. Called before
+// the carry, from each hand's world_from_wrist (HandState) and the result's measured postures.
+// Without a trustworthy reach (non-finite measured sensors, a wrist rotation that is not a unit
+// quaternion) every object is a candidate.
+void findNearObjects(const Model& model, State& state, int hands, const TickResult& result);
 
 // The next mark of a stamp array: a value no entry holds (on wrap-around, every entry is
 // cleared first).

@@ -25,7 +25,7 @@ void updateGrasp(GraspMemory& memory, const GraspEvidence& evidence, double t,
         if (memory.durable_since < 0.0) {
             memory.durable_since = t;
         }
-        if (t - memory.durable_since >= params.t_durable) {
+        if (t - memory.durable_since >= params.t_durable && !evidence.held_by_other) {
             memory.state = GraspState::SecureGrasp;
             memory.lost_since = -1.0;
         }

@@ -9,6 +9,9 @@ namespace handd::model {
 struct GraspEvidence {
     bool spheres_meet = false;     // hand and object bounding spheres intersect
     bool thumb_and_finger = false; // thumb + another finger in CORRECTION/CONTACT on it
+    // Another hand holds the object securely: this hand may not, so it waits in GRASPING with
+    // its durable-contact clock running, and takes the object the tick the holder lets go.
+    bool held_by_other = false;
 };
 
 // Advances one object's automaton to time t.

@@ -15,9 +15,11 @@
 namespace handd::model {
 
 State makeState(const Model& model, std::vector<Object> objects) {
-    (void)model;
     State state;
-    state.grasp.resize(objects.size());
+    state.hand_count = std::clamp(model.hand_count, 1, kMaxHands);
+    for (HandState& hand : state.hands) {
+        hand.grasp.resize(objects.size());
+    }
     state.scratch.resize(objects.size());
     state.bounds.resize(objects.size());
     state.near.resize(objects.size());
@@ -38,6 +40,7 @@ State makeState(const Model& model, std::vector<Object> objects) {
 
 TickResult makeResult(const State& state) {
     TickResult result;
+    result.hand_count = state.hand_count;
     result.objects.resize(state.objects.size());
     result.changed_objects.resize(state.objects.size());
     return result;
@@ -46,32 +49,38 @@ TickResult makeResult(const State& state) {
 // The grasping list keeps its entries: the next step visits them, reports their grasp's
 // change and drops them.
 void resetContacts(State& state) {
-    state.sensors.fill(SensorContacts{});
-    for (GraspMemory& g : state.grasp) {
-        g = GraspMemory{};
+    for (HandState& hand : state.hands) {
+        hand.sensors.fill(SensorContacts{});
+        for (GraspMemory& g : hand.grasp) {
+            g = GraspMemory{};
+        }
     }
 }
 
 namespace {
 
-// A secure grasp carries its object with the wrist: the object and the memories of the
-// sensors touching it take the wrist's rigid increment, so that the contact model then
-// sees only the fingers' motion relative to the hand (the hand-frame reading of §7).
-void carryGraspedObjects(State& state, const Pose& world_from_wrist) {
-    const Pose increment = world_from_wrist * state.prev_world_from_wrist.inverse();
+// A secure grasp carries its object with the holder's wrist: the object and the memories of
+// the sensors touching it, of either hand, take the wrist's rigid increment, so that the
+// contact model then sees only the fingers' motion relative to the holding hand (the
+// hand-frame reading of §7).
+void carryGraspedObjects(State& state, int holder, const Pose& world_from_wrist) {
+    const HandState& hand = state.hands[static_cast<std::size_t>(holder)];
+    const Pose increment = world_from_wrist * hand.prev_world_from_wrist.inverse();
     forEachObject(nearScene(state), [&](std::size_t i) {
-        if (state.grasp[i].state != GraspState::SecureGrasp) {
+        if (hand.grasp[i].state != GraspState::SecureGrasp) {
             return;
         }
         Pose& pose = state.objects[i].world_from_object;
         pose = increment * pose;
         pose.orientation = glm::normalize(pose.orientation);
-        for (SensorContacts& contacts : state.sensors) {
-            for (SensorMemory& m : contacts) {
-                if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
-                    m.prev_measured = increment.apply(m.prev_measured);
-                    m.prev_corrected = increment.apply(m.prev_corrected);
-                    m.prev_normal = increment.rotate(m.prev_normal);
+        for (int h = 0; h < state.hand_count; ++h) {
+            for (SensorContacts& contacts : state.hands[static_cast<std::size_t>(h)].sensors) {
+                for (SensorMemory& m : contacts) {
+                    if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
+                        m.prev_measured = increment.apply(m.prev_measured);
+                        m.prev_corrected = increment.apply(m.prev_corrected);
+                        m.prev_normal = increment.rotate(m.prev_normal);
+                    }
                 }
             }
         }
@@ -107,10 +116,12 @@ const SensorDecision& get(const SensorDecisions& decisions, int j) {
     return decisions[static_cast<std::size_t>(j)].d;
 }
 
-// One tick's working space beside State: on the stack, so the step allocates nothing.
-// decisions[s][j]: sensor s's contact j, its attached contacts first, then new ones (B);
-// only j < decision_count[s] is ever set or read.
+// One hand's working space of one tick beside State: on the stack, so the step allocates
+// nothing. decisions[s][j]: sensor s's contact j, its attached contacts first, then new ones
+// (B); only j < decision_count[s] is ever set or read.
 struct StepScratch {
+    int hand = 0;  // its index in model.hands, state.hands, result.hands
+    int hands = 1; // how many the step drives
     Pose world_from_wrist;
     std::array<SensorDecisions, kMaxSensors> decisions;
     std::array<int, kMaxSensors> decision_count{};
@@ -118,25 +129,57 @@ struct StepScratch {
     std::array<PostureTarget, kMaxSensors> targets{};
     PostureOutcome posture;
 };
+static_assert(std::is_trivially_destructible_v<StepScratch>);
 
-// Measure: the measured posture, the broad phase, and each candidate's
-// start pose (only candidates can move, so only their scratch is used); in `grasp` and
-// `coupled` modes the objects held securely then travel with the wrist.
-void measure(const Model& model, State& state, const TickInput& input, TickResult& result,
-             StepScratch& tick) {
-    const HandGeometry& hand = model.hand;
-    tick.world_from_wrist = input.world_from_tracker * hand.tracker_from_wrist;
-    result.measured_angles = clampToLimits(hand, input.measured);
-    forwardKinematics(hand, tick.world_from_wrist, result.measured_angles, result.measured_pose,
-                      state.measured_turns);
-    findNearObjects(model, state, tick.world_from_wrist, result.measured_pose);
+// A hand's scratch, left unconstructed: a one-hand step must not pay for zeroing the second
+// hand's (some 10 kB).
+union ScratchSlot {
+    ScratchSlot() {} // constructs nothing: step() constructs the slots of the hands it drives
+    StepScratch s;
+};
+
+// Measure: each hand's measured posture, the broad phase, and each candidate's start pose
+// (only candidates can move, so only their scratch is used); in `grasp` and `coupled` modes
+// the objects held securely then travel with their holder's wrist.
+void measure(const Model& model, State& state, std::span<const TickInput> inputs,
+             TickResult& result, std::span<ScratchSlot> ticks) {
+    const int hands = static_cast<int>(ticks.size());
+    for (int h = 0; h < hands; ++h) {
+        const auto i = static_cast<std::size_t>(h);
+        const HandGeometry& hand = model.hands[i];
+        HandResult& out = result.hands[i];
+        HandState& hand_state = state.hands[i];
+        StepScratch& tick = ticks[i].s;
+        tick.hand = h;
+        tick.hands = hands;
+        tick.world_from_wrist = inputs[i].world_from_tracker * hand.tracker_from_wrist;
+        hand_state.world_from_wrist = tick.world_from_wrist;
+        out.measured_angles = clampToLimits(hand, inputs[i].measured);
+        forwardKinematics(hand, tick.world_from_wrist, out.measured_angles, out.measured_pose,
+                          hand_state.measured_turns);
+    }
+    if (hands == 2) {
+        state.hands[0].other_wrist_from_world = state.hands[1].world_from_wrist.inverse();
+        state.hands[1].other_wrist_from_world = state.hands[0].world_from_wrist.inverse();
+    }
+    findNearObjects(model, state, hands, result);
     const SceneView near = nearScene(state);
     forEachObject(near, [&](std::size_t i) {
         const Pose& pose = state.objects[i].world_from_object;
-        state.scratch[i] = ObjectScratch{pose, pose, MotionSum{}, false, 0, false};
+        state.scratch[i] = ObjectScratch{pose, pose, MotionSum{}, false, {}, false};
     });
-    if (state.has_prev && model.params.mode != Mode::Contact) {
-        carryGraspedObjects(state, tick.world_from_wrist);
+    if (model.params.mode == Mode::Contact) {
+        return;
+    }
+    bool carried = false;
+    for (int h = 0; h < hands; ++h) {
+        if (state.hands[static_cast<std::size_t>(h)].has_prev) {
+            carryGraspedObjects(state, h,
+                                state.hands[static_cast<std::size_t>(h)].world_from_wrist);
+            carried = true;
+        }
+    }
+    if (carried) {
         forEachObject(near, [&](std::size_t i) {
             state.scratch[i].before_fingers = state.objects[i].world_from_object;
         });
@@ -144,30 +187,36 @@ void measure(const Model& model, State& state, const TickInput& input, TickResul
 }
 
 // µ's reference for one contact: the step's motion (p − p̄) in the paper's form; else the
-// motion over the last tau of the path, in the wrist frame when a secure grasp carries the
-// object (the carry already moved p̄, c̄ and n̄ the same way).
+// motion over the last tau of the path, in the holder's wrist frame when a secure grasp
+// carries the object (the carry already moved p̄, c̄ and n̄ the same way).
 MuReference muReference(const Model& model, const State& state, const StepScratch& tick, int sensor,
                         const SensorMemory& m, const Vec3& p, double now) {
     const Params& params = model.params;
     if (params.mu_over == MuOver::Step) {
         return MuReference{p - m.prev_measured, false};
     }
-    const bool carried =
-        params.mode != Mode::Contact &&
-        state.grasp[static_cast<std::size_t>(m.object)].state == GraspState::SecureGrasp;
-    if (carried) {
+    const HandState& hand = state.hands[static_cast<std::size_t>(tick.hand)];
+    const int holder =
+        params.mode != Mode::Contact ? holderOf(state, static_cast<std::size_t>(m.object)) : -1;
+    if (holder == tick.hand) {
         return MuReference{
-            tick.world_from_wrist.rotate(state.wrist_paths.motion(sensor, now, params.tau)), true};
+            tick.world_from_wrist.rotate(hand.wrist_paths.motion(sensor, now, params.tau)), true};
     }
-    return MuReference{state.world_paths.motion(sensor, now, params.tau), true};
+    if (holder >= 0) {
+        return MuReference{state.hands[static_cast<std::size_t>(holder)].world_from_wrist.rotate(
+                               hand.other_wrist_paths.motion(sensor, now, params.tau)),
+                           true};
+    }
+    return MuReference{hand.world_paths.motion(sensor, now, params.tau), true};
 }
 
 // New contacts (B) of one sensor: the objects it now collides with and had no contact with at
 // the start of the tick, deepest first, as many as it has room for. An object it just left
 // (D, H) is among those it had, so a still-colliding sensor comes back through B next tick.
 void newContacts(const Model& model, const State& state, int s, const Vec3& p, StepScratch& tick) {
-    const SensorContacts& contacts = state.sensors[static_cast<std::size_t>(s)];
-    const double r = model.hand.sensors[static_cast<std::size_t>(s)].radius;
+    const auto hand = static_cast<std::size_t>(tick.hand);
+    const SensorContacts& contacts = state.hands[hand].sensors[static_cast<std::size_t>(s)];
+    const double r = model.hands[hand].sensors[static_cast<std::size_t>(s)].radius;
     auto& decisions = tick.decisions[static_cast<std::size_t>(s)];
     int& n = tick.decision_count[static_cast<std::size_t>(s)];
     const int attached = n;
@@ -212,15 +261,22 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p, S
 // the result does not depend on sensor order; displacements are summed per object.
 void decide(const Model& model, State& state, const TickInput& input, const TickResult& result,
             StepScratch& tick) {
+    const auto h = static_cast<std::size_t>(tick.hand);
+    const HandGeometry& geometry = model.hands[h];
+    HandState& hand = state.hands[h];
     const Pose wrist_from_world = tick.world_from_wrist.inverse();
-    for (int s = 0; s < model.hand.sensor_count; ++s) {
+    const bool two = tick.hands == 2;
+    for (int s = 0; s < geometry.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
-        const Vec3& p = result.measured_pose.sensor_centre[i];
-        state.world_paths.record(s, input.time_s, p);
-        state.wrist_paths.record(s, input.time_s, wrist_from_world.apply(p));
+        const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
+        hand.world_paths.record(s, input.time_s, p);
+        hand.wrist_paths.record(s, input.time_s, wrist_from_world.apply(p));
+        if (two) {
+            hand.other_wrist_paths.record(s, input.time_s, hand.other_wrist_from_world.apply(p));
+        }
         int& n = tick.decision_count[i];
         n = 0;
-        for (const SensorMemory& m : state.sensors[i]) {
+        for (const SensorMemory& m : hand.sensors[i]) {
             if (m.state == SensorState::Free) {
                 break;
             }
@@ -228,7 +284,7 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
             // Constructed in its slot: a copy of the returned decision would cost more than
             // the store-to-load forwarding it stalls on.
             ::new (&tick.decisions[i][static_cast<std::size_t>(n++)].d) SensorDecision(
-                decideAttached(m, p, model.hand.sensors[i].radius, object, model.params,
+                decideAttached(m, p, geometry.sensors[i].radius, object, model.params,
                                muReference(model, state, tick, s, m, p, input.time_s)));
         }
         tick.attached_count[i] = n;
@@ -320,11 +376,14 @@ void resetResult(SensorResult& out) {
 // tick's reference, and the sensor's contacts are rebuilt in order (released ones dropped).
 // The primary contact (or, for a sensor now FREE, its first decision) fills the result.
 void correctLocations(const Model& model, State& state, TickResult& result, StepScratch& tick) {
-    for (int s = 0; s < model.hand.sensor_count; ++s) {
+    const auto h = static_cast<std::size_t>(tick.hand);
+    const HandGeometry& geometry = model.hands[h];
+    HandResult& hand_out = result.hands[h];
+    for (int s = 0; s < geometry.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
-        const Vec3& p = result.measured_pose.sensor_centre[i];
-        const double r = model.hand.sensors[i].radius;
-        SensorResult& out = result.sensors[i];
+        const Vec3& p = hand_out.measured_pose.sensor_centre[i];
+        const double r = geometry.sensors[i].radius;
+        SensorResult& out = hand_out.sensors[i];
         PostureTarget& target = tick.targets[i];
         resetResult(out);
         out.measured_centre = out.corrected_centre = p;
@@ -338,7 +397,7 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
         }
         // The memories are rebuilt in place, in order: the memory kept k-th comes from
         // decision j >= k, so each is read before anything is written over it.
-        SensorContacts& memories = state.sensors[i];
+        SensorContacts& memories = state.hands[h].sensors[i];
         const int attached = tick.attached_count[i];
         int kept = 0;
         for (int j = 0; j < n; ++j) {
@@ -350,7 +409,7 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             if (d.next == SensorState::Free) {
                 continue;
             }
-            // Attached decisions come first, in the order of state.sensors[i]; new ones start
+            // Attached decisions come first, in the order of the hand's sensors[i]; new ones start
             // from an empty memory.
             SensorMemory& m = memories[static_cast<std::size_t>(kept)];
             if (j >= attached) {
@@ -397,21 +456,23 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.
 void correctHandPosture(const Model& model, const State& state, TickResult& result,
                         StepScratch& tick) {
-    const HandGeometry& hand = model.hand;
+    const auto h = static_cast<std::size_t>(tick.hand);
+    const HandGeometry& hand = model.hands[h];
+    HandResult& hand_out = result.hands[h];
     const SceneView scene = nearScene(state);
     const auto sensor_count = static_cast<std::size_t>(hand.sensor_count);
-    correctPostureFrom(hand, result.measured_pose, result.measured_angles, scene,
+    correctPostureFrom(hand, hand_out.measured_pose, hand_out.measured_angles, scene,
                        std::span<const PostureTarget>(tick.targets.data(), sensor_count),
-                       model.params.tangency_tolerance, result.corrected_angles,
-                       result.corrected_pose, tick.posture);
+                       model.params.tangency_tolerance, hand_out.corrected_angles,
+                       hand_out.corrected_pose, tick.posture);
     for (std::size_t i = 0; i < sensor_count; ++i) {
-        SensorResult& out = result.sensors[i];
-        const SensorMemory& m = state.sensors[i][0];
+        SensorResult& out = hand_out.sensors[i];
+        const SensorMemory& m = state.hands[h].sensors[i][0];
         out.limit_reached = tick.posture.limit_reached[i];
         out.state = m.state;
         out.object = m.object;
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
-        out.displayed_centre = result.corrected_pose.sensor_centre[i];
+        out.displayed_centre = hand_out.corrected_pose.sensor_centre[i];
         out.residual_penetration =
             tick.posture.penetration_known[i]
                 ? tick.posture.penetration[i]
@@ -422,22 +483,55 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
 } // namespace
 
 // The phases in the order the paper's loop needs them; each reads what the previous wrote.
-void step(const Model& model, State& state, const TickInput& input, TickResult& result) {
-    StepScratch tick;
-    measure(model, state, input, result, tick);
-    decide(model, state, input, result, tick);
+// Every hand decides against the objects as they stand before any moves, and the objects
+// then move once by what both hands' contacts transmitted (docs/model.md, "Two hands").
+namespace {
+
+void stepHands(const Model& model, State& state, std::span<const TickInput> inputs,
+               TickResult& result, std::span<ScratchSlot> ticks) {
+    const int hands = static_cast<int>(ticks.size());
+    for (ScratchSlot& slot : ticks) {
+        ::new (&slot.s) StepScratch; // default-initialised: `StepScratch()` would zero it all
+    }
+    measure(model, state, inputs, result, ticks);
+    for (ScratchSlot& tick : ticks) {
+        decide(model, state, inputs[static_cast<std::size_t>(tick.s.hand)], result, tick.s);
+    }
     moveObjects(model, state);
-    correctLocations(model, state, result, tick);
-    updateGrasps(model, state, input, result);
-    correctHandPosture(model, state, result, tick);
+    for (ScratchSlot& tick : ticks) {
+        correctLocations(model, state, result, tick.s);
+    }
+    updateGrasps(model, state, inputs[0].time_s, hands, result);
+    for (ScratchSlot& tick : ticks) {
+        correctHandPosture(model, state, result, tick.s);
+    }
     reportObjects(state, result);
     followObjects(state);
 
-    result.time_s = input.time_s;
+    result.time_s = inputs[0].time_s;
     result.tick = state.ticks++;
-    result.sensor_count = model.hand.sensor_count;
-    state.prev_world_from_wrist = tick.world_from_wrist;
-    state.has_prev = true;
+    for (const ScratchSlot& slot : ticks) {
+        const StepScratch& tick = slot.s;
+        const auto h = static_cast<std::size_t>(tick.hand);
+        result.hands[h].sensor_count = model.hands[h].sensor_count;
+        state.hands[h].prev_world_from_wrist = tick.world_from_wrist;
+        state.hands[h].has_prev = true;
+    }
+}
+
+} // namespace
+
+void step(const Model& model, State& state, std::span<const TickInput> inputs, TickResult& result) {
+    const int hands = std::min({model.hand_count, state.hand_count, result.hand_count,
+                                static_cast<int>(inputs.size()), kMaxHands});
+    // A one-hand step's stack holds one hand's scratch, as it always did.
+    if (hands == 1) {
+        ScratchSlot one;
+        stepHands(model, state, inputs, result, std::span<ScratchSlot>(&one, 1));
+    } else if (hands == 2) {
+        std::array<ScratchSlot, 2> two;
+        stepHands(model, state, inputs, result, std::span<ScratchSlot>(two));
+    }
 }
 
 } // namespace handd::model

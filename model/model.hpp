@@ -1,6 +1,7 @@
 // The contact model's step: measured hand + scene in, corrected hand + contacts + objects out.
 #pragma once
 
+#include <span>
 #include <vector>
 
 #include "model/contact.hpp"
@@ -15,9 +16,14 @@ namespace handd::model {
 
 enum class GraspState : std::uint8_t { FreeHand, Grasping, SecureGrasp };
 
-// Constant model data: never written by the step.
+// Hands one step drives against one scene (docs/model.md, "Two hands").
+inline constexpr int kMaxHands = 2;
+
+// Constant model data: never written by the step. hands[0, hand_count) each have their own
+// geometry and side; the parameters are the scene's, shared by both.
 struct Model {
-    HandGeometry hand;
+    std::array<HandGeometry, kMaxHands> hands{};
+    int hand_count = 1;
     Params params;
 };
 
@@ -30,12 +36,13 @@ struct GraspMemory {
 
 // Per-object working space of one tick, kept in State so the step never allocates.
 struct ObjectScratch {
-    Pose start;                        // pose at the start of the tick
-    Pose before_fingers;               // after a grasp carried it, before the fingers moved it
-    MotionSum sum;                     // displacements of this tick
-    bool moved = false;                // by the fingers
-    std::uint8_t touching_fingers = 0; // bit f: a sensor of finger f holds it, after the tick
-    bool held = false;                 // a sensor has a contact with it at the start of the tick
+    Pose start;          // pose at the start of the tick
+    Pose before_fingers; // after a grasp carried it, before the fingers moved it
+    MotionSum sum;       // displacements of this tick
+    bool moved = false;  // by the fingers
+    // Per hand, bit f: a sensor of that hand's finger f holds it, after the tick.
+    std::array<std::uint8_t, kMaxHands> touching_fingers{};
+    bool held = false; // a sensor has a contact with it at the start of the tick
 };
 
 // One sensor's contacts: the attached ones first, in the order they were made (the first is
@@ -44,10 +51,29 @@ using SensorContacts = std::array<SensorMemory, kMaxContactsPerSensor>;
 
 struct TickResult;
 
+// What the step keeps of one hand from tick to tick.
+struct HandState {
+    std::vector<GraspMemory> grasp; // this hand's automaton for each object
+    std::array<SensorContacts, kMaxSensors> sensors{};
+    // µ's reference motion (mu_over = tau): each sensor's measured path in world, and in the
+    // wrist frame for the contacts a secure grasp carries (the hand-frame reading of §7);
+    // with two hands, also in the other hand's wrist frame, for a contact with an object the
+    // other hand carries (read in the holder's frame).
+    SensorPaths world_paths;
+    SensorPaths wrist_paths;
+    SensorPaths other_wrist_paths;
+    JointTurnCache measured_turns; // the measured posture's joint rotations
+    Pose world_from_wrist;         // this tick's, set first in the step
+    Pose other_wrist_from_world;   // with two hands: the other hand's, inverted, this tick
+    Pose prev_world_from_wrist;
+    bool has_prev = false;
+};
+
 // Everything the step mutates. Sized once by makeState(); the step never resizes it.
 struct State {
     std::vector<Object> objects;
-    std::vector<GraspMemory> grasp;
+    std::array<HandState, kMaxHands> hands;
+    int hand_count = 1;
     std::vector<ObjectScratch> scratch;
     std::vector<double> bounds; // boundingRadius() of each object (shapes never change)
     // The broad phase's candidates of this tick (model/broad_phase.hpp): near[0, near_count),
@@ -64,22 +90,25 @@ struct State {
     std::uint32_t visit_mark = 0;
     std::vector<int> visit; // the objects the grasp update and the report look at this tick
     int visit_count = 0;
-    // The objects whose grasp memory may not be FREE_HAND: grasping[0, grasping_count).
+    // The objects whose grasp memory, in some hand, may not be FREE_HAND:
+    // grasping[0, grasping_count).
     std::vector<int> grasping;
     std::vector<std::uint8_t> in_grasping;
     int grasping_count = 0;
     bool near_stamped = false; // this tick's candidates came from the grid (near_stamp is set)
     const TickResult* reported_to = nullptr; // the result the last step reported into
-    std::array<SensorContacts, kMaxSensors> sensors{};
-    // µ's reference motion (mu_over = tau): each sensor's measured path in world, and in the
-    // wrist frame for the contacts a secure grasp carries (the hand-frame reading of §7).
-    SensorPaths world_paths;
-    SensorPaths wrist_paths;
-    JointTurnCache measured_turns; // the measured posture's joint rotations
-    Pose prev_world_from_wrist;
-    bool has_prev = false;
     std::uint64_t ticks = 0;
 };
+
+// The hand whose secure grasp holds object o, -1 when none does (at most one hand does).
+inline int holderOf(const State& state, std::size_t o) {
+    for (int h = 0; h < state.hand_count; ++h) {
+        if (state.hands[static_cast<std::size_t>(h)].grasp[o].state == GraspState::SecureGrasp) {
+            return h;
+        }
+    }
+    return -1;
+}
 
 // From this many objects on, the broad phase and the per-object bookkeeping use the grid;
 // below, a loop over every object is as cheap and the small scenes keep it.
@@ -87,7 +116,8 @@ inline constexpr std::size_t kGridObjects = 256;
 
 State makeState(const Model& model, std::vector<Object> objects);
 
-// Measured hand state of one tick.
+// Measured state of one hand in one tick (a two-hand step takes one per hand, all with the
+// same time).
 struct TickInput {
     double time_s = 0.0; // tick time, monotonic
     Pose world_from_tracker;
@@ -129,18 +159,27 @@ struct ObjectResult {
     Pose world_from_object;
     Vec3 linear_increment{0.0};  // kt·v (+ carry)
     Vec3 angular_increment{0.0}; // Euler vector of this tick's rotation
+    // The most advanced of the hands' grasp states on it, and the first hand in that state
+    // (the holder when SECURE_GRASP); -1 when FREE_HAND.
     GraspState grasp = GraspState::FreeHand;
+    int hand = -1;
 };
 
-struct TickResult {
-    double time_s = 0.0;
-    std::uint64_t tick = 0;
+// One hand's postures and sensors after a tick.
+struct HandResult {
     JointAngles measured_angles{};
     JointAngles corrected_angles{};
     HandPose measured_pose;
     HandPose corrected_pose;
     int sensor_count = 0;
     std::array<SensorResult, kMaxSensors> sensors{};
+};
+
+struct TickResult {
+    double time_s = 0.0;
+    std::uint64_t tick = 0;
+    std::array<HandResult, kMaxHands> hands{};
+    int hand_count = 1;
     std::vector<ObjectResult> objects;
     // Scene indices, ascending, of the objects whose ObjectResult is not bit for bit the one
     // this result held before the step (every object on a result's first step):
@@ -154,7 +193,13 @@ struct TickResult {
 TickResult makeResult(const State& state);
 
 // One tick. Deterministic, allocation-free and lock-free once state and result are sized.
-void step(const Model& model, State& state, const TickInput& input, TickResult& result);
+// inputs[h] is hand h's, for h in [0, model.hand_count).
+void step(const Model& model, State& state, std::span<const TickInput> inputs, TickResult& result);
+
+// One tick of a one-hand model.
+inline void step(const Model& model, State& state, const TickInput& input, TickResult& result) {
+    step(model, state, std::span<const TickInput>(&input, 1), result);
+}
 
 // Drops every contact and grasp memory (objects keep their poses).
 void resetContacts(State& state);

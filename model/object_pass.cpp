@@ -41,8 +41,8 @@ bool sameBits(const Vec3& a, const Vec3& b) {
 bool sameBits(const ObjectResult& a, const ObjectResult& b) {
     const Pose& p = a.world_from_object;
     const Pose& q = b.world_from_object;
-    return a.id == b.id && a.grasp == b.grasp && sameBits(p.position, q.position) &&
-           sameBits(p.orientation.w, q.orientation.w) &&
+    return a.id == b.id && a.grasp == b.grasp && a.hand == b.hand &&
+           sameBits(p.position, q.position) && sameBits(p.orientation.w, q.orientation.w) &&
            sameBits(p.orientation.x, q.orientation.x) &&
            sameBits(p.orientation.y, q.orientation.y) &&
            sameBits(p.orientation.z, q.orientation.z) &&
@@ -58,7 +58,12 @@ void reportObject(const State& state, std::size_t o, bool candidate, bool all, T
     ObjectResult out;
     out.id = object.id;
     out.world_from_object = object.world_from_object;
-    out.grasp = state.grasp[o].state;
+    out.grasp = state.hands[0].grasp[o].state;
+    out.hand = out.grasp == GraspState::FreeHand ? -1 : 0;
+    if (state.hand_count == 2 && state.hands[1].grasp[o].state > out.grasp) {
+        out.grasp = state.hands[1].grasp[o].state;
+        out.hand = 1;
+    }
     out.linear_increment = object.world_from_object.position - start.position;
     out.angular_increment = object.world_from_object == start
                                 ? Vec3(0.0)
@@ -73,49 +78,73 @@ void reportObject(const State& state, std::size_t o, bool candidate, bool all, T
 
 } // namespace
 
-// Grasp: the hand-level automaton per object, from the bounding spheres and which fingers
-// hold it.
-void updateGrasps(const Model& model, State& state, const TickInput& input,
+// Grasp: each hand's automaton per object, from the bounding spheres and which of its fingers
+// hold it; the hand that holds an object securely is updated first, and another hand may not
+// take it while it holds.
+void updateGrasps(const Model& model, State& state, double time_s, int hands,
                   const TickResult& result) {
-    Vec3 hand_centre;
-    double hand_radius = 0.0;
-    handSphere(model.hand, result.measured_pose, hand_centre, hand_radius);
-    // Which fingers hold each object, from one pass over the finger sensors' contacts.
-    for (int f = 0; f < kFingers; ++f) {
-        for (int k = 0; k < kSensorsPerFinger; ++k) {
-            for (const SensorMemory& m :
-                 state.sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))]) {
-                if (m.state != SensorState::Free) {
-                    state.scratch[static_cast<std::size_t>(m.object)].touching_fingers |=
-                        static_cast<std::uint8_t>(1u << f);
+    std::array<Vec3, kMaxHands> hand_centre{};
+    std::array<double, kMaxHands> hand_radius{};
+    bool finite = true;
+    for (int h = 0; h < hands; ++h) {
+        const auto i = static_cast<std::size_t>(h);
+        handSphere(model.hands[i], result.hands[i].measured_pose, hand_centre[i], hand_radius[i]);
+        finite = finite && std::isfinite(hand_radius[i]) && std::isfinite(hand_centre[i].x) &&
+                 std::isfinite(hand_centre[i].y) && std::isfinite(hand_centre[i].z);
+        // Which fingers hold each object, from one pass over the finger sensors' contacts.
+        for (int f = 0; f < kFingers; ++f) {
+            for (int k = 0; k < kSensorsPerFinger; ++k) {
+                for (const SensorMemory& m :
+                     state.hands[i].sensors[static_cast<std::size_t>(fingerSensorIndex(f, k))]) {
+                    if (m.state != SensorState::Free) {
+                        state.scratch[static_cast<std::size_t>(m.object)].touching_fingers[i] |=
+                            static_cast<std::uint8_t>(1u << f);
+                    }
                 }
             }
         }
     }
-    const auto spheresMeet = [&](std::size_t o) {
-        const double reach = hand_radius + state.bounds[o];
-        const Vec3 gap = hand_centre - state.objects[o].world_from_object.position;
+    const auto spheresMeet = [&](std::size_t h, std::size_t o) {
+        const double reach = hand_radius[h] + state.bounds[o];
+        const Vec3 gap = hand_centre[h] - state.objects[o].world_from_object.position;
         return glm::dot(gap, gap) < reach * reach;
     };
-    const auto grasp = [&](std::size_t o, bool candidate) {
+    const auto graspBy = [&](std::size_t h, std::size_t o, bool candidate, bool held_by_other) {
         GraspEvidence evidence;
-        evidence.spheres_meet = spheresMeet(o);
+        evidence.spheres_meet = spheresMeet(h, o);
         // Only a candidate can be touched; another's scratch is from an earlier tick.
-        const std::uint8_t fingers = candidate ? state.scratch[o].touching_fingers : 0;
+        const std::uint8_t fingers = candidate ? state.scratch[o].touching_fingers[h] : 0;
         const bool thumb = (fingers & (1u << kThumb)) != 0;
         const bool others = (fingers & ~(1u << kThumb)) != 0;
         evidence.thumb_and_finger = thumb && others;
-        updateGrasp(state.grasp[o], evidence, input.time_s, model.params);
-        if (state.grasp[o].state != GraspState::FreeHand && state.in_grasping[o] == 0) {
+        evidence.held_by_other = held_by_other;
+        GraspMemory& memory = state.hands[h].grasp[o];
+        updateGrasp(memory, evidence, time_s, model.params);
+        if (memory.state != GraspState::FreeHand && state.in_grasping[o] == 0) {
             state.in_grasping[o] = 1;
             state.grasping[static_cast<std::size_t>(state.grasping_count++)] = static_cast<int>(o);
         }
     };
+    const auto grasp = [&](std::size_t o, bool candidate) {
+        if (hands == 1) {
+            graspBy(0, o, candidate, false);
+            return;
+        }
+        const int holder = holderOf(state, o);
+        if (holder >= 0) {
+            graspBy(static_cast<std::size_t>(holder), o, candidate, false);
+        }
+        for (int h = 0; h < hands; ++h) {
+            if (h != holder) {
+                const int now = holderOf(state, o);
+                graspBy(static_cast<std::size_t>(h), o, candidate, now >= 0 && now != h);
+            }
+        }
+    };
     state.visit_count = -1; // every object
-    if (state.near_stamped && std::isfinite(hand_radius) && std::isfinite(hand_centre.x) &&
-        std::isfinite(hand_centre.y) && std::isfinite(hand_centre.z)) {
-        // An object FREE_HAND whose sphere misses the hand's stays so (updateGrasp): only the
-        // candidates, the objects grasped and those the hand's sphere meets need a look.
+    if (state.near_stamped && finite) {
+        // An object FREE_HAND whose sphere misses a hand's stays so for it (updateGrasp): only
+        // the candidates, the objects grasped and those a hand's sphere meets need a look.
         MarkedList visit(state.visit, state.visit_stamp,
                          nextMark(state.visit_stamp, state.visit_mark));
         const auto add = [&](int o) { visit.add(o); };
@@ -125,11 +154,14 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
         for (int i = 0; i < state.grasping_count; ++i) {
             add(state.grasping[static_cast<std::size_t>(i)]);
         }
-        state.grid.visit(hand_centre, hand_radius, [&](int o) {
-            if (spheresMeet(static_cast<std::size_t>(o))) {
-                add(o);
-            }
-        });
+        for (int h = 0; h < hands; ++h) {
+            const auto i = static_cast<std::size_t>(h);
+            state.grid.visit(hand_centre[i], hand_radius[i], [&](int o) {
+                if (spheresMeet(i, static_cast<std::size_t>(o))) {
+                    add(o);
+                }
+            });
+        }
         for (int i = 0; i < visit.count(); ++i) {
             const auto o = static_cast<std::size_t>(state.visit[static_cast<std::size_t>(i)]);
             grasp(o, state.near_stamp[o] == state.near_mark);
@@ -141,11 +173,18 @@ void updateGrasps(const Model& model, State& state, const TickInput& input,
             grasp(o, near.next(o));
         }
     }
-    // Drop the entries back to FREE_HAND.
+    // Drop the entries back to FREE_HAND in every hand.
     int kept = 0;
     for (int i = 0; i < state.grasping_count; ++i) {
         const int o = state.grasping[static_cast<std::size_t>(i)];
-        if (state.grasp[static_cast<std::size_t>(o)].state == GraspState::FreeHand) {
+        bool free = true;
+        for (int h = 0; h < hands; ++h) {
+            free =
+                free &&
+                state.hands[static_cast<std::size_t>(h)].grasp[static_cast<std::size_t>(o)].state ==
+                    GraspState::FreeHand;
+        }
+        if (free) {
             state.in_grasping[static_cast<std::size_t>(o)] = 0;
         } else {
             state.grasping[static_cast<std::size_t>(kept++)] = o;

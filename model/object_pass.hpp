@@ -5,8 +5,9 @@
 
 namespace handd::model {
 
-// Grasp: the hand-level automaton of each object that may change (§7).
-void updateGrasps(const Model& model, State& state, const TickInput& input,
+// Grasp: each hand's automaton of each object that may change (§7), the holder's first, so
+// that a secure grasp belongs to one hand at a time (docs/model.md, "Two hands").
+void updateGrasps(const Model& model, State& state, double time_s, int hands,
                   const TickResult& result);
 
 // Each object's pose and this tick's increments into the result, naming those that changed.

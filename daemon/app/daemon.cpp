@@ -101,11 +101,11 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
     config.realtime_priority = static_cast<int>(options.realtime_priority);
-    config.model.hand = handFor(hand_file, devices);
+    config.model.hands[0] = handFor(hand_file, devices);
     // The sensor's mounting belongs to the rig ([tracker]); a hand file's is the fallback.
     const TrackerOptions& tracker = options.tracker_placement;
     if (tracker.tracker_from_wrist)
-        config.model.hand.tracker_from_wrist = *tracker.tracker_from_wrist;
+        config.model.hands[0].tracker_from_wrist = *tracker.tracker_from_wrist;
     config.tracker_placement.world_from_transmitter = tracker.world_from_transmitter;
     config.tracker_placement.metres_per_unit = tracker.metres_per_unit;
     config.tracker_placement.hemisphere = tracker.hemisphere;

@@ -51,9 +51,9 @@ void LoopStats::close(std::int64_t now_ns, std::uint64_t ticks, const DeviceFigu
 
 void describeResult(const model::TickResult& result, LoopSnapshot& s) {
     s.sensor_states = {0, 0, 0};
-    for (int i = 0; i < result.sensor_count; ++i)
+    for (int i = 0; i < result.hands[0].sensor_count; ++i)
         ++s.sensor_states[static_cast<std::size_t>(
-            result.sensors[static_cast<std::size_t>(i)].state)];
+            result.hands[0].sensors[static_cast<std::size_t>(i)].state)];
     s.has_object = !result.objects.empty();
     s.grasp_state = 0;
     if (!s.has_object)

@@ -125,7 +125,7 @@ void Runtime::startInputRecorder() {
     v1::Params params;
     messages::toProto(model_.params, params);
     input_recorder_->blob(RecordType::Params, params.SerializeAsString());
-    input_recorder_->blob(RecordType::Hand, encodeHand(model_.hand));
+    input_recorder_->blob(RecordType::Hand, encodeHand(model_.hands[0]));
     input_recorder_->blob(RecordType::Calibration, encodeCalibration(calibration_));
     input_recorder_->blob(RecordType::Placement, encodePlacement(placement_));
 }
@@ -396,7 +396,7 @@ void Runtime::recordedParams(const model::Params& params) {
 }
 
 void Runtime::recordedHand(const model::HandGeometry& hand) {
-    model_.hand = hand;
+    model_.hands[0] = hand;
     publishStaticInfo();
 }
 

@@ -84,7 +84,7 @@ void Runtime::applyPendingControls() {
         if ((*request)->hand) {
             recordedHand(*(*request)->hand);
             if (input_recorder_)
-                input_recorder_->blob(recording::RecordType::Hand, encodeHand(model_.hand));
+                input_recorder_->blob(recording::RecordType::Hand, encodeHand(model_.hands[0]));
             v1::ControlReply reply;
             reply.set_ok(true);
             reply.set_message("hand replaced");
@@ -188,7 +188,7 @@ v1::ControlReply Runtime::applyCalibrate(const v1::Control& control) {
 
 model::HandGeometry Runtime::hand() {
     std::lock_guard lock(static_mutex_);
-    return static_info_->model.hand;
+    return static_info_->model.hands[0];
 }
 
 v1::Welcome Runtime::welcome() {

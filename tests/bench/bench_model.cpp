@@ -9,7 +9,7 @@ namespace {
 void run(benchmark::State& bs, Bench b) {
     for (auto _ : bs) {
         b.step();
-        benchmark::DoNotOptimize(b.result.sensors.data());
+        benchmark::DoNotOptimize(b.result.hands[0].sensors.data());
     }
     bs.counters["sensors_touching"] = b.sensorsTouching();
 }
@@ -29,12 +29,16 @@ void objects1000(benchmark::State& bs) {
 void objects10000(benchmark::State& bs) {
     run(bs, bench::objects10000());
 }
+void contact15x2(benchmark::State& bs) {
+    run(bs, bench::contact15x2());
+}
 void contact15Scene10000(benchmark::State& bs) {
     run(bs, bench::contact15Scene10000());
 }
 
 BENCHMARK(free15)->Name("ModelStep/free15");
 BENCHMARK(contact15)->Name("ModelStep/contact15");
+BENCHMARK(contact15x2)->Name("ModelStep/contact15x2");
 BENCHMARK(objects100)->Name("ModelStep/objects100");
 BENCHMARK(objects1000)->Name("ModelStep/objects1000");
 BENCHMARK(objects10000)->Name("ModelStep/objects10000");

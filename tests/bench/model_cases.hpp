@@ -10,34 +10,49 @@
 
 namespace handd::model::bench {
 
-// The wrist sways +-0.1 mm along x, tick by tick, so that contacts keep working.
+// The wrist sways +-0.1 mm along x, tick by tick, so that contacts keep working. With two
+// hands the second, a left hand, stands `second_at` from the first and sways with it.
 struct Bench {
     Model model;
     State state;
     TickResult result;
-    std::array<TickInput, 2> inputs{};
+    std::array<std::array<TickInput, kMaxHands>, 2> inputs{}; // [sway][hand]
     std::uint64_t tick = 0;
 
-    Bench(std::vector<Object> objects, const JointAngles& angles) {
-        model.hand = HandGeometry::defaults();
+    Bench(std::vector<Object> objects, const JointAngles& angles, int hands = 1,
+          const Vec3& second_at = Vec3(0.0)) {
+        model.hands[0] = HandGeometry::defaults();
+        model.hands[1] = HandGeometry::defaults(false, Side::Left);
+        model.hand_count = hands;
         model.params.mode = Mode::Contact;
         state = makeState(model, std::move(objects));
         result = makeResult(state);
         for (std::size_t i = 0; i < inputs.size(); ++i) {
-            inputs[i].measured = angles;
-            inputs[i].world_from_tracker.position = Vec3(i == 0 ? 0.0 : 1e-4, 0.0, 0.0);
+            for (std::size_t h = 0; h < kMaxHands; ++h) {
+                inputs[i][h].measured = angles;
+                inputs[i][h].world_from_tracker.position =
+                    Vec3(i == 0 ? 0.0 : 1e-4, 0.0, 0.0) + (h == 0 ? Vec3(0.0) : second_at);
+            }
         }
     }
     void step() {
-        TickInput& input = inputs[tick & 1];
-        input.time_s = static_cast<double>(tick) * 1e-3;
-        model::step(model, state, input, result);
+        auto& input = inputs[tick & 1];
+        for (TickInput& hand : input) {
+            hand.time_s = static_cast<double>(tick) * 1e-3;
+        }
+        model::step(
+            model, state,
+            std::span<const TickInput>(input.data(), static_cast<std::size_t>(model.hand_count)),
+            result);
         ++tick;
     }
     int sensorsTouching() const {
         int touching = 0;
-        for (int i = 0; i < result.sensor_count; ++i) {
-            touching += result.sensors[static_cast<std::size_t>(i)].state != SensorState::Free;
+        for (int h = 0; h < result.hand_count; ++h) {
+            const HandResult& hand = result.hands[static_cast<std::size_t>(h)];
+            for (int i = 0; i < hand.sensor_count; ++i) {
+                touching += hand.sensors[static_cast<std::size_t>(i)].state != SensorState::Free;
+            }
         }
         return touching;
     }
@@ -50,6 +65,21 @@ inline Object box(int id, const Vec3& centre, const Vec3& half) {
     o.shape.half_extents = half;
     o.world_from_object.position = centre;
     return o;
+}
+
+// Two flat hands, a right one and a left one 0.6 m beside it, each inside a slab of its own
+// as in contact15: 30 contacts, what a two-hand step costs beside contact15.
+inline Bench contact15x2() {
+    const Vec3 beside(0.6, 0.0, 0.0);
+    Bench b({box(1, Vec3(0.0, 0.1, 0.014), Vec3(0.2, 0.2, 0.018)),
+             box(2, beside + Vec3(0.0, 0.1, 0.014), Vec3(0.2, 0.2, 0.018))},
+            JointAngles{}, 2, beside);
+    b.model.params.kt = 0.0;
+    b.model.params.kr = 0.0;
+    for (int i = 0; i < 10; ++i) {
+        b.step();
+    }
+    return b;
 }
 
 // Flat hand far from the only object: the automaton's A path and the kinematics.

@@ -12,7 +12,7 @@ int main(int argc, char** argv) {
     if (argc != 3) {
         std::fprintf(stderr,
                      "usage: %s free15|contact15|objects100|objects1000|objects10000|"
-                     "contact15_scene10000 STEPS\n",
+                     "contact15_scene10000|contact15x2 STEPS\n",
                      argv[0]);
         return 2;
     }
@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
                       : std::strcmp(argv[1], "objects1000") == 0          ? objects1000
                       : std::strcmp(argv[1], "objects10000") == 0         ? objects10000
                       : std::strcmp(argv[1], "contact15_scene10000") == 0 ? contact15Scene10000
+                      : std::strcmp(argv[1], "contact15x2") == 0          ? contact15x2
                                                                           : nullptr;
     if (make == nullptr || steps <= 0) {
         std::fprintf(stderr, "%s: unknown case %s or bad step count %s\n", argv[0], argv[1],

@@ -33,7 +33,7 @@ struct DeviceRunner {
         if (!scenario) {
             throw std::invalid_argument("unknown scenario");
         }
-        model.hand = scenario->hand();
+        model.hands[0] = scenario->hand();
         model.params.mode = mode;
         state = model::makeState(model, scenario->scene());
         result = model::makeResult(state);

@@ -18,7 +18,7 @@ struct ScenarioRunner {
         if (!scenario) {
             throw std::invalid_argument("unknown scenario");
         }
-        model.hand = scenario->hand();
+        model.hands[0] = scenario->hand();
         model.params.mode = mode;
         state = model::makeState(model, scenario->scene());
         result = model::makeResult(state);

@@ -52,7 +52,7 @@ TEST_F(FrameTest, EverySensorCarriesItsStateAndProfile) {
     ASSERT_EQ(frame.sensors_size(), 15);
     int contact = 0;
     for (int i = 0; i < 15; ++i) {
-        const model::SensorResult& s = run.result.sensors[static_cast<std::size_t>(i)];
+        const model::SensorResult& s = run.result.hands[0].sensors[static_cast<std::size_t>(i)];
         const v1::SensorFrame& w = frame.sensors(i);
         EXPECT_EQ(w.index(), i);
         EXPECT_EQ(w.state(), toProto(s.state));
@@ -97,32 +97,32 @@ TEST_F(FrameTest, ObjectsAndHands) {
     ASSERT_EQ(frame.measured().joint_angles_size(), model::kJoints);
     ASSERT_EQ(frame.corrected().joint_angles_size(), model::kJoints);
     for (int j = 0; j < model::kJoints; ++j) {
-        EXPECT_EQ(frame.measured().joint_angles(j), run.result.measured_angles[j]);
-        EXPECT_EQ(frame.corrected().joint_angles(j), run.result.corrected_angles[j]);
+        EXPECT_EQ(frame.measured().joint_angles(j), run.result.hands[0].measured_angles[j]);
+        EXPECT_EQ(frame.corrected().joint_angles(j), run.result.hands[0].corrected_angles[j]);
     }
     ASSERT_EQ(frame.corrected().bones_size(), 20);
     // Bone 4 * f + k is finger f's frame k (k = 3: the tip).
     expectVec(frame.corrected().bones(4 * model::kIndex + 3).position(),
-              run.result.corrected_pose.bone[model::kIndex][3].position);
+              run.result.hands[0].corrected_pose.bone[model::kIndex][3].position);
 }
 
 TEST_F(FrameTest, OpenXrJointsFollowTheCorrectedHand) {
     ASSERT_EQ(frame.openxr_joints_size(), 26);
     // XR_HAND_JOINT_INDEX_TIP_EXT = 10, THUMB_TIP = 5, LITTLE_TIP = 25, WRIST = 1.
     expectVec(frame.openxr_joints(10).pose().position(),
-              run.result.corrected_pose.bone[model::kIndex][3].position);
+              run.result.hands[0].corrected_pose.bone[model::kIndex][3].position);
     expectVec(frame.openxr_joints(5).pose().position(),
-              run.result.corrected_pose.bone[model::kThumb][3].position);
+              run.result.hands[0].corrected_pose.bone[model::kThumb][3].position);
     expectVec(frame.openxr_joints(25).pose().position(),
-              run.result.corrected_pose.bone[model::kLittle][3].position);
+              run.result.hands[0].corrected_pose.bone[model::kLittle][3].position);
     expectVec(frame.openxr_joints(1).pose().position(),
-              run.result.corrected_pose.world_from_wrist.position);
+              run.result.hands[0].corrected_pose.world_from_wrist.position);
     // -Z of a joint points distal: from the index distal joint (9) towards its tip (10).
     const auto& distal = frame.openxr_joints(9).pose();
     const model::Quat q(distal.orientation().w(), distal.orientation().x(),
                         distal.orientation().y(), distal.orientation().z());
-    const model::Vec3 along = run.result.corrected_pose.bone[model::kIndex][3].position -
-                              run.result.corrected_pose.bone[model::kIndex][2].position;
+    const model::Vec3 along = run.result.hands[0].corrected_pose.bone[model::kIndex][3].position -
+                              run.result.hands[0].corrected_pose.bone[model::kIndex][2].position;
     EXPECT_GT(glm::dot(q * model::Vec3(0, 0, -1), glm::normalize(along)), 0.999);
     for (int j = 0; j < 26; ++j) {
         EXPECT_GT(frame.openxr_joints(j).radius(), 0.0);
@@ -189,7 +189,8 @@ TEST(SceneChanged, CarriesTheSceneAsTheWelcomeDoesAndItsFirstFrame) {
 TEST(Frame, ASensorOnTwoObjectsCarriesBoth) {
     ScenarioRunner run("press-two-boxes", model::Mode::Contact);
     run.runUntil(1.2);
-    const model::SensorResult& s = run.result.sensors[model::fingerSensorIndex(model::kIndex, 2)];
+    const model::SensorResult& s =
+        run.result.hands[0].sensors[model::fingerSensorIndex(model::kIndex, 2)];
     ASSERT_EQ(s.also_count, 1);
     v1::Frame frame;
     buildFrame(run.model, run.result, FrameTiming{}, frame);
@@ -211,7 +212,7 @@ TEST(Welcome, SaysWhichHand) {
     ScenarioRunner right("roll-sphere");
     EXPECT_EQ(buildWelcome(right.model, right.state.objects, WelcomeInfo{}).hand().side(),
               v1::HAND_SIDE_RIGHT);
-    right.model.hand = model::HandGeometry::defaults(false, model::Side::Left);
+    right.model.hands[0] = model::HandGeometry::defaults(false, model::Side::Left);
     const v1::Welcome w = buildWelcome(right.model, right.state.objects, WelcomeInfo{});
     EXPECT_EQ(w.hand().side(), v1::HAND_SIDE_LEFT);
     EXPECT_EQ(w.protocol_minor(), kProtocolMinor);

@@ -32,47 +32,56 @@ bool same(const ContactProfile& a, const ContactProfile& b) {
 }
 
 // Every field of a tick's result, bit for bit; the first difference's name, or "".
-std::string difference(const TickResult& a, const TickResult& b) {
-    for (int j = 0; j < kJoints; ++j) {
-        if (!same(a.corrected_angles[j], b.corrected_angles[j])) {
-            char text[128];
-            std::snprintf(text, sizeof text, "corrected angle %d: %.17g vs %.17g", j,
-                          a.corrected_angles[j], b.corrected_angles[j]);
-            return text;
-        }
+std::string difference(const TickResult& ta, const TickResult& tb) {
+    if (ta.hand_count != tb.hand_count) {
+        return "hand count";
     }
-    for (int s = 0; s < a.sensor_count; ++s) {
-        const SensorResult& x = a.sensors[static_cast<std::size_t>(s)];
-        const SensorResult& y = b.sensors[static_cast<std::size_t>(s)];
-        const std::string at = "sensor " + std::to_string(s) + ": ";
-        if (x.state != y.state || x.transition != y.transition || x.object != y.object ||
-            x.object_id != y.object_id || x.limit_reached != y.limit_reached ||
-            x.also_count != y.also_count) {
-            return at + "state, transition, object or flags";
+    for (int h = 0; h < ta.hand_count; ++h) {
+        const HandResult& a = ta.hands[static_cast<std::size_t>(h)];
+        const HandResult& b = tb.hands[static_cast<std::size_t>(h)];
+        for (int j = 0; j < kJoints; ++j) {
+            if (!same(a.corrected_angles[j], b.corrected_angles[j])) {
+                char text[128];
+                std::snprintf(text, sizeof text, "corrected angle %d: %.17g vs %.17g", j,
+                              a.corrected_angles[j], b.corrected_angles[j]);
+                return text;
+            }
         }
-        if (!same(x.corrected_centre, y.corrected_centre) || !same(x.normal, y.normal) ||
-            !same(x.displayed_centre, y.displayed_centre) ||
-            !same(x.displacement, y.displacement) ||
-            !same(x.residual_penetration, y.residual_penetration) || !same(x.profile, y.profile)) {
-            return at + "geometry";
-        }
-        for (int k = 0; k < x.also_count; ++k) {
-            const ContactResult& p = x.also[static_cast<std::size_t>(k)];
-            const ContactResult& q = y.also[static_cast<std::size_t>(k)];
-            if (p.state != q.state || p.transition != q.transition || p.object != q.object ||
-                !same(p.corrected_centre, q.corrected_centre) || !same(p.normal, q.normal) ||
-                !same(p.displacement, q.displacement) || !same(p.profile, q.profile)) {
-                return at + "further contact " + std::to_string(k);
+        for (int s = 0; s < a.sensor_count; ++s) {
+            const SensorResult& x = a.sensors[static_cast<std::size_t>(s)];
+            const SensorResult& y = b.sensors[static_cast<std::size_t>(s)];
+            const std::string at =
+                "hand " + std::to_string(h) + " sensor " + std::to_string(s) + ": ";
+            if (x.state != y.state || x.transition != y.transition || x.object != y.object ||
+                x.object_id != y.object_id || x.limit_reached != y.limit_reached ||
+                x.also_count != y.also_count) {
+                return at + "state, transition, object or flags";
+            }
+            if (!same(x.corrected_centre, y.corrected_centre) || !same(x.normal, y.normal) ||
+                !same(x.displayed_centre, y.displayed_centre) ||
+                !same(x.displacement, y.displacement) ||
+                !same(x.residual_penetration, y.residual_penetration) ||
+                !same(x.profile, y.profile)) {
+                return at + "geometry";
+            }
+            for (int k = 0; k < x.also_count; ++k) {
+                const ContactResult& p = x.also[static_cast<std::size_t>(k)];
+                const ContactResult& q = y.also[static_cast<std::size_t>(k)];
+                if (p.state != q.state || p.transition != q.transition || p.object != q.object ||
+                    !same(p.corrected_centre, q.corrected_centre) || !same(p.normal, q.normal) ||
+                    !same(p.displacement, q.displacement) || !same(p.profile, q.profile)) {
+                    return at + "further contact " + std::to_string(k);
+                }
             }
         }
     }
-    if (a.objects.size() != b.objects.size()) {
+    if (ta.objects.size() != tb.objects.size()) {
         return "object count";
     }
-    for (std::size_t o = 0; o < a.objects.size(); ++o) {
-        const ObjectResult& x = a.objects[o];
-        const ObjectResult& y = b.objects[o];
-        if (x.id != y.id || x.grasp != y.grasp ||
+    for (std::size_t o = 0; o < ta.objects.size(); ++o) {
+        const ObjectResult& x = ta.objects[o];
+        const ObjectResult& y = tb.objects[o];
+        if (x.id != y.id || x.grasp != y.grasp || x.hand != y.hand ||
             !same(x.world_from_object.position, y.world_from_object.position) ||
             !same(x.world_from_object.orientation, y.world_from_object.orientation) ||
             !same(x.linear_increment, y.linear_increment) ||
@@ -105,7 +114,7 @@ struct CulledAndReference {
 // A secure grasp set from outside the step, listed as the step lists the grasps it makes.
 void forceSecureGrasp(State& state, int o) {
     const auto i = static_cast<std::size_t>(o);
-    state.grasp[i].state = GraspState::SecureGrasp;
+    state.hands[0].grasp[i].state = GraspState::SecureGrasp;
     if (state.in_grasping[i] == 0) {
         state.in_grasping[i] = 1;
         state.grasping[static_cast<std::size_t>(state.grasping_count++)] = o;
@@ -126,7 +135,7 @@ std::vector<Object> padded(std::vector<Object> scene, bool pad) {
 
 void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
     Model model;
-    model.hand = HandGeometry::defaults(true);
+    model.hands[0] = HandGeometry::defaults(true);
     model.params.mode = mode;
     State culled = makeState(model, scene);
     State reference = makeState(model, std::move(scene));
@@ -141,8 +150,8 @@ void expectSameAsEveryObject(Mode mode, std::vector<Object> scene, int ticks) {
         step(model, reference, input, b);
         const std::string diff = difference(a, b);
         ASSERT_EQ(diff, "") << "tick " << i;
-        for (int s = 0; s < a.sensor_count; ++s) {
-            touching += a.sensors[static_cast<std::size_t>(s)].state != SensorState::Free;
+        for (int s = 0; s < a.hands[0].sensor_count; ++s) {
+            touching += a.hands[0].sensors[static_cast<std::size_t>(s)].state != SensorState::Free;
         }
         fewest = std::min(fewest, culled.near_count);
     }
@@ -164,6 +173,33 @@ TEST(BroadPhase, SweepOverAGridInCoupledModeIsBitForBitTheSame) {
     expectSameAsEveryObject(Mode::Coupled, grid(40, 25), 2000);
 }
 
+// Two hands, the second a left one sweeping the grid 0.4 m beside the first: the candidates
+// are the union of both hands' and the results those of the step without culling.
+TEST(BroadPhase, TwoHandsSweepingAGridAreBitForBitTheSame) {
+    Model model;
+    model.hands[0] = HandGeometry::defaults(true);
+    model.hands[1] = HandGeometry::defaults(true, Side::Left);
+    model.hand_count = 2;
+    model.params.mode = Mode::Coupled;
+    CulledAndReference run(model, grid(40, 25));
+    int touching = 0;
+    int fewest = static_cast<int>(run.culled.objects.size());
+    for (int i = 0; i < 2000; ++i) {
+        std::array<TickInput, 2> inputs{handd::testing::gridSweep(i), handd::testing::gridSweep(i)};
+        inputs[1].world_from_tracker.position.y += 0.4;
+        step(model, run.culled, inputs, run.a);
+        step(model, run.reference, inputs, run.b);
+        ASSERT_EQ(difference(run.a, run.b), "") << "tick " << i;
+        for (int s = 0; s < run.a.hands[1].sensor_count; ++s) {
+            touching +=
+                run.a.hands[1].sensors[static_cast<std::size_t>(s)].state != SensorState::Free;
+        }
+        fewest = std::min(fewest, run.culled.near_count);
+    }
+    EXPECT_GT(touching, 500) << "the second hand did contact work";
+    EXPECT_LT(fewest, static_cast<int>(run.culled.objects.size())) << "the broad phase culled";
+}
+
 TEST(BroadPhase, EveryScenarioIsBitForBitTheSame) {
     for (const std::string_view name : sim::scenarioNames()) {
         handd::testing::ScenarioRunner culled(name);
@@ -182,7 +218,7 @@ TEST(BroadPhase, EveryScenarioIsBitForBitTheSame) {
 // between ticks): the contact still pushes it, so a held object stays a candidate.
 TEST(BroadPhase, AHeldObjectOutOfReachStaysACandidate) {
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     model.params.mode = Mode::Contact;
     Object slab;
     slab.shape.kind = ShapeKind::Box;
@@ -200,7 +236,7 @@ TEST(BroadPhase, AHeldObjectOutOfReachStaysACandidate) {
             input.time_s = i * 1e-3;
             input.world_from_tracker.position = Vec3((i % 2) * 1e-4, 0.0, 0.0);
             if (i == 20) {
-                ASSERT_NE(a.sensors[0].state, SensorState::Free);
+                ASSERT_NE(a.hands[0].sensors[0].state, SensorState::Free);
                 // Moved between steps, so the grid is told (the step's own moves it follows).
                 culled.objects[0].world_from_object.position.x += 1.0;
                 reference.objects[0].world_from_object.position.x += 1.0;
@@ -222,7 +258,7 @@ TEST(BroadPhase, AHeldObjectOutOfReachStaysACandidate) {
 // 1 m away, touched by no sensor): a carried object is a candidate.
 TEST(BroadPhase, AnObjectInASecureGraspIsCarriedFromOutOfReach) {
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     model.params.mode = Mode::Coupled;
     Object ball;
     ball.world_from_object.position = Vec3(1.0, 0.0, 0.0);
@@ -250,11 +286,11 @@ TEST(BroadPhase, AnObjectInASecureGraspIsCarriedFromOutOfReach) {
 // The candidates: in index order, every object within reach, few of a large scene.
 TEST(BroadPhase, CandidatesAreTheObjectsWithinReachInIndexOrder) {
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     State state = makeState(model, grid(100, 100));
     TickResult result = makeResult(state);
     step(model, state, TickInput{}, result);
-    const double reach = handReach(model.hand);
+    const double reach = handReach(model.hands[0]);
     // The default hand: the middle fingertip lies some 19 cm from the wrist.
     EXPECT_GT(reach, 0.17);
     EXPECT_LT(reach, 0.25);
@@ -283,7 +319,7 @@ TEST(BroadPhase, TheGridFollowsEveryObjectTheStepMoves) {
         }
     };
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     model.params.mode = Mode::Coupled;
     Object ball;
     ball.world_from_object.position = Vec3(0.0, 0.05, 0.0);
@@ -313,7 +349,7 @@ TEST(BroadPhase, TheGridFollowsEveryObjectTheStepMoves) {
 // changes once it lies still.
 TEST(BroadPhase, ALargeSceneTickVisitsOnlyTheObjectsNearTheHand) {
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     model.params.kt = 0.0;
     model.params.kr = 0.0;
     Object slab;
@@ -344,14 +380,14 @@ TEST(BroadPhase, ALargeSceneTickVisitsOnlyTheObjectsNearTheHand) {
         EXPECT_EQ(state.near[0], 0);
         EXPECT_EQ(state.visit_count, 1);
         EXPECT_EQ(result.changed_count, 0) << "tick " << i;
-        EXPECT_EQ(result.sensors[0].state, SensorState::Contact);
+        EXPECT_EQ(result.hands[0].sensors[0].state, SensorState::Contact);
     }
 }
 
 // Not a unit rotation at the wrist: no reach can be trusted, every object is a candidate.
 TEST(BroadPhase, AWristRotationThatIsNotUnitCullsNothing) {
     Model model;
-    model.hand = HandGeometry::defaults();
+    model.hands[0] = HandGeometry::defaults();
     State state = makeState(model, grid(40, 25));
     TickResult result = makeResult(state);
     TickInput input;

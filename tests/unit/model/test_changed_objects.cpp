@@ -45,7 +45,7 @@ std::set<int> named(const TickResult& r) {
 
 TEST(ChangedObjects, TheFirstStepNamesEveryObjectInOrder) {
     Model model;
-    model.hand = HandGeometry::defaults(true);
+    model.hands[0] = HandGeometry::defaults(true);
     State state = makeState(model, handd::testing::objectGrid(10, 10));
     TickResult result = makeResult(state);
     step(model, state, handd::testing::gridSweep(0), result);
@@ -61,7 +61,7 @@ TEST(ChangedObjects, EachStepNamesExactlyTheObjectsThatDiffer) {
     for (const Mode mode : {Mode::Contact, Mode::Grasp, Mode::Coupled}) {
         SCOPED_TRACE(static_cast<int>(mode));
         Model model;
-        model.hand = HandGeometry::defaults(true);
+        model.hands[0] = HandGeometry::defaults(true);
         model.params.mode = mode;
         State state = makeState(model, handd::testing::objectGrid(40, 25));
         TickResult result = makeResult(state);

@@ -63,9 +63,10 @@ TEST(GraspInModel, SecureAfterDurableContactAndCarriedWithTheWrist) {
         double secure_at = -1.0;
         while (secure_at < 0.0 && run.time() < 1.2) {
             run.tick();
-            const bool both =
-                run.result.sensors[fingerSensorIndex(kThumb, 2)].state != SensorState::Free &&
-                run.result.sensors[fingerSensorIndex(kIndex, 2)].state != SensorState::Free;
+            const bool both = run.result.hands[0].sensors[fingerSensorIndex(kThumb, 2)].state !=
+                                  SensorState::Free &&
+                              run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)].state !=
+                                  SensorState::Free;
             if (both && both_since < 0.0) {
                 both_since = run.result.time_s;
             }
@@ -79,13 +80,13 @@ TEST(GraspInModel, SecureAfterDurableContactAndCarriedWithTheWrist) {
 
         // While the wrist travels 10 cm and turns, the object keeps its place in the hand.
         run.runUntil(1.2);
-        const Pose wrist_from_object_before =
-            run.state.prev_world_from_wrist.inverse() * run.state.objects[0].world_from_object;
+        const Pose wrist_from_object_before = run.state.hands[0].prev_world_from_wrist.inverse() *
+                                              run.state.objects[0].world_from_object;
         const Vec3 world_before = run.state.objects[0].world_from_object.position;
         run.runUntil(3.0);
         ASSERT_EQ(run.result.objects[0].grasp, GraspState::SecureGrasp);
-        const Pose wrist_from_object_after =
-            run.state.prev_world_from_wrist.inverse() * run.state.objects[0].world_from_object;
+        const Pose wrist_from_object_after = run.state.hands[0].prev_world_from_wrist.inverse() *
+                                             run.state.objects[0].world_from_object;
         EXPECT_LT(glm::length(wrist_from_object_after.position - wrist_from_object_before.position),
                   0.001);
         EXPECT_GT(glm::length(run.state.objects[0].world_from_object.position - world_before),
@@ -96,8 +97,8 @@ TEST(GraspInModel, SecureAfterDurableContactAndCarriedWithTheWrist) {
         double released_at = -1.0;
         while (released_at < 0.0 && run.time() < 4.5) {
             run.tick();
-            const bool thumb =
-                run.result.sensors[fingerSensorIndex(kThumb, 2)].state != SensorState::Free;
+            const bool thumb = run.result.hands[0].sensors[fingerSensorIndex(kThumb, 2)].state !=
+                               SensorState::Free;
             if (!thumb && lost_at < 0.0) {
                 lost_at = run.result.time_s;
             }

@@ -87,7 +87,7 @@ TEST_P(Mirrored, TheLeftHandsRunIsTheMirrorImageOfTheRightHands) {
     const auto [name, mode] = GetParam();
     DeviceRunner right(sim::makeScenario(name, Side::Right), mode, DeviceRunner::Rates{});
     DeviceRunner left(sim::makeScenario(name, Side::Left), mode, DeviceRunner::Rates{});
-    ASSERT_EQ(left.model.hand.side, Side::Left);
+    ASSERT_EQ(left.model.hands[0].side, Side::Left);
     const double end = right.scenario->duration();
     double moved = 0.0;
     while (right.time() < end) {
@@ -107,17 +107,17 @@ TEST_P(Mirrored, TheLeftHandsRunIsTheMirrorImageOfTheRightHands) {
             moved = std::max(
                 moved, gap(pr.position, right.scenario->scene()[o].world_from_object.position));
         }
-        for (int s = 0; s < right.result.sensor_count; ++s) {
-            const SensorResult& a = right.result.sensors[static_cast<std::size_t>(s)];
-            const SensorResult& b = left.result.sensors[static_cast<std::size_t>(s)];
+        for (int s = 0; s < right.result.hands[0].sensor_count; ++s) {
+            const SensorResult& a = right.result.hands[0].sensors[static_cast<std::size_t>(s)];
+            const SensorResult& b = left.result.hands[0].sensors[static_cast<std::size_t>(s)];
             ASSERT_EQ(a.state, b.state) << "sensor " << s << " t=" << right.time();
             ASSERT_EQ(a.transition, b.transition) << "sensor " << s << " t=" << right.time();
             ASSERT_LT(gap(b.corrected_centre, mirrored(a.corrected_centre)), 1e-9);
             ASSERT_LT(gap(b.displayed_centre, mirrored(a.displayed_centre)), 1e-9);
         }
         for (int j = 0; j < kJoints; ++j) {
-            ASSERT_NEAR(left.result.corrected_angles[static_cast<std::size_t>(j)],
-                        right.result.corrected_angles[static_cast<std::size_t>(j)], 1e-9)
+            ASSERT_NEAR(left.result.hands[0].corrected_angles[static_cast<std::size_t>(j)],
+                        right.result.hands[0].corrected_angles[static_cast<std::size_t>(j)], 1e-9)
                 << "joint " << j << " t=" << right.time();
         }
     }

@@ -122,7 +122,8 @@ TEST(ModelAllocation, StepAllocatesNothingAndTakesNoLock) {
         const long before = g_allocations.load();
         for (const TickInput& input : inputs) {
             step(run.model, run.state, input, run.result);
-            touching += run.result.sensors[fingerSensorIndex(kIndex, 2)].state != SensorState::Free;
+            touching += run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)].state !=
+                        SensorState::Free;
         }
         EXPECT_EQ(g_allocations.load() - before, 0) << name;
         EXPECT_EQ(g_locks.load() - locks_before, 0) << name;
@@ -131,43 +132,61 @@ TEST(ModelAllocation, StepAllocatesNothingAndTakesNoLock) {
 }
 
 // A scene at the scene limit (16,384 objects, a grid of the three shapes) under a hand that
-// sweeps across it: the broad phase's candidates change every few ticks, within the storage
-// makeState reserved.
+// sweeps across it, then under two hands, the second a left hand sweeping 0.8 m beside the
+// first: the broad phase's candidates change every few ticks, within the storage makeState
+// reserved.
 TEST(ModelAllocation, StepOnALargeSceneAllocatesNothingAndTakesNoLock) {
-    std::vector<Object> objects = handd::testing::objectGrid(128, 128);
-    ASSERT_EQ(objects.size(), std::size_t{bounds::kMaxSceneObjects});
-    Model model;
-    model.hand = HandGeometry::defaults(true);
-    State state = makeState(model, std::move(objects));
-    TickResult result = makeResult(state);
-    std::vector<TickInput> inputs(3000);
-    for (std::size_t i = 0; i < inputs.size(); ++i) {
-        const double t = static_cast<double>(i) / 1000.0;
-        inputs[i].time_s = t;
-        inputs[i].world_from_tracker.position = Vec3(0.2 * t, 0.05 * std::sin(3.0 * t), 0.0);
-        for (int f = 0; f < kFingers; ++f) {
-            for (int k = 0; k < 3; ++k) {
-                inputs[i].measured[jointIndex(f, kFlex0 + k)] = 0.6 * (1.0 - std::cos(4.0 * t + f));
+    for (const int hands : {1, 2}) {
+        SCOPED_TRACE(hands);
+        std::vector<Object> objects = handd::testing::objectGrid(128, 128);
+        ASSERT_EQ(objects.size(), std::size_t{bounds::kMaxSceneObjects});
+        Model model;
+        model.hands[0] = HandGeometry::defaults(true);
+        model.hands[1] = HandGeometry::defaults(true, Side::Left);
+        model.hand_count = hands;
+        State state = makeState(model, std::move(objects));
+        TickResult result = makeResult(state);
+        std::vector<std::array<TickInput, 2>> inputs(3000);
+        for (std::size_t i = 0; i < inputs.size(); ++i) {
+            const double t = static_cast<double>(i) / 1000.0;
+            for (std::size_t h = 0; h < 2; ++h) {
+                TickInput& input = inputs[i][h];
+                input.time_s = t;
+                input.world_from_tracker.position =
+                    Vec3(0.2 * t + 0.8 * static_cast<double>(h), 0.05 * std::sin(3.0 * t), 0.0);
+                for (int f = 0; f < kFingers; ++f) {
+                    for (int k = 0; k < 3; ++k) {
+                        input.measured[jointIndex(f, kFlex0 + k)] =
+                            0.6 * (1.0 - std::cos(4.0 * t + f));
+                    }
+                }
             }
         }
-    }
-    int touching = 0;
-    int fewest = bounds::kMaxSceneObjects;
-    int most = 0;
-    const long locks_before = g_locks.load();
-    const long before = g_allocations.load();
-    for (const TickInput& input : inputs) {
-        step(model, state, input, result);
-        for (int s = 0; s < result.sensor_count; ++s) {
-            touching += result.sensors[static_cast<std::size_t>(s)].state != SensorState::Free;
+        std::array<int, 2> touching{};
+        int fewest = bounds::kMaxSceneObjects;
+        int most = 0;
+        const long locks_before = g_locks.load();
+        const long before = g_allocations.load();
+        for (const std::array<TickInput, 2>& input : inputs) {
+            step(model, state,
+                 std::span<const TickInput>(input.data(), static_cast<std::size_t>(hands)), result);
+            for (int h = 0; h < hands; ++h) {
+                const HandResult& hand = result.hands[static_cast<std::size_t>(h)];
+                for (int s = 0; s < hand.sensor_count; ++s) {
+                    touching[static_cast<std::size_t>(h)] +=
+                        hand.sensors[static_cast<std::size_t>(s)].state != SensorState::Free;
+                }
+            }
+            fewest = std::min(fewest, state.near_count);
+            most = std::max(most, state.near_count);
         }
-        fewest = std::min(fewest, state.near_count);
-        most = std::max(most, state.near_count);
+        EXPECT_EQ(g_allocations.load() - before, 0);
+        EXPECT_EQ(g_locks.load() - locks_before, 0);
+        for (int h = 0; h < hands; ++h) {
+            EXPECT_GT(touching[static_cast<std::size_t>(h)], 1000) << "hand " << h;
+        }
+        EXPECT_LT(fewest, most) << "the candidates changed as the hands moved";
     }
-    EXPECT_EQ(g_allocations.load() - before, 0);
-    EXPECT_EQ(g_locks.load() - locks_before, 0);
-    EXPECT_GT(touching, 1000);
-    EXPECT_LT(fewest, most) << "the candidates changed as the hand moved";
 }
 
 // The tracker filter runs in the loop beside the step: it too allocates and locks nothing.

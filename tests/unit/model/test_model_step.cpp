@@ -14,8 +14,8 @@ using handd::testing::ScenarioRunner;
 
 int countState(const TickResult& r, SensorState s) {
     int n = 0;
-    for (int i = 0; i < r.sensor_count; ++i) {
-        n += r.sensors[static_cast<std::size_t>(i)].state == s ? 1 : 0;
+    for (int i = 0; i < r.hands[0].sensor_count; ++i) {
+        n += r.hands[0].sensors[static_cast<std::size_t>(i)].state == s ? 1 : 0;
     }
     return n;
 }
@@ -28,13 +28,14 @@ TEST(ModelStep, StillHandDeepInsideMovesNothingForTenThousandTicks) {
         int touching_ticks = 0;
         for (int i = 0; i < 10000; ++i) {
             run.tick();
-            touching_ticks += countState(run.result, SensorState::Free) < run.result.sensor_count;
+            touching_ticks +=
+                countState(run.result, SensorState::Free) < run.result.hands[0].sensor_count;
             const Pose& now = run.state.objects[0].world_from_object;
             ASSERT_EQ(std::memcmp(&now, &start, sizeof(Pose)), 0) << "tick " << i;
         }
         EXPECT_EQ(touching_ticks, 10000);
         // Deep inside: both tips penetrate by the 4 mm squeeze.
-        const SensorResult& tip = run.result.sensors[fingerSensorIndex(kIndex, 2)];
+        const SensorResult& tip = run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)];
         EXPECT_EQ(tip.state, SensorState::Contact);
         EXPECT_GT(tip.profile.fc, 0.003);
         EXPECT_EQ(run.result.objects[0].linear_increment, Vec3(0.0));
@@ -59,13 +60,13 @@ TEST(ModelStep, PressedBoxIsPushedAlongTheNormalAndNeverPulledBack) {
         ASSERT_GE(along, pushed - 1e-6) << "pulled back at t=" << run.time();
         pushed = along;
         max_pushed = std::max(max_pushed, along);
-        const SensorResult& tip = run.result.sensors[fingerSensorIndex(kIndex, 2)];
+        const SensorResult& tip = run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)];
         touched = touched || tip.state != SensorState::Free;
     }
     EXPECT_TRUE(touched);
     EXPECT_GT(max_pushed, 0.005); // pressed well past first contact
     // After withdrawal the box rests where the finger left it, and the finger is free.
-    EXPECT_EQ(run.result.sensors[fingerSensorIndex(kIndex, 2)].state, SensorState::Free);
+    EXPECT_EQ(run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)].state, SensorState::Free);
     EXPECT_GT(pushed, 0.99 * max_pushed);
 }
 
@@ -106,11 +107,12 @@ TEST(ModelStep, TwoRunsOfTheSameInputAreBitwiseEqual) {
         a.tick();
         b.tick();
         for (int s = 0; s < kMaxSensors; ++s) {
-            ASSERT_TRUE(sameSensor(a.result.sensors[static_cast<std::size_t>(s)],
-                                   b.result.sensors[static_cast<std::size_t>(s)]))
+            ASSERT_TRUE(sameSensor(a.result.hands[0].sensors[static_cast<std::size_t>(s)],
+                                   b.result.hands[0].sensors[static_cast<std::size_t>(s)]))
                 << "tick " << i << " sensor " << s;
         }
-        ASSERT_EQ(std::memcmp(&a.result.corrected_pose, &b.result.corrected_pose, sizeof(HandPose)),
+        ASSERT_EQ(std::memcmp(&a.result.hands[0].corrected_pose, &b.result.hands[0].corrected_pose,
+                              sizeof(HandPose)),
                   0);
         ASSERT_EQ(std::memcmp(a.result.objects.data(), b.result.objects.data(),
                               sizeof(ObjectResult) * a.result.objects.size()),
@@ -121,8 +123,8 @@ TEST(ModelStep, TwoRunsOfTheSameInputAreBitwiseEqual) {
 TEST(ModelStep, FreeSensorsReportTheirMeasuredCentreAndNoProfile) {
     ScenarioRunner run("press-release");
     run.tick();
-    for (int i = 0; i < run.result.sensor_count; ++i) {
-        const SensorResult& s = run.result.sensors[static_cast<std::size_t>(i)];
+    for (int i = 0; i < run.result.hands[0].sensor_count; ++i) {
+        const SensorResult& s = run.result.hands[0].sensors[static_cast<std::size_t>(i)];
         ASSERT_EQ(s.state, SensorState::Free);
         EXPECT_EQ(s.transition, Transition::A);
         EXPECT_EQ(s.corrected_centre, s.measured_centre);
@@ -130,7 +132,7 @@ TEST(ModelStep, FreeSensorsReportTheirMeasuredCentreAndNoProfile) {
         EXPECT_EQ(s.residual_penetration, 0.0);
     }
     // Nothing touches: the corrected posture is the measured one, bit for bit.
-    EXPECT_EQ(run.result.corrected_angles, run.result.measured_angles);
+    EXPECT_EQ(run.result.hands[0].corrected_angles, run.result.hands[0].measured_angles);
 }
 
 TEST(ModelStep, CorrectedCentresStayOutsideTheObject) {
@@ -138,8 +140,8 @@ TEST(ModelStep, CorrectedCentresStayOutsideTheObject) {
     int checked = 0;
     while (run.time() < 3.0) {
         run.tick();
-        for (int i = 0; i < run.result.sensor_count; ++i) {
-            const SensorResult& s = run.result.sensors[static_cast<std::size_t>(i)];
+        for (int i = 0; i < run.result.hands[0].sensor_count; ++i) {
+            const SensorResult& s = run.result.hands[0].sensors[static_cast<std::size_t>(i)];
             if (s.state == SensorState::Free) {
                 continue;
             }
@@ -156,15 +158,15 @@ TEST(ModelStep, CorrectedCentresStayOutsideTheObject) {
 TEST(ModelStep, ResetContactsFreesEverySensor) {
     ScenarioRunner run("still-hand");
     run.runUntil(0.5);
-    ASSERT_LT(countState(run.result, SensorState::Free), run.result.sensor_count);
+    ASSERT_LT(countState(run.result, SensorState::Free), run.result.hands[0].sensor_count);
     resetContacts(run.state);
-    for (const SensorContacts& contacts : run.state.sensors) {
+    for (const SensorContacts& contacts : run.state.hands[0].sensors) {
         for (const SensorMemory& m : contacts) {
             EXPECT_EQ(m.state, SensorState::Free);
         }
     }
     run.tick();
-    EXPECT_EQ(run.result.sensors[fingerSensorIndex(kIndex, 2)].transition, Transition::B);
+    EXPECT_EQ(run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)].transition, Transition::B);
 }
 
 } // namespace

@@ -50,16 +50,16 @@ Vec3 alongSurface(const Vec3& d, const Vec3& n) {
 Roll firstRoll(DeviceRunner& run) {
     run.runUntil(kRollStart);
     const Pose before = run.state.objects[0].world_from_object;
-    const Vec3 index0 = run.result.sensors[kIndexTip].measured_centre;
-    const Vec3 thumb0 = run.result.sensors[kThumbTip].measured_centre;
+    const Vec3 index0 = run.result.hands[0].sensors[kIndexTip].measured_centre;
+    const Vec3 thumb0 = run.result.hands[0].sensors[kThumbTip].measured_centre;
     Roll out;
     while (run.time() < kRollEnd) {
-        const SensorResult index = run.result.sensors[kIndexTip];
-        const SensorResult thumb = run.result.sensors[kThumbTip];
+        const SensorResult index = run.result.hands[0].sensors[kIndexTip];
+        const SensorResult thumb = run.result.hands[0].sensors[kThumbTip];
         run.tick();
         ++out.ticks;
-        const SensorResult& i = run.result.sensors[kIndexTip];
-        const SensorResult& t = run.result.sensors[kThumbTip];
+        const SensorResult& i = run.result.hands[0].sensors[kIndexTip];
+        const SensorResult& t = run.result.hands[0].sensors[kThumbTip];
         out.both_held += i.state == SensorState::Contact && t.state == SensorState::Contact;
         const Vec3 a = glm::normalize(index.measured_centre - thumb.measured_centre);
         const Vec3 rel = alongSurface(i.measured_centre - index.measured_centre, index.normal) -
@@ -69,8 +69,8 @@ Roll firstRoll(DeviceRunner& run) {
     const Pose after = run.state.objects[0].world_from_object;
     out.rotation = turned(before, after);
     out.translation = after.position - before.position;
-    out.mean_tip_motion = 0.5 * (run.result.sensors[kIndexTip].measured_centre - index0 +
-                                 run.result.sensors[kThumbTip].measured_centre - thumb0);
+    out.mean_tip_motion = 0.5 * (run.result.hands[0].sensors[kIndexTip].measured_centre - index0 +
+                                 run.result.hands[0].sensors[kThumbTip].measured_centre - thumb0);
     return out;
 }
 

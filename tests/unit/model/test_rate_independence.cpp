@@ -42,7 +42,7 @@ Trace play(std::string_view scenario, Rates rates, const Params& params) {
             std::array<SensorState, kFingerSensors> s{};
             for (int i = 0; i < kFingerSensors; ++i) {
                 s[static_cast<std::size_t>(i)] =
-                    run.result.sensors[static_cast<std::size_t>(i)].state;
+                    run.result.hands[0].sensors[static_cast<std::size_t>(i)].state;
             }
             trace.states.push_back(s);
         }
@@ -134,9 +134,10 @@ TEST(RateIndependence, ALateLoopDoesNotMakeTheContactsSlide) {
         while (run.time() < stall_at) {
             run.tick();
             ++ticks;
-            held +=
-                run.result.sensors[fingerSensorIndex(kIndex, 2)].state == SensorState::Contact &&
-                run.result.sensors[fingerSensorIndex(kThumb, 2)].state == SensorState::Contact;
+            held += run.result.hands[0].sensors[fingerSensorIndex(kIndex, 2)].state ==
+                        SensorState::Contact &&
+                    run.result.hands[0].sensors[fingerSensorIndex(kThumb, 2)].state ==
+                        SensorState::Contact;
         }
         run.stall(0.15);
     }

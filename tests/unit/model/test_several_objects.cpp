@@ -25,7 +25,7 @@ TEST(SeveralObjects, OneFingertipOnTheSeamOfTwoBoxesPushesBoth) {
     double worst = 0.0;
     while (run.time() < run.scenario->duration()) {
         run.tick();
-        const SensorResult& tip = run.result.sensors[kTip];
+        const SensorResult& tip = run.result.hands[0].sensors[kTip];
         if (tip.state != SensorState::Free && tip.also_count == 1) {
             ++both;
             EXPECT_NE(tip.also[0].object_id, tip.object_id);

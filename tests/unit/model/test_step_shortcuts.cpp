@@ -185,20 +185,21 @@ TEST(StepShortcuts, StepsCorrectedPoseAndResidualsAreThePlainOnesBitwise) {
             run.tick();
             const TickResult& r = run.result;
             HandPose reference;
-            forwardKinematics(run.model.hand, r.measured_pose.world_from_wrist, r.corrected_angles,
-                              reference);
+            forwardKinematics(run.model.hands[0], r.hands[0].measured_pose.world_from_wrist,
+                              r.hands[0].corrected_angles, reference);
             const SceneView scene{run.state.objects, {}, {}, false};
-            for (int s = 0; s < r.sensor_count; ++s) {
-                ASSERT_TRUE(same(r.corrected_pose.sensor_centre[s], reference.sensor_centre[s]));
-                const double depth = penetrationIn(scene, r.sensors[s].displayed_centre,
-                                                   run.model.hand.sensors[s].radius);
-                ASSERT_TRUE(same(r.sensors[s].residual_penetration, depth))
+            for (int s = 0; s < r.hands[0].sensor_count; ++s) {
+                ASSERT_TRUE(
+                    same(r.hands[0].corrected_pose.sensor_centre[s], reference.sensor_centre[s]));
+                const double depth = penetrationIn(scene, r.hands[0].sensors[s].displayed_centre,
+                                                   run.model.hands[0].sensors[s].radius);
+                ASSERT_TRUE(same(r.hands[0].sensors[s].residual_penetration, depth))
                     << name << " t=" << run.time() << " sensor " << s;
-                touching += r.sensors[s].state != SensorState::Free;
+                touching += r.hands[0].sensors[s].state != SensorState::Free;
             }
             for (int f = 0; f < kFingers; ++f) {
                 for (int k = 0; k <= kSegmentsPerFinger; ++k) {
-                    ASSERT_TRUE(same(r.corrected_pose.bone[f][k], reference.bone[f][k]));
+                    ASSERT_TRUE(same(r.hands[0].corrected_pose.bone[f][k], reference.bone[f][k]));
                 }
             }
         }
@@ -301,10 +302,10 @@ TEST(StepShortcuts, AReusedResultIsAFreshOneBitwise) {
         fresh.result = makeResult(fresh.state);
         fresh.tick();
         int also = 0;
-        for (int s = 0; s < run.result.sensor_count; ++s) {
-            expectSameSensor(run.result.sensors[s], fresh.result.sensors[s],
+        for (int s = 0; s < run.result.hands[0].sensor_count; ++s) {
+            expectSameSensor(run.result.hands[0].sensors[s], fresh.result.hands[0].sensors[s],
                              "t=" + std::to_string(run.time()) + " sensor " + std::to_string(s));
-            also += run.result.sensors[s].also_count;
+            also += run.result.hands[0].sensors[s].also_count;
         }
         several += also > 0;
         lost += also < before;

@@ -29,7 +29,7 @@ struct Captured {
 std::unique_ptr<runtime::Runtime> makeRuntime(Captured& captured) {
     runtime::RuntimeConfig config;
     config.rate_hz = 500.0;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hands[0] = model::HandGeometry::defaults();
     config.scene = sim::makeScenario("still-hand")->scene();
     auto rt = std::make_unique<runtime::Runtime>(config, sim::makeGlove("still-hand"),
                                                  sim::makeTracker("still-hand"));
@@ -164,7 +164,7 @@ TEST(Runtime, DevicesAreReportedConnectedThenLost) {
     runtime::RuntimeConfig config;
     config.rate_hz = 500.0;
     config.realtime_priority = 0;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hands[0] = model::HandGeometry::defaults();
     auto rt = std::make_unique<runtime::Runtime>(config, std::make_unique<FadingGlove>(20),
                                                  sim::makeTracker("still-hand"));
     std::mutex m;
@@ -211,7 +211,7 @@ TEST(Runtime, HeartbeatStandsStillWhileTheLoopIsStuck) {
     std::atomic<bool> stall{false}, stuck{false};
     runtime::RuntimeConfig config;
     config.rate_hz = 500.0;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hands[0] = model::HandGeometry::defaults();
     config.scene = sim::makeScenario("still-hand")->scene();
     runtime::Runtime rt(config, sim::makeGlove("still-hand"), sim::makeTracker("still-hand"));
     rt.setPublishers({[&](std::shared_ptr<const v1::Frame>) {

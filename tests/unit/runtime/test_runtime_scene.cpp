@@ -99,7 +99,7 @@ runtime::RuntimeConfig config() {
     runtime::RuntimeConfig c;
     c.rate_hz = 500.0;
     c.realtime_priority = 0;
-    c.model.hand = model::HandGeometry::defaults();
+    c.model.hands[0] = model::HandGeometry::defaults();
     return c;
 }
 

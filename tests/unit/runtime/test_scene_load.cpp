@@ -69,7 +69,7 @@ TEST(PrepareScene, BuildsTheStateTheLoopSwapsIn) {
     ASSERT_EQ(scene->state.objects.size(), 3u);
     EXPECT_EQ(scene->state.objects[2].id, 9);
     EXPECT_DOUBLE_EQ(scene->state.objects[1].world_from_object.position.x, 1.05);
-    EXPECT_EQ(scene->state.grasp.size(), 3u);
+    EXPECT_EQ(scene->state.hands[0].grasp.size(), 3u);
     EXPECT_EQ(scene->state.scratch.size(), 3u);
     EXPECT_EQ(scene->state.bounds.size(), 3u);
     EXPECT_EQ(scene->result.objects.size(), 3u);
@@ -98,7 +98,7 @@ TEST(PrepareScene, RefusesWhatTheLoopWouldHaveRefused) {
 TEST(RuntimeSceneLoads, BeyondTheBurstAreRefusedWithWhenToRetry) {
     runtime::RuntimeConfig config;
     config.rate_hz = 500.0;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hands[0] = model::HandGeometry::defaults();
     config.scene = sim::makeScenario("still-hand")->scene();
     runtime::Runtime rt(config, sim::makeGlove("still-hand"), sim::makeTracker("still-hand"));
     rt.start();
@@ -147,7 +147,7 @@ v1::Control setNumber(v1::Parameter p, double v, std::optional<int> object = std
 TEST(RuntimeSceneLoads, AReloadAppliesAllOrNothingAndItsSceneIsNotLimited) {
     runtime::RuntimeConfig config;
     config.rate_hz = 500.0;
-    config.model.hand = model::HandGeometry::defaults();
+    config.model.hands[0] = model::HandGeometry::defaults();
     config.scene = sim::makeScenario("still-hand")->scene();
     runtime::Runtime rt(config, sim::makeGlove("still-hand"), sim::makeTracker("still-hand"));
     rt.start();
