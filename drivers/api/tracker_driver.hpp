@@ -24,6 +24,11 @@ struct TrackerSample {
     // The tracker's own time stamp where its protocol carries one, as a raw counter in the
     // device's units (see docs/drivers.md); only differences are meaningful.
     std::optional<std::uint64_t> device_stamp;
+    // The device's sensor that measured it, as its spec names it (a Flock's bird, a
+    // Fastrak's or Liberty's station, a trakSTAR's sensor port): a device with several
+    // sensors reports them all through one link (drivers/common/tracker_sharing.hpp routes
+    // them); 0 for trackers with one pose and no sensor number (sim, replay).
+    int sensor = 0;
 };
 static_assert(std::is_trivially_copyable_v<TrackerSample>, "samples go through latest-value slots");
 

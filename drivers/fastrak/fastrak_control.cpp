@@ -1,6 +1,8 @@
 // Fastrak control: one output list for all four stations, so every record frames the same.
 #include "drivers/fastrak/fastrak_control.hpp"
 
+#include <algorithm>
+#include <array>
 #include <string>
 
 #include "drivers/common/command_io.hpp"
@@ -43,17 +45,21 @@ public:
                  LinkContext& ctx) override {
         const std::uint64_t resyncs_before = decoder_.resyncs();
         feedDecoder(decoder_, bytes, [&](const Record& r) {
-            if (r.station != config_.station)
+            // Every record carries its station digit: one stream serves several stations.
+            if (std::find(config_.stations.begin(), config_.stations.end(), r.station) ==
+                config_.stations.end())
                 return;
-            if (r.status != status_ && r.status != ' ')
+            std::uint8_t& last = status_[static_cast<std::size_t>(r.station - 1)];
+            if (r.status != last && r.status != ' ')
                 ctx.deviceError("signal", std::string("station ") + std::to_string(r.station) +
                                               " reports status '" + static_cast<char>(r.status) +
                                               "'");
-            status_ = r.status;
+            last = r.status;
             TrackerSample sample;
             sample.device_time_ns = host_ns;
             sample.position = r.position_m;
             sample.orientation = r.orientation;
+            sample.sensor = r.station;
             emitter_.emit(sample, ctx);
         });
         ctx.health().addResyncs(decoder_.resyncs() - resyncs_before);
@@ -70,7 +76,7 @@ private:
     LinkConfig config_;
     TrackerEmitter& emitter_;
     Decoder decoder_;
-    std::uint8_t status_ = ' ';
+    std::array<std::uint8_t, kMaxStations> status_{' ', ' ', ' ', ' '}; // per station
 };
 
 } // namespace

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include "drivers/common/device_link.hpp"
 #include "drivers/common/runner_drivers.hpp"
@@ -9,7 +10,8 @@
 namespace handd::drivers::fastrak {
 
 struct LinkConfig {
-    int station = 1; // whose pose is reported
+    // The stations whose poses are reported (each sample's sensor), each 1..4.
+    std::vector<int> stations{1};
     bool binary = true;
 };
 

@@ -53,14 +53,17 @@ public:
     void consume(std::span<const std::uint8_t> bytes, std::int64_t host_ns,
                  LinkContext& ctx) override {
         const std::uint64_t resyncs_before = decoder_->resyncs();
-        const int mine = config_.address(config_.bird);
         feedDecoder(*decoder_, bytes, [&](const Record& r) {
-            if (config_.fbb() && r.address != mine)
+            // Standalone, the one bird is receiver 1; in group mode the trailing address
+            // says whose record it is.
+            const int receiver = config_.fbb() ? r.address - (config_.ert ? 1 : 0) : 1;
+            if (!config_.reports(receiver))
                 return;
             TrackerSample sample;
             sample.device_time_ns = host_ns;
             sample.position = r.position_m;
             sample.orientation = r.orientation;
+            sample.sensor = receiver;
             emitter_.emit(sample, ctx);
         });
         ctx.health().addResyncs(decoder_->resyncs() - resyncs_before);
@@ -103,8 +106,8 @@ private:
                std::to_string(address) + ")";
     }
 
-    // Every unit auto-configured must be accessible and running (after F), and the reported
-    // bird must have a receiver.
+    // Every unit auto-configured must be accessible and running (after F), and every
+    // reported bird must have a receiver.
     void checkSystemStatus(const Bytes& status) const {
         const auto fault = [&](int address, const std::string& what) {
             return DeviceError("configuration", unitName(address) + " " + what +
@@ -117,9 +120,11 @@ private:
             if (!(s & kBirdRunning))
                 throw fault(a, "is not running after F (asleep, or its transmitter is off)");
         }
-        const int mine = config_.address(config_.bird);
-        if (!(status[static_cast<std::size_t>(mine - 1)] & kBirdReceiver))
-            throw fault(mine, "has no receiver");
+        for (int receiver : config_.reported) {
+            const int a = config_.address(receiver);
+            if (!(status[static_cast<std::size_t>(a - 1)] & kBirdReceiver))
+                throw fault(a, "has no receiver");
+        }
     }
 
     LinkConfig config_;

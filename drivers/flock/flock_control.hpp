@@ -1,8 +1,10 @@
 // Flock of Birds device control: reset, FBB auto-configuration, group mode, formats, stream.
 #pragma once
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
+#include <vector>
 
 #include "drivers/common/device_link.hpp"
 #include "drivers/common/runner_drivers.hpp"
@@ -11,8 +13,10 @@
 namespace handd::drivers::flock {
 
 struct LinkConfig {
-    int birds = 1;    // receivers; with no ERC, 1 is a standalone bird
-    int bird = 1;     // the receiver whose pose is reported, 1..birds
+    int birds = 1; // receivers; with no ERC, 1 is a standalone bird
+    // The receivers whose poses are reported, each 1..birds; each sample's sensor is its
+    // receiver (the spec's bird), whatever its FBB address.
+    std::vector<int> reported{1};
     bool ert = false; // an extended-range controller is FBB unit 1; 144 in full scale
     Hemisphere hemisphere = kHemispheres[0];
     Format format = Format::PositionQuaternion;
@@ -26,6 +30,9 @@ struct LinkConfig {
     bool fbb() const { return units() > 1; }
     // The FBB address of receiver r (1..birds): past the ERC when there is one.
     int address(int receiver) const { return receiver + (ert ? 1 : 0); }
+    bool reports(int receiver) const {
+        return std::find(reported.begin(), reported.end(), receiver) != reported.end();
+    }
 };
 
 std::unique_ptr<DeviceLink> makeLink(const LinkConfig& config, TrackerEmitter& emitter);

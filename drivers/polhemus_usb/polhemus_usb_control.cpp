@@ -1,6 +1,7 @@
 // The Liberty / Patriot link: stop, configure, check the station map, stream continuously.
 #include "drivers/polhemus_usb/polhemus_usb_control.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <string>
 
@@ -74,12 +75,14 @@ public:
                 ctx.deviceError("device error", "station " + std::to_string(r.station) +
                                                     " record with error byte " +
                                                     hexBytes(std::span(&r.error, 1)));
-            if (r.station != config_.station)
+            if (std::find(config_.stations.begin(), config_.stations.end(), r.station) ==
+                config_.stations.end())
                 return;
             TrackerSample sample;
             sample.device_time_ns = host_ns;
             sample.position = r.position_m;
             sample.orientation = r.orientation;
+            sample.sensor = r.station;
             if (r.stamp_ms)
                 sample.device_stamp = *r.stamp_ms;
             emitter_.emit(sample, ctx);
@@ -96,8 +99,8 @@ public:
 
 private:
     // ^U0: which stations have a sensor (detected) and which the device outputs (active).
-    // Only a station in both streams, so one detected but switched off fails here, not as
-    // a silent stream. No reply is counted and the station assumed present.
+    // Only a station in both streams (each reported one must be), so one detected but switched off
+    // fails here, not as a silent stream. No reply is counted and the station assumed present.
     void checkStation(ByteStream& stream, LinkContext& ctx) {
         sendBytes(stream, {0x15, '0', '\r'});
         Decoder replies(decoderConfig(config_.model));
@@ -110,21 +113,26 @@ private:
             while (const auto r = replies.next()) {
                 if (r->kind != Record::Kind::StationMap)
                     continue;
-                if (!r->streams(config_.station))
-                    throw DeviceError("configuration", stationProblem(*r));
+                for (int station : config_.stations)
+                    if (!r->streams(station))
+                        throw DeviceError("configuration", stationProblem(*r, station));
                 return;
             }
         }
+        std::string stations;
+        for (int station : config_.stations)
+            stations += (stations.empty() ? "" : ", ") + std::to_string(station);
         ctx.deviceError("no reply", "no station map in reply to ^U0 within 1000 ms; assuming "
                                     "station " +
-                                        std::to_string(config_.station) + " is active");
+                                        stations + (config_.stations.size() > 1 ? " are" : " is") +
+                                        " active");
     }
 
-    std::string stationProblem(const Record& map) const {
-        const auto bit = static_cast<unsigned>(1u << (config_.station - 1));
+    static std::string stationProblem(const Record& map, int number) {
+        const auto bit = static_cast<unsigned>(1u << (number - 1));
         const std::string maps = " (^U0: detected " + hexWord(map.stations_detected) + ", active " +
                                  hexWord(map.stations_active) + ")";
-        const std::string station = "station " + std::to_string(config_.station);
+        const std::string station = "station " + std::to_string(number);
         if (!(map.stations_detected & bit))
             return station + " is not active: no sensor detected on it" + maps;
         return station +

@@ -6,6 +6,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "drivers/api/tracker_driver.hpp"
 #include "drivers/transport/usb_endpoints.hpp"
@@ -30,7 +31,9 @@ transport::UsbMatch usbMatch(Model model, std::string serial, std::string port);
 
 struct LinkConfig {
     Model model = Model::Liberty;
-    int station = 1;
+    // The stations whose poses are reported (each sample's sensor); each must be detected
+    // and active in the station map.
+    std::vector<int> stations{1};
     // The hemisphere as H*,x,y,z: the direction the sensor stays on (forward: 1,0,0).
     std::array<int, 3> hemisphere{1, 0, 0};
 };

@@ -68,6 +68,7 @@ public:
             sample.device_time_ns = host_ns;
             sample.position = r.position_m;
             sample.orientation = r.orientation;
+            sample.sensor = config_.sensor;
             emitter_.emit(sample, ctx);
         });
         ctx.health().addResyncs(decoder_->resyncs() - resyncs_before);

@@ -119,7 +119,7 @@ LinkConfig noReset(LinkConfig c) {
 TEST(FlockLink, TwoReceiversBehindAnErcAreAddressedFromTwoAfterTheManualsPauses) {
     LinkConfig config = noReset({});
     config.birds = 2;
-    config.bird = 2;
+    config.reported = {2};
     config.ert = true;
     config.format = Format::PositionQuaternion;
     ScriptedFlock peer;

@@ -64,7 +64,7 @@ struct Tracker {
         });
         pu::LinkConfig config;
         config.model = model;
-        config.station = station;
+        config.stations = {station};
         driver =
             pu::makeTrackerOn("liberty-usb", config, pu::usbMatch(model, "", ""), device.opener());
         driver->start([this](const drivers::TrackerSample& s) { log.add(s); });
@@ -205,7 +205,7 @@ TEST(PolhemusUsbDriver, AClaimedInterfaceIsBusyUntilReleased) {
     std::vector<drivers::DeviceEvent> errors;
     pu::LinkConfig config;
     config.model = pu::Model::Liberty;
-    config.station = 1;
+    config.stations = {1};
     auto driver = pu::makeTrackerOn("liberty-usb", config, pu::usbMatch(pu::Model::Liberty, "", ""),
                                     device.opener());
     driver->setListener([&](const drivers::DeviceEvent& e) {
