@@ -1,4 +1,4 @@
-// The Flock factory: spec keys and their cross-checks, the serial runner.
+// The Flock factory: spec keys and their cross-checks, the serial runner, the sensor claim.
 #include "drivers/flock/flock.hpp"
 
 #include <vector>
@@ -15,6 +15,13 @@ Hemisphere hemisphere(const std::string& name) {
         if (h.name == name)
             return h;
     return kHemispheres[0];
+}
+
+void checkBird(const ParsedSpec& parsed, int bird, int birds) {
+    if (bird < 1 || bird > birds)
+        throw SpecError(parsed.text, "bird",
+                        "key \"bird\": " + std::to_string(bird) +
+                            " is not on an FBB of birds=" + std::to_string(birds));
 }
 
 } // namespace
@@ -41,15 +48,14 @@ std::span<const SpecKey> specKeys() {
     return keys;
 }
 
-std::unique_ptr<TrackerDriver> makeTracker(std::string_view spec) {
-    const ParsedSpec parsed = parseSpec(spec, "flock", specKeys());
+namespace {
+
+// The spec checked as a whole: its bird on its FBB, the FBB's units.
+LinkConfig linkConfig(const ParsedSpec& parsed) {
     LinkConfig config;
     config.birds = static_cast<int>(parsed.integer("birds"));
-    config.bird = static_cast<int>(parsed.integer("bird"));
-    if (config.bird > config.birds)
-        throw SpecError(parsed.text, "bird",
-                        "key \"bird\": " + std::to_string(config.bird) +
-                            " is not on an FBB of birds=" + std::to_string(config.birds));
+    config.reported = {static_cast<int>(parsed.integer("bird"))};
+    checkBird(parsed, config.reported[0], config.birds);
     config.ert = parsed.integer("ert") != 0;
     if (config.units() > static_cast<int>(kSystemStatusBytes))
         throw SpecError(parsed.text, "birds",
@@ -60,10 +66,38 @@ std::unique_ptr<TrackerDriver> makeTracker(std::string_view spec) {
     config.format =
         parsed.choice("format") == "angles" ? Format::PositionAngles : Format::PositionQuaternion;
     config.rts_reset = parsed.choice("reset") == "rts";
+    return config;
+}
+
+std::unique_ptr<TrackerDriver> makeRunner(const ParsedSpec& parsed, const LinkConfig& config) {
     const transport::SerialSettings serial{static_cast<unsigned>(parsed.integer("baud"))};
     return std::make_unique<RunnerTracker>(
         parsed.text, [path = parsed.path, serial] { return transport::openSerial(path, serial); },
         [config](TrackerEmitter& emitter) { return makeLink(config, emitter); });
+}
+
+} // namespace
+
+std::unique_ptr<TrackerDriver> makeTracker(std::string_view spec) {
+    const ParsedSpec parsed = parseSpec(spec, "flock", specKeys());
+    return makeRunner(parsed, linkConfig(parsed));
+}
+
+std::unique_ptr<TrackerDriver> makeTracker(std::string_view spec, std::span<const int> birds) {
+    const ParsedSpec parsed = parseSpec(spec, "flock", specKeys());
+    LinkConfig config = linkConfig(parsed);
+    if (birds.empty())
+        throw SpecError(parsed.text, "bird", "no bird to report");
+    for (int bird : birds)
+        checkBird(parsed, bird, config.birds);
+    config.reported.assign(birds.begin(), birds.end());
+    return makeRunner(parsed, config);
+}
+
+SensorClaim claimSensor(std::string_view spec) {
+    const ParsedSpec parsed = parseSpec(spec, "flock", specKeys());
+    linkConfig(parsed); // the checks of makeTracker: bird within birds, the FBB's units
+    return claimOf(parsed, "flock:" + devicePath(parsed.path), "bird");
 }
 
 } // namespace handd::drivers::flock
