@@ -184,6 +184,11 @@ std::string deviceSpecHelp() {
     return out;
 }
 
+std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
+                                                    const std::string& origin) {
+    return open<drivers::TrackerDriver>(split(spec), origin, false, &Row::tracker);
+}
+
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
                     const std::string& tracker_spec, const std::string& tracker_origin) {
     const Spec glove = split(glove_spec);

@@ -33,6 +33,11 @@ struct Devices {
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
                     const std::string& tracker_spec, const std::string& tracker_origin);
 
+// One tracker a spec names, alone (sim, a real driver; not replay): what openDevices opens
+// for its tracker. Throws config::ConfigError naming the origin.
+std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
+                                                    const std::string& origin);
+
 // For --help and error messages.
 inline constexpr const char* kSpecHelp =
     "sim, sim:SCENARIO[?glove_hz=H&tracker_hz=H&side=left|right], replay:FILE or a device "
