@@ -1,4 +1,4 @@
-// Fastrak framing on hand-made records: binary floats, 7-character ASCII fields, stations, resync.
+// Fastrak framing on hand-made records: binary floats, ASCII fields, stations, resync, routing.
 // links: handd_drivers_fastrak
 #include <cmath>
 #include <cstring>
@@ -85,4 +85,39 @@ TEST(FastrakDecoder, ImplausibleValuesAreNotRecords) {
 
 TEST(FastrakDecoder, AnItemItCannotDecodeIsRefusedAtConstruction) {
     EXPECT_THROW(Decoder({true, {2, 5}, false}), std::invalid_argument);
+}
+
+// With several stations active the Fastrak sends each station's record in turn, each with
+// its station digit after the '0' (the manual; VRPN's decoder takes the sensor from
+// buffer[1] - '1'). One link reports stations 1 and 3 from one stream, each sample tagged
+// with its station; station 2's records are framed and dropped.
+TEST(FastrakLink, RecordsOfEveryReportedStationAreTaggedWithTheirStation) {
+    DeviceHealth health;
+    LinkContext ctx(health);
+    TrackerEmitter emitter;
+    std::vector<TrackerSample> samples;
+    emitter.setSink([&](const TrackerSample& s) { samples.push_back(s); });
+    LinkConfig config;
+    config.stations = {1, 3};
+    const auto link = makeLink(config, emitter);
+    const std::string q = floats({1.0f, 0.0f, 0.0f, 0.0f});
+    const std::string stream = "01 " + floats({1.0f, 2.0f, 3.0f}) + q + " " + //
+                               "02 " + floats({4.0f, 5.0f, 6.0f}) + q + " " + //
+                               "03D" + floats({7.0f, 8.0f, 9.0f}) + q + " " + //
+                               "01 " + floats({1.5f, 2.0f, 3.0f}) + q + " ";
+    ASSERT_EQ(stream.size(), 4 * 32u);
+    link->consume(std::span(reinterpret_cast<const std::uint8_t*>(stream.data()), stream.size()), 5,
+                  ctx);
+    ASSERT_EQ(samples.size(), 3u);
+    EXPECT_EQ(samples[0].sensor, 1);
+    EXPECT_NEAR(samples[0].position[0], 0.0254, 1e-7);
+    EXPECT_EQ(samples[1].sensor, 3);
+    EXPECT_NEAR(samples[1].position[0], 7 * 0.0254, 1e-6);
+    EXPECT_EQ(samples[2].sensor, 1);
+    EXPECT_NEAR(samples[2].position[0], 1.5 * 0.0254, 1e-7);
+    EXPECT_EQ(samples[2].seq, 3u); // one device, one count
+    // Station 3's weak-signal letter is its own: counted once, station 1's records are clean.
+    EXPECT_EQ(health.counters().errors, 1u);
+    EXPECT_NE(health.lastError().find("station 3"), std::string::npos) << health.lastError();
+    EXPECT_EQ(health.counters().resyncs, 0u);
 }

@@ -1,4 +1,4 @@
-// The Flock link's start-up bytes against hand-built expectations: pauses, the ERC, F, O 36.
+// The Flock link against hand-built bytes: start-up pauses, the ERC, F, O 36, group-mode birds.
 // links: handd_drivers_flock
 #include <chrono>
 #include <deque>
@@ -201,5 +201,83 @@ TEST(FlockLink, AUnitNotRunningAfterFIsAConfigurationError) {
         EXPECT_NE(what.find("bird 2 (FBB address 2) is not running after F"), std::string::npos)
             << what;
         EXPECT_NE(what.find("e0 a0"), std::string::npos) << what;
+    }
+}
+
+// Several birds on one FBB through one link: group mode (P 35 1) makes the flock send every
+// bird's record with its FBB address as one more byte (the manual; VRPN's decoder takes the
+// sensor from buffer[RECORD_SIZE-1] less one and less the ERC). The records below are
+// written out byte by byte: x = 400 and 800 (words), the identity quaternion 32764, 0, 0, 0.
+TEST(FlockLink, GroupModeRecordsOfEveryReportedBirdAreTaggedWithTheirReceiver) {
+    LinkConfig config = noReset({});
+    config.birds = 3;
+    config.reported = {1, 3};
+    config.autoconfig_wait = 300ms;
+    ScriptedFlock peer;
+    answerStartUp(peer, status({0xE0, 0xE0, 0xE0}));
+    Link l(config);
+    l.link->begin(peer, l.ctx);
+    // Every receiver is configured; the reported ones must have a receiver (O 36).
+    const Bytes expected{'B', 'P', 50,   3,   'P',  35,  1,   0xF1, ']',  0xF1, 'L',
+                         0,   0,   0xF2, ']', 0xF2, 'L', 0,   0,    0xF3, ']',  0xF3,
+                         'L', 0,   0,    'F', 'O',  36,  'O', 3,    'O',  10,   '@'};
+    EXPECT_EQ(peer.all(), expected);
+
+    const Bytes bird1{0x80 | 0x64, 0x00, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0, 1};
+    const Bytes bird2{0x80 | 0x48, 0x01, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0, 2};
+    const Bytes bird3{0x80 | 0x48, 0x01, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0, 3};
+    Bytes stream;
+    for (const Bytes* r : {&bird1, &bird2, &bird3, &bird1})
+        stream.insert(stream.end(), r->begin(), r->end());
+    l.link->consume(stream, 7, l.ctx);
+    const double step = 36.0 / 32768 * 0.0254; // one word unit at 36 in full scale
+    ASSERT_EQ(l.samples.size(), 3u) << "bird 2 is not reported";
+    EXPECT_EQ(l.samples[0].sensor, 1);
+    EXPECT_NEAR(l.samples[0].position[0], 400 * step, 1e-12);
+    EXPECT_EQ(l.samples[1].sensor, 3);
+    EXPECT_NEAR(l.samples[1].position[0], 800 * step, 1e-12);
+    EXPECT_EQ(l.samples[2].sensor, 1);
+    for (const TrackerSample& s : l.samples)
+        EXPECT_EQ(s.device_time_ns, 7);
+}
+
+// Behind an ERC, FBB address a is receiver a-1: address 2's record is bird 1's.
+TEST(FlockLink, BehindAnErcTheAddressLessOneIsTheReceiver) {
+    LinkConfig config = noReset({});
+    config.birds = 2;
+    config.ert = true;
+    config.reported = {1, 2};
+    config.autoconfig_wait = 300ms;
+    ScriptedFlock peer;
+    answerStartUp(peer, status({0xD0, 0xE0, 0xE0}));
+    Link l(config);
+    l.link->begin(peer, l.ctx);
+    const Bytes of_address_3{0x80 | 0x10, 0, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0, 3};
+    const Bytes of_address_2{0x80, 0, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0, 2};
+    l.link->consume(of_address_3, 1, l.ctx);
+    l.link->consume(of_address_2, 2, l.ctx);
+    ASSERT_EQ(l.samples.size(), 2u);
+    EXPECT_EQ(l.samples[0].sensor, 2);
+    EXPECT_NEAR(l.samples[0].position[0], 64 * 144.0 / 32768 * 0.0254, 1e-12);
+    EXPECT_EQ(l.samples[1].sensor, 1);
+    EXPECT_NEAR(l.samples[1].position[0], 0.0, 1e-12);
+}
+
+// Every reported bird needs a receiver: the one without fails the start-up by name.
+TEST(FlockLink, AReportedBirdWithoutAReceiverIsAConfigurationError) {
+    LinkConfig config = noReset({});
+    config.birds = 2;
+    config.reported = {1, 2};
+    config.autoconfig_wait = 300ms;
+    ScriptedFlock peer;
+    answerStartUp(peer, status({0xE0, 0xC0}));
+    Link l(config);
+    try {
+        l.link->begin(peer, l.ctx);
+        FAIL() << "bird 2 without a receiver was accepted";
+    } catch (const DeviceError& e) {
+        EXPECT_NE(std::string(e.what()).find("bird 2 (FBB address 2) has no receiver"),
+                  std::string::npos)
+            << e.what();
     }
 }
