@@ -120,6 +120,14 @@ TEST(SharedTrackersPty, TwoBirdsOfOneFlockReachTwoConsumersFromOneOpening) {
     eachFollowsItsOwnPath(c, 6e-5);
     eachEndsAtItsOwnPose(fake, "flock", c, 4.0 / 32768 * 36 * 0.0254);
     EXPECT_EQ(c.trackers[0]->health().counters().errors, 0u);
+
+    // One hand stops: its sink is done with, the other hand's bird streams on.
+    c.trackers[0]->stop();
+    const std::size_t stopped_at = c.logs[0].size(), other_at = c.logs[1].size();
+    std::this_thread::sleep_for(200ms);
+    EXPECT_EQ(c.logs[0].size(), stopped_at);
+    EXPECT_GT(c.logs[1].size(), other_at + 5);
+    EXPECT_EQ(c.trackers[1]->health().state(), DeviceState::Streaming);
 }
 
 TEST(SharedTrackersPty, TwoStationsOfOneFastrakReachTwoConsumersFromOneOpening) {
