@@ -1,7 +1,9 @@
-// The Liberty and Patriot drivers on a fake USB device: start-up bytes, poses, station map, faults.
+// Liberty and Patriot drivers on a fake USB device: start-up, poses, station map, faults, sharing.
 // links: handd_drivers_polhemus_usb handd_usb_fake handd_fake_core
 #include <gtest/gtest.h>
 
+#include "drivers/common/tracker_sharing.hpp"
+#include "drivers/polhemus_usb/polhemus_usb.hpp"
 #include "drivers/polhemus_usb/polhemus_usb_control.hpp"
 #include "tests/emulators/usb_fake/fake_usb.hpp"
 #include "tests/unit/harness/driver_harness.hpp"
@@ -241,6 +243,78 @@ TEST(PolhemusUsbDriver, AClaimedInterfaceIsBusyUntilReleased) {
     }
     device.holdElsewhere(false);
     EXPECT_TRUE(waitState(driver->health(), DeviceState::Streaming))
+        << driver->health().lastError();
+    driver->stop();
+}
+
+// Two hands on one Liberty: stations 2 and 1 through the sharing layer, the USB device
+// opened once, each consumer with its own station's poses from the one continuous stream.
+TEST(PolhemusUsbDriver, TwoStationsOfOneLibertyReachTwoConsumersFromOneOpening) {
+    fake::FakeUsbDevice device({pu::kVendor, 0xFF12, "fake Polhemus"}, bulk(0x02, 0x82));
+    const Bytes stream = capture("liberty2_stream.cap").bytes;
+    device.setResponder([&](fake::FakeUsbDevice& d, std::span<const std::uint8_t> w) {
+        const Bytes cmd(w.begin(), w.end());
+        if (cmd == text("P"))
+            d.stopStream();
+        else if (cmd == Bytes{0x15, '0', '\r'})
+            d.reply(0x82, stationMapReply('L', 'Y', 0x3, 0x3));
+        else if (cmd == text("C\r"))
+            d.stream(0x82, stream, 64, 1ms);
+    });
+    int opened = 0;
+    std::vector<drivers::SensorRequest> requests;
+    for (const char* spec : {"liberty-usb?station=2", "liberty-usb?station=1"})
+        requests.push_back({pu::claimLibertySensor(spec),
+                            [&](const std::string& s, std::span<const int> stations) {
+                                ++opened;
+                                pu::LinkConfig config;
+                                config.model = pu::Model::Liberty;
+                                config.stations.assign(stations.begin(), stations.end());
+                                return pu::makeTrackerOn(s, config,
+                                                         pu::usbMatch(pu::Model::Liberty, "", ""),
+                                                         device.opener());
+                            }});
+    auto trackers = drivers::openSharedTrackers(std::move(requests));
+    EXPECT_EQ(opened, 1);
+    SampleLog<drivers::TrackerSample> logs[2];
+    for (std::size_t i = 0; i < 2; ++i)
+        trackers[i]->start([&logs, i](const drivers::TrackerSample& s) { logs[i].add(s); });
+    ASSERT_TRUE(waitState(trackers[1]->health(), DeviceState::Streaming))
+        << trackers[1]->health().lastError();
+    const auto want2 = wantPoses("liberty2_stream.cap", 2, true);
+    const auto want1 = wantPoses("liberty2_stream.cap", 1, true);
+    ASSERT_TRUE(waitFor(
+        [&] {
+            return logs[0].size() >= 2 * want2.size() + 2 && logs[1].size() >= 2 * want1.size() + 2;
+        },
+        5000ms));
+    for (auto& t : trackers)
+        t->stop();
+    EXPECT_EQ(device.connections(), 1);
+    expectCycle(poseLines(logs[0].all(), 2, true), want2);
+    expectCycle(poseLines(logs[1].all(), 1, true), want1);
+    for (const auto& s : logs[0].all())
+        EXPECT_EQ(s.sensor, 2);
+    for (const auto& s : logs[1].all())
+        EXPECT_EQ(s.sensor, 1);
+}
+
+// Each station a consumer asks for must be in the station map: the first one missing
+// stops the start-up by name.
+TEST(PolhemusUsbDriver, EveryReportedStationMustBeInTheStationMap) {
+    fake::FakeUsbDevice device({pu::kVendor, 0xFF12, "fake Polhemus"}, bulk(0x02, 0x82));
+    device.setResponder([](fake::FakeUsbDevice& d, std::span<const std::uint8_t> w) {
+        if (Bytes(w.begin(), w.end()) == Bytes{0x15, '0', '\r'})
+            d.reply(0x82, stationMapReply('L', 'Y', 0x3, 0x1));
+    });
+    pu::LinkConfig config;
+    config.model = pu::Model::Liberty;
+    config.stations = {1, 2};
+    auto driver = pu::makeTrackerOn("liberty-usb", config, pu::usbMatch(pu::Model::Liberty, "", ""),
+                                    device.opener());
+    driver->start([](const drivers::TrackerSample&) {});
+    ASSERT_TRUE(waitFor([&] { return driver->health().counters().errors >= 1; }, 3000ms));
+    EXPECT_NE(driver->health().lastError().find("station 2 is not active"), std::string::npos)
         << driver->health().lastError();
     driver->stop();
 }
