@@ -10,6 +10,7 @@
 #include "drivers/fastrak/fastrak.hpp"
 #include "drivers/flock/flock.hpp"
 #include "drivers/polhemus_usb/polhemus_usb.hpp"
+#include "drivers/trakstar/trakstar.hpp"
 
 namespace handd::app {
 namespace {
@@ -19,7 +20,6 @@ using Claim = d::SensorClaim (*)(std::string_view);
 using OpenSensors = std::unique_ptr<d::TrackerDriver> (*)(std::string_view, std::span<const int>);
 
 // The kinds whose one device carries several sensors, each picked by a key of the spec.
-// The trakSTAR is polled one sensor at a time and has no shared driver yet.
 struct Shareable {
     const char* kind;
     Claim claim;
@@ -31,6 +31,7 @@ constexpr Shareable kShareable[] = {
     {"fastrak", &d::fastrak::claimSensor, &d::fastrak::makeTracker},
     {"liberty-usb", &d::polhemus_usb::claimLibertySensor, &d::polhemus_usb::makeLibertyTracker},
     {"patriot-usb", &d::polhemus_usb::claimPatriotSensor, &d::polhemus_usb::makePatriotTracker},
+    {"trakstar-usb", &d::trakstar::claimSensor, &d::trakstar::makeTracker},
 };
 
 std::string kindOf(const std::string& spec) {

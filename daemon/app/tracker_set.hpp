@@ -15,8 +15,8 @@ struct TrackerSpec {
 };
 
 // One tracker per spec, in the specs' order. Specs of a device with several sensors
-// (flock, fastrak, liberty-usb, patriot-usb) that name the same device (the same kind and
-// port, or the same USB serial and port keys) share one driver opened once for all their
+// (flock, fastrak, liberty-usb, patriot-usb, trakstar-usb) that name the same device (the same kind
+// and port, or the same USB serial and port keys) share one driver opened once for all their
 // sensors: each tracker gets its own sensor's samples (drivers::openSharedTrackers). Any
 // other spec opens alone, as openTracker does. Throws config::ConfigError naming the
 // origin and the spec: a spec's own error, or two specs that name one device with

@@ -1,7 +1,8 @@
-// The trakSTAR link: P 50 1 and 600 ms, O 3, the sensor's format and hemisphere, then polls.
+// The trakSTAR link: P 50 1 and 600 ms, O 3, each sensor's format and hemisphere, then polls.
 #include "drivers/trakstar/trakstar_control.hpp"
 
 #include <string>
+#include <vector>
 
 #include "drivers/common/command_io.hpp"
 #include "drivers/common/runner_drivers.hpp"
@@ -19,6 +20,7 @@ constexpr auto kReplyTimeout = 500ms;
 // A B whose reply has not come by then is asked again (the runner's silence limit decides
 // when the device is gone).
 constexpr auto kPollRetry = 100ms;
+constexpr auto kSilentRest = 1000ms;
 
 class TrakstarLink final : public DeviceLink {
 public:
@@ -33,8 +35,10 @@ public:
         sendBytes(stream, {'O', kParamPositionScaling});
         const Bytes scaling = readExact(stream, ctx, 2, kReplyTimeout, "O 3");
         const int position_scaling = scaling[0] | (scaling[1] << 8);
-        command(stream, {formatCommand(config_.format)});
-        command(stream, {'L', config_.hemisphere.axis, config_.hemisphere.sign});
+        for (int sensor : config_.sensors) {
+            command(stream, sensor, {formatCommand(config_.format)});
+            command(stream, sensor, {'L', config_.hemisphere.axis, config_.hemisphere.sign});
+        }
         decoder_.emplace(
             DecoderConfig{config_.format, ascension::rangeInches(false, position_scaling)});
     }
@@ -43,12 +47,20 @@ public:
         const auto now = Clock::now();
         if (outstanding_ ? now - sent_ < kPollRetry : now - sent_ < config_.poll_interval)
             return;
+        // Point mode answers one sensor a B: several are asked in turn. One that does not
+        // answer within the retry time (nothing plugged in) rests for a while, so that the
+        // others keep their rate and the link is not silent long enough to count as lost.
+        if (outstanding_) {
+            resting_until_[next_] = now + kSilentRest;
+            advance(now);
+        }
         // One B, one record: without phasing bits, bytes still waiting are no part of the
         // next reply, and dropping them keeps records aligned after a short or late reply.
         const std::uint64_t resyncs_before = decoder_->resyncs();
         decoder_->dropPending();
         ctx.health().addResyncs(decoder_->resyncs() - resyncs_before);
-        command(stream, {'B'});
+        asked_ = config_.sensors[next_];
+        command(stream, asked_, {'B'});
         outstanding_ = true;
         sent_ = now;
     }
@@ -57,6 +69,8 @@ public:
                  LinkContext& ctx) override {
         const std::uint64_t resyncs_before = decoder_->resyncs();
         feedDecoder(*decoder_, bytes, [&](const Record& r) {
+            if (outstanding_)
+                advance(Clock::now());
             outstanding_ = false;
             if (!r.phased && !said_unphased_) {
                 said_unphased_ = true;
@@ -68,15 +82,28 @@ public:
             sample.device_time_ns = host_ns;
             sample.position = r.position_m;
             sample.orientation = r.orientation;
-            sample.sensor = config_.sensor;
+            sample.sensor = asked_;
             emitter_.emit(sample, ctx);
         });
         ctx.health().addResyncs(decoder_->resyncs() - resyncs_before);
     }
 
 private:
-    void command(ByteStream& stream, std::initializer_list<std::uint8_t> bytes) {
-        Bytes out = ascension::addressPrefix(config_.sensor);
+    // The next sensor not resting (the next one when all are).
+    void advance(Clock::time_point now) {
+        const std::size_t n = config_.sensors.size();
+        for (std::size_t i = 1; i <= n; ++i) {
+            const std::size_t candidate = (next_ + i) % n;
+            if (resting_until_[candidate] <= now) {
+                next_ = candidate;
+                return;
+            }
+        }
+        next_ = (next_ + 1) % n;
+    }
+
+    static void command(ByteStream& stream, int sensor, std::initializer_list<std::uint8_t> bytes) {
+        Bytes out = ascension::addressPrefix(sensor);
         out.insert(out.end(), bytes);
         sendBytes(stream, out);
     }
@@ -85,6 +112,10 @@ private:
     TrackerEmitter& emitter_;
     std::optional<Decoder> decoder_;
     bool outstanding_ = false;
+    std::size_t next_ = 0; // the index in sensors of the next sensor to ask
+    int asked_ = 0;        // the sensor the outstanding B asked
+    std::vector<Clock::time_point> resting_until_ = std::vector<Clock::time_point>(
+        config_.sensors.size()); // a sensor that did not answer is not asked before then
     bool said_unphased_ = false;
     Clock::time_point sent_{};
 };

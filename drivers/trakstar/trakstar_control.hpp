@@ -4,6 +4,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "drivers/api/tracker_driver.hpp"
 #include "drivers/ascension/ascension_words.hpp"
@@ -20,7 +21,9 @@ const std::vector<transport::UsbProduct>& productTable();
 transport::UsbMatch usbMatch(std::string serial, std::string port);
 
 struct LinkConfig {
-    int sensor = 1; // addressed 0xF0 + sensor
+    // The sensor ports whose poses are reported, each addressed 0xF0 + sensor and polled in
+    // turn; each sample's sensor is the one its B asked.
+    std::vector<int> sensors{1};
     Format format = Format::PositionAngles;
     ascension::Hemisphere hemisphere = ascension::kHemispheres[0];
     // The least time between two B requests: the tracker measures at about 80 Hz, faster

@@ -69,3 +69,14 @@ TEST(TrackerSet, SpecsNamingOneDeviceInconsistentlyNameBothOrigins) {
     EXPECT_EQ(beyond.rfind("hand 2: tracker: ", 0), 0u) << beyond;
     EXPECT_NE(beyond.find("is not on an FBB of birds=2"), std::string::npos) << beyond;
 }
+
+TEST(TrackerSet, UsbTrackersShareByTheirSerialAndPortKeys) {
+    const auto t = app::openTrackers({{"trakstar-usb?sensor=1", "hand 1: tracker"},
+                                      {"trakstar-usb?sensor=2", "hand 2: tracker"},
+                                      {"liberty-usb?station=1&serial=A", "hand 3: tracker"},
+                                      {"liberty-usb?serial=A&station=2", "hand 4: tracker"},
+                                      {"liberty-usb?serial=B&station=2", "hand 5: tracker"}});
+    EXPECT_EQ(&t[0]->health(), &t[1]->health());
+    EXPECT_EQ(&t[2]->health(), &t[3]->health());
+    EXPECT_NE(&t[3]->health(), &t[4]->health());
+}

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "drivers/common/tracker_sharing.hpp"
+#include "drivers/trakstar/trakstar.hpp"
 #include "drivers/trakstar/trakstar_control.hpp"
 #include "tests/emulators/usb_fake/fake_usb.hpp"
 #include "tests/unit/harness/driver_harness.hpp"
@@ -48,7 +50,7 @@ struct Tracker {
             }
         });
         ts::LinkConfig config;
-        config.sensor = sensor;
+        config.sensors = {sensor};
         config.format = format;
         config.poll_interval = 1ms;
         driver = ts::makeTrackerOn("trakstar-usb", config, ts::usbMatch("", ""), device.opener());
@@ -190,4 +192,58 @@ TEST(TrakstarDriver, AHaltLeftOnTheInEndpointIsClearedAtOpen) {
     const auto cleared = t.device.clearedHalts();
     ASSERT_FALSE(cleared.empty());
     EXPECT_EQ(cleared.front(), 0x86);
+}
+
+// Two hands on one trakSTAR: ports 1 and 2 polled in turn through one connection, each
+// reply the asked sensor's (point mode answers the address asked); port 3 has nothing
+// plugged in: asked, then resting, while 1 and 2 go on.
+TEST(TrakstarDriver, SensorsOfOneUnitArePolledInTurnEachReplyTheAskedSensors) {
+    fake::FakeUsbDevice device({0x21E2, 0x1005, "fake trakSTAR"},
+                               {{0x02, TransferType::Bulk}, {0x86, TransferType::Bulk}});
+    Bytes nine_in = kUnphasedReply, four_and_a_half_in = kUnphasedReply;
+    nine_in[0] |= 0x80;
+    four_and_a_half_in[0] |= 0x80;
+    four_and_a_half_in[1] = 0x08; // x = 4096 counts
+    device.setResponder([=](fake::FakeUsbDevice& d, std::span<const std::uint8_t> w) {
+        const Bytes cmd(w.begin(), w.end());
+        if (cmd == Bytes{'O', 3})
+            d.reply(0x86, Bytes{0, 0});
+        else if (cmd == Bytes{0xF1, 'B'})
+            d.reply(0x86, nine_in);
+        else if (cmd == Bytes{0xF2, 'B'})
+            d.reply(0x86, four_and_a_half_in);
+    });
+    int opened = 0;
+    std::vector<drivers::SensorRequest> requests;
+    for (const char* spec : {"trakstar-usb?sensor=2", "trakstar-usb?sensor=3", "trakstar-usb"})
+        requests.push_back(
+            {ts::claimSensor(spec), [&](const std::string& s, std::span<const int> sensors) {
+                 ++opened;
+                 ts::LinkConfig config;
+                 config.sensors.assign(sensors.begin(), sensors.end());
+                 config.poll_interval = 1ms;
+                 return ts::makeTrackerOn(s, config, ts::usbMatch("", ""), device.opener());
+             }});
+    auto trackers = drivers::openSharedTrackers(std::move(requests));
+    EXPECT_EQ(opened, 1);
+    SampleLog<drivers::TrackerSample> logs[3];
+    for (std::size_t i = 0; i < 3; ++i)
+        trackers[i]->start([&logs, i](const drivers::TrackerSample& s) { logs[i].add(s); });
+    ASSERT_TRUE(waitFor([&] { return logs[0].size() >= 20 && logs[2].size() >= 20; }, 4000ms))
+        << trackers[0]->health().lastError();
+    for (auto& t : trackers)
+        t->stop();
+    EXPECT_EQ(device.connections(), 1);
+    const auto writes = device.writesOf(1);
+    for (std::uint8_t address : {0xF1, 0xF2, 0xF3}) // every port configured at start-up
+        EXPECT_NE(std::find(writes.begin(), writes.end(), Bytes{address, 'Y'}), writes.end());
+    for (const auto& s : logs[0].all()) {
+        EXPECT_EQ(s.sensor, 2);
+        EXPECT_NEAR(s.position[0], 4.5 * 0.0254, 1e-12);
+    }
+    for (const auto& s : logs[2].all()) {
+        EXPECT_EQ(s.sensor, 1);
+        EXPECT_NEAR(s.position[0], 9 * 0.0254, 1e-12);
+    }
+    EXPECT_EQ(logs[1].size(), 0u);
 }
