@@ -69,8 +69,10 @@ public:
                  LinkContext& ctx) override {
         const std::uint64_t resyncs_before = decoder_->resyncs();
         feedDecoder(*decoder_, bytes, [&](const Record& r) {
-            if (outstanding_)
+            if (outstanding_) {
+                resting_until_[next_] = {}; // it answers: a silence was a glitch
                 advance(Clock::now());
+            }
             outstanding_ = false;
             if (!r.phased && !said_unphased_) {
                 said_unphased_ = true;
