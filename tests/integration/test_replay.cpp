@@ -190,7 +190,9 @@ TEST(SimScenario, LoopsWithItsSceneRewound) {
     handd::v1::Vec3 start, pressed, again;
     ASSERT_TRUE(at(0.05, 0.6, false, start));
     ASSERT_TRUE(at(3.0, 4.0, true, pressed)); // the end of the first pass
-    ASSERT_TRUE(at(4.3, 4.8, false, again)); // the start of the second (rewound a little after 4 s)
+    // The second pass before its press: the last frame before 4.7 s, since the rewind (a
+    // control from the main thread, a little after 4 s) can come late on a loaded host.
+    ASSERT_TRUE(at(4.3, 4.7, true, again));
     const auto gap = [](const handd::v1::Vec3& p, const handd::v1::Vec3& q) {
         return std::hypot(p.x() - q.x(), p.y() - q.y(), p.z() - q.z());
     };
