@@ -16,19 +16,12 @@
 #include <unistd.h>
 
 #include "handd/client.hpp"
+#include "tests/unit/harness/listen_port.hpp"
 
 namespace handd::testing {
 
 int freeTcpPort() {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-    socklen_t len = sizeof(a);
-    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    close(fd);
-    return ntohs(a.sin_port);
+    return listenPort();
 }
 
 ScenarioDaemon::ScenarioDaemon(const std::string& scenario, int port,

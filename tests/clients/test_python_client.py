@@ -6,6 +6,7 @@ Run by CTest with PYTHONPATH=<build>/clients/python, HANDD_BIN and HANDD_EXAMPLE
 
 import csv
 import os
+import random
 import shutil
 import socket
 import subprocess
@@ -25,9 +26,16 @@ SOURCE = os.environ.get("HANDD_SOURCE_DIR", os.path.join(os.path.dirname(__file_
 
 
 def free_port():
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    # Below the ephemeral range, as tests/unit/harness/listen_port.hpp says why.
+    for _ in range(200):
+        port = random.randint(20000, 32767)
+        with socket.socket() as s:
+            try:
+                s.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
+    raise RuntimeError("no free loopback port in 20000-32767")
 
 
 class Framing(unittest.TestCase):

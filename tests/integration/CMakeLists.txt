@@ -2,7 +2,8 @@
 add_library(handd_test_daemon STATIC daemon_process.cpp frame_analysis.cpp raw_peer.cpp
                                      fake_process.cpp)
 handd_expose(handd_test_daemon ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handd_test_daemon PUBLIC handd_client handd_client_seam handd_wire)
+target_link_libraries(handd_test_daemon PUBLIC handd_client handd_client_seam handd_wire
+                                              handd_test_unit)
 target_compile_definitions(handd_test_daemon PUBLIC
     HANDD_BIN="$<TARGET_FILE:handd>"
     HANDLOG_BIN="$<TARGET_FILE:handlog>" HANDCTL_BIN="$<TARGET_FILE:handctl>"

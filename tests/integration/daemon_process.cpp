@@ -18,24 +18,11 @@
 #include <unistd.h>
 
 #include "handd/client.hpp"
+#include "tests/unit/harness/listen_port.hpp"
 
 namespace handd::testing {
 
 namespace {
-
-// Asks the kernel for a free port; the small race until handd binds it is acceptable here.
-int freePort() {
-    const int fd = socket(AF_INET, SOCK_STREAM, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof(a));
-    socklen_t len = sizeof(a);
-    getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-    const int port = ntohs(a.sin_port);
-    close(fd);
-    return port;
-}
 
 constexpr const char* kScene = R"([[object]]
 id = 1
@@ -60,8 +47,24 @@ DaemonProcess::DaemonProcess(std::vector<std::string> extra_args) {
         throw std::runtime_error("mkdtemp failed");
     dir_ = tmpl;
     socket_ = dir_ + "/handd.sock";
-    port_ = freePort();
     std::ofstream(dir_ + "/scene.toml") << kScene;
+    // A port that another test took between listenPort()'s check and handd's bind: again on
+    // another.
+    for (int attempt = 1;; ++attempt) {
+        port_ = listenPort();
+        try {
+            launch(extra_args);
+            return;
+        } catch (const std::runtime_error& e) {
+            if (attempt == 5 ||
+                std::string(e.what()).find("Address already in use") == std::string::npos) {
+                throw;
+            }
+        }
+    }
+}
+
+void DaemonProcess::launch(std::vector<std::string> extra_args) {
 
     std::vector<std::string> args = {
         HANDD_BIN,  "--listen",        "tcp://127.0.0.1:" + std::to_string(port_),

@@ -30,6 +30,9 @@ public:
     const std::string& socketPath() const { return socket_; }
 
 private:
+    // Starts handd on port_ and waits until it accepts; throws when it exits or does not.
+    void launch(std::vector<std::string> extra_args);
+
     std::string dir_, socket_;
     int port_ = 0;
     pid_t pid_ = -1;
