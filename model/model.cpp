@@ -14,8 +14,13 @@
 
 namespace handd::model {
 
+namespace {
+void makeStepScratch(State& state);
+} // namespace
+
 State makeState(const Model& model, std::vector<Object> objects) {
     State state;
+    makeStepScratch(state);
     state.hand_count = std::clamp(model.hand_count, 1, kMaxHands);
     for (HandState& hand : state.hands) {
         hand.grasp.resize(objects.size());
@@ -131,25 +136,36 @@ struct StepScratch {
 };
 static_assert(std::is_trivially_destructible_v<StepScratch>);
 
-// A hand's scratch, left unconstructed: a one-hand step must not pay for zeroing the second
-// hand's (some 10 kB).
-union ScratchSlot {
-    ScratchSlot() {} // constructs nothing: step() constructs the slots of the hands it drives
-    StepScratch s;
-};
+static_assert(std::is_trivially_copyable_v<StepScratch>); // a copied State copies its bytes
+
+void makeStepScratch(State& state) {
+    state.step_scratch.resize(sizeof(StepScratch) * kMaxHands);
+    static_assert(alignof(StepScratch) <= __STDCPP_DEFAULT_NEW_ALIGNMENT__);
+    for (int h = 0; h < kMaxHands; ++h) {
+        ::new (state.step_scratch.data() + sizeof(StepScratch) * static_cast<std::size_t>(h))
+            StepScratch;
+    }
+}
+
+// The hands' scratch in state.step_scratch, made there by makeState().
+std::span<StepScratch> stepScratch(State& state, int hands) {
+    return std::span<StepScratch>(
+        std::launder(reinterpret_cast<StepScratch*>(state.step_scratch.data())),
+        static_cast<std::size_t>(hands));
+}
 
 // Measure: each hand's measured posture, the broad phase, and each candidate's start pose
 // (only candidates can move, so only their scratch is used); in `grasp` and `coupled` modes
 // the objects held securely then travel with their holder's wrist.
 void measure(const Model& model, State& state, std::span<const TickInput> inputs,
-             TickResult& result, std::span<ScratchSlot> ticks) {
+             TickResult& result, std::span<StepScratch> ticks) {
     const int hands = static_cast<int>(ticks.size());
     for (int h = 0; h < hands; ++h) {
         const auto i = static_cast<std::size_t>(h);
         const HandGeometry& hand = model.hands[i];
         HandResult& out = result.hands[i];
         HandState& hand_state = state.hands[i];
-        StepScratch& tick = ticks[i].s;
+        StepScratch& tick = ticks[i];
         tick.hand = h;
         tick.hands = hands;
         tick.world_from_wrist = inputs[i].world_from_tracker * hand.tracker_from_wrist;
@@ -488,30 +504,26 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
 namespace {
 
 void stepHands(const Model& model, State& state, std::span<const TickInput> inputs,
-               TickResult& result, std::span<ScratchSlot> ticks) {
-    const int hands = static_cast<int>(ticks.size());
-    for (ScratchSlot& slot : ticks) {
-        ::new (&slot.s) StepScratch; // default-initialised: `StepScratch()` would zero it all
-    }
+               TickResult& result, int hands) {
+    const std::span<StepScratch> ticks = stepScratch(state, hands);
     measure(model, state, inputs, result, ticks);
-    for (ScratchSlot& tick : ticks) {
-        decide(model, state, inputs[static_cast<std::size_t>(tick.s.hand)], result, tick.s);
+    for (StepScratch& tick : ticks) {
+        decide(model, state, inputs[static_cast<std::size_t>(tick.hand)], result, tick);
     }
     moveObjects(model, state);
-    for (ScratchSlot& tick : ticks) {
-        correctLocations(model, state, result, tick.s);
+    for (StepScratch& tick : ticks) {
+        correctLocations(model, state, result, tick);
     }
     updateGrasps(model, state, inputs[0].time_s, hands, result);
-    for (ScratchSlot& tick : ticks) {
-        correctHandPosture(model, state, result, tick.s);
+    for (StepScratch& tick : ticks) {
+        correctHandPosture(model, state, result, tick);
     }
     reportObjects(state, result);
     followObjects(state);
 
     result.time_s = inputs[0].time_s;
     result.tick = state.ticks++;
-    for (const ScratchSlot& slot : ticks) {
-        const StepScratch& tick = slot.s;
+    for (const StepScratch& tick : ticks) {
         const auto h = static_cast<std::size_t>(tick.hand);
         result.hands[h].sensor_count = model.hands[h].sensor_count;
         state.hands[h].prev_world_from_wrist = tick.world_from_wrist;
@@ -524,13 +536,9 @@ void stepHands(const Model& model, State& state, std::span<const TickInput> inpu
 void step(const Model& model, State& state, std::span<const TickInput> inputs, TickResult& result) {
     const int hands = std::min({model.hand_count, state.hand_count, result.hand_count,
                                 static_cast<int>(inputs.size()), kMaxHands});
-    // A one-hand step's stack holds one hand's scratch, as it always did.
-    if (hands == 1) {
-        ScratchSlot one;
-        stepHands(model, state, inputs, result, std::span<ScratchSlot>(&one, 1));
-    } else if (hands == 2) {
-        std::array<ScratchSlot, 2> two;
-        stepHands(model, state, inputs, result, std::span<ScratchSlot>(two));
+    // A State made otherwise than by makeState() has no scratch: nothing to step.
+    if (hands > 0 && state.step_scratch.size() >= sizeof(StepScratch) * kMaxHands) {
+        stepHands(model, state, inputs, result, hands);
     }
 }
 

@@ -98,6 +98,9 @@ struct State {
     bool near_stamped = false; // this tick's candidates came from the grid (near_stamp is set)
     const TickResult* reported_to = nullptr; // the result the last step reported into
     std::uint64_t ticks = 0;
+    // The step's working space for each hand (model.cpp's StepScratch), made once by
+    // makeState: every field a tick reads it writes first, so no tick pays to construct it.
+    std::vector<std::byte> step_scratch;
 };
 
 // The hand whose secure grasp holds object o, -1 when none does (at most one hand does).
