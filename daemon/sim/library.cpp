@@ -217,11 +217,11 @@ public:
         }
         return all;
     }
-    model::Pose worldFromTracker(double t) const override {
+    model::Pose worldFromTracker(double t, int /*hand*/) const override {
         const std::size_t i = part(t);
         return station_[i] * parts_[i]->worldFromTracker(t - start_[i]);
     }
-    model::JointAngles angles(double t) const override {
+    model::JointAngles angles(double t, int /*hand*/) const override {
         const std::size_t i = part(t);
         return parts_[i]->angles(t - start_[i]);
     }

@@ -11,8 +11,13 @@ public:
     std::string_view name() const override { return right_->name(); }
     std::string_view description() const override { return right_->description(); }
     double duration() const override { return right_->duration(); }
-    model::Side side() const override {
-        return right_->side() == model::Side::Left ? model::Side::Right : model::Side::Left;
+    int handCount() const override { return right_->handCount(); }
+    model::Side side(int hand) const override {
+        return right_->side(other(hand)) == model::Side::Left ? model::Side::Right
+                                                              : model::Side::Left;
+    }
+    model::HandGeometry handGeometry(int hand) const override {
+        return model::onSide(right_->handGeometry(other(hand)), side(hand));
     }
     std::vector<model::Object> scene() const override {
         std::vector<model::Object> objects = right_->scene();
@@ -21,12 +26,17 @@ public:
         }
         return objects;
     }
-    model::Pose worldFromTracker(double t) const override {
-        return model::mirrored(right_->worldFromTracker(t));
+    model::Pose worldFromTracker(double t, int hand) const override {
+        return model::mirrored(right_->worldFromTracker(t, other(hand)));
     }
-    model::JointAngles angles(double t) const override { return right_->angles(t); }
+    model::JointAngles angles(double t, int hand) const override {
+        return right_->angles(t, other(hand));
+    }
 
 private:
+    // Hand h of the mirror image is the mirror of the other hand of a two-hand scenario, so
+    // that hand 0 stays the right one.
+    int other(int hand) const { return right_->handCount() - 1 - hand; }
     std::unique_ptr<Scenario> right_;
 };
 

@@ -50,7 +50,7 @@ double ScriptedScenario::local(double t) const {
     return t >= duration_ && duration_ > 0.0 ? std::fmod(t, duration_) : t;
 }
 
-model::Pose ScriptedScenario::worldFromTracker(double t) const {
+model::Pose ScriptedScenario::worldFromTracker(double t, int /*hand*/) const {
     t = local(t);
     std::size_t i = 0;
     double w = 0.0;
@@ -66,7 +66,7 @@ model::Pose ScriptedScenario::worldFromTracker(double t) const {
     return base_tracker * model::Pose{offset, model::rotationFromVector(rotation)};
 }
 
-model::JointAngles ScriptedScenario::angles(double t) const {
+model::JointAngles ScriptedScenario::angles(double t, int /*hand*/) const {
     t = local(t);
     model::JointAngles a = base_angles;
     for (const JointTrack& track : tracks) {

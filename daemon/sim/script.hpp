@@ -39,13 +39,23 @@ public:
     model::JointAngles base_angles{};
     std::vector<JointTrack> tracks;
     std::vector<PoseKey> path;
+    model::Side side_ = model::Side::Right;
+    bool palm_sensors_ = false; // the hand needs its palm sensors
 
+    using Scenario::angles;
+    using Scenario::side;
+    using Scenario::worldFromTracker;
     std::string_view name() const override { return name_; }
     std::string_view description() const override { return description_; }
     double duration() const override { return duration_; }
     std::vector<model::Object> scene() const override { return scene_; }
-    model::Pose worldFromTracker(double t) const override;
-    model::JointAngles angles(double t) const override;
+    // One hand: every hand index is hand 0.
+    model::Pose worldFromTracker(double t, int hand) const override;
+    model::JointAngles angles(double t, int hand) const override;
+    model::Side side(int /*hand*/) const override { return side_; }
+    model::HandGeometry handGeometry(int /*hand*/) const override {
+        return model::HandGeometry::defaults(palm_sensors_, side_);
+    }
 
 private:
     double local(double t) const;

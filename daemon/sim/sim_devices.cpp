@@ -10,10 +10,14 @@
 namespace handd::sim {
 namespace {
 
-std::unique_ptr<sim::Scenario> needScenario(std::string_view name, model::Side side) {
-    auto scenario = sim::makeScenario(name, side);
+std::unique_ptr<sim::Scenario> needScenario(const SimOptions& o) {
+    auto scenario = sim::makeScenario(o.scenario, o.side);
     if (!scenario)
-        throw std::invalid_argument("unknown scenario '" + std::string(name) + "'");
+        throw std::invalid_argument("unknown scenario '" + o.scenario + "'");
+    if (o.hand < 0 || o.hand >= scenario->handCount())
+        throw std::invalid_argument("scenario '" + o.scenario + "' has " +
+                                    std::to_string(scenario->handCount()) + " hand(s), no hand " +
+                                    std::to_string(o.hand));
     return scenario;
 }
 
@@ -43,11 +47,12 @@ double scenarioTime(std::int64_t t_ns) {
 class SimGlove final : public drivers::GloveDriver {
 public:
     SimGlove(const SimOptions& options, model::GloveLayout layout)
-        : scenario_(needScenario(options.scenario, options.side))
+        : scenario_(needScenario(options))
         , spec_(specText(options))
         , calibration_(model::Calibration::defaults(layout))
         , rate_hz_(options.glove_hz)
-        , side_(options.side) {}
+        , hand_(options.hand)
+        , side_(scenario_->side(hand_)) {}
     ~SimGlove() override { stop(); }
 
     drivers::Handedness handedness() const override {
@@ -67,7 +72,7 @@ public:
             sample.seq = ++seq_;
             sample.device_time_ns = t_ns;
             sample.channel_count = channelCount();
-            const model::JointAngles angles = scenario_->angles(scenarioTime(t_ns));
+            const model::JointAngles angles = scenario_->angles(scenarioTime(t_ns), hand_);
             model::rawFromAngles(calibration_, angles,
                                  std::span<double>(sample.channels.data(), sample.channel_count));
             sink(sample);
@@ -80,6 +85,7 @@ private:
     std::string spec_;
     model::Calibration calibration_;
     double rate_hz_;
+    int hand_;
     model::Side side_;
     std::uint64_t seq_ = 0;
     PeriodicThread thread_;
@@ -88,9 +94,10 @@ private:
 class SimTracker final : public drivers::TrackerDriver {
 public:
     explicit SimTracker(const SimOptions& options)
-        : scenario_(needScenario(options.scenario, options.side))
+        : scenario_(needScenario(options))
         , spec_(specText(options))
-        , rate_hz_(options.tracker_hz) {}
+        , rate_hz_(options.tracker_hz)
+        , hand_(options.hand) {}
     ~SimTracker() override { stop(); }
 
     std::string spec() const override { return spec_; }
@@ -101,7 +108,7 @@ public:
             drivers::TrackerSample sample;
             sample.seq = ++seq_;
             sample.device_time_ns = t_ns;
-            const model::Pose pose = scenario_->worldFromTracker(scenarioTime(t_ns));
+            const model::Pose pose = scenario_->worldFromTracker(scenarioTime(t_ns), hand_);
             sample.position = {pose.position.x, pose.position.y, pose.position.z};
             sample.orientation = {pose.orientation.w, pose.orientation.x, pose.orientation.y,
                                   pose.orientation.z};
@@ -114,6 +121,7 @@ private:
     std::unique_ptr<sim::Scenario> scenario_;
     std::string spec_;
     double rate_hz_;
+    int hand_;
     std::uint64_t seq_ = 0;
     PeriodicThread thread_;
 };

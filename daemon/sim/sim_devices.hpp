@@ -12,16 +12,21 @@
 
 namespace handd::sim {
 
-// What a sim spec says: "sim:SCENARIO?glove_hz=H&tracker_hz=H&side=left" (docs/model.md).
+// What a sim spec says: "sim:SCENARIO?glove_hz=H&tracker_hz=H&side=left" (docs/model.md),
+// and which of the scenario's hands a device plays. A two-hand scenario is opened once per
+// hand from the one spec: hand 0's glove and tracker, then hand 1's (makeScenario(scenario,
+// side)->handCount() says how many it has; side(hand) the side each glove reports).
 struct SimOptions {
     std::string scenario = "demo";
     double glove_hz = 100.0;
     double tracker_hz = 120.0;
-    model::Side side = model::Side::Right; // the hand that plays it (a mirrored scenario)
+    model::Side side = model::Side::Right; // left: the mirror image (roles swapped for two)
+    int hand = 0;                          // in [0, handCount())
 };
 
-// Both throw std::invalid_argument when the scenario is unknown. Scenario time is shared by
-// every simulated device of the process, so a glove and a tracker play the same instant.
+// Both throw std::invalid_argument when the scenario is unknown or has no such hand. Scenario
+// time is shared by every simulated device of the process, so gloves and trackers, of one
+// hand or of both, play the same instant.
 std::unique_ptr<drivers::GloveDriver>
 makeGlove(const SimOptions& options, model::GloveLayout layout = model::GloveLayout::CyberGlove22);
 std::unique_ptr<drivers::TrackerDriver> makeTracker(const SimOptions& options);

@@ -1,6 +1,7 @@
-// Test helper: drives the model from a scripted scenario at a fixed tick rate.
+// Test helper: drives the model from a scripted scenario (one hand or two) at a fixed tick rate.
 #pragma once
 
+#include <array>
 #include <memory>
 #include <stdexcept>
 #include <string_view>
@@ -18,7 +19,10 @@ struct ScenarioRunner {
         if (!scenario) {
             throw std::invalid_argument("unknown scenario");
         }
-        model.hands[0] = scenario->hand();
+        model.hand_count = scenario->handCount();
+        for (int h = 0; h < model.hand_count; ++h) {
+            model.hands[static_cast<std::size_t>(h)] = scenario->handGeometry(h);
+        }
         model.params.mode = mode;
         state = model::makeState(model, scenario->scene());
         result = model::makeResult(state);
@@ -26,12 +30,19 @@ struct ScenarioRunner {
 
     double time() const { return static_cast<double>(ticks) / rate; }
 
+    // Every hand the model drives, hand h from the scenario's hand h.
     void tick() {
-        model::TickInput input;
-        input.time_s = time();
-        input.world_from_tracker = scenario->worldFromTracker(input.time_s);
-        input.measured = scenario->angles(input.time_s);
-        model::step(model, state, input, result);
+        std::array<model::TickInput, model::kMaxHands> inputs{};
+        for (int h = 0; h < model.hand_count; ++h) {
+            model::TickInput& input = inputs[static_cast<std::size_t>(h)];
+            input.time_s = time();
+            input.world_from_tracker = scenario->worldFromTracker(input.time_s, h);
+            input.measured = scenario->angles(input.time_s, h);
+        }
+        model::step(model, state,
+                    std::span<const model::TickInput>(inputs.data(),
+                                                      static_cast<std::size_t>(model.hand_count)),
+                    result);
         ++ticks;
     }
 
