@@ -1,4 +1,4 @@
-// The one-finger scenarios: the index pressing boxes.
+// The finger scripts: the index pressing boxes, and the pinch that rolls what it holds.
 #include "daemon/sim/finger_scenarios.hpp"
 
 #include "daemon/sim/pinch.hpp"
@@ -92,6 +92,40 @@ std::unique_ptr<ScriptedScenario> pressTwoBoxes() {
     s->scene_.push_back(faceBox(2, touch, half, half.x * touch.sideways));
     s->tracks.push_back({only(kMcp), {{0.0, 0.0}, {1.5, 0.4}, {2.0, 0.4}, {3.2, 0.0}}});
     s->duration_ = 4.0;
+    return s;
+}
+
+// Squeeze, roll one way, let go, come back, grip again, roll again: the pinch of Fig. 12/13.
+// The tips travel 10 mm each way, a no-slip turn of 0.4 rad for the 25 mm sphere; they move
+// on straight lines, so they come out of a turning object by about travel² / 2(R + r) (1.5 mm
+// for the sphere), and each squeezes 3 mm in so that the grip holds to the end of the roll.
+std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch) {
+    auto s = std::make_unique<ScriptedScenario>();
+    s->base_angles = pinch.angles;
+    const PinchMotion m;
+    const double open = m.open;
+    const double squeeze = m.squeeze;
+    const double travel = m.travel;
+    s->tracks.push_back({pinch.open,
+                         {{0.0, open},
+                          {0.8, squeeze},
+                          {2.6, squeeze},
+                          {3.2, open},
+                          {4.2, open},
+                          {4.8, squeeze},
+                          {6.6, squeeze},
+                          {7.2, open}}});
+    s->tracks.push_back({pinch.roll,
+                         {{0.0, 0.0},
+                          {1.2, 0.0},
+                          {2.4, travel},
+                          {3.3, travel},
+                          {4.1, 0.0},
+                          {5.2, 0.0},
+                          {6.4, travel},
+                          {7.3, travel},
+                          {8.0, 0.0}}});
+    s->duration_ = 8.5;
     return s;
 }
 

@@ -7,6 +7,7 @@
 #include "daemon/sim/pinch.hpp"
 #include "daemon/sim/placement.hpp"
 #include "daemon/sim/script.hpp"
+#include "daemon/sim/two_hands.hpp"
 #include "model/motion.hpp"
 
 namespace handd::sim {
@@ -22,40 +23,6 @@ model::Object makeObject(int id, model::ShapeKind kind, const Vec3& position,
     o.shape.kind = kind;
     o.world_from_object = model::Pose{position, orientation};
     return o;
-}
-
-// Squeeze, roll one way, let go, come back, grip again, roll again: the pinch of Fig. 12/13.
-// The tips travel 10 mm each way, a no-slip turn of 0.4 rad for the 25 mm sphere; they move
-// on straight lines, so they come out of a turning object by about travel² / 2(R + r) (1.5 mm
-// for the sphere), and each squeezes 3 mm in so that the grip holds to the end of the roll.
-std::unique_ptr<ScriptedScenario> pinchAndRoll(const Pinch& pinch) {
-    auto s = std::make_unique<ScriptedScenario>();
-    s->base_angles = pinch.angles;
-    const PinchMotion m;
-    const double open = m.open;
-    const double squeeze = m.squeeze;
-    const double travel = m.travel;
-    s->tracks.push_back({pinch.open,
-                         {{0.0, open},
-                          {0.8, squeeze},
-                          {2.6, squeeze},
-                          {3.2, open},
-                          {4.2, open},
-                          {4.8, squeeze},
-                          {6.6, squeeze},
-                          {7.2, open}}});
-    s->tracks.push_back({pinch.roll,
-                         {{0.0, 0.0},
-                          {1.2, 0.0},
-                          {2.4, travel},
-                          {3.3, travel},
-                          {4.1, 0.0},
-                          {5.2, 0.0},
-                          {6.4, travel},
-                          {7.3, travel},
-                          {8.0, 0.0}}});
-    s->duration_ = 8.5;
-    return s;
 }
 
 std::unique_ptr<Scenario> rollSphere() {
@@ -246,7 +213,7 @@ struct Entry {
     std::string_view name;
     std::unique_ptr<Scenario> (*make)();
 };
-constexpr std::array<Entry, 9> kScenarios{{
+constexpr std::array<Entry, 12> kScenarios{{
     {"roll-sphere", rollSphere},
     {"orient-cylinder", orientCylinder},
     {"pinch-translate", pinchTranslate},
@@ -256,6 +223,9 @@ constexpr std::array<Entry, 9> kScenarios{{
     {"grasp-and-carry", graspAndCarry},
     {"still-hand", stillHand},
     {"demo", [] { return std::unique_ptr<Scenario>(std::make_unique<Demo>()); }},
+    {"hand-over", handOver},
+    {"box-carry", boxCarry},
+    {"roll-held", rollHeld},
 }};
 
 constexpr std::array<std::string_view, kScenarios.size()> kNames = [] {
