@@ -405,5 +405,49 @@ TEST(RollHeldRules, TheHalfIsTheMeansShareOfTheHoldersStillContacts) {
     }
 }
 
+// ---- the roles swapped -----------------------------------------------------------------
+
+// A two-hand scenario mirrored (`side=left`) is the mirror image of the scripted one, tick for
+// tick at device rates, with the hands swapped: hand h of the image plays the mirror of hand
+// 1 - h. Object poses, every sensor's state and corrected centre, and who holds what.
+TEST(TwoHandMirror, TheSwappedRolesAreTheMirrorImage) {
+    for (const char* name : {"hand-over", "box-carry", "roll-held"}) {
+        SCOPED_TRACE(name);
+        TwoHandRun a(name, Drive{true, 0.0, false});
+        TwoHandRun b(name, Drive{true, 0.0, true});
+        int held = 0;
+        while (a.time() < a.scenario_().duration()) {
+            a.tick();
+            b.tick();
+            const Pose& pa = a.state().objects[0].world_from_object;
+            const Pose& pb = b.state().objects[0].world_from_object;
+            ASSERT_LT(glm::length(pb.position - mirrored(pa.position)), 1e-9) << a.time();
+            ASSERT_LT(glm::length(vectorFromRotation(pb.orientation *
+                                                     glm::conjugate(mirrored(pa).orientation))),
+                      1e-9)
+                << a.time();
+            const ObjectResult& oa = a.result().objects[0];
+            const ObjectResult& ob = b.result().objects[0];
+            ASSERT_EQ(oa.grasp, ob.grasp) << a.time();
+            if (oa.grasp == GraspState::SecureGrasp) {
+                ASSERT_EQ(ob.hand, 1 - oa.hand) << a.time();
+                ++held;
+            }
+            for (int h = 0; h < 2; ++h) {
+                for (int s = 0; s < a.result().hands[static_cast<std::size_t>(h)].sensor_count;
+                     ++s) {
+                    const SensorResult& x = a.sensor(h, s);
+                    const SensorResult& y = b.sensor(1 - h, s);
+                    ASSERT_EQ(x.state, y.state) << "hand " << h << " sensor " << s;
+                    ASSERT_LT(glm::length(y.corrected_centre - mirrored(x.corrected_centre)), 1e-9);
+                }
+            }
+        }
+        if (std::string_view(name) != "box-carry") {
+            EXPECT_GT(held, 1000) << "a secure grasp, held by the mirrored hand";
+        }
+    }
+}
+
 } // namespace
 } // namespace handd::model
