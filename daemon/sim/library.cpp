@@ -1,6 +1,7 @@
 // The named scenarios: the paper's experiments (Fig. 12, Fig. 13), pressing, carrying, a demo.
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "daemon/sim/finger_scenarios.hpp"
 #include "daemon/sim/mirror.hpp"
@@ -150,29 +151,44 @@ std::unique_ptr<Scenario> stillHand() {
     return s;
 }
 
-// The four manipulations side by side, 40 cm apart; the wrist hops between stations
-// while the fingers are open.
-class Demo : public Scenario {
+// Scenarios side by side, `spacing` apart along x, played in turn; the hands hop between
+// stations while their fingers are open (every part starts and ends open). The parts have the
+// same number of hands.
+class Sequence : public Scenario {
 public:
-    Demo() {
-        parts_[0] = rollSphere();
-        parts_[1] = orientCylinder();
-        parts_[2] = pressRelease();
-        parts_[3] = graspAndCarry();
+    Sequence(std::string_view name, std::string_view description,
+             std::vector<std::unique_ptr<Scenario>> parts, double spacing)
+        : name_(name)
+        , description_(description)
+        , parts_(std::move(parts)) {
         double start = 0.0;
         for (std::size_t i = 0; i < parts_.size(); ++i) {
-            start_[i] = start;
+            start_.push_back(start);
             start += parts_[i]->duration();
-            station_[i] =
-                model::Pose{Vec3(0.4 * static_cast<double>(i), 0.0, 0.0), model::Quat(1, 0, 0, 0)};
+            station_.push_back(model::Pose{Vec3(spacing * static_cast<double>(i), 0.0, 0.0),
+                                           model::Quat(1, 0, 0, 0)});
         }
         duration_ = start;
     }
-    std::string_view name() const override { return "demo"; }
-    std::string_view description() const override {
-        return "roll-sphere, orient-cylinder, press-release and grasp-and-carry in turn";
-    }
+    using Scenario::angles;
+    using Scenario::side;
+    using Scenario::worldFromTracker;
+    std::string_view name() const override { return name_; }
+    std::string_view description() const override { return description_; }
     double duration() const override { return duration_; }
+    int handCount() const override { return parts_.front()->handCount(); }
+    model::Side side(int hand) const override { return parts_.front()->side(hand); }
+    model::HandGeometry handGeometry(int hand) const override {
+        // The parts' hands may differ in their palm sensors: the hand has every part's.
+        model::HandGeometry most = parts_.front()->handGeometry(hand);
+        for (const auto& part : parts_) {
+            model::HandGeometry g = part->handGeometry(hand);
+            if (g.sensor_count > most.sensor_count) {
+                most = g;
+            }
+        }
+        return most;
+    }
     std::vector<model::Object> scene() const override {
         std::vector<model::Object> all;
         for (std::size_t i = 0; i < parts_.size(); ++i) {
@@ -184,13 +200,13 @@ public:
         }
         return all;
     }
-    model::Pose worldFromTracker(double t, int /*hand*/) const override {
+    model::Pose worldFromTracker(double t, int hand) const override {
         const std::size_t i = part(t);
-        return station_[i] * parts_[i]->worldFromTracker(t - start_[i]);
+        return station_[i] * parts_[i]->worldFromTracker(t - start_[i], hand);
     }
-    model::JointAngles angles(double t, int /*hand*/) const override {
+    model::JointAngles angles(double t, int hand) const override {
         const std::size_t i = part(t);
-        return parts_[i]->angles(t - start_[i]);
+        return parts_[i]->angles(t - start_[i], hand);
     }
 
 private:
@@ -202,18 +218,44 @@ private:
         }
         return i;
     }
-    std::array<std::unique_ptr<Scenario>, 4> parts_;
-    std::array<double, 4> start_{};
-    std::array<model::Pose, 4> station_{};
+    std::string name_;
+    std::string description_;
+    std::vector<std::unique_ptr<Scenario>> parts_;
+    std::vector<double> start_;
+    std::vector<model::Pose> station_;
     double duration_ = 0.0;
 };
+
+// The four manipulations side by side, 40 cm apart.
+std::unique_ptr<Scenario> demo() {
+    std::vector<std::unique_ptr<Scenario>> parts;
+    parts.push_back(rollSphere());
+    parts.push_back(orientCylinder());
+    parts.push_back(pressRelease());
+    parts.push_back(graspAndCarry());
+    return std::make_unique<Sequence>(
+        "demo", "roll-sphere, orient-cylinder, press-release and grasp-and-carry in turn",
+        std::move(parts), 0.4);
+}
+
+// The three two-hand scenarios side by side, 60 cm apart (their hands reach 15 cm to either
+// side of their station).
+std::unique_ptr<Scenario> demoTwoHands() {
+    std::vector<std::unique_ptr<Scenario>> parts;
+    parts.push_back(handOver());
+    parts.push_back(boxCarry());
+    parts.push_back(rollHeld());
+    return std::make_unique<Sequence>("demo-two-hands",
+                                      "hand-over, box-carry and roll-held in turn, two hands",
+                                      std::move(parts), 0.6);
+}
 
 // The registry: every scenario by name, in the order --help and the docs list them.
 struct Entry {
     std::string_view name;
     std::unique_ptr<Scenario> (*make)();
 };
-constexpr std::array<Entry, 12> kScenarios{{
+constexpr std::array<Entry, 13> kScenarios{{
     {"roll-sphere", rollSphere},
     {"orient-cylinder", orientCylinder},
     {"pinch-translate", pinchTranslate},
@@ -222,10 +264,11 @@ constexpr std::array<Entry, 12> kScenarios{{
     {"slide-sphere", slideSphere},
     {"grasp-and-carry", graspAndCarry},
     {"still-hand", stillHand},
-    {"demo", [] { return std::unique_ptr<Scenario>(std::make_unique<Demo>()); }},
+    {"demo", demo},
     {"hand-over", handOver},
     {"box-carry", boxCarry},
     {"roll-held", rollHeld},
+    {"demo-two-hands", demoTwoHands},
 }};
 
 constexpr std::array<std::string_view, kScenarios.size()> kNames = [] {
