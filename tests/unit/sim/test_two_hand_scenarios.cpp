@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
 #include <string>
 
 #include "model/motion.hpp"
@@ -28,6 +29,12 @@ struct Drive {
     double lag = 0.0;
     bool swapped = false;
 };
+
+// How gtest (and so ctest's test names) print a drive: its fields, not its bytes.
+void PrintTo(const Drive& d, std::ostream* out) {
+    *out << (d.devices ? "devices" : "exact") << " lag " << d.lag
+         << (d.swapped ? " swapped" : " as scripted");
+}
 
 std::string driveName(const ::testing::TestParamInfo<Drive>& info) {
     const Drive& d = info.param;
