@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <string>
 
@@ -88,6 +89,13 @@ struct TwoHandRun {
     std::unique_ptr<ScenarioRunner> exact;
 };
 
+// A figure in the test's XML report (--gtest_output=xml:FILE), for the docs' table.
+void record(const std::string& key, double value) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", value);
+    ::testing::Test::RecordProperty(key, text);
+}
+
 // How far a point of a sphere of `radius` (or a box of that half-diagonal) moved between two
 // poses of it: the centre's displacement plus the turn at its surface.
 double reach(const Pose& a, const Pose& b, double radius) {
@@ -144,6 +152,8 @@ TEST_P(HandOver, OneHandAlwaysHoldsItRigidlyAndItPassesOnce) {
     EXPECT_GT(first_secure, 0.0);
     EXPECT_EQ(passes, 1);
     EXPECT_EQ(holder, taker);
+    record("worst_rigid_m", worst);
+    record("first_secure_s", first_secure);
     EXPECT_LT(worst, 0.001) << "rigid in the holder's wrist frame within 1 mm";
     // It went from the giver's side to the taker's: across the x = 0 plane, 20 cm and more.
     const Vec3 end = run.state().objects[0].world_from_object.position;
@@ -259,6 +269,9 @@ class BoxCarry : public ::testing::TestWithParam<Drive> {};
 TEST_P(BoxCarry, TwoPalmsLiftItWithoutAGraspAndItRestsOnceReleased) {
     TwoHandRun run("box-carry", GetParam());
     const BoxFigures f = carryBox(run);
+    record("lift_m", f.lift);
+    record("off_midpoint_m", f.off_midpoint);
+    record("released_s", f.released_at);
     EXPECT_FALSE(f.secure);
     EXPECT_EQ(f.palms, 10) << "all five palm sensors of both hands";
     EXPECT_GE(f.lift, 0.10);
@@ -371,6 +384,8 @@ TEST_P(RollHeld, TheHoldersPinchStaysStillWhileTheOtherRollsTheSphere) {
         both += run.sensor(roller, kThumbTip).state != SensorState::Free &&
                 run.sensor(roller, kIndexTip).state != SensorState::Free;
     });
+    record("holder_contacts_moved_m", anchor_moved);
+    record("translation_m", held.translation);
     EXPECT_FALSE(roller_secure) << "the roller waits: the holder has it";
     EXPECT_GT(both, 3500) << "the roller's tips touched it for most of the rolls";
     // On the turn's axis: a turn about any other axis would drag them some 6 mm.
@@ -379,6 +394,8 @@ TEST_P(RollHeld, TheHoldersPinchStaysStillWhileTheOtherRollsTheSphere) {
     const Turns one = oneHandRoll(d, Torsor::Mean);
     for (std::size_t k = 0; k < 2; ++k) {
         const double ratio = glm::length(held.turn[k]) / glm::length(one.turn[k]);
+        record("turn_ratio_" + std::to_string(k), ratio);
+        record("turn_rad_" + std::to_string(k), glm::length(held.turn[k]));
         EXPECT_NEAR(ratio, 0.5, 0.05) << "roll " << k;
         EXPECT_GT(glm::dot(glm::normalize(held.turn[k]), glm::normalize(one.turn[k])), 0.999)
             << "about roll-sphere's axis, roll " << k;
