@@ -23,32 +23,40 @@ constexpr int kIndexTip = fingerSensorIndex(kIndex, 2);
 constexpr int kPalmCentre = kFingerSensors; // the first palm sensor, mid-palm
 
 // How a run is driven: exact inputs each tick, or the devices' samples (glove 100 Hz, tracker
-// 120 Hz, ticks 1 kHz), hand 1's devices in phase with hand 0's or 4.3 ms behind; the roles
-// as scripted (the right gives, or rolls) or swapped (the scenario mirrored).
+// 120 Hz, ticks 1 kHz; also 50/240 Hz and 500/60 Hz), hand 1's devices in phase with hand 0's
+// or some ms behind; the roles as scripted (the right gives, or rolls) or swapped (the
+// scenario mirrored).
 struct Drive {
     bool devices = false;
     double lag = 0.0;
     bool swapped = false;
+    double glove_hz = 100.0;
+    double tracker_hz = 120.0;
 };
 
 // How gtest (and so ctest's test names) print a drive: its fields, not its bytes.
 void PrintTo(const Drive& d, std::ostream* out) {
-    *out << (d.devices ? "devices" : "exact") << " lag " << d.lag
-         << (d.swapped ? " swapped" : " as scripted");
+    *out << (d.devices ? "devices" : "exact") << " glove " << d.glove_hz << " Hz tracker "
+         << d.tracker_hz << " Hz lag " << d.lag << (d.swapped ? " swapped" : " as scripted");
 }
 
 std::string driveName(const ::testing::TestParamInfo<Drive>& info) {
     const Drive& d = info.param;
     std::string s = d.devices ? "Devices" : "Exact";
+    if (d.devices && (d.glove_hz != 100.0 || d.tracker_hz != 120.0)) {
+        s += std::to_string(static_cast<int>(d.glove_hz)) + "x" +
+             std::to_string(static_cast<int>(d.tracker_hz));
+    }
     if (d.lag > 0.0) {
         s += "Lagged";
     }
     return s + (d.swapped ? "Swapped" : "AsScripted");
 }
 
-const auto kDrives =
-    ::testing::Values(Drive{false, 0.0, false}, Drive{false, 0.0, true}, Drive{true, 0.0, false},
-                      Drive{true, 0.0043, false}, Drive{true, 0.0043, true});
+const auto kDrives = ::testing::Values(
+    Drive{false, 0.0, false}, Drive{false, 0.0, true}, Drive{true, 0.0, false},
+    Drive{true, 0.0043, false}, Drive{true, 0.0043, true}, Drive{true, 0.0031, false, 50.0, 240.0},
+    Drive{true, 0.0071, true, 500.0, 60.0});
 
 // One run of a scenario, either way, behind one interface.
 struct TwoHandRun {
@@ -57,6 +65,8 @@ struct TwoHandRun {
         auto scenario = sim::makeScenario(name, d.swapped ? Side::Left : Side::Right);
         if (d.devices) {
             DeviceRunner::Rates rates;
+            rates.glove_hz = d.glove_hz;
+            rates.tracker_hz = d.tracker_hz;
             rates.second_hand_lag_s = d.lag;
             device = std::make_unique<DeviceRunner>(std::move(scenario), mode, rates);
         } else {
@@ -341,7 +351,8 @@ template <typename Tick> Turns rolls(TwoHandRun& run, double delay, Tick&& each)
 }
 
 Turns oneHandRoll(const Drive& d, Torsor torsor) {
-    TwoHandRun run("roll-sphere", Drive{d.devices, 0.0, d.swapped}, Mode::Coupled, 1);
+    TwoHandRun run("roll-sphere", Drive{d.devices, 0.0, d.swapped, d.glove_hz, d.tracker_hz},
+                   Mode::Coupled, 1);
     run.model().params.torsor = torsor;
     return rolls(run, 0.0, [] {});
 }
