@@ -25,7 +25,7 @@ struct DeviceRunner {
         double glove_hz = 100.0;
         double tracker_hz = 120.0;
         double tick_hz = 1000.0;
-        double second_hand_lag_s = 0.0; // in [0, one device period)
+        double second_hand_lag_s = 0.0; // >= 0: hand 1 samples that much later
     };
     // One hand's devices: the latest sample of each, held.
     struct Devices {
