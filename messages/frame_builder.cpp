@@ -76,13 +76,67 @@ void fillSensor(int index, const model::SensorResult& s, v1::SensorFrame& out) {
     truncate(also, s.also_count);
 }
 
+void fillObjectHand(const model::ObjectResult& o, v1::ObjectFrame& out) {
+    // 0 for FREE_HAND (the model says -1): never on the wire, so one-hand frames keep their bytes.
+    out.set_hand(o.grasp != model::GraspState::FreeHand && o.hand > 0
+                     ? static_cast<std::uint32_t>(o.hand)
+                     : 0u);
+}
+
 void fillObject(const model::ObjectResult& o, v1::ObjectFrame& out) {
     out.set_id(o.id);
     toProto(o.world_from_object, *out.mutable_world_from_object());
     toProto(o.linear_increment, *out.mutable_linear_increment());
     toProto(o.angular_increment, *out.mutable_angular_increment());
     out.set_grasp(toProto(o.grasp));
+    fillObjectHand(o, out);
 }
+
+void fillSensors(const model::HandResult& hand,
+                 google::protobuf::RepeatedPtrField<v1::SensorFrame>* sensors) {
+    const int n = std::clamp(hand.sensor_count, 0, model::kMaxSensors);
+    for (int i = 0; i < n; ++i)
+        fillSensor(i, hand.sensors[static_cast<std::size_t>(i)], *slot(sensors, i));
+    truncate(sensors, n);
+}
+
+void fillJoints(const model::HandGeometry& geometry, const model::HandPose& corrected,
+                google::protobuf::RepeatedPtrField<v1::JointPose>* xr) {
+    std::array<XrJoint, kOpenXrJoints> joints;
+    openXrJoints(geometry, corrected, joints);
+    for (int i = 0; i < kOpenXrJoints; ++i) {
+        auto* j = slot(xr, i);
+        toProto(joints[i].world_from_joint, *j->mutable_pose());
+        j->set_radius(joints[i].radius);
+    }
+    truncate(xr, kOpenXrJoints);
+}
+
+void fillWrist(const model::Pose& raw_world_from_tracker, bool filtered,
+               const model::HandGeometry& geometry, const model::HandResult& hand,
+               v1::WristPoses& wrist) {
+    toProto(raw_world_from_tracker * geometry.tracker_from_wrist, *wrist.mutable_raw());
+    toProto(hand.measured_pose.world_from_wrist, *wrist.mutable_filtered());
+    wrist.set_filter_on(filtered);
+}
+
+// Hand h of the frame's `hands`: the same values as a one-hand frame's top level.
+void fillHandFrame(const model::Model& model, const model::TickResult& result, int h,
+                   const HandTiming& timing, std::int64_t tick_ns, v1::HandFrame& out) {
+    const auto& geometry = model.hands[static_cast<std::size_t>(h)];
+    const auto& hand = result.hands[static_cast<std::size_t>(h)];
+    out.set_side(toProto(geometry.side));
+    fillTiming(timing.glove_sample_ns, timing.glove_stale, tick_ns, *out.mutable_glove());
+    fillTiming(timing.tracker_sample_ns, timing.tracker_stale, tick_ns, *out.mutable_tracker());
+    fillHand(hand.measured_angles, hand.measured_pose, *out.mutable_measured());
+    fillHand(hand.corrected_angles, hand.corrected_pose, *out.mutable_corrected());
+    fillSensors(hand, out.mutable_sensors());
+    fillJoints(geometry, hand.corrected_pose, out.mutable_openxr_joints());
+    fillWrist(timing.raw_world_from_tracker, timing.tracker_filtered, geometry, hand,
+              *out.mutable_wrist());
+}
+
+void fillHandModel(const model::HandGeometry& geometry, v1::HandModel& hand);
 
 v1::HandPart partOf(int finger) {
     return finger < 0 ? v1::HAND_PART_PALM
@@ -103,22 +157,12 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
     fillTiming(timing.tracker_sample_ns, timing.tracker_stale, timing.tick_monotonic_ns,
                *out.mutable_tracker());
 
-    v1::WristPoses& wrist = *out.mutable_wrist();
-    toProto(timing.raw_world_from_tracker * model.hands[0].tracker_from_wrist,
-            *wrist.mutable_raw());
-    toProto(result.hands[0].measured_pose.world_from_wrist, *wrist.mutable_filtered());
-    wrist.set_filter_on(timing.tracker_filtered);
-
-    fillHand(result.hands[0].measured_angles, result.hands[0].measured_pose,
-             *out.mutable_measured());
-    fillHand(result.hands[0].corrected_angles, result.hands[0].corrected_pose,
-             *out.mutable_corrected());
-
-    auto* sensors = out.mutable_sensors();
-    const int n = std::clamp(result.hands[0].sensor_count, 0, model::kMaxSensors);
-    for (int i = 0; i < n; ++i)
-        fillSensor(i, result.hands[0].sensors[i], *slot(sensors, i));
-    truncate(sensors, n);
+    const model::HandResult& first = result.hands[0];
+    fillWrist(timing.raw_world_from_tracker, timing.tracker_filtered, model.hands[0], first,
+              *out.mutable_wrist());
+    fillHand(first.measured_angles, first.measured_pose, *out.mutable_measured());
+    fillHand(first.corrected_angles, first.corrected_pose, *out.mutable_corrected());
+    fillSensors(first, out.mutable_sensors());
 
     auto* objects = out.mutable_objects();
     const int m = static_cast<int>(result.objects.size());
@@ -140,15 +184,29 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
         out.set_objects_base_seq(timing.seq - 1);
     }
 
-    std::array<XrJoint, kOpenXrJoints> joints;
-    openXrJoints(model.hands[0], result.hands[0].corrected_pose, joints);
-    auto* xr = out.mutable_openxr_joints();
-    for (int i = 0; i < kOpenXrJoints; ++i) {
-        auto* j = slot(xr, i);
-        toProto(joints[i].world_from_joint, *j->mutable_pose());
-        j->set_radius(joints[i].radius);
+    fillJoints(model.hands[0], first.corrected_pose, out.mutable_openxr_joints());
+
+    auto* hands = out.mutable_hands();
+    const int hand_count = std::clamp(result.hand_count, 1, model::kMaxHands);
+    if (hand_count < 2) {
+        truncate(hands, 0);
+        return;
     }
-    truncate(xr, kOpenXrJoints);
+    for (int h = 0; h < hand_count; ++h) {
+        HandTiming t;
+        if (h == 0) {
+            t.glove_sample_ns = timing.glove_sample_ns;
+            t.tracker_sample_ns = timing.tracker_sample_ns;
+            t.glove_stale = timing.glove_stale;
+            t.tracker_stale = timing.tracker_stale;
+            t.raw_world_from_tracker = timing.raw_world_from_tracker;
+            t.tracker_filtered = timing.tracker_filtered;
+        } else {
+            t = timing.other_hands[static_cast<std::size_t>(h - 1)];
+        }
+        fillHandFrame(model, result, h, t, timing.tick_monotonic_ns, *slot(hands, h));
+    }
+    truncate(hands, hand_count);
 }
 
 v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Object> objects,
@@ -162,9 +220,22 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
     w.mutable_clock()->set_wall_ns(info.wall_ns);
     toProto(model.params, *w.mutable_params());
 
-    auto& hand = *w.mutable_hand();
+    fillHandModel(model.hands[0], *w.mutable_hand());
+    const int hand_count = std::clamp(model.hand_count, 1, model::kMaxHands);
+    if (hand_count >= 2)
+        for (int h = 0; h < hand_count; ++h)
+            fillHandModel(model.hands[static_cast<std::size_t>(h)], *w.add_hands());
+    toProto(objects, *w.mutable_scene());
+    for (const auto& d : info.devices)
+        *w.add_devices() = d;
+    return w;
+}
+
+namespace {
+
+void fillHandModel(const model::HandGeometry& geometry, v1::HandModel& hand) {
     for (int f = 0; f < model::kFingers; ++f) {
-        const auto& g = model.hands[0].fingers[f];
+        const auto& g = geometry.fingers[f];
         auto& fm = *hand.add_fingers();
         fm.set_part(partOf(f));
         toProto(g.wrist_from_base, *fm.mutable_wrist_from_base());
@@ -177,10 +248,10 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
         }
         fm.set_lateral_opening(g.lateral_opening);
     }
-    toProto(model.hands[0].tracker_from_wrist, *hand.mutable_tracker_from_wrist());
-    hand.set_side(toProto(model.hands[0].side));
-    for (int i = 0; i < model.hands[0].sensor_count && i < model::kMaxSensors; ++i) {
-        const auto& s = model.hands[0].sensors[i];
+    toProto(geometry.tracker_from_wrist, *hand.mutable_tracker_from_wrist());
+    hand.set_side(toProto(geometry.side));
+    for (int i = 0; i < geometry.sensor_count && i < model::kMaxSensors; ++i) {
+        const auto& s = geometry.sensors[i];
         auto& sm = *hand.add_sensors();
         sm.set_index(i);
         sm.set_part(partOf(s.finger));
@@ -188,11 +259,9 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
         toProto(s.wrist_position, *sm.mutable_wrist_position());
         sm.set_radius(s.radius);
     }
-    toProto(objects, *w.mutable_scene());
-    for (const auto& d : info.devices)
-        *w.add_devices() = d;
-    return w;
 }
+
+} // namespace
 
 void toProto(std::span<const model::Object> objects, v1::Scene& out) {
     out.clear_objects();

@@ -2,6 +2,7 @@
 // data on the wire.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
@@ -16,6 +17,17 @@ namespace handd::messages {
 using wire::kProtocolMajor;
 using wire::kProtocolMinor;
 
+// Which device samples one hand's part of a tick used (hands after the first: FrameTiming's
+// own fields are hand 0's). A sample_ns of -1: no sample yet.
+struct HandTiming {
+    std::int64_t glove_sample_ns = -1;
+    std::int64_t tracker_sample_ns = -1;
+    bool glove_stale = true;
+    bool tracker_stale = true;
+    model::Pose raw_world_from_tracker;
+    bool tracker_filtered = false;
+};
+
 // When the tick ran and which device samples it used. A sample_ns of -1: no sample yet.
 struct FrameTiming {
     std::uint64_t seq = 0;
@@ -29,6 +41,9 @@ struct FrameTiming {
     // (its filtered pose is the model's, TickResult's measured wrist).
     model::Pose raw_world_from_tracker;
     bool tracker_filtered = false;
+    // Hands 1 .. hand_count - 1 (other_hands[h - 1]): the runtime fills these when it drives
+    // two hands; hand 0's timing is the fields above.
+    std::array<HandTiming, model::kMaxHands - 1> other_hands{};
 };
 
 struct WelcomeInfo {
@@ -50,6 +65,8 @@ enum class FrameObjects {
 // Fills every field of `out` (all contents); reuses its repeated fields' storage, so a
 // Frame kept across ticks allocates nothing once warm. The server strips what a
 // subscription does not ask for, and writes every object for the sessions that need them.
+// The top-level hand fields are hand 0's; with result.hand_count 2 `hands` holds both hands
+// (hand 0 a second time), with 1 it is empty, so a one-hand frame is what minor 8 sent.
 void buildFrame(const model::Model& model, const model::TickResult& result,
                 const FrameTiming& timing, v1::Frame& out,
                 FrameObjects objects = FrameObjects::Changed);

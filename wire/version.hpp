@@ -15,6 +15,6 @@ inline constexpr std::uint32_t kProtocolMajor = 1;
 // session whose Hello says 8 or more is sent only the objects that changed, older ones every
 // object) (docs/protocol.md, Versioning, Object deltas). The Python client (clients/python)
 // says the same minor.
-inline constexpr std::uint32_t kProtocolMinor = 8;
+inline constexpr std::uint32_t kProtocolMinor = 9;
 
 } // namespace handd::wire

@@ -40,10 +40,20 @@ const char* roleName(v1::DeviceRole role) {
     return role == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker";
 }
 
+// The hand of an object's grasp state as the protocol says it: 0 for FREE_HAND (the model: -1).
+int graspHand(const model::ObjectResult& o) {
+    return o.grasp == model::GraspState::FreeHand ? 0 : std::clamp(o.hand, 0, model::kMaxHands - 1);
+}
+
+std::size_t handSlot(int hand) {
+    return static_cast<std::size_t>(std::clamp(hand, 0, model::kMaxHands - 1));
+}
+
 } // namespace
 
 void TickEvents::resetObjects(std::size_t count) {
     grasp_.assign(count, model::GraspState::FreeHand);
+    grasp_hand_.assign(count, 0);
 }
 
 void TickEvents::sceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
@@ -62,10 +72,11 @@ void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::
     for (int k = 0; k < changed; ++k) {
         const auto i =
             static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(k)]);
-        if (i >= result.objects.size() || i >= grasp_.size())
+        if (i >= result.objects.size() || i >= grasp_.size() || i >= grasp_hand_.size())
             continue;
         const model::GraspState now_state = result.objects[i].grasp;
-        if (now_state == grasp_[i])
+        const int now_hand = graspHand(result.objects[i]);
+        if (now_state == grasp_[i] && now_hand == grasp_hand_[i])
             continue;
         if (publish_) {
             v1::Event event;
@@ -75,15 +86,19 @@ void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::
             g->set_from(messages::toProto(grasp_[i]));
             g->set_to(messages::toProto(now_state));
             g->set_seq(seq);
+            g->set_hand(static_cast<std::uint32_t>(now_hand));
+            g->set_from_hand(static_cast<std::uint32_t>(grasp_hand_[i]));
             publish_(event);
         }
         grasp_[i] = now_state;
+        grasp_hand_[i] = now_hand;
     }
 }
 
 void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
-                          std::int64_t sample_ns, std::int64_t now_ns) {
-    bool& present = role == v1::DEVICE_ROLE_GLOVE ? glove_present_ : tracker_present_;
+                          std::int64_t sample_ns, std::int64_t now_ns, int hand) {
+    bool& present =
+        (role == v1::DEVICE_ROLE_GLOVE ? glove_present_ : tracker_present_)[handSlot(hand)];
     const bool fresh = seq != 0 && now_ns - sample_ns < kDeviceLostNs;
     if (fresh == present)
         return;
@@ -105,11 +120,12 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     device->set_spec(spec);
     device->set_message(fresh ? "samples arriving" : lost_text);
     device->set_state(fresh ? v1::DEVICE_STATE_STREAMING : v1::DEVICE_STATE_LOST);
+    device->set_hand(static_cast<std::uint32_t>(handSlot(hand)));
     publish_(event);
 }
 
 void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
-                        drivers::Handedness side) {
+                        drivers::Handedness side, int hand) {
     const drivers::DeviceEvent& e = notice.event;
     const char* role_name = roleName(notice.role);
     if (e.kind == drivers::DeviceEvent::Kind::Error) {
@@ -136,6 +152,7 @@ void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
     device->set_state(toProto(e.state));
     if (notice.role == v1::DEVICE_ROLE_GLOVE)
         device->set_handedness(toProto(side));
+    device->set_hand(static_cast<std::uint32_t>(handSlot(hand)));
     publish_(event);
 }
 

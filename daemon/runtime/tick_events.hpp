@@ -2,6 +2,7 @@
 // the scene was replaced.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <span>
 #include <string>
@@ -33,21 +34,24 @@ public:
     // that is the first to carry it. Only on a change, so it may allocate.
     void sceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
                       std::int64_t now_ns);
-    // Grasp state changes of this tick's result (frame `seq`).
+    // Grasp state changes of this tick's result (frame `seq`), each naming its hand: a secure
+    // grasp passing from one hand to the other is a change too.
     void grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns);
     // Devices without a link: lost after kDeviceLostNs without a new sample, found again with
-    // the next one. `seq` 0: no sample yet.
+    // the next one. `seq` 0: no sample yet. `hand`: the hand the device drives (0 .. kMaxHands).
     void presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
-                  std::int64_t sample_ns, std::int64_t now_ns);
+                  std::int64_t sample_ns, std::int64_t now_ns, int hand = 0);
     // A driver's notice: a state change is logged and published as a DeviceEvent at once;
     // an error (only the first of its kind is queued) is logged, once.
-    void device(const DeviceNotice& notice, const std::string& spec, drivers::Handedness side);
+    void device(const DeviceNotice& notice, const std::string& spec, drivers::Handedness side,
+                int hand = 0);
 
 private:
     Publish publish_;
     std::vector<model::GraspState> grasp_;
-    bool glove_present_ = false;
-    bool tracker_present_ = false;
+    std::vector<int> grasp_hand_; // the hand whose state grasp_ is: 0 for FREE_HAND
+    std::array<bool, model::kMaxHands> glove_present_{};
+    std::array<bool, model::kMaxHands> tracker_present_{};
 };
 
 } // namespace handd::runtime

@@ -18,7 +18,7 @@ namespace handd::client {
 
 // The protocol this library speaks (docs/protocol.md, Versioning): its Hello says it.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 8;
+inline constexpr std::uint32_t kProtocolMinor = 9;
 
 // A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
 inline constexpr double kDefaultMaxRateHz = 60.0;

@@ -35,7 +35,7 @@ PARAMETERS = {
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
-PROTOCOL_MINOR = 8
+PROTOCOL_MINOR = 9
 
 
 class ClientError(Exception):
