@@ -77,6 +77,73 @@ bool nextField(std::string_view& body, std::uint64_t& field, std::string_view& b
     return true;
 }
 
+// The HandFrame fields each content stands for (minor 9: the contents apply to every hand).
+bool keepHandField(std::uint64_t field, ContentMask contents) {
+    auto has = [&](v1::Content c) { return (contents & (1u << c)) != 0; };
+    switch (field) {
+    case v1::HandFrame::kMeasuredFieldNumber:
+        return has(v1::CONTENT_MEASURED_HAND);
+    case v1::HandFrame::kCorrectedFieldNumber:
+        return has(v1::CONTENT_CORRECTED_HAND);
+    case v1::HandFrame::kSensorsFieldNumber:
+        return has(v1::CONTENT_SENSORS);
+    case v1::HandFrame::kOpenxrJointsFieldNumber:
+        return has(v1::CONTENT_OPENXR_JOINTS);
+    default:
+        return true;
+    }
+}
+
+// The body of a length-delimited field's bytes (tag and length included).
+std::string_view delimitedBody(std::string_view bytes) {
+    std::uint64_t value = 0;
+    const int tag_len = wire::decodeVarint(bytes, value);
+    if (tag_len <= 0)
+        throw std::logic_error("frameSubsetMessage: not a field");
+    bytes.remove_prefix(static_cast<std::size_t>(tag_len));
+    const int len_len = wire::decodeVarint(bytes, value);
+    if (len_len <= 0 || bytes.size() - static_cast<std::size_t>(len_len) != value)
+        throw std::logic_error("frameSubsetMessage: not a length-delimited field");
+    return bytes.substr(static_cast<std::size_t>(len_len));
+}
+
+// The kept bytes of one HandFrame body.
+std::size_t handBodySize(std::string_view body, ContentMask contents) {
+    std::size_t kept = 0;
+    std::uint64_t field = 0;
+    std::string_view bytes;
+    for (std::string_view rest = body; nextField(rest, field, bytes);)
+        if (keepHandField(field, contents))
+            kept += bytes.size();
+    return kept;
+}
+
+// What of a top-level Frame field `contents` keeps, as bytes: a hand of `hands` is cut to
+// the contents like the frame's own fields; any other field is kept whole or not at all.
+std::size_t keptSize(std::uint64_t field, std::string_view bytes, ContentMask contents) {
+    if (field != v1::Frame::kHandsFieldNumber)
+        return keepField(field, contents) ? bytes.size() : 0;
+    const std::size_t body = handBodySize(delimitedBody(bytes), contents);
+    return varintSize(static_cast<std::uint64_t>(field) << 3 | 2) + varintSize(body) + body;
+}
+
+void appendKept(std::uint64_t field, std::string_view bytes, ContentMask contents,
+                std::string& out) {
+    if (field != v1::Frame::kHandsFieldNumber) {
+        if (keepField(field, contents))
+            out.append(bytes);
+        return;
+    }
+    const std::string_view body = delimitedBody(bytes);
+    wire::appendVarint(static_cast<std::uint64_t>(field) << 3 | 2, out);
+    wire::appendVarint(handBodySize(body, contents), out);
+    std::uint64_t inner = 0;
+    std::string_view inner_bytes;
+    for (std::string_view rest = body; nextField(rest, inner, inner_bytes);)
+        if (keepHandField(inner, contents))
+            out.append(inner_bytes);
+}
+
 // The Frame inside a message of encodeFrameMessage().
 std::string_view frameBody(const std::string& message) {
     std::string_view rest(message);
@@ -120,8 +187,7 @@ wire::SharedBytes frameSubsetMessage(const wire::SharedBytes& whole, ContentMask
     std::uint64_t field = 0;
     std::string_view bytes;
     for (std::string_view rest = body; nextField(rest, field, bytes);)
-        if (keepField(field, contents))
-            kept += bytes.size();
+        kept += keptSize(field, bytes, contents);
     const std::size_t envelope = 1 + varintSize(kept) + kept;
     auto out = std::make_shared<std::string>();
     out->reserve(varintSize(envelope) + envelope);
@@ -129,8 +195,7 @@ wire::SharedBytes frameSubsetMessage(const wire::SharedBytes& whole, ContentMask
     out->push_back(kFrameTag);
     wire::appendVarint(kept, *out);
     for (std::string_view rest = body; nextField(rest, field, bytes);)
-        if (keepField(field, contents))
-            out->append(bytes);
+        appendKept(field, bytes, contents, *out);
     return out;
 }
 
@@ -149,7 +214,7 @@ wire::SharedBytes objectsFrameMessage(const wire::SharedBytes& whole, ContentMas
     std::string_view bytes;
     for (std::string_view rest = body; nextField(rest, field, bytes);)
         if (kept(field))
-            size += bytes.size();
+            size += keptSize(field, bytes, contents);
     std::string frame;
     frame.reserve(size);
     // In field order, the objects where they were: a parser takes any order, a reader of the
@@ -164,7 +229,7 @@ wire::SharedBytes objectsFrameMessage(const wire::SharedBytes& whole, ContentMas
         if (!objects_written && field > v1::Frame::kObjectsFieldNumber)
             writeObjects();
         if (kept(field))
-            frame.append(bytes);
+            appendKept(field, bytes, contents, frame);
     }
     if (!objects_written)
         writeObjects();
