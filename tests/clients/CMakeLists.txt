@@ -88,6 +88,12 @@ add_test(NAME python_client_scene
 set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
 
+# The Python client's hands of a frame (minor 9), on hand-built frames and a one-hand daemon's.
+add_test(NAME python_client_hands
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_hands.py)
+set_tests_properties(python_client_hands PROPERTIES TIMEOUT 60 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>")
+
 # ... and against the real daemon's object deltas, compared with a client of minor 7.
 add_test(NAME python_client_deltas
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_deltas.py)

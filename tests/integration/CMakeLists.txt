@@ -16,6 +16,7 @@ foreach(src IN LISTS integration_tests)
     handd_test_pch(${name})
     target_link_libraries(${name} PRIVATE handd_test_daemon handd_client GTest::gtest_main)
     add_dependencies(${name} handd handlog handctl handd-fake)
+    target_compile_definitions(${name} PRIVATE HANDD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # The device tests compute the angles and poses they expect with the model's own code.
     if(name MATCHES "^test_device")
         target_link_libraries(${name} PRIVATE handd_model handd_config)

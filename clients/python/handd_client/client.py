@@ -7,6 +7,7 @@ import time
 from . import handd_pb2 as pb
 from .endpoint import parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
+from .hands import frame_hands
 from .scene import SceneStream, carries_objects
 
 CONTENTS = {
@@ -153,6 +154,12 @@ class Client:
                 self._deltas.keeping = carries_objects(
                     subscription if subscription is not None else pb.Subscription())
                 return
+
+    def hands(self, frame):
+        """Every hand of ``frame`` (``HandFrame`` messages, hand 0 first): its ``hands`` from a
+        daemon that drives two, else its top-level fields with this Welcome's side
+        (handd_client.hands, protocol minor 9)."""
+        return frame_hands(frame, self.welcome)
 
     # -- plumbing
 

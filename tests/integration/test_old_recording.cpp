@@ -1,0 +1,117 @@
+// A one-hand run recorded before two hands (protocol minor 8, handd at ef6a2af) replayed through
+// today's handd: its frames, in the frame dump and to a client of protocol minor 4 over a real
+// socket, are the frames of the recorded run, field by field (tests/data/one-hand-minor8.*).
+#include <fstream>
+#include <map>
+#include <string>
+
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
+
+#include "daemon_process.hpp"
+#include "handd/client.hpp"
+#include "tests/client_seam/client_seam.hpp"
+
+using namespace handd;
+using namespace std::chrono_literals;
+
+namespace {
+
+const std::string kData = std::string(HANDD_SOURCE_DIR) + "/tests/data/";
+
+// Delimited Frames of a file (a --record-frames dump), by seq.
+std::map<std::uint64_t, v1::Frame> readFrames(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    google::protobuf::io::IstreamInputStream raw(&in);
+    google::protobuf::io::CodedInputStream coded(&raw);
+    coded.SetTotalBytesLimit(1 << 30);
+    std::map<std::uint64_t, v1::Frame> out;
+    std::uint32_t size = 0;
+    while (coded.ReadVarint32(&size)) {
+        std::string bytes;
+        if (!coded.ReadString(&bytes, static_cast<int>(size)))
+            break;
+        v1::Frame f;
+        EXPECT_TRUE(f.ParseFromString(bytes));
+        out[f.seq()] = f;
+    }
+    return out;
+}
+
+// Field by field, the wall clock (the one thing a replay cannot repeat) aside; every field
+// that differs is named.
+void expectSameFrame(const v1::Frame& was, const v1::Frame& now) {
+    google::protobuf::util::MessageDifferencer differ;
+    differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("tick_wall_ns"));
+    std::string report;
+    differ.ReportDifferencesToString(&report);
+    EXPECT_TRUE(differ.Compare(was, now)) << "seq " << was.seq() << ":\n" << report;
+    EXPECT_EQ(now.hands_size(), 0) << "a one-hand daemon's frames carry no hands";
+    EXPECT_TRUE(now.GetReflection()->GetUnknownFields(now).empty());
+}
+
+} // namespace
+
+TEST(OldRecording, ReplaysIntoTheRecordedFramesBitForBit) {
+    const auto was = readFrames(kData + "one-hand-minor8.frames");
+    ASSERT_EQ(was.size(), 60u) << "every 25th frame of 1.5 s";
+    const std::string dump = ::testing::TempDir() + "old_recording.frames";
+    const std::string rec = kData + "one-hand-minor8.rec";
+    int status = 0;
+    handd::testing::runCommand(std::string(HANDD_BIN) + " --glove replay:" + rec +
+                                   " --tracker replay:" + rec + " --record-frames " + dump +
+                                   " --listen unix:" + ::testing::TempDir() +
+                                   "old_recording.sock 2>&1",
+                               status);
+    ASSERT_EQ(status, 0);
+    const auto now = readFrames(dump);
+    int compared = 0, grasped = 0;
+    for (const auto& [seq, frame] : was) {
+        const auto it = now.find(seq);
+        ASSERT_NE(it, now.end()) << seq;
+        expectSameFrame(frame, it->second);
+        // Bit for bit, too: the bytes a minor-8 client was sent.
+        v1::Frame a = frame, b = it->second;
+        a.clear_tick_wall_ns();
+        b.clear_tick_wall_ns();
+        EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString()) << seq;
+        ++compared;
+        grasped +=
+            frame.objects_size() > 0 && frame.objects(0).grasp() == v1::GRASP_STATE_SECURE_GRASP;
+    }
+    EXPECT_EQ(compared, 60);
+    EXPECT_GT(grasped, 10) << "the recording reaches a secure grasp";
+}
+
+// The same replay to a client that says protocol minor 4 (every object in every frame), over
+// the daemon's socket: every recorded frame it receives decodes to the recorded values.
+TEST(OldRecording, AMinor4ClientDecodesTheRecordedValues) {
+    const auto was = readFrames(kData + "one-hand-minor8.frames");
+    const std::string rec = kData + "one-hand-minor8.rec";
+    handd::testing::DaemonProcess daemon(
+        {"--glove", "replay:" + rec, "--tracker", "replay:" + rec});
+    client::Client c;
+    client::Options o;
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    handd::testing::connectAsMinor(c, daemon.unix(), 4, o);
+    EXPECT_EQ(c.welcome().hands_size(), 0);
+    int compared = 0;
+    v1::ServerMessage m;
+    std::uint64_t last = 0;
+    while (c.next(m, 3000ms)) {
+        if (m.has_goodbye())
+            break;
+        if (!m.has_frame())
+            continue;
+        last = m.frame().seq();
+        const auto it = was.find(m.frame().seq());
+        if (it == was.end())
+            continue;
+        expectSameFrame(it->second, m.frame());
+        ++compared;
+    }
+    EXPECT_GE(last, 1500u) << "the client read to the recording's end";
+    EXPECT_GE(compared, 50) << "the frames after the client connected";
+}
