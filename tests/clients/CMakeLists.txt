@@ -16,6 +16,15 @@ handd_expose(handd_view_testing ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd_view_testing PUBLIC handd_client handd_recording_session handd_view_scene handd_view_image)
 target_compile_definitions(handd_view_testing PRIVATE HANDD_BIN="$<TARGET_FILE:handd>")
 
+add_executable(test_handlog_hands test_handlog_hands.cpp)
+handd_test_pch(test_handlog_hands)
+target_link_libraries(test_handlog_hands PRIVATE handd_recording_session nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+target_compile_definitions(test_handlog_hands PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>"
+    HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(test_handlog_hands handlog)
+gtest_discover_tests(test_handlog_hands DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 add_executable(test_handlog_cli test_handlog_cli.cpp)
 handd_test_pch(test_handlog_cli)
 target_link_libraries(test_handlog_cli PRIVATE handd_view_testing handd_frame_json

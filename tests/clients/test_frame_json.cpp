@@ -79,6 +79,31 @@ public:
         f.set_objects_scope(static_cast<v1::ObjectsScope>(count(4)));
         if (coin())
             f.set_objects_base_seq(anyU64());
+        // Minor 9: hands, each as sparse as the frame's own fields may be.
+        for (int i = count(2); i > 0; --i) {
+            auto& h = *f.add_hands();
+            h.set_side(static_cast<v1::HandSide>(anyEnum(2)));
+            if (coin())
+                timing(*h.mutable_glove());
+            if (coin())
+                timing(*h.mutable_tracker());
+            if (coin())
+                hand(*h.mutable_measured());
+            if (coin())
+                hand(*h.mutable_corrected());
+            for (int k = count(16); k > 0; --k)
+                sensor(*h.add_sensors());
+            for (int k = count(3); k > 0; --k) {
+                auto& j = *h.add_openxr_joints();
+                if (coin())
+                    pose(*j.mutable_pose());
+                j.set_radius(anyDouble());
+            }
+            if (coin()) {
+                pose(*h.mutable_wrist()->mutable_raw());
+                h.mutable_wrist()->set_filter_on(coin());
+            }
+        }
         return f;
     }
 
@@ -215,6 +240,8 @@ private:
         if (coin())
             vec3(*o.mutable_angular_increment());
         o.set_grasp(static_cast<v1::GraspState>(anyEnum(3)));
+        o.set_hand(count(3) == 0 ? static_cast<std::uint32_t>(rng_())
+                                 : static_cast<std::uint32_t>(count(1)));
     }
 
     std::mt19937_64 rng_;
@@ -278,6 +305,9 @@ void expectSameBits(const Message& a, const Message& b, const std::string& path)
             break;
         case FieldDescriptor::CPPTYPE_UINT64:
             EXPECT_EQ(ra->GetUInt64(a, f), rb->GetUInt64(b, f)) << where;
+            break;
+        case FieldDescriptor::CPPTYPE_UINT32:
+            EXPECT_EQ(ra->GetUInt32(a, f), rb->GetUInt32(b, f)) << where;
             break;
         case FieldDescriptor::CPPTYPE_BOOL:
             EXPECT_EQ(ra->GetBool(a, f), rb->GetBool(b, f)) << where;

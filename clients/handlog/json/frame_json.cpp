@@ -49,6 +49,7 @@ struct Enums {
     EnumNames transition{v1::Transition_descriptor()};
     EnumNames grasp{v1::GraspState_descriptor()};
     EnumNames objects_scope{v1::ObjectsScope_descriptor()};
+    EnumNames side{v1::HandSide_descriptor()};
 };
 
 const Enums& enums() {
@@ -226,6 +227,8 @@ void object(const v1::ObjectFrame& o, std::string& out) {
     optionalVec3(o.has_angular_increment(), ",\"angularIncrement\":", o.angular_increment(), out);
     put(out, ",\"grasp\":");
     enums().grasp.append(o.grasp(), out);
+    put(out, ",\"hand\":");
+    appendJsonInt(o.hand(), out);
     out += '}';
 }
 
@@ -257,6 +260,37 @@ void wrist(const v1::WristPoses& w, std::string& out) {
         put(out, "\"filterOn\":true}");
     else
         put(out, "\"filterOn\":false}");
+}
+
+// Minor 9: one hand of Frame.hands.
+void handFrame(const v1::HandFrame& h, std::string& out) {
+    put(out, "{\"side\":");
+    enums().side.append(h.side(), out);
+    if (h.has_glove()) {
+        put(out, ",\"glove\":");
+        timing(h.glove(), out);
+    }
+    if (h.has_tracker()) {
+        put(out, ",\"tracker\":");
+        timing(h.tracker(), out);
+    }
+    if (h.has_measured()) {
+        put(out, ",\"measured\":");
+        hand(h.measured(), out);
+    }
+    if (h.has_corrected()) {
+        put(out, ",\"corrected\":");
+        hand(h.corrected(), out);
+    }
+    put(out, ",\"sensors\":");
+    list(h.sensors(), out, sensor);
+    put(out, ",\"openxrJoints\":");
+    list(h.openxr_joints(), out, joint);
+    if (h.has_wrist()) {
+        put(out, ",\"wrist\":");
+        wrist(h.wrist(), out);
+    }
+    out += '}';
 }
 
 // ---------------------------------------------------------------- schema check
@@ -335,7 +369,8 @@ std::vector<MessageSpec> expectedSchema() {
           {2, "worldFromObject", FD::TYPE_MESSAGE, false, pose_d},
           {3, "linearIncrement", FD::TYPE_MESSAGE, false, vec},
           {4, "angularIncrement", FD::TYPE_MESSAGE, false, vec},
-          {5, "grasp", FD::TYPE_ENUM, false, nullptr, v1::GraspState_descriptor()}}},
+          {5, "grasp", FD::TYPE_ENUM, false, nullptr, v1::GraspState_descriptor()},
+          {6, "hand", FD::TYPE_UINT32, false}}},
         {v1::JointPose::descriptor(),
          {{1, "pose", FD::TYPE_MESSAGE, false, pose_d}, {2, "radius", FD::TYPE_DOUBLE, false}}},
         {v1::WristPoses::descriptor(),
@@ -357,7 +392,17 @@ std::vector<MessageSpec> expectedSchema() {
           {12, "openxrJoints", FD::TYPE_MESSAGE, true, v1::JointPose::descriptor()},
           {13, "wrist", FD::TYPE_MESSAGE, false, v1::WristPoses::descriptor()},
           {14, "objectsScope", FD::TYPE_ENUM, false, nullptr, v1::ObjectsScope_descriptor()},
-          {15, "objectsBaseSeq", FD::TYPE_UINT64, false}}},
+          {15, "objectsBaseSeq", FD::TYPE_UINT64, false},
+          {16, "hands", FD::TYPE_MESSAGE, true, v1::HandFrame::descriptor()}}},
+        {v1::HandFrame::descriptor(),
+         {{1, "side", FD::TYPE_ENUM, false, nullptr, v1::HandSide_descriptor()},
+          {2, "glove", FD::TYPE_MESSAGE, false, v1::SampleTiming::descriptor()},
+          {3, "tracker", FD::TYPE_MESSAGE, false, v1::SampleTiming::descriptor()},
+          {4, "measured", FD::TYPE_MESSAGE, false, v1::HandState::descriptor()},
+          {5, "corrected", FD::TYPE_MESSAGE, false, v1::HandState::descriptor()},
+          {6, "sensors", FD::TYPE_MESSAGE, true, v1::SensorFrame::descriptor()},
+          {7, "openxrJoints", FD::TYPE_MESSAGE, true, v1::JointPose::descriptor()},
+          {8, "wrist", FD::TYPE_MESSAGE, false, v1::WristPoses::descriptor()}}},
     };
 }
 
@@ -440,6 +485,8 @@ void appendFrameJson(const v1::Frame& f, std::string& out) {
     enums().objects_scope.append(f.objects_scope(), out);
     put(out, ",\"objectsBaseSeq\":");
     appendJsonQuotedUint(f.objects_base_seq(), out);
+    put(out, ",\"hands\":");
+    list(f.hands(), out, handFrame);
     out += '}';
 }
 
