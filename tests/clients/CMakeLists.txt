@@ -48,6 +48,12 @@ target_link_libraries(test_view_scene PRIVATE handd_view_stream GTest::gtest_mai
 target_compile_definitions(test_view_scene PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_view_scene DISCOVERY_TIMEOUT 60)
 
+add_executable(test_view_hands test_view_hands.cpp)
+handd_test_pch(test_view_hands)
+target_link_libraries(test_view_hands PRIVATE handd_view_scene handd_recording_session GTest::gtest_main)
+target_compile_definitions(test_view_hands PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_view_hands DISCOVERY_TIMEOUT 60)
+
 add_executable(test_view_stream test_view_stream.cpp)
 handd_test_pch(test_view_stream)
 target_link_libraries(test_view_stream PRIVATE handd_view_stream handd_view_testing GTest::gtest_main)

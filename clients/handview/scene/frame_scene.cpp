@@ -88,17 +88,50 @@ int openXrParent(int joint) {
     return local == 0 ? 1 : joint - 1;
 }
 
-std::vector<Capsule> jointCapsules(const v1::Frame& frame) {
+using Joints = google::protobuf::RepeatedPtrField<v1::JointPose>;
+using Sensors = google::protobuf::RepeatedPtrField<v1::SensorFrame>;
+
+// One hand of a frame: `hands[h]` of a minor-9 frame of two hands, else the top level.
+struct HandParts {
+    bool has_measured = false;
+    const v1::HandState* measured = nullptr;
+    bool has_corrected = false;
+    const v1::HandState* corrected = nullptr;
+    const Sensors* sensors = nullptr;
+    const Joints* joints = nullptr;
+};
+
+constexpr int kMaxHands = 2; // a frame or Welcome listing more is drawn up to this many
+
+template <class M> HandParts partsOf(const M& m) {
+    return {m.has_measured(), &m.measured(), m.has_corrected(),
+            &m.corrected(),   &m.sensors(),  &m.openxr_joints()};
+}
+
+std::vector<HandParts> handsOf(const v1::Frame& frame) {
+    std::vector<HandParts> out;
+    if (frame.hands_size() == 0)
+        out.push_back(partsOf(frame));
+    for (int h = 0; h < std::min(frame.hands_size(), kMaxHands); ++h)
+        out.push_back(partsOf(frame.hands(h)));
+    return out;
+}
+
+const v1::HandModel& handModel(const v1::Welcome& welcome, int h) {
+    return h < std::min(welcome.hands_size(), kMaxHands) ? welcome.hands(h) : welcome.hand();
+}
+
+std::vector<Capsule> jointCapsules(const Joints& joints) {
     std::vector<Capsule> out;
-    const int n = frame.openxr_joints_size();
+    const int n = joints.size();
     for (int j = 0; j < n; ++j) {
-        const auto& joint = frame.openxr_joints(j);
+        const auto& joint = joints[j];
         const glm::dvec3 p = toVec(joint.pose().position());
         const double r = joint.radius() > 0.0 ? joint.radius() : 0.004;
         out.push_back({p, p, r});
         const int parent = openXrParent(j);
         if (parent >= 0 && parent < n) {
-            const auto& pj = frame.openxr_joints(parent);
+            const auto& pj = joints[parent];
             const double link = 0.45 * std::min(r, pj.radius() > 0.0 ? pj.radius() : r);
             out.push_back({toVec(pj.pose().position()), p, link});
         }
@@ -106,10 +139,10 @@ std::vector<Capsule> jointCapsules(const v1::Frame& frame) {
     return out;
 }
 
-glm::dmat3 cubeAxes(const v1::SensorModel* model, const v1::Frame& frame, const HandSizes& sizes) {
-    if (model == nullptr || !frame.has_corrected())
+glm::dmat3 cubeAxes(const v1::SensorModel* model, const HandParts& parts, const HandSizes& sizes) {
+    if (model == nullptr || !parts.has_corrected)
         return glm::dmat3(1.0);
-    const auto& hand = frame.corrected();
+    const auto& hand = *parts.corrected;
     const int f = sizes.fingerOf(model->part());
     if (f >= 0) {
         const int bone = f * kBonesPerFinger + std::clamp(model->segment(), 0, 2);
@@ -119,10 +152,11 @@ glm::dmat3 cubeAxes(const v1::SensorModel* model, const v1::Frame& frame, const 
     return glm::mat3_cast(toQuat(hand.world_from_wrist().orientation()));
 }
 
-void addSensors(const v1::Frame& frame, const HandSizes& sizes, const SceneOptions& options,
-                FrameScene& scene) {
-    for (const auto& s : frame.sensors()) {
+void addSensors(int hand, const HandParts& parts, const HandSizes& sizes,
+                const SceneOptions& options, FrameScene& scene) {
+    for (const auto& s : *parts.sensors) {
         SensorMark m;
+        m.hand = hand;
         m.index = s.index();
         m.state = s.state();
         m.centre = toVec(s.has_displayed_centre()   ? s.displayed_centre()
@@ -133,7 +167,7 @@ void addSensors(const v1::Frame& frame, const HandSizes& sizes, const SceneOptio
         const double radius =
             sm != nullptr && sm->radius() > 0.0 ? sm->radius() : kDefaultSensorRadius;
         m.half_size = kCubeFromRadius * radius;
-        m.world_from_cube = cubeAxes(sm, frame, sizes);
+        m.world_from_cube = cubeAxes(sm, parts, sizes);
         m.colour = stateColour(s.state());
         const glm::dvec3 n = toVec(s.normal());
         m.touching = s.state() != v1::SENSOR_STATE_FREE && glm::length(n) > 1e-9;
@@ -263,17 +297,24 @@ glm::dmat4 sphereAt(const glm::dvec3& centre, double radius) {
 FrameScene buildScene(const v1::Welcome& welcome, const v1::Frame& frame,
                       const SceneOptions& options) {
     FrameScene scene;
-    const HandSizes sizes(welcome.hand());
-    if (options.style == HandStyle::OpenXrJoints && frame.openxr_joints_size() > 0)
-        scene.hand_capsules = jointCapsules(frame);
-    else if (frame.has_corrected())
-        scene.hand_capsules = boneCapsules(frame.corrected(), sizes);
-    for (const auto& c : scene.hand_capsules)
-        addCapsule(c, kBone, scene.hand);
-    if (options.ghost && frame.has_measured())
-        for (const auto& c : boneCapsules(frame.measured(), sizes))
-            addCapsule(c, kGhost, scene.ghost);
-    addSensors(frame, sizes, options, scene);
+    // Every hand alike, hand 0 first: its bones (or joints), its ghost, its sensors.
+    const std::vector<HandParts> hands = handsOf(frame);
+    for (std::size_t h = 0; h < hands.size(); ++h) {
+        const HandParts& parts = hands[h];
+        const HandSizes sizes(handModel(welcome, static_cast<int>(h)));
+        std::vector<Capsule> capsules;
+        if (options.style == HandStyle::OpenXrJoints && !parts.joints->empty())
+            capsules = jointCapsules(*parts.joints);
+        else if (parts.has_corrected)
+            capsules = boneCapsules(*parts.corrected, sizes);
+        for (const auto& c : capsules)
+            addCapsule(c, kBone, scene.hand);
+        scene.hand_capsules.insert(scene.hand_capsules.end(), capsules.begin(), capsules.end());
+        if (options.ghost && parts.has_measured)
+            for (const auto& c : boneCapsules(*parts.measured, sizes))
+                addCapsule(c, kGhost, scene.ghost);
+        addSensors(static_cast<int>(h), parts, sizes, options, scene);
+    }
     addObjects(welcome, frame, scene);
     frameTheScene(scene);
     return scene;

@@ -27,6 +27,7 @@ struct Capsule {
 };
 
 struct SensorMark {
+    int hand = 0; // the frame's hand (minor 9: 0 or 1)
     int index = 0;
     v1::SensorState state = v1::SENSOR_STATE_UNSPECIFIED;
     glm::dvec3 centre{0.0};          // displayed centre (the corrected posture)
@@ -64,13 +65,16 @@ struct FrameScene {
 
     std::vector<SensorMark> sensor_marks;
     std::vector<ObjectMark> object_marks;
-    std::vector<Capsule> hand_capsules; // the opaque hand, as capsules (joints: a == b)
-    std::vector<int> unknown_objects;   // frame object ids the Welcome's scene does not name
+    std::vector<Capsule>
+        hand_capsules; // the opaque hands, as capsules (joints: a == b), hand 0 first
+    std::vector<int> unknown_objects; // frame object ids the Welcome's scene does not name
 
     glm::dvec3 centre{0.0}; // what a camera should look at: the hand and the objects near it
     double radius = 0.1;
 };
 
+// Every hand of the frame (minor 9: `hands` of a two-hand daemon, else the top level), each
+// with its own HandModel from the Welcome (`hands`, else `hand`).
 FrameScene buildScene(const v1::Welcome& welcome, const v1::Frame& frame,
                       const SceneOptions& options);
 
