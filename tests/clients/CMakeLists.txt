@@ -107,7 +107,7 @@ set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
 add_test(NAME python_client_hands
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_hands.py)
 set_tests_properties(python_client_hands PROPERTIES TIMEOUT 60 LABELS integration
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>")
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples")
 
 # ... and against the real daemon's object deltas, compared with a client of minor 7.
 add_test(NAME python_client_deltas

@@ -80,6 +80,34 @@ class Hands(unittest.TestCase):
         self.assertEqual(len(handd_client.frame_hands(f, w)), handd_client.MAX_HANDS)
         self.assertEqual(len(handd_client.welcome_hands(w)), handd_client.MAX_HANDS)
 
+    @unittest.skipUnless(os.environ.get("HANDD_EXAMPLES"), "HANDD_EXAMPLES: the examples folder")
+    def test_to_table_has_hand_ones_columns_after_hand_zeros(self):
+        import sys
+        sys.path.insert(0, os.environ["HANDD_EXAMPLES"])
+        import to_table
+        welcome = pb.Welcome()
+        welcome.hand.sensors.add()
+        welcome.scene.objects.add(id=3)
+        one = to_table.columns(welcome)
+        self.assertNotIn("o3_hand", one)
+        self.assertFalse(any(c.startswith("h1_") for c in one))
+        welcome.hands.add().CopyFrom(welcome.hand)
+        left = welcome.hands.add(side=pb.HAND_SIDE_LEFT)
+        left.sensors.add()
+        left.sensors.add()
+        cols = to_table.columns(welcome)
+        f = two_hand_frame()
+        f.objects.add(id=3, grasp=pb.GRASP_STATE_SECURE_GRASP, hand=1)
+        cells = dict(zip(cols, to_table.row(f, welcome, True)))
+        self.assertEqual(len(cols), len(to_table.row(f, welcome, True)))
+        self.assertEqual(cols[:len(one) - 8], one[:len(one) - 8])
+        self.assertEqual(cells["h1_glove_age_ns"], 101)
+        self.assertAlmostEqual(cells["h1_s1_mu"], 0.0)
+        self.assertEqual(cells["h1_s1_object"], 0)
+        self.assertEqual(cells["o3_grasp"], "SECURE_GRASP")
+        self.assertEqual(cells["o3_hand"], 1)
+        self.assertEqual(cols[-1], "o3_hand")
+
     @unittest.skipUnless(os.environ.get("HANDD_BIN"), "HANDD_BIN: the daemon binary")
     def test_a_one_hand_daemons_frames_are_one_hand(self):
         tmp = tempfile.mkdtemp()

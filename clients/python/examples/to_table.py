@@ -11,7 +11,9 @@ The columns are those of `handlog convert --all-objects` without its last, objec
 (every row here has every object, which the client keeps from the object deltas): seq, tick,
 time_s, tick_monotonic_ns, glove_age_ns, tracker_age_ns, then per sensor sI_state, sI_transition, sI_object, sI_mu,
 sI_penetration, then per object oID_x, oID_y, oID_z, oID_qw, oID_qx, oID_qy, oID_qz,
-oID_grasp. States are short names in the CSV (FREE, CONTACT, ...) and enum numbers in the
+oID_grasp. From a daemon that drives two hands (protocol minor 9) hand 1's columns follow hand
+0's sensors (h1_glove_age_ns, h1_tracker_age_ns, then h1_sI_state .. h1_sI_penetration) and an
+oID_hand column each object's oID_grasp, as handlog's. States are short names in the CSV (FREE, CONTACT, ...) and enum numbers in the
 array; mu is inf when Fc is zero. Every frame is asked for (EVERY_FRAME delivery) and a
 frames_dropped event, if the daemon had to drop some, is reported on stderr.
 """
@@ -29,35 +31,57 @@ def short(enum, value, prefix):
 
 
 def columns(welcome):
+    models = handd_client.welcome_hands(welcome)
     cols = ["seq", "tick", "time_s", "tick_monotonic_ns", "glove_age_ns", "tracker_age_ns"]
-    for i in range(len(welcome.hand.sensors)):
-        cols += ["s%d_%s" % (i, c) for c in ("state", "transition", "object", "mu", "penetration")]
+    for h, model in enumerate(models):
+        p = "h%d_" % h if h else ""
+        if h:
+            cols += [p + "glove_age_ns", p + "tracker_age_ns"]
+        for i in range(len(model.sensors)):
+            cols += ["%ss%d_%s" % (p, i, c) for c in ("state", "transition", "object", "mu",
+                                                      "penetration")]
+    cells = ("x", "y", "z", "qw", "qx", "qy", "qz", "grasp") + (("hand",) if len(models) > 1 else ())
     for o in welcome.scene.objects:
-        cols += ["o%d_%s" % (o.id, c) for c in ("x", "y", "z", "qw", "qx", "qy", "qz", "grasp")]
+        cols += ["o%d_%s" % (o.id, c) for c in cells]
     return cols
 
 
-def row(frame, welcome, names):
-    """One frame as a list in columns() order; enums as names if ``names``, else numbers."""
-    r = [frame.seq, frame.tick, frame.time_s, frame.tick_monotonic_ns, frame.glove.age_ns,
-         frame.tracker.age_ns]
-    for i in range(len(welcome.hand.sensors)):
-        if i < len(frame.sensors):
-            s = frame.sensors[i]
+def sensor_cells(sensors, n, names):
+    r = []
+    for i in range(n):
+        if i < len(sensors):
+            s = sensors[i]
             r += [short(pb.SensorState, s.state, "SENSOR_STATE_") if names else s.state,
                   short(pb.Transition, s.transition, "TRANSITION_") if names else s.transition,
                   s.object_id, s.mu, s.residual_penetration]
         else:
             r += ["" if names else 0, "" if names else 0, -1, float("nan"), float("nan")]
+    return r
+
+
+def row(frame, welcome, names):
+    """One frame as a list in columns() order; enums as names if ``names``, else numbers."""
+    models = handd_client.welcome_hands(welcome)
+    hands = handd_client.frame_hands(frame, welcome)
+    r = [frame.seq, frame.tick, frame.time_s, frame.tick_monotonic_ns, frame.glove.age_ns,
+         frame.tracker.age_ns]
+    r += sensor_cells(frame.sensors, len(models[0].sensors), names)
+    for h in range(1, len(models)):
+        hand = hands[h] if h < len(hands) else pb.HandFrame()
+        r += [hand.glove.age_ns, hand.tracker.age_ns]
+        r += sensor_cells(hand.sensors, len(models[h].sensors), names)
+    two = len(models) > 1
     by_id = {o.id: o for o in frame.objects}
     for w in welcome.scene.objects:
         o = by_id.get(w.id)
         if o is None:
-            r += [float("nan")] * 7 + ["" if names else 0]
+            r += [float("nan")] * 7 + ["" if names else 0] + ([0] if two else [])
             continue
         p, q = o.world_from_object.position, o.world_from_object.orientation
         r += [p.x, p.y, p.z, q.w, q.x, q.y, q.z,
               short(pb.GraspState, o.grasp, "GRASP_STATE_") if names else o.grasp]
+        if two:
+            r.append(o.hand)
     return r
 
 
@@ -71,7 +95,7 @@ def numpy_dtype(cols):
             dtype.append((c, kinds[c]))
         elif c.endswith(("_state", "_transition", "_grasp")):
             dtype.append((c, np.int8))
-        elif c.endswith("_object"):
+        elif c.endswith(("_object", "_hand")):
             dtype.append((c, np.int32))
         else:
             dtype.append((c, np.float64))
