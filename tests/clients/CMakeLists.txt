@@ -17,6 +17,15 @@ target_link_libraries(handd_view_testing PUBLIC handd_client handd_recording_ses
 target_link_libraries(handd_view_testing PRIVATE handd_test_unit) # listen_port.hpp
 target_compile_definitions(handd_view_testing PRIVATE HANDD_BIN="$<TARGET_FILE:handd>")
 
+add_executable(test_handlog_hands test_handlog_hands.cpp)
+handd_test_pch(test_handlog_hands)
+target_link_libraries(test_handlog_hands PRIVATE handd_recording_session nlohmann_json::nlohmann_json
+    GTest::gtest_main)
+target_compile_definitions(test_handlog_hands PRIVATE HANDLOG_BIN="$<TARGET_FILE:handlog>"
+    HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(test_handlog_hands handlog)
+gtest_discover_tests(test_handlog_hands DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+
 add_executable(test_handlog_cli test_handlog_cli.cpp)
 handd_test_pch(test_handlog_cli)
 target_link_libraries(test_handlog_cli PRIVATE handd_view_testing handd_frame_json
@@ -39,6 +48,12 @@ handd_test_pch(test_view_scene)
 target_link_libraries(test_view_scene PRIVATE handd_view_stream GTest::gtest_main)
 target_compile_definitions(test_view_scene PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
 gtest_discover_tests(test_view_scene DISCOVERY_TIMEOUT 60)
+
+add_executable(test_view_hands test_view_hands.cpp)
+handd_test_pch(test_view_hands)
+target_link_libraries(test_view_hands PRIVATE handd_view_scene handd_recording_session GTest::gtest_main)
+target_compile_definitions(test_view_hands PRIVATE HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+gtest_discover_tests(test_view_hands DISCOVERY_TIMEOUT 60)
 
 add_executable(test_view_stream test_view_stream.cpp)
 handd_test_pch(test_view_stream)
@@ -88,6 +103,12 @@ add_test(NAME python_client_scene
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_scene.py)
 set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
+
+# The Python client's hands of a frame (minor 9), on hand-built frames and a one-hand daemon's.
+add_test(NAME python_client_hands
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_hands.py)
+set_tests_properties(python_client_hands PROPERTIES TIMEOUT 60 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples")
 
 # ... and against the real daemon's object deltas, compared with a client of minor 7.
 add_test(NAME python_client_deltas
