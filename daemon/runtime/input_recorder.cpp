@@ -12,6 +12,10 @@ InputRecorder::InputRecorder(const std::string& path, const recording::InputReco
     : report_{"input recording", {}}
     , writer_(path, header, logSinkChanges("input recording")) {
     items_.reserve(1024);
+    if (!header.more_hands.empty()) {
+        gloves_1_ = std::make_unique<queue::BoundedQueue<drivers::GloveSample>>(4096);
+        trackers_1_ = std::make_unique<queue::BoundedQueue<drivers::TrackerSample>>(4096);
+    }
     thread_ = std::thread([this] { writerLoop(); });
 }
 
@@ -19,13 +23,15 @@ InputRecorder::~InputRecorder() {
     stop();
 }
 
-void InputRecorder::glove(const drivers::GloveSample& sample) {
-    if (!gloves_.tryPush(sample))
+void InputRecorder::glove(int hand, const drivers::GloveSample& sample) {
+    auto& queue = hand == 0 || !gloves_1_ ? gloves_ : *gloves_1_;
+    if (!queue.tryPush(sample))
         drops_.fetch_add(1, std::memory_order_relaxed);
 }
 
-void InputRecorder::tracker(const drivers::TrackerSample& sample) {
-    if (!trackers_.tryPush(sample))
+void InputRecorder::tracker(int hand, const drivers::TrackerSample& sample) {
+    auto& queue = hand == 0 || !trackers_1_ ? trackers_ : *trackers_1_;
+    if (!queue.tryPush(sample))
         drops_.fetch_add(1, std::memory_order_relaxed);
 }
 
@@ -56,6 +62,18 @@ bool InputRecorder::drainOnce() {
     while (auto s = trackers_.tryPop()) {
         writer_.write(RecordType::Tracker, recording::encodeTracker(*s));
         any = true;
+    }
+    if (gloves_1_) {
+        while (auto s = gloves_1_->tryPop()) {
+            writer_.write(RecordType::HandGlove,
+                          recording::encodeOfHand(1, recording::encodeGlove(*s)));
+            any = true;
+        }
+        while (auto s = trackers_1_->tryPop()) {
+            writer_.write(RecordType::HandTracker,
+                          recording::encodeOfHand(1, recording::encodeTracker(*s)));
+            any = true;
+        }
     }
     for (const LoopItem& item : items_) {
         if (item.type == RecordType::Tick)

@@ -28,8 +28,9 @@ public:
 
     // Device threads. Push before publishing the sample to its slot: then any tick that
     // uses a sample was queued after it (the writer relies on it, see writerLoop).
-    void glove(const drivers::GloveSample& sample);
-    void tracker(const drivers::TrackerSample& sample);
+    // `hand`: whose device; hand 1's exist when the header names a second hand.
+    void glove(int hand, const drivers::GloveSample& sample);
+    void tracker(int hand, const drivers::TrackerSample& sample);
     // Loop thread.
     void tick(const recording::TickRecord& tick);
     void blob(recording::RecordType type, std::string payload); // scene, params, control
@@ -63,6 +64,9 @@ private:
     recording::InputRecordingWriter writer_;
     queue::BoundedQueue<drivers::GloveSample> gloves_{4096};
     queue::BoundedQueue<drivers::TrackerSample> trackers_{4096};
+    // Hand 1's, made only for a two-hand recording.
+    std::unique_ptr<queue::BoundedQueue<drivers::GloveSample>> gloves_1_;
+    std::unique_ptr<queue::BoundedQueue<drivers::TrackerSample>> trackers_1_;
     queue::BoundedQueue<LoopItem> loop_{1 << 15};
     std::vector<LoopItem> items_; // writer thread: one pass's loop items
     std::atomic<std::uint64_t> drops_{0};

@@ -5,6 +5,8 @@
 
 namespace handd::runtime {
 
+static_assert(kSnapshotHands == model::kMaxHands);
+
 void LoopStats::start(std::int64_t now_ns) {
     window_start_ns_ = now_ns;
 }
@@ -20,8 +22,8 @@ bool LoopStats::ticked(std::int64_t now_ns) {
     return now_ns - window_start_ns_ >= window_ns;
 }
 
-void LoopStats::close(std::int64_t now_ns, std::uint64_t ticks, const DeviceFigures& glove,
-                      const DeviceFigures& tracker, const TickInputs& last, LoopSnapshot& s) {
+void LoopStats::close(std::int64_t now_ns, std::uint64_t ticks, const TickSource& source,
+                      const TickInputs& last, LoopSnapshot& s) {
     const double window_s = static_cast<double>(now_ns - window_start_ns_) * 1e-9;
     auto perSecond = [window_s](std::uint64_t n) {
         return window_s > 0 ? static_cast<double>(n) / window_s : 0.0;
@@ -33,15 +35,23 @@ void LoopStats::close(std::int64_t now_ns, std::uint64_t ticks, const DeviceFigu
         jitter_.count() ? lateness_sum_ns_ / static_cast<double>(jitter_.count()) : 0.0;
     s.ticks = ticks;
     s.missed = missed_;
-    s.glove_samples = glove.samples;
-    s.tracker_samples = tracker.samples;
-    s.glove_rate_hz = perSecond(glove.samples - window_glove_samples_);
-    s.tracker_rate_hz = perSecond(tracker.samples - window_tracker_samples_);
-    s.glove_age_ns = last.glove.seq ? now_ns - last.glove.device_time_ns : -1;
-    s.tracker_age_ns = last.tracker.seq ? now_ns - last.tracker.device_time_ns : -1;
-
-    window_glove_samples_ = glove.samples;
-    window_tracker_samples_ = tracker.samples;
+    s.hand_count = source.handCount();
+    for (int h = 0; h < s.hand_count; ++h) {
+        const auto k = static_cast<std::size_t>(h);
+        const std::uint64_t gloves = source.glove(h).samples;
+        const std::uint64_t trackers = source.tracker(h).samples;
+        const HandInputs& in = last.hands[k];
+        DeviceSnapshot& g = s.hands[k].glove;
+        DeviceSnapshot& t = s.hands[k].tracker;
+        g.samples = gloves;
+        t.samples = trackers;
+        g.rate_hz = perSecond(gloves - window_glove_samples_[k]);
+        t.rate_hz = perSecond(trackers - window_tracker_samples_[k]);
+        g.age_ns = in.glove.seq ? now_ns - in.glove.device_time_ns : -1;
+        t.age_ns = in.tracker.seq ? now_ns - in.tracker.device_time_ns : -1;
+        window_glove_samples_[k] = gloves;
+        window_tracker_samples_[k] = trackers;
+    }
     jitter_.clear();
     lateness_sum_ns_ = 0.0;
     window_ticks_ = 0;
@@ -51,9 +61,12 @@ void LoopStats::close(std::int64_t now_ns, std::uint64_t ticks, const DeviceFigu
 
 void describeResult(const model::TickResult& result, LoopSnapshot& s) {
     s.sensor_states = {0, 0, 0};
-    for (int i = 0; i < result.hands[0].sensor_count; ++i)
-        ++s.sensor_states[static_cast<std::size_t>(
-            result.hands[0].sensors[static_cast<std::size_t>(i)].state)];
+    for (int h = 0; h < result.hand_count; ++h) {
+        const model::HandResult& hand = result.hands[static_cast<std::size_t>(h)];
+        for (int i = 0; i < hand.sensor_count; ++i)
+            ++s.sensor_states[static_cast<std::size_t>(
+                hand.sensors[static_cast<std::size_t>(i)].state)];
+    }
     s.has_object = !result.objects.empty();
     s.grasp_state = 0;
     if (!s.has_object)

@@ -1,6 +1,7 @@
 // The loop's figures over windows of ticks: rate, wake-up lateness, missed deadlines, devices.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "daemon/runtime/jitter_histogram.hpp"
@@ -20,8 +21,9 @@ public:
     // After a tick: true when its window is over (then close() it).
     bool ticked(std::int64_t now_ns);
     // The figures of the window just over, into `s`; starts the next window.
-    void close(std::int64_t now_ns, std::uint64_t ticks, const DeviceFigures& glove,
-               const DeviceFigures& tracker, const TickInputs& last, LoopSnapshot& s);
+    // `source`: each hand's device counts; `last`: the latest tick's samples.
+    void close(std::int64_t now_ns, std::uint64_t ticks, const TickSource& source,
+               const TickInputs& last, LoopSnapshot& s);
 
 private:
     JitterHistogram jitter_;
@@ -30,8 +32,9 @@ private:
     std::uint64_t window_ticks_ = 0;
     std::int64_t window_start_ns_ = 0;
     bool first_window_ = true;
-    std::uint64_t window_glove_samples_ = 0; // sample counts at the window's start
-    std::uint64_t window_tracker_samples_ = 0;
+    // Sample counts at the window's start, per hand.
+    std::array<std::uint64_t, kSnapshotHands> window_glove_samples_{};
+    std::array<std::uint64_t, kSnapshotHands> window_tracker_samples_{};
 };
 
 // The model's part of a snapshot: sensors per state, the first object, the grasp.

@@ -29,19 +29,39 @@ std::string paramsProblem(const model::Params& p) {
     return {};
 }
 
-std::string stepProblem(const recording::InputRecording::Step& step) {
+// A hand record's payload without its hand byte (10-15), or as it is (7-9).
+bool handPayload(const recording::InputRecording::Step& step, int hand_count,
+                 std::string_view& payload) {
+    payload = step.payload;
+    if (step.type != RecordType::HandGeometry && step.type != RecordType::HandCalibration &&
+        step.type != RecordType::HandPlacement)
+        return true;
+    int hand = 0;
+    return recording::decodeOfHand(step.payload, hand, payload) && hand < hand_count;
+}
+
+std::string stepProblem(const recording::InputRecording::Step& step, int hand_count) {
+    std::string_view payload;
+    if (!handPayload(step, hand_count, payload))
+        return "malformed (no such hand)";
     switch (step.type) {
-    case RecordType::Hand: {
+    case RecordType::Hand:
+    case RecordType::HandGeometry: {
         model::HandGeometry hand;
-        if (!decodeHand(step.payload, hand))
+        if (!decodeHand(payload, hand))
             return "malformed";
         return bounds::handProblem(hand);
     }
-    case RecordType::Calibration: {
+    case RecordType::Calibration:
+    case RecordType::HandCalibration: {
         model::Calibration calibration;
-        if (!decodeCalibration(step.payload, calibration))
+        if (!decodeCalibration(payload, calibration))
             return "malformed";
         return bounds::calibrationProblem(calibration);
+    }
+    case RecordType::HandPlacement: {
+        TrackerPlacement placement;
+        return decodePlacement(payload, placement) ? std::string() : std::string("malformed");
     }
     case RecordType::Scene: {
         v1::Scene scene;
@@ -72,8 +92,14 @@ const char* stepName(RecordType type) {
     switch (type) {
     case RecordType::Hand:
         return "hand";
+    case RecordType::HandGeometry:
+        return "hand 1's hand";
     case RecordType::Calibration:
         return "calibration";
+    case RecordType::HandCalibration:
+        return "hand 1's calibration";
+    case RecordType::HandPlacement:
+        return "hand 1's placement";
     case RecordType::Scene:
         return "scene";
     case RecordType::Params:
@@ -83,22 +109,24 @@ const char* stepName(RecordType type) {
     }
 }
 
-std::string samplesProblem(const recording::InputRecording& r) {
-    for (std::size_t i = 0; i < r.gloves.size(); ++i)
-        for (int c = 0; c < r.gloves[i].channel_count; ++c)
-            if (!(std::abs(r.gloves[i].channels[static_cast<std::size_t>(c)]) <= kMaxChannel))
-                return "glove sample " + std::to_string(r.gloves[i].seq) + ": channel " +
+std::string samplesProblem(const std::vector<recording::GloveSample>& gloves,
+                           const std::vector<recording::TrackerSample>& trackers,
+                           const std::string& whose) {
+    for (std::size_t i = 0; i < gloves.size(); ++i)
+        for (int c = 0; c < gloves[i].channel_count; ++c)
+            if (!(std::abs(gloves[i].channels[static_cast<std::size_t>(c)]) <= kMaxChannel))
+                return whose + "glove sample " + std::to_string(gloves[i].seq) + ": channel " +
                        std::to_string(c) + ": expected a finite reading within 1e6";
-    for (const auto& t : r.trackers) {
+    for (const auto& t : trackers) {
         for (double v : t.position)
             if (!(std::abs(v) <= kMaxTrackerPosition))
-                return "tracker sample " + std::to_string(t.seq) +
+                return whose + "tracker sample " + std::to_string(t.seq) +
                        ": position: expected finite coordinates within 100 m";
         double n = 0.0;
         for (double v : t.orientation)
             n += v * v;
         if (!(n > 1e-12 && n < 1e12))
-            return "tracker sample " + std::to_string(t.seq) +
+            return whose + "tracker sample " + std::to_string(t.seq) +
                    ": orientation: expected a finite non-zero quaternion";
     }
     return {};
@@ -118,11 +146,13 @@ std::string recordingProblem(const recording::InputRecording& r) {
                 return "tick " + std::to_string(step.tick.tick) + ": time_s: expected finite";
             continue;
         }
-        if (const std::string problem = stepProblem(step); !problem.empty())
+        if (const std::string problem = stepProblem(step, r.header.handCount()); !problem.empty())
             return std::string(stepName(step.type)) + " record (step " + std::to_string(index) +
                    "): " + problem;
     }
-    return samplesProblem(r);
+    if (std::string problem = samplesProblem(r.gloves, r.trackers, ""); !problem.empty())
+        return problem;
+    return samplesProblem(r.gloves_1, r.trackers_1, "hand 1's ");
 }
 
 } // namespace handd::runtime

@@ -11,7 +11,31 @@ namespace handd::runtime {
 using recording::RecordType;
 
 ReplaySource::ReplaySource(recording::InputRecording recording)
-    : recording_(std::move(recording)) {}
+    : recording_(std::move(recording)) {
+    const auto& header = recording_.header;
+    if (header.handCount() > model::kMaxHands)
+        throw std::runtime_error(recording_.path + ": " + std::to_string(header.handCount()) +
+                                 " hands, more than the model's " +
+                                 std::to_string(model::kMaxHands));
+    hands_[0].glove_spec = header.glove_spec + " (replay)";
+    hands_[0].tracker_spec = header.tracker_spec + " (replay)";
+    for (std::size_t h = 1; h < static_cast<std::size_t>(header.handCount()); ++h) {
+        hands_[h].glove_spec = header.more_hands[h - 1].glove_spec + " (replay)";
+        hands_[h].tracker_spec = header.more_hands[h - 1].tracker_spec + " (replay)";
+    }
+}
+
+std::string ReplaySource::gloveLayout(int hand) const {
+    return hand == 0
+               ? recording_.header.glove_layout
+               : recording_.header.more_hands[static_cast<std::size_t>(hand - 1)].glove_layout;
+}
+
+int ReplaySource::gloveChannels(int hand) const {
+    return hand == 0
+               ? recording_.header.channel_count
+               : recording_.header.more_hands[static_cast<std::size_t>(hand - 1)].channel_count;
+}
 
 std::string ReplaySource::truncationText() const {
     return recording_.path + ": " + recording::describeTruncation(recording_.truncation);
@@ -43,26 +67,32 @@ bool ReplaySource::next(std::int64_t, double, TickInputs& out, RecordedSteps& st
             continue;
         }
         const auto& tick = step.tick;
-        // A sample the recorder lost keeps the previous one: the replay then differs from
-        // the run, and the log says so.
-        if (tick.glove_seq != glove_.seq) {
-            if (const auto* s = recording_.glove(tick.glove_seq))
-                glove_ = *s;
-            else
-                log::runtime().warn("replay: glove sample {} missing", tick.glove_seq);
+        out.hand_count = handCount();
+        for (int h = 0; h < out.hand_count; ++h) {
+            Hand& hand = hands_[static_cast<std::size_t>(h)];
+            const std::uint64_t glove_seq = h == 0 ? tick.glove_seq : tick.glove_seq_1;
+            const std::uint64_t tracker_seq = h == 0 ? tick.tracker_seq : tick.tracker_seq_1;
+            // A sample the recorder lost keeps the previous one: the replay then differs
+            // from the run, and the log says so.
+            if (glove_seq != hand.samples.glove.seq) {
+                if (const auto* s = recording_.glove(glove_seq, h))
+                    hand.samples.glove = *s;
+                else
+                    log::runtime().warn("replay: glove sample {} of hand {} missing", glove_seq, h);
+            }
+            if (tracker_seq != hand.samples.tracker.seq) {
+                if (const auto* s = recording_.tracker(tracker_seq, h))
+                    hand.samples.tracker = *s;
+                else
+                    log::runtime().warn("replay: tracker sample {} of hand {} missing", tracker_seq,
+                                        h);
+            }
+            hand.glove_seq.store(hand.samples.glove.seq, std::memory_order_relaxed);
+            hand.tracker_seq.store(hand.samples.tracker.seq, std::memory_order_relaxed);
+            out.hands[static_cast<std::size_t>(h)] = hand.samples;
         }
-        if (tick.tracker_seq != tracker_.seq) {
-            if (const auto* s = recording_.tracker(tick.tracker_seq))
-                tracker_ = *s;
-            else
-                log::runtime().warn("replay: tracker sample {} missing", tick.tracker_seq);
-        }
-        glove_seq_.store(glove_.seq, std::memory_order_relaxed);
-        tracker_seq_.store(tracker_.seq, std::memory_order_relaxed);
         out.tick_ns = tick.tick_monotonic_ns;
         out.time_s = tick.time_s;
-        out.glove = glove_;
-        out.tracker = tracker_;
         return true;
     }
     return false;
@@ -90,23 +120,42 @@ void ReplaySource::apply(const recording::InputRecording::Step& step, RecordedSt
             steps.recordedParams(messages::fromProto(p));
         break;
     }
-    case RecordType::Hand: {
+    case RecordType::Hand:
+    case RecordType::HandGeometry: {
+        int h = 0;
+        std::string_view payload = step.payload;
+        if (step.type == RecordType::HandGeometry &&
+            !recording::decodeOfHand(step.payload, h, payload))
+            break;
         model::HandGeometry hand;
-        if (decodeHand(step.payload, hand) && model::bounds::handProblem(hand).empty())
-            steps.recordedHand(hand);
+        if (h < handCount() && decodeHand(payload, hand) &&
+            model::bounds::handProblem(hand).empty())
+            steps.recordedHand(h, hand);
         break;
     }
-    case RecordType::Calibration: {
+    case RecordType::Calibration:
+    case RecordType::HandCalibration: {
+        int h = 0;
+        std::string_view payload = step.payload;
+        if (step.type == RecordType::HandCalibration &&
+            !recording::decodeOfHand(step.payload, h, payload))
+            break;
         model::Calibration calibration;
-        if (decodeCalibration(step.payload, calibration) &&
+        if (h < handCount() && decodeCalibration(payload, calibration) &&
             model::bounds::calibrationProblem(calibration).empty())
-            steps.recordedCalibration(calibration);
+            steps.recordedCalibration(h, calibration);
         break;
     }
-    case RecordType::Placement: {
+    case RecordType::Placement:
+    case RecordType::HandPlacement: {
+        int h = 0;
+        std::string_view payload = step.payload;
+        if (step.type == RecordType::HandPlacement &&
+            !recording::decodeOfHand(step.payload, h, payload))
+            break;
         TrackerPlacement placement;
-        if (decodePlacement(step.payload, placement))
-            steps.recordedPlacement(placement);
+        if (h < handCount() && decodePlacement(payload, placement))
+            steps.recordedPlacement(h, placement);
         break;
     }
     case RecordType::Control: {
@@ -120,12 +169,14 @@ void ReplaySource::apply(const recording::InputRecording::Step& step, RecordedSt
     }
 }
 
-DeviceFigures ReplaySource::glove() const {
-    return {glove_spec_, glove_seq_.load(std::memory_order_relaxed)};
+DeviceFigures ReplaySource::glove(int hand) const {
+    const Hand& h = hands_[static_cast<std::size_t>(hand)];
+    return {h.glove_spec, h.glove_seq.load(std::memory_order_relaxed)};
 }
 
-DeviceFigures ReplaySource::tracker() const {
-    return {tracker_spec_, tracker_seq_.load(std::memory_order_relaxed)};
+DeviceFigures ReplaySource::tracker(int hand) const {
+    const Hand& h = hands_[static_cast<std::size_t>(hand)];
+    return {h.tracker_spec, h.tracker_seq.load(std::memory_order_relaxed)};
 }
 
 } // namespace handd::runtime

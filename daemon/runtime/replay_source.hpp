@@ -1,6 +1,7 @@
 // Ticks from an input recording: its tick schedule, its samples, its scenes and controls.
 #pragma once
 
+#include <array>
 #include <atomic>
 
 #include "daemon/runtime/tick_source.hpp"
@@ -25,22 +26,24 @@ public:
     bool next(std::int64_t deadline_ns, double time_s, TickInputs& out,
               RecordedSteps& steps) override;
     bool live() const override { return false; }
-    std::string gloveLayout() const override { return recording_.header.glove_layout; }
-    int gloveChannels() const override { return recording_.header.channel_count; }
-    DeviceFigures glove() const override;
-    DeviceFigures tracker() const override;
+    int handCount() const override { return recording_.header.handCount(); }
+    std::string gloveLayout(int hand = 0) const override;
+    int gloveChannels(int hand = 0) const override;
+    DeviceFigures glove(int hand = 0) const override;
+    DeviceFigures tracker(int hand = 0) const override;
 
 private:
     void apply(const recording::InputRecording::Step& step, RecordedSteps& steps);
 
     recording::InputRecording recording_;
-    std::string glove_spec_ = recording_.header.glove_spec + " (replay)";
-    std::string tracker_spec_ = recording_.header.tracker_spec + " (replay)";
     std::size_t pos_ = 0;
-    drivers::GloveSample glove_;
-    drivers::TrackerSample tracker_;
-    std::atomic<std::uint64_t> glove_seq_{0};
-    std::atomic<std::uint64_t> tracker_seq_{0};
+    struct Hand {
+        std::string glove_spec, tracker_spec; // as the status names them: "SPEC (replay)"
+        HandInputs samples;                   // the latest tick's
+        std::atomic<std::uint64_t> glove_seq{0};
+        std::atomic<std::uint64_t> tracker_seq{0};
+    };
+    std::array<Hand, model::kMaxHands> hands_;
 };
 
 } // namespace handd::runtime

@@ -41,6 +41,9 @@ Runtime::Runtime(RuntimeConfig config, std::unique_ptr<drivers::GloveDriver> glo
                  std::unique_ptr<drivers::TrackerDriver> tracker)
     : Runtime(std::move(config), liveSource(std::move(glove), std::move(tracker))) {}
 
+Runtime::Runtime(RuntimeConfig config, std::vector<HandDevices> hands)
+    : Runtime(std::move(config), std::make_unique<LiveSource>(std::move(hands))) {}
+
 Runtime::Runtime(RuntimeConfig config, recording::InputRecording recording)
     : Runtime(std::move(config), std::make_unique<ReplaySource>(std::move(recording))) {}
 
@@ -48,27 +51,34 @@ Runtime::Runtime(RuntimeConfig config, std::unique_ptr<TickSource> source)
     : config_(std::move(config))
     , source_(std::move(source))
     , live_(dynamic_cast<LiveSource*>(source_.get()))
-    , glove_spec_(source_->glove().spec)
-    , tracker_spec_(source_->tracker().spec)
-    , glove_link_(&source_->gloveHealth() != &drivers::linklessHealth())
-    , tracker_link_(&source_->trackerHealth() != &drivers::linklessHealth())
-    , model_(config_.model)
-    , placement_(config_.tracker_placement) {
-    const std::string where = live_ ? live_->gloveDriver().spec() : "recording";
-    const auto layout = layoutFromName(source_->gloveLayout());
-    if (!layout)
-        throw std::runtime_error(where + ": unknown glove layout '" + source_->gloveLayout() + "'");
-    if (source_->gloveChannels() != model::channelCount(*layout))
-        throw std::runtime_error(where + ": " + std::to_string(source_->gloveChannels()) +
-                                 " channels, but layout " + source_->gloveLayout() + " has " +
-                                 std::to_string(model::channelCount(*layout)));
-    calibration_ = model::Calibration::defaults(*layout);
-    if (config_.calibration) {
-        if (config_.calibration->layout != *layout)
-            throw config::ConfigError("calibration: layout " +
-                                      std::string(model::layoutName(config_.calibration->layout)) +
-                                      ", but " + where + " is a " + source_->gloveLayout());
-        calibration_ = *config_.calibration;
+    , hand_count_(source_->handCount())
+    , model_(config_.model) {
+    model_.hand_count = hand_count_;
+    events_.setHandCount(hand_count_);
+    for (int h = 0; h < hand_count_; ++h) {
+        HandRun& run = hands_[static_cast<std::size_t>(h)];
+        run.glove_spec = source_->glove(h).spec;
+        run.tracker_spec = source_->tracker(h).spec;
+        run.glove_link = &source_->gloveHealth(h) != &drivers::linklessHealth();
+        run.tracker_link = &source_->trackerHealth(h) != &drivers::linklessHealth();
+        run.placement = config_.tracker_placements[static_cast<std::size_t>(h)];
+        const std::string where = live_ ? live_->gloveDriver(h).spec() : std::string("recording");
+        const std::string layout_name = source_->gloveLayout(h);
+        const auto layout = layoutFromName(layout_name);
+        if (!layout)
+            throw std::runtime_error(where + ": unknown glove layout '" + layout_name + "'");
+        if (source_->gloveChannels(h) != model::channelCount(*layout))
+            throw std::runtime_error(where + ": " + std::to_string(source_->gloveChannels(h)) +
+                                     " channels, but layout " + layout_name + " has " +
+                                     std::to_string(model::channelCount(*layout)));
+        run.calibration = model::Calibration::defaults(*layout);
+        if (const auto& given = config_.calibrations[static_cast<std::size_t>(h)]) {
+            if (given->layout != *layout)
+                throw config::ConfigError("calibration: layout " +
+                                          std::string(model::layoutName(given->layout)) + ", but " +
+                                          where + " is a " + layout_name);
+            run.calibration = *given;
+        }
     }
     if (!live_) {
         const auto& header = dynamic_cast<ReplaySource&>(*source_).header();
@@ -115,6 +125,10 @@ void Runtime::startInputRecorder() {
     header.tracker_spec = live_->trackerDriver().spec();
     header.tick_rate_hz = config_.rate_hz;
     header.scene_source = config_.scene_source;
+    for (int h = 1; h < hand_count_; ++h)
+        header.more_hands.push_back({live_->gloveDriver(h).spec(), live_->gloveLayout(h),
+                                     static_cast<std::uint16_t>(live_->gloveChannels(h)),
+                                     live_->trackerDriver(h).spec()});
     input_recorder_ = std::make_unique<InputRecorder>(config_.record_input, header);
     live_->record(input_recorder_.get());
     // The run's starting scene and parameters, so a replay starts where this run did.
@@ -125,9 +139,29 @@ void Runtime::startInputRecorder() {
     v1::Params params;
     messages::toProto(model_.params, params);
     input_recorder_->blob(RecordType::Params, params.SerializeAsString());
-    input_recorder_->blob(RecordType::Hand, encodeHand(model_.hands[0]));
-    input_recorder_->blob(RecordType::Calibration, encodeCalibration(calibration_));
-    input_recorder_->blob(RecordType::Placement, encodePlacement(placement_));
+    // Hand 0's records as a one-hand run writes them; hand 1's tagged with their hand.
+    for (int h = 0; h < hand_count_; ++h) {
+        recordHand(h);
+        const HandRun& run = hands_[static_cast<std::size_t>(h)];
+        if (h == 0) {
+            input_recorder_->blob(RecordType::Calibration, encodeCalibration(run.calibration));
+            input_recorder_->blob(RecordType::Placement, encodePlacement(run.placement));
+        } else {
+            input_recorder_->blob(RecordType::HandCalibration,
+                                  recording::encodeOfHand(h, encodeCalibration(run.calibration)));
+            input_recorder_->blob(RecordType::HandPlacement,
+                                  recording::encodeOfHand(h, encodePlacement(run.placement)));
+        }
+    }
+}
+
+// A hand's geometry in force, into the input recording.
+void Runtime::recordHand(int hand) {
+    const std::string payload = encodeHand(model_.hands[static_cast<std::size_t>(hand)]);
+    if (hand == 0)
+        input_recorder_->blob(RecordType::Hand, payload);
+    else
+        input_recorder_->blob(RecordType::HandGeometry, recording::encodeOfHand(hand, payload));
 }
 
 void Runtime::start() {
@@ -277,8 +311,10 @@ void Runtime::runLoop() {
         if (config_.fail_after_ticks != 0 && seq_ >= config_.fail_after_ticks)
             throw std::runtime_error("test aid: failure injected at tick " + std::to_string(seq_));
         if (input_recorder_)
-            input_recorder_->tick(recording::TickRecord{result_.tick, in.time_s, in.tick_ns,
-                                                        in.glove.seq, in.tracker.seq});
+            input_recorder_->tick(recording::TickRecord{
+                result_.tick, in.time_s, in.tick_ns, in.hands[0].glove.seq, in.hands[0].tracker.seq,
+                in.hands[1].glove.seq, in.hands[1].tracker.seq,
+                static_cast<std::uint8_t>(hand_count_)});
         const std::int64_t now = source_->live() ? in.tick_ns : woke;
         if (stats_.ticked(now))
             publishSnapshot(now);
@@ -288,39 +324,59 @@ void Runtime::runLoop() {
     running_.store(false);
 }
 
-// One tick: place (and filter) the tracker, calibrate, step the model, build and publish the
-// frame, then its events.
+// One tick: place (and filter) each hand's tracker, calibrate its glove, step the model on
+// every hand, build and publish the frame, then its events.
 void Runtime::tickOnce(const TickInputs& in) {
     last_ = in;
-    model::TickInput input;
-    input.time_s = in.time_s;
-    const TrackerPoses tracker = tracker_.place(placement_, model_.params, in.tracker);
-    input.world_from_tracker = tracker.used;
-    if (in.glove.seq != 0)
-        input.measured = model::calibrate(
-            calibration_,
-            std::span<const double>(in.glove.channels.data(),
-                                    static_cast<std::size_t>(in.glove.channel_count)));
-    model::step(model_, state_, input, result_);
+    // The drivers' states are atomics: reading them here is how a loss reaches the very
+    // next frame, before its Event has been drained.
+    const auto streaming = drivers::DeviceState::Streaming;
+    for (int h = 0; h < hand_count_; ++h) {
+        const auto k = static_cast<std::size_t>(h);
+        HandRun& run = hands_[k];
+        const HandInputs& samples = in.hands[k];
+        model::TickInput& input = inputs_[k];
+        input.time_s = in.time_s;
+        const TrackerPoses tracker =
+            run.tracker.place(run.placement, model_.params, samples.tracker);
+        input.world_from_tracker = tracker.used;
+        if (samples.glove.seq != 0)
+            input.measured = model::calibrate(
+                run.calibration,
+                std::span<const double>(samples.glove.channels.data(),
+                                        static_cast<std::size_t>(samples.glove.channel_count)));
+        HandTiming& t = timing_[k];
+        t.glove_sample_ns = samples.glove.seq != 0 ? samples.glove.device_time_ns : -1;
+        t.tracker_sample_ns = samples.tracker.seq != 0 ? samples.tracker.device_time_ns : -1;
+        t.raw_world_from_tracker = tracker.raw;
+        t.tracker_filtered = tracker.filtered;
+        t.glove_stale =
+            run.glove_stale.stale(samples.glove.seq, samples.glove.device_time_ns,
+                                  source_->gloveHealth(h).state() == streaming, in.tick_ns);
+        t.tracker_stale =
+            run.tracker_stale.stale(samples.tracker.seq, samples.tracker.device_time_ns,
+                                    source_->trackerHealth(h).state() == streaming, in.tick_ns);
+        run.glove_is_stale = t.glove_stale;
+    }
+    model::step(
+        model_, state_,
+        std::span<const model::TickInput>(inputs_.data(), static_cast<std::size_t>(hand_count_)),
+        result_);
+    if (tick_observer_)
+        tick_observer_(result_, in);
 
     messages::FrameTiming timing;
     timing.seq = ++seq_;
     timing.tick_monotonic_ns = in.tick_ns;
     timing.tick_wall_ns = os::wallNs();
-    timing.glove_sample_ns = in.glove.seq != 0 ? in.glove.device_time_ns : -1;
-    timing.tracker_sample_ns = in.tracker.seq != 0 ? in.tracker.device_time_ns : -1;
-    timing.raw_world_from_tracker = tracker.raw;
-    timing.tracker_filtered = tracker.filtered;
-    // The drivers' states are atomics: reading them here is how a loss reaches the very
-    // next frame, before its Event has been drained.
-    const auto streaming = drivers::DeviceState::Streaming;
-    timing.glove_stale =
-        glove_stale_.stale(in.glove.seq, in.glove.device_time_ns,
-                           source_->gloveHealth().state() == streaming, in.tick_ns);
-    timing.tracker_stale =
-        tracker_stale_.stale(in.tracker.seq, in.tracker.device_time_ns,
-                             source_->trackerHealth().state() == streaming, in.tick_ns);
-    glove_is_stale_ = timing.glove_stale;
+    timing.glove_sample_ns = timing_[0].glove_sample_ns;
+    timing.tracker_sample_ns = timing_[0].tracker_sample_ns;
+    timing.raw_world_from_tracker = timing_[0].raw_world_from_tracker;
+    timing.tracker_filtered = timing_[0].tracker_filtered;
+    timing.glove_stale = timing_[0].glove_stale;
+    timing.tracker_stale = timing_[0].tracker_stale;
+    // SEAM (protocol, issue 22): the frame builder carries hand 0's device timing from
+    // `timing`; a frame with every hand in `hands` takes hand h's from timing_[h].
     std::shared_ptr<v1::Frame> frame = frames_.acquire();
     messages::buildFrame(model_, result_, timing, *frame);
     if (frame_recorder_) {
@@ -339,21 +395,28 @@ void Runtime::tickOnce(const TickInputs& in) {
 
     events_.grasp(result_, seq_, in.tick_ns);
     drainNotices();
-    if (!glove_link_)
-        events_.presence(v1::DEVICE_ROLE_GLOVE, glove_spec_, in.glove.seq, in.glove.device_time_ns,
-                         in.tick_ns);
-    if (!tracker_link_)
-        events_.presence(v1::DEVICE_ROLE_TRACKER, tracker_spec_, in.tracker.seq,
-                         in.tracker.device_time_ns, in.tick_ns);
+    for (int h = 0; h < hand_count_; ++h) {
+        const HandRun& run = hands_[static_cast<std::size_t>(h)];
+        const HandInputs& samples = in.hands[static_cast<std::size_t>(h)];
+        if (!run.glove_link)
+            events_.presence(h, v1::DEVICE_ROLE_GLOVE, run.glove_spec, samples.glove.seq,
+                             samples.glove.device_time_ns, in.tick_ns);
+        if (!run.tracker_link)
+            events_.presence(h, v1::DEVICE_ROLE_TRACKER, run.tracker_spec, samples.tracker.seq,
+                             samples.tracker.device_time_ns, in.tick_ns);
+    }
 }
 
 // The drivers' notices, queued by their listeners: rare, so publishing them may allocate.
 // Nothing queued costs one atomic load a tick.
 void Runtime::drainNotices() {
     DeviceNotice notice;
-    while (source_->nextNotice(notice))
-        events_.device(notice, notice.role == v1::DEVICE_ROLE_GLOVE ? glove_spec_ : tracker_spec_,
-                       source_->gloveHandedness());
+    while (source_->nextNotice(notice)) {
+        const HandRun& run = hands_[static_cast<std::size_t>(notice.hand)];
+        events_.device(notice,
+                       notice.role == v1::DEVICE_ROLE_GLOVE ? run.glove_spec : run.tracker_spec,
+                       source_->gloveHandedness(notice.hand));
+    }
     const std::uint64_t drops = source_->noticeDrops();
     if (drops != notice_drops_seen_) {
         log::runtime().warn("device notices: {} lost to a full queue (the status has the "
@@ -365,10 +428,13 @@ void Runtime::drainNotices() {
 
 void Runtime::publishSnapshot(std::int64_t now_ns) {
     LoopSnapshot& s = shown_;
-    stats_.close(now_ns, seq_, source_->glove(), source_->tracker(), last_, s);
+    stats_.close(now_ns, seq_, *source_, last_, s);
     describeResult(result_, s);
-    s.glove_stale_after_ns = glove_stale_.staleAfterNs();
-    s.tracker_stale_after_ns = tracker_stale_.staleAfterNs();
+    for (int h = 0; h < hand_count_; ++h) {
+        const auto k = static_cast<std::size_t>(h);
+        s.hands[k].glove.stale_after_ns = hands_[k].glove_stale.staleAfterNs();
+        s.hands[k].tracker.stale_after_ns = hands_[k].tracker_stale.staleAfterNs();
+    }
     s.record_drops = (input_recorder_ ? input_recorder_->drops() : 0) +
                      (frame_recorder_ ? frame_recorder_->drops() : 0);
     if (input_recorder_) {
@@ -395,17 +461,17 @@ void Runtime::recordedParams(const model::Params& params) {
     publishStaticInfo();
 }
 
-void Runtime::recordedHand(const model::HandGeometry& hand) {
-    model_.hands[0] = hand;
+void Runtime::recordedHand(int hand, const model::HandGeometry& geometry) {
+    model_.hands[static_cast<std::size_t>(hand)] = geometry;
     publishStaticInfo();
 }
 
-void Runtime::recordedCalibration(const model::Calibration& calibration) {
-    calibration_ = calibration;
+void Runtime::recordedCalibration(int hand, const model::Calibration& calibration) {
+    hands_[static_cast<std::size_t>(hand)].calibration = calibration;
 }
 
-void Runtime::recordedPlacement(const TrackerPlacement& placement) {
-    placement_ = placement;
+void Runtime::recordedPlacement(int hand, const TrackerPlacement& placement) {
+    hands_[static_cast<std::size_t>(hand)].placement = placement;
 }
 
 void Runtime::recordedControl(const v1::Control& control) {

@@ -1,6 +1,7 @@
 // The fixed-rate loop: a tick source in, model step, one Frame out per tick; controls between.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <future>
@@ -14,6 +15,7 @@
 #include "daemon/queue/bounded_queue.hpp"
 #include "daemon/runtime/frame_pool.hpp"
 #include "daemon/runtime/latest_slot.hpp"
+#include "daemon/runtime/live_source.hpp"
 #include "daemon/runtime/loop_snapshot.hpp"
 #include "daemon/runtime/loop_stats.hpp"
 #include "daemon/runtime/scene_load.hpp"
@@ -38,11 +40,15 @@ class LiveSource;
 struct RuntimeConfig {
     double rate_hz = 1000.0;
     int realtime_priority = 20; // SCHED_FIFO priority of the loop thread; 0: normal scheduling
+    // hands[0, hand_count) are the devices' hands, in order (a live runtime sets hand_count
+    // from its devices, a replay from its recording).
     model::Model model;
-    std::optional<model::Calibration> calibration; // none: the glove layout's defaults
+    // Each hand's; none: its glove layout's defaults.
+    std::array<std::optional<model::Calibration>, model::kMaxHands> calibrations;
     std::vector<model::Object> scene;
-    TrackerPlacement tracker_placement; // live only: a recording brings its own
-    std::string scene_source;           // file or "sim:SCENARIO", for the recording header
+    // Each hand's tracker in the scene; live only: a recording brings its own.
+    std::array<TrackerPlacement, model::kMaxHands> tracker_placements;
+    std::string scene_source; // file or "sim:SCENARIO", for the recording header
     std::string daemon_version;
     std::string record_input;           // input recording path; empty: none
     std::string record_frames;          // test aid: every frame to this file; empty: none
@@ -55,6 +61,38 @@ struct Publishers {
     std::function<void(const v1::Event&)> event;
 };
 
+// Every tick's model result and the samples it used, on the loop thread before its frame is
+// published: every hand's, whatever the frame carries (tests read hand 1 here).
+using TickObserver = std::function<void(const model::TickResult&, const TickInputs&)>;
+
+// One hand's state on the loop thread: its calibration, tracker stage and stale rules.
+struct HandRun {
+    model::Calibration calibration;
+    TrackerPlacement placement;
+    TrackerStage tracker;
+    StaleRule glove_stale;
+    StaleRule tracker_stale;
+    bool glove_is_stale = true; // at the latest tick
+    // Fixed at construction: the specs as the status names them, and which devices have a
+    // link of their own (their driver reports its state; the others get the sample-age rule).
+    std::string glove_spec;
+    std::string tracker_spec;
+    bool glove_link = false;
+    bool tracker_link = false;
+};
+
+// What one hand's devices were at a tick: what a frame says of each hand's device timing.
+// SEAM (protocol, issue 22): hand 0's go into messages::FrameTiming as before; the frame
+// builder takes hands[1..] from here once its frames carry them (Runtime::tickOnce).
+struct HandTiming {
+    std::int64_t glove_sample_ns = -1;
+    std::int64_t tracker_sample_ns = -1;
+    bool glove_stale = true;
+    bool tracker_stale = true;
+    model::Pose raw_world_from_tracker;
+    bool tracker_filtered = false;
+};
+
 // Threads: each device has its own (the driver's); the loop has one; the server calls
 // welcome() and control() from its threads. The loop never locks, never waits on a device
 // or a client: devices hand over through LatestSlots (LiveSource), controls arrive through a
@@ -64,12 +102,15 @@ public:
     // Live: the loop ticks on the wall clock from the devices' latest samples.
     Runtime(RuntimeConfig config, std::unique_ptr<drivers::GloveDriver> glove,
             std::unique_ptr<drivers::TrackerDriver> tracker);
+    // Live, several hands: hands[h] drives the model's hand h (config.model.hands[h]).
+    Runtime(RuntimeConfig config, std::vector<HandDevices> hands);
     // Replay: the loop runs the recorded ticks, in order, on the recorded samples (paced at
     // the loop rate); the scene and parameters come from the recording.
     Runtime(RuntimeConfig config, recording::InputRecording recording);
     ~Runtime() override;
 
     void setPublishers(Publishers publishers); // before start()
+    void setTickObserver(TickObserver observer) { tick_observer_ = std::move(observer); } // too
     // Throws std::runtime_error when the recorder cannot start or a device fails to.
     void start();
     void stop(); // joins the loop and the devices; flushes recorders; idempotent
@@ -99,13 +140,19 @@ public:
     // ticks, every one or none: a refusal of any leaves everything as it was. Scene loads here
     // are the operator's, not a client's: not rate-limited.
     v1::ControlReply controlAll(const std::vector<v1::Control>& controls);
-    // Any thread: a new hand geometry (the glove's side, daemon/app/hand_side.hpp), applied
-    // between ticks like a control and recorded like one; new clients' Welcome has it.
-    v1::ControlReply replaceHand(const model::HandGeometry& hand);
-    // Any thread: the hand geometry in force (as new clients' Welcome shows it).
-    model::HandGeometry hand();
-    // Any thread: the glove's side as it reports it (Unknown until it has, or if it cannot).
-    drivers::Handedness gloveHandedness() const { return source_->gloveHandedness(); }
+    // Any thread: a new geometry of hand `hand` (the glove's side, daemon/app/hand_side.hpp),
+    // applied between ticks like a control and recorded like one; new clients' Welcome has it.
+    v1::ControlReply replaceHand(int hand, const model::HandGeometry& geometry);
+    v1::ControlReply replaceHand(const model::HandGeometry& geometry) {
+        return replaceHand(0, geometry);
+    }
+    // Any thread: a hand's geometry in force (as new clients' Welcome shows it).
+    model::HandGeometry hand(int hand = 0);
+    int handCount() const { return hand_count_; }
+    // Any thread: a glove's side as it reports it (Unknown until it has, or if it cannot).
+    drivers::Handedness gloveHandedness(int hand = 0) const {
+        return source_->gloveHandedness(hand);
+    }
 
     // How long control() waits for the loop before answering "timed out".
     static constexpr std::chrono::milliseconds kControlTimeout{2000};
@@ -114,6 +161,7 @@ private:
     struct ControlRequest {
         v1::Control control;
         std::optional<model::HandGeometry> hand; // replaceHand() instead of a v1 control
+        int hand_index = 0;                      // its hand
         std::optional<PreparedScene> scene;      // a LoadScene, prepared by control()
         bool all_or_none = false;                // controlAll(): `batch` and `scene` at once
         std::vector<v1::Control> batch;          // its set_parameters
@@ -149,40 +197,35 @@ private:
     v1::ControlReply submit(std::shared_ptr<ControlRequest> request);
     v1::Status status();
     std::vector<v1::DeviceStatus> devices(const LoopSnapshot& s) const;
+    int calibrateHand(const v1::Control& control) const;
+    void recordHand(int hand);
 
     // RecordedSteps: what a replayed recording applies between its ticks.
     void recordedScene(std::vector<model::Object> objects) override;
     void recordedParams(const model::Params& params) override;
-    void recordedHand(const model::HandGeometry& hand) override;
-    void recordedCalibration(const model::Calibration& calibration) override;
-    void recordedPlacement(const TrackerPlacement& placement) override;
+    void recordedHand(int hand, const model::HandGeometry& geometry) override;
+    void recordedCalibration(int hand, const model::Calibration& calibration) override;
+    void recordedPlacement(int hand, const TrackerPlacement& placement) override;
     void recordedControl(const v1::Control& control) override;
 
     RuntimeConfig config_;
     std::unique_ptr<TickSource> source_;
     LiveSource* live_ = nullptr; // source_, when it is the live devices
     Publishers publishers_;
-    // Fixed at construction: the specs as the status names them, and which devices have a
-    // link of their own (their driver reports its state; the others get the sample-age rule).
-    std::string glove_spec_;
-    std::string tracker_spec_;
-    bool glove_link_ = false;
-    bool tracker_link_ = false;
+    TickObserver tick_observer_;
+    const int hand_count_; // the source's hands, the model's hand_count
 
     // Loop-thread state.
     model::Model model_;
-    model::Calibration calibration_;
+    std::array<HandRun, model::kMaxHands> hands_;
+    std::array<model::TickInput, model::kMaxHands> inputs_{};
+    std::array<HandTiming, model::kMaxHands> timing_{};
     model::State state_;
     model::TickResult result_;
     TickInputs last_; // the inputs of the latest tick
     FramePool frames_;
     LoopStats stats_;
     TickEvents events_;
-    TrackerPlacement placement_;
-    TrackerStage tracker_;
-    StaleRule glove_stale_;
-    StaleRule tracker_stale_;
-    bool glove_is_stale_ = true; // at the latest tick
     std::uint64_t notice_drops_seen_ = 0;
     std::uint64_t seq_ = 0;
     LoopSnapshot shown_;

@@ -35,7 +35,7 @@ v1::ControlReply refuse(const v1::Control& control, std::string message) {
 // Loop thread, or the constructor before the loop exists: a scene prepared here (a replay's
 // recorded scenes, the constructor's); a client's is prepared off the loop (prepareLoad).
 void Runtime::applyScene(std::vector<model::Object> objects) {
-    PreparedScene scene = prepareScene(std::move(objects));
+    PreparedScene scene = prepareScene(std::move(objects), hand_count_);
     installScene(scene);
 }
 
@@ -82,9 +82,9 @@ void Runtime::applyPendingControls() {
             continue;
         }
         if ((*request)->hand) {
-            recordedHand(*(*request)->hand);
+            recordedHand((*request)->hand_index, *(*request)->hand);
             if (input_recorder_)
-                input_recorder_->blob(recording::RecordType::Hand, encodeHand(model_.hands[0]));
+                recordHand((*request)->hand_index);
             v1::ControlReply reply;
             reply.set_ok(true);
             reply.set_message("hand replaced");
@@ -105,7 +105,7 @@ v1::ControlReply Runtime::applyControl(const v1::Control& control) {
     case v1::Control::kLoadScene: {
         // A replayed recording's loads; a client's are prepared by control() off the loop.
         std::string error;
-        auto scene = prepareScene(control.load_scene(), error);
+        auto scene = prepareScene(control.load_scene(), error, hand_count_);
         if (!scene)
             return refuse(control, error);
         installScene(*scene);
@@ -151,44 +151,60 @@ std::optional<CalibrationPose> poseFromProto(v1::CalibrationPose pose) {
 
 } // namespace
 
+// The hand a Calibrate names. SEAM (protocol, issue 22): v1::Calibrate has no hand field yet,
+// so every calibration is hand 0's; once it has one (absent: 0), return it here: a value not
+// below handCount() is refused by applyCalibrate.
+int Runtime::calibrateHand(const v1::Control& control) const {
+    (void)control;
+    return 0;
+}
+
 // A pose is taken from the glove sample of the latest tick, which must be fresh: a
 // calibration from a lost glove's last reading would be the wrong hand's.
 v1::ControlReply Runtime::applyCalibrate(const v1::Control& control) {
     v1::ControlReply reply;
     reply.set_request_id(control.request_id());
-    const drivers::GloveSample& glove = last_.glove;
+    const int h = calibrateHand(control);
+    if (h < 0 || h >= hand_count_)
+        return refuse(control, "calibrate: no hand " + std::to_string(h) + " (the daemon has " +
+                                   std::to_string(hand_count_) + ")");
+    HandRun& run = hands_[static_cast<std::size_t>(h)];
+    // With two hands, each reply says whose glove it calibrated.
+    const std::string whose = hand_count_ > 1 ? "hand " + std::to_string(h) + ": " : "";
+    model::Calibration& calibration = run.calibration;
+    const drivers::GloveSample& glove = last_.hands[static_cast<std::size_t>(h)].glove;
     const v1::CalibrationPose asked = control.calibrate().pose();
     if (asked == v1::CALIBRATION_POSE_DEFAULTS) {
-        calibration_ = model::Calibration::defaults(calibration_.layout);
-        reply.set_message("calibration: layout defaults");
+        calibration = model::Calibration::defaults(calibration.layout);
+        reply.set_message(whose + "calibration: layout defaults");
     } else {
         const auto pose = poseFromProto(asked);
         if (!pose)
             return refuse(control, "calibrate: unknown pose (flat, fist, thumb out, defaults)");
         if (glove.seq == 0)
-            return refuse(control, "calibrate: no glove sample yet");
-        if (glove_is_stale_)
-            return refuse(control, std::string("calibrate: the glove's sample is stale (") +
-                                       drivers::stateName(source_->gloveHealth().state()) +
+            return refuse(control, whose + "calibrate: no glove sample yet");
+        if (run.glove_is_stale)
+            return refuse(control, whose + "calibrate: the glove's sample is stale (" +
+                                       drivers::stateName(source_->gloveHealth(h).state()) +
                                        "): hold the pose again once the glove streams");
         const PoseOutcome outcome =
-            applyPose(calibration_, *pose,
+            applyPose(calibration, *pose,
                       std::span<const double>(glove.channels.data(),
                                               static_cast<std::size_t>(glove.channel_count)));
         if (!outcome.ok)
-            return refuse(control, outcome.message);
-        reply.set_message(outcome.message);
+            return refuse(control, whose + outcome.message);
+        reply.set_message(whose + outcome.message);
         for (int i = 0; i < glove.channel_count; ++i)
             reply.mutable_calibration()->add_reading(glove.channels[static_cast<std::size_t>(i)]);
     }
-    messages::toProto(calibration_, *reply.mutable_calibration());
+    messages::toProto(calibration, *reply.mutable_calibration());
     reply.set_ok(true);
     return reply;
 }
 
-model::HandGeometry Runtime::hand() {
+model::HandGeometry Runtime::hand(int hand) {
     std::lock_guard lock(static_mutex_);
-    return static_info_->model.hands[0];
+    return static_info_->model.hands[static_cast<std::size_t>(hand)];
 }
 
 v1::Welcome Runtime::welcome() {
@@ -208,21 +224,26 @@ v1::Welcome Runtime::welcome() {
 
 // Counts, rates and ages all from the same snapshot, so they agree with each other; states,
 // counters and errors straight from the drivers (atomics, and a mutex of the driver's that
-// the loop never takes).
+// the loop never takes). Each hand's glove then tracker, hand 0 first: with one hand the two
+// devices of before. SEAM (protocol, issue 22): v1::DeviceStatus has no hand index yet; the
+// order (2h, 2h + 1) and the specs say whose device each is until it has one.
 std::vector<v1::DeviceStatus> Runtime::devices(const LoopSnapshot& s) const {
-    const DeviceFigures glove = source_->glove();
-    const DeviceFigures tracker = source_->tracker();
-    const DeviceView g{
-        v1::DEVICE_ROLE_GLOVE,     glove.spec,      &source_->gloveHealth(), glove_link_,
-        s.glove_samples,           s.glove_rate_hz, s.glove_age_ns,          s.glove_stale_after_ns,
-        source_->gloveHandedness()};
-    const DeviceView t{v1::DEVICE_ROLE_TRACKER,   tracker.spec,
-                       &source_->trackerHealth(), tracker_link_,
-                       s.tracker_samples,         s.tracker_rate_hz,
-                       s.tracker_age_ns,          s.tracker_stale_after_ns};
-    std::vector<v1::DeviceStatus> out(2);
-    fillDeviceStatus(g, out[0]);
-    fillDeviceStatus(t, out[1]);
+    std::vector<v1::DeviceStatus> out(static_cast<std::size_t>(2 * hand_count_));
+    for (int h = 0; h < hand_count_; ++h) {
+        const auto k = static_cast<std::size_t>(h);
+        const HandRun& run = hands_[k];
+        const HandDeviceFigures& f = s.hands[k];
+        const DeviceView g{
+            v1::DEVICE_ROLE_GLOVE, source_->glove(h).spec, &source_->gloveHealth(h),
+            run.glove_link,        f.glove.samples,        f.glove.rate_hz,
+            f.glove.age_ns,        f.glove.stale_after_ns, source_->gloveHandedness(h)};
+        const DeviceView t{v1::DEVICE_ROLE_TRACKER,    source_->tracker(h).spec,
+                           &source_->trackerHealth(h), run.tracker_link,
+                           f.tracker.samples,          f.tracker.rate_hz,
+                           f.tracker.age_ns,           f.tracker.stale_after_ns};
+        fillDeviceStatus(g, out[2 * k]);
+        fillDeviceStatus(t, out[2 * k + 1]);
+    }
     return out;
 }
 
@@ -374,7 +395,7 @@ std::optional<v1::ControlReply> Runtime::prepareLoad(const v1::Control& control,
 std::optional<v1::ControlReply> Runtime::takeScene(const v1::Control& control,
                                                    ControlRequest& request) {
     std::string error;
-    request.scene = prepareScene(control.load_scene(), error);
+    request.scene = prepareScene(control.load_scene(), error, hand_count_);
     if (!request.scene)
         return refuse(control, error);
     if (input_recorder_)
@@ -382,11 +403,14 @@ std::optional<v1::ControlReply> Runtime::takeScene(const v1::Control& control,
     return std::nullopt;
 }
 
-v1::ControlReply Runtime::replaceHand(const model::HandGeometry& hand) {
+v1::ControlReply Runtime::replaceHand(int hand, const model::HandGeometry& geometry) {
     if (!source_->live())
         return refuse(v1::Control{}, "replaying a recording: the recording's hand is used");
+    if (hand < 0 || hand >= hand_count_)
+        return refuse(v1::Control{}, "no hand " + std::to_string(hand));
     auto request = std::make_shared<ControlRequest>();
-    request->hand = hand;
+    request->hand = geometry;
+    request->hand_index = hand;
     return submit(std::move(request));
 }
 

@@ -10,16 +10,20 @@
 
 namespace handd::runtime {
 
-PreparedScene prepareScene(std::vector<model::Object> objects) {
+PreparedScene prepareScene(std::vector<model::Object> objects, int hand_count) {
     PreparedScene out;
     out.objects = std::make_shared<const std::vector<model::Object>>(objects);
-    // makeState sizes the state for the objects and reads nothing of the model.
-    out.state = model::makeState(model::Model{}, std::move(objects));
+    // makeState sizes the state for the objects and the hands, and reads nothing else of the
+    // model.
+    model::Model hands;
+    hands.hand_count = hand_count;
+    out.state = model::makeState(hands, std::move(objects));
     out.result = model::makeResult(out.state);
     return out;
 }
 
-std::optional<PreparedScene> prepareScene(const v1::LoadScene& load, std::string& error) {
+std::optional<PreparedScene> prepareScene(const v1::LoadScene& load, std::string& error,
+                                          int hand_count) {
     if (load.objects_size() > model::bounds::kMaxSceneObjects) {
         error =
             "scene has more than " + std::to_string(model::bounds::kMaxSceneObjects) + " objects";
@@ -42,7 +46,7 @@ std::optional<PreparedScene> prepareScene(const v1::LoadScene& load, std::string
         }
         objects.push_back(*object);
     }
-    return prepareScene(std::move(objects));
+    return prepareScene(std::move(objects), hand_count);
 }
 
 SceneLoadLimit::SceneLoadLimit(double per_second, double burst)

@@ -21,11 +21,13 @@ struct PreparedScene {
     std::shared_ptr<const std::vector<model::Object>> objects;
 };
 
-PreparedScene prepareScene(std::vector<model::Object> objects);
+// `hand_count`: the model's hands, each with its grasp memories of every object.
+PreparedScene prepareScene(std::vector<model::Object> objects, int hand_count = 1);
 
 // The objects of a LoadScene, checked against the model's bounds (count, ids used once, each
 // object's shape and pose); nullopt with `error` saying which object and what.
-std::optional<PreparedScene> prepareScene(const v1::LoadScene& load, std::string& error);
+std::optional<PreparedScene> prepareScene(const v1::LoadScene& load, std::string& error,
+                                          int hand_count = 1);
 
 // A token bucket: `burst` loads at once, then `per_second`. Scene loads are the one control
 // whose cost grows with what the client sends, so they are the one that is limited. Not

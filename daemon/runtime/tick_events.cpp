@@ -75,15 +75,25 @@ void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::
             g->set_from(messages::toProto(grasp_[i]));
             g->set_to(messages::toProto(now_state));
             g->set_seq(seq);
+            // SEAM (protocol, issue 22): the hand whose grasp it is, once GraspEvent has a
+            // field for it: result.objects[i].hand (-1 when FREE_HAND).
             publish_(event);
         }
         grasp_[i] = now_state;
     }
 }
 
-void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
+std::string TickEvents::handLabel(int hand) const {
+    return hand_count_ > 1 ? "hand " + std::to_string(hand) + " " : std::string();
+}
+
+// SEAM (protocol, issue 22): the DeviceEvents below name their hand by their spec only (each
+// hand's devices have specs of their own, a shared tracker's handles too); once the protocol
+// has a hand index on DeviceEvent, set it from `hand` (notice.hand) where they are built.
+void TickEvents::presence(int hand, v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
                           std::int64_t sample_ns, std::int64_t now_ns) {
-    bool& present = role == v1::DEVICE_ROLE_GLOVE ? glove_present_ : tracker_present_;
+    const auto k = static_cast<std::size_t>(hand);
+    bool& present = role == v1::DEVICE_ROLE_GLOVE ? glove_present_[k] : tracker_present_[k];
     const bool fresh = seq != 0 && now_ns - sample_ns < kDeviceLostNs;
     if (fresh == present)
         return;
@@ -92,9 +102,10 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     const std::string lost_text =
         "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms";
     if (fresh)
-        log::runtime().info("{} {}: connected, samples arriving", role_name, spec);
+        log::runtime().info("{}{} {}: connected, samples arriving", handLabel(hand), role_name,
+                            spec);
     else
-        log::runtime().warn("{} {}: lost, {}", role_name, spec, lost_text);
+        log::runtime().warn("{}{} {}: lost, {}", handLabel(hand), role_name, spec, lost_text);
     if (!publish_)
         return;
     v1::Event event;
@@ -113,17 +124,18 @@ void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
     const drivers::DeviceEvent& e = notice.event;
     const char* role_name = roleName(notice.role);
     if (e.kind == drivers::DeviceEvent::Kind::Error) {
-        log::runtime().warn("{} {}: {} (later errors of this kind are counted in the status, "
+        log::runtime().warn("{}{} {}: {} (later errors of this kind are counted in the status, "
                             "not logged)",
-                            role_name, spec, e.message);
+                            handLabel(notice.hand), role_name, spec, e.message);
         return;
     }
     const bool streaming = e.state == drivers::DeviceState::Streaming;
     if (e.state == drivers::DeviceState::Lost)
-        log::runtime().warn("{} {}: lost: {}", role_name, spec, e.message);
+        log::runtime().warn("{}{} {}: lost: {}", handLabel(notice.hand), role_name, spec,
+                            e.message);
     else
-        log::runtime().info("{} {}: {}{}{}", role_name, spec, drivers::stateName(e.state),
-                            e.message.empty() ? "" : ": ", e.message);
+        log::runtime().info("{}{} {}: {}{}{}", handLabel(notice.hand), role_name, spec,
+                            drivers::stateName(e.state), e.message.empty() ? "" : ": ", e.message);
     if (!publish_)
         return;
     v1::Event event;

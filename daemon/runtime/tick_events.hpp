@@ -2,6 +2,7 @@
 // the scene was replaced.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <span>
 #include <string>
@@ -27,6 +28,8 @@ public:
     using Publish = std::function<void(const v1::Event&)>;
 
     void setPublisher(Publish publish) { publish_ = std::move(publish); }
+    // With more than one hand, logs name the hand a device belongs to ("hand 1 glove ...").
+    void setHandCount(int hands) { hand_count_ = hands; }
     // A new scene: every object starts FREE_HAND.
     void resetObjects(std::size_t count);
     // A new scene replaced the old one: its SceneChanged event, before the frame `first_seq`
@@ -37,7 +40,7 @@ public:
     void grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns);
     // Devices without a link: lost after kDeviceLostNs without a new sample, found again with
     // the next one. `seq` 0: no sample yet.
-    void presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
+    void presence(int hand, v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
                   std::int64_t sample_ns, std::int64_t now_ns);
     // A driver's notice: a state change is logged and published as a DeviceEvent at once;
     // an error (only the first of its kind is queued) is logged, once.
@@ -46,8 +49,10 @@ public:
 private:
     Publish publish_;
     std::vector<model::GraspState> grasp_;
-    bool glove_present_ = false;
-    bool tracker_present_ = false;
+    std::string handLabel(int hand) const; // "" with one hand, else "hand H "
+    int hand_count_ = 1;
+    std::array<bool, model::kMaxHands> glove_present_{};
+    std::array<bool, model::kMaxHands> tracker_present_{};
 };
 
 } // namespace handd::runtime

@@ -61,9 +61,19 @@ std::string encodeHeader(const InputRecordingHeader& header) {
     putStr(block, header.tracker_spec);
     putF64(block, header.tick_rate_hz);
     putStr(block, header.scene_source);
+    // Appended, so that the fields of version 1 keep their places.
+    if (!header.more_hands.empty()) {
+        putU(block, header.more_hands.size(), 1);
+        for (const RecordedHandDevices& h : header.more_hands) {
+            putStr(block, h.glove_spec);
+            putStr(block, h.glove_layout);
+            putU(block, h.channel_count, 2);
+            putStr(block, h.tracker_spec);
+        }
+    }
 
     std::string out(kInputRecordingMagic);
-    putU(out, kInputRecordingVersion, 2);
+    putU(out, header.more_hands.empty() ? kInputRecordingVersion : kInputRecordingVersionHands, 2);
     // The header block is length-prefixed too, so later versions may append fields.
     putU(out, block.size(), 4);
     out += block;
@@ -112,7 +122,29 @@ std::string encodeTick(const TickRecord& tick) {
     putU(out, static_cast<std::uint64_t>(tick.tick_monotonic_ns), 8);
     putU(out, tick.glove_seq, 8);
     putU(out, tick.tracker_seq, 8);
+    if (tick.hands > 1) {
+        putU(out, tick.glove_seq_1, 8);
+        putU(out, tick.tracker_seq_1, 8);
+    }
     return out;
+}
+
+std::string encodeOfHand(int hand, std::string_view payload) {
+    std::string out;
+    out.reserve(1 + payload.size());
+    putU(out, static_cast<std::uint64_t>(hand), 1);
+    out.append(payload);
+    return out;
+}
+
+bool decodeOfHand(std::string_view payload, int& hand, std::string_view& rest) {
+    if (payload.empty())
+        return false;
+    hand = static_cast<unsigned char>(payload[0]);
+    if (hand < 1 || hand >= kMaxRecordedHands)
+        return false;
+    rest = payload.substr(1);
+    return true;
 }
 
 bool decodeGlove(std::string_view payload, GloveSample& out) {
@@ -147,7 +179,14 @@ bool decodeTick(std::string_view payload, TickRecord& out) {
     out.tick_monotonic_ns = c.i64();
     out.glove_seq = c.u(8);
     out.tracker_seq = c.u(8);
-    return c.ok;
+    out.hands = 1;
+    out.glove_seq_1 = out.tracker_seq_1 = 0;
+    if (c.ok && c.pos < payload.size()) {
+        out.glove_seq_1 = c.u(8);
+        out.tracker_seq_1 = c.u(8);
+        out.hands = 2;
+    }
+    return c.ok && c.pos == payload.size();
 }
 
 std::string describeTruncation(const Truncation& t) {
@@ -169,6 +208,20 @@ bool decodeHeaderBlock(std::string_view block, InputRecordingHeader& out) {
     out.tracker_spec = c.str();
     out.tick_rate_hz = c.f64();
     out.scene_source = c.str();
+    out.more_hands.clear();
+    if (c.ok && c.pos < block.size()) {
+        const auto n = static_cast<int>(c.u(1));
+        if (n < 1 || n >= kMaxRecordedHands)
+            return false;
+        for (int h = 0; h < n && c.ok; ++h) {
+            RecordedHandDevices d;
+            d.glove_spec = c.str();
+            d.glove_layout = c.str();
+            d.channel_count = static_cast<std::uint16_t>(c.u(2));
+            d.tracker_spec = c.str();
+            out.more_hands.push_back(std::move(d));
+        }
+    }
     return c.ok;
 }
 

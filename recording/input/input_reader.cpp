@@ -29,14 +29,17 @@ std::size_t parseHeader(std::string_view bytes, InputRecordingHeader& out) {
     if (bytes.substr(0, kInputRecordingMagic.size()) != kInputRecordingMagic)
         throw std::runtime_error("not a handd recording (no HANDDREC magic)");
     const auto version = le(bytes.substr(8, 2));
-    if (version != kInputRecordingVersion)
+    if (version != kInputRecordingVersion && version != kInputRecordingVersionHands)
         throw std::runtime_error("recording format version " + std::to_string(version) +
                                  " not supported (this handd reads " +
-                                 std::to_string(kInputRecordingVersion) + ")");
+                                 std::to_string(kInputRecordingVersion) + " and " +
+                                 std::to_string(kInputRecordingVersionHands) + ")");
     const auto block_size = static_cast<std::size_t>(le(bytes.substr(10, 4)));
     if (bytes.size() - kPrefix < block_size)
         return 0;
-    if (!decodeHeaderBlock(bytes.substr(kPrefix, block_size), out))
+    // Version 1 is one hand, version 2 more: a header that says otherwise is not one of ours.
+    if (!decodeHeaderBlock(bytes.substr(kPrefix, block_size), out) ||
+        out.more_hands.empty() != (version == kInputRecordingVersion))
         throw std::runtime_error("malformed recording header");
     return kPrefix + block_size;
 }

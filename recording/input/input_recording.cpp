@@ -17,11 +17,11 @@ template <typename T> const T* bySeq(const std::vector<T>& samples, std::uint64_
 
 } // namespace
 
-const GloveSample* InputRecording::glove(std::uint64_t seq) const {
-    return bySeq(gloves, seq);
+const GloveSample* InputRecording::glove(std::uint64_t seq, int hand) const {
+    return bySeq(hand == 0 ? gloves : gloves_1, seq);
 }
-const TrackerSample* InputRecording::tracker(std::uint64_t seq) const {
-    return bySeq(trackers, seq);
+const TrackerSample* InputRecording::tracker(std::uint64_t seq, int hand) const {
+    return bySeq(hand == 0 ? trackers : trackers_1, seq);
 }
 
 InputRecording loadInputRecording(const std::string& path) {
@@ -49,11 +49,34 @@ InputRecording loadInputRecording(const std::string& path) {
         }
         case RecordType::Tick: {
             InputRecording::Step step;
-            if (!decodeTick(record.payload, step.tick))
+            if (!decodeTick(record.payload, step.tick) || step.tick.hands != out.header.handCount())
                 throw std::runtime_error(path + ": malformed tick record");
             out.steps.push_back(std::move(step));
             break;
         }
+        case RecordType::HandGlove:
+        case RecordType::HandTracker: {
+            // Only a recording of that many hands has them: elsewhere they are not ours.
+            int hand = 0;
+            std::string_view rest;
+            if (!decodeOfHand(record.payload, hand, rest) || hand >= out.header.handCount())
+                throw std::runtime_error(path + ": malformed hand sample record");
+            if (type == RecordType::HandGlove) {
+                GloveSample s;
+                if (!decodeGlove(rest, s))
+                    throw std::runtime_error(path + ": malformed glove record of hand 1");
+                out.gloves_1.push_back(s);
+            } else {
+                TrackerSample s;
+                if (!decodeTracker(rest, s))
+                    throw std::runtime_error(path + ": malformed tracker record of hand 1");
+                out.trackers_1.push_back(s);
+            }
+            break;
+        }
+        case RecordType::HandGeometry:
+        case RecordType::HandCalibration:
+        case RecordType::HandPlacement:
         case RecordType::Scene:
         case RecordType::Params:
         case RecordType::Control:
@@ -74,6 +97,8 @@ InputRecording loadInputRecording(const std::string& path) {
     auto bySeqLess = [](const auto& a, const auto& b) { return a.seq < b.seq; };
     std::stable_sort(out.gloves.begin(), out.gloves.end(), bySeqLess);
     std::stable_sort(out.trackers.begin(), out.trackers.end(), bySeqLess);
+    std::stable_sort(out.gloves_1.begin(), out.gloves_1.end(), bySeqLess);
+    std::stable_sort(out.trackers_1.begin(), out.trackers_1.end(), bySeqLess);
     return out;
 }
 
