@@ -15,6 +15,7 @@
 #include "config/scene_file.hpp"
 #include "daemon/app/driver_table.hpp"
 #include "daemon/app/file_limit.hpp"
+#include "daemon/app/hand_devices.hpp"
 #include "daemon/app/main_loop.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/scene_rewind.hpp"
@@ -71,55 +72,101 @@ std::vector<wire::Endpoint> endpoints(const Options& o) {
     return out;
 }
 
-// The hand: the hand file's geometry (or the default one) on the side the hand file gives,
-// else the side the glove reports, else right. A hand file and a glove that disagree are a
-// configuration error: the model would mirror every posture the glove reads.
-// The hand file (the defaults when none is given), its side checked against the glove's
-// when the glove knows it at opening.
-config::HandFile handFile(const Options& options, const Devices& devices) {
+// One hand as the daemon builds it: its options, its hand file, its glove's side at opening.
+struct HandPlan {
+    HandOptions options;
+    config::HandFile file;
+    std::optional<model::Side> glove_side;
+};
+
+// The hand file (the defaults when none is given), its side checked against the [[hand]]
+// table's and against the glove's when the glove knows it at opening: a disagreement would
+// mirror every posture the glove reads, so it is a configuration error.
+config::HandFile handFile(const HandOptions& hand, std::optional<model::Side> glove_side) {
     config::HandFile file{model::HandGeometry::defaults(), std::nullopt};
-    if (!options.hand_file.empty())
-        file = config::loadHandFile(options.hand_file);
-    if (file.side && devices.glove_side && *file.side != *devices.glove_side)
-        throw config::ConfigError(options.hand_file + ": side: the file says " +
-                                  (*file.side == model::Side::Left ? "left" : "right") + " but " +
-                                  options.glove_origin + " " + options.glove + " is a " +
-                                  (*devices.glove_side == model::Side::Left ? "left" : "right") +
-                                  " glove");
+    if (!hand.hand_file.empty())
+        file = config::loadHandFile(hand.hand_file);
+    if (file.side && hand.side && *file.side != *hand.side)
+        throw config::ConfigError(hand.hand_file + ": side: the file says " + sideName(*file.side) +
+                                  " but " + hand.side_origin + " says " + sideName(*hand.side));
+    if (file.side && glove_side && *file.side != *glove_side)
+        throw config::ConfigError(hand.hand_file + ": side: the file says " + sideName(*file.side) +
+                                  " but " + hand.glove_origin + " " + hand.glove + " is a " +
+                                  sideName(*glove_side) + " glove");
     return file;
 }
 
-// The model's hand: on the file's side, else the glove's, else right.
-model::HandGeometry handFor(const config::HandFile& file, const Devices& devices) {
-    return model::onSide(file.hand,
-                         file.side.value_or(devices.glove_side.value_or(model::Side::Right)));
+// The side that fixes a hand, which its glove's report does not override: the table's, else
+// the hand file's.
+std::optional<model::Side> fixedSide(const HandPlan& plan) {
+    return plan.options.side ? plan.options.side : plan.file.side;
+}
+
+// The model's hand: on the table's or the file's side, else the glove's, else right.
+model::HandGeometry handFor(const HandPlan& plan) {
+    return model::onSide(plan.file.hand,
+                         fixedSide(plan).value_or(plan.glove_side.value_or(model::Side::Right)));
+}
+
+std::vector<HandPlan> planHands(const Options& options, const Devices& devices) {
+    std::vector<HandPlan> plans;
+    const std::vector<HandOptions> hands = handsOf(options);
+    for (std::size_t h = 0; h < hands.size(); ++h) {
+        const std::optional<model::Side> glove_side =
+            h == 0 ? devices.glove_side : devices.more_hands[h - 1].glove_side;
+        plans.push_back({hands[h], handFile(hands[h], glove_side), glove_side});
+    }
+    return plans;
+}
+
+// A hand's tracker in the scene: the [tracker] table's placement (a transmitter shared by
+// the hands), with what the hand's own table says of its tracker over it.
+runtime::TrackerPlacement placementFor(const TrackerOptions& tracker, const HandOptions& hand) {
+    runtime::TrackerPlacement p;
+    p.world_from_transmitter = hand.world_from_transmitter.value_or(tracker.world_from_transmitter);
+    p.metres_per_unit = hand.metres_per_unit.value_or(tracker.metres_per_unit);
+    p.hemisphere = hand.hemisphere ? hand.hemisphere : tracker.hemisphere;
+    return p;
 }
 
 // The runtime on the devices (or the recording) the options name, with its model and scene.
 std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& devices,
-                                              const config::HandFile& hand_file) {
+                                              const std::vector<HandPlan>& hands) {
     runtime::RuntimeConfig config;
     config.rate_hz = options.rate_hz;
     config.realtime_priority = static_cast<int>(options.realtime_priority);
-    config.model.hands[0] = handFor(hand_file, devices);
-    // The sensor's mounting belongs to the rig ([tracker]); a hand file's is the fallback.
     const TrackerOptions& tracker = options.tracker_placement;
-    if (tracker.tracker_from_wrist)
-        config.model.hands[0].tracker_from_wrist = *tracker.tracker_from_wrist;
-    config.tracker_placement.world_from_transmitter = tracker.world_from_transmitter;
-    config.tracker_placement.metres_per_unit = tracker.metres_per_unit;
-    config.tracker_placement.hemisphere = tracker.hemisphere;
-    if (!options.calibration_file.empty())
-        config.calibration = config::loadCalibration(options.calibration_file);
+    config.model.hand_count = static_cast<int>(hands.size());
+    for (std::size_t h = 0; h < hands.size(); ++h) {
+        const HandPlan& plan = hands[h];
+        config.model.hands[h] = handFor(plan);
+        // The sensor's mounting belongs to the rig (the hand's table, else [tracker]); a hand
+        // file's is the fallback.
+        if (plan.options.tracker_from_wrist)
+            config.model.hands[h].tracker_from_wrist = *plan.options.tracker_from_wrist;
+        else if (tracker.tracker_from_wrist)
+            config.model.hands[h].tracker_from_wrist = *tracker.tracker_from_wrist;
+        config.tracker_placements[h] = placementFor(tracker, plan.options);
+        if (!plan.options.calibration_file.empty())
+            config.calibrations[h] = config::loadCalibration(plan.options.calibration_file);
+    }
     config.model.params = options.params;
     config.scene = startingScene(options, devices, config.scene_source);
     config.daemon_version = HANDD_VERSION;
     config.record_input = options.record_input;
     config.record_frames = options.record_frames;
     config.fail_after_ticks = options.fail_after_ticks;
-    if (!devices.recording)
+    if (!devices.recording && devices.more_hands.empty())
         return std::make_unique<runtime::Runtime>(config, std::move(devices.glove),
                                                   std::move(devices.tracker));
+    if (!devices.recording) {
+        std::vector<runtime::HandDevices> live(1);
+        live[0].glove = std::move(devices.glove);
+        live[0].tracker = std::move(devices.tracker);
+        for (HandDevice& hand : devices.more_hands)
+            live.push_back({std::move(hand.glove), std::move(hand.tracker)});
+        return std::make_unique<runtime::Runtime>(config, std::move(live));
+    }
     if (!options.record_input.empty())
         throw config::ConfigError("--record-input: not available while replaying");
     // A recording carries the hand and the calibration it was made with.
@@ -131,6 +178,15 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
                                   ": [tracker]: a replay uses the recording's own tracker "
                                   "placement and mounting");
     return std::make_unique<runtime::Runtime>(config, std::move(*devices.recording));
+}
+
+// One watch per hand of the side its glove reports (hand_side.hpp).
+std::vector<GloveSideWatch> sideWatches(runtime::Runtime& rt, const std::vector<HandPlan>& hands) {
+    std::vector<GloveSideWatch> out;
+    for (std::size_t h = 0; h < hands.size() && static_cast<int>(h) < rt.handCount(); ++h)
+        out.emplace_back(rt.hand(static_cast<int>(h)), fixedSide(hands[h]), static_cast<int>(h),
+                         hands[h].options.side ? hands[h].options.side_origin : std::string());
+    return out;
 }
 
 } // namespace
@@ -181,8 +237,10 @@ int run(const Options& options, int argc, char** argv) {
     // A reader gone from stderr's pipe (or from any descriptor written without
     // MSG_NOSIGNAL) is an error to handle where it happens, not a reason to die.
     std::signal(SIGPIPE, SIG_IGN);
-    Devices devices =
-        openDevices(options.glove, options.glove_origin, options.tracker, options.tracker_origin);
+    // The single-hand form opens as it always did; [[hand]] tables each their own devices.
+    Devices devices = options.hands.empty() ? openDevices(options.glove, options.glove_origin,
+                                                          options.tracker, options.tracker_origin)
+                                            : openHands(options.hands);
     if (devices.recording) {
         // Every value the recording will feed the model, checked before the first tick.
         const std::string problem = runtime::recordingProblem(*devices.recording);
@@ -197,8 +255,8 @@ int run(const Options& options, int argc, char** argv) {
     pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
     SceneRewind rewind(devices, options);
-    const config::HandFile hand_file = handFile(options, devices);
-    std::unique_ptr<runtime::Runtime> rt = makeRuntime(options, devices, hand_file);
+    const std::vector<HandPlan> hands = planHands(options, devices);
+    std::unique_ptr<runtime::Runtime> rt = makeRuntime(options, devices, hands);
     // The runtime and the server meet here and only here: the server asks the runtime for
     // the Welcome and to apply controls, the runtime hands its frames and events to the server.
     runtime::Runtime& runtime = *rt;
@@ -217,7 +275,8 @@ int run(const Options& options, int argc, char** argv) {
              server.publishEvent(event);
          }});
     rt->start();
-    MainLoop(options, argc, argv, *rt, server, rewind, device_states, hand_file.side).run();
+    MainLoop(options, argc, argv, *rt, server, rewind, device_states, sideWatches(*rt, hands))
+        .run();
     // The loop first: recorders are flushed and closed once it has stopped ticking.
     rt->stop();
     server.stop();

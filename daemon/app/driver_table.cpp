@@ -184,6 +184,31 @@ std::string deviceSpecHelp() {
     return out;
 }
 
+std::unique_ptr<drivers::GloveDriver> openGlove(const std::string& spec,
+                                                const std::string& origin) {
+    return open<drivers::GloveDriver>(split(spec), origin, true, &Row::glove);
+}
+
+std::optional<SimPlay> simPlay(const std::string& spec, const std::string& origin) {
+    const Spec s = split(spec);
+    if (s.kind != "sim")
+        return std::nullopt;
+    const sim::SimOptions o = simOptions(s, origin);
+    return SimPlay{o.scenario, o.side};
+}
+
+std::optional<model::Side> sideOf(drivers::Handedness handedness) {
+    switch (handedness) {
+    case drivers::Handedness::Left:
+        return model::Side::Left;
+    case drivers::Handedness::Right:
+        return model::Side::Right;
+    case drivers::Handedness::Unknown:
+        break;
+    }
+    return std::nullopt;
+}
+
 std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
                                                     const std::string& origin) {
     return open<drivers::TrackerDriver>(split(spec), origin, false, &Row::tracker);

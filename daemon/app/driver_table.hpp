@@ -5,6 +5,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "drivers/api/glove_driver.hpp"
 #include "drivers/api/tracker_driver.hpp"
@@ -13,7 +14,15 @@
 
 namespace handd::app {
 
-// Either two live drivers, or one recording replayed in lockstep.
+// A hand beyond the first: its own glove and tracker (a handle on a shared one).
+struct HandDevice {
+    std::unique_ptr<drivers::GloveDriver> glove;
+    std::unique_ptr<drivers::TrackerDriver> tracker;
+    std::optional<model::Side> glove_side; // as the glove knows it at opening
+};
+
+// Either live drivers (hand 0's, and those of any further hand), or one recording replayed in
+// lockstep.
 struct Devices {
     std::unique_ptr<drivers::GloveDriver> glove;
     std::unique_ptr<drivers::TrackerDriver> tracker;
@@ -25,6 +34,8 @@ struct Devices {
     // once it has asked. The daemon takes the hand's side from here when the hand file says
     // nothing.
     std::optional<model::Side> glove_side;
+    // Hands 1.. of the [[hand]] tables (openHands); empty for one hand.
+    std::vector<HandDevice> more_hands;
 };
 
 // Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec; a
@@ -37,6 +48,20 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
 // for its tracker. Throws config::ConfigError naming the origin.
 std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
                                                     const std::string& origin);
+
+// One glove a spec names (sim, a real driver; not replay). Throws config::ConfigError naming
+// the origin.
+std::unique_ptr<drivers::GloveDriver> openGlove(const std::string& spec, const std::string& origin);
+
+// A sim spec's scenario and side; nullopt for any other spec. Throws as openDevices does.
+struct SimPlay {
+    std::string scenario;
+    model::Side side = model::Side::Right;
+};
+std::optional<SimPlay> simPlay(const std::string& spec, const std::string& origin);
+
+// The side a glove reports, when it does.
+std::optional<model::Side> sideOf(drivers::Handedness handedness);
 
 // For --help and error messages.
 inline constexpr const char* kSpecHelp =

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <optional>
+#include <string>
 
 #include "drivers/api/glove_driver.hpp"
 #include "model/hand.hpp"
@@ -22,13 +23,18 @@ drivers::Handedness chooseHandSide(std::optional<model::Side> hand_file, drivers
 class GloveSideWatch {
 public:
     // `hand`: the geometry the runtime started with (on its own side), `hand_file_side`: the
-    // side the hand file sets, if it does.
-    GloveSideWatch(model::HandGeometry hand, std::optional<model::Side> hand_file_side);
+    // side the hand file sets, if it does. `index`: the runtime's hand it watches;
+    // `table_side_origin`: where a [[hand]] table set the side ("FILE: hand[1].side"), which
+    // then is `hand_file_side` and a glove reporting the other is an error, logged.
+    GloveSideWatch(model::HandGeometry hand, std::optional<model::Side> hand_file_side,
+                   int index = 0, std::string table_side_origin = {});
     void poll(runtime::Runtime& rt);
 
 private:
     model::HandGeometry hand_;
     std::optional<model::Side> file_side_;
+    int index_ = 0;
+    std::string table_side_origin_;
     drivers::Handedness current_; // the side the runtime's hand is on
     drivers::Handedness last_reported_ = drivers::Handedness::Unknown;
 };

@@ -43,7 +43,7 @@ sigset_t daemonSignals() {
 
 MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
                    server::Server& server, SceneRewind& rewind, DeviceStates& devices,
-                   std::optional<model::Side> hand_file_side)
+                   std::vector<GloveSideWatch> sides)
     : options_(std::move(options))
     , argc_(argc)
     , argv_(argv)
@@ -51,13 +51,16 @@ MainLoop::MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt,
     , server_(server)
     , rewind_(rewind)
     , devices_(devices)
-    , side_(rt.hand(), hand_file_side)
+    , sides_(std::move(sides))
     , watchdog_(watchdogInterval(notifier_)) {
     v1::Control status;
     status.mutable_status();
     const v1::ControlReply reply = rt_.control(status);
+    // Hand 0's devices (the first of each role) name the daemon's in STATUS=.
     for (const auto& d : reply.status().devices())
-        (d.role() == v1::DEVICE_ROLE_GLOVE ? glove_spec_ : tracker_spec_) = d.spec();
+        if (std::string& spec = d.role() == v1::DEVICE_ROLE_GLOVE ? glove_spec_ : tracker_spec_;
+            spec.empty())
+            spec = d.spec();
     if (notifier_.watchdogEnabled()) {
         const double period_us = 1e6 / options_.rate_hz;
         log::app().info("watchdog: a ping every {} ms while the loop ticks",
@@ -105,7 +108,8 @@ void MainLoop::run() {
             return;
         }
         rewind_.poll(rt_, now);
-        side_.poll(rt_);
+        for (GloveSideWatch& side : sides_)
+            side.poll(rt_);
         if (rt_.finished()) {
             if (rt_.failure().empty()) // a failed loop is reported by run()
                 log::app().info("replay finished{}", rt_.replayEndNote());

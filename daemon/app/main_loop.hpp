@@ -3,6 +3,7 @@
 
 #include <csignal>
 #include <string>
+#include <vector>
 
 #include "daemon/app/hand_side.hpp"
 #include "daemon/app/options.hpp"
@@ -25,9 +26,9 @@ sigset_t daemonSignals(); // SIGINT, SIGTERM, SIGHUP
 class MainLoop {
 public:
     // `argv` is parsed again on SIGHUP: the same flags over the config file as it is now.
-    // `hand_file_side`: the side the hand file sets, which a glove's report does not override.
+    // `sides`: one watch of each hand's glove side (hand_side.hpp).
     MainLoop(Options options, int argc, char** argv, runtime::Runtime& rt, server::Server& server,
-             SceneRewind& rewind, DeviceStates& devices, std::optional<model::Side> hand_file_side);
+             SceneRewind& rewind, DeviceStates& devices, std::vector<GloveSideWatch> sides);
 
     // READY=1, then until SIGINT/SIGTERM, --duration or the end of a replay.
     void run();
@@ -48,8 +49,8 @@ private:
     server::Server& server_;
     SceneRewind& rewind_;
     DeviceStates& devices_;
-    // The model's hand follows the side the glove reports (hand_side.hpp).
-    GloveSideWatch side_;
+    // Each model hand follows the side its glove reports, unless a file fixes it (hand_side.hpp).
+    std::vector<GloveSideWatch> sides_;
     ServiceNotifier notifier_;
     WatchdogGate watchdog_;
     std::string glove_spec_, tracker_spec_;

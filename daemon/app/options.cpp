@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <sstream>
+#include <tuple>
 
 #include <CLI/CLI.hpp>
 
@@ -160,6 +161,27 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
     }
 }
 
+// The single-hand keys mean one hand; beside [[hand]] tables they would say which hand
+// they belong to no better than a guess.
+void refuseSingleHandKeys(const toml::table& doc, const std::string& file) {
+    auto refuse = [&](const std::string& key, const std::string& per_hand) {
+        tomlread::fail({file, key}, "no single-hand key beside [[hand]] tables (give it in each "
+                                    "hand's table, as hand[0]." +
+                                        per_hand + ")");
+    };
+    for (const char* key : {"glove", "calibration"})
+        if (doc.contains(key))
+            refuse(key, key);
+    if (const toml::node* tracker = doc.get("tracker")) {
+        if (!tracker->is_table())
+            refuse("tracker", "tracker");
+        for (const char* key : {"spec", "tracker_from_wrist"})
+            if (tracker->as_table()->contains(key))
+                refuse(std::string("tracker.") + key,
+                       key == std::string("spec") ? "tracker" : "tracker_from_wrist");
+    }
+}
+
 } // namespace
 
 void applyConfigText(std::string_view text, std::string_view source_name, Options& o) {
@@ -204,6 +226,8 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             o.realtime_priority = tomlread::integer(node, at);
             if (o.realtime_priority < 0 || o.realtime_priority > 99)
                 tomlread::fail(at, "an integer in 0..99 (0: normal scheduling)");
+        } else if (k == "hand" && node.is_array()) {
+            o.hands = readHandTables(node, file);
         } else if (k == "hand" || k == "calibration") {
             std::filesystem::path path = tomlread::string(node, at);
             if (path.is_relative())
@@ -237,9 +261,11 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             tomlread::fail(at,
                            "no such key (known: listen, rate, realtime_priority, glove, tracker, "
                            "scene, hand, calibration, mode, record_input, log_level, log_target, "
-                           "[model], [server], [tracker])");
+                           "[model], [server], [tracker], [[hand]])");
         }
     }
+    if (!o.hands.empty())
+        refuseSingleHandKeys(doc, file);
 }
 
 void applyConfigFile(const std::string& path, Options& options) {
@@ -313,6 +339,15 @@ void applyFlags(const Flags& f, Options& options) {
         checkRate(f.rate, "--rate");
         options.rate_hz = f.rate;
     }
+    if (!options.hands.empty())
+        for (const auto& [opt, name, key] : {std::tuple{f.glove_opt, "--glove", "glove"},
+                                             {f.tracker_opt, "--tracker", "tracker"},
+                                             {f.hand_opt, "--hand", "hand"},
+                                             {f.calibration_opt, "--calibration", "calibration"}})
+            if (opt->count())
+                bad(name, std::string("no single-hand flag beside the [[hand]] tables of ") +
+                              options.config_file + " (give it in each hand's table, as hand[0]." +
+                              key + ")");
     if (f.glove_opt->count()) {
         options.glove = f.glove;
         options.glove_origin = "--glove";

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "daemon/app/hand_options.hpp"
 #include "daemon/app/tracker_options.hpp"
 #include "daemon/log/log.hpp"
 #include "daemon/server/server_config.hpp"
@@ -29,6 +30,9 @@ struct Options {
     std::string scene_origin = "--scene";
     std::string hand_file;        // empty: the default hand (docs/model-hand.md)
     std::string calibration_file; // empty: the glove layout's default calibration
+    // [[hand]] tables, each hand's devices and files; empty: the single-hand form above
+    // (glove, tracker, hand_file, calibration_file, [tracker]). handsOf() gives either.
+    std::vector<HandOptions> hands;
     std::string record_input;
     // [server]
     std::string auth_token_file; // empty: control only from same-user Unix-socket peers

@@ -40,6 +40,8 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
     check("tracker", a.tracker, b.tracker);
     check("hand", a.hand_file, b.hand_file);
     check("calibration", a.calibration_file, b.calibration_file);
+    if (!(a.hands == b.hands))
+        out.push_back("[[hand]] tables changed");
     if (!(a.tracker_placement == b.tracker_placement))
         out.push_back("[tracker] placement changed");
     check("record_input", a.record_input, b.record_input);

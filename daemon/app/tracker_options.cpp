@@ -16,8 +16,9 @@ namespace tomlread = config::tomlread;
 
 constexpr const char* kPoseKeys = "a table { position = [x, y, z], orientation = [w, x, y, z] }";
 
-// { position = [...], orientation = [...] }: both optional, the orientation normalised.
-model::Pose pose(const toml::node& node, const Where& at) {
+} // namespace
+
+model::Pose readPose(const toml::node& node, const Where& at) {
     const toml::table* table = node.as_table();
     if (!table)
         tomlread::fail(at, kPoseKeys);
@@ -40,8 +41,6 @@ model::Pose pose(const toml::node& node, const Where& at) {
     }
     return out;
 }
-
-} // namespace
 
 std::optional<model::Vec3> hemisphereAxis(std::string_view name) {
     static const std::array<std::pair<std::string_view, model::Vec3>, 6> kAxes{{
@@ -83,9 +82,9 @@ void applyTrackerTable(const toml::table& table, std::string_view file, TrackerO
         if (k == "spec") {
             out.spec = tomlread::string(node, at);
         } else if (k == "world_from_transmitter") {
-            out.world_from_transmitter = pose(node, at);
+            out.world_from_transmitter = readPose(node, at);
         } else if (k == "tracker_from_wrist") {
-            out.tracker_from_wrist = pose(node, at);
+            out.tracker_from_wrist = readPose(node, at);
         } else if (k == "hemisphere") {
             const std::string word = tomlread::string(node, at);
             out.hemisphere = hemisphereAxis(word);

@@ -7,6 +7,7 @@
 
 #include <toml++/toml.h>
 
+#include "config/toml_read.hpp"
 #include "model/params.hpp"
 #include "model/types.hpp"
 
@@ -31,6 +32,10 @@ struct TrackerOptions {
 // change at run time as parameters do, and are not the placement (`given` stays as it was).
 void applyTrackerTable(const toml::table& table, std::string_view file, TrackerOptions& out,
                        model::Params& params);
+
+// { position = [x, y, z], orientation = [w, x, y, z] }: both optional, the orientation
+// normalised; throws ConfigError naming `at` (the [tracker] table's poses, a [[hand]]'s).
+model::Pose readPose(const toml::node& node, const config::tomlread::Where& at);
 
 // The hemisphere words of the Flock (docs/devices.md), for any tracker: forward +x, aft -x,
 // right +y, left -y, lower +z, upper -z of the transmitter frame (z points down).
