@@ -52,13 +52,20 @@ std::string recordingText(const runtime::LoopSnapshot& s) {
     return files.empty() ? line : line + " (" + files + ")";
 }
 
+// With more than one hand, each hand's glove and tracker come in turn (Runtime::devices:
+// 2h, 2h + 1), and each is named by its hand. SEAM (protocol, issue 22): from d.hand() once
+// DeviceStatus has it.
 std::string deviceLine(const v1::Status& status) {
     std::string line;
-    for (const v1::DeviceStatus& d : status.devices())
-        line += fmt::format("{} {} {:.0f} Hz {} resyncs {} errors {} reconnects | ",
+    const bool hands = status.devices_size() > 2;
+    for (int i = 0; i < status.devices_size(); ++i) {
+        const v1::DeviceStatus& d = status.devices(i);
+        line += fmt::format("{}{} {} {:.0f} Hz {} resyncs {} errors {} reconnects | ",
+                            hands ? fmt::format("hand {} ", i / 2) : std::string(),
                             d.role() == v1::DEVICE_ROLE_GLOVE ? "glove" : "tracker",
                             stateWord(d.state()), d.sample_rate_hz(), d.resyncs(), d.errors(),
                             d.reconnects());
+    }
     return line;
 }
 

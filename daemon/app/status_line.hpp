@@ -27,7 +27,8 @@ std::string statusLine(const runtime::LoopSnapshot& s, const ServerCounts& serve
 std::string recordingText(const runtime::LoopSnapshot& s);
 
 // The devices' part, put before it: e.g. "glove streaming 100 Hz 0 resyncs | tracker LOST
-// (1 reconnects) | " (docs/drivers.md, "For the daemon").
+// (1 reconnects) | " (docs/drivers.md, "For the daemon"); with two hands each device after
+// its hand, "hand 0 glove streaming ... | hand 0 tracker ... | hand 1 glove ...".
 std::string deviceLine(const v1::Status& status);
 
 } // namespace handd::app
