@@ -20,6 +20,11 @@ foreach(src IN LISTS integration_tests)
     if(name MATCHES "^test_device")
         target_link_libraries(${name} PRIVATE handd_model handd_config)
     endif()
+    # The replay of recordings made before two hands reads them from tests/data.
+    if(name STREQUAL "test_replay_compat")
+        target_compile_definitions(${name} PRIVATE
+            HANDD_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+    endif()
     # The object deltas' test writes a scenario's scene, read with the unit tests' raw peer.
     if(name STREQUAL "test_object_deltas")
         target_link_libraries(${name} PRIVATE handd_sim handd_model handd_test_unit)

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
@@ -75,9 +76,17 @@ DaemonProcess::DaemonProcess(std::vector<std::string> extra_args) {
         args.insert(args.end(), {"--scene", dir_ + "/scene.toml"});
     if (!given("--rate"))
         args.insert(args.end(), {"--rate", "1000"});
-    if (!given("--glove"))
+    // A config of [[hand]] tables names every hand's devices: no single-hand flag beside it.
+    const auto config = std::find(extra_args.begin(), extra_args.end(), "--config");
+    bool hand_tables = false;
+    if (config != extra_args.end() && config + 1 != extra_args.end()) {
+        std::ifstream in(*(config + 1));
+        const std::string text((std::istreambuf_iterator<char>(in)), {});
+        hand_tables = text.find("[[hand]]") != std::string::npos;
+    }
+    if (!given("--glove") && !hand_tables)
         args.insert(args.end(), {"--glove", "sim:roll-sphere"});
-    if (!given("--tracker"))
+    if (!given("--tracker") && !hand_tables)
         args.insert(args.end(), {"--tracker", "sim:roll-sphere"});
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     const std::string log = dir_ + "/handd.log";

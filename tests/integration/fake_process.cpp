@@ -54,6 +54,8 @@ FakeProcess::FakeProcess(std::vector<std::string> args) {
             a.rfind("--cyberglove=", 0) == 0 || a.rfind("--5dt=", 0) == 0 ||
             a.rfind("--flock=", 0) == 0 || a.rfind("--fastrak=", 0) == 0)
             ++devices;
+        else if (a.rfind("--cybergloves=", 0) == 0) // beside --cyberglove: the gloves after it
+            devices += static_cast<std::size_t>(std::stoi(a.substr(14)) - 1);
     args.insert(args.begin(), {HANDD_FAKE_BIN, "--control", "--dir", dir_});
     int in[2], out[2];
     if (pipe(in) != 0 || pipe(out) != 0)

@@ -12,11 +12,12 @@ class CyberGloveEmu final : public EmulatedDevice {
 public:
     CyberGloveEmu(const DeviceOptions& base, CyberGloveOptions o)
         : base_(base)
-        , sensors_(o.sensors) {
+        , sensors_(o.sensors)
+        , name_(std::move(o.name)) {
         powerOn();
     }
 
-    std::string_view name() const override { return "cyberglove"; }
+    std::string_view name() const override { return name_; }
 
     void powerOn() override {
         streaming_ = false;
@@ -252,6 +253,7 @@ private:
 
     DeviceOptions base_;
     int sensors_;
+    std::string name_;
     bool left_ = false;
     bool streaming_ = false;
     bool timestamp_ = false;

@@ -60,6 +60,7 @@ struct DeviceOptions {
 
 struct CyberGloveOptions {
     int sensors = 22;
+    std::string name = "cyberglove"; // several gloves: cyberglove, cyberglove2, ...
 };
 std::unique_ptr<EmulatedDevice> makeCyberGlove(const DeviceOptions& base, CyberGloveOptions o);
 

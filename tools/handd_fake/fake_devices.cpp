@@ -21,6 +21,9 @@ std::vector<std::unique_ptr<EmulatedDevice>> makeDevices(const FakeOptions& o) {
     std::vector<std::unique_ptr<EmulatedDevice>> devices;
     if (o.cyberglove)
         devices.push_back(makeDevice("cyberglove", o));
+    for (int k = 2; o.cyberglove && k <= o.cybergloves; ++k)
+        devices.push_back(makeCyberGlove({&o.motion, o.rate_hz, o.left},
+                                         {*o.cyberglove, "cyberglove" + std::to_string(k)}));
     if (o.fivedt)
         devices.push_back(makeDevice("5dt", o));
     if (o.flock)

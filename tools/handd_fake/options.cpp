@@ -32,6 +32,10 @@ struct Given {
 void addDevices(CLI::App& app, FakeOptions& o, Given& g) {
     app.add_flag("--cyberglove{22}", g.cyberglove, "a CyberGlove of 18 or 22 sensors (default 22)")
         ->check(CLI::IsMember({18, 22}));
+    app.add_option("--cybergloves", o.cybergloves,
+                   "this many CyberGloves (implies --cyberglove), each on its own pty: "
+                   "cyberglove, cyberglove2, ... (default 1)")
+        ->check(CLI::Range(1, 4));
     app.add_flag("--5dt{5}", g.fivedt, "a 5DT Data Glove 5 or 16 (default 5)")
         ->check(CLI::IsMember({5, 16}));
     app.add_flag("--5dt-tenbytes", o.fivedt_ten_bytes,
@@ -127,6 +131,8 @@ std::optional<int> parseOptions(int argc, char** argv, FakeOptions& o) {
     }
     if (g.cyberglove)
         o.cyberglove = g.cyberglove;
+    if (o.cybergloves > 1 && !o.cyberglove)
+        o.cyberglove = 22;
     if (g.fivedt)
         o.fivedt = g.fivedt;
     if (g.flock)

@@ -13,6 +13,7 @@ namespace handd::fake {
 struct FakeOptions {
     // Devices (each gets one pty).
     std::optional<int> cyberglove; // sensors: 18 or 22
+    int cybergloves = 1;           // how many: "cyberglove", "cyberglove2", ... each a pty
     std::optional<int> fivedt;     // model: 5 or 16
     bool fivedt_ten_bytes = false;
     std::optional<int> flock; // birds on the FBB
