@@ -267,10 +267,21 @@ int run(const Options& options, int argc, char** argv) {
                            }});
     server.start();
     DeviceStates device_states;
+    // STATUS= names hand 0's glove and tracker (MainLoop): only their events move it; with two
+    // hands, hand 1's devices are in the status and the status line.
+    v1::Control status;
+    status.mutable_status();
+    const v1::Status at_start = rt->control(status).status();
+    const std::string glove0 = at_start.devices_size() > 0 ? at_start.devices(0).spec() : "";
+    const std::string tracker0 = at_start.devices_size() > 1 ? at_start.devices(1).spec() : "";
+    const bool one_hand = rt->handCount() == 1;
     rt->setPublishers(
         {[&server](std::shared_ptr<const v1::Frame> frame) { server.publish(std::move(frame)); },
-         [&server, &device_states](const v1::Event& event) {
-             if (event.has_device())
+         [&server, &device_states, one_hand, glove0, tracker0](const v1::Event& event) {
+             if (event.has_device() &&
+                 (one_hand ||
+                  event.device().spec() ==
+                      (event.device().role() == v1::DEVICE_ROLE_GLOVE ? glove0 : tracker0)))
                  device_states.update(event.device());
              server.publishEvent(event);
          }});

@@ -324,40 +324,42 @@ void Runtime::runLoop() {
     running_.store(false);
 }
 
+// Hand h's model input of this tick: its tracker placed (and filtered), its glove calibrated,
+// and the timing its frame reports. The drivers' states are atomics: reading them here is how
+// a loss reaches the very next frame, before its Event has been drained.
+void Runtime::measureHand(int h, const TickInputs& in) {
+    const auto streaming = drivers::DeviceState::Streaming;
+    const auto k = static_cast<std::size_t>(h);
+    HandRun& run = hands_[k];
+    const HandInputs& samples = in.hands[k];
+    model::TickInput& input = inputs_[k];
+    input.time_s = in.time_s;
+    const TrackerPoses tracker = run.tracker.place(run.placement, model_.params, samples.tracker);
+    input.world_from_tracker = tracker.used;
+    if (samples.glove.seq != 0)
+        input.measured = model::calibrate(
+            run.calibration,
+            std::span<const double>(samples.glove.channels.data(),
+                                    static_cast<std::size_t>(samples.glove.channel_count)));
+    HandTiming& t = timing_[k];
+    t.glove_sample_ns = samples.glove.seq != 0 ? samples.glove.device_time_ns : -1;
+    t.tracker_sample_ns = samples.tracker.seq != 0 ? samples.tracker.device_time_ns : -1;
+    t.raw_world_from_tracker = tracker.raw;
+    t.tracker_filtered = tracker.filtered;
+    t.glove_stale = run.glove_stale.stale(samples.glove.seq, samples.glove.device_time_ns,
+                                          source_->gloveHealth(h).state() == streaming, in.tick_ns);
+    t.tracker_stale =
+        run.tracker_stale.stale(samples.tracker.seq, samples.tracker.device_time_ns,
+                                source_->trackerHealth(h).state() == streaming, in.tick_ns);
+    run.glove_is_stale = t.glove_stale;
+}
+
 // One tick: place (and filter) each hand's tracker, calibrate its glove, step the model on
 // every hand, build and publish the frame, then its events.
 void Runtime::tickOnce(const TickInputs& in) {
     last_ = in;
-    // The drivers' states are atomics: reading them here is how a loss reaches the very
-    // next frame, before its Event has been drained.
-    const auto streaming = drivers::DeviceState::Streaming;
-    for (int h = 0; h < hand_count_; ++h) {
-        const auto k = static_cast<std::size_t>(h);
-        HandRun& run = hands_[k];
-        const HandInputs& samples = in.hands[k];
-        model::TickInput& input = inputs_[k];
-        input.time_s = in.time_s;
-        const TrackerPoses tracker =
-            run.tracker.place(run.placement, model_.params, samples.tracker);
-        input.world_from_tracker = tracker.used;
-        if (samples.glove.seq != 0)
-            input.measured = model::calibrate(
-                run.calibration,
-                std::span<const double>(samples.glove.channels.data(),
-                                        static_cast<std::size_t>(samples.glove.channel_count)));
-        HandTiming& t = timing_[k];
-        t.glove_sample_ns = samples.glove.seq != 0 ? samples.glove.device_time_ns : -1;
-        t.tracker_sample_ns = samples.tracker.seq != 0 ? samples.tracker.device_time_ns : -1;
-        t.raw_world_from_tracker = tracker.raw;
-        t.tracker_filtered = tracker.filtered;
-        t.glove_stale =
-            run.glove_stale.stale(samples.glove.seq, samples.glove.device_time_ns,
-                                  source_->gloveHealth(h).state() == streaming, in.tick_ns);
-        t.tracker_stale =
-            run.tracker_stale.stale(samples.tracker.seq, samples.tracker.device_time_ns,
-                                    source_->trackerHealth(h).state() == streaming, in.tick_ns);
-        run.glove_is_stale = t.glove_stale;
-    }
+    for (int h = 0; h < hand_count_; ++h)
+        measureHand(h, in);
     model::step(
         model_, state_,
         std::span<const model::TickInput>(inputs_.data(), static_cast<std::size_t>(hand_count_)),

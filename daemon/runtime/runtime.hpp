@@ -179,6 +179,7 @@ private:
     void runLoop();
     void warnIfLate(const LoopSnapshot& s);
     void tickOnce(const TickInputs& in);
+    void measureHand(int hand, const TickInputs& in);
     void applyPendingControls();
     v1::ControlReply applyControl(const v1::Control& control);
     v1::ControlReply applyCalibrate(const v1::Control& control);

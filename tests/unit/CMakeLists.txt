@@ -10,8 +10,8 @@ handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 # runtime's loop, scene changes, slots and frame ring, the bounded queue, the recorders, the
 # server (and its encodings shared by the io threads), the log pipeline, the reload worker and
 # one tracker device shared between consumers (its device thread against start and stop).
-set(handd_tsan_tests test_runtime test_runtime_scene test_scene_load test_recorders
-    test_runtime_slot test_bounded_queue test_frame_pool test_server test_server_latest
+set(handd_tsan_tests test_runtime test_runtime_hands test_runtime_scene test_scene_load
+    test_recorders test_runtime_slot test_bounded_queue test_frame_pool test_server test_server_latest
     test_send_batch test_log test_server_handoff test_frame_encoding test_server_fanout
     test_reload_worker test_server_deltas test_tracker_sharing test_shared_trackers_pty)
 
