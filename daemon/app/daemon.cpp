@@ -108,13 +108,22 @@ model::HandGeometry handFor(const HandPlan& plan) {
                          fixedSide(plan).value_or(plan.glove_side.value_or(model::Side::Right)));
 }
 
+// One plan per hand the devices drive: the [[hand]] tables', or the single-hand form's for
+// hand 0 and, for a hand its devices add (a two-hand sim scenario from one spec), hand 0's
+// options without its hand file, on its own glove's side.
 std::vector<HandPlan> planHands(const Options& options, const Devices& devices) {
     std::vector<HandPlan> plans;
     const std::vector<HandOptions> hands = handsOf(options);
-    for (std::size_t h = 0; h < hands.size(); ++h) {
+    for (std::size_t h = 0; h < 1 + devices.more_hands.size(); ++h) {
         const std::optional<model::Side> glove_side =
             h == 0 ? devices.glove_side : devices.more_hands[h - 1].glove_side;
-        plans.push_back({hands[h], handFile(hands[h], glove_side), glove_side});
+        HandOptions hand = h < hands.size() ? hands[h] : hands.front();
+        if (h >= hands.size()) {
+            hand.hand_file.clear();
+            hand.calibration_file.clear();
+            hand.side = glove_side;
+        }
+        plans.push_back({hand, handFile(hand, glove_side), glove_side});
     }
     return plans;
 }

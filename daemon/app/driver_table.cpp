@@ -252,6 +252,11 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
         devices.scenario = o.scenario;
         devices.scenario_side = o.side;
     }
+    // SEAM (scenarios, issue 22): a sim scenario of two hands (sim::Scenario::handCount() 2)
+    // plays both from the one spec of --glove/--tracker sim:NAME: its hand-1 glove and
+    // tracker go in devices.more_hands here (with glove_side, the side the scenario gives
+    // hand 1); the daemon then builds the second hand from them as from a second [[hand]]
+    // table (daemon.cpp planHands, makeRuntime), the default hand on that side.
     // The glove's side, from whatever glove it is, when it already knows at opening.
     switch (devices.glove->handedness()) {
     case drivers::Handedness::Left:
