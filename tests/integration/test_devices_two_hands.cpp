@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
+
 #include <gtest/gtest.h>
 
 #include "tests/integration/device_session.hpp"
@@ -176,4 +178,38 @@ TEST(DevicesTwoHands, EachHandFollowsItsOwnGloveAndItsOwnBirdOfOneFlock) {
         },
         f))
         << describe(f);
+}
+
+// A glove that reports the other side than its table is on the wrong hand: the daemon says so
+// naming both and keeps the table's side; two tables on one glove never start (exit 2).
+TEST(DevicesTwoHands, AGloveOfTheOtherSideIsNamedAndOneGloveForTwoHandsRefused) {
+    FakeProcess fake({"--cyberglove", "--cybergloves=2", "--flock=2", "--glove-motion", "still",
+                      "--tracker-motion", "still"});
+    fake.send("cyberglove2 hand right"); // hand 1's table says left
+    {
+        DaemonProcess daemon(
+            {"--config", writeConfig(fake.dir(), tables(fake, "cyberglove", 1, "cyberglove2", 2))});
+        const std::string want = "hand 1: its glove reports a right hand, but " + fake.dir() +
+                                 "/handd.toml: hand[1].side says left: the model keeps left";
+        bool said = false;
+        for (int i = 0; i < 100 && !said; ++i) {
+            std::this_thread::sleep_for(100ms);
+            said = daemon.log().find(want) != std::string::npos;
+        }
+        EXPECT_TRUE(said) << daemon.log();
+        handd::client::Client c;
+        c.connect(daemon.unix());
+        EXPECT_EQ(c.welcome().hand().side(), v1::HAND_SIDE_RIGHT) << "hand 0 is the right";
+    }
+    const std::string config =
+        writeConfig(fake.dir(), tables(fake, "cyberglove", 1, "cyberglove", 2));
+    int status = -1;
+    const std::string out = handd::testing::runCommand(
+        std::string(HANDD_BIN) + " --config " + config + " --duration 1 2>&1", status);
+    EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2) << out;
+    EXPECT_NE(out.find(config + ": hand[1].glove and " + config +
+                       ": hand[0].glove: \"cyberglove:" + fake.path("cyberglove") + "\" and " +
+                       "\"cyberglove:" + fake.path("cyberglove") + "\" name one glove"),
+              std::string::npos)
+        << out;
 }
