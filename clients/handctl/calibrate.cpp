@@ -42,10 +42,12 @@ std::optional<v1::CalibrationPose> poseByName(const std::string& name) {
     return std::nullopt;
 }
 
-v1::ControlReply calibrate(client::Client& c, const std::string& token, v1::CalibrationPose pose) {
+v1::ControlReply calibrate(client::Client& c, const std::string& token, v1::CalibrationPose pose,
+                           unsigned hand) {
     v1::Control control;
     control.set_auth_token(token);
     control.mutable_calibrate()->set_pose(pose);
+    control.mutable_calibrate()->set_hand(hand);
     return c.control(control);
 }
 
@@ -94,7 +96,7 @@ std::optional<bool> guideStep(client::Client& c, const CalibrateArgs& args, cons
         }
         if (line == "s")
             return false;
-        const v1::ControlReply reply = calibrate(c, args.token, pose.pose);
+        const v1::ControlReply reply = calibrate(c, args.token, pose.pose, args.hand);
         if (!reply.ok()) {
             out << "   refused: " << reply.message() << '\n';
             continue;
@@ -153,7 +155,7 @@ int runCalibrate(client::Client& c, const CalibrateArgs& args, std::istream& in,
             << "\"\n";
         return 2;
     }
-    const v1::ControlReply reply = calibrate(c, args.token, *pose);
+    const v1::ControlReply reply = calibrate(c, args.token, *pose, args.hand);
     if (!reply.ok()) {
         err << "handctl: " << reply.message() << '\n';
         return 2;

@@ -184,6 +184,31 @@ std::string deviceSpecHelp() {
     return out;
 }
 
+std::unique_ptr<drivers::GloveDriver> openGlove(const std::string& spec,
+                                                const std::string& origin) {
+    return open<drivers::GloveDriver>(split(spec), origin, true, &Row::glove);
+}
+
+std::optional<SimPlay> simPlay(const std::string& spec, const std::string& origin) {
+    const Spec s = split(spec);
+    if (s.kind != "sim")
+        return std::nullopt;
+    const sim::SimOptions o = simOptions(s, origin);
+    return SimPlay{o.scenario, o.side};
+}
+
+std::optional<model::Side> sideOf(drivers::Handedness handedness) {
+    switch (handedness) {
+    case drivers::Handedness::Left:
+        return model::Side::Left;
+    case drivers::Handedness::Right:
+        return model::Side::Right;
+    case drivers::Handedness::Unknown:
+        break;
+    }
+    return std::nullopt;
+}
+
 std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
                                                     const std::string& origin) {
     return open<drivers::TrackerDriver>(split(spec), origin, false, &Row::tracker);
@@ -226,6 +251,22 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
             from_tracker ? simOptions(tracker, tracker_origin) : simOptions(glove, glove_origin);
         devices.scenario = o.scenario;
         devices.scenario_side = o.side;
+        // A scenario of two hands plays both from the one spec: its hand-1 glove and tracker
+        // are a second hand's devices, as a second [[hand]] table's would be (daemon.cpp
+        // planHands), each hand with the scenario's own geometry.
+        const auto scenario = sim::makeScenario(o.scenario, o.side);
+        if (scenario && scenario->handCount() == 2 && glove.kind == "sim" && tracker.kind == "sim") {
+            sim::SimOptions g = simOptions(glove, glove_origin);
+            sim::SimOptions t = simOptions(tracker, tracker_origin);
+            g.hand = t.hand = 1;
+            HandDevice second;
+            second.glove = sim::makeGlove(g);
+            second.tracker = sim::makeTracker(t);
+            second.glove_side = scenario->side(1);
+            second.sim_hand = scenario->handGeometry(1);
+            devices.more_hands.push_back(std::move(second));
+            devices.sim_hand = scenario->handGeometry(0);
+        }
     }
     // The glove's side, from whatever glove it is, when it already knows at opening.
     switch (devices.glove->handedness()) {

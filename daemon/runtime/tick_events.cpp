@@ -45,10 +45,6 @@ int graspHand(const model::ObjectResult& o) {
     return o.grasp == model::GraspState::FreeHand ? 0 : std::clamp(o.hand, 0, model::kMaxHands - 1);
 }
 
-std::size_t handSlot(int hand) {
-    return static_cast<std::size_t>(std::clamp(hand, 0, model::kMaxHands - 1));
-}
-
 } // namespace
 
 void TickEvents::resetObjects(std::size_t count) {
@@ -95,10 +91,14 @@ void TickEvents::grasp(const model::TickResult& result, std::uint64_t seq, std::
     }
 }
 
-void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
-                          std::int64_t sample_ns, std::int64_t now_ns, int hand) {
-    bool& present =
-        (role == v1::DEVICE_ROLE_GLOVE ? glove_present_ : tracker_present_)[handSlot(hand)];
+std::string TickEvents::handLabel(int hand) const {
+    return hand_count_ > 1 ? "hand " + std::to_string(hand) + " " : std::string();
+}
+
+void TickEvents::presence(int hand, v1::DeviceRole role, const std::string& spec, std::uint64_t seq,
+                          std::int64_t sample_ns, std::int64_t now_ns) {
+    const auto k = static_cast<std::size_t>(std::clamp(hand, 0, model::kMaxHands - 1));
+    bool& present = role == v1::DEVICE_ROLE_GLOVE ? glove_present_[k] : tracker_present_[k];
     const bool fresh = seq != 0 && now_ns - sample_ns < kDeviceLostNs;
     if (fresh == present)
         return;
@@ -107,9 +107,10 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     const std::string lost_text =
         "no sample for " + std::to_string(kDeviceLostNs / 1'000'000) + " ms";
     if (fresh)
-        log::runtime().info("{} {}: connected, samples arriving", role_name, spec);
+        log::runtime().info("{}{} {}: connected, samples arriving", handLabel(hand), role_name,
+                            spec);
     else
-        log::runtime().warn("{} {}: lost, {}", role_name, spec, lost_text);
+        log::runtime().warn("{}{} {}: lost, {}", handLabel(hand), role_name, spec, lost_text);
     if (!publish_)
         return;
     v1::Event event;
@@ -120,26 +121,27 @@ void TickEvents::presence(v1::DeviceRole role, const std::string& spec, std::uin
     device->set_spec(spec);
     device->set_message(fresh ? "samples arriving" : lost_text);
     device->set_state(fresh ? v1::DEVICE_STATE_STREAMING : v1::DEVICE_STATE_LOST);
-    device->set_hand(static_cast<std::uint32_t>(handSlot(hand)));
+    device->set_hand(static_cast<std::uint32_t>(hand));
     publish_(event);
 }
 
 void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
-                        drivers::Handedness side, int hand) {
+                        drivers::Handedness side) {
     const drivers::DeviceEvent& e = notice.event;
     const char* role_name = roleName(notice.role);
     if (e.kind == drivers::DeviceEvent::Kind::Error) {
-        log::runtime().warn("{} {}: {} (later errors of this kind are counted in the status, "
+        log::runtime().warn("{}{} {}: {} (later errors of this kind are counted in the status, "
                             "not logged)",
-                            role_name, spec, e.message);
+                            handLabel(notice.hand), role_name, spec, e.message);
         return;
     }
     const bool streaming = e.state == drivers::DeviceState::Streaming;
     if (e.state == drivers::DeviceState::Lost)
-        log::runtime().warn("{} {}: lost: {}", role_name, spec, e.message);
+        log::runtime().warn("{}{} {}: lost: {}", handLabel(notice.hand), role_name, spec,
+                            e.message);
     else
-        log::runtime().info("{} {}: {}{}{}", role_name, spec, drivers::stateName(e.state),
-                            e.message.empty() ? "" : ": ", e.message);
+        log::runtime().info("{}{} {}: {}{}{}", handLabel(notice.hand), role_name, spec,
+                            drivers::stateName(e.state), e.message.empty() ? "" : ": ", e.message);
     if (!publish_)
         return;
     v1::Event event;
@@ -150,9 +152,9 @@ void TickEvents::device(const DeviceNotice& notice, const std::string& spec,
     device->set_spec(spec);
     device->set_message(e.message.empty() ? drivers::stateName(e.state) : e.message);
     device->set_state(toProto(e.state));
+    device->set_hand(static_cast<std::uint32_t>(std::clamp(notice.hand, 0, model::kMaxHands - 1)));
     if (notice.role == v1::DEVICE_ROLE_GLOVE)
         device->set_handedness(toProto(side));
-    device->set_hand(static_cast<std::uint32_t>(handSlot(hand)));
     publish_(event);
 }
 

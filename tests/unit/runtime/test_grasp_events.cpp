@@ -102,13 +102,13 @@ TEST(DeviceEvents, PresenceIsPerHandAndNamesTheHand) {
         if (e.has_device())
             got.push_back(e.device());
     });
-    events.presence(v1::DEVICE_ROLE_GLOVE, "sim:a", 1, 1000, 2000, 0);
-    events.presence(v1::DEVICE_ROLE_GLOVE, "sim:b", 1, 1000, 2000, 1);
+    events.presence(0, v1::DEVICE_ROLE_GLOVE, "sim:a", 1, 1000, 2000);
+    events.presence(1, v1::DEVICE_ROLE_GLOVE, "sim:b", 1, 1000, 2000);
     ASSERT_EQ(got.size(), 2u) << "hand 1's glove is found apart from hand 0's";
     EXPECT_EQ(got[0].hand(), 0u);
     EXPECT_EQ(got[1].hand(), 1u);
     EXPECT_EQ(got[1].spec(), "sim:b");
-    events.presence(v1::DEVICE_ROLE_GLOVE, "sim:b", 1, 1000, 1000 + runtime::kDeviceLostNs, 1);
+    events.presence(1, v1::DEVICE_ROLE_GLOVE, "sim:b", 1, 1000, 1000 + runtime::kDeviceLostNs);
     ASSERT_EQ(got.size(), 3u);
     EXPECT_FALSE(got[2].connected());
     EXPECT_EQ(got[2].hand(), 1u);
