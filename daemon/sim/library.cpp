@@ -1,4 +1,5 @@
 // The named scenarios: the paper's experiments (Fig. 12, Fig. 13), pressing, carrying, a demo.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string>
@@ -152,8 +153,8 @@ std::unique_ptr<Scenario> stillHand() {
 }
 
 // Scenarios side by side, `spacing` apart along x, played in turn; the hands hop between
-// stations while their fingers are open (every part starts and ends open). The parts have the
-// same number of hands.
+// stations while their fingers are open (every part starts and ends open). A hand that a part
+// does not have waits beside its station, open, out of every part's reach.
 class Sequence : public Scenario {
 public:
     Sequence(std::string_view name, std::string_view description,
@@ -176,12 +177,21 @@ public:
     std::string_view name() const override { return name_; }
     std::string_view description() const override { return description_; }
     double duration() const override { return duration_; }
-    int handCount() const override { return parts_.front()->handCount(); }
-    model::Side side(int hand) const override { return parts_.front()->side(hand); }
+    int handCount() const override {
+        int most = 1;
+        for (const auto& part : parts_) {
+            most = std::max(most, part->handCount());
+        }
+        return most;
+    }
+    model::Side side(int hand) const override { return with(hand).side(hand); }
     model::HandGeometry handGeometry(int hand) const override {
         // The parts' hands may differ in their palm sensors: the hand has every part's.
-        model::HandGeometry most = parts_.front()->handGeometry(hand);
+        model::HandGeometry most = with(hand).handGeometry(hand);
         for (const auto& part : parts_) {
+            if (hand >= part->handCount()) {
+                continue;
+            }
             model::HandGeometry g = part->handGeometry(hand);
             if (g.sensor_count > most.sensor_count) {
                 most = g;
@@ -202,14 +212,29 @@ public:
     }
     model::Pose worldFromTracker(double t, int hand) const override {
         const std::size_t i = part(t);
+        if (hand >= parts_[i]->handCount()) {
+            return station_[i] * model::Pose{Vec3(0.0, -0.5, 0.3), model::Quat(1, 0, 0, 0)};
+        }
         return station_[i] * parts_[i]->worldFromTracker(t - start_[i], hand);
     }
     model::JointAngles angles(double t, int hand) const override {
         const std::size_t i = part(t);
+        if (hand >= parts_[i]->handCount()) {
+            return restPosture(handGeometry(hand));
+        }
         return parts_[i]->angles(t - start_[i], hand);
     }
 
 private:
+    // The first part that has `hand`.
+    const Scenario& with(int hand) const {
+        for (const auto& part : parts_) {
+            if (hand < part->handCount()) {
+                return *part;
+            }
+        }
+        return *parts_.front();
+    }
     std::size_t part(double t) const {
         const double local = std::fmod(std::max(t, 0.0), duration_);
         std::size_t i = parts_.size() - 1;
@@ -250,12 +275,28 @@ std::unique_ptr<Scenario> demoTwoHands() {
                                       std::move(parts), 0.6);
 }
 
+// What `make run` plays: the four one-hand manipulations (the left hand waiting aside), then
+// the three two-hand ones, 60 cm apart.
+std::unique_ptr<Scenario> demoTour() {
+    std::vector<std::unique_ptr<Scenario>> parts;
+    parts.push_back(rollSphere());
+    parts.push_back(orientCylinder());
+    parts.push_back(pressRelease());
+    parts.push_back(graspAndCarry());
+    parts.push_back(handOver());
+    parts.push_back(boxCarry());
+    parts.push_back(rollHeld());
+    return std::make_unique<Sequence>(
+        "demo-tour", "demo's four one-hand manipulations, then demo-two-hands' three, in turn",
+        std::move(parts), 0.6);
+}
+
 // The registry: every scenario by name, in the order --help and the docs list them.
 struct Entry {
     std::string_view name;
     std::unique_ptr<Scenario> (*make)();
 };
-constexpr std::array<Entry, 13> kScenarios{{
+constexpr std::array<Entry, 14> kScenarios{{
     {"roll-sphere", rollSphere},
     {"orient-cylinder", orientCylinder},
     {"pinch-translate", pinchTranslate},
@@ -269,6 +310,7 @@ constexpr std::array<Entry, 13> kScenarios{{
     {"box-carry", boxCarry},
     {"roll-held", rollHeld},
     {"demo-two-hands", demoTwoHands},
+    {"demo-tour", demoTour},
 }};
 
 constexpr std::array<std::string_view, kScenarios.size()> kNames = [] {

@@ -38,7 +38,7 @@ foreach(src IN LISTS integration_tests)
     # (test_paper_scenarios, test_left_hand, test_rate_independence).
     # One label each: gtest_discover_tests passes a list's items as separate properties.
     set(label integration)
-    if(name STREQUAL "test_paper_e2e")
+    if(name STREQUAL "test_paper_e2e" OR name STREQUAL "test_two_hands_e2e")
         set(label fidelity)
     endif()
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS ${label})

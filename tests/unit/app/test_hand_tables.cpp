@@ -281,6 +281,7 @@ TEST(HandTables, TheStatusLineNamesEachDevicesHand) {
         d->set_role(i % 2 == 0 ? v1::DEVICE_ROLE_GLOVE : v1::DEVICE_ROLE_TRACKER);
         d->set_state(i == 3 ? v1::DEVICE_STATE_LOST : v1::DEVICE_STATE_STREAMING);
         d->set_sample_rate_hz(100.0 + i);
+        d->set_hand(static_cast<std::uint32_t>(i / 2));
     }
     EXPECT_EQ(app::deviceLine(status),
               "hand 0 glove streaming 100 Hz 0 resyncs 0 errors 0 reconnects | "
