@@ -15,8 +15,6 @@ using namespace handd::testing::devices;
 
 namespace {
 
-namespace pb = google::protobuf;
-
 void holdBird(FakeProcess& fake, int bird, const model::Pose& p) {
     char line[256];
     std::snprintf(line, sizeof line, "flock pose %d %.6f %.6f %.6f %.9f %.9f %.9f %.9f", bird,
@@ -38,24 +36,6 @@ std::string tables(const FakeProcess& fake, const std::string& glove0, int bird0
     return table("right", glove0, bird0) + table("left", glove1, bird1) +
            "[tracker]\nworld_from_transmitter = { position = [0.1, 0.2, 1.0], orientation = "
            "[0.7071067811865476, 0.0, 0.0, 0.7071067811865476] }\n";
-}
-
-// Hand h of a frame from the protocol's `hands` list, once frames carry it (issue 22's
-// protocol part): its measured hand. false while a frame has no such list or hand.
-bool frameHand(const v1::Frame& f, int h, v1::HandState& out) {
-    const pb::FieldDescriptor* hands = v1::Frame::descriptor()->FindFieldByName("hands");
-    if (hands == nullptr || !hands->is_repeated() ||
-        hands->type() != pb::FieldDescriptor::TYPE_MESSAGE)
-        return false;
-    const pb::Reflection* r = f.GetReflection();
-    if (r->FieldSize(f, hands) <= h)
-        return false;
-    const pb::Message& hand = r->GetRepeatedMessage(f, hands, h);
-    const pb::FieldDescriptor* measured = hand.GetDescriptor()->FindFieldByName("measured");
-    if (measured == nullptr || measured->message_type() != v1::HandState::descriptor())
-        return false;
-    out.CopyFrom(hand.GetReflection()->GetMessage(hand, measured));
-    return true;
 }
 
 bool handMatches(const v1::HandState& m, const model::JointAngles& angles,
@@ -84,7 +64,7 @@ Held second() {
 } // namespace
 
 // Hand 0 follows glove 1 and bird 1 in the frames; the status has each hand's glove and
-// bird streaming; hand 1's values are checked in the frames' `hands` once frames carry it.
+// bird streaming; hand 1 follows glove 2 and bird 2 in the frames' `hands`.
 // Then the tables swapped: hand 0 on glove 2 and bird 2 follows them, and bird 2's path
 // (moved) too: each hand's values come from the devices its own table names.
 TEST(DevicesTwoHands, EachHandFollowsItsOwnGloveAndItsOwnBirdOfOneFlock) {
@@ -115,17 +95,15 @@ TEST(DevicesTwoHands, EachHandFollowsItsOwnGloveAndItsOwnBirdOfOneFlock) {
             f))
             << describe(f) << "\n"
             << daemon.log() << fake.log();
-        v1::HandState hand1;
-        if (frameHand(f, 1, hand1)) {
-            EXPECT_TRUE(s.waitFrame(
-                [&](const v1::Frame& x) {
-                    return frameHand(x, 1, hand1) && handMatches(hand1, angles1, wrist1);
-                },
-                f))
-                << hand1.DebugString();
-        } else {
-            std::printf("frames carry one hand: hand 1 is checked by the swapped tables below\n");
-        }
+        ASSERT_EQ(f.hands_size(), 2) << "a two-hand daemon's frames carry both hands";
+        EXPECT_TRUE(s.waitFrame(
+            [&](const v1::Frame& x) {
+                return x.hands_size() == 2 && !x.hands(1).glove().stale() &&
+                       !x.hands(1).tracker().stale() &&
+                       handMatches(x.hands(1).measured(), angles1, wrist1);
+            },
+            f))
+            << f.hands(1).DebugString();
         // Four devices, each hand's glove then its bird, all streaming from their own specs.
         v1::Control c;
         c.mutable_status();

@@ -141,7 +141,9 @@ TEST_F(ObjectDeltas, EveryFrameAndLowRateLatestKeepWhatAMinorSevenClientIsSent) 
         ASSERT_EQ(f.objects_size(), objects) << "minor 7: every object, every frame";
     EXPECT_EQ(c.frames.front().objects_scope(), v1::OBJECTS_SCOPE_COMPLETE);
 
-    ASSERT_GT(a.frames.size(), 1000u);
+    // 3 s at 1 kHz, fewer on a loaded host (a live loop skips the ticks it missed: 886 once
+    // under ASan with CTest at two tests per core).
+    ASSERT_GT(a.frames.size(), 500u);
     EXPECT_EQ(a.frames.front().objects_scope(), v1::OBJECTS_SCOPE_COMPLETE);
     EXPECT_EQ(a.frames.front().objects_size(), objects);
     int moved_two = 0;

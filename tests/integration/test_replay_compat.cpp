@@ -15,21 +15,13 @@
 #include <gtest/gtest.h>
 
 #include "handd/v1/handd.pb.h"
+#include "tests/integration/frame_analysis.hpp"
 
 namespace {
 
+using handd::testing::runHandd;
+using handd::testing::slurp;
 namespace pb = google::protobuf;
-
-int runHandd(const std::string& args, const std::string& log) {
-    const int status =
-        std::system((std::string(HANDD_BIN) + " " + args + " >" + log + " 2>&1").c_str());
-    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const std::string& path) {
-    std::ifstream in(path);
-    return std::string(std::istreambuf_iterator<char>(in), {});
-}
 
 std::vector<handd::v1::Frame> frames(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
