@@ -110,8 +110,12 @@ TEST_P(ServerTest, PacedLatestWritesAFrameOnlyOnceTheLastOneWasRead) {
         c.frameRead(first->seq());
         const auto second = c.frame(2000ms * kSlowdown);
         ASSERT_TRUE(second.has_value()) << "no frame after FrameRead";
+        // The publisher went on meanwhile (fewer ticks than its 1 kHz on a loaded host: 91 in
+        // the wait once, with CTest at two tests per core), and what follows the read is the
+        // newest frame, not the one after the first.
+        ASSERT_GT(published_at_read, first->seq() + 20) << "the publisher stood still";
         EXPECT_GE(second->seq() + 5, published_at_read) << "not the newest when read";
-        EXPECT_GT(second->seq(), first->seq() + 100 / kSlowdown);
+        EXPECT_GT(second->seq(), first->seq() + 10);
         c.frameRead(first->seq()); // older than the frame written: still awaited
         EXPECT_TRUE(c.framesWithin(100ms * kSlowdown).empty());
         // Said for each: a stream, one frame at a time, in order.
@@ -123,7 +127,7 @@ TEST_P(ServerTest, PacedLatestWritesAFrameOnlyOnceTheLastOneWasRead) {
             EXPECT_GT(f->seq(), last);
             last = f->seq();
         }
-        EXPECT_GT(server_->stats().frames_conflated, conflated_before + 100 / kSlowdown);
+        EXPECT_GT(server_->stats().frames_conflated, conflated_before + 10);
     }
     RawLatest unpaced(tcp_, false);
     ASSERT_TRUE(unpaced.connected());
