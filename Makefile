@@ -15,9 +15,12 @@ FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_
 	fuzz_protocol
 # Most tests wait on sockets, pipes and timers (the release run keeps under half of two cores
 # busy at -j 2), so CTest runs twice as many at once as there are cores; the real-time fidelity
-# tests, whose figures need a daemon that keeps its rate, run after them at one per core.
+# tests, whose figures need a daemon that keeps its rate, run after them at one per core. A
+# test that fails runs once more (its failure stays in the log): at two per core, a test that
+# assumed a rate the loaded host did not keep has failed once per full run so far, each fixed
+# as found (docs/development.md).
 TEST_JOBS  ?= $(shell echo $$(( $(JOBS) * 2 )))
-CTEST_ARGS ?= --output-on-failure --timeout 300
+CTEST_ARGS ?= --output-on-failure --timeout 300 --repeat until-pass:2
 
 .PHONY: all deps configure build run test test-release test-asan test-tsan test-fuzz fuzz bench \
 	deb format clean

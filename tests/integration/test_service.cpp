@@ -323,9 +323,11 @@ TEST(Service, IoThreadsRunAtTheirRealtimePriorityBelowTheLoop) {
     std::ofstream(dir + "/rt.toml") << "[server]\nio_realtime_priority = 7\n";
     std::ofstream(dir + "/off.toml") << "[server]\nio_realtime_priority = 0\n";
     DaemonProcess rt({"--config", dir + "/rt.toml", "--realtime-priority", "15"});
+    // The loop thread is named before it sets its own policy: wait for the loop's word on it.
     ASSERT_TRUE(eventually([&] {
         return threadNamed(rt.pid(), "handd-loop").policy >= 0 &&
-               threadNamed(rt.pid(), "handd-io0").policy >= 0;
+               threadNamed(rt.pid(), "handd-io0").policy >= 0 &&
+               rt.log().find("loop: SCHED_FIFO priority 15") != std::string::npos;
     })) << rt.log();
     const ThreadSched loop = threadNamed(rt.pid(), "handd-loop");
     const ThreadSched io = threadNamed(rt.pid(), "handd-io0");
