@@ -65,11 +65,13 @@ test-release: deps $(RELEASE)/build.ninja
 	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(JOBS) -L fidelity
 
 # Every test but the real-time fidelity ones (label fidelity, tests/integration/CMakeLists.txt),
-# whose figures need a daemon that keeps its rate: the release run has them.
+# whose figures need a daemon that keeps its rate: the release run has them. One test per core:
+# the sanitizer build's tests keep the cores busy (at two per core they took 248 s against 271,
+# and three tests that wait on a rate failed once each).
 test-asan: deps $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(JOBS) -LE fidelity
 
 # ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt).
 test-tsan: deps $(TSAN)/build.ninja
