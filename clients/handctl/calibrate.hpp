@@ -10,8 +10,8 @@ namespace handd::handctl {
 
 struct CalibrateArgs {
     std::string token;
-    std::string out;  // the file to write; empty: defaultCalibrationPath() (the guide only)
-    std::string pose; // one step: flat, fist, thumb-out or defaults; empty: the whole guide
+    std::string out;   // the file to write; empty: defaultCalibrationPath() (the guide only)
+    std::string pose;  // one step: flat, fist, thumb-out or defaults; empty: the whole guide
     unsigned hand = 0; // the hand whose glove (0 the first; a two-hand daemon's 0 or 1)
 };
 

@@ -139,8 +139,9 @@ void defineCommands(CLI::App& app, Args& a) {
                                 handctl::defaultCalibrationPath() + " for the guide)");
     a.calibrate->add_option("--pose", a.calibrate_args.pose,
                             "one step only: flat, fist, thumb-out or defaults (no prompts)");
-    a.calibrate->add_option("--hand", a.calibrate_args.hand,
-                            "the hand whose glove: 0 (default) or, with two hands, 1")
+    a.calibrate
+        ->add_option("--hand", a.calibrate_args.hand,
+                     "the hand whose glove: 0 (default) or, with two hands, 1")
         ->check(CLI::Range(0u, 1u));
     app.require_subcommand(1);
 }

@@ -255,7 +255,8 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
         // are a second hand's devices, as a second [[hand]] table's would be (daemon.cpp
         // planHands), each hand with the scenario's own geometry.
         const auto scenario = sim::makeScenario(o.scenario, o.side);
-        if (scenario && scenario->handCount() == 2 && glove.kind == "sim" && tracker.kind == "sim") {
+        if (scenario && scenario->handCount() == 2 && glove.kind == "sim" &&
+            tracker.kind == "sim") {
             sim::SimOptions g = simOptions(glove, glove_origin);
             sim::SimOptions t = simOptions(tracker, tracker_origin);
             g.hand = t.hand = 1;

@@ -51,7 +51,7 @@ private:
     Publish publish_;
     std::vector<model::GraspState> grasp_;
     std::string handLabel(int hand) const; // "" with one hand, else "hand H "
-    std::vector<int> grasp_hand_; // the hand whose state grasp_ is: 0 for FREE_HAND
+    std::vector<int> grasp_hand_;          // the hand whose state grasp_ is: 0 for FREE_HAND
     int hand_count_ = 1;
     std::array<bool, model::kMaxHands> glove_present_{};
     std::array<bool, model::kMaxHands> tracker_present_{};
