@@ -7,25 +7,15 @@
 
 #include "config/config_error.hpp"
 #include "daemon/app/options.hpp"
+#include "tests/unit/app/parse_options.hpp"
 
 using namespace handd;
 using app::parseOptions;
 
 namespace {
 
-std::string writeTemp(const std::string& name, const std::string& text) {
-    const std::string path = ::testing::TempDir() + name;
-    std::ofstream(path) << text;
-    return path;
-}
-
-app::ParseOutcome parse(std::vector<std::string> args) {
-    args.insert(args.begin(), "handd");
-    std::vector<const char*> argv;
-    for (const auto& a : args)
-        argv.push_back(a.c_str());
-    return parseOptions(static_cast<int>(argv.size()), argv.data(), "1.2.3");
-}
+using handd::testing::parse;
+using handd::testing::writeTemp;
 
 } // namespace
 

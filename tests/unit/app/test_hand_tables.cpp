@@ -9,24 +9,14 @@
 #include "daemon/app/hand_devices.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/status_line.hpp"
+#include "tests/unit/app/parse_options.hpp"
 
 using namespace handd;
 
 namespace {
 
-std::string writeTemp(const std::string& name, const std::string& text) {
-    const std::string path = ::testing::TempDir() + name;
-    std::ofstream(path) << text;
-    return path;
-}
-
-app::ParseOutcome parse(std::vector<std::string> args) {
-    args.insert(args.begin(), "handd");
-    std::vector<const char*> argv;
-    for (const auto& a : args)
-        argv.push_back(a.c_str());
-    return app::parseOptions(static_cast<int>(argv.size()), argv.data(), "1.2.3");
-}
+using handd::testing::parse;
+using handd::testing::writeTemp;
 
 // What the daemon prints for a config file (and flags), exit status 2 expected.
 std::string refused(const std::string& name, const std::string& text,
