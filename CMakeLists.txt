@@ -12,6 +12,9 @@ option(HANDD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(HANDD_TSAN "Build with ThreadSanitizer (make test-tsan)" OFF)
 option(HANDD_TESTS "Build the test suite" ON)
 option(HANDD_BENCH "Build the benchmarks" ON)
+# Off in make test's release build: the unit tests and the decoders' capture replays run in the
+# sanitizer build, where they find more (docs/development.md, "The test suite").
+option(HANDD_UNIT_TESTS "Build the unit tests and the fuzz targets' capture replays" ON)
 option(HANDD_LLD "Link with lld when the compiler can use it" ON)
 option(HANDD_UNITY "Compile each library module as unity batches (cmake/handd_module.cmake)" ON)
 

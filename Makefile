@@ -30,11 +30,18 @@ all: build
 deps:
 	@./scripts/install-deps
 
+# The release build of make test builds and runs the integration, client, packaging-install and
+# fidelity tests against the -O2 binaries users run; the unit tests and the decoders' capture
+# replays run in the sanitizer build (where their memory and undefined-behaviour errors show),
+# which saves building them twice. `make RELEASE_TESTS= test-release` builds them here too.
+RELEASE_TESTS ?= -DHANDD_UNIT_TESTS=OFF
+
 # Line tables (-g1) rather than full debug information: perf, backtraces and sanitizer
 # reports need no more, and the build compiles faster.
 $(RELEASE)/build.ninja: | deps
 	cmake -S . -B $(RELEASE) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DHANDD_WERROR=ON
+		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DHANDD_WERROR=ON \
+		$(RELEASE_TESTS)
 
 # The sanitizer build is clang's, at -O1 (its tests much faster than at -O0), with the libFuzzer
 # targets in it: one build serves the suite under ASan + UBSan and the fuzzing. Line tables
@@ -73,10 +80,12 @@ test-asan: deps $(ASAN)/build.ninja
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
 		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(JOBS) -LE fidelity
 
-# ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt).
+# ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt),
+# two per core: they wait on their threads and timers (at one per core the run used a fifth of
+# the two cores for 117 s; at three per core it took 59 s).
 test-tsan: deps $(TSAN)/build.ninja
 	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests
-	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j $(JOBS)
+	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS)
 
 # The ASan run includes each fuzz target's short run (CTest label fuzz, HANDD_FUZZ_SECONDS).
 test: test-release test-asan test-tsan

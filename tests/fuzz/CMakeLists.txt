@@ -1,5 +1,8 @@
 # One fuzz target per decoder. With HANDD_FUZZ (clang) they are libFuzzer binaries (see
 # `make fuzz`); otherwise plain executables replaying the captures under tests/data (CTest).
+if(NOT HANDD_FUZZ AND NOT HANDD_UNIT_TESTS)
+    return() # the replays are unit tests: the sanitizer build runs the targets themselves
+endif()
 add_library(handd_fuzz_seeds STATIC fuzz_seeds.cpp)
 handd_expose(handd_fuzz_seeds ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd_fuzz_seeds PUBLIC handd_fake_core)

@@ -57,7 +57,9 @@ std::string withoutObjects(v1::Frame f) {
     return f.SerializeAsString();
 }
 
-// Reads `peer` for `duration` on its own thread: every frame, and the scene its deltas left
+// Reads `peer` on its own thread until its frames span `duration` of the daemon's ticks (a
+// window of the scenario's time, which the wall clock is not on a loaded host: a daemon that
+// starts late or falls behind would shift it): every frame, and the scene its deltas left
 // after each (by seq).
 struct Recorded {
     std::vector<v1::Frame> frames;
@@ -67,8 +69,14 @@ struct Recorded {
 
 Recorded record(DeltaPeer& peer, std::chrono::milliseconds duration) {
     Recorded r;
-    const auto until = std::chrono::steady_clock::now() + duration;
-    while (std::chrono::steady_clock::now() < until) {
+    const auto give_up = std::chrono::steady_clock::now() + 10 * duration;
+    const auto span = std::chrono::nanoseconds(duration).count();
+    while (r.frames.empty() ||
+           r.frames.back().tick_monotonic_ns() - r.frames.front().tick_monotonic_ns() < span) {
+        if (std::chrono::steady_clock::now() > give_up) {
+            r.error = "the frames did not span the window in ten times its length";
+            break;
+        }
         auto f = peer.frame(2000ms);
         if (!f) {
             r.error = "no frame within 2 s";
@@ -127,7 +135,8 @@ TEST_F(ObjectDeltas, EveryFrameAndLowRateLatestKeepWhatAMinorSevenClientIsSent) 
     DeltaPeer latest(daemon_.tcp(), {.delivery = v1::DELIVERY_LATEST, .max_rate_hz = 20});
     DeltaPeer old(daemon_.tcp(), {.minor = 7});
     Recorded a, b, c;
-    // 3 s: the boxes are pushed from 0 to 1.5 s of the scenario's 4 s loop, and back.
+    // 3 s of ticks: the boxes are pushed from 0 to 1.5 s of the scenario's 4 s loop, and back,
+    // so any such window holds at least 0.5 s of the push.
     std::thread ta([&] { a = record(every, 3000ms); });
     std::thread tb([&] { b = record(latest, 3000ms); });
     c = record(old, 3200ms);

@@ -15,6 +15,10 @@ set(handd_tsan_tests test_runtime test_runtime_hands test_runtime_scene test_sce
     test_send_batch test_log test_server_handoff test_frame_encoding test_server_fanout
     test_reload_worker test_server_deltas test_tracker_sharing test_shared_trackers_pty)
 
+if(NOT HANDD_UNIT_TESTS)
+    return() # the helpers above serve the integration tests and benchmarks too
+endif()
+
 file(GLOB_RECURSE unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS unit_tests)
     get_filename_component(name ${src} NAME_WE)

@@ -265,7 +265,14 @@ TEST_P(DeltasTest, ASceneRequestStormCostsAtMostOneWholeSceneAFrame) {
 TEST_P(DeltasTest, AnEveryFrameSessionThatLostFramesGoesOnSinceItsLastOne) {
     DeltaPeer peer(endpoint_, {});
     ASSERT_EQ(check(peer, 20).size(), 20u);
-    std::this_thread::sleep_for(400ms); // not reading: its queue overflows
+    // Not reading while the publisher goes 400 frames on: its queue (32) and the sockets'
+    // buffers (about 25 of these 8 kB frames) overflow. Counted in frames published, not in
+    // time, since a loaded host publishes fewer than 1 kHz.
+    const std::uint64_t from = published_;
+    const auto deadline = std::chrono::steady_clock::now() + 30s * kSlowdown;
+    while (published_ < from + 400 && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(10ms);
+    ASSERT_GE(published_, from + 400) << "the publisher stood still";
     const auto frames = check(peer, 400);
     ASSERT_EQ(frames.size(), 400u);
     std::uint64_t gaps = 0;

@@ -181,10 +181,14 @@ TEST_P(FanOutTest, AHeldFrameGoesWhenNoTickFollows) {
 // FramesDropped, no gap), while an io thread without a logger still skips them all.
 TEST_P(FanOutTest, IoThreadsAreWokenOnlyForFramesTheirSessionsWant) {
     const auto before = server_->stats();
-    std::this_thread::sleep_for(200ms);
+    // 150 frames published, however long a loaded host takes to publish them.
+    const auto deadline = std::chrono::steady_clock::now() + 30s;
+    while ((server_->stats() - before).published < 150 &&
+           std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(10ms);
     const Counts idle = server_->stats() - before;
     const auto shards = static_cast<std::uint64_t>(GetParam());
-    EXPECT_GT(idle.published, 100u / kSlowdown);
+    ASSERT_GE(idle.published, 150u) << "the publisher stood still";
     EXPECT_GE(idle.skipped + 2 * shards, idle.published * shards);
     EXPECT_EQ(idle.encoded, 0u);
     client::Options o;
