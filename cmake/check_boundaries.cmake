@@ -32,8 +32,10 @@ set(lib_OpenGL "GL/;GLES2/;GLES3/;EGL/;GLFW/;KHR/")
 set(lib_libpng "png.h")
 set(lib_GoogleTest "gtest/;gmock/")
 set(lib_benchmark "benchmark/")
+# Cyclone DDS, and the C types its idlc generates from clients/dds/idl (by ROS package).
+set(lib_CycloneDDS "dds/;builtin_interfaces/;std_msgs/;geometry_msgs/;sensor_msgs/;tf2_msgs/;visualization_msgs/;handd_msgs/")
 set(known_libs GLM protobuf Asio spdlog toml++ CLI11 liburing libusb hidapi libsystemd OpenGL
-    libpng GoogleTest benchmark)
+    libpng GoogleTest benchmark CycloneDDS)
 set(public_header_libs protobuf)
 
 file(READ ${SOURCE_DIR}/docs/development.md doc)
