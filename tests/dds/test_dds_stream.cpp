@@ -1,0 +1,321 @@
+// The real handd (sim devices), the real handd-dds and a Cyclone subscriber: what arrives on
+// DDS equals the client library's frames of the same ticks, at the rates asked, across a
+// restart of handd.
+#include <csignal>
+#include <mutex>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "handd/client.hpp"
+#include "handd/subscriptions.hpp"
+#include "tests/dds/dds_loopback.hpp"
+#include "tests/dds/dds_reader.hpp"
+#include "tests/integration/daemon_process.hpp"
+
+namespace handd::testing {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// Every frame of a daemon through the client library, by its tick's wall time (the stamp
+// handd-dds gives each sample).
+class FrameLog {
+public:
+    explicit FrameLog(const std::string& endpoint) {
+        client::Options options;
+        options.client_name = "test-dds";
+        options.subscription = client::everyFrameSubscription();
+        client_.connect(endpoint, options);
+        thread_ = std::thread([this] { run(); });
+    }
+    ~FrameLog() {
+        stop_ = true;
+        thread_.join();
+    }
+    std::optional<v1::Frame> at(std::int64_t stamp_ns) {
+        std::lock_guard lock(mutex_);
+        const auto it = frames_.find(stamp_ns);
+        if (it == frames_.end())
+            return std::nullopt;
+        return it->second;
+    }
+    std::int64_t first() {
+        std::lock_guard lock(mutex_);
+        return frames_.empty() ? 0 : frames_.begin()->first;
+    }
+    std::int64_t last() {
+        std::lock_guard lock(mutex_);
+        return frames_.empty() ? 0 : frames_.rbegin()->first;
+    }
+    const v1::Welcome& welcome() const { return client_.welcome(); }
+
+private:
+    void run() {
+        v1::ServerMessage m;
+        while (!stop_ && client_.next(m, std::chrono::milliseconds(100))) {
+            if (m.has_frame()) {
+                std::lock_guard lock(mutex_);
+                if (frames_.size() < 30000)
+                    frames_[m.frame().tick_wall_ns()] = m.frame();
+            }
+        }
+    }
+    client::Client client_;
+    std::thread thread_;
+    std::atomic<bool> stop_{false};
+    std::mutex mutex_;
+    std::map<std::int64_t, v1::Frame> frames_;
+};
+
+const char* kFingers[] = {"thumb", "index", "middle", "ring", "little"};
+const char* kJoints[] = {"abduction", "flex0", "flex1", "flex2"};
+
+void expectPose(const PoseCopy& got, const v1::Pose& want) {
+    EXPECT_EQ(got.px, want.position().x());
+    EXPECT_EQ(got.py, want.position().y());
+    EXPECT_EQ(got.pz, want.position().z());
+    EXPECT_EQ(got.qw, want.orientation().w());
+    EXPECT_EQ(got.qx, want.orientation().x());
+    EXPECT_EQ(got.qy, want.orientation().y());
+    EXPECT_EQ(got.qz, want.orientation().z());
+}
+
+void expectJoints(const JointStateCopy& got, const v1::HandState& want) {
+    EXPECT_EQ(got.frame_id, "lab");
+    ASSERT_EQ(got.names.size(), 20U);
+    ASSERT_EQ(got.position.size(), 20U);
+    for (int j = 0; j < 20; ++j) {
+        EXPECT_EQ(got.names[j], std::string("it_right_") + kFingers[j / 4] + "_" + kJoints[j % 4]);
+        EXPECT_EQ(got.position[j], want.joint_angles(j)) << got.names[j];
+    }
+}
+
+// The median of the intervals between the samples' stamps, in ms.
+template <typename T, typename F> double medianIntervalMs(const std::vector<T>& items, F stamp) {
+    std::vector<double> gaps;
+    for (std::size_t i = 1; i < items.size(); ++i)
+        gaps.push_back((stamp(items[i]) - stamp(items[i - 1])) / 1e6);
+    if (gaps.empty())
+        return 0;
+    std::sort(gaps.begin(), gaps.end());
+    return gaps[gaps.size() / 2];
+}
+
+// Waits (generously) until `enough` says the subscriber has enough.
+template <typename F> bool waitFor(Subscriber& sub, BridgeProcess& bridge, F enough) {
+    const auto deadline = Clock::now() + std::chrono::seconds(40);
+    while (Clock::now() < deadline && bridge.running()) {
+        sub.take();
+        if (enough())
+            return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return false;
+}
+
+constexpr const char* kConfig = R"(
+namespace = "it"
+world_frame = "lab"
+frame_prefix = "it_"
+reconnect_max_ms = 200
+[topics.joint_states]
+rate_hz = 100
+[topics.joint_states_measured]
+rate_hz = 100
+[topics.tf]
+rate_hz = 50
+[topics.markers]
+rate_hz = 20
+[topics.contacts]
+rate_hz = 0
+)";
+
+TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
+    LoopbackDds dds;
+    const std::string socket = dds.dir() + "/handd.sock";
+    auto daemon =
+        std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig);
+    FrameLog frames(daemon->unix());
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        const std::int64_t from = frames.first();
+        const auto after = [from](const auto& v, auto stamp) {
+            return std::count_if(v.begin(), v.end(),
+                                 [&](const auto& x) { return from != 0 && stamp(x) > from; });
+        };
+        return after(sub.joint_states, [](const auto& j) { return j.stamp_ns; }) >= 30 &&
+               after(sub.joint_states_measured, [](const auto& j) { return j.stamp_ns; }) >= 30 &&
+               after(sub.tf, [](const auto& t) { return t.empty() ? 0 : t[0].stamp_ns; }) >= 15 &&
+               after(sub.markers,
+                     [](const auto& m) { return m.empty() ? 0 : m.back().stamp_ns; }) >= 6 &&
+               after(sub.contacts, [](const auto& c) { return c.stamp_ns; }) >= 300 &&
+               !sub.scenes.empty();
+    })) << bridge.log();
+    // The frames of the last samples taken have reached the test's own client too.
+    const std::int64_t newest = sub.contacts.back().stamp_ns;
+    ASSERT_TRUE(waitFor(sub, bridge, [&] { return frames.last() >= newest; }));
+    const std::int64_t from = frames.first();
+
+    std::size_t compared = 0;
+    for (const JointStateCopy& j : sub.joint_states) {
+        if (j.stamp_ns <= from || j.stamp_ns > newest)
+            continue;
+        const auto frame = frames.at(j.stamp_ns);
+        ASSERT_TRUE(frame) << "no frame of stamp " << j.stamp_ns;
+        expectJoints(j, frame->corrected());
+        ++compared;
+    }
+    for (const JointStateCopy& j : sub.joint_states_measured) {
+        if (j.stamp_ns <= from || j.stamp_ns > newest)
+            continue;
+        const auto frame = frames.at(j.stamp_ns);
+        ASSERT_TRUE(frame);
+        expectJoints(j, frame->measured());
+        ++compared;
+    }
+    for (const TfCopy& tf : sub.tf) {
+        if (tf.empty() || tf[0].stamp_ns <= from || tf[0].stamp_ns > newest)
+            continue;
+        const auto frame = frames.at(tf[0].stamp_ns);
+        ASSERT_TRUE(frame);
+        ASSERT_EQ(tf.size(), 1U + 26U + static_cast<std::size_t>(frame->objects_size()));
+        for (const TransformCopy& t : tf) {
+            EXPECT_EQ(t.parent, "lab");
+            EXPECT_EQ(t.stamp_ns, tf[0].stamp_ns);
+        }
+        EXPECT_EQ(tf[0].child, "it_right_wrist");
+        expectPose(tf[0].pose, frame->corrected().world_from_wrist());
+        for (int k = 0; k < 26; ++k)
+            expectPose(tf[1 + k].pose, frame->openxr_joints(k).pose());
+        // HAND_JOINT_INDEX_TIP is 11, openxr_joints is indexed by value - 1.
+        EXPECT_EQ(tf[1 + 10].child, "it_right_xr_index_tip");
+        for (int o = 0; o < frame->objects_size(); ++o) {
+            EXPECT_EQ(tf[27 + o].child, "it_object_" + std::to_string(frame->objects(o).id()));
+            expectPose(tf[27 + o].pose, frame->objects(o).world_from_object());
+        }
+        ++compared;
+    }
+    const v1::Welcome& welcome = frames.welcome();
+    for (const MarkerArrayCopy& markers : sub.markers) {
+        if (markers.empty() || markers.back().stamp_ns <= from || markers.back().stamp_ns > newest)
+            continue;
+        const auto frame = frames.at(markers.back().stamp_ns);
+        ASSERT_TRUE(frame);
+        std::size_t sensors = 0, objects = 0, bones = 0;
+        for (const MarkerCopy& m : markers) {
+            EXPECT_EQ(m.frame_id, "lab");
+            if (m.ns == "it_right_sensors") {
+                const v1::SensorFrame& s = frame->sensors(static_cast<int>(sensors++));
+                EXPECT_EQ(m.id, s.index());
+                EXPECT_EQ(m.type, 2); // SPHERE
+                EXPECT_EQ(m.pose.px, s.displayed_centre().x());
+                EXPECT_EQ(m.pose.py, s.displayed_centre().y());
+                EXPECT_EQ(m.pose.pz, s.displayed_centre().z());
+                EXPECT_EQ(m.sx, 2 * welcome.hand().sensors(s.index()).radius());
+                // docs/dds.md: red in contact, yellow correcting, green free.
+                const bool contact = s.state() == v1::SENSOR_STATE_CONTACT;
+                const bool correcting = s.state() == v1::SENSOR_STATE_CORRECTION;
+                EXPECT_EQ(m.r, contact ? 0.9F : correcting ? 1.0F : 0.2F);
+                EXPECT_EQ(m.g, contact ? 0.1F : correcting ? 0.8F : 0.7F);
+            } else if (m.ns == "it_objects" && m.action == 0) {
+                const v1::ObjectFrame& o = frame->objects(static_cast<int>(objects++));
+                EXPECT_EQ(m.id, o.id());
+                expectPose(m.pose, o.world_from_object());
+                // The test daemon's scene: sphere 1 of radius 0.04, box 2 of 0.02 x 0.03 x 0.04.
+                if (o.id() == 1) {
+                    EXPECT_EQ(m.type, 2);
+                    EXPECT_DOUBLE_EQ(m.sx, 0.08);
+                } else {
+                    EXPECT_EQ(m.type, 1); // CUBE
+                    EXPECT_DOUBLE_EQ(m.sy, 0.06);
+                    EXPECT_DOUBLE_EQ(m.sz, 0.08);
+                }
+            } else if (m.ns == "it_right_bones") {
+                EXPECT_EQ(m.type, 5); // LINE_LIST: wrist to base and three bones per finger
+                EXPECT_EQ(m.points, 5U * 4U * 2U);
+                ++bones;
+            }
+        }
+        EXPECT_EQ(sensors, static_cast<std::size_t>(frame->sensors_size()));
+        EXPECT_EQ(objects, static_cast<std::size_t>(frame->objects_size()));
+        EXPECT_EQ(bones, 1U);
+        ++compared;
+    }
+    std::uint64_t previous_tick = 0;
+    std::size_t consecutive = 0, contact_samples = 0;
+    for (const ContactCopy& c : sub.contacts) {
+        if (c.stamp_ns <= from || c.stamp_ns > newest)
+            continue;
+        const auto frame = frames.at(c.stamp_ns);
+        ASSERT_TRUE(frame);
+        EXPECT_EQ(c.tick, frame->tick());
+        EXPECT_EQ(c.seq, frame->seq());
+        ASSERT_EQ(c.hands.size(), 1U);
+        EXPECT_EQ(c.sides[0], "right");
+        ASSERT_EQ(c.hands[0].size(), static_cast<std::size_t>(frame->sensors_size()));
+        for (std::size_t i = 0; i < c.hands[0].size(); ++i) {
+            const SensorCopy& s = c.hands[0][i];
+            const v1::SensorFrame& want = frame->sensors(static_cast<int>(i));
+            EXPECT_EQ(s.index, want.index());
+            EXPECT_EQ(s.state, want.state());
+            EXPECT_EQ(s.transition, want.transition());
+            EXPECT_EQ(s.object_id, want.object_id());
+            EXPECT_EQ(s.fc, want.fc());
+            if (!std::isnan(want.mu())) {
+                EXPECT_EQ(s.mu, want.mu());
+            }
+            // Object 2 has its own µmax (0.8), object 1 the daemon's default.
+            const double mu_max = want.object_id() == 2   ? 0.8
+                                  : want.object_id() == 1 ? welcome.params().mu_max()
+                                                          : 0.0;
+            EXPECT_EQ(s.mu_max, mu_max);
+        }
+        ASSERT_EQ(c.objects.size(), static_cast<std::size_t>(frame->objects_size()));
+        for (std::size_t o = 0; o < c.objects.size(); ++o) {
+            EXPECT_EQ(c.objects[o][0], frame->objects(static_cast<int>(o)).id());
+            EXPECT_EQ(c.objects[o][1], frame->objects(static_cast<int>(o)).grasp());
+        }
+        if (previous_tick != 0) {
+            EXPECT_GT(c.tick, previous_tick);
+            consecutive += c.tick == previous_tick + 1 ? 1 : 0;
+        }
+        previous_tick = c.tick;
+        ++contact_samples;
+    }
+    EXPECT_GE(compared, 30U + 30U + 15U + 6U);
+    // Rate 0 is every tick, reliably: the ticks follow each other (but where the daemon
+    // dropped frames for a handd-dds that fell behind, which it says in its status).
+    sub.take();
+    ASSERT_FALSE(sub.status.empty());
+    if (sub.status.back().frames_dropped == 0) {
+        EXPECT_EQ(consecutive + 1, contact_samples);
+    }
+    EXPECT_EQ(sub.scenes.back(), 2U);
+    EXPECT_TRUE(sub.status.back().daemon_connected);
+    EXPECT_EQ(sub.status.back().devices, 2U);
+
+    // The rates asked, by the ticks' own stamps (the median ignores a best-effort loss).
+    const auto joint_stamp = [](const JointStateCopy& j) { return j.stamp_ns; };
+    EXPECT_NEAR(medianIntervalMs(sub.joint_states, joint_stamp), 10.0, 1.5);
+    EXPECT_NEAR(medianIntervalMs(sub.tf, [](const TfCopy& t) { return t[0].stamp_ns; }), 20.0, 1.5);
+    EXPECT_NEAR(
+        medianIntervalMs(sub.markers, [](const MarkerArrayCopy& m) { return m.back().stamp_ns; }),
+        50.0, 1.5);
+
+    // handd restarts (its unit's Restart=on-failure): handd-dds reconnects by itself.
+    daemon.reset();
+    const std::size_t before = sub.joint_states.size();
+    daemon =
+        std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        return sub.joint_states.size() >= before + 10 && !sub.status.empty() &&
+               sub.status.back().daemon_connected && sub.status.back().reconnects >= 1;
+    })) << bridge.log();
+    EXPECT_TRUE(bridge.running());
+}
+
+} // namespace
+} // namespace handd::testing
