@@ -30,7 +30,7 @@ set(HANDD_TMPFILES_DIR ${_tmpfiles_dir} CACHE PATH "tmpfiles.d folder")
 set(HANDD_UDEV_RULES_DIR ${_udev_dir}/rules.d CACHE PATH "udev rules folder")
 
 # The user-facing executables (handview only when its OpenGL dependencies were found).
-foreach(tool handd handlog handctl handd-fake handview)
+foreach(tool handd handlog handctl handd-fake handview handd-dds)
     if(TARGET ${tool})
         install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     endif()
@@ -57,5 +57,25 @@ install(FILES systemd/70-handd.rules DESTINATION ${HANDD_UDEV_RULES_DIR})
 install(FILES systemd/handd.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd)
 install(FILES docs/service.md docs/configuration.md docs/protocol.md README.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# handd-dds (when Cyclone DDS was found): its unit, its settings, and its message types for
+# ROS 2 users: the IDL and the handd_msgs package (docs/dds.md).
+if(TARGET handd-dds)
+    file(READ ${PROJECT_SOURCE_DIR}/systemd/handd-dds.service _text)
+    string(REPLACE "/usr/bin/handd-dds" "${CMAKE_INSTALL_FULL_BINDIR}/handd-dds" _text "${_text}")
+    string(REPLACE "/etc/handd/" "${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/" _text "${_text}")
+    string(REPLACE "/usr/share/doc/handd" "${CMAKE_INSTALL_FULL_DOCDIR}" _text "${_text}")
+    file(WRITE ${PROJECT_BINARY_DIR}/systemd/handd-dds.service "${_text}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+                 ${PROJECT_SOURCE_DIR}/systemd/handd-dds.service)
+    install(FILES ${PROJECT_BINARY_DIR}/systemd/handd-dds.service
+            DESTINATION ${HANDD_SYSTEMD_UNIT_DIR})
+    install(FILES systemd/handd-dds.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd)
+    install(DIRECTORY clients/dds/idl/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/dds/idl)
+    install(DIRECTORY clients/dds/ros/handd_msgs
+            DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/dds/ros)
+    install(FILES clients/dds/handd.rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/dds)
+    install(FILES docs/dds.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+endif()
 
 include(cmake/install_client.cmake)

@@ -15,7 +15,8 @@ contact model of Boulic, Rezzonico and Thalmann (VRST'96) at a fixed rate\n\
 and streams the corrected hand, its contacts and the virtual objects to\n\
 render clients over a protobuf socket protocol. It runs as a hardened\n\
 systemd service (handd.service, handd.socket); handctl and handlog control\n\
-and record it.")
+and record it. handd-dds (handd-dds.service, opt-in) publishes its streams\n\
+on DDS in ROS 2's types and names.")
 set(CPACK_PACKAGING_INSTALL_PREFIX ${CMAKE_INSTALL_PREFIX})
 set(CPACK_STRIP_FILES TRUE)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
@@ -51,6 +52,7 @@ handd::client; pkg-config's name is handd-client.")
 
 set(_deb ${PROJECT_BINARY_DIR}/packaging/deb)
 set(HANDD_CONFIG_FILE ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd.toml)
+set(HANDD_DDS_CONFIG_FILE ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd-dds.toml)
 foreach(script postinst prerm postrm conffiles)
     configure_file(${PROJECT_SOURCE_DIR}/packaging/deb/${script}.in ${_deb}/${script} @ONLY
                    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ

@@ -197,5 +197,37 @@ enabled = false
     refused("namespace = ", "bad.toml:1:");
 }
 
+// The shipped settings file is the table's defaults, spelt out, and the unit is hardened as
+// handd.service is (systemd-analyze's own checks: tests/service).
+TEST(DdsService, ShippedConfigAndUnit) {
+    const std::string dir = std::string(HANDD_SOURCE_DIR) + "/systemd/";
+    const dds::BridgeConfig shipped = dds::loadConfig(dir + "handd-dds.toml");
+    const dds::BridgeConfig defaults = dds::defaultConfig();
+    EXPECT_EQ(shipped.connect, "unix:/run/handd/handd.sock");
+    EXPECT_EQ(shipped.ns, defaults.ns);
+    EXPECT_EQ(shipped.domain_id, defaults.domain_id);
+    EXPECT_EQ(shipped.frame_prefix, defaults.frame_prefix);
+    for (const dds::TopicSpec& spec : dds::topicTable()) {
+        EXPECT_EQ(shipped.topic(spec.id).rate_hz, defaults.topic(spec.id).rate_hz) << spec.key;
+        EXPECT_EQ(shipped.topic(spec.id).ros_name, defaults.topic(spec.id).ros_name);
+    }
+    std::ifstream in(dir + "handd-dds.service");
+    std::map<std::string, std::vector<std::string>> unit;
+    for (std::string line; std::getline(in, line);) {
+        const auto eq = line.find('=');
+        if (eq != std::string::npos && line[0] != '#')
+            unit[line.substr(0, eq)].push_back(line.substr(eq + 1));
+    }
+    using V = std::vector<std::string>;
+    EXPECT_EQ(unit["ExecStart"], V{"/usr/bin/handd-dds --config /etc/handd/handd-dds.toml"});
+    EXPECT_EQ(unit["Restart"], V{"on-failure"});
+    EXPECT_NE(unit["After"].at(0).find("handd.service"), std::string::npos);
+    EXPECT_NE(unit["Wants"].at(0).find("handd.service"), std::string::npos);
+    EXPECT_EQ(unit["User"], V{"handd"});
+    EXPECT_EQ(unit["NoNewPrivileges"], V{"yes"});
+    EXPECT_EQ(unit["ProtectSystem"], V{"strict"});
+    EXPECT_EQ(unit["CapabilityBoundingSet"], V{""});
+}
+
 } // namespace
 } // namespace handd::testing

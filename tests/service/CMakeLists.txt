@@ -9,6 +9,9 @@ if(SYSTEMD_ANALYZE)
     add_test(NAME Service.SecurityRatingAtMost2
              COMMAND ${SYSTEMD_ANALYZE} security --offline=yes --threshold=20
                      ${PROJECT_SOURCE_DIR}/systemd/handd.service)
+    add_test(NAME Service.DdsSecurityRatingAtMost2
+             COMMAND ${SYSTEMD_ANALYZE} security --offline=yes --threshold=20
+                     ${PROJECT_SOURCE_DIR}/systemd/handd-dds.service)
 else()
     message(STATUS "handd: systemd-analyze not found: the unit checks are not run")
 endif()
