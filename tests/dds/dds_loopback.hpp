@@ -39,6 +39,7 @@ public:
 
     std::string log() const;
     bool running();
+    pid_t pid() const { return pid_; }
     // SIGTERM, and the exit status (-1: killed after 10 s).
     int stop();
 
