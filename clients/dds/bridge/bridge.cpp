@@ -63,8 +63,9 @@ public:
                         std::min(backoff * 2, std::chrono::milliseconds(config_.reconnect_max_ms));
                     continue;
                 }
-                if (said_away || counters_.frames > 0)
+                if (had_session_)
                     ++counters_.reconnects;
+                had_session_ = true;
                 said_away = false;
                 backoff = std::chrono::milliseconds(100);
                 onWelcome();
@@ -197,6 +198,7 @@ private:
     SceneBuilder scene_;
     BridgeCounters counters_;
     Clock::time_point next_status_{};
+    bool had_session_ = false;
 };
 
 } // namespace

@@ -1,4 +1,6 @@
 // handd's own message types of a frame and of the daemon: contacts, status, scene, grasps.
+#include <algorithm>
+
 #include "clients/dds/bridge/messages.hpp"
 #include "handd/hands.hpp"
 
@@ -31,7 +33,9 @@ bool ContactBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, cons
         const client::FrameHand hand = client::frameHand(frame, h, daemon.welcomeMessage());
         std::vector<handd_msgs_msg_dds__SensorContact_>& sensors = sensors_[h];
         sensors.clear();
-        for (const v1::SensorFrame& s : hand.sensors()) {
+        const int count = std::min(hand.sensors().size(), kMaxSensors);
+        for (int i = 0; i < count; ++i) {
+            const v1::SensorFrame& s = hand.sensors().Get(i);
             handd_msgs_msg_dds__SensorContact_& c = sensors.emplace_back();
             c.index_ = s.index();
             c.state_ = small(s.state());

@@ -13,6 +13,9 @@ namespace handd::dds {
 inline constexpr int kJoints = 20;       // per hand, finger-major (HandModel)
 inline constexpr int kOpenXrJoints = 26; // HandJoint PALM..LITTLE_TIP
 inline constexpr int kSides = 2;         // right, left
+// The most sensors of a hand put into a sample: a model lists a few dozen; a frame listing
+// more is cut there rather than sized by the wire.
+inline constexpr int kMaxSensors = 1024;
 
 // 0 for a right hand (and an unspecified one, a daemon before sides), 1 for a left one.
 int sideIndex(v1::HandSide side);

@@ -1,4 +1,5 @@
 // The ROS message types of a frame: joint states, TF and markers.
+#include <algorithm>
 #include <cmath>
 
 #include "clients/dds/bridge/messages.hpp"
@@ -176,7 +177,9 @@ bool MarkerBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, Names
             }
         }
         // Sensors: one sphere each (their radii differ), at the displayed centre.
-        for (const v1::SensorFrame& sensor : hand.sensors()) {
+        const int sensors = std::min(hand.sensors().size(), kMaxSensors);
+        for (int i = 0; i < sensors; ++i) {
+            const v1::SensorFrame& sensor = hand.sensors().Get(i);
             visualization_msgs_msg_dds__Marker_& m = add(frame, names);
             m.ns_ = cText(names.sensorsNs(side));
             m.id_ = sensor.index();
