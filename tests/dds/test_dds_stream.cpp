@@ -317,5 +317,50 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
     EXPECT_TRUE(bridge.running());
 }
 
+// A daemon of two hands: one JointState and one TFMessage carry both, each named by its side.
+TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
+    LoopbackDds dds;
+    const std::string socket = dds.dir() + "/handd.sock";
+    DaemonProcess daemon(
+        {"--glove", "sim:hand-over", "--tracker", "sim:hand-over", "--listen", "unix:" + socket});
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig);
+    FrameLog frames(daemon.unix());
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        const std::int64_t from = frames.first();
+        return from != 0 && !sub.joint_states.empty() && sub.joint_states.back().stamp_ns > from &&
+               !sub.tf.empty() && sub.tf.back()[0].stamp_ns > from && !sub.contacts.empty() &&
+               sub.contacts.back().stamp_ns > from;
+    })) << bridge.log();
+    // Copies: waiting takes more samples.
+    const JointStateCopy j = sub.joint_states.back();
+    const TfCopy tf = sub.tf.back();
+    const std::vector<std::string> sides = sub.contacts.back().sides;
+    const std::int64_t newest = std::max(j.stamp_ns, tf[0].stamp_ns);
+    ASSERT_TRUE(waitFor(sub, bridge, [&] { return frames.last() >= newest; }));
+    const auto frame = frames.at(j.stamp_ns);
+    ASSERT_TRUE(frame) << j.stamp_ns << " not in " << frames.first() << ".." << frames.last();
+    ASSERT_EQ(frame->hands_size(), 2);
+    ASSERT_EQ(j.names.size(), 40U);
+    for (int h = 0; h < 2; ++h) {
+        const std::string side = h == 0 ? "it_right_" : "it_left_";
+        for (int k = 0; k < 20; ++k) {
+            EXPECT_EQ(j.names[h * 20 + k], side + kFingers[k / 4] + "_" + kJoints[k % 4]);
+            EXPECT_EQ(j.position[h * 20 + k], frame->hands(h).corrected().joint_angles(k));
+        }
+    }
+    const auto tf_frame = frames.at(tf[0].stamp_ns);
+    ASSERT_TRUE(tf_frame);
+    ASSERT_EQ(tf.size(), 2U * 27U + static_cast<std::size_t>(tf_frame->objects_size()));
+    EXPECT_EQ(tf[0].child, "it_right_wrist");
+    expectPose(tf[0].pose, tf_frame->hands(0).corrected().world_from_wrist());
+    EXPECT_EQ(tf[27].child, "it_left_wrist");
+    expectPose(tf[27].pose, tf_frame->hands(1).corrected().world_from_wrist());
+    EXPECT_EQ(tf[27 + 26].child, "it_left_xr_little_tip");
+    expectPose(tf[27 + 26].pose, tf_frame->hands(1).openxr_joints(25).pose());
+    EXPECT_EQ(sides, (std::vector<std::string>{"right", "left"}));
+}
+
 } // namespace
 } // namespace handd::testing
