@@ -49,6 +49,16 @@ public:
         return frames_.empty() ? 0 : frames_.rbegin()->first;
     }
     const v1::Welcome& welcome() const { return client_.welcome(); }
+    // The frame of a sample's stamp. Missing only where the daemon dropped frames for this
+    // (slow, under a sanitizer) client, which it says: anything else fails.
+    std::optional<v1::Frame> of(std::int64_t stamp_ns) {
+        auto frame = at(stamp_ns);
+        if (!frame) {
+            std::lock_guard lock(mutex_);
+            EXPECT_GT(dropped_, 0U) << "no frame of stamp " << stamp_ns << " and none dropped";
+        }
+        return frame;
+    }
 
 private:
     void run() {
@@ -57,7 +67,9 @@ private:
             if (m.has_frame()) {
                 std::lock_guard lock(mutex_);
                 if (frames_.size() < 30000)
-                    frames_[m.frame().tick_wall_ns()] = m.frame();
+                    frames_[m.frame().tick_wall_ns()] = std::move(*m.mutable_frame());
+            } else if (m.has_event() && m.event().has_frames_dropped()) {
+                dropped_ += m.event().frames_dropped().count();
             }
         }
     }
@@ -66,6 +78,7 @@ private:
     std::atomic<bool> stop_{false};
     std::mutex mutex_;
     std::map<std::int64_t, v1::Frame> frames_;
+    std::uint64_t dropped_ = 0;
 };
 
 const char* kFingers[] = {"thumb", "index", "middle", "ring", "little"};
@@ -163,24 +176,27 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
     for (const JointStateCopy& j : sub.joint_states) {
         if (j.stamp_ns <= from || j.stamp_ns > newest)
             continue;
-        const auto frame = frames.at(j.stamp_ns);
-        ASSERT_TRUE(frame) << "no frame of stamp " << j.stamp_ns;
+        const auto frame = frames.of(j.stamp_ns);
+        if (!frame)
+            continue;
         expectJoints(j, frame->corrected());
         ++compared;
     }
     for (const JointStateCopy& j : sub.joint_states_measured) {
         if (j.stamp_ns <= from || j.stamp_ns > newest)
             continue;
-        const auto frame = frames.at(j.stamp_ns);
-        ASSERT_TRUE(frame);
+        const auto frame = frames.of(j.stamp_ns);
+        if (!frame)
+            continue;
         expectJoints(j, frame->measured());
         ++compared;
     }
     for (const TfCopy& tf : sub.tf) {
         if (tf.empty() || tf[0].stamp_ns <= from || tf[0].stamp_ns > newest)
             continue;
-        const auto frame = frames.at(tf[0].stamp_ns);
-        ASSERT_TRUE(frame);
+        const auto frame = frames.of(tf[0].stamp_ns);
+        if (!frame)
+            continue;
         ASSERT_EQ(tf.size(), 1U + 26U + static_cast<std::size_t>(frame->objects_size()));
         for (const TransformCopy& t : tf) {
             EXPECT_EQ(t.parent, "lab");
@@ -202,8 +218,9 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
     for (const MarkerArrayCopy& markers : sub.markers) {
         if (markers.empty() || markers.back().stamp_ns <= from || markers.back().stamp_ns > newest)
             continue;
-        const auto frame = frames.at(markers.back().stamp_ns);
-        ASSERT_TRUE(frame);
+        const auto frame = frames.of(markers.back().stamp_ns);
+        if (!frame)
+            continue;
         std::size_t sensors = 0, objects = 0, bones = 0;
         for (const MarkerCopy& m : markers) {
             EXPECT_EQ(m.frame_id, "lab");
@@ -249,8 +266,15 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
     for (const ContactCopy& c : sub.contacts) {
         if (c.stamp_ns <= from || c.stamp_ns > newest)
             continue;
-        const auto frame = frames.at(c.stamp_ns);
-        ASSERT_TRUE(frame);
+        if (previous_tick != 0) {
+            EXPECT_GT(c.tick, previous_tick);
+            consecutive += c.tick == previous_tick + 1 ? 1 : 0;
+        }
+        previous_tick = c.tick;
+        ++contact_samples;
+        const auto frame = frames.of(c.stamp_ns);
+        if (!frame)
+            continue;
         EXPECT_EQ(c.tick, frame->tick());
         EXPECT_EQ(c.seq, frame->seq());
         ASSERT_EQ(c.hands.size(), 1U);
@@ -278,14 +302,10 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
             EXPECT_EQ(c.objects[o][0], frame->objects(static_cast<int>(o)).id());
             EXPECT_EQ(c.objects[o][1], frame->objects(static_cast<int>(o)).grasp());
         }
-        if (previous_tick != 0) {
-            EXPECT_GT(c.tick, previous_tick);
-            consecutive += c.tick == previous_tick + 1 ? 1 : 0;
-        }
-        previous_tick = c.tick;
-        ++contact_samples;
+        ++compared;
     }
-    EXPECT_GE(compared, 30U + 30U + 15U + 6U);
+    // Most samples met their frame (all of them unless the test's client lost some).
+    EXPECT_GE(compared, (30U + 30U + 15U + 6U + 300U) / 2);
     // Rate 0 is every tick, reliably: the ticks follow each other (but where the daemon
     // dropped frames for a handd-dds that fell behind, which it says in its status).
     sub.take();
@@ -327,38 +347,41 @@ TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
     BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
                                         "\nconnect = \"unix:" + socket + "\"\n" + kConfig);
     FrameLog frames(daemon.unix());
+    // A joint state, a TF message and a contact state whose ticks the test's client has too
+    // (it may lose some under a sanitizer: the daemon drops frames for a slow client).
+    std::optional<JointStateCopy> j;
+    std::optional<TfCopy> tf;
+    std::optional<v1::Frame> frame, tf_frame;
+    std::vector<std::string> sides;
     ASSERT_TRUE(waitFor(sub, bridge, [&] {
-        const std::int64_t from = frames.first();
-        return from != 0 && !sub.joint_states.empty() && sub.joint_states.back().stamp_ns > from &&
-               !sub.tf.empty() && sub.tf.back()[0].stamp_ns > from && !sub.contacts.empty() &&
-               sub.contacts.back().stamp_ns > from;
+        for (std::size_t i = 0; !frame && i < sub.joint_states.size(); ++i) {
+            if ((frame = frames.at(sub.joint_states[i].stamp_ns)))
+                j = sub.joint_states[i];
+        }
+        for (std::size_t i = 0; !tf_frame && i < sub.tf.size(); ++i) {
+            if ((tf_frame = frames.at(sub.tf[i][0].stamp_ns)))
+                tf = sub.tf[i];
+        }
+        if (!sub.contacts.empty())
+            sides = sub.contacts.back().sides;
+        return frame && tf_frame && !sides.empty();
     })) << bridge.log();
-    // Copies: waiting takes more samples.
-    const JointStateCopy j = sub.joint_states.back();
-    const TfCopy tf = sub.tf.back();
-    const std::vector<std::string> sides = sub.contacts.back().sides;
-    const std::int64_t newest = std::max(j.stamp_ns, tf[0].stamp_ns);
-    ASSERT_TRUE(waitFor(sub, bridge, [&] { return frames.last() >= newest; }));
-    const auto frame = frames.at(j.stamp_ns);
-    ASSERT_TRUE(frame) << j.stamp_ns << " not in " << frames.first() << ".." << frames.last();
     ASSERT_EQ(frame->hands_size(), 2);
-    ASSERT_EQ(j.names.size(), 40U);
+    ASSERT_EQ(j->names.size(), 40U);
     for (int h = 0; h < 2; ++h) {
         const std::string side = h == 0 ? "it_right_" : "it_left_";
         for (int k = 0; k < 20; ++k) {
-            EXPECT_EQ(j.names[h * 20 + k], side + kFingers[k / 4] + "_" + kJoints[k % 4]);
-            EXPECT_EQ(j.position[h * 20 + k], frame->hands(h).corrected().joint_angles(k));
+            EXPECT_EQ(j->names[h * 20 + k], side + kFingers[k / 4] + "_" + kJoints[k % 4]);
+            EXPECT_EQ(j->position[h * 20 + k], frame->hands(h).corrected().joint_angles(k));
         }
     }
-    const auto tf_frame = frames.at(tf[0].stamp_ns);
-    ASSERT_TRUE(tf_frame);
-    ASSERT_EQ(tf.size(), 2U * 27U + static_cast<std::size_t>(tf_frame->objects_size()));
-    EXPECT_EQ(tf[0].child, "it_right_wrist");
-    expectPose(tf[0].pose, tf_frame->hands(0).corrected().world_from_wrist());
-    EXPECT_EQ(tf[27].child, "it_left_wrist");
-    expectPose(tf[27].pose, tf_frame->hands(1).corrected().world_from_wrist());
-    EXPECT_EQ(tf[27 + 26].child, "it_left_xr_little_tip");
-    expectPose(tf[27 + 26].pose, tf_frame->hands(1).openxr_joints(25).pose());
+    ASSERT_EQ(tf->size(), 2U * 27U + static_cast<std::size_t>(tf_frame->objects_size()));
+    EXPECT_EQ((*tf)[0].child, "it_right_wrist");
+    expectPose((*tf)[0].pose, tf_frame->hands(0).corrected().world_from_wrist());
+    EXPECT_EQ((*tf)[27].child, "it_left_wrist");
+    expectPose((*tf)[27].pose, tf_frame->hands(1).corrected().world_from_wrist());
+    EXPECT_EQ((*tf)[27 + 26].child, "it_left_xr_little_tip");
+    expectPose((*tf)[27 + 26].pose, tf_frame->hands(1).openxr_joints(25).pose());
     EXPECT_EQ(sides, (std::vector<std::string>{"right", "left"}));
 }
 
