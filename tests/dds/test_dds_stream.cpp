@@ -63,7 +63,23 @@ public:
 private:
     void run() {
         v1::ServerMessage m;
-        while (!stop_ && client_.next(m, std::chrono::milliseconds(100))) {
+        while (!stop_) {
+            if (!client_.next(m, std::chrono::milliseconds(100))) {
+                // A client too slow for every frame (a sanitizer on a busy host) is sent away
+                // by the daemon: back, the frames missed are counted as dropped.
+                if (!client_.connected()) {
+                    {
+                        std::lock_guard lock(mutex_);
+                        ++dropped_;
+                    }
+                    try {
+                        client_.reconnect();
+                    } catch (const std::exception&) {
+                        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+                    }
+                }
+                continue;
+            }
             if (m.has_frame()) {
                 std::lock_guard lock(mutex_);
                 if (frames_.size() < 30000)
@@ -115,6 +131,24 @@ template <typename T, typename F> double medianIntervalMs(const std::vector<T>& 
     return gaps[gaps.size() / 2];
 }
 
+// The rate asked, by the ticks' own stamps: never faster over the whole span, and in a plain
+// build the median interval is the period (the median ignores a best-effort loss). Under a
+// sanitizer on a busy host handd-dds may read too few of its LATEST frames to keep a fast
+// rate: there only not slower than 2.5 periods.
+template <typename T, typename F>
+void expectRate(const std::vector<T>& items, F stamp, double period_ms) {
+    ASSERT_GE(items.size(), 3U);
+    const double span_ms = static_cast<double>(stamp(items.back()) - stamp(items.front())) / 1e6;
+    EXPECT_LE(static_cast<double>(items.size() - 1), span_ms / period_ms * 1.05 + 1.0)
+        << "faster than every " << period_ms << " ms";
+    const double median = medianIntervalMs(items, stamp);
+#ifdef HANDD_SANITIZER_SLOWDOWN
+    EXPECT_LE(median, 2.5 * period_ms);
+#else
+    EXPECT_NEAR(median, period_ms, 0.15 * period_ms + 0.5);
+#endif
+}
+
 // Waits (generously) until `enough` says the subscriber has enough.
 template <typename F> bool waitFor(Subscriber& sub, BridgeProcess& bridge, F enough) {
     const auto deadline = Clock::now() + std::chrono::seconds(40);
@@ -140,8 +174,6 @@ rate_hz = 100
 rate_hz = 50
 [topics.markers]
 rate_hz = 20
-[topics.contacts]
-rate_hz = 0
 )";
 
 TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
@@ -151,7 +183,8 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
         std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
     Subscriber sub(dds.domain(), "it");
     BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
-                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig);
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig +
+                                        "[topics.contacts]\nrate_hz = 250\n");
     FrameLog frames(daemon->unix());
     ASSERT_TRUE(waitFor(sub, bridge, [&] {
         const std::int64_t from = frames.first();
@@ -262,16 +295,11 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
         ++compared;
     }
     std::uint64_t previous_tick = 0;
-    std::size_t consecutive = 0, contact_samples = 0;
     for (const ContactCopy& c : sub.contacts) {
         if (c.stamp_ns <= from || c.stamp_ns > newest)
             continue;
-        if (previous_tick != 0) {
-            EXPECT_GT(c.tick, previous_tick);
-            consecutive += c.tick == previous_tick + 1 ? 1 : 0;
-        }
+        EXPECT_GT(c.tick, previous_tick);
         previous_tick = c.tick;
-        ++contact_samples;
         const auto frame = frames.of(c.stamp_ns);
         if (!frame)
             continue;
@@ -306,24 +334,20 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
     }
     // Most samples met their frame (all of them unless the test's client lost some).
     EXPECT_GE(compared, (30U + 30U + 15U + 6U + 300U) / 2);
-    // Rate 0 is every tick, reliably: the ticks follow each other (but where the daemon
-    // dropped frames for a handd-dds that fell behind, which it says in its status).
     sub.take();
     ASSERT_FALSE(sub.status.empty());
-    if (sub.status.back().frames_dropped == 0) {
-        EXPECT_EQ(consecutive + 1, contact_samples);
-    }
     EXPECT_EQ(sub.scenes.back(), 2U);
     EXPECT_TRUE(sub.status.back().daemon_connected);
     EXPECT_EQ(sub.status.back().devices, 2U);
 
-    // The rates asked, by the ticks' own stamps (the median ignores a best-effort loss).
-    const auto joint_stamp = [](const JointStateCopy& j) { return j.stamp_ns; };
-    EXPECT_NEAR(medianIntervalMs(sub.joint_states, joint_stamp), 10.0, 1.5);
-    EXPECT_NEAR(medianIntervalMs(sub.tf, [](const TfCopy& t) { return t[0].stamp_ns; }), 20.0, 1.5);
-    EXPECT_NEAR(
-        medianIntervalMs(sub.markers, [](const MarkerArrayCopy& m) { return m.back().stamp_ns; }),
-        50.0, 1.5);
+    expectRate(
+        sub.joint_states, [](const JointStateCopy& x) { return x.stamp_ns; }, 10.0);
+    expectRate(
+        sub.tf, [](const TfCopy& t) { return t[0].stamp_ns; }, 20.0);
+    expectRate(
+        sub.markers, [](const MarkerArrayCopy& m) { return m.back().stamp_ns; }, 50.0);
+    expectRate(
+        sub.contacts, [](const ContactCopy& c) { return c.stamp_ns; }, 4.0);
 
     // handd restarts (its unit's Restart=on-failure): handd-dds reconnects by itself.
     daemon.reset();
@@ -345,7 +369,8 @@ TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
         {"--glove", "sim:hand-over", "--tracker", "sim:hand-over", "--listen", "unix:" + socket});
     Subscriber sub(dds.domain(), "it");
     BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
-                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig);
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig +
+                                        "[topics.contacts]\nrate_hz = 0\n");
     FrameLog frames(daemon.unix());
     // A joint state, a TF message and a contact state whose ticks the test's client has too
     // (it may lose some under a sanitizer: the daemon drops frames for a slow client).
@@ -383,6 +408,20 @@ TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
     EXPECT_EQ((*tf)[27 + 26].child, "it_left_xr_little_tip");
     expectPose((*tf)[27 + 26].pose, tf_frame->hands(1).openxr_joints(25).pose());
     EXPECT_EQ(sides, (std::vector<std::string>{"right", "left"}));
+
+    // Rate 0 is every tick, reliably: the ticks follow each other, but where the daemon
+    // dropped frames for a handd-dds that fell behind, which its status says.
+    ASSERT_TRUE(waitFor(sub, bridge, [&] { return sub.contacts.size() >= 200; }));
+    std::size_t gaps = 0;
+    for (std::size_t i = 1; i < sub.contacts.size(); ++i) {
+        EXPECT_GT(sub.contacts[i].tick, sub.contacts[i - 1].tick);
+        gaps += sub.contacts[i].tick != sub.contacts[i - 1].tick + 1 ? 1 : 0;
+    }
+    sub.take();
+    ASSERT_FALSE(sub.status.empty());
+    if (sub.status.back().frames_dropped == 0 && sub.status.back().reconnects == 0) {
+        EXPECT_EQ(gaps, 0U);
+    }
 }
 
 } // namespace

@@ -38,11 +38,32 @@ public:
         , publisher_(config)
         , names_(config.frame_prefix, config.world_frame)
         , endpoint_(config.connect.empty() ? client::defaultUnixEndpoint() : config.connect) {
-        // Every frame, so that a topic's rate is the daemon's ticks decimated here, and a
-        // recorder's topic at rate 0 sees every tick.
         options_.client_name = "handd-dds";
-        options_.subscription = client::everyFrameSubscription();
         options_.complete_objects = true;
+        options_.subscription = frameSubscription(config, options_.max_rate_hz);
+    }
+
+    // Every frame (EVERY_FRAME) when a topic wants every tick (a recorder's rate 0: then no
+    // tick is lost either). Otherwise the newest frames at twice the fastest topic's rate
+    // (LATEST): the daemon decimates by tick time, and this side's gates by the same times,
+    // so each topic keeps its rate while handd-dds parses a fraction of the ticks (at the
+    // defaults a fifth of a 1 kHz loop's).
+    static v1::Subscription frameSubscription(const BridgeConfig& config, double& max_rate_hz) {
+        double fastest = 0.0;
+        for (const TopicId id : {TopicId::JointStates, TopicId::JointStatesMeasured, TopicId::Tf,
+                                 TopicId::Markers, TopicId::Contacts}) {
+            const TopicSetting& topic = config.topic(id);
+            if (!topic.enabled)
+                continue;
+            if (topic.rate_hz == 0.0)
+                return client::everyFrameSubscription();
+            fastest = std::max(fastest, topic.rate_hz);
+        }
+        v1::Subscription latest;
+        latest.set_delivery(v1::DELIVERY_LATEST);
+        max_rate_hz = 2.0 * std::max(fastest, 1.0);
+        latest.set_max_rate_hz(max_rate_hz);
+        return latest;
     }
 
     BridgeCounters run() {
