@@ -197,6 +197,59 @@ enabled = false
     refused("namespace = ", "bad.toml:1:");
 }
 
+// handd_msgs is shipped twice: the .msg files of the ROS 2 package and the IDL handd-dds is
+// built from. Each IDL member is its .msg field, in order, named with ROS 2's trailing
+// underscore, of the IDL type rosidl gives the .msg type.
+TEST(DdsNames, HanddMsgsIdlIsItsMsgFiles) {
+    const std::map<std::string, std::string> idl_type = {
+        {"int32", "int32"},   {"uint32", "uint32"},  {"uint8", "uint8"},  {"int64", "int64"},
+        {"uint64", "uint64"}, {"float64", "double"}, {"bool", "boolean"}, {"string", "string"}};
+    const auto idlOf = [&](std::string type) {
+        const bool sequence = type.ends_with("[]");
+        if (sequence)
+            type.resize(type.size() - 2);
+        std::string out;
+        if (idl_type.contains(type)) {
+            out = idl_type.at(type);
+        } else {
+            const auto slash = type.find('/');
+            const std::string pkg =
+                slash == std::string::npos ? "handd_msgs" : type.substr(0, slash);
+            out = pkg + "::msg::dds_::" + type.substr(slash + 1) + "_";
+        }
+        return sequence ? "sequence<" + out + ">" : out;
+    };
+    const std::string root = std::string(HANDD_SOURCE_DIR) + "/clients/dds/";
+    std::size_t messages = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(root + "ros/handd_msgs/msg")) {
+        const std::string name = entry.path().stem().string();
+        SCOPED_TRACE(name);
+        std::vector<std::string> from_msg, from_idl;
+        std::ifstream msg(entry.path());
+        for (std::string line; std::getline(msg, line);) {
+            std::istringstream words(line.substr(0, line.find('#')));
+            std::string type, field;
+            if (words >> type >> field && field.find('=') == std::string::npos)
+                from_msg.push_back(idlOf(type) + " " + field + "_;");
+        }
+        std::ifstream idl(root + "idl/handd_msgs/msg/" + name + ".idl");
+        bool in_struct = false;
+        for (std::string line; std::getline(idl, line);) {
+            if (line.starts_with("struct " + name + "_ {")) {
+                in_struct = true;
+            } else if (in_struct && line.starts_with("};")) {
+                break;
+            } else if (in_struct) {
+                from_idl.push_back(line.substr(line.find_first_not_of(' ')));
+            }
+        }
+        EXPECT_FALSE(from_msg.empty());
+        EXPECT_EQ(from_idl, from_msg);
+        ++messages;
+    }
+    EXPECT_EQ(messages, 9U);
+}
+
 // The shipped settings file is the table's defaults, spelt out, and the unit is hardened as
 // handd.service is (systemd-analyze's own checks: tests/service).
 TEST(DdsService, ShippedConfigAndUnit) {
