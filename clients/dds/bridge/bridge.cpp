@@ -157,7 +157,10 @@ private:
                 markers_.sceneReplaced();
                 publishScene();
             } else if (event.has_frames_dropped()) {
+                // Said at once: a recorder's subscriber learns of the gap before the frames
+                // after it.
                 counters_.frames_dropped += event.frames_dropped().count();
+                publishStatus();
             }
         }
     }
