@@ -1,0 +1,69 @@
+// The newest frames of one hand, by tick time: the one nearest a time, or the newest moved on.
+#include "clients/openxr/hand_ring.hpp"
+
+#include <algorithm>
+
+namespace handd::openxr {
+
+void HandRing::push(const HandSample& sample) {
+    if (count_ > 0 && sample.tick_ns <= newest().tick_ns)
+        return;
+    if (count_ < kCapacity) {
+        slots_[(first_ + count_) % kCapacity] = sample;
+        ++count_;
+    } else {
+        slots_[first_] = sample;
+        first_ = (first_ + 1) % kCapacity;
+    }
+}
+
+Pick HandRing::sampleAt(std::int64_t t_ns, HandSample& out) const {
+    if (count_ == 0)
+        return Pick::None;
+    const HandSample& last = newest();
+    if (t_ns > last.tick_ns) {
+        if (count_ < 2) {
+            out = last;
+            return Pick::Extrapolated;
+        }
+        const HandSample& before = at(count_ - 2);
+        const double period = static_cast<double>(last.tick_ns - before.tick_ns);
+        const double s = std::min(1.0, static_cast<double>(t_ns - last.tick_ns) / period);
+        extrapolate(before, last, s, out);
+        return Pick::Extrapolated;
+    }
+    // The first sample not older than t; the ring is ordered by tick time.
+    std::size_t lo = 0, hi = count_ - 1;
+    while (lo < hi) {
+        const std::size_t mid = (lo + hi) / 2;
+        if (at(mid).tick_ns < t_ns)
+            lo = mid + 1;
+        else
+            hi = mid;
+    }
+    if (lo > 0 && t_ns - at(lo - 1).tick_ns <= at(lo).tick_ns - t_ns)
+        --lo;
+    out = at(lo);
+    return Pick::Nearest;
+}
+
+void extrapolate(const HandSample& before, const HandSample& newest, double s, HandSample& out) {
+    out = newest;
+    out.tick_ns = newest.tick_ns + static_cast<std::int64_t>(
+                                       s * static_cast<double>(newest.tick_ns - before.tick_ns));
+    for (int j = 0; j < kJoints; ++j) {
+        const JointPose& a = before.joints[static_cast<std::size_t>(j)];
+        const JointPose& b = newest.joints[static_cast<std::size_t>(j)];
+        JointPose& o = out.joints[static_cast<std::size_t>(j)];
+        o.position = b.position + (b.position - a.position) * s;
+        // The rotation that took a to b, taken on by s more from b (the shorter way round).
+        glm::dquat step = b.orientation * glm::inverse(a.orientation);
+        if (step.w < 0.0)
+            step = -step;
+        const double angle = glm::angle(step);
+        const glm::dvec3 axis = angle > 1e-12 ? glm::axis(step) : glm::dvec3(0.0, 0.0, 1.0);
+        o.orientation = glm::normalize(glm::angleAxis(angle * s, axis) * b.orientation);
+    }
+}
+
+} // namespace handd::openxr
