@@ -35,7 +35,7 @@ enum class Pick { None, Nearest, Extrapolated };
 // Not thread-safe: HandStore guards it.
 class HandRing {
 public:
-    static constexpr std::size_t kCapacity = 128; // 128 ms of frames at 1 kHz
+    static constexpr std::size_t kCapacity = 512; // half a second of frames at 1 kHz
 
     // A sample not newer than the newest is dropped (a daemon's ticks only increase; after a
     // reconnection the ring is cleared first).

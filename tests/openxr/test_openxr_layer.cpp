@@ -1,0 +1,325 @@
+// The layer through the real OpenXR loader, with the core validation layer above it, against the
+// test runtime and a real handd: joints in the requested spaces and times, device health, and a
+// layer that stays out of the way when handd is not there.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+
+#include "handd/client.hpp"
+#include "handd/hands.hpp"
+#include "handd/subscriptions.hpp"
+#include "tests/integration/daemon_process.hpp"
+#include "tests/integration/fake_process.hpp"
+#include "tests/openxr/xr_app_process.hpp"
+
+namespace {
+
+using namespace handd;
+using namespace handd::openxr::test;
+using Clock = std::chrono::steady_clock;
+
+constexpr XrSpaceLocationFlags kValid =
+    XR_SPACE_LOCATION_POSITION_VALID_BIT | XR_SPACE_LOCATION_ORIENTATION_VALID_BIT;
+constexpr XrSpaceLocationFlags kAll =
+    kValid | XR_SPACE_LOCATION_POSITION_TRACKED_BIT | XR_SPACE_LOCATION_ORIENTATION_TRACKED_BIT;
+
+// The calibration the tests' config gives: handd's scene from the stage.
+const Rigid kWorldFromStage{glm::angleAxis(0.7, glm::normalize(glm::dvec3(0.3, 1.0, 0.2))),
+                            glm::dvec3(0.3, -0.2, 0.5)};
+
+std::string writeConfig(const std::string& dir, const std::string& endpoint,
+                        int tracker_lost_after_ms = 500) {
+    const std::string path = dir + "/openxr-layer.toml";
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    const glm::dquat& q = kWorldFromStage.rotation;
+    const glm::dvec3& p = kWorldFromStage.translation;
+    std::fprintf(f,
+                 "endpoint = \"%s\"\ntracker_lost_after_ms = %d\n[world_from_stage]\n"
+                 "position = [%.17g, %.17g, %.17g]\norientation = [%.17g, %.17g, %.17g, %.17g]\n",
+                 endpoint.c_str(), tracker_lost_after_ms, p.x, p.y, p.z, q.x, q.y, q.z, q.w);
+    std::fclose(f);
+    return path;
+}
+
+// The largest difference between what the layer located and handd's joints of `hand`
+// placed as the calibration and the runtime say (base_from_stage at `time`).
+double difference(XrAppProcess& app, const std::string& base, XrTime time,
+                  const google::protobuf::RepeatedPtrField<v1::JointPose>& joints,
+                  const Located& located) {
+    const Rigid base_from_world =
+        app.locateSpace("stage", base, time).then(kWorldFromStage.inverse());
+    double worst = 0.0;
+    for (int j = 0; j < XR_HAND_JOINT_COUNT_EXT; ++j) {
+        const v1::Pose& pose = joints[j].pose();
+        const Rigid world_from_joint{
+            glm::dquat(pose.orientation().w(), pose.orientation().x(), pose.orientation().y(),
+                       pose.orientation().z()),
+            glm::dvec3(pose.position().x(), pose.position().y(), pose.position().z())};
+        const Rigid expected = base_from_world.then(world_from_joint);
+        const Rigid got = fromXr(located.joints[static_cast<std::size_t>(j)].pose);
+        worst = std::max(worst, glm::length(expected.translation - got.translation));
+        const glm::dquat e = glm::normalize(expected.rotation);
+        const double dq =
+            std::min(glm::length(glm::dvec4(e.x - got.rotation.x, e.y - got.rotation.y,
+                                            e.z - got.rotation.z, e.w - got.rotation.w)),
+                     glm::length(glm::dvec4(e.x + got.rotation.x, e.y + got.rotation.y,
+                                            e.z + got.rotation.z, e.w + got.rotation.w)));
+        worst = std::max(worst, dq);
+        worst = std::max(worst, std::abs(joints[j].radius() -
+                                         located.joints[static_cast<std::size_t>(j)].radius));
+    }
+    return worst;
+}
+
+XrHandEXT xrHand(v1::HandSide side) {
+    return side == v1::HAND_SIDE_LEFT ? XR_HAND_LEFT_EXT : XR_HAND_RIGHT_EXT;
+}
+
+const google::protobuf::RepeatedPtrField<v1::JointPose>& joints(const v1::Frame& f, int h,
+                                                                const v1::Welcome& w) {
+    return client::frameHand(f, h, w).openxrJoints();
+}
+
+// How far apart two frames' joints of hand h are (positions).
+double moved(const v1::Frame& a, const v1::Frame& b, int h, const v1::Welcome& w) {
+    double most = 0.0;
+    for (int j = 0; j < XR_HAND_JOINT_COUNT_EXT; ++j) {
+        const v1::Vec3& p = joints(a, h, w)[j].pose().position();
+        const v1::Vec3& q = joints(b, h, w)[j].pose().position();
+        most = std::max(most, std::abs(p.x() - q.x()) + std::abs(p.y() - q.y()) +
+                                  std::abs(p.z() - q.z()));
+    }
+    return most;
+}
+
+template <typename F>
+bool waitFor(F&& done, std::chrono::seconds timeout = std::chrono::seconds(15)) {
+    const auto deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+        if (done())
+            return true;
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    return false;
+}
+
+std::string flagsOf(const Located& l) {
+    std::string s = l.active ? "active:" : "inactive:";
+    for (const XrHandJointLocationEXT& j : l.joints)
+        s += " " + std::to_string(j.locationFlags);
+    return s;
+}
+
+std::int64_t monotonicNow() {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+        .count();
+}
+
+// One try of the layer against handd's frames: both hands in every space, located at `age`
+// before now, must be the frame nearest that time (the test's own, read after the layer
+// answered), placed; and between that frame and the next, each at the time nearer it. false
+// (with `why`) when they are not: the layer's frames (the last half second) or the test's
+// (a loaded host drops a reader's frames) may not have held it; the flags fail the test.
+bool tryAt(XrAppProcess& app, client::Client& c, std::map<std::uint64_t, v1::Frame>& frames,
+           std::chrono::milliseconds age, std::string& why) {
+    const std::int64_t t_ns =
+        monotonicNow() - std::chrono::duration_cast<std::chrono::nanoseconds>(age).count();
+    const XrTime t = app.xrTime(t_ns);
+    const char* bases[] = {"local", "view", "stage"};
+    const XrHandEXT hands[] = {XR_HAND_LEFT_EXT, XR_HAND_RIGHT_EXT};
+    Located located[2][3];
+    for (int h = 0; h < 2; ++h)
+        for (int i = 0; i < 3; ++i)
+            EXPECT_EQ(app.locate(hands[h], bases[i], t, located[h][i]), XR_SUCCESS);
+    // handd's frames up to after t, and the one nearest t (the older of two as near).
+    v1::ServerMessage m;
+    while (frames.empty() || frames.rbegin()->second.tick_monotonic_ns() <= t_ns) {
+        if (!c.next(m, std::chrono::milliseconds(5000)))
+            throw std::runtime_error("no frame from handd");
+        if (m.has_frame())
+            frames[m.frame().seq()] = m.frame();
+    }
+    const v1::Frame* a = nullptr;
+    for (const auto& [seq, f] : frames)
+        if (a == nullptr ||
+            std::llabs(f.tick_monotonic_ns() - t_ns) < std::llabs(a->tick_monotonic_ns() - t_ns))
+            a = &f;
+    if (!frames.count(a->seq() - 1) || !frames.count(a->seq() + 1)) {
+        why = "the test's reader dropped frames next to seq " + std::to_string(a->seq());
+        return false;
+    }
+    const v1::Frame& b = frames[a->seq() + 1];
+    for (int h = 0; h < client::handCount(*a); ++h) {
+        const int x =
+            xrHand(client::frameHand(*a, h, c.welcome()).side()) == XR_HAND_LEFT_EXT ? 0 : 1;
+        for (int i = 0; i < 3; ++i) {
+            const Located& l = located[x][i];
+            const double d = difference(app, bases[i], t, joints(*a, h, c.welcome()), l);
+            if (d > 1e-6) {
+                why = "seq " + std::to_string(a->seq()) + " hand " + std::to_string(h) + " " +
+                      bases[i] + ": " + std::to_string(d) + " " + flagsOf(l);
+                return false;
+            }
+            EXPECT_TRUE(l.active);
+            for (const XrHandJointLocationEXT& j : l.joints)
+                EXPECT_EQ(j.locationFlags, kAll) << flagsOf(l);
+            // Between a and the next frame, the nearer one, told apart where the hand moved.
+            if (moved(*a, b, h, c.welcome()) <= 1e-5)
+                continue;
+            const XrTime ta = app.xrTime(a->tick_monotonic_ns());
+            const XrTime tb = app.xrTime(b.tick_monotonic_ns());
+            const XrTime early = ta + (tb - ta) * 4 / 10, late = ta + (tb - ta) * 6 / 10;
+            Located e, z;
+            EXPECT_EQ(app.locate(hands[x], bases[i], early, e), XR_SUCCESS);
+            EXPECT_EQ(app.locate(hands[x], bases[i], late, z), XR_SUCCESS);
+            const double de = difference(app, bases[i], early, joints(*a, h, c.welcome()), e);
+            const double dz = difference(app, bases[i], late, joints(b, h, c.welcome()), z);
+            if (de > 1e-6 || dz > 1e-6) {
+                why = "between seq " + std::to_string(a->seq()) +
+                      " and the next: " + std::to_string(de) + " " + std::to_string(dz);
+                return false;
+            }
+        }
+    }
+    return true;
+}
+
+TEST(OpenXrLayer, JointsAreHanddsFramesInTheRequestedSpaceAtTheRequestedTime) {
+    handd::testing::DaemonProcess daemon(
+        {"--glove", "sim:hand-over", "--tracker", "sim:hand-over"});
+    const std::string report = daemon.dir() + "/validation.txt";
+    useTestRuntime(writeConfig(daemon.dir(), daemon.unix()), report);
+    client::Client c;
+    client::Options options;
+    options.subscription = client::everyFrameSubscription({v1::CONTENT_OPENXR_JOINTS});
+    options.complete_objects = false;
+    c.connect(daemon.unix(), options);
+    ASSERT_EQ(client::handCount(c.welcome()), 2);
+    {
+        XrAppProcess app;
+        EXPECT_TRUE(app.supportsHandTracking());
+        std::map<std::uint64_t, v1::Frame> frames; // handd's, as the test reads them, by seq
+        // Until the layer has frames (its reader connects on its own thread).
+        Located l;
+        ASSERT_TRUE(waitFor([&] {
+            return app.locate(XR_HAND_RIGHT_EXT, "local", app.now(), l) == XR_SUCCESS && l.active;
+        })) << flagsOf(l);
+        // Times further back on each try: a loaded host may hold back the layer's reader.
+        int passed = 0;
+        std::string why;
+        for (int age_ms : {20, 20, 50, 50, 100, 100, 200, 200}) {
+            const std::int64_t old_ns = monotonicNow() - 2'000'000'000;
+            while (!frames.empty() && frames.begin()->second.tick_monotonic_ns() < old_ns)
+                frames.erase(frames.begin());
+            if (tryAt(app, c, frames, std::chrono::milliseconds(age_ms), why) && ++passed == 2)
+                break;
+            if (!why.empty())
+                std::printf("%d ms ago: %s\n", age_ms, why.c_str());
+            why.clear();
+        }
+        EXPECT_EQ(passed, 2) << why;
+        EXPECT_EQ(app.finish(), 0);
+    }
+    EXPECT_EQ(validationReport(report), "");
+}
+
+// The flags of each joint: tracked or only valid, as the devices are.
+bool flagsAre(const Located& l, XrSpaceLocationFlags wrist, XrSpaceLocationFlags fingers) {
+    if (!l.active)
+        return false;
+    for (int j = 0; j < XR_HAND_JOINT_COUNT_EXT; ++j) {
+        const bool is_wrist = j == XR_HAND_JOINT_PALM_EXT || j == XR_HAND_JOINT_WRIST_EXT;
+        if (l.joints[static_cast<std::size_t>(j)].locationFlags != (is_wrist ? wrist : fingers))
+            return false;
+    }
+    return true;
+}
+
+bool inactive(const Located& l) {
+    if (l.active)
+        return false;
+    for (const XrHandJointLocationEXT& j : l.joints)
+        if (j.locationFlags != 0)
+            return false;
+    return true;
+}
+
+TEST(OpenXrLayer, StaleAndLostDevicesClearTheirFlags) {
+    handd::testing::FakeProcess fake(
+        {"--cyberglove", "--flock", "--glove-motion", "still", "--tracker-motion", "still"});
+    handd::testing::DaemonProcess daemon({"--glove", "cyberglove:" + fake.path("cyberglove"),
+                                          "--tracker", "flock:" + fake.path("flock")});
+    const std::string report = daemon.dir() + "/validation.txt";
+    // Lost long after stale, so that the stale state is seen on a loaded host.
+    useTestRuntime(writeConfig(daemon.dir(), daemon.unix(), 1500), report);
+    {
+        XrAppProcess app;
+        Located l;
+        auto now = [&](XrHandEXT hand) {
+            EXPECT_EQ(app.locate(hand, "local", app.now(), l), XR_SUCCESS);
+            return l;
+        };
+        ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kAll, kAll); }))
+            << flagsOf(l) << daemon.log();
+        // handd drives the right hand alone.
+        EXPECT_TRUE(inactive(now(XR_HAND_LEFT_EXT))) << flagsOf(l);
+
+        fake.send("unplug cyberglove");
+        ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kAll, kValid); }))
+            << "glove stale: fingers valid, not tracked; " << flagsOf(l);
+        fake.send("replug cyberglove");
+        ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kAll, kAll); }))
+            << flagsOf(l);
+
+        fake.send("unplug flock");
+        ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kValid, kValid); }))
+            << "tracker stale: every joint valid, none tracked; " << flagsOf(l);
+        ASSERT_TRUE(waitFor([&] { return inactive(now(XR_HAND_RIGHT_EXT)); }))
+            << "tracker lost: inactive; " << flagsOf(l);
+        fake.send("replug flock");
+        ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kAll, kAll); }))
+            << flagsOf(l);
+        EXPECT_EQ(app.finish(), 0);
+    }
+    EXPECT_EQ(validationReport(report), "");
+}
+
+TEST(OpenXrLayer, StaysOutOfTheWayWithoutHandd) {
+    char tmpl[] = "/tmp/handd_openxr_XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const std::string dir = tmpl;
+    const std::string report = dir + "/validation.txt";
+    useTestRuntime(writeConfig(dir, "unix:" + dir + "/no-handd.sock"), report);
+    {
+        // Supported (handd may come later), but neither hand is active.
+        XrAppProcess app;
+        EXPECT_TRUE(app.supportsHandTracking());
+        for (XrHandEXT hand : {XR_HAND_LEFT_EXT, XR_HAND_RIGHT_EXT}) {
+            for (const char* base : {"local", "view"}) {
+                Located l;
+                ASSERT_EQ(app.locate(hand, base, app.now(), l), XR_SUCCESS);
+                EXPECT_TRUE(inactive(l)) << flagsOf(l);
+            }
+        }
+        EXPECT_EQ(app.finish(), 0);
+    }
+    {
+        // An application that does not ask for hands: the layer passes everything on.
+        XrAppProcess app(false);
+        EXPECT_FALSE(app.supportsHandTracking());
+        EXPECT_EQ(app.procAddr("xrLocateSpace"), XR_SUCCESS);
+        EXPECT_EQ(app.finish(), 0);
+    }
+    EXPECT_EQ(validationReport(report), "");
+    std::filesystem::remove_all(dir);
+}
+
+} // namespace
