@@ -51,6 +51,10 @@ handd::client; pkg-config's name is handd-client.")
 
 set(_deb ${PROJECT_BINARY_DIR}/packaging/deb)
 set(HANDD_CONFIG_FILE ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd.toml)
+# The OpenXR layer's config, a conffile too when the layer is built (clients/openxr).
+if(TARGET handd_openxr_layer)
+    string(APPEND HANDD_CONFIG_FILE "\n${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/openxr-layer.toml")
+endif()
 foreach(script postinst prerm postrm conffiles)
     configure_file(${PROJECT_SOURCE_DIR}/packaging/deb/${script}.in ${_deb}/${script} @ONLY
                    FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ

@@ -43,3 +43,13 @@ target_compile_definitions(test_openxr_layer PRIVATE
     HANDD_TEST_XR_APP="$<TARGET_FILE:handd_test_xr_app>")
 gtest_discover_tests(test_openxr_layer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120
                      LABELS integration)
+
+# The installed layer: its files, its manifests' library path, an application on it.
+add_test(NAME OpenXrLayer.InstallsAndLoads
+         COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+                 -DDEST=${CMAKE_CURRENT_BINARY_DIR}/install-check
+                 -DTEST=$<TARGET_FILE:test_openxr_layer>
+                 -DLIBDIR=${HANDD_OPENXR_LAYER_LIBDIR}
+                 -DMANIFESTDIR=${HANDD_OPENXR_MANIFEST_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
+set_tests_properties(OpenXrLayer.InstallsAndLoads PROPERTIES LABELS integration TIMEOUT 120)

@@ -15,8 +15,10 @@ namespace handd::openxr::test {
 
 void useTestRuntime(const std::string& config, const std::string& validation_report) {
     setenv("XR_RUNTIME_JSON", HANDD_TEST_RUNTIME_JSON, 1);
-    setenv("XR_API_LAYER_PATH",
-           (std::string(HANDD_LAYER_MANIFEST_DIR) + ":" + HANDD_CORE_VALIDATION_DIR).c_str(), 1);
+    // The build's manifest, or (install_check.cmake) an installed one.
+    const char* installed = std::getenv("HANDD_TEST_LAYER_MANIFEST_DIR");
+    const std::string manifests = installed != nullptr ? installed : HANDD_LAYER_MANIFEST_DIR;
+    setenv("XR_API_LAYER_PATH", (manifests + ":" + HANDD_CORE_VALIDATION_DIR).c_str(), 1);
     setenv("XR_ENABLE_API_LAYERS",
            "XR_APILAYER_LUNARG_core_validation:XR_APILAYER_handd_hand_tracking", 1);
     setenv("HANDD_OPENXR_CONFIG", config.c_str(), 1);

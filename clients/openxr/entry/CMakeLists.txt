@@ -23,9 +23,10 @@ foreach(kind explicit implicit)
     string(REPLACE "@LIBRARY_PATH@" "$<TARGET_FILE:handd_openxr_layer>" _build "${_json}")
     file(GENERATE OUTPUT ${_build_manifests}/${kind}.d/XrApiLayer_handd_hand_tracking.json
          CONTENT "${_build}")
-    string(REPLACE "@LIBRARY_PATH@"
-           "${CMAKE_INSTALL_PREFIX}/${HANDD_OPENXR_LAYER_LIBDIR}/libXrApiLayer_handd_hand_tracking.so"
-           _installed "${_json}")
+    # Installed: relative to the manifest (the loader reads it so), right under any prefix.
+    file(RELATIVE_PATH _relative /prefix/${HANDD_OPENXR_MANIFEST_DIR}/${kind}.d
+         /prefix/${HANDD_OPENXR_LAYER_LIBDIR}/libXrApiLayer_handd_hand_tracking.so)
+    string(REPLACE "@LIBRARY_PATH@" "${_relative}" _installed "${_json}")
     file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/installed/${kind}.d/XrApiLayer_handd_hand_tracking.json
          "${_installed}")
     install(FILES ${CMAKE_CURRENT_BINARY_DIR}/installed/${kind}.d/XrApiLayer_handd_hand_tracking.json
