@@ -1,12 +1,15 @@
 // handd_test_xr_app: the tests' OpenXR application in a process of its own (the layer's protobuf
 // must not meet the test's), answering one command a line on stdin (xr_app_process.hpp).
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <exception>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "tests/openxr/app/xr_app.hpp"
 
@@ -27,6 +30,41 @@ XrSpace spaceNamed(const XrApp& app, const std::string& name) {
 void printPose(const XrPosef& p) {
     std::printf(" %.9g %.9g %.9g %.9g %.9g %.9g %.9g", p.position.x, p.position.y, p.position.z,
                 p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w);
+}
+
+std::int64_t monotonicNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// "bench N": N calls of xrLocateHandJointsEXT (right hand, in LOCAL, at the time of the call)
+// and as many of xrLocateSpace (the runtime's call the layer makes in each), each timed alone;
+// prints their p50, p99 and max in ns, and how many located an active hand.
+void bench(XrApp& app, int n) {
+    std::vector<std::int64_t> joints, spaces;
+    joints.reserve(static_cast<std::size_t>(n));
+    spaces.reserve(static_cast<std::size_t>(n));
+    int active = 0;
+    Located l;
+    for (int i = 0; i < n; ++i) {
+        const XrTime t = app.now();
+        const std::int64_t a = monotonicNs();
+        app.locate(XR_HAND_RIGHT_EXT, app.local(), t, l);
+        const std::int64_t b = monotonicNs();
+        app.locateSpace(app.stage(), app.local(), t);
+        const std::int64_t c = monotonicNs();
+        joints.push_back(b - a);
+        spaces.push_back(c - b);
+        active += l.active ? 1 : 0;
+    }
+    auto at = [](std::vector<std::int64_t>& v, double q) {
+        std::sort(v.begin(), v.end());
+        return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+    };
+    std::printf("%" PRId64 " %" PRId64 " %" PRId64 " %" PRId64 " %" PRId64 " %" PRId64 " %d\n",
+                at(joints, 0.5), at(joints, 0.99), at(joints, 1.0), at(spaces, 0.5),
+                at(spaces, 0.99), at(spaces, 1.0), active);
 }
 
 // One command; false at "quit".
@@ -55,6 +93,12 @@ bool serve(XrApp& app, const std::string& line) {
         const Rigid r = app.locateSpace(spaceNamed(app, space), spaceNamed(app, base), time);
         printPose(toXr(r));
         std::printf("\n");
+    } else if (command == "bench") {
+        int n = 0;
+        in >> n;
+        if (n < 1)
+            throw std::runtime_error("bench N: N >= 1");
+        bench(app, n);
     } else if (command == "locate") {
         std::string hand, base;
         std::int64_t time = 0;
