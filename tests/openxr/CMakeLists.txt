@@ -53,3 +53,9 @@ add_test(NAME OpenXrLayer.InstallsAndLoads
                  -DMANIFESTDIR=${HANDD_OPENXR_MANIFEST_DIR}
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/install_check.cmake)
 set_tests_properties(OpenXrLayer.InstallsAndLoads PROPERTIES LABELS integration TIMEOUT 120)
+
+# scripts/openxr-calibrate finds a known world_from_stage from noisy pairs.
+find_package(Python3 COMPONENTS Interpreter REQUIRED)
+add_test(NAME OpenXrLayer.CalibrateFindsWorldFromStage
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate.py)
+set_tests_properties(OpenXrLayer.CalibrateFindsWorldFromStage PROPERTIES LABELS integration)

@@ -7,7 +7,12 @@ set_target_properties(handd_openxr_layer PROPERTIES OUTPUT_NAME XrApiLayer_handd
     CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # The archives' symbols (handd's, protobuf's generated code) stay inside the library, so an
 # application's own protobuf or handd client cannot be bound to them.
-target_link_options(handd_openxr_layer PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+target_link_options(handd_openxr_layer PRIVATE -Wl,--exclude-libs,ALL)
+# Every symbol resolved at link time, but under a sanitizer, whose runtime the executable that
+# loads the library brings.
+if(NOT HANDD_SANITIZE AND NOT HANDD_TSAN)
+    target_link_options(handd_openxr_layer PRIVATE -Wl,--no-undefined)
+endif()
 
 set(HANDD_OPENXR_LAYER_LIBDIR ${CMAKE_INSTALL_LIBDIR}/openxr/1/api_layers CACHE STRING
     "where the OpenXR layer's library is installed (relative to the prefix)")
