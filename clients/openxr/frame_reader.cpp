@@ -8,7 +8,6 @@
 #include "handd/client.hpp"
 #include "handd/endpoint.hpp"
 #include "handd/hands.hpp"
-#include "handd/subscriptions.hpp"
 
 namespace handd::openxr {
 
@@ -79,8 +78,12 @@ void FrameReader::run() {
     const std::string endpoint = endpoint_.empty() ? client::defaultUnixEndpoint() : endpoint_;
     client::Options options;
     options.client_name = "openxr-layer";
-    // Every frame (the joints only): the ring needs each tick to find the one nearest a time.
-    options.subscription = client::everyFrameSubscription({v1::CONTENT_OPENXR_JOINTS});
+    // The joints only, LATEST at every tick: each tick's frame while the reader keeps up (the
+    // ring finds the one nearest a time among them), and after a stall the newest, never a
+    // backlog of old ones (the client drops the frames behind the newest it has read).
+    options.subscription.add_contents(v1::CONTENT_OPENXR_JOINTS);
+    options.subscription.set_delivery(v1::DELIVERY_LATEST);
+    options.max_rate_hz = 0.0;
     options.complete_objects = false;
     options.timeout = std::chrono::milliseconds(1000);
     bool said_unreachable = false;

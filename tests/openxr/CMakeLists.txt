@@ -40,7 +40,8 @@ target_compile_definitions(test_openxr_layer PRIVATE
     HANDD_TEST_RUNTIME_JSON="${CMAKE_CURRENT_BINARY_DIR}/test_runtime.json"
     HANDD_LAYER_MANIFEST_DIR="${PROJECT_BINARY_DIR}/openxr/explicit.d"
     HANDD_CORE_VALIDATION_DIR="${_core_validation_dir}"
-    HANDD_TEST_XR_APP="$<TARGET_FILE:handd_test_xr_app>")
+    HANDD_TEST_XR_APP="$<TARGET_FILE:handd_test_xr_app>"
+    HANDD_TEST_LSAN_SUPPRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 gtest_discover_tests(test_openxr_layer DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120
                      LABELS integration)
 

@@ -123,65 +123,68 @@ std::int64_t monotonicNow() {
         .count();
 }
 
-// One try of the layer against handd's frames: both hands in every space, located at `age`
-// before now, must be the frame nearest that time (the test's own, read after the layer
-// answered), placed; and between that frame and the next, each at the time nearer it. false
-// (with `why`) when they are not: the layer's frames (the last half second) or the test's
-// (a loaded host drops a reader's frames) may not have held it; the flags fail the test.
-bool tryAt(XrAppProcess& app, client::Client& c, std::map<std::uint64_t, v1::Frame>& frames,
-           std::chrono::milliseconds age, std::string& why) {
+// One try of the layer against handd's frames, at a time `lead` from now: the test reads
+// handd's frames (a connection of its own) until it has those around that time, then locates
+// both hands in every space at it: they must be the frame nearest the time, placed; and
+// between that frame and the next, each at the time nearer it. false (with `why`) when they
+// are not: on a loaded host the test's connection may start after the time, or the layer's
+// reader be behind; the flags fail the test.
+bool tryAt(XrAppProcess& app, const std::string& endpoint, std::chrono::milliseconds lead,
+           std::string& why) {
     const std::int64_t t_ns =
-        monotonicNow() - std::chrono::duration_cast<std::chrono::nanoseconds>(age).count();
-    const XrTime t = app.xrTime(t_ns);
-    const char* bases[] = {"local", "view", "stage"};
-    const XrHandEXT hands[] = {XR_HAND_LEFT_EXT, XR_HAND_RIGHT_EXT};
-    Located located[2][3];
-    for (int h = 0; h < 2; ++h)
-        for (int i = 0; i < 3; ++i)
-            EXPECT_EQ(app.locate(hands[h], bases[i], t, located[h][i]), XR_SUCCESS);
-    // handd's frames up to after t, and the one nearest t (the older of two as near).
+        monotonicNow() + std::chrono::duration_cast<std::chrono::nanoseconds>(lead).count();
+    std::map<std::uint64_t, v1::Frame> frames; // by seq
+    client::Client c;
+    client::Options options;
+    options.subscription = client::everyFrameSubscription({v1::CONTENT_OPENXR_JOINTS});
+    options.complete_objects = false;
+    c.connect(endpoint, options);
     v1::ServerMessage m;
-    while (frames.empty() || frames.rbegin()->second.tick_monotonic_ns() <= t_ns) {
+    while (frames.empty() || frames.rbegin()->second.tick_monotonic_ns() <= t_ns + 2'000'000) {
         if (!c.next(m, std::chrono::milliseconds(5000)))
             throw std::runtime_error("no frame from handd");
         if (m.has_frame())
             frames[m.frame().seq()] = m.frame();
     }
+    const v1::Welcome welcome = c.welcome();
+    c.close();
     const v1::Frame* a = nullptr;
     for (const auto& [seq, f] : frames)
         if (a == nullptr ||
             std::llabs(f.tick_monotonic_ns() - t_ns) < std::llabs(a->tick_monotonic_ns() - t_ns))
             a = &f;
     if (!frames.count(a->seq() - 1) || !frames.count(a->seq() + 1)) {
-        why = "the test's reader dropped frames next to seq " + std::to_string(a->seq());
+        why = "the test has no frames before or after seq " + std::to_string(a->seq());
         return false;
     }
     const v1::Frame& b = frames[a->seq() + 1];
+    const XrTime t = app.xrTime(t_ns);
+    const char* bases[] = {"local", "view", "stage"};
     for (int h = 0; h < client::handCount(*a); ++h) {
-        const int x =
-            xrHand(client::frameHand(*a, h, c.welcome()).side()) == XR_HAND_LEFT_EXT ? 0 : 1;
-        for (int i = 0; i < 3; ++i) {
-            const Located& l = located[x][i];
-            const double d = difference(app, bases[i], t, joints(*a, h, c.welcome()), l);
+        const XrHandEXT hand = xrHand(client::frameHand(*a, h, welcome).side());
+        for (const char* base : bases) {
+            Located l;
+            EXPECT_EQ(app.locate(hand, base, t, l), XR_SUCCESS);
+            const double d = difference(app, base, t, joints(*a, h, welcome), l);
             if (d > 1e-6) {
                 why = "seq " + std::to_string(a->seq()) + " hand " + std::to_string(h) + " " +
-                      bases[i] + ": " + std::to_string(d) + " " + flagsOf(l);
+                      base + ": " + std::to_string(d) + " " + flagsOf(l);
                 return false;
             }
             EXPECT_TRUE(l.active);
             for (const XrHandJointLocationEXT& j : l.joints)
                 EXPECT_EQ(j.locationFlags, kAll) << flagsOf(l);
             // Between a and the next frame, the nearer one, told apart where the hand moved.
-            if (moved(*a, b, h, c.welcome()) <= 1e-5)
+            if (moved(*a, b, h, welcome) <= 1e-5)
                 continue;
             const XrTime ta = app.xrTime(a->tick_monotonic_ns());
             const XrTime tb = app.xrTime(b.tick_monotonic_ns());
             const XrTime early = ta + (tb - ta) * 4 / 10, late = ta + (tb - ta) * 6 / 10;
             Located e, z;
-            EXPECT_EQ(app.locate(hands[x], bases[i], early, e), XR_SUCCESS);
-            EXPECT_EQ(app.locate(hands[x], bases[i], late, z), XR_SUCCESS);
-            const double de = difference(app, bases[i], early, joints(*a, h, c.welcome()), e);
-            const double dz = difference(app, bases[i], late, joints(b, h, c.welcome()), z);
+            EXPECT_EQ(app.locate(hand, base, early, e), XR_SUCCESS);
+            EXPECT_EQ(app.locate(hand, base, late, z), XR_SUCCESS);
+            const double de = difference(app, base, early, joints(*a, h, welcome), e);
+            const double dz = difference(app, base, late, joints(b, h, welcome), z);
             if (de > 1e-6 || dz > 1e-6) {
                 why = "between seq " + std::to_string(a->seq()) +
                       " and the next: " + std::to_string(de) + " " + std::to_string(dz);
@@ -197,32 +200,22 @@ TEST(OpenXrLayer, JointsAreHanddsFramesInTheRequestedSpaceAtTheRequestedTime) {
         {"--glove", "sim:hand-over", "--tracker", "sim:hand-over"});
     const std::string report = daemon.dir() + "/validation.txt";
     useTestRuntime(writeConfig(daemon.dir(), daemon.unix()), report);
-    client::Client c;
-    client::Options options;
-    options.subscription = client::everyFrameSubscription({v1::CONTENT_OPENXR_JOINTS});
-    options.complete_objects = false;
-    c.connect(daemon.unix(), options);
-    ASSERT_EQ(client::handCount(c.welcome()), 2);
     {
         XrAppProcess app;
         EXPECT_TRUE(app.supportsHandTracking());
-        std::map<std::uint64_t, v1::Frame> frames; // handd's, as the test reads them, by seq
         // Until the layer has frames (its reader connects on its own thread).
         Located l;
         ASSERT_TRUE(waitFor([&] {
             return app.locate(XR_HAND_RIGHT_EXT, "local", app.now(), l) == XR_SUCCESS && l.active;
         })) << flagsOf(l);
-        // Times further back on each try: a loaded host may hold back the layer's reader.
+        // Times further ahead on each try, for a loaded host.
         int passed = 0;
         std::string why;
-        for (int age_ms : {20, 20, 50, 50, 100, 100, 200, 200}) {
-            const std::int64_t old_ns = monotonicNow() - 2'000'000'000;
-            while (!frames.empty() && frames.begin()->second.tick_monotonic_ns() < old_ns)
-                frames.erase(frames.begin());
-            if (tryAt(app, c, frames, std::chrono::milliseconds(age_ms), why) && ++passed == 2)
+        for (int lead_ms : {30, 30, 60, 60, 120, 120, 250, 250}) {
+            if (tryAt(app, daemon.unix(), std::chrono::milliseconds(lead_ms), why) && ++passed == 2)
                 break;
             if (!why.empty())
-                std::printf("%d ms ago: %s\n", age_ms, why.c_str());
+                std::printf("%d ms ahead: %s\n", lead_ms, why.c_str());
             why.clear();
         }
         EXPECT_EQ(passed, 2) << why;
@@ -263,8 +256,13 @@ TEST(OpenXrLayer, StaleAndLostDevicesClearTheirFlags) {
     {
         XrAppProcess app;
         Located l;
+        std::string seen; // the states the hand went through, for a failure's message
         auto now = [&](XrHandEXT hand) {
             EXPECT_EQ(app.locate(hand, "local", app.now(), l), XR_SUCCESS);
+            const std::string state = flagsOf(l).substr(0, 20);
+            if (seen.size() < 2000 &&
+                seen.find(state, seen.size() > 40 ? seen.size() - 40 : 0) == std::string::npos)
+                seen += " | " + state;
             return l;
         };
         ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kAll, kAll); }))
@@ -281,7 +279,7 @@ TEST(OpenXrLayer, StaleAndLostDevicesClearTheirFlags) {
 
         fake.send("unplug flock");
         ASSERT_TRUE(waitFor([&] { return flagsAre(now(XR_HAND_RIGHT_EXT), kValid, kValid); }))
-            << "tracker stale: every joint valid, none tracked; " << flagsOf(l);
+            << "tracker stale: every joint valid, none tracked; " << flagsOf(l) << "; seen" << seen;
         ASSERT_TRUE(waitFor([&] { return inactive(now(XR_HAND_RIGHT_EXT)); }))
             << "tracker lost: inactive; " << flagsOf(l);
         fake.send("replug flock");

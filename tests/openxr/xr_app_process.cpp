@@ -46,6 +46,9 @@ XrAppProcess::XrAppProcess(bool hands) {
         dup2(up[1], 1);
         close(down[1]);
         close(up[0]);
+        // The loader's own leaks are not the layer's (lsan.supp); a sanitizer build only.
+        setenv("LSAN_OPTIONS", "suppressions=" HANDD_TEST_LSAN_SUPPRESSIONS ":print_suppressions=0",
+               1);
         execl(HANDD_TEST_XR_APP, HANDD_TEST_XR_APP, hands ? "hands" : "nohands",
               static_cast<char*>(nullptr));
         _exit(127);
