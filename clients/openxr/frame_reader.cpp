@@ -17,8 +17,20 @@ bool HandStore::drives(Side side) const {
 }
 
 Pick HandStore::sampleAt(Side side, std::int64_t t_ns, HandSample& out) const {
-    std::lock_guard lock(mutex_);
-    return rings_[static_cast<int>(side)]->sampleAt(t_ns, out);
+    // The copies under the lock, the extrapolation (26 slerps) after it: the reader waits
+    // only for the copies.
+    thread_local HandSample newest, before;
+    double s = 0.0;
+    Pick pick;
+    {
+        std::lock_guard lock(mutex_);
+        pick = rings_[static_cast<int>(side)]->copyFor(t_ns, newest, before, s);
+    }
+    if (pick == Pick::Extrapolated && s > 0.0)
+        extrapolate(before, newest, s, out);
+    else if (pick != Pick::None)
+        out = newest;
+    return pick;
 }
 
 void HandStore::push(Side side, const HandSample& sample) {

@@ -18,18 +18,28 @@ void HandRing::push(const HandSample& sample) {
 }
 
 Pick HandRing::sampleAt(std::int64_t t_ns, HandSample& out) const {
+    HandSample before;
+    double s = 0.0;
+    const Pick pick = copyFor(t_ns, out, before, s);
+    if (pick == Pick::Extrapolated && s > 0.0) {
+        const HandSample newest_copy = out;
+        extrapolate(before, newest_copy, s, out);
+    }
+    return pick;
+}
+
+Pick HandRing::copyFor(std::int64_t t_ns, HandSample& out, HandSample& before, double& s) const {
+    s = 0.0;
     if (count_ == 0)
         return Pick::None;
     const HandSample& last = newest();
     if (t_ns > last.tick_ns) {
-        if (count_ < 2) {
-            out = last;
-            return Pick::Extrapolated;
+        out = last;
+        if (count_ >= 2) {
+            before = at(count_ - 2);
+            const double period = static_cast<double>(last.tick_ns - before.tick_ns);
+            s = std::min(1.0, static_cast<double>(t_ns - last.tick_ns) / period);
         }
-        const HandSample& before = at(count_ - 2);
-        const double period = static_cast<double>(last.tick_ns - before.tick_ns);
-        const double s = std::min(1.0, static_cast<double>(t_ns - last.tick_ns) / period);
-        extrapolate(before, last, s, out);
         return Pick::Extrapolated;
     }
     // The first sample not older than t; the ring is ordered by tick time.

@@ -49,6 +49,10 @@ public:
     // frame period (Pick::Extrapolated; the frame's own values when there is no earlier
     // one). Pick::None when the ring is empty.
     Pick sampleAt(std::int64_t t_ns, HandSample& out) const;
+    // sampleAt's copies alone, for a caller that extrapolates after letting go of a lock:
+    // Pick::Extrapolated gives the newest in `out`, the one before in `before` (when `s` > 0)
+    // and the fraction of a frame period to move on by in `s` (0..1).
+    Pick copyFor(std::int64_t t_ns, HandSample& out, HandSample& before, double& s) const;
 
 private:
     const HandSample& at(std::size_t i) const { return slots_[(first_ + i) % kCapacity]; }
