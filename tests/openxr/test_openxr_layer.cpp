@@ -290,6 +290,27 @@ TEST(OpenXrLayer, StaleAndLostDevicesClearTheirFlags) {
     EXPECT_EQ(validationReport(report), "");
 }
 
+// Most applications do not enable XR_KHR_convert_timespec_time: the layer enables it below
+// itself, so a time 10 s ago (converted, far from every frame) is inactive and now is active;
+// converting nothing (the time of the call for every time) would make both active.
+TEST(OpenXrLayer, ConvertsTimesWhenTheApplicationDidNotAskForTheConversion) {
+    handd::testing::DaemonProcess daemon;
+    const std::string report = daemon.dir() + "/validation.txt";
+    useTestRuntime(writeConfig(daemon.dir(), daemon.unix()), report);
+    {
+        XrAppProcess app(true, false);
+        Located l;
+        ASSERT_TRUE(waitFor([&] {
+            return app.locate(XR_HAND_RIGHT_EXT, "local", app.now(), l) == XR_SUCCESS && l.active;
+        })) << flagsOf(l);
+        const XrTime past = app.now() - 10'000'000'000;
+        ASSERT_EQ(app.locate(XR_HAND_RIGHT_EXT, "local", past, l), XR_SUCCESS);
+        EXPECT_TRUE(inactive(l)) << flagsOf(l);
+        EXPECT_EQ(app.finish(), 0);
+    }
+    EXPECT_EQ(validationReport(report), "");
+}
+
 TEST(OpenXrLayer, StaysOutOfTheWayWithoutHandd) {
     char tmpl[] = "/tmp/handd_openxr_XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);

@@ -36,7 +36,7 @@ std::string validationReport(const std::string& path) {
     return text.str();
 }
 
-XrAppProcess::XrAppProcess(bool hands) {
+XrAppProcess::XrAppProcess(bool hands, bool convert) {
     int down[2], up[2];
     if (pipe(down) != 0 || pipe(up) != 0)
         throw std::runtime_error("pipe failed");
@@ -49,7 +49,10 @@ XrAppProcess::XrAppProcess(bool hands) {
         // The loader's own leaks are not the layer's (lsan.supp); a sanitizer build only.
         setenv("LSAN_OPTIONS", "suppressions=" HANDD_TEST_LSAN_SUPPRESSIONS ":print_suppressions=0",
                1);
-        execl(HANDD_TEST_XR_APP, HANDD_TEST_XR_APP, hands ? "hands" : "nohands",
+        execl(HANDD_TEST_XR_APP, HANDD_TEST_XR_APP,
+              !hands    ? "nohands"
+              : convert ? "hands"
+                        : "hands-noconvert",
               static_cast<char*>(nullptr));
         _exit(127);
     }

@@ -32,7 +32,8 @@ class XrAppProcess {
 public:
     // Starts the app (XR_EXT_hand_tracking and a tracker per hand when `hands`) and waits for
     // it to have created them; throws std::runtime_error with what it said when it could not.
-    explicit XrAppProcess(bool hands = true);
+    // Without `convert`, an application that does not enable XR_KHR_convert_timespec_time.
+    explicit XrAppProcess(bool hands = true, bool convert = true);
     ~XrAppProcess(); // kills it if finish() was not called
     XrAppProcess(const XrAppProcess&) = delete;
     XrAppProcess& operator=(const XrAppProcess&) = delete;

@@ -123,9 +123,11 @@ bool serve(XrApp& app, const std::string& line) {
 } // namespace
 
 int main(int argc, char** argv) {
+    // "hands" (the default), "nohands", or "hands-noconvert" (no XR_KHR_convert_timespec_time).
     const bool hands = !(argc > 1 && std::strcmp(argv[1], "nohands") == 0);
+    const bool convert = !(argc > 1 && std::strcmp(argv[1], "hands-noconvert") == 0);
     try {
-        XrApp app(hands);
+        XrApp app(hands, convert);
         std::printf("ready\n");
         std::fflush(stdout);
         std::string line;

@@ -48,9 +48,10 @@ int failedDestructions() {
     return g_failed_destructions;
 }
 
-XrApp::XrApp(bool hands) {
-    std::vector<const char*> extensions = {XR_MND_HEADLESS_EXTENSION_NAME,
-                                           XR_KHR_CONVERT_TIMESPEC_TIME_EXTENSION_NAME};
+XrApp::XrApp(bool hands, bool convert) {
+    std::vector<const char*> extensions = {XR_MND_HEADLESS_EXTENSION_NAME};
+    if (convert)
+        extensions.push_back(XR_KHR_CONVERT_TIMESPEC_TIME_EXTENSION_NAME);
     if (hands)
         extensions.push_back(XR_EXT_HAND_TRACKING_EXTENSION_NAME);
     auto create = xrStruct<XrInstanceCreateInfo>(XR_TYPE_INSTANCE_CREATE_INFO);
@@ -78,9 +79,10 @@ XrApp::XrApp(bool hands) {
     local_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_LOCAL);
     view_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_VIEW);
     stage_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_STAGE);
-    check(xrGetInstanceProcAddr(instance_, "xrConvertTimespecTimeToTimeKHR",
-                                reinterpret_cast<PFN_xrVoidFunction*>(&timespec_to_time_)),
-          "xrConvertTimespecTimeToTimeKHR");
+    if (convert)
+        check(xrGetInstanceProcAddr(instance_, "xrConvertTimespecTimeToTimeKHR",
+                                    reinterpret_cast<PFN_xrVoidFunction*>(&timespec_to_time_)),
+              "xrConvertTimespecTimeToTimeKHR");
     if (!hands)
         return;
     check(xrGetInstanceProcAddr(instance_, "xrCreateHandTrackerEXT",
@@ -121,6 +123,8 @@ XrApp::~XrApp() {
 }
 
 XrTime XrApp::xrTime(std::int64_t monotonic_ns) const {
+    if (timespec_to_time_ == nullptr)
+        return monotonic_ns + kXrTimeFromMonotonicNs;
     timespec ts{};
     ts.tv_sec = monotonic_ns / 1'000'000'000;
     ts.tv_nsec = monotonic_ns % 1'000'000'000;

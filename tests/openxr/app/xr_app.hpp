@@ -25,7 +25,9 @@ public:
     // Creates the instance (XR_EXT_hand_tracking when `hands`, XR_MND_headless,
     // XR_KHR_convert_timespec_time), the system, a headless session, LOCAL, VIEW and STAGE
     // spaces and, with `hands`, a tracker per hand. Throws std::runtime_error on an error.
-    explicit XrApp(bool hands = true);
+    // Without `convert` the application does not enable XR_KHR_convert_timespec_time (as
+    // most do not) and xrTime() adds the test runtime's known epoch itself.
+    explicit XrApp(bool hands = true, bool convert = true);
     ~XrApp();
     XrApp(const XrApp&) = delete;
     XrApp& operator=(const XrApp&) = delete;
