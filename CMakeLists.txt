@@ -53,6 +53,7 @@ endif()
 
 find_package(glm REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenSSL REQUIRED) # tls:// endpoints: handd_server, handd_client
 
 include(cmake/handd_module.cmake)
 include(cmake/subdirs.cmake)

@@ -32,8 +32,9 @@ set(lib_OpenGL "GL/;GLES2/;GLES3/;EGL/;GLFW/;KHR/")
 set(lib_libpng "png.h")
 set(lib_GoogleTest "gtest/;gmock/")
 set(lib_benchmark "benchmark/")
+set(lib_OpenSSL "openssl/")
 set(known_libs GLM protobuf Asio spdlog toml++ CLI11 liburing libusb hidapi libsystemd OpenGL
-    libpng GoogleTest benchmark)
+    libpng GoogleTest benchmark OpenSSL)
 set(public_header_libs protobuf)
 
 file(READ ${SOURCE_DIR}/docs/development.md doc)

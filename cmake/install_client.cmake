@@ -16,7 +16,8 @@ set_target_properties(handd_client_archive PROPERTIES OUTPUT_NAME handd-client E
                                                       LINKER_LANGUAGE CXX)
 target_include_directories(handd_client_archive
     INTERFACE $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(handd_client_archive INTERFACE protobuf::libprotobuf)
+target_link_libraries(handd_client_archive INTERFACE protobuf::libprotobuf OpenSSL::SSL
+                                                      OpenSSL::Crypto)
 target_compile_features(handd_client_archive INTERFACE cxx_std_17)
 
 install(TARGETS handd_client_archive EXPORT handd-targets

@@ -40,7 +40,7 @@ set(CPACK_DEBIAN_DEV_PACKAGE_SECTION libdevel)
 string(REGEX MATCH "^([0-9]+)\\.([0-9]+)\\.([0-9]+)" _pb "${Protobuf_VERSION}")
 math(EXPR _pb_next "${CMAKE_MATCH_3} + 1")
 set(CPACK_DEBIAN_DEV_PACKAGE_DEPENDS "libprotobuf-dev (>= ${Protobuf_VERSION}), \
-libprotobuf-dev (<< ${CMAKE_MATCH_1}.${CMAKE_MATCH_2}.${_pb_next}~)")
+libprotobuf-dev (<< ${CMAKE_MATCH_1}.${CMAKE_MATCH_2}.${_pb_next}~), libssl-dev")
 set(CPACK_DEBIAN_DEV_PACKAGE_SUGGESTS handd)
 set(CPACK_COMPONENT_DEV_DESCRIPTION "The client library for programs of your own: C++ headers, a static\n\
 library, CMake and pkg-config files, and the protocol's .proto. The C++\n\

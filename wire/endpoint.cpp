@@ -37,9 +37,10 @@ Endpoint Endpoint::unix(std::string path) {
 }
 
 Endpoint Endpoint::parse(std::string_view text) {
-    constexpr std::string_view tcp_prefix = "tcp://";
-    if (text.starts_with(tcp_prefix)) {
-        std::string_view rest = text.substr(tcp_prefix.size());
+    const bool tls = text.starts_with("tls://");
+    if (text.starts_with("tcp://") || tls) {
+        const std::string scheme(text.substr(0, 6));
+        std::string_view rest = text.substr(6);
         std::string host;
         std::string_view port;
         if (rest.starts_with('[')) {
@@ -48,20 +49,22 @@ Endpoint Endpoint::parse(std::string_view text) {
             if (close == std::string_view::npos || close + 1 >= rest.size() ||
                 rest[close + 1] != ':')
                 throw std::invalid_argument("endpoint '" + std::string(text) +
-                                            "': want tcp://[ADDRESS]:PORT");
+                                            "': want " + scheme + "[ADDRESS]:PORT");
             host = std::string(rest.substr(1, close - 1));
             port = rest.substr(close + 2);
         } else {
             const auto colon = rest.rfind(':');
             if (colon == std::string_view::npos)
                 throw std::invalid_argument("endpoint '" + std::string(text) +
-                                            "': missing ':PORT' (want tcp://HOST:PORT)");
+                                            "': missing ':PORT' (want " + scheme + "HOST:PORT)");
             host = std::string(rest.substr(0, colon));
             port = rest.substr(colon + 1);
         }
         if (host.empty())
             throw std::invalid_argument("endpoint '" + std::string(text) + "': empty host");
-        return tcp(std::move(host), parsePort(port, text));
+        Endpoint e = tcp(std::move(host), parsePort(port, text));
+        e.tls = tls;
+        return e;
     }
     for (std::string_view prefix : {std::string_view("unix://"), std::string_view("unix:")}) {
         if (text.starts_with(prefix)) {
@@ -77,15 +80,16 @@ Endpoint Endpoint::parse(std::string_view text) {
         }
     }
     throw std::invalid_argument("endpoint '" + std::string(text) +
-                                "': want tcp://HOST:PORT or unix:PATH");
+                                "': want tcp://HOST:PORT, tls://HOST:PORT or unix:PATH");
 }
 
 std::string Endpoint::toString() const {
     if (kind == Unix)
         return "unix:" + path;
+    const char* scheme = tls ? "tls://" : "tcp://";
     if (host.find(':') != std::string::npos)
-        return "tcp://[" + host + "]:" + std::to_string(port);
-    return "tcp://" + host + ":" + std::to_string(port);
+        return scheme + ("[" + host + "]:") + std::to_string(port);
+    return scheme + host + ":" + std::to_string(port);
 }
 
 std::string defaultUnixSocketPath() {

@@ -1,4 +1,4 @@
-// Listen/connect addresses ("tcp://HOST:PORT", "unix:PATH") and the defaults daemon and clients
+// Listen/connect addresses ("tcp://HOST:PORT", "tls://HOST:PORT", "unix:PATH") and the defaults daemon and clients
 // share.
 #pragma once
 
@@ -16,8 +16,10 @@ struct Endpoint {
     std::string host;       // Tcp
     std::uint16_t port = 0; // Tcp
     std::string path;       // Unix
+    bool tls = false;       // Tcp: "tls://", TLS over the TCP connection
 
-    // "tcp://HOST:PORT", "tcp://[v6]:PORT", "unix:PATH" (also "unix://PATH").
+    // "tcp://HOST:PORT", "tcp://[v6]:PORT", "tls://HOST:PORT" (also "tls://[v6]:PORT"),
+    // "unix:PATH" (also "unix://PATH").
     // Throws std::invalid_argument naming the bad part.
     static Endpoint parse(std::string_view text);
     static Endpoint tcp(std::string host, std::uint16_t port);

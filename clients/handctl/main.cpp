@@ -93,7 +93,7 @@ constexpr std::size_t kUnauthorisedMessageBytes = 60 * 1024;
 
 // What the command line asks for: the options, and which subcommand was given.
 struct Args {
-    std::string connect, token, token_file;
+    std::string connect, token, token_file, tls_ca, read_token_file;
     bool as_json = false;
     std::string scene_file;
     double default_mu = 0.0;
@@ -110,8 +110,14 @@ struct Args {
 
 void defineCommands(CLI::App& app, Args& a) {
     app.add_option("--connect", a.connect,
-                   "endpoint: tcp://HOST:PORT or unix:PATH (default: the daemon's Unix socket, "
-                   "or tcp://127.0.0.1:7464 with --token)");
+                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default: the "
+                   "daemon's Unix socket, or tcp://127.0.0.1:7464 with --token)");
+    app.add_option("--tls-ca", a.tls_ca,
+                   "tls://: PEM file of the CA the daemon's certificate must chain to "
+                   "(default: the system's trust store)");
+    app.add_option("--read-token-file", a.read_token_file,
+                   "file whose first line is the daemon's read token (the auth token also "
+                   "serves)");
     app.add_option("--token", a.token,
                    "auth token (needed over TCP); visible in ps: prefer --token-file or "
                    "HANDD_TOKEN");
@@ -168,6 +174,10 @@ int send(Args& a, const v1::Control& control) {
     client::Options options;
     options.client_name = "handctl";
     options.subscription.set_no_frames(true);
+    options.tls_ca_file = a.tls_ca;
+    options.auth_token = a.token; // also the read token, unless one is given
+    if (!a.read_token_file.empty())
+        options.read_token = client::readTokenFile(a.read_token_file);
     client::Client c;
     // Control is authorised for same-user Unix-socket peers without a token, so that is
     // where handctl goes unless it has a token for TCP.

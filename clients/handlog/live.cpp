@@ -28,6 +28,8 @@ void onSignal(int) {
 client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
     client::Options c;
     c.client_name = "handlog";
+    c.tls_ca_file = o.tls_ca;
+    c.read_token = o.read_token;
     c.subscription.set_delivery(o.every_frame || !o.record.empty() ? v1::DELIVERY_EVERY_FRAME
                                                                    : v1::DELIVERY_LATEST);
     c.subscription.set_decimation(decimation);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/handlog/commands.hpp"
+#include "handd/client.hpp"
 
 int main(int argc, char** argv) {
     using namespace handd::handlog;
@@ -11,7 +12,14 @@ int main(int argc, char** argv) {
     LiveOptions live;
     bool json = false, csv = false;
     app.add_option("--connect", live.connect,
-                   "endpoint: tcp://HOST:PORT or unix:PATH (default tcp://127.0.0.1:7464)");
+                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default "
+                   "tcp://127.0.0.1:7464)");
+    app.add_option("--tls-ca", live.tls_ca,
+                   "tls://: PEM file of the CA the daemon's certificate must chain to "
+                   "(default: the system's trust store)");
+    std::string read_token_file;
+    app.add_option("--read-token-file", read_token_file,
+                   "file whose first line is the daemon's read token (server.read_token_file)");
     auto* json_flag = app.add_flag("--json", json, "one canonical JSON Frame per line (default)");
     app.add_flag("--csv", csv, "a header line, then one row per frame")->excludes(json_flag);
     app.add_option("--count", live.count, "stop after N frames");
@@ -58,6 +66,8 @@ int main(int argc, char** argv) {
         if (*convert)
             return runConvert(convert_file, convert_csv, convert_all);
         live.contents = parseContents(contents);
+        if (!read_token_file.empty())
+            live.read_token = handd::client::readTokenFile(read_token_file);
         live.format =
             csv ? Format::Csv : (json || live.record.empty() ? Format::Json : Format::None);
         return runLive(live);

@@ -25,6 +25,8 @@ struct AppOptions {
     bool overlay = true;
     double display_hz = 0.0; // 0: the monitor's (60 offscreen)
     bool paced = false;      // paced LATEST (client::Options::pace_latest)
+    std::string tls_ca;      // client::Options::tls_ca_file
+    std::string read_token;  // client::Options::read_token, from --read-token-file
 };
 
 int runWindow(const AppOptions& options);

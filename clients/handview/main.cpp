@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/handview/app.hpp"
+#include "handd/client.hpp"
 
 namespace {
 
@@ -34,8 +35,14 @@ int main(int argc, char** argv) {
     bool joints = false, ghost = false, no_normals = false, depth_sensors = false,
          no_overlay = false;
     auto* connect = app.add_option("--connect", o.connect,
-                                   "endpoint: tcp://HOST:PORT or unix:PATH (default "
-                                   "tcp://127.0.0.1:7464)");
+                                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH "
+                                   "(default tcp://127.0.0.1:7464)");
+    app.add_option("--tls-ca", o.tls_ca,
+                   "tls://: PEM file of the CA the daemon's certificate must chain to "
+                   "(default: the system's trust store)");
+    std::string read_token_file;
+    app.add_option("--read-token-file", read_token_file,
+                   "file whose first line is the daemon's read token (server.read_token_file)");
     app.add_option("--replay", o.replay, "draw a handlog recording instead of a daemon")
         ->excludes(connect);
     auto* snapshot = app.add_option(
@@ -64,6 +71,13 @@ int main(int argc, char** argv) {
                  "the daemon writes a frame only once the last one was read (protocol minor 4): "
                  "no backlog over a slow link");
     CLI11_PARSE(app, argc, argv);
+    try {
+        if (!read_token_file.empty())
+            o.read_token = handd::client::readTokenFile(read_token_file);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "handview: --read-token-file: " << e.what() << '\n';
+        return 2;
+    }
     try {
         if (!size.empty())
             o.size = parseSize(size);

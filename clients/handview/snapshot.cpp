@@ -22,6 +22,8 @@ std::pair<Snapshot, SourceStatus> liveFrame(const AppOptions& o) {
     LiveOptions live;
     live.endpoint = o.connect;
     live.paced = o.paced;
+    live.tls_ca_file = o.tls_ca;
+    live.read_token = o.read_token;
     live.wants.display_hz = o.display_hz > 0.0 ? o.display_hz : kOffscreenDisplayHz;
     live.wants.style = o.scene.style;
     live.wants.ghost = o.scene.ghost;

@@ -111,6 +111,7 @@ void Client::reconnect() {
 }
 
 void Client::close() {
+    impl_->tls.reset();
     if (impl_->socket) {
         std::error_code ignored;
         impl_->socket->shutdown(asio::socket_base::shutdown_both, ignored);

@@ -59,6 +59,16 @@ void Client::Impl::open(const wire::Endpoint& ep) {
         socket.reset();
         throw std::runtime_error("connect " + ep.toString() + ": " + ec.message());
     }
+    tls.reset();
+    if (ep.tls) {
+        try {
+            tls = std::make_unique<TlsLink>(socket->native_handle(), ep.host,
+                                            options.tls_ca_file, options.timeout);
+        } catch (const std::exception& e) {
+            socket.reset();
+            throw std::runtime_error("connect " + ep.toString() + ": " + e.what());
+        }
+    }
     reader = std::make_unique<wire::DelimitedReader>(options.max_message_bytes);
 }
 
@@ -68,6 +78,8 @@ void Client::Impl::handshake() {
     hello.set_protocol_major(protocol_major);
     hello.set_protocol_minor(protocol_minor);
     hello.set_client_name(options.client_name);
+    // The control token also opens the stream: a client given only that one needs no other.
+    hello.set_read_token(options.read_token.empty() ? options.auth_token : options.read_token);
     *hello.mutable_subscription() = helloSubscription(options);
     send(*wire::encodeDelimited(m));
     const auto deadline = Clock::now() + options.timeout;
@@ -96,9 +108,35 @@ void Client::Impl::send(std::string_view bytes) {
     if (!socket)
         throw std::runtime_error("not connected");
     std::error_code ec;
-    asio::write(*socket, asio::buffer(bytes.data(), bytes.size()), ec);
+    writeAll(bytes, ec);
     if (ec)
         throw std::runtime_error("send: " + ec.message());
+}
+
+void Client::Impl::writeAll(std::string_view bytes, std::error_code& ec) {
+    if (!tls)
+        return static_cast<void>(asio::write(*socket, asio::buffer(bytes.data(), bytes.size()), ec));
+    std::string error;
+    if (!tls->write(bytes, error))
+        ec = std::make_error_code(std::errc::connection_aborted);
+}
+
+void Client::Impl::dropSocket() {
+    tls.reset();
+    socket.reset();
+}
+
+long Client::Impl::readNow(char* into, std::size_t size) {
+    if (tls)
+        return tls->readSome(into, size);
+    for (;;) {
+        const ssize_t n = ::recv(socket->native_handle(), into, size, MSG_DONTWAIT);
+        if (n > 0)
+            return n;
+        if (n < 0 && errno == EINTR)
+            continue;
+        return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK) ? 0 : -1;
+    }
 }
 
 bool Client::Impl::next(v1::ServerMessage& out, std::chrono::milliseconds timeout,
@@ -122,7 +160,7 @@ void Client::Impl::sendQuietly(const v1::ClientMessage& message) {
     const auto bytes = wire::encodeDelimited(message);
     std::error_code ignored;
     if (socket)
-        asio::write(*socket, asio::buffer(bytes->data(), bytes->size()), ignored);
+        writeAll(*bytes, ignored);
 }
 
 // A change missed (a frame's base is not the frame before) is mended by the next COMPLETE
@@ -268,13 +306,12 @@ bool Client::Impl::nextMessage(v1::ServerMessage& out, std::chrono::milliseconds
         if (!waitReadable(timeout.count() < 0 ? timeout : left))
             return false;
         char buf[65536];
-        std::error_code ec;
-        const std::size_t n = socket->read_some(asio::buffer(buf), ec);
-        if (ec) {
-            socket.reset();
+        const long n = readNow(buf, sizeof(buf));
+        if (n < 0) {
+            dropSocket();
             return false;
         }
-        reader->append(buf, n);
+        reader->append(buf, static_cast<std::size_t>(n));
     }
 }
 
@@ -333,7 +370,7 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
         if (newest_in_out)
             return true;
         if (!open) {
-            socket.reset(); // EOF or a failed read: connected() says so
+            dropSocket(); // EOF or a failed read: connected() says so
             return false;
         }
         const auto left =
@@ -348,6 +385,8 @@ bool Client::Impl::nextNewest(v1::ServerMessage& out, std::chrono::milliseconds 
 
 // Waits for readability; false on timeout.
 bool Client::Impl::waitReadable(std::chrono::milliseconds timeout) {
+    if (tls && tls->more())
+        return true;
     pollfd p{socket->native_handle(), POLLIN, 0};
     const int ms = timeout.count() < 0 ? -1 : static_cast<int>(timeout.count());
     for (;;) {
@@ -363,16 +402,14 @@ bool Client::Impl::drainSocket() {
     for (int reads = 0; reads < 64; ++reads) {
         constexpr std::size_t kChunk = 65536;
         char* into = reader->space(kChunk);
-        const ssize_t n = ::recv(socket->native_handle(), into, kChunk, MSG_DONTWAIT);
+        const long n = readNow(into, kChunk);
         if (n > 0) {
             reader->commit(static_cast<std::size_t>(n));
             if (static_cast<std::size_t>(n) < kChunk)
                 return true;
             continue;
         }
-        if (n < 0 && errno == EINTR)
-            continue;
-        return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+        return n == 0;
     }
     return true;
 }

@@ -13,6 +13,7 @@
 #include <asio/generic/stream_protocol.hpp>
 #include <asio/io_context.hpp>
 
+#include "clients/lib/tls_link.hpp"
 #include "handd/client.hpp"
 #include "handd/scene.hpp"
 #include "wire/endpoint.hpp"
@@ -37,6 +38,7 @@ struct Client::Impl {
 
     asio::io_context io;
     std::unique_ptr<Protocol::socket> socket;
+    std::unique_ptr<TlsLink> tls; // tls:// endpoints: every byte through it
     std::string endpoint;
     Options options;
     std::uint32_t protocol_major = kProtocolMajor; // others only through the test seam
@@ -79,6 +81,10 @@ private:
     void parse(std::string_view bytes, v1::ServerMessage& out);
     bool waitReadable(std::chrono::milliseconds timeout);
     bool drainSocket();
+    // What the connection has now, at most `size` bytes: > 0, 0 none yet, -1 ended.
+    long readNow(char* into, std::size_t size);
+    void writeAll(std::string_view bytes, std::error_code& ec);
+    void dropSocket();
     void frameRead(std::uint64_t seq);
     // Every frame read goes through one of these, in the order they came.
     void observe(const v1::Frame& frame);

@@ -235,6 +235,11 @@ server::ServerConfig serverConfig(const Options& options) {
             : static_cast<int>(std::clamp(std::thread::hardware_concurrency() / 2, 1u, 4u));
     if (!options.auth_token_file.empty())
         config.auth_token = readTokenFile(options.auth_token_file);
+    if (!options.read_token_file.empty())
+        config.read_token = readTokenFile(options.read_token_file);
+    if (config.require_read_token && config.read_token.empty())
+        throw config::ConfigError(options.config_file +
+                                  ": server.require_read_token needs server.read_token_file");
     const std::string origin = options.config_file.empty()
                                    ? std::string("server.max_clients (default)")
                                    : options.config_file + ": server.max_clients";

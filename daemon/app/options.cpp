@@ -126,7 +126,8 @@ const ServerKey kServerKeys[] = {
 };
 
 std::string serverKeyNames() {
-    std::string out = "auth_token_file, io_uring";
+    std::string out = "auth_token_file, read_token_file, require_read_token, tls_cert, tls_key, "
+                      "io_uring";
     for (const auto& k : kServerKeys)
         out += std::string(", ") + k.name;
     return out;
@@ -136,11 +137,31 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
     for (const auto& [key, node] : table) {
         const std::string k(key.str());
         const Where at{file, "server." + k};
+        // Paths relative to the config file's folder.
+        auto path = [&] {
+            std::filesystem::path p = tomlread::string(node, at);
+            if (p.is_relative())
+                p = std::filesystem::path(file).parent_path() / p;
+            return p.string();
+        };
         if (k == "auth_token_file") {
-            std::filesystem::path path = tomlread::string(node, at);
-            if (path.is_relative())
-                path = std::filesystem::path(file).parent_path() / path;
-            o.auth_token_file = path.string();
+            o.auth_token_file = path();
+            continue;
+        }
+        if (k == "read_token_file") {
+            o.read_token_file = path();
+            continue;
+        }
+        if (k == "tls_cert") {
+            o.server.tls_cert_file = path();
+            continue;
+        }
+        if (k == "tls_key") {
+            o.server.tls_key_file = path();
+            continue;
+        }
+        if (k == "require_read_token") {
+            o.server.require_read_token = tomlread::boolean(node, at);
             continue;
         }
         if (k == "io_uring") {

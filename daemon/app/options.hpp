@@ -36,6 +36,7 @@ struct Options {
     std::string record_input;
     // [server]
     std::string auth_token_file; // empty: control only from same-user Unix-socket peers
+    std::string read_token_file; // empty: streaming needs no token
     // The server's limits, its own defaults unless the config file says otherwise (its
     // listen endpoints and token are filled in at start from the fields here).
     server::ServerConfig server;

@@ -47,6 +47,11 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
     check("record_input", a.record_input, b.record_input);
     check("log_target", text(static_cast<int>(a.log_target)), text(static_cast<int>(b.log_target)));
     check("server.auth_token_file", a.auth_token_file, b.auth_token_file);
+    check("server.read_token_file", a.read_token_file, b.read_token_file);
+    check("server.require_read_token", text(a.server.require_read_token),
+          text(b.server.require_read_token));
+    check("server.tls_cert", a.server.tls_cert_file, b.server.tls_cert_file);
+    check("server.tls_key", a.server.tls_key_file, b.server.tls_key_file);
     check("server.write_timeout_ms", text(a.server.write_timeout.count()),
           text(b.server.write_timeout.count()));
     check("server.every_frame_queue", text(a.server.every_frame_queue),

@@ -94,12 +94,17 @@ void Acceptors::bind(const wire::Endpoint& ep) {
         log::server().info("listening on {}", actual.toString());
         if (ep.kind == wire::Endpoint::Unix)
             own_paths_.push_back(ep.path);
-        if (ep.kind == wire::Endpoint::Tcp && !isLoopback(generic))
+        if (ep.kind == wire::Endpoint::Tcp && !isLoopback(generic) && !ep.tls)
             log::server().warn(
-                "listening on {} beyond loopback: any host that reaches it may "
-                "stream frames{}",
+                "listening on {} beyond loopback without TLS: anyone on the network path can "
+                "read the frames{}; listen on tls:// instead (docs/service.md)",
                 actual.toString(),
-                config_.auth_token.empty() ? "" : ", and control the daemon with the auth token");
+                config_.auth_token.empty() ? "" : " and the control token clients send");
+        else if (ep.kind == wire::Endpoint::Tcp && !isLoopback(generic) &&
+                 config_.read_token.empty())
+            log::server().info("listening on {} beyond loopback: any host that reaches it may "
+                               "stream frames (no server.read_token_file)",
+                               actual.toString());
         bound_.push_back(actual);
         acceptors_.push_back(Acceptor{std::move(acceptor), actual});
     } catch (const std::system_error& e) {

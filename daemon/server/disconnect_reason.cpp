@@ -33,6 +33,10 @@ std::string_view reasonName(DisconnectReason reason) {
         return "slow_consumer";
     case DisconnectReason::Unread:
         return "unread";
+    case DisconnectReason::TlsFailed:
+        return "tls_failed";
+    case DisconnectReason::Unauthorised:
+        return "unauthorised";
     }
     return "unknown";
 }

@@ -20,6 +20,8 @@ enum class DisconnectReason {
     PartialMessageTimeout, // a message that did not complete within partial_message_timeout
     SlowConsumer,          // kept losing frames for slow_consumer_timeout
     Unread,                // LATEST: read nothing for latest_unread_timeout while frames were due
+    TlsFailed,             // tls:// listener: the TLS handshake failed (not TLS, untrusted)
+    Unauthorised,          // the read token was needed and not given
 };
 
 std::string_view reasonName(DisconnectReason reason);

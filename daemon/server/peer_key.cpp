@@ -48,6 +48,7 @@ PeerKey peerKey(int fd, bool unix_peer, std::string& peer) {
     // Every address of 127/8 (and ::1) is the same machine: any local user may bind any of
     // them, so for the per-peer limit they are one peer, not 16 million.
     key.key = loopback ? std::string("loopback") : std::string(text);
+    key.loopback = loopback;
     return key;
 }
 

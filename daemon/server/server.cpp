@@ -15,6 +15,7 @@
 #include "daemon/server/server_state.hpp"
 #include "daemon/server/session.hpp"
 #include "daemon/server/shard.hpp"
+#include "daemon/server/tls_context.hpp"
 #include "os/clock.hpp"
 
 namespace handd::server {
@@ -67,6 +68,13 @@ public:
                                batch.fallbackReason());
         else
             log::server().info("frame writes: one sendmsg per client (io_uring off in config)");
+        const auto& c = state_.config;
+        if (std::any_of(c.listen.begin(), c.listen.end(), [](const auto& ep) { return ep.tls; })) {
+            if (c.tls_cert_file.empty() || c.tls_key_file.empty())
+                throw std::runtime_error("a tls:// listen endpoint needs server.tls_cert and "
+                                         "server.tls_key");
+            tls_.emplace(c.tls_cert_file, c.tls_key_file);
+        }
         for (const auto& ep : state_.config.listen)
             acceptors_->bind(ep);
         for (const auto& listener : state_.config.inherited)
@@ -138,12 +146,14 @@ private:
             log::server().error("client from {}: {}", peer, ec.message());
             return;
         }
-        auto session =
-            std::make_shared<Session>(std::move(moved), shard, next_id_++, std::move(key), peer);
+        TlsContext* tls = on.tls && tls_ ? &*tls_ : nullptr;
+        auto session = std::make_shared<Session>(std::move(moved), shard, next_id_++,
+                                                 std::move(key), peer, tls);
         asio::post(shard.io, [&shard, session] { shard.adopt(session); });
     }
 
     ServerState state_;
+    std::optional<TlsContext> tls_; // with a tls:// endpoint; before the sessions that use it
     std::vector<std::unique_ptr<Shard>> shards_;
     std::optional<Acceptors> acceptors_;
     std::uint64_t next_id_ = 1;

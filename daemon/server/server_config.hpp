@@ -67,6 +67,14 @@ struct ServerConfig {
     // Empty: only Unix-socket peers with the daemon's uid (or root) may send Control.
     // Set: any peer presenting it in Control.auth_token may too.
     std::string auth_token;
+    // Empty: streaming needs no token. Set: a TCP client beyond loopback (every TCP client
+    // with require_read_token) must present it, or the control token, in Hello.read_token,
+    // or is sent Goodbye(UNAUTHORISED). Unix-socket peers never need it.
+    std::string read_token;
+    bool require_read_token = false;
+    // The PEM files of the tls:// listeners: certificate chain, its private key. Read at start.
+    std::string tls_cert_file;
+    std::string tls_key_file;
     int io_threads = 1; // shards of sessions, each with its own io thread
     // SCHED_FIFO priority of the io threads (0: normal scheduling). Below the loop's 20, so a
     // tick never waits for a fan-out; above every normal process, so 64 local renderers

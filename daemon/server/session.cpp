@@ -52,7 +52,7 @@ void fillServerStatus(const ServerStats& s, v1::ServerStatus& out) {
 } // namespace
 
 Session::Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey peer_key,
-                 std::string peer)
+                 std::string peer, TlsContext* tls)
     : socket_(std::move(socket))
     , shard_(shard)
     , server_(shard.state())
@@ -65,10 +65,30 @@ Session::Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey
     , deadline_timer_(socket_.get_executor())
     , account_(server_.budget)
     , write_timer_(socket_.get_executor())
-    , linger_timer_(socket_.get_executor()) {}
+    , linger_timer_(socket_.get_executor()) {
+    if (tls)
+        tls_ = std::make_unique<TlsStream>(socket_, *tls);
+}
 
+// A TLS session's handshake runs under the handshake deadline, as the Hello does.
 void Session::start() {
     updateDeadline(false);
+    if (!tls_)
+        return doRead();
+    tls_->handshake([self = shared_from_this()](std::error_code ec) { self->onTlsHandshake(ec); });
+}
+
+// A peer that does not speak TLS (or trusts another certificate) is refused here: counted
+// as tls_failed, logged once per connection, at the rate the server log allows.
+void Session::onTlsHandshake(std::error_code ec) {
+    if (closed_)
+        return;
+    if (ec) {
+        log::server().warn("client {} ({}): TLS handshake failed: {}", id_, peer_,
+                           TlsStream::describe(ec));
+        return close(DisconnectReason::TlsFailed);
+    }
+    tls_ready_ = true;
     doRead();
 }
 
@@ -76,30 +96,37 @@ void Session::start() {
 
 void Session::doRead() {
     reading_ = true;
-    socket_.async_read_some(asio::buffer(read_buf_), [self = shared_from_this()](std::error_code ec,
-                                                                                 std::size_t n) {
-        self->reading_ = false;
-        if (self->closed_)
-            return;
-        if (ec) {
-            if (self->closing_)
-                return self->close(self->close_reason_);
-            // A shut sending side (EOF) may still read: it is owed its replies.
-            if (ec == asio::error::eof)
-                return self->onPeerShut();
-            const bool reset = ec == asio::error::connection_reset;
-            if (!reset)
-                log::server().info("client {} ({}): read error: {}", self->id_, self->peer_,
-                                   ec.message());
-            return self->close(reset ? DisconnectReason::PeerClosed : DisconnectReason::ReadError);
-        }
-        // After Goodbye, input is drained unread until the peer closes.
-        if (!self->closing_) {
-            self->reader_.append(self->read_buf_.data(), n);
-            self->processInput();
-        }
-        self->resumeReading();
-    });
+    auto done = [self = shared_from_this()](std::error_code ec, std::size_t n) {
+        self->onRead(ec, n);
+    };
+    if (tls_)
+        tls_->readSome(asio::buffer(read_buf_), std::move(done));
+    else
+        socket_.async_read_some(asio::buffer(read_buf_), std::move(done));
+}
+
+void Session::onRead(std::error_code ec, std::size_t n) {
+    reading_ = false;
+    if (closed_)
+        return;
+    if (ec) {
+        if (closing_)
+            return close(close_reason_);
+        // A shut sending side (EOF) may still read: it is owed its replies.
+        if (ec == asio::error::eof)
+            return onPeerShut();
+        const bool reset = ec == asio::error::connection_reset;
+        if (!reset)
+            log::server().info("client {} ({}): read error: {}", id_, peer_,
+                               tls_ ? TlsStream::describe(ec) : ec.message());
+        return close(reset ? DisconnectReason::PeerClosed : DisconnectReason::ReadError);
+    }
+    // After Goodbye, input is drained unread until the peer closes.
+    if (!closing_) {
+        reader_.append(read_buf_.data(), n);
+        processInput();
+    }
+    resumeReading();
 }
 
 // While a session has its in-flight Controls, its input waits in the socket: a peer that
@@ -218,9 +245,24 @@ void Session::armDeadline(std::chrono::milliseconds after, std::string text, Dis
         });
 }
 
+// A read token applies to TCP peers beyond loopback, or to every TCP peer when required.
+bool Session::needsReadToken() const {
+    if (config_.read_token.empty() || peer_key_.unix_peer)
+        return false;
+    return config_.require_read_token || !peer_key_.loopback;
+}
+
 void Session::onHello(const v1::Hello& hello) {
     hello_seen_ = true;
     name_ = hello.client_name();
+    if (needsReadToken() && !tokenMatches(hello.read_token(), config_.read_token) &&
+        (config_.auth_token.empty() || !tokenMatches(hello.read_token(), config_.auth_token)))
+        return goodbye(v1::GOODBYE_REASON_UNAUTHORISED,
+                       hello.read_token().empty()
+                           ? "this daemon streams to this address only with its read token "
+                             "(server.read_token_file; clients: --read-token-file)"
+                           : "wrong read token",
+                       DisconnectReason::Unauthorised);
     sub_ = fromHello(hello.subscription());
     deltas_ = hello.protocol_minor() >= kDeltasMinor;
     log::server().info("client {} ({}) '{}': hello, decimation {}, {}{}{}{}", id_, peer_, name_,

@@ -19,6 +19,7 @@
 #include "daemon/server/send_batch.hpp"
 #include "daemon/server/session_context.hpp"
 #include "daemon/server/subscription.hpp"
+#include "daemon/server/tls_stream.hpp"
 #include "wire/framing.hpp"
 
 namespace handd::server {
@@ -33,8 +34,10 @@ public:
 
     // `peer_key` says who the limits see (its `own`: a Unix peer of the daemon's uid or root,
     // authorised for Control, and trusted with the larger message cap from the start).
+    // `tls`: the connection came in on a tls:// listener; start() handshakes first, and every
+    // byte goes through TLS (written by Asio, never in the tick's batch).
     Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey peer_key,
-            std::string peer);
+            std::string peer, TlsContext* tls = nullptr);
 
     void start();
 
@@ -97,6 +100,9 @@ private:
 
     // ---- session.cpp: input
     void doRead();
+    void onRead(std::error_code ec, std::size_t n);
+    void onTlsHandshake(std::error_code ec);
+    bool needsReadToken() const;
     void resumeReading();
     void processInput();
     void onInput(ClientInput input);
@@ -119,6 +125,7 @@ private:
     void onBatchedWrite(long result, SendBatch& batch) override;
     // Hands the in-flight messages, less the `written` bytes already out, to Asio.
     void writeAsync(std::size_t written);
+    void onAsyncWritten(std::error_code ec);
     void wrote();
     void finishGracefully();
     // Half-closed: all it asked for answered and written. Then it closes.
@@ -140,6 +147,9 @@ private:
     void encodeHeldNow(const v1::Frame& frame);
 
     Socket socket_;
+    std::unique_ptr<TlsStream> tls_; // tls:// sessions alone
+    bool tls_ready_ = false;         // handshaken: until then nothing is written through TLS
+    std::string tls_out_;            // the in-flight messages in one piece: fewer records
     SessionContext& shard_;
     ServerState& server_;
     const ServerConfig& config_;

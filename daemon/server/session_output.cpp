@@ -170,7 +170,7 @@ void Session::maybeWrite(SendBatch* batch) {
     for (const auto& b : inflight_)
         inflight_bytes_ += b->size();
     writing_ = true;
-    if (!batch)
+    if (!batch || tls_)
         return writeAsync(0);
     iov_.clear();
     for (const auto& b : inflight_)
@@ -231,29 +231,41 @@ void Session::writeAsync(std::size_t written) {
                            self->config_.write_timeout.count());
         self->close(DisconnectReason::WriteTimeout);
     });
-    asio::async_write(socket_, buffers_,
-                      [self = shared_from_this()](std::error_code ec, std::size_t) {
-                          self->write_timer_.cancel();
-                          if (self->closed_) {
-                              self->writing_ = false;
-                              return;
-                          }
-                          if (ec) {
-                              self->writing_ = false;
-                              log::server().info("client {} ({}): write error: {}", self->id_,
-                                                 self->peer_, ec.message());
-                              return self->close(self->closing_ ? self->close_reason_
-                                                                : DisconnectReason::WriteError);
-                          }
-                          self->wrote();
-                          self->maybeWrite();
-                      });
+    auto done = [self = shared_from_this()](std::error_code ec, std::size_t) {
+        self->onAsyncWritten(ec);
+    };
+    if (!tls_)
+        return asio::async_write(socket_, buffers_, std::move(done));
+    // One piece: OpenSSL makes a record of each buffer it is given, so a batch of small
+    // messages would cost a record (and a send) each.
+    tls_out_.clear();
+    for (const auto& b : buffers_)
+        tls_out_.append(static_cast<const char*>(b.data()), b.size());
+    tls_->write(asio::buffer(tls_out_), std::move(done));
+}
+
+void Session::onAsyncWritten(std::error_code ec) {
+    write_timer_.cancel();
+    if (closed_) {
+        writing_ = false;
+        return;
+    }
+    if (ec) {
+        writing_ = false;
+        log::server().info("client {} ({}): write error: {}", id_, peer_,
+                           tls_ ? TlsStream::describe(ec) : ec.message());
+        return close(closing_ ? close_reason_ : DisconnectReason::WriteError);
+    }
+    wrote();
+    maybeWrite();
 }
 
 void Session::goodbye(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why) {
     if (closing_ || closed_)
         return;
     log::server().info("client {} ({}) '{}': goodbye: {}", id_, peer_, name_, text);
+    if (tls_ && !tls_ready_) // no TLS to say it through yet: the handshake's deadline, a full server
+        return close(why);
     closing_ = true;
     close_reason_ = why;
     ++deadline_generation_;

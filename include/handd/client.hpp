@@ -18,7 +18,7 @@ namespace handd::client {
 
 // The protocol this library speaks (docs/protocol.md, Versioning): its Hello says it.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 9;
+inline constexpr std::uint32_t kProtocolMinor = 10;
 
 // A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
 inline constexpr double kDefaultMaxRateHz = 60.0;
@@ -52,6 +52,16 @@ struct Options {
     // The daemon's --auth-token-file token, put into every Control whose own is empty.
     // Control over TCP needs it; a Unix-socket peer of the daemon's own user needs none.
     std::string auth_token;
+    // tls:// endpoints (docs/protocol.md, TLS and the read token): the PEM file of the CA
+    // the daemon's certificate must chain to; empty: the system's trust store. The name in
+    // the endpoint (a DNS name, also sent as SNI, or an IP address) must be the
+    // certificate's; a wrong CA or name fails connect() saying so.
+    std::string tls_ca_file;
+    // The daemon's server.read_token_file token, sent in the Hello: a daemon that has one
+    // streams to TCP clients beyond loopback (or, with require_read_token, to every TCP
+    // client) only with it, and says Goodbye(UNAUTHORISED) otherwise. Empty: auth_token is
+    // sent in its place (the daemon accepts its control token there too).
+    std::string read_token;
     // Minor 8 (object deltas, docs/protocol.md): a daemon sends a frame's objects whole
     // (objects_scope COMPLETE) only now and then, and otherwise only those that changed
     // (CHANGED). The Client keeps the whole scene from them (scene()). true: next() hands out
@@ -72,6 +82,11 @@ struct Options {
 // The subscription a Hello carries for `options`: its subscription, with the default
 // max_rate_hz and pace_latest applied to a LATEST one.
 v1::Subscription helloSubscription(const Options& options);
+
+// The first line of a token file (the daemon's server.read_token_file or auth_token_file),
+// blanks around it removed. Throws std::runtime_error naming the file when it cannot be read
+// or the line is empty.
+std::string readTokenFile(const std::string& path);
 
 // A Control the daemon answered with ok: false; what() is the daemon's text.
 class ControlRefused : public std::runtime_error {
@@ -97,8 +112,9 @@ public:
     Client(const Client&) = delete;
     Client& operator=(const Client&) = delete;
 
-    // Connects and completes the handshake. Throws std::runtime_error with what went
-    // wrong (refused, timeout, Goodbye and its text).
+    // Connects and completes the handshake ("tcp://HOST:PORT", "tls://HOST:PORT",
+    // "unix:PATH"). Throws std::runtime_error with what went wrong (refused, timeout, a
+    // certificate refused, Goodbye and its text).
     void connect(std::string_view endpoint, const Options& options = {});
     // Same endpoint and options again, after a loss.
     void reconnect();

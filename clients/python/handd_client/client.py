@@ -36,7 +36,7 @@ PARAMETERS = {
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
-PROTOCOL_MINOR = 9
+PROTOCOL_MINOR = 10
 
 
 class ClientError(Exception):
