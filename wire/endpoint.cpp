@@ -48,8 +48,8 @@ Endpoint Endpoint::parse(std::string_view text) {
             const auto close = rest.find(']');
             if (close == std::string_view::npos || close + 1 >= rest.size() ||
                 rest[close + 1] != ':')
-                throw std::invalid_argument("endpoint '" + std::string(text) +
-                                            "': want " + scheme + "[ADDRESS]:PORT");
+                throw std::invalid_argument("endpoint '" + std::string(text) + "': want " + scheme +
+                                            "[ADDRESS]:PORT");
             host = std::string(rest.substr(1, close - 1));
             port = rest.substr(close + 2);
         } else {

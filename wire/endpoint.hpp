@@ -1,5 +1,5 @@
-// Listen/connect addresses ("tcp://HOST:PORT", "tls://HOST:PORT", "unix:PATH") and the defaults daemon and clients
-// share.
+// Listen/connect addresses ("tcp://HOST:PORT", "tls://HOST:PORT", "unix:PATH") and the defaults
+// daemon and clients share.
 #pragma once
 
 #include <cstdint>

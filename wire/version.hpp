@@ -14,8 +14,8 @@ inline constexpr std::uint32_t kProtocolMajor = 1;
 // object deltas (Frame.objects_scope, objects_base_seq, ClientMessage.scene_request: a
 // session whose Hello says 8 or more is sent only the objects that changed, older ones every
 // object) (docs/protocol.md, Versioning, Object deltas); 9: two hands; 10: Hello.read_token,
-// GOODBYE_REASON_UNAUTHORISED (docs/protocol.md, TLS and the read token). The Python client (clients/python)
-// says the same minor.
+// GOODBYE_REASON_UNAUTHORISED (docs/protocol.md, TLS and the read token). The Python client
+// (clients/python) says the same minor.
 inline constexpr std::uint32_t kProtocolMinor = 10;
 
 } // namespace handd::wire

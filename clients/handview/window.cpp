@@ -210,12 +210,11 @@ int runWindow(const AppOptions& o) {
     app.wants.style = o.scene.style;
     app.wants.ghost = o.scene.ghost;
     if (o.replay.empty())
-        app.source = std::make_unique<LiveStream>(
-            LiveOptions{.endpoint = o.connect,
-                        .wants = app.wants,
-                        .paced = o.paced,
-                        .tls_ca_file = o.tls_ca,
-                        .read_token = o.read_token});
+        app.source = std::make_unique<LiveStream>(LiveOptions{.endpoint = o.connect,
+                                                              .wants = app.wants,
+                                                              .paced = o.paced,
+                                                              .tls_ca_file = o.tls_ca,
+                                                              .read_token = o.read_token});
     else
         app.source = std::make_unique<ReplayStream>(o.replay);
     glfwSetWindowUserPointer(w, &app);

@@ -62,8 +62,8 @@ void Client::Impl::open(const wire::Endpoint& ep) {
     tls.reset();
     if (ep.tls) {
         try {
-            tls = std::make_unique<TlsLink>(socket->native_handle(), ep.host,
-                                            options.tls_ca_file, options.timeout);
+            tls = std::make_unique<TlsLink>(socket->native_handle(), ep.host, options.tls_ca_file,
+                                            options.timeout);
         } catch (const std::exception& e) {
             socket.reset();
             throw std::runtime_error("connect " + ep.toString() + ": " + e.what());
@@ -115,7 +115,8 @@ void Client::Impl::send(std::string_view bytes) {
 
 void Client::Impl::writeAll(std::string_view bytes, std::error_code& ec) {
     if (!tls)
-        return static_cast<void>(asio::write(*socket, asio::buffer(bytes.data(), bytes.size()), ec));
+        return static_cast<void>(
+            asio::write(*socket, asio::buffer(bytes.data(), bytes.size()), ec));
     std::string error;
     if (!tls->write(bytes, error))
         ec = std::make_error_code(std::errc::connection_aborted);

@@ -42,7 +42,8 @@ bool waitFor(int fd, short events, int ms) {
 
 bool isAddress(const std::string& host) {
     unsigned char buf[16];
-    return inet_pton(AF_INET, host.c_str(), buf) == 1 || inet_pton(AF_INET6, host.c_str(), buf) == 1;
+    return inet_pton(AF_INET, host.c_str(), buf) == 1 ||
+           inet_pton(AF_INET6, host.c_str(), buf) == 1;
 }
 
 } // namespace
@@ -60,8 +61,9 @@ TlsLink::TlsLink(int fd, const std::string& host, const std::string& ca_file,
         fail(opensslReason());
     SSL_CTX_set_min_proto_version(ctx_, TLS1_2_VERSION);
     SSL_CTX_set_verify(ctx_, SSL_VERIFY_PEER, nullptr);
-    const int loaded = ca_file.empty() ? SSL_CTX_set_default_verify_paths(ctx_)
-                                       : SSL_CTX_load_verify_locations(ctx_, ca_file.c_str(), nullptr);
+    const int loaded = ca_file.empty()
+                           ? SSL_CTX_set_default_verify_paths(ctx_)
+                           : SSL_CTX_load_verify_locations(ctx_, ca_file.c_str(), nullptr);
     if (loaded != 1)
         fail("CA file " + (ca_file.empty() ? std::string("(the system's)") : ca_file) + ": " +
              opensslReason());
@@ -164,8 +166,8 @@ long TlsLink::readSome(char* into, std::size_t size) {
     std::size_t got = 0;
     std::string ignored;
     while (got < size) {
-        const int r = SSL_read(ssl_, into + got, static_cast<int>(std::min<std::size_t>(
-                                                     size - got, 1 << 30)));
+        const int r = SSL_read(ssl_, into + got,
+                               static_cast<int>(std::min<std::size_t>(size - got, 1 << 30)));
         flush(ignored); // a post-handshake message may want an answer
         if (r > 0) {
             got += static_cast<std::size_t>(r);

@@ -14,8 +14,8 @@ namespace handd::server {
 // A peer as the limits see it: its IP address (TCP) or uid (Unix).
 struct PeerKey {
     bool unix_peer = false;
-    std::string key;  // "127.0.0.1", "uid 1000"
-    bool own = false; // a Unix peer with the daemon's uid or root: may use the reserve
+    std::string key;       // "127.0.0.1", "uid 1000"
+    bool own = false;      // a Unix peer with the daemon's uid or root: may use the reserve
     bool loopback = false; // a TCP peer on 127/8 or ::1 (the read token's "beyond loopback")
 };
 

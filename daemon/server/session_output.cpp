@@ -264,7 +264,8 @@ void Session::goodbye(v1::GoodbyeReason reason, const std::string& text, Disconn
     if (closing_ || closed_)
         return;
     log::server().info("client {} ({}) '{}': goodbye: {}", id_, peer_, name_, text);
-    if (tls_ && !tls_ready_) // no TLS to say it through yet: the handshake's deadline, a full server
+    if (tls_ &&
+        !tls_ready_) // no TLS to say it through yet: the handshake's deadline, a full server
         return close(why);
     closing_ = true;
     close_reason_ = why;

@@ -38,8 +38,8 @@ TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file
     if (SSL_CTX_use_PrivateKey_file(ctx, key_file.c_str(), SSL_FILETYPE_PEM) != 1)
         throw std::runtime_error("server.tls_key " + key_file + ": " + opensslReason());
     if (SSL_CTX_check_private_key(ctx) != 1)
-        throw std::runtime_error("server.tls_key " + key_file + " is not the key of " +
-                                 cert_file + ": " + opensslReason());
+        throw std::runtime_error("server.tls_key " + key_file + " is not the key of " + cert_file +
+                                 ": " + opensslReason());
 }
 
 TlsContext::~TlsContext() = default;

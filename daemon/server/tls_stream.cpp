@@ -26,12 +26,12 @@ void TlsStream::handshake(std::function<void(std::error_code)> done) {
 }
 
 void TlsStream::readSome(asio::mutable_buffer into, Done done) {
-    impl_->stream.async_read_some(into, [done = std::move(done)](std::error_code ec,
-                                                                 std::size_t n) {
-        if (ec == asio::ssl::error::stream_truncated)
-            ec = asio::error::eof;
-        done(ec, n);
-    });
+    impl_->stream.async_read_some(into,
+                                  [done = std::move(done)](std::error_code ec, std::size_t n) {
+                                      if (ec == asio::ssl::error::stream_truncated)
+                                          ec = asio::error::eof;
+                                      done(ec, n);
+                                  });
 }
 
 void TlsStream::write(asio::const_buffer bytes, Done done) {

@@ -114,7 +114,13 @@ void DaemonProcess::launch(std::vector<std::string> extra_args) {
     for (;;) {
         try {
             client::Client a, b;
-            a.connect(tcp());
+            try {
+                a.connect(tcp());
+            } catch (const std::runtime_error& e) {
+                // A daemon that asks every TCP client for its read token answers: it is up.
+                if (std::string(e.what()).find("said goodbye") == std::string::npos)
+                    throw;
+            }
             b.connect(unix());
             return;
         } catch (const std::exception&) {

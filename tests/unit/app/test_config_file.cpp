@@ -194,6 +194,10 @@ hand = "my_hand.toml"
 calibration = "/etc/handd/me.toml"
 [server]
 auth_token_file = "token"
+read_token_file = "read.token"
+require_read_token = true
+tls_cert = "/etc/handd/cert.pem"
+tls_key = "key.pem"
 write_timeout_ms = 500
 every_frame_queue = 100
 max_clients = 8
@@ -206,6 +210,11 @@ io_realtime_priority = 5
     EXPECT_EQ(out.options->hand_file, ::testing::TempDir() + "my_hand.toml");
     EXPECT_EQ(out.options->calibration_file, "/etc/handd/me.toml");
     EXPECT_EQ(out.options->auth_token_file, ::testing::TempDir() + "token");
+    EXPECT_EQ(out.options->read_token_file, ::testing::TempDir() + "read.token");
+    EXPECT_TRUE(out.options->server.require_read_token);
+    EXPECT_EQ(out.options->server.tls_cert_file, "/etc/handd/cert.pem");
+    EXPECT_EQ(out.options->server.tls_key_file, ::testing::TempDir() + "key.pem");
+    EXPECT_FALSE(parse({}).options->server.require_read_token);
     EXPECT_EQ(out.options->server.write_timeout, std::chrono::milliseconds(500));
     EXPECT_EQ(out.options->server.every_frame_queue, 100u);
     EXPECT_EQ(out.options->server.max_clients, 8u);

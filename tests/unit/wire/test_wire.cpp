@@ -26,6 +26,20 @@ TEST(Endpoint, ParsesAndRejects) {
     EXPECT_THROW(wire::Endpoint::parse("unix:"), std::invalid_argument);
 }
 
+TEST(Endpoint, TlsIsTcpWithTls) {
+    const auto t = wire::Endpoint::parse("tls://handd.lab:7465");
+    EXPECT_EQ(t.kind, wire::Endpoint::Tcp);
+    EXPECT_TRUE(t.tls);
+    EXPECT_EQ(t.host, "handd.lab");
+    EXPECT_EQ(t.port, 7465);
+    EXPECT_EQ(t.toString(), "tls://handd.lab:7465");
+    EXPECT_EQ(wire::Endpoint::parse("tls://[::1]:9").toString(), "tls://[::1]:9");
+    EXPECT_FALSE(wire::Endpoint::parse("tcp://h:1").tls);
+    EXPECT_EQ(wire::Endpoint::parse("tcp://h:1").toString(), "tcp://h:1");
+    EXPECT_THROW(wire::Endpoint::parse("tls://host"), std::invalid_argument);
+    EXPECT_THROW(wire::Endpoint::parse("tls://:1"), std::invalid_argument);
+}
+
 TEST(Endpoint, DefaultSocketPathFollowsEnvironment) {
     setenv("RUNTIME_DIRECTORY", "/run/handd-a:/run/other", 1);
     EXPECT_EQ(wire::defaultUnixSocketPath(), "/run/handd-a/handd.sock");

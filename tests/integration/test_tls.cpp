@@ -1,0 +1,248 @@
+// TLS and the read token through the real handd: tls:// streams, certificates refused (wrong
+// CA, wrong name), Goodbye(UNAUTHORISED) without the read token, garbage on the TLS port.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "handd/client.hpp"
+#include "tests/client_seam/client_seam.hpp"
+#include "tests/integration/daemon_process.hpp"
+#include "tests/integration/raw_peer.hpp"
+#include "tests/unit/harness/listen_port.hpp"
+
+namespace handd {
+namespace {
+
+using namespace std::chrono_literals;
+using testing::DaemonProcess;
+
+// Made at test time with the openssl CLI: a CA, a server certificate it signed for the name
+// "localhost" alone (no IP address), and a second CA that signed nothing of the daemon's.
+struct TestPki {
+    std::string dir, ca, other_ca, cert, key;
+    explicit TestPki(const std::string& at)
+        : dir(at) {
+        ca = dir + "/ca.pem";
+        other_ca = dir + "/other-ca.pem";
+        cert = dir + "/server.pem";
+        key = dir + "/server.key";
+        std::ofstream(dir + "/san.cnf") << "subjectAltName=DNS:localhost\n";
+        const std::string ec = " -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes ";
+        const std::string d = " 2>&1 && cd " + dir + " && ";
+        run("cd " + dir + " && openssl req -x509" + ec +
+            "-keyout ca.key -out ca.pem -days 2 -subj /CN=handd-test-ca" + d + "openssl req" + ec +
+            "-keyout server.key -out server.csr -subj /CN=localhost" + d +
+            "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
+            "-out server.pem -days 2 -extfile san.cnf" +
+            d + "openssl req -x509" + ec +
+            "-keyout other-ca.key -out other-ca.pem -days 2 -subj /CN=handd-other-ca 2>&1");
+    }
+    static void run(const std::string& command) {
+        int status = 0;
+        const std::string out = testing::runCommand(command, status);
+        if (status != 0)
+            throw std::runtime_error("openssl failed (" + command + "): " + out);
+    }
+};
+
+std::string writeToken(const std::string& path, const std::string& token) {
+    std::ofstream(path) << token << "\n";
+    ::chmod(path.c_str(), 0600);
+    return token;
+}
+
+// One daemon for the suite: a tls:// listener beside the usual tcp:// and unix: ones, a read
+// token required of every TCP client (require_read_token: loopback counts too), a control
+// token.
+class Tls : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        char tmpl[] = "/tmp/handd-tls-XXXXXX";
+        ASSERT_NE(mkdtemp(tmpl), nullptr);
+        pki_ = std::make_unique<TestPki>(tmpl);
+        read_token_ = writeToken(pki_->dir + "/read.token", "0123456789abcdef0123456789abcdef");
+        auth_token_ = writeToken(pki_->dir + "/auth.token", "fedcba9876543210fedcba9876543210");
+        const std::string config = pki_->dir + "/handd.toml";
+        std::ofstream(config) << "[server]\ntls_cert = \"server.pem\"\ntls_key = \"server.key\"\n"
+                                 "read_token_file = \"read.token\"\n"
+                                 "auth_token_file = \"auth.token\"\nrequire_read_token = true\n";
+        tls_port_ = testing::listenPort();
+        daemon_ = std::make_unique<DaemonProcess>(std::vector<std::string>{
+            "--config", config, "--listen", "tls://localhost:" + std::to_string(tls_port_)});
+    }
+    static void TearDownTestSuite() {
+        daemon_.reset();
+        std::filesystem::remove_all(pki_->dir);
+        pki_.reset();
+    }
+    static std::string tls(const std::string& host = "localhost") {
+        return "tls://" + host + ":" + std::to_string(tls_port_);
+    }
+    static client::Options trusted(const std::string& name) {
+        client::Options o;
+        o.client_name = name;
+        o.tls_ca_file = pki_->ca;
+        o.read_token = read_token_;
+        return o;
+    }
+    // What connect() said, "" when it connected.
+    static std::string refusal(client::Client& c, const std::string& endpoint,
+                               const client::Options& o) {
+        try {
+            c.connect(endpoint, o);
+            return "";
+        } catch (const std::runtime_error& e) {
+            return e.what();
+        }
+    }
+    static std::uint64_t disconnects(const std::string& reason) {
+        client::Client admin; // same uid on the Unix socket: trusted, no token
+        client::Options quiet;
+        quiet.subscription.set_no_frames(true);
+        admin.connect(daemon_->unix(), quiet);
+        v1::Control status;
+        status.mutable_status();
+        const auto d = admin.control(status).status().server().disconnects();
+        return d.count(reason) ? d.at(reason) : 0;
+    }
+
+    static inline std::unique_ptr<TestPki> pki_;
+    static inline std::unique_ptr<DaemonProcess> daemon_;
+    static inline std::string read_token_, auth_token_;
+    static inline int tls_port_ = 0;
+};
+
+TEST_F(Tls, EveryFrameAndLatestStreamOverTls) {
+    client::Client logger, viewer;
+    auto every = trusted("logger");
+    every.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
+    logger.connect(tls(), every);
+    viewer.connect(tls(), trusted("viewer"));
+    EXPECT_EQ(logger.welcome().protocol_minor(), 10u);
+    v1::ServerMessage m;
+    std::uint64_t last = 0;
+    int frames = 0;
+    while (frames < 500) {
+        ASSERT_TRUE(logger.next(m, 5000ms)) << daemon_->log();
+        if (!m.has_frame())
+            continue;
+        if (last != 0) {
+            ASSERT_EQ(m.frame().seq(), last + 1) << "a frame lost or reordered over TLS";
+        }
+        last = m.frame().seq();
+        EXPECT_EQ(m.frame().sensors_size(), 15);
+        ++frames;
+    }
+    std::uint64_t latest = 0;
+    for (int i = 0; i < 20;) {
+        ASSERT_TRUE(viewer.next(m, 5000ms));
+        if (!m.has_frame())
+            continue;
+        EXPECT_GT(m.frame().seq(), latest);
+        latest = m.frame().seq();
+        ++i;
+    }
+    // Control over TLS with the control token.
+    auto control = trusted("control");
+    control.auth_token = auth_token_;
+    control.subscription.set_no_frames(true);
+    client::Client admin;
+    admin.connect(tls(), control);
+    EXPECT_GE(admin.status().server().clients(), 3u);
+}
+
+TEST_F(Tls, WrongCaOrNameIsRefused) {
+    client::Client c;
+    auto other = trusted("other-ca");
+    other.tls_ca_file = pki_->other_ca;
+    const std::string wrong_ca = refusal(c, tls(), other);
+    EXPECT_NE(wrong_ca.find("certificate is refused"), std::string::npos) << wrong_ca;
+    EXPECT_NE(wrong_ca.find("local issuer"), std::string::npos) << wrong_ca;
+    EXPECT_FALSE(c.connected());
+    // The certificate names localhost, not the address.
+    const std::string wrong_name = refusal(c, tls("127.0.0.1"), trusted("by-address"));
+    EXPECT_NE(wrong_name.find("mismatch"), std::string::npos) << wrong_name;
+    // And the same client, right CA and name, gets in.
+    EXPECT_EQ(refusal(c, tls(), trusted("right")), "");
+}
+
+TEST_F(Tls, WithoutTheReadTokenAClearGoodbye) {
+    auto none = trusted("no-token");
+    none.read_token.clear();
+    client::Client c;
+    const std::string text = refusal(c, tls(), none);
+    EXPECT_NE(text.find("read token"), std::string::npos) << text;
+    ASSERT_TRUE(c.goodbye().has_value());
+    EXPECT_EQ(c.goodbye()->reason(), v1::GOODBYE_REASON_UNAUTHORISED);
+    auto wrong = trusted("wrong-token");
+    wrong.read_token = std::string(32, 'a');
+    client::Client w;
+    EXPECT_NE(refusal(w, tls(), wrong).find("wrong read token"), std::string::npos);
+    // require_read_token: plain TCP on loopback too; never the Unix socket.
+    client::Options plain;
+    client::Client p;
+    EXPECT_NE(refusal(p, daemon_->tcp(), plain).find("read token"), std::string::npos);
+    client::Client u;
+    EXPECT_EQ(refusal(u, daemon_->unix(), plain), "");
+    // The control token opens the stream as well.
+    auto with_control = trusted("control-token");
+    with_control.read_token.clear();
+    with_control.auth_token = auth_token_;
+    client::Client ct;
+    EXPECT_EQ(refusal(ct, tls(), with_control), "");
+    // Counted once each session is closed (after its Goodbye's linger).
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (disconnects("unauthorised") < 3 && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(20ms);
+    EXPECT_GE(disconnects("unauthorised"), 3u);
+}
+
+// Bytes that are no TLS (a plain Hello, noise), or a plain client, on the TLS port: refused,
+// counted as tls_failed and logged; and bad bytes after the handshake get the Goodbye any
+// client gets, through TLS. The daemon keeps serving TLS clients.
+TEST_F(Tls, GarbageOnTheTlsPortIsRefusedCountedAndLogged) {
+    const std::uint64_t before = disconnects("tls_failed");
+    for (const std::string& bytes : {testing::helloBytes("plain"), std::string(4096, '\x16'),
+                                     std::string("GET / HTTP/1.1\r\n\r\n")}) {
+        const int fd = testing::connectTcp(tls_port_);
+        ASSERT_GE(fd, 0);
+        testing::sendAll(fd, bytes);
+        const auto ending = testing::awaitEnding(fd, std::chrono::steady_clock::now() + 5s);
+        ::close(fd);
+        EXPECT_TRUE(ending.closed);
+        EXPECT_FALSE(ending.goodbye.has_value());
+    }
+    client::Client plain;
+    EXPECT_NE(refusal(plain, "tcp://127.0.0.1:" + std::to_string(tls_port_), {}), "");
+    const auto until = std::chrono::steady_clock::now() + 10s;
+    while (disconnects("tls_failed") < before + 4 && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(20ms);
+    EXPECT_GE(disconnects("tls_failed"), before + 4);
+    EXPECT_NE(daemon_->log().find("TLS handshake failed"), std::string::npos);
+
+    client::Client hostile;
+    hostile.connect(tls(), trusted("hostile"));
+    testing::sendRaw(hostile, std::string("\xff\xff\xff\xff\xff\xff\xff\xff\xff\xff", 10));
+    v1::ServerMessage m;
+    while (hostile.next(m, 5000ms) && !m.has_goodbye()) {
+    }
+    ASSERT_TRUE(hostile.goodbye().has_value());
+    EXPECT_EQ(hostile.goodbye()->reason(), v1::GOODBYE_REASON_MALFORMED);
+
+    client::Client after;
+    after.connect(tls(), trusted("after"));
+    int frames = 0;
+    while (frames < 10 && after.next(m, 5000ms))
+        frames += m.has_frame();
+    EXPECT_EQ(frames, 10);
+}
+
+} // namespace
+} // namespace handd
