@@ -98,6 +98,12 @@ add_test(NAME python_client
 set_tests_properties(python_client PROPERTIES TIMEOUT 180 LABELS integration
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;HANDD_BIN=$<TARGET_FILE:handd>;HANDD_EXAMPLES=${PROJECT_SOURCE_DIR}/clients/python/examples;HANDD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
+# The Python client over tls:// (certificates made by the openssl CLI) and the read token.
+add_test(NAME python_client_tls
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_tls.py)
+set_tests_properties(python_client_tls PROPERTIES TIMEOUT 60 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python:${CMAKE_CURRENT_SOURCE_DIR};HANDD_BIN=$<TARGET_FILE:handd>")
+
 # The Python client's kept scene (object deltas), on hand-built frames and a scripted server.
 add_test(NAME python_client_scene
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_scene.py)

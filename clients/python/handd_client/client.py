@@ -2,10 +2,11 @@
 
 import collections
 import socket
+import ssl
 import time
 
 from . import handd_pb2 as pb
-from .endpoint import parse_endpoint
+from .endpoint import is_tls, parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
 from .hands import frame_hands
 from .scene import SceneStream, carries_objects
@@ -90,9 +91,16 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
 class Client:
     """Connects and completes the handshake, or raises ClientError saying why.
 
-    ``endpoint``: 'tcp://HOST:PORT' or 'unix:PATH' ('' is tcp://127.0.0.1:7464).
-    Control over TCP needs ``auth_token`` (the daemon's --auth-token-file); a Unix-socket
-    peer of the daemon's own user needs none.
+    ``endpoint``: 'tcp://HOST:PORT', 'tls://HOST:PORT' or 'unix:PATH' ('' is
+    tcp://127.0.0.1:7464). Control over TCP needs ``auth_token`` (the daemon's
+    --auth-token-file); a Unix-socket peer of the daemon's own user needs none.
+
+    tls:// (docs/protocol.md, "TLS and the read token"): the daemon's certificate must chain
+    to ``ca_file`` (PEM; None: the system's trust store) and name HOST (checked, and sent as
+    SNI); TLS 1.2 at least. ``read_token``: the daemon's server.read_token_file token, which
+    a daemon that has one needs from TCP clients beyond loopback (every TCP client with
+    require_read_token); without it the daemon says Goodbye (GOODBYE_REASON_UNAUTHORISED).
+    Empty: ``auth_token`` is sent in its place.
 
     ``scene`` is the daemon's scene (a pb.Scene): the Welcome's, then that of each
     SceneChanged event (protocol minor 5) as the stream hands it out, so that it is the scene
@@ -111,7 +119,8 @@ class Client:
     """
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
-                 max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True):
+                 max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True,
+                 ca_file=None, read_token=""):
         self.endpoint = endpoint
         self.complete_objects = complete_objects
         self._deltas = SceneStream(self._request_scene)
@@ -131,12 +140,20 @@ class Client:
             else:
                 self._sock = socket.create_connection(address, timeout=timeout)
                 self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+                if is_tls(endpoint):
+                    context = ssl.create_default_context(cafile=ca_file)
+                    context.minimum_version = ssl.TLSVersion.TLSv1_2
+                    self._sock = context.wrap_socket(self._sock, server_hostname=address[0])
+        except ssl.SSLCertVerificationError as e:
+            raise ClientError("connect %s: TLS: the server's certificate is refused: %s"
+                              % (endpoint, e.verify_message)) from e
         except OSError as e:
             raise ClientError("connect %s: %s" % (endpoint or "tcp://127.0.0.1:7464", e)) from e
         hello = pb.ClientMessage()
         hello.hello.protocol_major = PROTOCOL_MAJOR
         hello.hello.protocol_minor = PROTOCOL_MINOR
         hello.hello.client_name = name
+        hello.hello.read_token = read_token or auth_token
         if subscription is not None:
             hello.hello.subscription.CopyFrom(subscription)
         self.send(hello)
