@@ -24,7 +24,7 @@ struct AppOptions {
     RenderOptions render;
     bool overlay = true;
     double display_hz = 0.0; // 0: the monitor's (60 offscreen)
-    bool paced = false;      // paced LATEST (client::Options::pace_latest)
+    bool paced = true;       // paced LATEST (client::Options::pace_latest)
     std::string tls_ca;      // client::Options::tls_ca_file
     std::string read_token;  // client::Options::read_token, from --read-token-file
 };

@@ -67,9 +67,10 @@ int main(int argc, char** argv) {
     app.add_flag("--no-overlay", no_overlay, "no text");
     app.add_option("--display-rate", o.display_hz,
                    "frames per second to subscribe to (default: the monitor's, 60 offscreen)");
-    app.add_flag("--paced", o.paced,
-                 "the daemon writes a frame only once the last one was read (protocol minor 4): "
-                 "no backlog over a slow link");
+    app.add_flag("--paced,!--unpaced", o.paced,
+                 "paced LATEST (default; protocol minor 4): the daemon keeps at most its window "
+                 "of frames unread, so a slow link gets the newest frame, not a backlog; "
+                 "--unpaced: written whenever the daemon's socket queue is empty");
     CLI11_PARSE(app, argc, argv);
     try {
         if (!read_token_file.empty())

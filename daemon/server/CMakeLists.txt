@@ -16,3 +16,6 @@ if(LIBURING_FOUND)
 else()
     message(STATUS "handd: liburing not found: frame writes use one sendmsg per client")
 endif()
+# The kernel's tcp_info (with tcpi_min_rtt, which glibc's lacks) clashes with glibc's
+# <netinet/tcp.h> in one translation unit: this file is compiled on its own.
+set_source_files_properties(link_delay.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

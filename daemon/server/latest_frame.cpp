@@ -7,7 +7,13 @@ LatestFrame::LatestFrame(FrameAccount& account, double max_rate_hz, std::uint64_
                          bool paced)
     : account_(account)
     , schedule_(max_rate_hz, session_id)
-    , paced_(paced) {}
+    , paced_(paced)
+    , rate_hz_(max_rate_hz > 0 ? max_rate_hz : kUnlimitedRateHz) {}
+
+void LatestFrame::setLinkDelay(std::int64_t round_trip_ns) {
+    const double frames = static_cast<double>(round_trip_ns) * 1e-9 * rate_hz_;
+    window_ = frames >= kMaxWindow - 1 ? kMaxWindow : 1 + static_cast<std::uint32_t>(frames);
+}
 
 bool LatestFrame::replace(std::shared_ptr<const v1::Frame> frame) {
     const bool conflated = holding() && due_;
@@ -36,19 +42,26 @@ wire::SharedBytes LatestFrame::take(bool grouped) {
     due_ = false;
     unread_since_ns_ = 0;
     cleared_ = false;
-    if (paced_) {
-        written_seq_ = seq_;
-        awaiting_read_ = true;
-    }
+    // The gate let it go: fewer than window_ (<= kMaxWindow) were unread.
+    if (paced_ && unread_count_ < kMaxWindow)
+        unread_[unread_count_++] = seq_;
     frame_.reset();
     return std::move(bytes_);
 }
 
+// Reading a frame reads every one written before it (a conflating client returns the newest
+// of what it has read).
 bool LatestFrame::frameRead(std::uint64_t seq) {
-    if (!paced_ || !awaiting_read_ || seq < written_seq_)
+    std::uint32_t read = 0;
+    while (read < unread_count_ && unread_[read] <= seq)
+        ++read;
+    if (!paced_ || read == 0)
         return false;
-    awaiting_read_ = false;
-    return holding();
+    const bool was_held = awaitingRead();
+    for (std::uint32_t i = read; i < unread_count_; ++i)
+        unread_[i - read] = unread_[i];
+    unread_count_ -= read;
+    return was_held && holding();
 }
 
 void LatestFrame::clear() {

@@ -1,6 +1,7 @@
 // A LATEST session's one waiting frame, and the gates that hold it back (pure: no socket).
 #pragma once
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <memory>
@@ -16,15 +17,25 @@ namespace handd::server {
 // Newest replaces: a frame offered replaces the one waiting, which counts as conflated when
 // it was due. A frame waits unencoded (the frame itself, shared with the loop's pool), so a
 // frame that is not due costs no encoding; it is encoded only once the gate lets it go. The
-// gates, in order: the paced FrameRead (after a frame was written, none until the client
-// says it read it), max_rate_hz (RateSchedule), and the kernel's queue (nothing the session
-// was sent before still waits there; the session asks the socket, given as `kernel_busy`).
+// gates, in order: the paced FrameRead (once `window` frames are written and unread, none
+// until the client says it read one), max_rate_hz (RateSchedule), and the kernel's queue
+// (nothing the session was sent before still waits there; the session asks the socket, given
+// as `kernel_busy`).
+//
+// The paced window is one frame, unless the link's round trip is long against the frame
+// interval: then 1 + round trip x rate frames (setLinkDelay), so that a far link that drains
+// fast still gets its asked rate, while a slow one (whose own round trip, without its
+// queue, is short) keeps one frame on its way: the newest the link could carry.
 class LatestFrame {
 public:
     // How often the shard looks at every held frame again (Session::lookAgain), should no
     // tick come meanwhile (a paused daemon): a frame is never left unsent for good.
     static constexpr std::chrono::milliseconds kRetry{100};
     static constexpr std::int64_t kRetryNs = std::chrono::nanoseconds(kRetry).count();
+    // Frames a paced session may have written and unread, at most (a 130 ms round trip at
+    // 60 Hz); the rate of an unlimited session, for its window.
+    static constexpr std::uint32_t kMaxWindow = 8;
+    static constexpr double kUnlimitedRateHz = 1000.0;
 
     enum class Verdict {
         Write, // the waiting frame goes now
@@ -50,7 +61,7 @@ public:
             return Verdict::Write;
         if (!due_ && retry_now_ns)
             due_ = *retry_now_ns - tick_ns_ >= kRetryNs / 2 && schedule_.due(*retry_now_ns);
-        if (awaiting_read_)
+        if (awaitingRead())
             return Verdict::Hold;
         if (!due_ || kernel_busy())
             return Verdict::Wait;
@@ -75,7 +86,11 @@ public:
     // one) opens the paced gate. True when a frame waits (it goes with the next tick, or the
     // next look again without one).
     bool frameRead(std::uint64_t seq);
-    bool awaitingRead() const { return awaiting_read_; }
+    bool awaitingRead() const { return paced_ && unread_count_ >= window_; }
+    // The link's round trip without its queues (TCP's minimum RTT; 0: none known, a Unix
+    // socket): the paced window becomes 1 + floor(rtt x rate), at most kMaxWindow.
+    void setLinkDelay(std::int64_t round_trip_ns);
+    std::uint32_t window() const { return window_; }
     // The earliest tick time of a frame that matters to this session: the schedule's next due
     // time (0 before the first frame), any frame (0) without a rate. It moves on only when a
     // frame is taken, so while a due frame waits every newer frame matters (it replaces the
@@ -111,9 +126,11 @@ private:
     bool due_ = false;                 // by the schedule; only a due frame counts as conflated
     std::int64_t unread_since_ns_ = 0; // the first look that found a due frame held
     bool cleared_ = false;             // the gate said Write for this frame
-    // Paced: the seq of the last frame written, and whether the client has yet to read it.
-    std::uint64_t written_seq_ = 0;
-    bool awaiting_read_ = false;
+    double rate_hz_;                   // max_rate_hz, or kUnlimitedRateHz
+    // Paced: the seqs of the frames written and not yet read, oldest first.
+    std::uint32_t window_ = 1;
+    std::array<std::uint64_t, kMaxWindow> unread_{};
+    std::uint32_t unread_count_ = 0;
 };
 
 } // namespace handd::server

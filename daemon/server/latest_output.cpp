@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 
 #include "daemon/server/frame_encoding.hpp"
+#include "daemon/server/link_delay.hpp"
 #include "daemon/server/session.hpp"
 #include "os/clock.hpp"
 
@@ -75,9 +76,21 @@ void Session::gatherLatest() {
         }
     }
     frameGiven(latest_->seq());
+    if (sub_.paced && !peer_key_.unix_peer)
+        measureLink();
     inflight_.push_back(latest_->take(shard_.groupsRates()));
     inflight_charged_ += inflight_.back()->size();
     ++inflight_frames_;
+}
+
+// A paced TCP session's window follows the link's round trip, looked at once a second (the
+// kernel's minimum moves only when the path changes).
+void Session::measureLink() {
+    const std::int64_t now = os::monotonicNs();
+    if (now < link_measured_until_ns_)
+        return;
+    link_measured_until_ns_ = now + 1'000'000'000;
+    latest_->setLinkDelay(tcpMinRttNs(socket_.native_handle()));
 }
 
 // The client has read up to `seq`. Reading the last frame written (or claiming a later one)

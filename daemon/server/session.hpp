@@ -137,6 +137,7 @@ private:
     LatestFrame::Verdict latestGate();
     void gatherLatest();
     void onFrameRead(std::uint64_t seq);
+    void measureLink();
     // ---- session_deltas.cpp: object deltas
     void onSceneRequest();
     // Frame `seq` went to this session (queued whole, or taken to be written): the next lists
@@ -193,6 +194,7 @@ private:
     std::uint64_t last_frame_seq_ = 0; // the frame given last (frameGiven), 0: none yet
     bool scene_requested_ = false;     // the next frame given lists every object
     bool looking_again_ = false;       // lookAgain() runs: a held frame may be due by the clock
+    std::int64_t link_measured_until_ns_ = 0; // paced TCP: the window's round trip, until then
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;

@@ -36,14 +36,15 @@ struct Options {
     // buffer, old after a pause: without this, a client would read those one by one. Only
     // when next() is not asked for the raw bytes. false: every frame as it came.
     bool conflate_latest = true;
-    // LATEST: ask for a paced subscription (protocol minor 4): the server writes a frame only
-    // once next() has returned the one before (next() says FrameRead for each frame it
-    // returns), so at most one frame is ever on its way, over any network, and after a stall
-    // the first frame read is one the server wrote at its first tick after the last read.
-    // It costs the server a read per frame: on loopback, where conflate_latest already keeps
-    // the client on the newest frame, it bought no lower age (docs/performance-load.md), so it
-    // is off by default. A server of minor 3 or older echoes no `paced`: frames come unpaced.
-    bool pace_latest = false;
+    // LATEST: ask for a paced subscription (protocol minor 4): next() says FrameRead for each
+    // frame it returns, and the server keeps at most its window of frames written and unread
+    // (one; more on a link whose round trip is long against the frame interval, so a far,
+    // fast link keeps its rate: docs/protocol.md). Over a slow link the frames then never
+    // queue in the network (2 Mbit/s, 60 Hz: 25 ms old at p50 instead of 77 ms,
+    // docs/performance.md); on loopback it costs the server a read per frame and the client
+    // nothing of its rate. On by default; false: the server writes whenever the kernel's
+    // queue is empty. A server of minor 3 or older echoes no `paced`: frames come unpaced.
+    bool pace_latest = true;
     // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting; 0: the kernel's.
     // Small ones (8 KiB) made loopback TCP drop and retransmit at 1 kHz: conflate instead.
     int latest_receive_buffer_bytes = 0;

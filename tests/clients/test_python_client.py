@@ -242,11 +242,11 @@ class Daemon(WithDaemon, unittest.TestCase):
             handd_client.subscription(max_rate_hz=-1)
         with self.assertRaises(ValueError):
             handd_client.subscription(every_frame=True, max_rate_hz=60)
-        # Every tick wanted, then 300 ms without reading: over TCP frames wait in this side's
-        # receive buffer. newest skips them: the frame it yields is younger than the pause,
-        # the plain one is not.
+        # Unpaced, every tick wanted, then 300 ms without reading: over TCP frames wait in
+        # this side's receive buffer. newest skips them: the frame it yields is younger than
+        # the pause, the plain one is not. (Paced, the default, one frame waits: below.)
         with handd_client.Client(self.tcp, subscription=handd_client.subscription(
-                contents=["objects"])) as c:
+                contents=["objects"], paced=False)) as c:
             next(c.frames(timeout=3.0))
             time.sleep(0.3)
             plain = next(c.frames(timeout=3.0))
@@ -268,6 +268,9 @@ class Daemon(WithDaemon, unittest.TestCase):
         # at the tick after the last read), and the one after it is fresh, 300 ticks on: not
         # the next seq, as a plain reader of an unpaced TCP stream gets.
         sub = handd_client.subscription(contents=["objects"], paced=True)
+        self.assertEqual(handd_client.subscription(contents=["objects"]), sub, "the default")
+        self.assertFalse(handd_client.subscription(every_frame=True).paced)
+        self.assertFalse(handd_client.subscription(no_frames=True).paced)
         with handd_client.Client(self.tcp, subscription=sub) as c:
             self.assertTrue(c.welcome.subscription.paced)
             frames = c.frames(timeout=3.0)

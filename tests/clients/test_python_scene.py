@@ -196,11 +196,12 @@ def scene_requests(sent):
 
 
 class ClientScene(unittest.TestCase):
-    def test_hello_says_minor_9(self):
+    def test_hello_says_minor_10(self):
         server = ScriptedServer([])
         handd_client.Client(server.endpoint()).close()
         sent = server.finish()
-        self.assertEqual(sent[0].hello.protocol_minor, 9)  # object deltas (8), two hands (9)
+        # object deltas (8), two hands (9), the read token (10)
+        self.assertEqual(sent[0].hello.protocol_minor, 10)
 
     def test_skipped_frames_still_change_the_scene(self):
         server = ScriptedServer([

@@ -22,7 +22,7 @@ struct LiveOptions {
     std::string endpoint; // "" the default TCP endpoint
     DisplayWants wants;
     std::chrono::milliseconds retry{500}; // between connection attempts
-    bool paced = false;      // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
+    bool paced = true;       // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
     std::string tls_ca_file; // tls:// endpoints (client::Options::tls_ca_file)
     std::string read_token;  // client::Options::read_token
 };

@@ -57,7 +57,7 @@ class ControlRefused(ClientError):
 
 
 def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, max_rate_hz=0.0,
-                 paced=False):
+                 paced=None):
     """A Subscription: contents by name ('measured', 'corrected', 'sensors', 'objects',
     'openxr'; none means all), every Nth tick, LATEST (default) or EVERY_FRAME delivery.
 
@@ -65,10 +65,14 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
     the newest when due; what a display or a printer wants. A daemon older than minor 2
     ignores it (its Welcome's subscription then says 0).
 
-    ``paced`` (LATEST only, minor 4): the client says FrameRead for each frame it parses, and
-    the server writes the next one only then, so at most one frame is ever on its way and a
-    reader that falls behind gets no backlog (docs/protocol.md, "How LATEST bounds a frame's
-    age"). The Welcome says whether the daemon applies it; this client then acts on it."""
+    ``paced`` (LATEST only, minor 4; None, the default: True for LATEST frames): the client
+    says FrameRead for each frame it parses, and the server keeps at most its window of frames
+    written and unread (one, more on a link of long round trip), so a slow link or a reader
+    that falls behind gets the newest frame, not a backlog (docs/protocol.md, "How LATEST
+    bounds a frame's age"). The Welcome says whether the daemon applies it; this client then
+    acts on it. False: unpaced."""
+    if paced is None:
+        paced = not every_frame and not no_frames
     if paced and every_frame:
         raise ValueError("paced is for LATEST delivery; EVERY_FRAME sends every tick")
     if max_rate_hz < 0 or max_rate_hz != max_rate_hz:
@@ -86,6 +90,11 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
     s.max_rate_hz = max_rate_hz
     s.paced = paced
     return s
+
+
+def default_subscription():
+    """What a Client without a subscription asks for: subscription()'s defaults."""
+    return subscription()
 
 
 class Client:
@@ -154,8 +163,9 @@ class Client:
         hello.hello.protocol_minor = PROTOCOL_MINOR
         hello.hello.client_name = name
         hello.hello.read_token = read_token or auth_token
-        if subscription is not None:
-            hello.hello.subscription.CopyFrom(subscription)
+        # None: LATEST, every tick, paced (subscription()'s defaults).
+        hello.hello.subscription.CopyFrom(
+            subscription if subscription is not None else default_subscription())
         self.send(hello)
         deadline = time.monotonic() + timeout
         while True:

@@ -100,7 +100,7 @@ int sceneRequests(const std::vector<v1::ClientMessage>& sent) {
 
 } // namespace
 
-TEST(ClientScene, TheHelloSaysMinor9) {
+TEST(ClientScene, TheHelloSaysMinor10) {
     ScriptedServer server("");
     client::Client c;
     c.connect(server.endpoint());
@@ -108,7 +108,8 @@ TEST(ClientScene, TheHelloSaysMinor9) {
     const auto sent = server.received();
     ASSERT_FALSE(sent.empty());
     ASSERT_TRUE(sent[0].has_hello());
-    EXPECT_EQ(sent[0].hello().protocol_minor(), 9u) << "object deltas (8) and two hands (9)";
+    EXPECT_EQ(sent[0].hello().protocol_minor(), 10u)
+        << "object deltas (8), two hands (9), the read token (10)";
 }
 
 // Frames 2 and 3 are dropped unparsed for 4, the newest: their changes are in the table and

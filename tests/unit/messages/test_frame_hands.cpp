@@ -172,7 +172,7 @@ TEST(FrameHands, AWelcomeOfTwoHandsDescribesEach) {
     EXPECT_EQ(w.hands(1).side(), v1::HAND_SIDE_LEFT);
     EXPECT_EQ(w.hands(1).sensors_size(), run.model.hands[1].sensor_count);
     EXPECT_GT(w.hands(1).sensors_size(), w.hand().sensors_size());
-    EXPECT_EQ(w.protocol_minor(), 9u);
+    EXPECT_EQ(w.protocol_minor(), 10u);
 }
 
 // A frame reused from a two-hand tick for a one-hand one loses its `hands`.

@@ -146,6 +146,49 @@ TEST(LatestFrame, APacedFrameWaitsForTheReadOfTheOneBefore) {
     EXPECT_FALSE(unpaced.frameRead(5));
 }
 
+// The paced window: one frame on a short round trip, 1 + rtt x rate on a long one, so a far
+// link whose reads come back 100 ms after each write keeps its 60 Hz; with a window of one
+// it would get a frame per round trip.
+TEST(LatestFrame, AFarFastLinkIsNotHeldBelowItsRate) {
+    FrameBudget budget(1 << 20);
+    FrameAccount account(budget);
+    // Frames written in 2 s of 1 kHz ticks at 60 Hz, each read `read_after` after its write,
+    // the window set from `window_rtt`.
+    const auto written = [&](std::int64_t window_rtt, std::int64_t read_after) {
+        LatestFrame latest(account, 60, 1, true);
+        latest.setLinkDelay(window_rtt);
+        Kernel kernel;
+        std::vector<std::pair<std::int64_t, std::uint64_t>> reads; // (when, seq) to come
+        int count = 0;
+        for (std::uint64_t seq = 1; seq <= 2000; ++seq) {
+            const std::int64_t now = kStart + static_cast<std::int64_t>(seq) * kMs;
+            while (!reads.empty() && reads.front().first <= now) {
+                latest.frameRead(reads.front().second);
+                reads.erase(reads.begin());
+            }
+            latest.replace(frame(seq));
+            if (latest.gate(std::nullopt, kernel.check()) != Verdict::Write)
+                continue;
+            latest.attach(bytes(10));
+            latest.take(false);
+            reads.emplace_back(now + read_after, seq);
+            ++count;
+        }
+        return count;
+    };
+    EXPECT_GE(written(100 * kMs, 100 * kMs), 119) << "60 Hz for 2 s over a 100 ms round trip";
+    EXPECT_LE(written(0, 100 * kMs), 21) << "a window of one: a frame per round trip";
+    EXPECT_GE(written(0, 0), 119) << "loopback: the rate, one frame on its way";
+    LatestFrame window(account, 60, 1, true);
+    EXPECT_EQ(window.window(), 1u);
+    window.setLinkDelay(100 * kMs);
+    EXPECT_EQ(window.window(), 7u) << "1 + 0.1 s x 60 Hz";
+    window.setLinkDelay(2 * kMs);
+    EXPECT_EQ(window.window(), 1u) << "2 ms at 60 Hz: 0.12 frames";
+    window.setLinkDelay(10'000 * kMs);
+    EXPECT_EQ(window.window(), LatestFrame::kMaxWindow);
+}
+
 TEST(LatestFrame, WithoutATickTheRetryLetsTheLastFrameGoByTheClock) {
     FrameBudget budget(1 << 20);
     FrameAccount account(budget);

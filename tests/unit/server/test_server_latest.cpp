@@ -191,13 +191,14 @@ TEST(ClientOptions, LatestDefaultsToTheDisplayRate) {
     EXPECT_EQ(client::helloSubscription(o).max_rate_hz(), 0.0);
 }
 
-// Paced LATEST when asked (pace_latest); the library then says FrameRead for each frame it
+// Paced LATEST by default (pace_latest); the library then says FrameRead for each frame it
 // returns, so a client reading with next() alone gets a stream, and an unpaced one too.
-TEST_P(ServerTest, TheLibraryPacesLatestWhenAskedAndKeepsTheStreamGoing) {
+TEST_P(ServerTest, TheLibraryPacesLatestByDefaultAndKeepsTheStreamGoing) {
     client::Options o;
+    EXPECT_TRUE(client::helloSubscription(o).paced()) << "paced unless told otherwise";
+    o.pace_latest = false;
     EXPECT_FALSE(client::helloSubscription(o).paced());
     o.pace_latest = true;
-    EXPECT_TRUE(client::helloSubscription(o).paced());
     o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME);
     EXPECT_FALSE(client::helloSubscription(o).paced());
     for (const bool paced : {true, false}) {

@@ -1,6 +1,10 @@
-// TLS and the read token through the real handd: tls:// streams, certificates refused (wrong
-// CA, wrong name), Goodbye(UNAUTHORISED) without the read token, garbage on the TLS port.
+// Remote clients through the real handd: tls:// streams, certificates refused (wrong CA, wrong
+// name), Goodbye(UNAUTHORISED) without the read token, garbage on the TLS port; and a viewer
+// with the library's defaults over a 2 Mbit/s link (a network namespace's rate-limited lo).
+#include <algorithm>
+#include <cerrno>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -8,6 +12,7 @@
 #include <thread>
 
 #include <gtest/gtest.h>
+#include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -242,6 +247,87 @@ TEST_F(Tls, GarbageOnTheTlsPortIsRefusedCountedAndLogged) {
     while (frames < 10 && after.next(m, 5000ms))
         frames += m.has_frame();
     EXPECT_EQ(frames, 10);
+}
+
+// CAP_NET_ADMIN (bit 12) in this process's effective set: what a network namespace and its
+// qdisc need.
+bool haveNetAdmin() {
+    std::ifstream in("/proc/self/status");
+    for (std::string line; std::getline(in, line);)
+        if (line.rfind("CapEff:", 0) == 0)
+            return (std::stoull(line.substr(7), nullptr, 16) >> 12) & 1;
+    return false;
+}
+
+struct Ages {
+    double p50_ms = 0, p99_ms = 0, transmit_ms = 0, rate_hz = 0;
+};
+
+// A viewer for `seconds` after a warm-up: each frame's age at receipt (this host's
+// CLOCK_MONOTONIC against its tick's), and one frame's transmit time at 2 Mbit/s.
+Ages viewOver(const std::string& endpoint, const client::Options& options, double seconds) {
+    client::Client viewer;
+    viewer.connect(endpoint, options);
+    std::vector<double> ages;
+    std::vector<std::size_t> sizes;
+    v1::ServerMessage m;
+    const auto start = std::chrono::steady_clock::now();
+    const auto measured = start + 500ms;
+    const auto end = measured + std::chrono::duration<double>(seconds);
+    while (std::chrono::steady_clock::now() < end && viewer.next(m, 5000ms)) {
+        const auto now = std::chrono::steady_clock::now();
+        if (!m.has_frame() || now < measured)
+            continue;
+        const auto now_ns =
+            std::chrono::duration_cast<std::chrono::nanoseconds>(now.time_since_epoch()).count();
+        ages.push_back(static_cast<double>(now_ns - m.frame().tick_monotonic_ns()) * 1e-6);
+        sizes.push_back(m.ByteSizeLong() + 3);
+    }
+    Ages a;
+    if (ages.empty())
+        return a;
+    std::sort(ages.begin(), ages.end());
+    std::sort(sizes.begin(), sizes.end());
+    a.p50_ms = ages[ages.size() / 2];
+    a.p99_ms = ages[std::min(ages.size() - 1, ages.size() * 99 / 100)];
+    // The frame, and the TCP/IP and Ethernet headers tbf counts.
+    a.transmit_ms = static_cast<double>(sizes[sizes.size() / 2] + 66) * 8.0 / 2e6 * 1e3;
+    a.rate_hz = static_cast<double>(ages.size()) / seconds;
+    return a;
+}
+
+// Over 2 Mbit/s a 60 Hz viewer's frame takes longer to send than its interval: unpaced, the
+// frames written whenever the kernel's send queue is empty queue in the link (77 ms old at
+// p50, issue 24), paced the newest goes when the last one was read, about one frame's
+// transmit time old. The library's defaults must give the latter: asserted on the default
+// viewer, relative to the transmit time this link gives, not to a wall-clock figure.
+TEST(SlowLink, TheDefaultViewerGetsFreshFramesOverTwoMegabits) {
+    if (!haveNetAdmin())
+        GTEST_SKIP() << "no CAP_NET_ADMIN: cannot make a rate-limited network namespace";
+    // This thread's own network namespace: what it forks (ip, tc, handd) shares it, nothing
+    // is left behind when the test ends.
+    ASSERT_EQ(::unshare(CLONE_NEWNET), 0)
+        << "unshare(CLONE_NEWNET) failed with CAP_NET_ADMIN: " << std::strerror(errno);
+    int status = 0;
+    const std::string out =
+        testing::runCommand("ip link set lo up 2>&1 && tc qdisc add dev lo root tbf rate 2mbit "
+                            "burst 8kb latency 50ms 2>&1",
+                            status);
+    ASSERT_EQ(status, 0) << "cannot rate-limit the namespace's loopback: " << out;
+    DaemonProcess daemon;
+    client::Options unpaced;
+    unpaced.pace_latest = false;
+    const Ages before = viewOver(daemon.tcp(), unpaced, 1.5);
+    const client::Options defaults;
+    const Ages after = viewOver(daemon.tcp(), defaults, 1.5);
+    std::printf("2 Mbit/s, 60 Hz LATEST: unpaced p50 %.1f ms p99 %.1f ms (%.1f Hz); defaults "
+                "p50 %.1f ms p99 %.1f ms (%.1f Hz); one frame's transmit time %.1f ms\n",
+                before.p50_ms, before.p99_ms, before.rate_hz, after.p50_ms, after.p99_ms,
+                after.rate_hz, after.transmit_ms);
+    ASSERT_GT(after.transmit_ms, 0.0) << "no frames over the link";
+    EXPECT_LT(after.p50_ms, 2.0 * after.transmit_ms)
+        << "the default viewer's frames queue in the link";
+    EXPECT_GT(after.rate_hz, 5.0) << "frames must keep coming";
 }
 
 } // namespace
