@@ -8,7 +8,8 @@ set(handd_input_fuzz_targets
     fuzz_calibration_file:handd_config
     fuzz_config:handd_app
     fuzz_recording:handd_runtime
-    fuzz_protocol:handd_server)
+    fuzz_protocol:handd_server
+    fuzz_tls:handd_server)
 if(HANDD_FUZZ)
     # Coverage in the libraries the targets reach, for libFuzzer's guidance.
     foreach(lib handd_config handd_messages handd_model handd_app handd_runtime handd_server

@@ -4,4 +4,5 @@ add_executable(handd_load ${handd_load_sources})
 handd_expose(handd_load ${CMAKE_CURRENT_SOURCE_DIR})
 # The wire library (framing, messages; frames are scanned by hand in wire.cpp), and the sim
 # scenarios, whose objects the large-scene preset writes into its scene file.
-target_link_libraries(handd_load PRIVATE handd_wire handd_sim handd_model handd_test_unit)
+target_link_libraries(handd_load PRIVATE handd_wire handd_sim handd_model handd_test_unit
+                                         OpenSSL::SSL OpenSSL::Crypto)

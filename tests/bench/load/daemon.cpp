@@ -62,6 +62,9 @@ void Daemon::start() {
                                      "--duration",         life.c_str()};
     if (!config_.scene.empty())
         argv.insert(argv.end(), {"--scene", config_.scene.c_str()});
+    const std::string tls = "tls://127.0.0.1:" + std::to_string(config_.tls_port);
+    if (config_.tls_port > 0)
+        argv.insert(argv.end(), {"--listen", tls.c_str()});
     for (const auto& extra : config_.extra_args)
         argv.push_back(extra.c_str());
     argv.push_back(nullptr);

@@ -12,6 +12,7 @@ namespace handd::load {
 struct DaemonConfig {
     std::string path; // the handd executable
     std::uint16_t port = 0;
+    std::uint16_t tls_port = 0; // > 0: also a tls:// listener there (the config has its files)
     std::string unix_path;
     std::string log_path; // its stderr (logs and the --status line)
     double rate_hz = 1000;

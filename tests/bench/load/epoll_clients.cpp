@@ -4,6 +4,7 @@
 #include <memory>
 
 #include <fcntl.h>
+#include <openssl/ssl.h>
 #include <sys/epoll.h>
 #include <unistd.h>
 
@@ -14,6 +15,7 @@ namespace {
 
 struct Conn {
     int fd = -1;
+    SSL* ssl = nullptr; // tls: the session, handshaken before the fd became non-blocking
     Reader reader;
     ClientStats stats;
     Delivery delivery;
@@ -31,6 +33,45 @@ void fail(Conn& c, int epfd, const std::string& why) {
     c.fd = -1;
 }
 
+// One read of what the connection has: bytes, 0 for none now (EAGAIN), -1 and `why` when it
+// ended. Through TLS, what OpenSSL holds decrypted counts as there.
+ssize_t readSome(Conn& c, char* into, std::size_t n, std::string& why) {
+    if (!c.ssl) {
+        const ssize_t r = ::read(c.fd, into, n);
+        if (r > 0)
+            return r;
+        if (r < 0 && (errno == EAGAIN || errno == EWOULDBLOCK || errno == EINTR))
+            return 0;
+        why = r == 0 ? "EOF" : std::strerror(errno);
+        return -1;
+    }
+    const int r = SSL_read(c.ssl, into, static_cast<int>(n));
+    if (r > 0)
+        return r;
+    if (SSL_get_error(c.ssl, r) == SSL_ERROR_WANT_READ)
+        return 0;
+    why = "TLS read failed or EOF";
+    return -1;
+}
+
+// A blocking TLS handshake and the Hello through it; nullptr on failure.
+SSL* startTls(int fd, const std::string& hello) {
+    static SSL_CTX* ctx = [] {
+        SSL_CTX* x = SSL_CTX_new(TLS_client_method());
+        SSL_CTX_set_min_proto_version(x, TLS1_2_VERSION);
+        SSL_CTX_set_verify(x, SSL_VERIFY_NONE, nullptr); // the tool's own self-signed daemon
+        return x;
+    }();
+    SSL* ssl = SSL_new(ctx);
+    SSL_set_fd(ssl, fd);
+    if (SSL_connect(ssl) != 1 || SSL_write(ssl, hello.data(), static_cast<int>(hello.size())) !=
+                                     static_cast<int>(hello.size())) {
+        SSL_free(ssl);
+        return nullptr;
+    }
+    return ssl;
+}
+
 // Drains what the socket has, a bounded number of reads so one busy client cannot starve the
 // others; all messages of one read share the receipt time taken right after it. A short read
 // emptied the socket (epoll is level-triggered), so it ends the drain without the extra read
@@ -39,14 +80,13 @@ void drain(Conn& c, int epfd, const Window& w) {
     constexpr std::size_t kChunk = 64 * 1024;
     for (int reads = 0; reads < 16 && c.fd >= 0; ++reads) {
         char* space = c.reader.space(kChunk);
-        const ssize_t n = ::read(c.fd, space, kChunk);
+        std::string why;
+        const ssize_t n = readSome(c, space, kChunk, why);
         const std::int64_t now = monotonicNs();
-        if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK))
+        if (n == 0)
             return;
-        if (n < 0 && errno == EINTR)
-            continue;
-        if (n <= 0)
-            return fail(c, epfd, n == 0 ? "EOF" : std::strerror(errno));
+        if (n < 0)
+            return fail(c, epfd, why);
         c.reader.commit(static_cast<std::size_t>(n));
         if (now >= w.start_ns && now < w.end_ns)
             c.stats.bytes += static_cast<std::uint64_t>(n);
@@ -65,7 +105,8 @@ void drain(Conn& c, int epfd, const Window& w) {
         c.stats.endRead();
         if (!acknowledgeRead(c.fd, c.delivery, seq_before, c.stats.last_seq))
             return fail(c, epfd, std::string("FrameRead: ") + std::strerror(errno));
-        if (static_cast<std::size_t>(n) < kChunk)
+        // Through TLS a read returns one record: go on until OpenSSL has nothing.
+        if (static_cast<std::size_t>(n) < kChunk && !c.ssl)
             return;
     }
 }
@@ -80,7 +121,12 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
         auto c = std::make_unique<Conn>(plan.max_message_bytes, plan.deliveryOf(i));
         c->fd = connectTo(plan.target, plan.rcvbufOf(i));
         const std::string hello = encodeHello("handd_load", plan.contents, plan.deliveryOf(i));
-        if (c->fd < 0 || !writeAll(c->fd, hello)) {
+        bool sent = false;
+        if (c->fd >= 0 && plan.target.tls)
+            sent = (c->ssl = startTls(c->fd, hello)) != nullptr;
+        else if (c->fd >= 0)
+            sent = writeAll(c->fd, hello);
+        if (!sent) {
             c->stats.failed = true;
             c->stats.error = std::string("connect/Hello: ") + std::strerror(errno);
             if (c->fd >= 0)
@@ -112,6 +158,8 @@ std::vector<ClientStats> runEpoll(const ClientPlan& plan, const Window& window,
     load_cpu_s = started ? processCpuSeconds() - cpu_at_start : 0.0;
     std::vector<ClientStats> out;
     for (auto& c : conns) {
+        if (c->ssl)
+            SSL_free(c->ssl);
         if (c->fd >= 0)
             ::close(c->fd);
         out.push_back(std::move(c->stats));

@@ -65,6 +65,8 @@ const char* kUsage =
     "Delivery: [--delivery every|latest] [--max-rate HZ] (LATEST at most HZ frames a second,\n"
     "0: every tick) [--loggers N] (N more EVERY_FRAME clients in every run, reported apart)\n"
     "[--latest-rcvbuf BYTES] (SO_RCVBUF of LATEST TCP clients; default 0: the kernel's)\n"
+    "--transports tls: TCP through the daemon's tls:// listener (a self-signed certificate\n"
+    "made with the openssl CLI; epoll clients, EVERY_FRAME or unpaced LATEST).\n"
     "[--paced on|off] (LATEST clients say FrameRead after each read that held a frame, and\n"
     "the server writes the next only then: clients/lib's pace_latest; default off).\n"
     "Clients read every frame as it comes (no conflation of their own): the age measured is\n"
@@ -323,6 +325,8 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
     DaemonConfig dc;
     dc.path = a.daemon;
     dc.port = freePort();
+    if (transport == "tls")
+        dc.tls_port = freePort();
     dc.unix_path = dir + "/handd.sock";
     dc.log_path = dir + "/handd-" + transport + "-" + mode + "-" + placement + "-" +
                   std::to_string(clients) + ".log";
@@ -347,7 +351,10 @@ RunResult runOne(const Args& a, const std::string& dir, const std::string& trans
         plan.max_message_bytes = std::size_t{8} << 20;
         plan.contents = contentIds(a.contents);
         plan.target.unix_socket = transport == "unix";
-        plan.target.port = dc.port;
+        plan.target.tls = transport == "tls";
+        if (plan.target.tls && (mode != "epoll" || r.paced))
+            throw std::runtime_error("tls: epoll clients, unpaced, only");
+        plan.target.port = plan.target.tls ? dc.tls_port : dc.port;
         plan.target.path = dc.unix_path;
         Window w;
         w.start_ns = monotonicNs() + static_cast<std::int64_t>(a.warmup * 1e9);
@@ -399,8 +406,20 @@ int main(int argc, char** argv) {
     // says otherwise.
     if (std::find(a.daemon_args.begin(), a.daemon_args.end(), "--config") == a.daemon_args.end()) {
         const std::string limits = dir + "/limits.toml";
-        std::ofstream(limits) << "[server]\nmax_clients = 4096\nmax_tcp_clients = 4096\n"
-                                 "max_unix_clients = 4096\nmax_clients_per_peer = 4096\n";
+        std::ofstream out(limits);
+        out << "[server]\nmax_clients = 4096\nmax_tcp_clients = 4096\n"
+               "max_unix_clients = 4096\nmax_clients_per_peer = 4096\n";
+        if (std::find(a.transports.begin(), a.transports.end(), "tls") != a.transports.end()) {
+            const std::string make = "openssl req -x509 -newkey ec -pkeyopt "
+                                     "ec_paramgen_curve:prime256v1 -nodes -days 2 -subj "
+                                     "/CN=localhost -keyout " +
+                                     dir + "/key.pem -out " + dir + "/cert.pem 2>/dev/null";
+            if (std::system(make.c_str()) != 0) {
+                std::fprintf(stderr, "handd_load: %s failed\n", make.c_str());
+                return 1;
+            }
+            out << "tls_cert = \"cert.pem\"\ntls_key = \"key.pem\"\n";
+        }
         a.daemon_args.insert(a.daemon_args.begin(), {"--config", limits});
     }
     if (a.scene_objects > 0) {

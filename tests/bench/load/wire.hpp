@@ -16,6 +16,7 @@ struct Target {
     std::string host = "127.0.0.1";
     std::uint16_t port = 0;
     std::string path;
+    bool tls = false; // TCP to the daemon's tls:// listener (epoll clients only)
 };
 
 // Blocking connect; -1 and errno on failure. `rcvbuf` > 0: SO_RCVBUF, set before connecting
