@@ -349,6 +349,11 @@ TEST(Limits, ListeningBeyondLoopbackIsWarned) {
         std::string(HANDD_BIN) + " --listen tcp://0.0.0.0:0 --duration 0.5 2>&1", status);
     EXPECT_EQ(WEXITSTATUS(status), 0) << out;
     EXPECT_NE(out.find("beyond loopback"), std::string::npos) << out;
+    // It names the risk, and what to do instead.
+    EXPECT_NE(out.find("without TLS: anyone on the network path can read the frames"),
+              std::string::npos)
+        << out;
+    EXPECT_NE(out.find("listen on tls:// instead"), std::string::npos) << out;
 }
 
 // The documented maximum scene (16,384 objects, 1.9 MB as a LoadScene, a 3.3 MB file) loads
