@@ -77,7 +77,8 @@ protected:
         const std::string config = pki_->dir + "/handd.toml";
         std::ofstream(config) << "[server]\ntls_cert = \"server.pem\"\ntls_key = \"server.key\"\n"
                                  "read_token_file = \"read.token\"\n"
-                                 "auth_token_file = \"auth.token\"\nrequire_read_token = true\n";
+                                 "auth_token_file = \"auth.token\"\nrequire_read_token = true\n"
+                                 "handshake_timeout_ms = 500\n";
         tls_port_ = testing::listenPort();
         daemon_ = std::make_unique<DaemonProcess>(std::vector<std::string>{
             "--config", config, "--listen", "tls://localhost:" + std::to_string(tls_port_)});
@@ -226,6 +227,18 @@ TEST_F(Tls, GarbageOnTheTlsPortIsRefusedCountedAndLogged) {
     }
     client::Client plain;
     EXPECT_NE(refusal(plain, "tcp://127.0.0.1:" + std::to_string(tls_port_), {}), "");
+    // A peer that starts no handshake (or stops in its middle) is closed at the handshake
+    // deadline, as one that sends no Hello.
+    const std::uint64_t timeouts = disconnects("handshake_timeout");
+    for (const std::string& bytes : {std::string(), std::string("\x16\x03\x01\x02\x00", 5)}) {
+        const int fd = testing::connectTcp(tls_port_);
+        ASSERT_GE(fd, 0);
+        testing::sendAll(fd, bytes);
+        const auto ending = testing::awaitEnding(fd, std::chrono::steady_clock::now() + 10s);
+        ::close(fd);
+        EXPECT_TRUE(ending.closed) << "still open after 10 s";
+    }
+    EXPECT_GE(disconnects("handshake_timeout"), timeouts + 2);
     const auto until = std::chrono::steady_clock::now() + 10s;
     while (disconnects("tls_failed") < before + 4 && std::chrono::steady_clock::now() < until)
         std::this_thread::sleep_for(20ms);
