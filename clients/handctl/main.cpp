@@ -93,7 +93,7 @@ constexpr std::size_t kUnauthorisedMessageBytes = 60 * 1024;
 
 // What the command line asks for: the options, and which subcommand was given.
 struct Args {
-    std::string connect, token, token_file, tls_ca, read_token_file;
+    std::string connect, token, token_file, tls_ca, tls_cert, tls_key, read_token_file;
     bool as_json = false;
     std::string scene_file;
     double default_mu = 0.0;
@@ -112,6 +112,9 @@ void defineCommands(CLI::App& app, Args& a) {
     app.add_option("--connect", a.connect,
                    "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default: the "
                    "daemon's Unix socket, or tcp://127.0.0.1:7464 with --token)");
+    app.add_option("--tls-cert", a.tls_cert,
+                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
+    app.add_option("--tls-key", a.tls_key, "tls://: the private key of --tls-cert (PEM)");
     app.add_option("--tls-ca", a.tls_ca,
                    "tls://: PEM file of the CA the daemon's certificate must chain to "
                    "(default: the system's trust store)");
@@ -175,6 +178,8 @@ int send(Args& a, const v1::Control& control) {
     options.client_name = "handctl";
     options.subscription.set_no_frames(true);
     options.tls_ca_file = a.tls_ca;
+    options.tls_cert_file = a.tls_cert;
+    options.tls_key_file = a.tls_key;
     options.auth_token = a.token; // also the read token, unless one is given
     if (!a.read_token_file.empty())
         options.read_token = client::readTokenFile(a.read_token_file);

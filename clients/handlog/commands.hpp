@@ -14,8 +14,9 @@ enum class Format { Json, Csv, None };
 
 struct LiveOptions {
     std::string connect;
-    std::string tls_ca;     // tls:// endpoints (client::Options::tls_ca_file)
-    std::string read_token; // client::Options::read_token
+    std::string tls_ca;            // tls:// endpoints (client::Options::tls_ca_file)
+    std::string tls_cert, tls_key; // client::Options::tls_cert_file, tls_key_file
+    std::string read_token;        // client::Options::read_token
     Format format = Format::Json;
     std::uint64_t count = 0; // 0: no limit
     double duration_s = 0.0; // 0: no limit

@@ -29,6 +29,8 @@ client::Options optionsFor(const LiveOptions& o, std::uint32_t decimation) {
     client::Options c;
     c.client_name = "handlog";
     c.tls_ca_file = o.tls_ca;
+    c.tls_cert_file = o.tls_cert;
+    c.tls_key_file = o.tls_key;
     c.read_token = o.read_token;
     c.subscription.set_delivery(o.every_frame || !o.record.empty() ? v1::DELIVERY_EVERY_FRAME
                                                                    : v1::DELIVERY_LATEST);

@@ -14,6 +14,9 @@ int main(int argc, char** argv) {
     app.add_option("--connect", live.connect,
                    "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default "
                    "tcp://127.0.0.1:7464)");
+    app.add_option("--tls-cert", live.tls_cert,
+                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
+    app.add_option("--tls-key", live.tls_key, "tls://: the private key of --tls-cert (PEM)");
     app.add_option("--tls-ca", live.tls_ca,
                    "tls://: PEM file of the CA the daemon's certificate must chain to "
                    "(default: the system's trust store)");

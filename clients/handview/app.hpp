@@ -23,10 +23,11 @@ struct AppOptions {
     SceneOptions scene;
     RenderOptions render;
     bool overlay = true;
-    double display_hz = 0.0; // 0: the monitor's (60 offscreen)
-    bool paced = true;       // paced LATEST (client::Options::pace_latest)
-    std::string tls_ca;      // client::Options::tls_ca_file
-    std::string read_token;  // client::Options::read_token, from --read-token-file
+    double display_hz = 0.0;       // 0: the monitor's (60 offscreen)
+    bool paced = true;             // paced LATEST (client::Options::pace_latest)
+    std::string tls_ca;            // client::Options::tls_ca_file
+    std::string tls_cert, tls_key; // client::Options::tls_cert_file, tls_key_file
+    std::string read_token;        // client::Options::read_token, from --read-token-file
 };
 
 int runWindow(const AppOptions& options);

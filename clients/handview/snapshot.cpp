@@ -23,6 +23,8 @@ std::pair<Snapshot, SourceStatus> liveFrame(const AppOptions& o) {
     live.endpoint = o.connect;
     live.paced = o.paced;
     live.tls_ca_file = o.tls_ca;
+    live.tls_cert_file = o.tls_cert;
+    live.tls_key_file = o.tls_key;
     live.read_token = o.read_token;
     live.wants.display_hz = o.display_hz > 0.0 ? o.display_hz : kOffscreenDisplayHz;
     live.wants.style = o.scene.style;

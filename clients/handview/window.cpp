@@ -214,6 +214,8 @@ int runWindow(const AppOptions& o) {
                                                               .wants = app.wants,
                                                               .paced = o.paced,
                                                               .tls_ca_file = o.tls_ca,
+                                                              .tls_cert_file = o.tls_cert,
+                                                              .tls_key_file = o.tls_key,
                                                               .read_token = o.read_token});
     else
         app.source = std::make_unique<ReplayStream>(o.replay);

@@ -63,7 +63,8 @@ void Client::Impl::open(const wire::Endpoint& ep) {
     if (ep.tls) {
         try {
             tls = std::make_unique<TlsLink>(socket->native_handle(), ep.host, options.tls_ca_file,
-                                            options.timeout);
+                                            options.timeout, options.tls_cert_file,
+                                            options.tls_key_file);
         } catch (const std::exception& e) {
             socket.reset();
             throw std::runtime_error("connect " + ep.toString() + ": " + e.what());

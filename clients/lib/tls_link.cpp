@@ -49,7 +49,8 @@ bool isAddress(const std::string& host) {
 } // namespace
 
 TlsLink::TlsLink(int fd, const std::string& host, const std::string& ca_file,
-                 std::chrono::milliseconds timeout)
+                 std::chrono::milliseconds timeout, const std::string& cert_file,
+                 const std::string& key_file)
     : fd_(fd) {
     auto fail = [&](const std::string& what) {
         release(); // a throwing constructor runs no destructor
@@ -67,6 +68,11 @@ TlsLink::TlsLink(int fd, const std::string& host, const std::string& ca_file,
     if (loaded != 1)
         fail("CA file " + (ca_file.empty() ? std::string("(the system's)") : ca_file) + ": " +
              opensslReason());
+    if (!cert_file.empty() &&
+        (SSL_CTX_use_certificate_chain_file(ctx_, cert_file.c_str()) != 1 ||
+         SSL_CTX_use_PrivateKey_file(ctx_, key_file.c_str(), SSL_FILETYPE_PEM) != 1 ||
+         SSL_CTX_check_private_key(ctx_) != 1))
+        fail("client certificate " + cert_file + " / key " + key_file + ": " + opensslReason());
     ssl_ = SSL_new(ctx_);
     if (!ssl_)
         fail(opensslReason());

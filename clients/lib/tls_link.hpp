@@ -18,8 +18,11 @@ public:
     // Handshakes on `fd` (connected; it stays the caller's): the server's certificate must
     // chain to `ca_file` (PEM; empty: the system's trust store) and name `host` (a DNS name,
     // also sent as SNI, or an IP address). Throws std::runtime_error saying why not.
+    // `cert_file`/`key_file` (PEM, both or neither): this client's certificate, offered
+    // when the server asks for one.
     TlsLink(int fd, const std::string& host, const std::string& ca_file,
-            std::chrono::milliseconds timeout);
+            std::chrono::milliseconds timeout, const std::string& cert_file = "",
+            const std::string& key_file = "");
     ~TlsLink();
     TlsLink(const TlsLink&) = delete;
     TlsLink& operator=(const TlsLink&) = delete;

@@ -127,6 +127,7 @@ const ServerKey kServerKeys[] = {
 
 std::string serverKeyNames() {
     std::string out = "auth_token_file, read_token_file, require_read_token, tls_cert, tls_key, "
+                      "tls_client_ca, "
                       "io_uring";
     for (const auto& k : kServerKeys)
         out += std::string(", ") + k.name;
@@ -137,9 +138,11 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
     for (const auto& [key, node] : table) {
         const std::string k(key.str());
         const Where at{file, "server." + k};
-        // Paths relative to the config file's folder.
+        // Paths relative to the config file's folder. (A structured binding is named through
+        // a reference: clang does not capture one.)
+        const auto& value = node;
         auto path = [&] {
-            std::filesystem::path p = tomlread::string(node, at);
+            std::filesystem::path p = tomlread::string(value, at);
             if (p.is_relative())
                 p = std::filesystem::path(file).parent_path() / p;
             return p.string();
@@ -158,6 +161,10 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
         }
         if (k == "tls_key") {
             o.server.tls_key_file = path();
+            continue;
+        }
+        if (k == "tls_client_ca") {
+            o.server.tls_client_ca_file = path();
             continue;
         }
         if (k == "require_read_token") {

@@ -52,6 +52,7 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
           text(b.server.require_read_token));
     check("server.tls_cert", a.server.tls_cert_file, b.server.tls_cert_file);
     check("server.tls_key", a.server.tls_key_file, b.server.tls_key_file);
+    check("server.tls_client_ca", a.server.tls_client_ca_file, b.server.tls_client_ca_file);
     check("server.write_timeout_ms", text(a.server.write_timeout.count()),
           text(b.server.write_timeout.count()));
     check("server.every_frame_queue", text(a.server.every_frame_queue),

@@ -73,7 +73,7 @@ public:
             if (c.tls_cert_file.empty() || c.tls_key_file.empty())
                 throw std::runtime_error("a tls:// listen endpoint needs server.tls_cert and "
                                          "server.tls_key");
-            tls_.emplace(c.tls_cert_file, c.tls_key_file);
+            tls_.emplace(c.tls_cert_file, c.tls_key_file, c.tls_client_ca_file);
         }
         for (const auto& ep : state_.config.listen)
             acceptors_->bind(ep);

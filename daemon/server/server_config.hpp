@@ -75,6 +75,9 @@ struct ServerConfig {
     // The PEM files of the tls:// listeners: certificate chain, its private key. Read at start.
     std::string tls_cert_file;
     std::string tls_key_file;
+    // Set: the tls:// listeners ask every client for a certificate chaining to this CA (PEM)
+    // and refuse one without (mutual TLS). Empty: none is asked for.
+    std::string tls_client_ca_file;
     int io_threads = 1; // shards of sessions, each with its own io thread
     // SCHED_FIFO priority of the io threads (0: normal scheduling). Below the loop's 20, so a
     // tick never waits for a fan-out; above every normal process, so 64 local renderers

@@ -23,7 +23,8 @@ std::string opensslReason() {
 
 } // namespace
 
-TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file)
+TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file,
+                       const std::string& client_ca_file)
     : context_(std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server)) {
     SSL_CTX* ctx = context_->native_handle();
     // TLS 1.0 and 1.1 are deprecated (RFC 8996).
@@ -40,6 +41,13 @@ TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file
     if (SSL_CTX_check_private_key(ctx) != 1)
         throw std::runtime_error("server.tls_key " + key_file + " is not the key of " + cert_file +
                                  ": " + opensslReason());
+    if (client_ca_file.empty())
+        return;
+    if (SSL_CTX_load_verify_locations(ctx, client_ca_file.c_str(), nullptr) != 1)
+        throw std::runtime_error("server.tls_client_ca " + client_ca_file + ": " + opensslReason());
+    // The CA names the server sends, so a client with several certificates picks the right.
+    SSL_CTX_set_client_CA_list(ctx, SSL_load_client_CA_file(client_ca_file.c_str()));
+    SSL_CTX_set_verify(ctx, SSL_VERIFY_PEER | SSL_VERIFY_FAIL_IF_NO_PEER_CERT, nullptr);
 }
 
 TlsContext::~TlsContext() = default;

@@ -12,9 +12,11 @@ namespace handd::server {
 
 class TlsContext {
 public:
-    // Reads the PEM certificate chain and its private key. Throws std::runtime_error naming
-    // the file and OpenSSL's reason when either is unreadable or they do not match.
-    TlsContext(const std::string& cert_file, const std::string& key_file);
+    // Reads the PEM certificate chain and its private key, and with `client_ca_file` the CA
+    // every client's certificate must chain to. Throws std::runtime_error naming the file and
+    // OpenSSL's reason when one is unreadable or the key is not the certificate's.
+    TlsContext(const std::string& cert_file, const std::string& key_file,
+               const std::string& client_ca_file = "");
     ~TlsContext();
     TlsContext(const TlsContext&) = delete;
     TlsContext& operator=(const TlsContext&) = delete;

@@ -58,6 +58,10 @@ struct Options {
     // the endpoint (a DNS name, also sent as SNI, or an IP address) must be the
     // certificate's; a wrong CA or name fails connect() saying so.
     std::string tls_ca_file;
+    // A daemon with server.tls_client_ca asks for this client's certificate (PEM chain) and
+    // its private key; both empty: none is offered.
+    std::string tls_cert_file;
+    std::string tls_key_file;
     // The daemon's server.read_token_file token, sent in the Hello: a daemon that has one
     // streams to TCP clients beyond loopback (or, with require_read_token, to every TCP
     // client) only with it, and says Goodbye(UNAUTHORISED) otherwise. Empty: auth_token is

@@ -47,7 +47,10 @@ struct TestPki {
             "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
             "-out server.pem -days 2 -extfile san.cnf" +
             d + "openssl req -x509" + ec +
-            "-keyout other-ca.key -out other-ca.pem -days 2 -subj /CN=handd-other-ca 2>&1");
+            "-keyout other-ca.key -out other-ca.pem -days 2 -subj /CN=handd-other-ca" + d +
+            "openssl req" + ec + "-keyout client.key -out client.csr -subj /CN=viewer" + d +
+            "openssl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
+            "-out client.pem -days 2 2>&1");
     }
     static void run(const std::string& command) {
         int status = 0;
@@ -260,6 +263,39 @@ TEST_F(Tls, GarbageOnTheTlsPortIsRefusedCountedAndLogged) {
     while (frames < 10 && after.next(m, 5000ms))
         frames += m.has_frame();
     EXPECT_EQ(frames, 10);
+}
+
+// server.tls_client_ca: a client without a certificate of that CA is refused (counted as
+// tls_failed), one with it streams.
+TEST(MutualTls, OnlyClientsWithACertificateOfTheCaGetIn) {
+    char tmpl[] = "/tmp/handd-mtls-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const TestPki pki(tmpl);
+    const std::string config = pki.dir + "/handd.toml";
+    std::ofstream(config) << "[server]\ntls_cert = \"server.pem\"\ntls_key = \"server.key\"\n"
+                             "tls_client_ca = \"ca.pem\"\n";
+    const int port = testing::listenPort();
+    const std::string tls = "tls://localhost:" + std::to_string(port);
+    DaemonProcess daemon({"--config", config, "--listen", tls});
+    client::Options o;
+    o.tls_ca_file = pki.ca;
+    client::Client none;
+    EXPECT_THROW(none.connect(tls, o), std::runtime_error) << "no client certificate";
+    o.tls_cert_file = pki.other_ca; // self-signed by another CA
+    o.tls_key_file = pki.dir + "/other-ca.key";
+    client::Client other;
+    EXPECT_THROW(other.connect(tls, o), std::runtime_error) << "a certificate of another CA";
+    o.tls_cert_file = pki.dir + "/client.pem";
+    o.tls_key_file = pki.dir + "/client.key";
+    client::Client viewer;
+    viewer.connect(tls, o);
+    v1::ServerMessage m;
+    int frames = 0;
+    while (frames < 10 && viewer.next(m, 5000ms))
+        frames += m.has_frame();
+    EXPECT_EQ(frames, 10);
+    EXPECT_NE(daemon.log().find("TLS handshake failed"), std::string::npos);
+    std::filesystem::remove_all(pki.dir);
 }
 
 // CAP_NET_ADMIN (bit 12) in this process's effective set: what a network namespace and its

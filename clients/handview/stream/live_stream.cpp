@@ -124,6 +124,8 @@ bool LiveStream::session(client::Client& c, std::string& lost) {
     o.client_name = "handview";
     o.pace_latest = options_.paced; // set once, before the thread: read without the lock
     o.tls_ca_file = options_.tls_ca_file;
+    o.tls_cert_file = options_.tls_cert_file;
+    o.tls_key_file = options_.tls_key_file;
     o.read_token = options_.read_token;
     o.timeout = 2000ms;
     o.complete_objects = true; // every object drawn, from the scene kept from the deltas

@@ -24,7 +24,8 @@ struct LiveOptions {
     std::chrono::milliseconds retry{500}; // between connection attempts
     bool paced = true;       // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
     std::string tls_ca_file; // tls:// endpoints (client::Options::tls_ca_file)
-    std::string read_token;  // client::Options::read_token
+    std::string tls_cert_file, tls_key_file; // client::Options's, for mutual TLS
+    std::string read_token;                  // client::Options::read_token
 };
 
 class LiveStream : public FrameSource {

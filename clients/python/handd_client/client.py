@@ -109,7 +109,8 @@ class Client:
     SNI); TLS 1.2 at least. ``read_token``: the daemon's server.read_token_file token, which
     a daemon that has one needs from TCP clients beyond loopback (every TCP client with
     require_read_token); without it the daemon says Goodbye (GOODBYE_REASON_UNAUTHORISED).
-    Empty: ``auth_token`` is sent in its place.
+    Empty: ``auth_token`` is sent in its place. ``cert_file``/``key_file``: this client's
+    certificate (PEM), for a daemon with server.tls_client_ca.
 
     ``scene`` is the daemon's scene (a pb.Scene): the Welcome's, then that of each
     SceneChanged event (protocol minor 5) as the stream hands it out, so that it is the scene
@@ -129,7 +130,7 @@ class Client:
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
                  max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True,
-                 ca_file=None, read_token=""):
+                 ca_file=None, read_token="", cert_file=None, key_file=None):
         self.endpoint = endpoint
         self.complete_objects = complete_objects
         self._deltas = SceneStream(self._request_scene)
@@ -152,6 +153,8 @@ class Client:
                 if is_tls(endpoint):
                     context = ssl.create_default_context(cafile=ca_file)
                     context.minimum_version = ssl.TLSVersion.TLSv1_2
+                    if cert_file:
+                        context.load_cert_chain(cert_file, key_file)
                     self._sock = context.wrap_socket(self._sock, server_hostname=address[0])
         except ssl.SSLCertVerificationError as e:
             raise ClientError("connect %s: TLS: the server's certificate is refused: %s"
