@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/handview/app.hpp"
+#include "handd/client.hpp"
 
 namespace {
 
@@ -34,8 +35,17 @@ int main(int argc, char** argv) {
     bool joints = false, ghost = false, no_normals = false, depth_sensors = false,
          no_overlay = false;
     auto* connect = app.add_option("--connect", o.connect,
-                                   "endpoint: tcp://HOST:PORT or unix:PATH (default "
-                                   "tcp://127.0.0.1:7464)");
+                                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH "
+                                   "(default tcp://127.0.0.1:7464)");
+    app.add_option("--tls-cert", o.tls_cert,
+                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
+    app.add_option("--tls-key", o.tls_key, "tls://: the private key of --tls-cert (PEM)");
+    app.add_option("--tls-ca", o.tls_ca,
+                   "tls://: PEM file of the CA the daemon's certificate must chain to "
+                   "(default: the system's trust store)");
+    std::string read_token_file;
+    app.add_option("--read-token-file", read_token_file,
+                   "file whose first line is the daemon's read token (server.read_token_file)");
     app.add_option("--replay", o.replay, "draw a handlog recording instead of a daemon")
         ->excludes(connect);
     auto* snapshot = app.add_option(
@@ -60,10 +70,18 @@ int main(int argc, char** argv) {
     app.add_flag("--no-overlay", no_overlay, "no text");
     app.add_option("--display-rate", o.display_hz,
                    "frames per second to subscribe to (default: the monitor's, 60 offscreen)");
-    app.add_flag("--paced", o.paced,
-                 "the daemon writes a frame only once the last one was read (protocol minor 4): "
-                 "no backlog over a slow link");
+    app.add_flag("--paced,!--unpaced", o.paced,
+                 "paced LATEST (default; protocol minor 4): the daemon keeps at most its window "
+                 "of frames unread, so a slow link gets the newest frame, not a backlog; "
+                 "--unpaced: written whenever the daemon's socket queue is empty");
     CLI11_PARSE(app, argc, argv);
+    try {
+        if (!read_token_file.empty())
+            o.read_token = handd::client::readTokenFile(read_token_file);
+    } catch (const std::runtime_error& e) {
+        std::cerr << "handview: --read-token-file: " << e.what() << '\n';
+        return 2;
+    }
     try {
         if (!size.empty())
             o.size = parseSize(size);

@@ -8,7 +8,7 @@ if(HANDD_LIBURING)
     pkg_check_modules(LIBURING IMPORTED_TARGET liburing)
 endif()
 handd_module(handd_server ${CMAKE_CURRENT_SOURCE_DIR}
-    PUBLIC handd_wire handd_os handd_asio PRIVATE handd_log Threads::Threads)
+    PUBLIC handd_wire handd_os handd_asio PRIVATE handd_log Threads::Threads OpenSSL::SSL OpenSSL::Crypto)
 if(LIBURING_FOUND)
     message(STATUS "handd: liburing ${LIBURING_VERSION} found: frame writes can use io_uring")
     target_link_libraries(handd_server PRIVATE PkgConfig::LIBURING)
@@ -16,3 +16,6 @@ if(LIBURING_FOUND)
 else()
     message(STATUS "handd: liburing not found: frame writes use one sendmsg per client")
 endif()
+# The kernel's tcp_info (with tcpi_min_rtt, which glibc's lacks) clashes with glibc's
+# <netinet/tcp.h> in one translation unit: this file is compiled on its own.
+set_source_files_properties(link_delay.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

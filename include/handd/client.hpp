@@ -18,7 +18,7 @@ namespace handd::client {
 
 // The protocol this library speaks (docs/protocol.md, Versioning): its Hello says it.
 inline constexpr std::uint32_t kProtocolMajor = 1;
-inline constexpr std::uint32_t kProtocolMinor = 9;
+inline constexpr std::uint32_t kProtocolMinor = 10;
 
 // A display's refresh rate, for LATEST clients that do not say theirs (Options::max_rate_hz).
 inline constexpr double kDefaultMaxRateHz = 60.0;
@@ -36,14 +36,15 @@ struct Options {
     // buffer, old after a pause: without this, a client would read those one by one. Only
     // when next() is not asked for the raw bytes. false: every frame as it came.
     bool conflate_latest = true;
-    // LATEST: ask for a paced subscription (protocol minor 4): the server writes a frame only
-    // once next() has returned the one before (next() says FrameRead for each frame it
-    // returns), so at most one frame is ever on its way, over any network, and after a stall
-    // the first frame read is one the server wrote at its first tick after the last read.
-    // It costs the server a read per frame: on loopback, where conflate_latest already keeps
-    // the client on the newest frame, it bought no lower age (docs/performance-load.md), so it
-    // is off by default. A server of minor 3 or older echoes no `paced`: frames come unpaced.
-    bool pace_latest = false;
+    // LATEST: ask for a paced subscription (protocol minor 4): next() says FrameRead for each
+    // frame it returns, and the server keeps at most its window of frames written and unread
+    // (one; more on a link whose round trip is long against the frame interval, so a far,
+    // fast link keeps its rate: docs/protocol.md). Over a slow link the frames then never
+    // queue in the network (2 Mbit/s, 60 Hz: 25 ms old at p50 instead of 77 ms,
+    // docs/performance.md); on loopback it costs the server a read per frame and the client
+    // nothing of its rate. On by default; false: the server writes whenever the kernel's
+    // queue is empty. A server of minor 3 or older echoes no `paced`: frames come unpaced.
+    bool pace_latest = true;
     // SO_RCVBUF of a LATEST subscription's TCP socket, set before connecting; 0: the kernel's.
     // Small ones (8 KiB) made loopback TCP drop and retransmit at 1 kHz: conflate instead.
     int latest_receive_buffer_bytes = 0;
@@ -52,6 +53,20 @@ struct Options {
     // The daemon's --auth-token-file token, put into every Control whose own is empty.
     // Control over TCP needs it; a Unix-socket peer of the daemon's own user needs none.
     std::string auth_token;
+    // tls:// endpoints (docs/protocol.md, TLS and the read token): the PEM file of the CA
+    // the daemon's certificate must chain to; empty: the system's trust store. The name in
+    // the endpoint (a DNS name, also sent as SNI, or an IP address) must be the
+    // certificate's; a wrong CA or name fails connect() saying so.
+    std::string tls_ca_file;
+    // A daemon with server.tls_client_ca asks for this client's certificate (PEM chain) and
+    // its private key; both empty: none is offered.
+    std::string tls_cert_file;
+    std::string tls_key_file;
+    // The daemon's server.read_token_file token, sent in the Hello: a daemon that has one
+    // streams to TCP clients beyond loopback (or, with require_read_token, to every TCP
+    // client) only with it, and says Goodbye(UNAUTHORISED) otherwise. Empty: auth_token is
+    // sent in its place (the daemon accepts its control token there too).
+    std::string read_token;
     // Minor 8 (object deltas, docs/protocol.md): a daemon sends a frame's objects whole
     // (objects_scope COMPLETE) only now and then, and otherwise only those that changed
     // (CHANGED). The Client keeps the whole scene from them (scene()). true: next() hands out
@@ -72,6 +87,11 @@ struct Options {
 // The subscription a Hello carries for `options`: its subscription, with the default
 // max_rate_hz and pace_latest applied to a LATEST one.
 v1::Subscription helloSubscription(const Options& options);
+
+// The first line of a token file (the daemon's server.read_token_file or auth_token_file),
+// blanks around it removed. Throws std::runtime_error naming the file when it cannot be read
+// or the line is empty.
+std::string readTokenFile(const std::string& path);
 
 // A Control the daemon answered with ok: false; what() is the daemon's text.
 class ControlRefused : public std::runtime_error {
@@ -97,8 +117,9 @@ public:
     Client(const Client&) = delete;
     Client& operator=(const Client&) = delete;
 
-    // Connects and completes the handshake. Throws std::runtime_error with what went
-    // wrong (refused, timeout, Goodbye and its text).
+    // Connects and completes the handshake ("tcp://HOST:PORT", "tls://HOST:PORT",
+    // "unix:PATH"). Throws std::runtime_error with what went wrong (refused, timeout, a
+    // certificate refused, Goodbye and its text).
     void connect(std::string_view endpoint, const Options& options = {});
     // Same endpoint and options again, after a loss.
     void reconnect();

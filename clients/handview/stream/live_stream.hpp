@@ -22,7 +22,10 @@ struct LiveOptions {
     std::string endpoint; // "" the default TCP endpoint
     DisplayWants wants;
     std::chrono::milliseconds retry{500}; // between connection attempts
-    bool paced = false; // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
+    bool paced = true;       // paced LATEST: a FrameRead per frame (client::Options::pace_latest)
+    std::string tls_ca_file; // tls:// endpoints (client::Options::tls_ca_file)
+    std::string tls_cert_file, tls_key_file; // client::Options's, for mutual TLS
+    std::string read_token;                  // client::Options::read_token
 };
 
 class LiveStream : public FrameSource {

@@ -2,10 +2,11 @@
 
 import collections
 import socket
+import ssl
 import time
 
 from . import handd_pb2 as pb
-from .endpoint import parse_endpoint
+from .endpoint import is_tls, parse_endpoint
 from .framing import DelimitedReader, encode_delimited, only_records_of
 from .hands import frame_hands
 from .scene import SceneStream, carries_objects
@@ -36,7 +37,7 @@ PARAMETERS = {
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
-PROTOCOL_MINOR = 9
+PROTOCOL_MINOR = 10
 
 
 class ClientError(Exception):
@@ -56,7 +57,7 @@ class ControlRefused(ClientError):
 
 
 def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, max_rate_hz=0.0,
-                 paced=False):
+                 paced=None):
     """A Subscription: contents by name ('measured', 'corrected', 'sensors', 'objects',
     'openxr'; none means all), every Nth tick, LATEST (default) or EVERY_FRAME delivery.
 
@@ -64,10 +65,14 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
     the newest when due; what a display or a printer wants. A daemon older than minor 2
     ignores it (its Welcome's subscription then says 0).
 
-    ``paced`` (LATEST only, minor 4): the client says FrameRead for each frame it parses, and
-    the server writes the next one only then, so at most one frame is ever on its way and a
-    reader that falls behind gets no backlog (docs/protocol.md, "How LATEST bounds a frame's
-    age"). The Welcome says whether the daemon applies it; this client then acts on it."""
+    ``paced`` (LATEST only, minor 4; None, the default: True for LATEST frames): the client
+    says FrameRead for each frame it parses, and the server keeps at most its window of frames
+    written and unread (one, more on a link of long round trip), so a slow link or a reader
+    that falls behind gets the newest frame, not a backlog (docs/protocol.md, "How LATEST
+    bounds a frame's age"). The Welcome says whether the daemon applies it; this client then
+    acts on it. False: unpaced."""
+    if paced is None:
+        paced = not every_frame and not no_frames
     if paced and every_frame:
         raise ValueError("paced is for LATEST delivery; EVERY_FRAME sends every tick")
     if max_rate_hz < 0 or max_rate_hz != max_rate_hz:
@@ -87,12 +92,25 @@ def subscription(contents=(), decimation=0, every_frame=False, no_frames=False, 
     return s
 
 
+def default_subscription():
+    """What a Client without a subscription asks for: subscription()'s defaults."""
+    return subscription()
+
+
 class Client:
     """Connects and completes the handshake, or raises ClientError saying why.
 
-    ``endpoint``: 'tcp://HOST:PORT' or 'unix:PATH' ('' is tcp://127.0.0.1:7464).
-    Control over TCP needs ``auth_token`` (the daemon's --auth-token-file); a Unix-socket
-    peer of the daemon's own user needs none.
+    ``endpoint``: 'tcp://HOST:PORT', 'tls://HOST:PORT' or 'unix:PATH' ('' is
+    tcp://127.0.0.1:7464). Control over TCP needs ``auth_token`` (the daemon's
+    --auth-token-file); a Unix-socket peer of the daemon's own user needs none.
+
+    tls:// (docs/protocol.md, "TLS and the read token"): the daemon's certificate must chain
+    to ``ca_file`` (PEM; None: the system's trust store) and name HOST (checked, and sent as
+    SNI); TLS 1.2 at least. ``read_token``: the daemon's server.read_token_file token, which
+    a daemon that has one needs from TCP clients beyond loopback (every TCP client with
+    require_read_token); without it the daemon says Goodbye (GOODBYE_REASON_UNAUTHORISED).
+    Empty: ``auth_token`` is sent in its place. ``cert_file``/``key_file``: this client's
+    certificate (PEM), for a daemon with server.tls_client_ca.
 
     ``scene`` is the daemon's scene (a pb.Scene): the Welcome's, then that of each
     SceneChanged event (protocol minor 5) as the stream hands it out, so that it is the scene
@@ -111,7 +129,8 @@ class Client:
     """
 
     def __init__(self, endpoint="", name="handd-python", subscription=None, timeout=5.0,
-                 max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True):
+                 max_message_bytes=16 * 1024 * 1024, auth_token="", complete_objects=True,
+                 ca_file=None, read_token="", cert_file=None, key_file=None):
         self.endpoint = endpoint
         self.complete_objects = complete_objects
         self._deltas = SceneStream(self._request_scene)
@@ -131,14 +150,25 @@ class Client:
             else:
                 self._sock = socket.create_connection(address, timeout=timeout)
                 self._sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+                if is_tls(endpoint):
+                    context = ssl.create_default_context(cafile=ca_file)
+                    context.minimum_version = ssl.TLSVersion.TLSv1_2
+                    if cert_file:
+                        context.load_cert_chain(cert_file, key_file)
+                    self._sock = context.wrap_socket(self._sock, server_hostname=address[0])
+        except ssl.SSLCertVerificationError as e:
+            raise ClientError("connect %s: TLS: the server's certificate is refused: %s"
+                              % (endpoint, e.verify_message)) from e
         except OSError as e:
             raise ClientError("connect %s: %s" % (endpoint or "tcp://127.0.0.1:7464", e)) from e
         hello = pb.ClientMessage()
         hello.hello.protocol_major = PROTOCOL_MAJOR
         hello.hello.protocol_minor = PROTOCOL_MINOR
         hello.hello.client_name = name
-        if subscription is not None:
-            hello.hello.subscription.CopyFrom(subscription)
+        hello.hello.read_token = read_token or auth_token
+        # None: LATEST, every tick, paced (subscription()'s defaults).
+        hello.hello.subscription.CopyFrom(
+            subscription if subscription is not None else default_subscription())
         self.send(hello)
         deadline = time.monotonic() + timeout
         while True:
