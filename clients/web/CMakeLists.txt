@@ -1,0 +1,24 @@
+# handd-web: the gateway that shows the hand in a browser and to Foxglove-protocol viewers.
+# Boost.Beast (header-only, libboost-dev) is compiled in server.cpp alone: it is slow to parse.
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Boost 1.74 REQUIRED)
+add_subdirectory(proto)
+add_subdirectory(core)
+set(HANDD_THREE_DIR /usr/share/javascript/three CACHE PATH
+    "three.js's folder (libjs-three) that handd-web serves by default")
+add_executable(handd-web main.cpp server.cpp)
+handd_expose(handd-web ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handd-web PRIVATE handd_web_core Boost::headers CLI11::CLI11)
+# The page: installed under share/handd/web; a build-tree binary reads it from the sources
+# until it is (docs/web.md, --page-dir).
+include(GNUInstallDirs)
+set(handd_web_page_installed ${CMAKE_INSTALL_FULL_DATADIR}/handd/web)
+target_compile_definitions(handd-web PRIVATE
+    HANDD_WEB_PAGE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/page"
+    HANDD_WEB_PAGE_INSTALLED="${handd_web_page_installed}"
+    HANDD_WEB_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}"
+    HANDD_WEB_THREE_DIR="${HANDD_THREE_DIR}")
+handd_cli_source(main.cpp)
+install(TARGETS handd-web RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY page/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/web)

@@ -1,0 +1,127 @@
+// Per-connection subscriptions, newest-wins slots and bounded queues.
+#include "clients/web/core/outbox.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace handd::web {
+
+Outbox::Sub* Outbox::find(std::uint32_t id) {
+    for (auto& s : subs_)
+        if (s.id == id)
+            return &s;
+    return nullptr;
+}
+
+std::string Outbox::subscribe(const SubscribeItem& item) {
+    const auto channel = channelFromId(item.channel_id);
+    if (!channel)
+        return "no channel " + std::to_string(item.channel_id);
+    if (find(item.id) != nullptr)
+        return "subscription id " + std::to_string(item.id) + " is in use";
+    if (subs_.size() >= limits_.max_subscriptions)
+        return "at most " + std::to_string(limits_.max_subscriptions) + " subscriptions";
+    Sub s;
+    s.id = item.id;
+    s.channel = *channel;
+    // Rates below 0.01 Hz are taken as 0.01 Hz: a period must fit in 64 bits of ns.
+    if (item.max_rate_hz > 0.0)
+        s.period_ns = static_cast<std::int64_t>(1e9 / std::max(item.max_rate_hz, 0.01));
+    subs_.push_back(std::move(s));
+    return {};
+}
+
+bool Outbox::unsubscribe(std::uint32_t id) {
+    const auto it =
+        std::find_if(subs_.begin(), subs_.end(), [&](const Sub& s) { return s.id == id; });
+    if (it == subs_.end())
+        return false;
+    for (const auto& p : it->queue)
+        queued_bytes_ -= p->bytes.size();
+    subs_.erase(it);
+    return true;
+}
+
+bool Outbox::subscribed(Channel channel) const {
+    return std::any_of(subs_.begin(), subs_.end(),
+                       [&](const Sub& s) { return s.channel == channel; });
+}
+
+bool Outbox::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) {
+    for (auto& s : subs_) {
+        if (s.channel != channel)
+            continue;
+        if (!isLatest(channel)) {
+            if (queued_bytes_ + payload->bytes.size() > limits_.max_queued_bytes)
+                return false;
+            s.queue.push_back(payload);
+            queued_bytes_ += payload->bytes.size();
+            continue;
+        }
+        if (s.period_ns > 0) {
+            if (now_ns < s.next_due_ns)
+                continue;
+            // The next one a period after this one's due time, so the rate holds on average;
+            // after a pause at least half a period from now (no burst to catch up).
+            s.next_due_ns = std::max(s.next_due_ns + s.period_ns, now_ns + s.period_ns / 2);
+        }
+        s.latest = payload;
+    }
+    return true;
+}
+
+void Outbox::offerTo(std::uint32_t subscription, const PayloadPtr& payload) {
+    if (Sub* s = find(subscription); s != nullptr && isLatest(s->channel))
+        s->latest = payload;
+}
+
+bool Outbox::queueText(std::string json) {
+    if (queued_bytes_ + json.size() > limits_.max_queued_bytes)
+        return false;
+    queued_bytes_ += json.size();
+    texts_.push_back(std::move(json));
+    return true;
+}
+
+std::optional<Outgoing> Outbox::next() {
+    if (!texts_.empty()) {
+        Outgoing out;
+        out.text = true;
+        out.json = std::move(texts_.front());
+        texts_.pop_front();
+        queued_bytes_ -= out.json.size();
+        return out;
+    }
+    for (auto& s : subs_) {
+        if (s.queue.empty())
+            continue;
+        Outgoing out;
+        out.subscription = s.id;
+        out.payload = std::move(s.queue.front());
+        s.queue.pop_front();
+        queued_bytes_ -= out.payload->bytes.size();
+        return out;
+    }
+    // Round robin, so that a fast channel does not starve another on a slow link.
+    for (std::size_t k = 0; k < subs_.size(); ++k) {
+        Sub& s = subs_[(turn_ + k) % subs_.size()];
+        if (!s.latest)
+            continue;
+        turn_ = (turn_ + k + 1) % subs_.size();
+        Outgoing out;
+        out.subscription = s.id;
+        out.payload = std::move(s.latest);
+        s.latest.reset();
+        return out;
+    }
+    return std::nullopt;
+}
+
+bool Outbox::empty() const {
+    if (!texts_.empty())
+        return false;
+    return std::none_of(subs_.begin(), subs_.end(),
+                        [](const Sub& s) { return s.latest || !s.queue.empty(); });
+}
+
+} // namespace handd::web

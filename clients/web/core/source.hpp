@@ -1,0 +1,48 @@
+// handd-web's side of handd: the client library on two threads, frames (and their scene) and
+// events on one, the daemon's status once a second on the other; reconnecting after a loss.
+#pragma once
+
+#include <atomic>
+#include <string>
+#include <thread>
+
+#include "clients/web/core/outbox.hpp"
+
+namespace handd::web {
+
+// Called on the source's threads: an implementation hands the messages to its own.
+class SourceSink {
+public:
+    virtual ~SourceSink() = default;
+    virtual void onWelcome(PayloadPtr welcome) = 0;
+    // `scene` is null unless wantsScene() said true before the frame was read.
+    virtual void onFrame(PayloadPtr frame, PayloadPtr scene) = 0;
+    virtual void onEvent(PayloadPtr event) = 0;
+    virtual void onStatus(PayloadPtr status) = 0;
+    virtual void onLink(bool connected, const std::string& what) = 0;
+    virtual bool wantsScene() const = 0;
+};
+
+class Source {
+public:
+    // The frames are LATEST at every tick (the newest frame each read, never a backlog):
+    // the gateway's subscribers then take what their rate and link allow (docs/web.md).
+    // `status_token`: the daemon's control token, for the status thread's StatusRequest (a TCP
+    // peer or another user's needs it); its only use.
+    Source(std::string endpoint, std::string status_token, SourceSink& sink);
+    ~Source(); // stops and joins both threads
+    Source(const Source&) = delete;
+    Source& operator=(const Source&) = delete;
+
+private:
+    void frames();
+    void status();
+    bool sleepUnlessStopped(int ms);
+
+    std::string endpoint_, status_token_;
+    SourceSink& sink_;
+    std::atomic<bool> stop_{false};
+    std::thread frames_, status_;
+};
+
+} // namespace handd::web

@@ -1,0 +1,52 @@
+// A foxglove.websocket.v1 client for the page: advertise, subscribe by topic, Message Data.
+
+export class FoxgloveClient {
+  // onMessage(topic, Uint8Array payload, timestamp_ns); onState(text, ok)
+  constructor(url, subscriptions, onMessage, onState) {
+    this.url = url;
+    this.wanted = subscriptions; // [{topic, maxRateHz}]
+    this.onMessage = onMessage;
+    this.onState = onState;
+    this.topics = new Map(); // subscription id -> topic
+    this.connect();
+  }
+
+  connect() {
+    const ws = new WebSocket(this.url, ['foxglove.websocket.v1']);
+    ws.binaryType = 'arraybuffer';
+    this.ws = ws;
+    ws.onopen = () => this.onState('connected', true);
+    ws.onclose = () => {
+      this.onState('reconnecting', false);
+      setTimeout(() => this.connect(), 1000);
+    };
+    ws.onmessage = (e) => {
+      if (typeof e.data === 'string') return this.onText(JSON.parse(e.data));
+      const bytes = new Uint8Array(e.data);
+      if (bytes.length < 13 || bytes[0] !== 0x01) return;
+      const view = new DataView(e.data);
+      const topic = this.topics.get(view.getUint32(1, true));
+      if (topic === undefined) return;
+      const ts = view.getUint32(5, true) + view.getUint32(9, true) * 4294967296;
+      this.onMessage(topic, bytes.subarray(13), ts);
+    };
+  }
+
+  onText(msg) {
+    if (msg.op === 'advertise') {
+      const subs = [];
+      for (const ch of msg.channels) {
+        const want = this.wanted.find((w) => w.topic === ch.topic);
+        if (!want) continue;
+        const id = subs.length + 1;
+        this.topics.set(id, ch.topic);
+        const sub = { id, channelId: ch.id };
+        if (want.maxRateHz) sub.maxRateHz = want.maxRateHz;
+        subs.push(sub);
+      }
+      this.ws.send(JSON.stringify({ op: 'subscribe', subscriptions: subs }));
+    } else if (msg.op === 'status' && msg.level > 0) {
+      console.warn('handd-web:', msg.message);
+    }
+  }
+}

@@ -1,0 +1,29 @@
+// The gateway's network side: one port for HTTP (the page, three.js) and WebSockets that speak
+// foxglove.websocket.v1, fed by the handd source. The only file that includes Boost.Beast.
+#pragma once
+
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "clients/web/core/static_files.hpp"
+
+namespace handd::web {
+
+struct ServerOptions {
+    std::string connect;      // handd's endpoint ("": the client library's default)
+    std::string status_token; // handd's control token, for StatusRequest only
+    std::string listen_address = "127.0.0.1";
+    std::uint16_t listen_port = 8765; // 0: any free port (the URL printed says which)
+    StaticRoots roots;
+    std::size_t max_connections = 4096; // HTTP and WebSocket together; beyond, closed at once
+    // A WebSocket whose kernel send queue has not drained for this long, while it has a message
+    // waiting, is dropped; so is one that sends nothing (not even a pong) for this long.
+    std::chrono::seconds stall_timeout{10};
+};
+
+// Runs until SIGINT or SIGTERM; prints the URL once listening. Returns the exit status.
+int runServer(const ServerOptions& options);
+
+} // namespace handd::web

@@ -1,0 +1,137 @@
+// handd-web as a child process, and raw HTTP over a loopback socket.
+#include "tests/web/gateway_process.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <thread>
+
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/socket.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace handd::testing {
+
+GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args) {
+    char tmpl[] = "/tmp/handd-web-XXXXXX";
+    if (mkdtemp(tmpl) == nullptr)
+        throw std::runtime_error("mkdtemp failed");
+    dir_ = tmpl;
+    std::vector<std::string> args = {HANDD_WEB_BIN, "--connect", endpoint, "--listen",
+                                     "127.0.0.1:0"};
+    args.insert(args.end(), extra_args.begin(), extra_args.end());
+    int out[2];
+    if (pipe2(out, O_CLOEXEC) != 0)
+        throw std::runtime_error("pipe failed");
+    const std::string err = dir_ + "/stderr.log";
+    pid_ = fork();
+    if (pid_ == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        dup2(out[1], 1);
+        const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        if (e >= 0)
+            dup2(e, 2);
+        std::vector<char*> argv;
+        for (auto& a : args)
+            argv.push_back(a.data());
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    ::close(out[1]);
+    // The first line: "handd-web: page http://127.0.0.1:PORT/ ...".
+    std::string line;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (line.find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline) {
+        pollfd p{out[0], POLLIN, 0};
+        if (::poll(&p, 1, 100) <= 0)
+            continue;
+        char c[256];
+        const ssize_t n = ::read(out[0], c, sizeof c);
+        if (n <= 0)
+            break;
+        line.append(c, static_cast<std::size_t>(n));
+    }
+    ::close(out[0]);
+    const auto at = line.find("http://127.0.0.1:");
+    if (at == std::string::npos) {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, nullptr, 0);
+        pid_ = -1;
+        throw std::runtime_error("handd-web printed no URL: '" + line + "' " + log());
+    }
+    port_ = std::stoi(line.substr(at + 17));
+}
+
+GatewayProcess::~GatewayProcess() {
+    if (pid_ > 0) {
+        kill(pid_, SIGTERM);
+        int status = 0;
+        for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (waitpid(pid_, &status, WNOHANG) == 0) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, &status, 0);
+        }
+    }
+    std::remove((dir_ + "/stderr.log").c_str());
+    ::rmdir(dir_.c_str());
+}
+
+std::string GatewayProcess::log() const {
+    std::ifstream in(dir_ + "/stderr.log");
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string httpGet(int port, const std::string& target, const std::string& extra_headers,
+                    int timeout_ms) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+        ::close(fd);
+        return {};
+    }
+    const std::string request = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" +
+                                extra_headers + "Connection: close\r\n\r\n";
+    (void)::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
+    std::string response;
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+    while (std::chrono::steady_clock::now() < deadline) {
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 50) <= 0)
+            continue;
+        char buffer[65536];
+        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+        if (n <= 0)
+            break;
+        response.append(buffer, static_cast<std::size_t>(n));
+    }
+    ::close(fd);
+    return response;
+}
+
+int httpStatus(const std::string& response) {
+    if (response.rfind("HTTP/1.1 ", 0) != 0 || response.size() < 12)
+        return 0;
+    return std::stoi(response.substr(9, 3));
+}
+
+std::string httpBody(const std::string& response) {
+    const auto at = response.find("\r\n\r\n");
+    return at == std::string::npos ? std::string() : response.substr(at + 4);
+}
+
+} // namespace handd::testing

@@ -1,0 +1,39 @@
+// Starts the real handd-web in front of a daemon on a free port, stops it at the end.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+namespace handd::testing {
+
+class GatewayProcess {
+public:
+    // handd-web --connect `endpoint` --listen 127.0.0.1:0 plus `extra_args`; waits for the URL
+    // it prints (throws if it exits or prints none within 10 s).
+    GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args = {});
+    ~GatewayProcess();
+    GatewayProcess(const GatewayProcess&) = delete;
+    GatewayProcess& operator=(const GatewayProcess&) = delete;
+
+    int port() const { return port_; }
+    std::string url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/"; }
+    std::string log() const; // its stderr
+    pid_t pid() const { return pid_; }
+
+private:
+    std::string dir_;
+    int port_ = 0;
+    pid_t pid_ = -1;
+};
+
+// The whole response to `GET target` with `extra_headers` (raw lines, each ending CRLF), read
+// until the server closes or `timeout_ms`; empty when the connection failed.
+std::string httpGet(int port, const std::string& target, const std::string& extra_headers = {},
+                    int timeout_ms = 5000);
+// The status code of an HTTP response, 0 if none.
+int httpStatus(const std::string& response);
+std::string httpBody(const std::string& response);
+
+} // namespace handd::testing

@@ -1,0 +1,110 @@
+// Foxglove's npm client (@foxglove/ws-protocol) with protobufjs, decoding from the advertised
+// schema alone, against the client library's frames of the same ticks.
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "handd/client.hpp"
+#include "handd/subscriptions.hpp"
+#include "tests/web/web_fixture.hpp"
+
+namespace handd::testing {
+namespace {
+
+using nlohmann::json;
+
+// npm ci into the build tree once (offline from ~/.npm when it has the packages).
+bool nodeModules(std::string& why) {
+    namespace fs = std::filesystem;
+    const fs::path dir = HANDD_WEB_NODE_DIR;
+    if (fs::exists(dir / "node_modules" / "@foxglove" / "ws-protocol") &&
+        fs::exists(dir / "node_modules" / "protobufjs"))
+        return true;
+    fs::create_directories(dir);
+    for (const char* f : {"package.json", "package-lock.json", "foxglove_frames.js"})
+        fs::copy_file(fs::path(HANDD_WEB_NODE_SOURCE) / f, dir / f,
+                      fs::copy_options::overwrite_existing);
+    int status = 0;
+    why = runCommand(
+        "cd '" + dir.string() + "' && npm ci --prefer-offline --no-audit --no-fund 2>&1", status);
+    return status == 0;
+}
+
+TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
+    std::string why;
+    ASSERT_TRUE(nodeModules(why)) << why;
+    namespace fs = std::filesystem;
+    fs::copy_file(fs::path(HANDD_WEB_NODE_SOURCE) / "foxglove_frames.js",
+                  fs::path(HANDD_WEB_NODE_DIR) / "foxglove_frames.js",
+                  fs::copy_options::overwrite_existing);
+    std::map<std::uint64_t, v1::Frame> library;
+    std::mutex mutex;
+    std::atomic<bool> stop{false};
+    client::Client reference;
+    client::Options options;
+    options.subscription = client::everyFrameSubscription();
+    reference.connect(daemon_->tcp(), options);
+    std::thread reader([&] {
+        v1::ServerMessage m;
+        while (!stop && reference.next(m, std::chrono::milliseconds(100)))
+            if (m.has_frame()) {
+                std::lock_guard lock(mutex);
+                library[m.frame().seq()] = m.frame();
+            }
+    });
+    int status = 0;
+    const std::string out =
+        runCommand("node '" HANDD_WEB_NODE_DIR "/foxglove_frames.js' ws://127.0.0.1:" +
+                       std::to_string(gateway_->port()) + "/ 30 2>&1",
+                   status);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300)); // the library's last frames
+    stop = true;
+    reader.join();
+    ASSERT_EQ(status, 0) << out;
+    std::istringstream lines(out);
+    std::string line;
+    std::getline(lines, line);
+    const json channels = json::parse(line)["channels"];
+    ASSERT_EQ(channels.size(), 5u);
+    EXPECT_EQ(channels[0]["topic"], "/handd/frame");
+    EXPECT_EQ(channels[0]["schemaName"], "handd.v1.Frame");
+    EXPECT_EQ(channels[1]["schemaName"], "foxglove.SceneUpdate");
+    int compared = 0;
+    std::lock_guard lock(mutex);
+    while (std::getline(lines, line)) {
+        const json f = json::parse(line);
+        const std::uint64_t seq = std::stoull(f["seq"].get<std::string>());
+        const auto it = library.find(seq);
+        if (it == library.end())
+            continue;
+        const v1::Frame& want = it->second;
+        EXPECT_EQ(f["tick"].get<std::string>(), std::to_string(want.tick()));
+        EXPECT_DOUBLE_EQ(f["timeS"].get<double>(), want.time_s());
+        EXPECT_EQ(f["timestamp"].get<std::string>(), std::to_string(want.tick_wall_ns()));
+        ASSERT_EQ(f["sensors"].size(), static_cast<std::size_t>(want.sensors_size()));
+        for (int i = 0; i < want.sensors_size(); ++i) {
+            const auto& s = want.sensors(i);
+            const json& g = f["sensors"][i];
+            EXPECT_EQ(g["index"].get<int>(), s.index());
+            EXPECT_EQ(g["state"].get<int>(), static_cast<int>(s.state()));
+            if (std::isfinite(s.mu())) {
+                EXPECT_DOUBLE_EQ(g["mu"].get<double>(), s.mu());
+            }
+            EXPECT_DOUBLE_EQ(g["displayed"]["x"].get<double>(), s.displayed_centre().x());
+            EXPECT_DOUBLE_EQ(g["displayed"]["z"].get<double>(), s.displayed_centre().z());
+        }
+        ASSERT_EQ(f["objects"].size(), static_cast<std::size_t>(want.objects_size()));
+        for (int i = 0; i < want.objects_size(); ++i)
+            EXPECT_DOUBLE_EQ(f["objects"][i]["position"]["y"].get<double>(),
+                             want.objects(i).world_from_object().position().y());
+        ++compared;
+    }
+    EXPECT_GE(compared, 20) << out.substr(0, 2000);
+}
+
+} // namespace
+} // namespace handd::testing

@@ -1,0 +1,190 @@
+// The page in headless Chromium (WebGL on SwiftShader), driven over the DevTools protocol:
+// the sphere and the hand on screen, and the plots moving between two screenshots.
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "clients/handview/image/png_io.hpp"
+#include "tests/web/web_fixture.hpp"
+
+namespace handd::testing {
+namespace {
+
+using nlohmann::json;
+
+class Chromium {
+public:
+    explicit Chromium(const std::string& dir)
+        : dir_(dir) {
+        const std::string log = dir + "/chromium.log";
+        pid_ = fork();
+        if (pid_ == 0) {
+            setpgid(0, 0); // its helpers in its own group, which the destructor ends
+            prctl(PR_SET_PDEATHSIG, SIGKILL);
+            const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+            dup2(fd, 1);
+            dup2(fd, 2);
+            const std::string profile = "--user-data-dir=" + dir + "/profile";
+            execlp("chromium", "chromium", "--headless", "--no-sandbox", "--use-gl=swiftshader",
+                   "--enable-unsafe-swiftshader", "--window-size=1100,640", "--no-first-run",
+                   "--remote-debugging-port=0", profile.c_str(), "about:blank",
+                   static_cast<char*>(nullptr));
+            _exit(127);
+        }
+        const std::regex listening("DevTools listening on ws://127\\.0\\.0\\.1:(\\d+)(/\\S+)");
+        for (int i = 0; i < 300 && port_ == 0; ++i) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            std::ifstream in(log);
+            const std::string text((std::istreambuf_iterator<char>(in)), {});
+            std::smatch m;
+            if (std::regex_search(text, m, listening)) {
+                port_ = std::stoi(m[1]);
+                path_ = m[2];
+            }
+        }
+    }
+    ~Chromium() {
+        if (pid_ > 0) {
+            kill(-pid_, SIGTERM);
+            int status = 0;
+            for (int i = 0; i < 50 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+            kill(-pid_, SIGKILL);
+            waitpid(pid_, &status, 0);
+        }
+    }
+    int port() const { return port_; }
+    const std::string& path() const { return path_; }
+
+private:
+    std::string dir_, path_;
+    pid_t pid_ = -1;
+    int port_ = 0;
+};
+
+// One DevTools session on a page target.
+class DevTools {
+public:
+    DevTools(int port, const std::string& path)
+        : ws_(port, {}, path) {}
+    json call(const std::string& method, json params = json::object(), bool on_page = true) {
+        json request{{"id", ++id_}, {"method", method}, {"params", std::move(params)}};
+        if (on_page && !session_.empty())
+            request["sessionId"] = session_;
+        ws_.sendText(request.dump());
+        WsClient::Message m;
+        for (int i = 0; i < 10000; ++i) {
+            if (!ws_.read(m, std::chrono::seconds(30)))
+                break;
+            const json reply = json::parse(m.data, nullptr, false);
+            if (reply.is_object() && reply.value("id", -1) == id_)
+                return reply;
+        }
+        return {};
+    }
+    void open(const std::string& url) {
+        const json target = call("Target.createTarget", {{"url", url}}, false);
+        const json attached =
+            call("Target.attachToTarget",
+                 {{"targetId", target["result"]["targetId"]}, {"flatten", true}}, false);
+        session_ = attached["result"]["sessionId"];
+    }
+    double number(const std::string& expression) {
+        const json r =
+            call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}});
+        const json& v = r["result"]["result"]["value"];
+        return v.is_number() ? v.get<double>() : -1.0;
+    }
+    view::Image screenshot(const std::string& path) {
+        const json r = call("Page.captureScreenshot", {{"format", "png"}});
+        const std::string b64 = r["result"]["data"];
+        std::string png;
+        int bits = 0, value = 0;
+        static const std::string alphabet =
+            "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        for (const char c : b64) {
+            const auto at = alphabet.find(c);
+            if (at == std::string::npos)
+                break;
+            value = (value << 6) | static_cast<int>(at);
+            if ((bits += 6) >= 8)
+                png.push_back(static_cast<char>((value >> (bits -= 8)) & 0xff));
+        }
+        std::ofstream(path, std::ios::binary) << png;
+        return view::readPng(path);
+    }
+
+private:
+    WsClient ws_;
+    std::string session_;
+    int id_ = 0;
+};
+
+// Pixels of `image` in [x0, x1) x [y0, y1) that `test` accepts.
+template <typename F>
+int countPixels(const view::Image& image, int x0, int x1, int y0, int y1, F test) {
+    int n = 0;
+    for (int y = y0; y < std::min(y1, image.height); ++y)
+        for (int x = x0; x < std::min(x1, image.width); ++x) {
+            const std::uint8_t* p = image.at(x, y);
+            n += test(p[0], p[1], p[2]) ? 1 : 0;
+        }
+    return n;
+}
+
+TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
+    const std::string dir = daemon_->dir();
+    Chromium chromium(dir);
+    ASSERT_NE(chromium.port(), 0) << "chromium did not start";
+    DevTools dev(chromium.port(), chromium.path());
+    dev.open(gateway_->url());
+    // Wait for frames drawn (not for a time): the page counts them.
+    double applied = 0;
+    for (int i = 0; i < 600 && applied < 30; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        applied = dev.number("window.handd ? window.handd.applied : 0");
+    }
+    ASSERT_GE(applied, 30) << "the page drew no frames; " << gateway_->log();
+    const view::Image first = dev.screenshot(dir + "/page-1.png");
+    for (int i = 0; i < 600 && dev.number("window.handd.applied") < applied + 60; ++i)
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    const view::Image second = dev.screenshot(dir + "/page-2.png");
+    std::filesystem::copy_file(dir + "/page-2.png", HANDD_WEB_SCREENSHOT,
+                               std::filesystem::copy_options::overwrite_existing);
+    ASSERT_GT(first.width, 700);
+    const int view_right = first.width - 380; // the side panel is 380 px wide
+    // The sphere: the objects' blue (0x408cd9, shaded).
+    const int blue = countPixels(second, 0, view_right, 0, second.height, [](int r, int g, int b) {
+        return b > 120 && b > r + 60 && b > g + 10;
+    });
+    EXPECT_GT(blue, 150) << "no sphere-coloured pixels";
+    // The hand: the bones' skin colour (0xd9b899, shaded): red over green over blue.
+    const int skin = countPixels(second, 0, view_right, 0, second.height, [](int r, int g, int b) {
+        return r > 110 && r > g + 10 && g > b + 5 && r - b > 35;
+    });
+    EXPECT_GT(skin, 150) << "no hand-coloured pixels";
+    // The plots and the timeline: drawn, and not the same between the two screenshots.
+    int differ = 0;
+    for (int y = 40; y < 370; ++y)
+        for (int x = view_right; x < second.width; ++x)
+            differ += std::memcmp(first.at(x, y), second.at(x, y), 3) != 0 ? 1 : 0;
+    EXPECT_GT(differ, 100) << "the plots did not move";
+    const int states =
+        countPixels(second, view_right, second.width, 230, 370, [](int r, int g, int b) {
+            return (r > 200 && g < 80 && b < 60) ||            // contact
+                   (r > 130 && g > 140 && b > 150 && r < 160); // free
+        });
+    EXPECT_GT(states, 200) << "the contact-state timeline is empty";
+}
+
+} // namespace
+} // namespace handd::testing

@@ -1,0 +1,240 @@
+// handd-web's foxglove.websocket.v1 stream from a C++ client: the handshake, the advertised
+// channels and schemas, frames decoded with that schema alone against the client library's.
+#include <map>
+#include <thread>
+
+#include <google/protobuf/descriptor.pb.h>
+#include <google/protobuf/dynamic_message.h>
+#include <google/protobuf/util/json_util.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <nlohmann/json.hpp>
+
+#include "handd/client.hpp"
+#include "handd/subscriptions.hpp"
+#include "tests/web/web_fixture.hpp"
+
+namespace handd::testing {
+
+DaemonProcess* WebStream::daemon_ = nullptr;
+GatewayProcess* WebStream::gateway_ = nullptr;
+
+namespace {
+
+using nlohmann::json;
+namespace pb = google::protobuf;
+
+json nextText(WsClient& c) {
+    WsClient::Message m;
+    for (int i = 0; i < 100; ++i)
+        if (c.read(m, std::chrono::seconds(5)) && m.text)
+            return json::parse(m.data);
+    return {};
+}
+
+std::string unbase64(const std::string& in) {
+    std::string out;
+    int bits = 0, value = 0;
+    for (const char c : in) {
+        const char* a = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        const char* p = std::strchr(a, c);
+        if (c == '=' || p == nullptr)
+            break;
+        value = (value << 6) | static_cast<int>(p - a);
+        bits += 6;
+        if (bits >= 8) {
+            bits -= 8;
+            out.push_back(static_cast<char>((value >> bits) & 0xff));
+        }
+    }
+    return out;
+}
+
+// A pool built from a channel's advertised schema alone (none of this binary's own types).
+struct SchemaPool {
+    pb::DescriptorPool pool;
+    pb::DynamicMessageFactory factory{&pool};
+    const pb::Descriptor* type = nullptr;
+    SchemaPool(const json& channel) {
+        pb::FileDescriptorSet set;
+        EXPECT_TRUE(set.ParseFromString(unbase64(channel["schema"].get<std::string>())));
+        for (const auto& file : set.file())
+            EXPECT_NE(pool.BuildFile(file), nullptr) << file.name();
+        type = pool.FindMessageTypeByName(channel["schemaName"].get<std::string>());
+    }
+    std::string json(const std::string& bytes) {
+        std::unique_ptr<pb::Message> m(factory.GetPrototype(type)->New());
+        EXPECT_TRUE(m->ParseFromString(bytes));
+        std::string out;
+        EXPECT_TRUE(pb::util::MessageToJsonString(*m, &out).ok());
+        return out;
+    }
+};
+
+TEST_F(WebStream, HandshakeServerInfoAndAdvertise) {
+    WsClient c(gateway_->port());
+    EXPECT_EQ(c.protocol(), "foxglove.websocket.v1");
+    const json info = nextText(c);
+    EXPECT_EQ(info["op"], "serverInfo");
+    EXPECT_EQ(info["name"], "handd-web");
+    const json ad = nextText(c);
+    ASSERT_EQ(ad["op"], "advertise");
+    std::map<std::string, json> by_topic;
+    for (const auto& ch : ad["channels"])
+        by_topic[ch["topic"]] = ch;
+    const std::map<std::string, std::pair<int, std::string>> expected = {
+        {"/handd/frame", {kFrameChannel, "handd.v1.Frame"}},
+        {"/handd/scene", {kSceneChannel, "foxglove.SceneUpdate"}},
+        {"/handd/event", {kEventChannel, "handd.v1.Event"}},
+        {"/handd/status", {kStatusChannel, "handd.v1.Status"}},
+        {"/handd/welcome", {kWelcomeChannel, "handd.v1.Welcome"}}};
+    ASSERT_EQ(by_topic.size(), expected.size());
+    for (const auto& [topic, want] : expected) {
+        const json& ch = by_topic[topic];
+        EXPECT_EQ(ch["id"], want.first) << topic;
+        EXPECT_EQ(ch["encoding"], "protobuf") << topic;
+        EXPECT_EQ(ch["schemaName"], want.second) << topic;
+        SchemaPool schema(ch);
+        EXPECT_NE(schema.type, nullptr) << topic << ": the schema lacks its own type";
+    }
+    // The scene's schema brings Google's Timestamp with it: the set is self-contained.
+    SchemaPool scene(by_topic["/handd/scene"]);
+    EXPECT_NE(scene.pool.FindMessageTypeByName("google.protobuf.Timestamp"), nullptr);
+}
+
+TEST_F(WebStream, FramesDecodedWithTheAdvertisedSchemaAreTheClientLibrarysFrames) {
+    // The library's own frames of the same ticks, every one, on a thread of their own.
+    std::map<std::uint64_t, std::string> library; // seq -> JSON
+    std::mutex mutex;
+    std::atomic<bool> stop{false};
+    client::Client reference;
+    client::Options options;
+    options.subscription = client::everyFrameSubscription();
+    reference.connect(daemon_->tcp(), options);
+    std::thread reader([&] {
+        v1::ServerMessage m;
+        while (!stop && reference.next(m, std::chrono::milliseconds(100)))
+            if (m.has_frame()) {
+                std::string text;
+                (void)pb::util::MessageToJsonString(m.frame(), &text);
+                std::lock_guard lock(mutex);
+                library[m.frame().seq()] = text;
+            }
+    });
+    WsClient c(gateway_->port());
+    (void)nextText(c);
+    const json ad = nextText(c);
+    json frame_channel;
+    for (const auto& ch : ad["channels"])
+        if (ch["topic"] == "/handd/frame")
+            frame_channel = ch;
+    SchemaPool schema(frame_channel);
+    ASSERT_NE(schema.type, nullptr);
+    c.sendText(subscribeJson({{7, kFrameChannel, 0}}));
+    int compared = 0;
+    std::uint64_t last_seq = 0;
+    for (int i = 0; i < 200 && compared < 20; ++i) {
+        MessageData d;
+        ASSERT_TRUE(nextData(c, 7, d)) << gateway_->log();
+        const std::string decoded = schema.json(d.payload);
+        const json j = json::parse(decoded);
+        const std::uint64_t seq = std::stoull(j["seq"].get<std::string>());
+        EXPECT_GT(seq, last_seq); // newest first: never an older frame after a newer one
+        last_seq = seq;
+        EXPECT_EQ(d.timestamp_ns, std::stoull(j["tickWallNs"].get<std::string>()));
+        // The library's copy may still be on its way.
+        for (int wait = 0; wait < 100; ++wait) {
+            {
+                std::lock_guard lock(mutex);
+                if (library.count(seq) != 0) {
+                    EXPECT_EQ(decoded, library[seq]) << "seq " << seq;
+                    ++compared;
+                    break;
+                }
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+    }
+    stop = true;
+    reader.join();
+    EXPECT_GE(compared, 20);
+}
+
+TEST_F(WebStream, MaxRateHzThinsTheFrames) {
+    WsClient c(gateway_->port());
+    c.sendText(subscribeJson({{1, kFrameChannel, 20}}));
+    MessageData first, d;
+    ASSERT_TRUE(nextData(c, 1, first));
+    // At most 20 a second: ticks at 1 kHz are then at least ~50 ms apart on the daemon's clock
+    // (allowing for the schedule's half-period slack after a pause).
+    std::uint64_t last = first.timestamp_ns;
+    for (int i = 0; i < 10; ++i) {
+        ASSERT_TRUE(nextData(c, 1, d));
+        EXPECT_GE(d.timestamp_ns - last, 24'000'000u) << i;
+        last = d.timestamp_ns;
+    }
+}
+
+TEST_F(WebStream, WelcomeIsLatchedAndSceneHasHandsAndObjects) {
+    WsClient c(gateway_->port());
+    c.sendText(subscribeJson({{3, kWelcomeChannel, 0}, {4, kSceneChannel, 0}}));
+    MessageData w;
+    ASSERT_TRUE(nextData(c, 3, w));
+    v1::Welcome welcome;
+    ASSERT_TRUE(welcome.ParseFromString(w.payload));
+    EXPECT_EQ(welcome.scene().objects_size(), 2); // the daemon's two-object scene
+    MessageData s;
+    ASSERT_TRUE(nextData(c, 4, s));
+    pb::DescriptorPool pool; // foxglove.SceneUpdate from its advertised schema is checked above;
+    const json j = json::parse([&] {
+        // decode with the gateway's own advertised schema once more, as a viewer would
+        WsClient a(gateway_->port());
+        (void)nextText(a);
+        const json ad = nextText(a);
+        for (const auto& ch : ad["channels"])
+            if (ch["topic"] == "/handd/scene") {
+                SchemaPool schema(ch);
+                return schema.json(s.payload);
+            }
+        return std::string("{}");
+    }());
+    ASSERT_TRUE(j.contains("entities"));
+    std::map<std::string, json> entities;
+    for (const auto& e : j["entities"])
+        entities[e["id"]] = e;
+    ASSERT_TRUE(entities.count("hand0"));
+    ASSERT_TRUE(entities.count("objects"));
+    EXPECT_EQ(entities["hand0"]["frameId"], "world");
+    // 26 OpenXR joints, 25 bones between them; a sphere per sensor too.
+    EXPECT_GE(entities["hand0"]["spheres"].size(), 26u);
+    EXPECT_EQ(entities["hand0"]["cylinders"].size(), 25u);
+    // The sphere object and the box object.
+    EXPECT_EQ(entities["objects"]["spheres"].size(), 1u);
+    EXPECT_EQ(entities["objects"]["cubes"].size(), 1u);
+    EXPECT_DOUBLE_EQ(entities["objects"]["spheres"][0]["size"]["x"].get<double>(), 0.08);
+}
+
+TEST_F(WebStream, StatusComesAndUnsubscribeStopsAChannel) {
+    WsClient c(gateway_->port());
+    c.sendText(subscribeJson({{5, kStatusChannel, 0}, {6, kFrameChannel, 0}}));
+    MessageData d;
+    ASSERT_TRUE(nextData(c, 5, d, std::chrono::seconds(15)));
+    v1::Status status;
+    ASSERT_TRUE(status.ParseFromString(d.payload));
+    EXPECT_EQ(status.devices_size(), 2);
+    ASSERT_TRUE(nextData(c, 6, d));
+    c.sendText(R"({"op":"unsubscribe","subscriptionIds":[6]})");
+    // Frames already on their way may still come; then none.
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    WsClient::Message m;
+    while (c.read(m, std::chrono::milliseconds(50))) {
+    }
+    int frames = 0;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+    while (std::chrono::steady_clock::now() < until)
+        if (c.read(m, std::chrono::milliseconds(50)) && messageData(m, d) && d.subscription == 6)
+            ++frames;
+    EXPECT_EQ(frames, 0);
+}
+
+} // namespace
+} // namespace handd::testing
