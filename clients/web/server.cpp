@@ -367,6 +367,10 @@ void WsSession::onMessage() {
                 reply(1, "unsubscribe: no subscription " + std::to_string(id));
         gateway_.recount();
         break;
+    case ClientOp::Kind::Ack:
+        if (!outbox_.ack(op.unsubscribe.front()))
+            reply(1, "ack: no subscription " + std::to_string(op.unsubscribe.front()));
+        break;
     case ClientOp::Kind::Unsupported:
     case ClientOp::Kind::Invalid:
         gateway_.counters().count("client message refused", op.error);

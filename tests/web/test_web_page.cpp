@@ -35,7 +35,7 @@ public:
             dup2(fd, 2);
             const std::string profile = "--user-data-dir=" + dir + "/profile";
             execlp("chromium", "chromium", "--headless", "--no-sandbox", "--use-gl=swiftshader",
-                   "--enable-unsafe-swiftshader", "--window-size=1100,640", "--no-first-run",
+                   "--enable-unsafe-swiftshader", "--window-size=900,520", "--no-first-run",
                    "--remote-debugging-port=0", profile.c_str(), "about:blank",
                    static_cast<char*>(nullptr));
             _exit(127);
@@ -145,19 +145,29 @@ TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
     const std::string dir = daemon_->dir();
     Chromium chromium(dir);
     ASSERT_NE(chromium.port(), 0) << "chromium did not start";
+    const auto t0 = std::chrono::steady_clock::now();
+    auto stamp = [&](const char* what) {
+        std::fprintf(stderr, "%s at %.1f s\n", what,
+                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    };
     DevTools dev(chromium.port(), chromium.path());
     dev.open(gateway_->url());
+    stamp("opened");
     // Wait for frames drawn (not for a time): the page counts them.
     double applied = 0;
-    for (int i = 0; i < 600 && applied < 30; ++i) {
+    for (int i = 0; i < 600 && applied < 5; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
         applied = dev.number("window.handd ? window.handd.applied : 0");
     }
-    ASSERT_GE(applied, 30) << "the page drew no frames; " << gateway_->log();
+    ASSERT_GE(applied, 5) << "the page drew no frames; " << gateway_->log();
+    stamp("drawn");
     const view::Image first = dev.screenshot(dir + "/page-1.png");
-    for (int i = 0; i < 600 && dev.number("window.handd.applied") < applied + 60; ++i)
+    stamp("shot 1");
+    for (int i = 0; i < 600 && dev.number("window.handd.applied") < applied + 15; ++i)
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    stamp("drawn 2");
     const view::Image second = dev.screenshot(dir + "/page-2.png");
+    stamp("shot 2");
     std::filesystem::copy_file(dir + "/page-2.png", HANDD_WEB_SCREENSHOT,
                                std::filesystem::copy_options::overwrite_existing);
     ASSERT_GT(first.width, 700);

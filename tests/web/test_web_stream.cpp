@@ -174,6 +174,23 @@ TEST_F(WebStream, MaxRateHzThinsTheFrames) {
     }
 }
 
+TEST_F(WebStream, AnAckedSubscriptionHasOneFrameInFlightAndThenTheNewest) {
+    WsClient c(gateway_->port());
+    c.sendText(R"({"op":"subscribe","subscriptions":[{"id":9,"channelId":1,"acked":true}]})");
+    MessageData first, d;
+    ASSERT_TRUE(nextData(c, 9, first));
+    // Unacknowledged: no second frame, however long the daemon ticks meanwhile.
+    EXPECT_FALSE(nextData(c, 9, d, std::chrono::milliseconds(500)));
+    c.sendText(R"({"op":"ack","subscriptionId":9})");
+    ASSERT_TRUE(nextData(c, 9, d));
+    v1::Frame a, b;
+    ASSERT_TRUE(a.ParseFromString(first.payload));
+    ASSERT_TRUE(b.ParseFromString(d.payload));
+    // The frame after the ack is one of a tick after the wait, not the one after the first.
+    EXPECT_GE(b.seq(), a.seq() + 100);
+    EXPECT_FALSE(nextData(c, 9, d, std::chrono::milliseconds(200)));
+}
+
 TEST_F(WebStream, WelcomeIsLatchedAndSceneHasHandsAndObjects) {
     WsClient c(gateway_->port());
     c.sendText(subscribeJson({{3, kWelcomeChannel, 0}, {4, kSceneChannel, 0}}));

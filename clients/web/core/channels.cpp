@@ -111,12 +111,13 @@ std::string base64(std::string_view bytes) {
 }
 
 std::string serverInfoJson(const std::string& session_id) {
-    return json{{"op", "serverInfo"},
-                {"name", "handd-web"},
-                {"capabilities", json::array()},
-                {"supportedEncodings", json::array()},
-                {"metadata", {{"maxRateHz", "subscriptions may set maxRateHz (docs/web.md)"}}},
-                {"sessionId", session_id}}
+    return json{
+        {"op", "serverInfo"},
+        {"name", "handd-web"},
+        {"capabilities", json::array()},
+        {"supportedEncodings", json::array()},
+        {"metadata", {{"extensions", "subscriptions may set maxRateHz and acked (docs/web.md)"}}},
+        {"sessionId", session_id}}
         .dump();
 }
 
@@ -171,6 +172,11 @@ ClientOp parseClientOp(std::string_view text) {
                     return invalid("subscribe: maxRateHz is a number >= 0");
                 item.max_rate_hz = rate->get<double>();
             }
+            if (const auto acked = s.find("acked"); acked != s.end()) {
+                if (!acked->is_boolean())
+                    return invalid("subscribe: acked is true or false");
+                item.acked = acked->get<bool>();
+            }
             out.subscribe.push_back(item);
         }
         out.kind = ClientOp::Kind::Subscribe;
@@ -189,6 +195,15 @@ ClientOp parseClientOp(std::string_view text) {
             out.unsubscribe.push_back(static_cast<std::uint32_t>(*id));
         }
         out.kind = ClientOp::Kind::Unsubscribe;
+        return out;
+    }
+    if (name == "ack") {
+        const auto id = doc.find("subscriptionId");
+        const auto value = id == doc.end() ? std::nullopt : wholeNumber(*id, 0xffffffffu);
+        if (!value)
+            return invalid("ack: subscriptionId is a 32-bit unsigned number");
+        out.unsubscribe.push_back(static_cast<std::uint32_t>(*value));
+        out.kind = ClientOp::Kind::Ack;
         return out;
     }
     out.kind = ClientOp::Kind::Unsupported;

@@ -46,11 +46,15 @@ struct SubscribeItem {
     std::uint32_t id = 0;
     std::uint64_t channel_id = 0;
     double max_rate_hz = 0.0; // 0: every message the gateway has
+    // "acked": true, handd-web's other extension: after each message the client sends
+    // {"op":"ack","subscriptionId":ID} once it has taken it, and the gateway writes the next one
+    // only then (one message in flight, whatever holds the rest: a browser's event queue).
+    bool acked = false;
 };
 struct ClientOp {
-    enum class Kind { Subscribe, Unsubscribe, Unsupported, Invalid } kind = Kind::Invalid;
+    enum class Kind { Subscribe, Unsubscribe, Ack, Unsupported, Invalid } kind = Kind::Invalid;
     std::vector<SubscribeItem> subscribe;
-    std::vector<std::uint32_t> unsubscribe;
+    std::vector<std::uint32_t> unsubscribe; // Unsubscribe: the ids; Ack: the one id
     std::string error; // Invalid / Unsupported: what was wrong, for the status reply
 };
 // At most kMaxItemsPerOp items per message; a message with more, bad JSON, a missing or

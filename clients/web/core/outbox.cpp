@@ -24,6 +24,7 @@ std::string Outbox::subscribe(const SubscribeItem& item) {
     Sub s;
     s.id = item.id;
     s.channel = *channel;
+    s.acked = item.acked;
     // Rates below 0.01 Hz are taken as 0.01 Hz: a period must fit in 64 bits of ns.
     if (item.max_rate_hz > 0.0)
         s.period_ns = static_cast<std::int64_t>(1e9 / std::max(item.max_rate_hz, 0.01));
@@ -39,6 +40,14 @@ bool Outbox::unsubscribe(std::uint32_t id) {
     for (const auto& p : it->queue)
         queued_bytes_ -= p->bytes.size();
     subs_.erase(it);
+    return true;
+}
+
+bool Outbox::ack(std::uint32_t id) {
+    Sub* s = find(id);
+    if (s == nullptr)
+        return false;
+    s->in_flight = false;
     return true;
 }
 
@@ -105,8 +114,9 @@ std::optional<Outgoing> Outbox::next() {
     // Round robin, so that a fast channel does not starve another on a slow link.
     for (std::size_t k = 0; k < subs_.size(); ++k) {
         Sub& s = subs_[(turn_ + k) % subs_.size()];
-        if (!s.latest)
+        if (!s.latest || (s.acked && s.in_flight))
             continue;
+        s.in_flight = s.acked;
         turn_ = (turn_ + k + 1) % subs_.size();
         Outgoing out;
         out.subscription = s.id;
@@ -120,8 +130,10 @@ std::optional<Outgoing> Outbox::next() {
 bool Outbox::empty() const {
     if (!texts_.empty())
         return false;
-    return std::none_of(subs_.begin(), subs_.end(),
-                        [](const Sub& s) { return s.latest || !s.queue.empty(); });
+    // A message an ack holds back is not ready: nothing to write for it yet.
+    return std::none_of(subs_.begin(), subs_.end(), [](const Sub& s) {
+        return (s.latest && !(s.acked && s.in_flight)) || !s.queue.empty();
+    });
 }
 
 } // namespace handd::web

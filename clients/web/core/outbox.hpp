@@ -43,6 +43,8 @@ public:
     std::string subscribe(const SubscribeItem& item);
     // false: no such subscription.
     bool unsubscribe(std::uint32_t id);
+    // The client took the last message of an acked subscription; false: no such subscription.
+    bool ack(std::uint32_t id);
     bool subscribed(Channel channel) const;
 
     // A message of `channel` at `now_ns` (any monotonic clock). A LATEST channel's replaces the
@@ -64,8 +66,9 @@ private:
         Channel channel = Channel::Frame;
         std::int64_t period_ns = 0; // 0: every message
         std::int64_t next_due_ns = 0;
-        PayloadPtr latest;            // LATEST: waiting to be written
-        std::deque<PayloadPtr> queue; // EVERY: in order
+        bool acked = false, in_flight = false; // acked: one message until the client's ack
+        PayloadPtr latest;                     // LATEST: waiting to be written
+        std::deque<PayloadPtr> queue;          // EVERY: in order
     };
     Sub* find(std::uint32_t id);
 

@@ -21,7 +21,8 @@ window.handd = { applied: 0, seq: 0 };
 const url = (location.protocol === 'https:' ? 'wss://' : 'ws://') + location.host + '/';
 new FoxgloveClient(url, [
   // The page asks for the display's rate: more frames than it draws would only be dropped.
-  { topic: '/handd/frame', maxRateHz: 60 },
+  // Acked: one frame in flight, so a slow tab or link gets the newest, not a backlog.
+  { topic: '/handd/frame', maxRateHz: 60, acked: true },
   { topic: '/handd/welcome' },
   { topic: '/handd/status' },
 ], (topic, bytes) => {

@@ -8,6 +8,7 @@ export class FoxgloveClient {
     this.onMessage = onMessage;
     this.onState = onState;
     this.topics = new Map(); // subscription id -> topic
+    this.acked = new Set();  // subscriptions whose every message this client acknowledges
     this.connect();
   }
 
@@ -15,7 +16,7 @@ export class FoxgloveClient {
     const ws = new WebSocket(this.url, ['foxglove.websocket.v1']);
     ws.binaryType = 'arraybuffer';
     this.ws = ws;
-    ws.onopen = () => this.onState('connected', true);
+    ws.onopen = () => { this.topics.clear(); this.acked.clear(); this.onState('connected', true); };
     ws.onclose = () => {
       this.onState('reconnecting', false);
       setTimeout(() => this.connect(), 1000);
@@ -25,8 +26,11 @@ export class FoxgloveClient {
       const bytes = new Uint8Array(e.data);
       if (bytes.length < 13 || bytes[0] !== 0x01) return;
       const view = new DataView(e.data);
-      const topic = this.topics.get(view.getUint32(1, true));
+      const id = view.getUint32(1, true);
+      const topic = this.topics.get(id);
       if (topic === undefined) return;
+      // Taken: the gateway may write the next one, which is then the newest it has.
+      if (this.acked.has(id)) ws.send(JSON.stringify({ op: 'ack', subscriptionId: id }));
       const ts = view.getUint32(5, true) + view.getUint32(9, true) * 4294967296;
       this.onMessage(topic, bytes.subarray(13), ts);
     };
@@ -42,6 +46,7 @@ export class FoxgloveClient {
         this.topics.set(id, ch.topic);
         const sub = { id, channelId: ch.id };
         if (want.maxRateHz) sub.maxRateHz = want.maxRateHz;
+        if (want.acked) { sub.acked = true; this.acked.add(id); }
         subs.push(sub);
       }
       this.ws.send(JSON.stringify({ op: 'subscribe', subscriptions: subs }));
