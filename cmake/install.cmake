@@ -39,7 +39,7 @@ endforeach()
 # The units name the binary, the config and the docs by their /usr paths, so that the
 # source file itself passes systemd-analyze; another prefix is written into the copies.
 set(_config ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd/handd.toml)
-foreach(unit handd.service handd.socket)
+foreach(unit handd.service handd.socket handd-web.service)
     file(READ ${PROJECT_SOURCE_DIR}/systemd/${unit} _text)
     string(REPLACE "/usr/bin/handd" "${CMAKE_INSTALL_FULL_BINDIR}/handd" _text "${_text}")
     string(REPLACE "/etc/handd/handd.toml" "${_config}" _text "${_text}")
@@ -49,13 +49,13 @@ foreach(unit handd.service handd.socket)
                  ${PROJECT_SOURCE_DIR}/systemd/${unit})
 endforeach()
 install(FILES ${PROJECT_BINARY_DIR}/systemd/handd.service ${PROJECT_BINARY_DIR}/systemd/handd.socket
-        DESTINATION ${HANDD_SYSTEMD_UNIT_DIR})
+        ${PROJECT_BINARY_DIR}/systemd/handd-web.service DESTINATION ${HANDD_SYSTEMD_UNIT_DIR})
 install(FILES systemd/handd.sysusers DESTINATION ${HANDD_SYSUSERS_DIR} RENAME handd.conf)
 install(FILES systemd/handd.tmpfiles DESTINATION ${HANDD_TMPFILES_DIR} RENAME handd.conf)
 # The udev rules give the service's group (and the user at the seat) the devices it drives.
 install(FILES systemd/70-handd.rules DESTINATION ${HANDD_UDEV_RULES_DIR})
 install(FILES systemd/handd.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd)
-install(FILES docs/service.md docs/configuration.md docs/protocol.md README.md
+install(FILES docs/service.md docs/configuration.md docs/protocol.md docs/web.md README.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 include(cmake/install_client.cmake)

@@ -27,6 +27,8 @@ set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 set(CPACK_DEBIAN_DAEMON_PACKAGE_NAME handd)
 set(CPACK_DEBIAN_DAEMON_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_DAEMON_PACKAGE_DEPENDS "systemd, init-system-helpers (>= 1.52)")
+# handd-web serves three.js from Debian's package (docs/web.md).
+set(CPACK_DEBIAN_DAEMON_PACKAGE_RECOMMENDS "libjs-three")
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "https://example.org/handd")
 # CPack puts CPACK_PACKAGE_DESCRIPTION_SUMMARY, one for both packages, before each of these.
 set(CPACK_COMPONENT_DAEMON_DESCRIPTION "${CPACK_PACKAGE_DESCRIPTION}")

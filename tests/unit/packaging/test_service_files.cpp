@@ -116,6 +116,49 @@ TEST(ExampleConfig, AgreesWithTheUnits) {
     EXPECT_EQ(unitValues("handd.service", "User"), std::vector<std::string>{"handd"});
 }
 
+// handd-web's unit: hardened as handd's is (every sandboxing line of handd.service that does not
+// concern devices or real time is in it), on handd's socket, with no capability.
+TEST(WebUnit, IsHardenedLikeTheDaemonsAndUsesItsSocket) {
+    for (const char* key : {"NoNewPrivileges",
+                            "ProtectSystem",
+                            "ProtectHome",
+                            "PrivateTmp",
+                            "PrivateMounts",
+                            "ProtectKernelTunables",
+                            "ProtectKernelModules",
+                            "ProtectKernelLogs",
+                            "ProtectControlGroups",
+                            "ProtectClock",
+                            "ProtectHostname",
+                            "ProtectProc",
+                            "ProcSubset",
+                            "PrivateIPC",
+                            "RemoveIPC",
+                            "KeyringMode",
+                            "RestrictNamespaces",
+                            "RestrictSUIDSGID",
+                            "LockPersonality",
+                            "MemoryDenyWriteExecute",
+                            "IPAddressDeny",
+                            "IPAddressAllow",
+                            "SystemCallArchitectures",
+                            "SystemCallErrorNumber"})
+        EXPECT_EQ(unitValues("handd-web.service", key), unitValues("handd.service", key)) << key;
+    EXPECT_EQ(unitValues("handd-web.service", "SystemCallFilter")[0], "@system-service");
+    EXPECT_EQ(unitValues("handd-web.service", "SystemCallFilter")[1],
+              unitValues("handd.service", "SystemCallFilter")[1]);
+    EXPECT_EQ(unitValues("handd-web.service", "CapabilityBoundingSet"),
+              std::vector<std::string>{""});
+    EXPECT_EQ(unitValues("handd-web.service", "DynamicUser"), std::vector<std::string>{"yes"});
+    EXPECT_EQ(unitValues("handd-web.service", "SupplementaryGroups"),
+              unitValues("handd.socket", "SocketGroup"));
+    EXPECT_EQ(unitValues("handd-web.service", "ExecStart"),
+              std::vector<std::string>{"/usr/bin/handd-web --connect unix:" +
+                                       unitValues("handd.socket", "ListenStream")[0] +
+                                       " --listen 127.0.0.1:8765"});
+    EXPECT_GE(std::stoul(unitValues("handd-web.service", "LimitNOFILE").at(0)), 2048u);
+}
+
 TEST(WatchdogGate, PingsOnlyForALoopThatMoved) {
     app::WatchdogGate gate(100);
     EXPECT_TRUE(gate.due(5, 0));    // the first check pings
