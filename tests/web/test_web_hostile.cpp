@@ -141,7 +141,7 @@ TEST_F(WebStream, AViewerThatStopsReadingIsDroppedAfterTheStallTimeout) {
     const int silent = rawWebSocket(gateway_->port(), 4096);
     const std::string sub = subscribeJson({{1, kFrameChannel, 0}});
     sendAll(silent, clientFrame(0x81, sub, sub.size()));
-    // The gateway's --stall-timeout is 2 s here; the viewer meanwhile gets its frames.
+    // The gateway's --stall-timeout is 5 s here; the viewer meanwhile gets its frames.
     expectFrames(viewer, 30, *gateway_);
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
     // The viewer keeps reading meanwhile (one that did not would be dropped as well).
@@ -163,8 +163,6 @@ TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
         limit.rlim_cur = 2200;
         setrlimit(RLIMIT_NOFILE, &limit);
     }
-    WsClient viewer(gateway_->port());
-    viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     std::vector<int> idle;
     // 900 that never send a request, 100 upgraded that never subscribe nor read.
     for (int i = 0; i < 900; ++i)
@@ -173,6 +171,9 @@ TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
         idle.push_back(rawWebSocket(gateway_->port()));
     for (const int fd : idle)
         ASSERT_GE(fd, 0);
+    // The viewer after them (one that does not read while they open would be dropped).
+    WsClient viewer(gateway_->port());
+    viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     expectFrames(viewer, 50, *gateway_);
     // A new page load still works.
     EXPECT_EQ(httpStatus(httpGet(gateway_->port(), "/")), 200);

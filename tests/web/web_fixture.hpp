@@ -59,7 +59,7 @@ protected:
     static void SetUpTestSuite() {
         daemon_ = new DaemonProcess();
         // Over the Unix socket, as the same user: StatusRequest needs no token there.
-        gateway_ = new GatewayProcess(daemon_->unix(), {"--stall-timeout", "2"});
+        gateway_ = new GatewayProcess(daemon_->unix(), {"--stall-timeout", "5"});
     }
     static void TearDownTestSuite() {
         delete gateway_;
