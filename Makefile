@@ -12,7 +12,7 @@ FUZZ_SECONDS ?= 600
 # The decoders' targets, then the file readers' and the server's reading of client bytes.
 FUZZ_TARGETS := fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus \
 	fuzz_trakstar fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config fuzz_recording \
-	fuzz_protocol
+	fuzz_protocol fuzz_web
 # Most tests wait on sockets, pipes and timers (the release run keeps under half of two cores
 # busy at -j 2), so CTest runs twice as many at once as there are cores; the real-time fidelity
 # tests, whose figures need a daemon that keeps its rate, run after them at one per core. A

@@ -8,11 +8,12 @@ set(handd_input_fuzz_targets
     fuzz_calibration_file:handd_config
     fuzz_config:handd_app
     fuzz_recording:handd_runtime
-    fuzz_protocol:handd_server)
+    fuzz_protocol:handd_server
+    fuzz_web:handd_web_core)
 if(HANDD_FUZZ)
     # Coverage in the libraries the targets reach, for libFuzzer's guidance.
     foreach(lib handd_config handd_messages handd_model handd_app handd_runtime handd_server
-                handd_wire handd_recording_input)
+                handd_wire handd_recording_input handd_web_core)
         target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
     endforeach()
     # clang (only this build uses it) sees an unused constant in model/hand.cpp that
@@ -42,3 +43,6 @@ foreach(entry IN LISTS handd_input_fuzz_targets)
     target_link_libraries(${name} PRIVATE ${lib} handd_messages handd_recording_input handd_wire
                                           handd_config)
 endforeach()
+# fuzz_web serves from the page's folder (its own files as the only ones there are).
+target_compile_definitions(fuzz_web PRIVATE
+    HANDD_WEB_PAGE_DIR="${PROJECT_SOURCE_DIR}/clients/web/page")
