@@ -18,30 +18,38 @@ namespace {
 
 using nlohmann::json;
 
-// npm ci into the build tree once (offline from ~/.npm when it has the packages).
+} // namespace
+
+// npm ci into the build tree once (offline from ~/.npm when it has the packages), under a lock:
+// the tests that use it may start at once. The scripts run from the source tree with
+// NODE_PATH (nodeCommand), so nothing is copied.
 bool nodeModules(std::string& why) {
     namespace fs = std::filesystem;
     const fs::path dir = HANDD_WEB_NODE_DIR;
-    if (fs::exists(dir / "node_modules" / "@foxglove" / "ws-protocol") &&
-        fs::exists(dir / "node_modules" / "protobufjs"))
-        return true;
     fs::create_directories(dir);
-    for (const char* f : {"package.json", "package-lock.json", "foxglove_frames.js"})
-        fs::copy_file(fs::path(HANDD_WEB_NODE_SOURCE) / f, dir / f,
-                      fs::copy_options::overwrite_existing);
+    for (const char* f : {"package.json", "package-lock.json"})
+        if (!fs::exists(dir / f))
+            fs::copy_file(fs::path(HANDD_WEB_NODE_SOURCE) / f, dir / f,
+                          fs::copy_options::overwrite_existing);
     int status = 0;
-    why = runCommand(
-        "cd '" + dir.string() + "' && npm ci --prefer-offline --no-audit --no-fund 2>&1", status);
+    why = runCommand("cd '" + dir.string() +
+                         "' && flock .npm-lock sh -c '[ -d node_modules/protobufjs ] && [ -d "
+                         "node_modules/@foxglove/ws-protocol ] || npm ci --prefer-offline "
+                         "--no-audit --no-fund' 2>&1",
+                     status);
     return status == 0;
 }
+
+std::string nodeCommand(const std::string& script) {
+    return "NODE_PATH='" HANDD_WEB_NODE_DIR "/node_modules' node '" HANDD_WEB_NODE_SOURCE "/" +
+           script + "'";
+}
+
+namespace {
 
 TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
     std::string why;
     ASSERT_TRUE(nodeModules(why)) << why;
-    namespace fs = std::filesystem;
-    fs::copy_file(fs::path(HANDD_WEB_NODE_SOURCE) / "foxglove_frames.js",
-                  fs::path(HANDD_WEB_NODE_DIR) / "foxglove_frames.js",
-                  fs::copy_options::overwrite_existing);
     std::map<std::uint64_t, v1::Frame> library;
     std::mutex mutex;
     std::atomic<bool> stop{false};

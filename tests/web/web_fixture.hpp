@@ -54,6 +54,11 @@ inline bool nextData(WsClient& c, std::uint32_t subscription, MessageData& out,
     return false;
 }
 
+// tests/web/node's packages in the build tree (npm ci once); false with npm's output in `why`.
+bool nodeModules(std::string& why);
+// "NODE_PATH=... node tests/web/node/SCRIPT", for runCommand.
+std::string nodeCommand(const std::string& script);
+
 class WebStream : public ::testing::Test {
 protected:
     static void SetUpTestSuite() {
