@@ -7,7 +7,7 @@ set -eu
 build=$1
 seconds=$2
 shift 2
-targets=${*:-"fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus fuzz_trakstar fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config fuzz_recording fuzz_protocol"}
+targets=${*:-"fuzz_cyberglove fuzz_dg5 fuzz_dg16 fuzz_flock fuzz_fastrak fuzz_ultra fuzz_polhemus fuzz_trakstar fuzz_scene_file fuzz_hand_file fuzz_calibration_file fuzz_config fuzz_recording fuzz_protocol fuzz_web"}
 root=$(cd "$(dirname "$0")/../.." && pwd)
 status=0
 for target in $targets; do
@@ -21,7 +21,7 @@ for target in $targets; do
         fuzz_polhemus) kind=polhemus ;;
         fuzz_trakstar) kind=trakstar ;;
         fuzz_scene_file | fuzz_hand_file | fuzz_calibration_file | fuzz_config | fuzz_recording | \
-            fuzz_protocol) kind= ;;
+            fuzz_protocol | fuzz_web) kind= ;;
         *) echo "unknown target $target" >&2; exit 2 ;;
     esac
     corpus=$build/fuzz-corpus/$target

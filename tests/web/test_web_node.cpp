@@ -82,10 +82,9 @@ TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
         }
     });
     int status = 0;
-    const std::string out =
-        runCommand("node '" HANDD_WEB_NODE_DIR "/foxglove_frames.js' ws://127.0.0.1:" +
-                       std::to_string(gateway_->port()) + "/ 30 2>&1",
-                   status);
+    const std::string out = runCommand(nodeCommand("foxglove_frames.js") + " ws://127.0.0.1:" +
+                                           std::to_string(gateway_->port()) + "/ 30 2>&1",
+                                       status);
     // The library's EVERY_FRAME stream may lag behind the gateway's newest frames on a loaded
     // host: wait until it has caught up with the last seq node printed.
     std::uint64_t last_seq = 0;
