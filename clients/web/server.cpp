@@ -17,6 +17,7 @@
 #include <sys/ioctl.h>
 
 #include "clients/web/core/channels.hpp"
+#include "clients/web/core/counters.hpp"
 #include "clients/web/core/outbox.hpp"
 #include "clients/web/core/source.hpp"
 
@@ -38,22 +39,6 @@ constexpr auto kHttpTimeout = std::chrono::seconds(10);
 // written: about one frame, so a slow link has one frame on its way and the next one waiting
 // is the newest (docs/web.md, "Pacing").
 constexpr int kUnsentBudget = 16 * 1024;
-
-// Counted reasons, logged the first few times and then every 1000th (a hostile client must not
-// flood the log).
-class Counters {
-public:
-    void count(const std::string& what, const std::string& detail = {}) {
-        const std::uint64_t n = ++counts_[what];
-        if (n <= 5 || n % 1000 == 0)
-            std::fprintf(stderr, "handd-web: %s%s%s (%llu so far)\n", what.c_str(),
-                         detail.empty() ? "" : ": ", detail.c_str(),
-                         static_cast<unsigned long long>(n));
-    }
-
-private:
-    std::map<std::string, std::uint64_t> counts_; // io thread only
-};
 
 class Gateway;
 
