@@ -30,7 +30,7 @@ set(HANDD_TMPFILES_DIR ${_tmpfiles_dir} CACHE PATH "tmpfiles.d folder")
 set(HANDD_UDEV_RULES_DIR ${_udev_dir}/rules.d CACHE PATH "udev rules folder")
 
 # The user-facing executables (handview only when its OpenGL dependencies were found).
-foreach(tool handd handlog handctl handd-fake handview)
+foreach(tool handd handlog handctl handd-fake handview handd-web)
     if(TARGET ${tool})
         install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
     endif()
@@ -57,5 +57,9 @@ install(FILES systemd/70-handd.rules DESTINATION ${HANDD_UDEV_RULES_DIR})
 install(FILES systemd/handd.toml DESTINATION ${CMAKE_INSTALL_FULL_SYSCONFDIR}/handd)
 install(FILES docs/service.md docs/configuration.md docs/protocol.md docs/web.md README.md
         DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# handd-web's page (docs/web.md); three.js comes from libjs-three, which the package recommends.
+install(DIRECTORY clients/web/page/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/web)
+install(FILES docs/images/web-page.png DESTINATION ${CMAKE_INSTALL_DOCDIR}/images)
 
 include(cmake/install_client.cmake)

@@ -10,8 +10,8 @@ set(HANDD_THREE_DIR /usr/share/javascript/three CACHE PATH
 add_executable(handd-web main.cpp server.cpp)
 handd_expose(handd-web ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd-web PRIVATE handd_web_core Boost::headers CLI11::CLI11)
-# The page: installed under share/handd/web; a build-tree binary reads it from the sources
-# until it is (docs/web.md, --page-dir).
+# The page: installed under share/handd/web (cmake/install.cmake); a build-tree binary reads it
+# from the sources (docs/web.md, --page-dir).
 include(GNUInstallDirs)
 set(handd_web_page_installed ${CMAKE_INSTALL_FULL_DATADIR}/handd/web)
 target_compile_definitions(handd-web PRIVATE
@@ -20,5 +20,3 @@ target_compile_definitions(handd-web PRIVATE
     HANDD_WEB_BINDIR="${CMAKE_INSTALL_FULL_BINDIR}"
     HANDD_WEB_THREE_DIR="${HANDD_THREE_DIR}")
 handd_cli_source(main.cpp)
-install(TARGETS handd-web RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY page/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handd/web)
