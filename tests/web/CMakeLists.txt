@@ -16,4 +16,10 @@ target_compile_definitions(test_web PRIVATE
     HANDD_THREE_DIR="${HANDD_THREE_DIR}" HANDD_WEB_NODE_DIR="${handd_web_node_dir}"
     HANDD_WEB_NODE_SOURCE="${CMAKE_CURRENT_SOURCE_DIR}/node"
     HANDD_WEB_SCREENSHOT="${CMAKE_CURRENT_BINARY_DIR}/web-page.png")
+# The page in Chromium takes the longest (a browser on SwiftShader); what it drives in the
+# gateway (acked frames, every channel's decoding) the other tests drive too, so the sanitizer
+# build, which runs them all under ASan, leaves it to the release build.
+if(HANDD_SANITIZE)
+    target_compile_definitions(test_web PRIVATE HANDD_WEB_NO_BROWSER=1)
+endif()
 gtest_discover_tests(test_web DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)

@@ -142,6 +142,9 @@ int countPixels(const view::Image& image, int x0, int x1, int y0, int y1, F test
 }
 
 TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
+#ifdef HANDD_WEB_NO_BROWSER
+    GTEST_SKIP() << "the browser test runs in the release build (tests/web/CMakeLists.txt)";
+#endif
     const std::string dir = daemon_->dir();
     Chromium chromium(dir);
     ASSERT_NE(chromium.port(), 0) << "chromium did not start";
