@@ -72,13 +72,13 @@ test-release: deps $(RELEASE)/build.ninja
 	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(JOBS) -L fidelity
 
 # Every test but the real-time fidelity ones (label fidelity, tests/integration/CMakeLists.txt),
-# whose figures need a daemon that keeps its rate: the release run has them. One test per core:
-# the sanitizer build's tests keep the cores busy (at two per core they took 248 s against 271,
-# and three tests that wait on a rate failed once each).
+# whose figures need a daemon that keeps its rate: the release run has them. Two per core, as
+# the release build's: on a quiet 2-core host the suite took 377 s at one per core and 280 s
+# at two (`/usr/bin/time ctest`: 517 s of CPU in those 280 s; docs/development.md).
 test-asan: deps $(ASAN)/build.ninja
 	cmake --build $(ASAN) -j $(JOBS)
 	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(JOBS) -LE fidelity
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity
 
 # ThreadSanitizer on the tests whose threads share memory (the list: tests/unit/CMakeLists.txt),
 # two per core: they wait on their threads and timers (at one per core the run used a fifth of

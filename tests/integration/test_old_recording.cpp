@@ -19,6 +19,10 @@ using namespace std::chrono_literals;
 
 namespace {
 
+// The loop at normal priority: on a host whose cores other tests' real-time loops keep busy, a
+// SCHED_FIFO loop of this run could starve its recording's writer past the stop's budget.
+const std::string kNoRealtime = " --realtime-priority 0";
+
 const std::string kData = std::string(HANDD_SOURCE_DIR) + "/tests/data/";
 
 // Delimited Frames of a file (a --record-frames dump), by seq.
@@ -62,8 +66,8 @@ TEST(OldRecording, ReplaysIntoTheRecordedFramesBitForBit) {
     int status = 0;
     handd::testing::runCommand(std::string(HANDD_BIN) + " --glove replay:" + rec +
                                    " --tracker replay:" + rec + " --record-frames " + dump +
-                                   " --listen unix:" + ::testing::TempDir() +
-                                   "old_recording.sock 2>&1",
+                                   " --listen unix:" + ::testing::TempDir() + "old_recording.sock" +
+                                   kNoRealtime + " 2>&1",
                                status);
     ASSERT_EQ(status, 0);
     const auto now = readFrames(dump);

@@ -14,6 +14,10 @@
 
 namespace {
 
+// The loop at normal priority: on a host whose cores other tests' real-time loops keep busy, a
+// SCHED_FIFO loop of this run could starve its recording's writer past the stop's budget.
+const std::string kNoRealtime = " --realtime-priority 0";
+
 int runHandd(const std::string& args, const std::string& log) {
     const int status =
         std::system((std::string(HANDD_BIN) + " " + args + " >" + log + " 2>&1").c_str());
@@ -57,12 +61,12 @@ RecordedRun recordAndReplay(const std::string& name, const std::string& live_arg
     const std::string a = dir + name + "_a.frames", b = dir + name + "_b.frames";
     RecordedRun run;
     const int live = runHandd(live_args + " --record-input " + rec + " --record-frames " + a +
-                                  " --listen unix:" + dir + name + "_a.sock",
+                                  " --listen unix:" + dir + name + "_a.sock" + kNoRealtime,
                               dir + name + "_a.log");
     EXPECT_EQ(live, 0) << slurp(dir + name + "_a.log");
     const int replay = runHandd("--glove replay:" + rec + " --tracker replay:" + rec +
                                     " --duration 60 --record-frames " + b +
-                                    " --listen unix:" + dir + name + "_b.sock",
+                                    " --listen unix:" + dir + name + "_b.sock" + kNoRealtime,
                                 dir + name + "_b.log");
     EXPECT_EQ(replay, 0) << slurp(dir + name + "_b.log");
     if (live == 0 && replay == 0) {
@@ -166,7 +170,7 @@ TEST(SimScenario, LoopsWithItsSceneRewound) {
     const std::string a = dir + "loop.frames";
     ASSERT_EQ(runHandd("--glove sim:press-release --tracker sim:press-release --duration 5.0"
                        " --record-frames " +
-                           a + " --listen unix:" + dir + "loop.sock",
+                           a + " --listen unix:" + dir + "loop.sock" + kNoRealtime,
                        dir + "loop.log"),
               0)
         << slurp(dir + "loop.log");

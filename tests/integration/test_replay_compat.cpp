@@ -19,6 +19,10 @@
 
 namespace {
 
+// The loop at normal priority: on a host whose cores other tests' real-time loops keep busy, a
+// SCHED_FIFO loop of this run could starve its recording's writer past the stop's budget.
+const std::string kNoRealtime = " --realtime-priority 0";
+
 using handd::testing::runHandd;
 using handd::testing::slurp;
 namespace pb = google::protobuf;
@@ -163,13 +167,14 @@ TEST(ReplayCompat, ATwoHandRunReplaysBitForBit) {
                              "tracker = \"sim:press-release?side=left\"\n";
     const std::string a = dir + "two_a.frames", b = dir + "two_b.frames";
     ASSERT_EQ(runHandd("--config " + config + " --duration 1 --record-input " + rec +
-                           " --record-frames " + a + " --listen unix:" + dir + "two_a.sock",
+                           " --record-frames " + a + " --listen unix:" + dir + "two_a.sock" +
+                           kNoRealtime,
                        dir + "two_a.log"),
               0)
         << slurp(dir + "two_a.log");
     ASSERT_EQ(slurp(rec).substr(8, 2), std::string("\x02\x00", 2)) << "format version 2";
     ASSERT_EQ(runHandd("--glove replay:" + rec + " --tracker replay:" + rec + " --record-frames " +
-                           b + " --listen unix:" + dir + "two_b.sock",
+                           b + " --listen unix:" + dir + "two_b.sock" + kNoRealtime,
                        dir + "two_b.log"),
               0)
         << slurp(dir + "two_b.log");
