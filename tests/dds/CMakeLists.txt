@@ -6,7 +6,7 @@ endif()
 # (tests/bench/dds).
 add_library(handd_test_dds STATIC dds_loopback.cpp dds_reader.cpp)
 handd_expose(handd_test_dds ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handd_test_dds PUBLIC handd_dds_bridge)
+target_link_libraries(handd_test_dds PUBLIC handd_dds_bridge handd_test_daemon)
 target_compile_definitions(handd_test_dds PRIVATE HANDD_DDS_BIN="$<TARGET_FILE:handd-dds>")
 add_executable(test_dds test_dds_names.cpp test_dds_stream.cpp)
 handd_test_pch(test_dds)

@@ -1,5 +1,6 @@
 // The loopback-only Cyclone configuration and the handd-dds child process.
 #include "tests/dds/dds_loopback.hpp"
+#include "tests/integration/daemon_process.hpp"
 
 #include <chrono>
 #include <csignal>
@@ -102,21 +103,7 @@ bool BridgeProcess::running() {
 }
 
 int BridgeProcess::stop() {
-    if (pid_ <= 0)
-        return -1;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 200; ++i) {
-        if (waitpid(pid_, &status, WNOHANG) == pid_) {
-            pid_ = -1;
-            return status;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
-    return -1;
+    return stopChild(pid_, SIGTERM, 10000);
 }
 
 } // namespace handd::testing

@@ -142,16 +142,7 @@ void DaemonProcess::launch(std::vector<std::string> extra_args) {
 }
 
 DaemonProcess::~DaemonProcess() {
-    if (pid_ > 0) {
-        kill(pid_, SIGTERM);
-        int status = 0;
-        for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (waitpid(pid_, &status, WNOHANG) == 0) {
-            kill(pid_, SIGKILL);
-            waitpid(pid_, &status, 0);
-        }
-    }
+    stopChild(pid_, SIGTERM, 5000);
     std::error_code ignored;
     std::remove((dir_ + "/scene.toml").c_str());
     std::remove((dir_ + "/handd.log").c_str());
@@ -160,20 +151,24 @@ DaemonProcess::~DaemonProcess() {
 }
 
 int DaemonProcess::terminate(int signal) {
-    if (pid_ <= 0)
+    return stopChild(pid_, signal, 10000);
+}
+
+int stopChild(pid_t& pid, int signal, int wait_ms) {
+    if (pid <= 0)
         return -1;
-    kill(pid_, signal);
+    kill(pid, signal);
     int status = 0;
-    for (int i = 0; i < 200; ++i) {
-        if (waitpid(pid_, &status, WNOHANG) == pid_) {
-            pid_ = -1;
+    for (int waited = 0; waited < wait_ms; waited += 50) {
+        if (waitpid(pid, &status, WNOHANG) == pid) {
+            pid = -1;
             return status;
         }
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    kill(pid_, SIGKILL);
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+    pid = -1;
     return -1;
 }
 

@@ -38,6 +38,11 @@ private:
     pid_t pid_ = -1;
 };
 
+// Sends `signal` to the child `pid` and reaps it, or SIGKILLs and reaps it when it has not
+// exited within `wait_ms`. Returns its wait status, -1 when it had to be killed (or `pid` was
+// none); `pid` is -1 afterwards. Every test's process wrapper ends its child with it.
+int stopChild(pid_t& pid, int signal, int wait_ms);
+
 // Runs a command, returns its stdout; `status` gets the exit status.
 std::string runCommand(const std::string& command, int& status);
 

@@ -1,5 +1,6 @@
 // handd-web as a child process, and raw HTTP over a loopback socket.
 #include "tests/web/gateway_process.hpp"
+#include "tests/integration/daemon_process.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -72,16 +73,7 @@ GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::str
 }
 
 GatewayProcess::~GatewayProcess() {
-    if (pid_ > 0) {
-        kill(pid_, SIGTERM);
-        int status = 0;
-        for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-            std::this_thread::sleep_for(std::chrono::milliseconds(50));
-        if (waitpid(pid_, &status, WNOHANG) == 0) {
-            kill(pid_, SIGKILL);
-            waitpid(pid_, &status, 0);
-        }
-    }
+    stopChild(pid_, SIGTERM, 5000);
     std::remove((dir_ + "/stderr.log").c_str());
     ::rmdir(dir_.c_str());
 }
