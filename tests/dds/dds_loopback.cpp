@@ -9,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <sys/prctl.h>
@@ -75,12 +76,7 @@ BridgeProcess::BridgeProcess(const std::string& dir, const std::string& config_t
             dup2(fileno(f), 2);
         }
         std::vector<std::string> args = {HANDD_DDS_BIN, "--config", config};
-        std::vector<char*> argv;
-        for (auto& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
+        execChild(std::move(args));
     }
 }
 

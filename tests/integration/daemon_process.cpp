@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <netinet/in.h>
 #include <signal.h>
@@ -102,12 +103,7 @@ void DaemonProcess::launch(std::vector<std::string> extra_args) {
             dup2(fileno(f), 1);
             dup2(fileno(f), 2);
         }
-        std::vector<char*> argv;
-        for (auto& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
+        execChild(std::move(args));
     }
     // Ready when both endpoints answer a handshake.
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
@@ -152,6 +148,15 @@ DaemonProcess::~DaemonProcess() {
 
 int DaemonProcess::terminate(int signal) {
     return stopChild(pid_, signal, 10000);
+}
+
+void execChild(std::vector<std::string> args) {
+    std::vector<char*> argv;
+    for (auto& a : args)
+        argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(argv[0], argv.data());
+    _exit(127);
 }
 
 int stopChild(pid_t& pid, int signal, int wait_ms) {

@@ -43,6 +43,9 @@ private:
 // none); `pid` is -1 afterwards. Every test's process wrapper ends its child with it.
 int stopChild(pid_t& pid, int signal, int wait_ms);
 
+// In a forked child: runs `args` (args[0] the binary's path); exits 127 if it cannot.
+[[noreturn]] void execChild(std::vector<std::string> args);
+
 // Runs a command, returns its stdout; `status` gets the exit status.
 std::string runCommand(const std::string& command, int& status);
 

@@ -1,5 +1,6 @@
 // Starts the real handd-fake with --control, reads its pty paths, and sends it control lines.
 #include "tests/integration/fake_process.hpp"
+#include "tests/integration/daemon_process.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -8,6 +9,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <poll.h>
 #include <signal.h>
@@ -70,12 +72,7 @@ FakeProcess::FakeProcess(std::vector<std::string> args) {
             dup2(fileno(f), 2);
         close(in[1]);
         close(out[0]);
-        std::vector<char*> argv;
-        for (auto& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
+        execChild(std::move(args));
     }
     close(in[0]);
     close(out[1]);

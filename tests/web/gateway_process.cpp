@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -40,12 +41,7 @@ GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::str
         const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
         if (e >= 0)
             dup2(e, 2);
-        std::vector<char*> argv;
-        for (auto& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
+        execChild(std::move(args));
     }
     ::close(out[1]);
     // The first line: "handd-web: page http://127.0.0.1:PORT/ ...".
