@@ -243,13 +243,19 @@ TEST_F(ObjectDeltas, ASceneRequestStormLeavesTheDaemonServing) {
     stop = true;
     stormer.join();
     EXPECT_EQ(logged.error, "");
-    // Kept up beside the storm: every tick's frame in order, each a delta on the one before, and
-    // a few hundred of them (a daemon stalled by the storm sends a handful; 2000 at 1 kHz).
+    // Kept up beside the storm: the ticks' frames in order, each a delta on the one before, and
+    // a few hundred of them (a daemon stalled by the storm sends a handful; 2000 at 1 kHz). A
+    // frame the logger's queue could not take on a loaded host (a sanitizer build beside three
+    // other tests once) is one the daemon told it of: every gap is counted in FramesDropped.
     EXPECT_GT(logged.frames.size(), 300u) << "the logger kept up beside the storm";
+    std::uint64_t gaps = 0;
     for (std::size_t i = 1; i < logged.frames.size(); ++i) {
-        ASSERT_EQ(logged.frames[i].seq(), logged.frames[i - 1].seq() + 1);
+        ASSERT_GT(logged.frames[i].seq(), logged.frames[i - 1].seq());
+        gaps += logged.frames[i].seq() - logged.frames[i - 1].seq() - 1;
         ASSERT_EQ(logged.frames[i].objects_base_seq(), logged.frames[i - 1].seq());
     }
+    EXPECT_LE(gaps, logger.dropped) << "a frame lost without a FramesDropped";
+    EXPECT_LT(gaps, logged.frames.size() / 10) << "the storm held the logger up";
     EXPECT_EQ(logger.scene.complete, 1) << "the storm's whole scenes are the stormer's only";
     EXPECT_GE(storm_frames, 60);
     EXPECT_GE(storm.scene.complete, storm.scene.changed) << "mostly whole scenes, as asked";
