@@ -11,6 +11,7 @@
 
 #include "handd/client.hpp"
 #include "handd/subscriptions.hpp"
+#include "tests/web/library_frames.hpp"
 #include "tests/web/web_fixture.hpp"
 
 namespace handd::testing {
@@ -50,37 +51,14 @@ namespace {
 TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
     std::string why;
     ASSERT_TRUE(nodeModules(why)) << why;
-    std::map<std::uint64_t, v1::Frame> library;
-    std::mutex mutex;
-    std::atomic<bool> stop{false};
-    client::Client reference;
     client::Options options;
     // Only what is compared (top-level fields come in every subscription's frames): a smaller
     // stream keeps up better on a loaded host.
     options.subscription =
         client::everyFrameSubscription({v1::CONTENT_SENSORS, v1::CONTENT_OBJECTS});
-    reference.connect(daemon_->tcp(), options);
-    std::thread reader([&] {
-        v1::ServerMessage m;
-        // A timeout is no end; a loaded host's daemon may drop a reader that falls behind,
-        // which then connects again. The last 5000 frames are kept.
-        while (!stop) {
-            if (!reference.connected()) {
-                try {
-                    reference.reconnect();
-                } catch (const std::exception&) {
-                    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-                    continue;
-                }
-            }
-            if (reference.next(m, std::chrono::milliseconds(100)) && m.has_frame()) {
-                std::lock_guard lock(mutex);
-                library[m.frame().seq()] = m.frame();
-                if (library.size() > 5000)
-                    library.erase(library.begin());
-            }
-        }
-    });
+    LibraryFrames<v1::Frame> reference(daemon_->tcp(), options,
+                                       [](const v1::Frame& f) { return f; });
+    auto& library = reference.frames;
     int status = 0;
     const std::string out = runCommand(nodeCommand("foxglove_frames.js") + " ws://127.0.0.1:" +
                                            std::to_string(gateway_->port()) + "/ 30 2>&1",
@@ -92,16 +70,8 @@ TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
     for (auto it = std::sregex_iterator(out.begin(), out.end(), seq_re);
          it != std::sregex_iterator(); ++it)
         last_seq = std::max<std::uint64_t>(last_seq, std::stoull((*it)[1]));
-    for (int i = 0; i < 400; ++i) {
-        {
-            std::lock_guard lock(mutex);
-            if (!library.empty() && library.rbegin()->first >= last_seq)
-                break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    stop = true;
-    reader.join();
+    reference.waitFor(last_seq);
+    reference.stop();
     ASSERT_EQ(status, 0) << out;
     std::istringstream lines(out);
     std::string line;
@@ -112,7 +82,7 @@ TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
     EXPECT_EQ(channels[0]["schemaName"], "handd.v1.Frame");
     EXPECT_EQ(channels[1]["schemaName"], "foxglove.SceneUpdate");
     int compared = 0;
-    std::lock_guard lock(mutex);
+    std::lock_guard lock(reference.mutex);
     while (std::getline(lines, line)) {
         const json f = json::parse(line);
         const std::uint64_t seq = std::stoull(f["seq"].get<std::string>());
@@ -145,7 +115,8 @@ TEST_F(WebStream, FoxglovesNodeClientDecodesTheLibrarysFrames) {
     EXPECT_GE(compared, 5) << "library frames " << library.size() << " ("
                            << (library.empty() ? 0 : library.begin()->first) << ".."
                            << (library.empty() ? 0 : library.rbegin()->first) << "), node's last "
-                           << last_seq << ", reference connected " << reference.connected() << "\n"
+                           << last_seq << ", reference connected " << reference.client.connected()
+                           << "\n"
                            << out.substr(0, 600);
 }
 

@@ -11,6 +11,7 @@
 
 #include "handd/client.hpp"
 #include "handd/subscriptions.hpp"
+#include "tests/web/library_frames.hpp"
 #include "tests/web/web_fixture.hpp"
 
 namespace handd::testing {
@@ -103,36 +104,14 @@ TEST_F(WebStream, HandshakeServerInfoAndAdvertise) {
 
 TEST_F(WebStream, FramesDecodedWithTheAdvertisedSchemaAreTheClientLibrarysFrames) {
     // The library's own frames of the same ticks, every one, on a thread of their own.
-    std::map<std::uint64_t, std::string> library; // seq -> JSON
-    std::mutex mutex;
-    std::atomic<bool> stop{false};
-    client::Client reference;
     client::Options options;
     options.subscription = client::everyFrameSubscription();
-    reference.connect(daemon_->tcp(), options);
-    std::thread reader([&] {
-        v1::ServerMessage m;
-        // A timeout is no end; a loaded host's daemon may drop a reader that falls behind,
-        // which then connects again. The last 5000 frames are kept.
-        while (!stop) {
-            if (!reference.connected()) {
-                try {
-                    reference.reconnect();
-                } catch (const std::exception&) {
-                    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-                    continue;
-                }
-            }
-            if (reference.next(m, std::chrono::milliseconds(100)) && m.has_frame()) {
-                std::string text;
-                (void)pb::util::MessageToJsonString(m.frame(), &text);
-                std::lock_guard lock(mutex);
-                library[m.frame().seq()] = text;
-                if (library.size() > 5000)
-                    library.erase(library.begin());
-            }
-        }
+    LibraryFrames<std::string> reference(daemon_->tcp(), options, [](const v1::Frame& f) {
+        std::string text; // the frame as JSON, compared with the gateway's
+        (void)pb::util::MessageToJsonString(f, &text);
+        return text;
     });
+    auto& library = reference.frames;
     WsClient c(gateway_->port());
     (void)nextText(c);
     const json ad = nextText(c);
@@ -158,26 +137,17 @@ TEST_F(WebStream, FramesDecodedWithTheAdvertisedSchemaAreTheClientLibrarysFrames
         EXPECT_EQ(d.timestamp_ns, std::stoull(j["tickWallNs"].get<std::string>()));
         gateway_frames.emplace_back(seq, decoded);
     }
-    // Its EVERY_FRAME stream may lag behind on a loaded host.
-    for (int wait = 0; wait < 400; ++wait) {
-        {
-            std::lock_guard lock(mutex);
-            if (!library.empty() && library.rbegin()->first >= last_seq)
-                break;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
+    reference.waitFor(last_seq);
     int compared = 0;
     {
-        std::lock_guard lock(mutex);
+        std::lock_guard lock(reference.mutex);
         for (const auto& [seq, decoded] : gateway_frames)
             if (const auto it = library.find(seq); it != library.end()) {
                 EXPECT_EQ(decoded, it->second) << "seq " << seq;
                 ++compared;
             }
     }
-    stop = true;
-    reader.join();
+    reference.stop();
     // Not every one: a reference that fell behind on a loaded host and connected again has gaps.
     EXPECT_GE(compared, 5);
 }
