@@ -43,6 +43,12 @@ $(RELEASE)/build.ninja: | deps
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DHANDD_WERROR=ON \
 		$(RELEASE_TESTS)
 
+# In the sanitizer builds each unit test executable is one CTest test (or the N shards its file
+# asks for), not one per GoogleTest test: a sanitized process start costs some 0.1 s of CPU
+# (tests/unit/CMakeLists.txt, HANDD_UNIT_CTEST). `ctest -R` then names executables; the
+# executable's --gtest_filter picks a test.
+SANITIZER_UNIT_CTEST ?= -DHANDD_UNIT_CTEST=executable
+
 # The sanitizer build is clang's, at -O1 (its tests much faster than at -O0), with the libFuzzer
 # targets in it: one build serves the suite under ASan + UBSan and the fuzzing. Line tables
 # are all the sanitizers' reports need, and they compile faster than -g, to smaller objects.
@@ -50,13 +56,13 @@ $(ASAN)/build.ninja: | deps
 	cmake -S . -B $(ASAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=Debug \
 		"-DCMAKE_CXX_FLAGS_DEBUG=-O1 -gline-tables-only" \
 		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
-		-DHANDD_BENCH=OFF
+		-DHANDD_BENCH=OFF $(SANITIZER_UNIT_CTEST)
 
 # ThreadSanitizer at -O1: what its documentation suggests, and a faster compile than -O2.
 $(TSAN)/build.ninja: | deps
 	cmake -S . -B $(TSAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHANDD_WERROR=ON -DHANDD_TSAN=ON \
-		-DHANDD_BENCH=OFF
+		-DHANDD_BENCH=OFF $(SANITIZER_UNIT_CTEST)
 
 configure: $(RELEASE)/build.ninja
 
@@ -88,7 +94,26 @@ test-tsan: deps $(TSAN)/build.ninja
 	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS)
 
 # The ASan run includes each fuzz target's short run (CTest label fuzz, HANDD_FUZZ_SECONDS).
-test: test-release test-asan test-tsan
+# The three in one: the release build, its fidelity tests on a quiet host, then its other
+# tests (which wait more than they compute: half of the two cores) while the sanitizer builds
+# compile beside them, their output kept in a log printed when both are done; then the ASan
+# and TSan tests. The same steps as test-release, test-asan and test-tsan, overlapped.
+RELEASE_LOG := $(RELEASE)/ctest-beside-build.log
+test: deps $(RELEASE)/build.ninja $(ASAN)/build.ninja $(TSAN)/build.ninja
+	cmake --build $(RELEASE) -j $(JOBS)
+	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(JOBS) -L fidelity
+	@echo "release tests (but fidelity) run beside the sanitizer builds; log: $(RELEASE_LOG)"
+	@( cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity ) > $(RELEASE_LOG) 2>&1 & \
+	tests=$$!; \
+	cmake --build $(ASAN) -j $(JOBS) && \
+	cmake --build $(TSAN) -j $(JOBS) --target handd_tsan_tests; built=$$?; \
+	wait $$tests; tested=$$?; \
+	cat $(RELEASE_LOG); \
+	echo "release tests: exit $$tested; sanitizer builds: exit $$built"; \
+	[ $$tested -eq 0 ] && [ $$built -eq 0 ]
+	cd $(ASAN) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+		UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS) -LE fidelity
+	cd $(TSAN) && TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1 ctest $(CTEST_ARGS) -j $(TEST_JOBS)
 
 # `make fuzz` runs each libFuzzer target FUZZ_SECONDS (default 600), one at a time; `make
 # test-fuzz` only their short runs of `make test`.

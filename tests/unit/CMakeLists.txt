@@ -19,6 +19,32 @@ if(NOT HANDD_UNIT_TESTS)
     return() # the helpers above serve the integration tests and benchmarks too
 endif()
 
+# How CTest sees a unit test executable: "case", one CTest test per GoogleTest test (found by
+# running the executable after its link), so that `ctest -R Suite.Name` picks one; or
+# "executable", one CTest test per executable, all its tests in one process (make test's
+# sanitizer builds: each process start of a sanitizer build costs some 0.1 s of CPU, leak check
+# included, which over 700 unit tests was a tenth of the ASan run). A file whose tests take long
+# says `// shards: N` under its header comment to run as N CTest tests (GoogleTest's sharding),
+# side by side.
+set(HANDD_UNIT_CTEST "case" CACHE STRING "case: a CTest test per GoogleTest test; executable: per executable")
+set_property(CACHE HANDD_UNIT_CTEST PROPERTY STRINGS case executable)
+function(handd_unit_ctest_executable name src)
+    file(STRINGS ${src} shards REGEX "^// shards:" LIMIT_COUNT 1)
+    string(REGEX REPLACE "^// shards:[ ]*" "" shards "${shards}")
+    if(NOT shards)
+        add_test(NAME ${name} COMMAND ${name})
+        set_tests_properties(${name} PROPERTIES LABELS unit)
+        return()
+    endif()
+    math(EXPR last "${shards} - 1")
+    foreach(i RANGE ${last})
+        math(EXPR shown "${i} + 1")
+        add_test(NAME ${name}.${shown}of${shards} COMMAND ${name})
+        set_tests_properties(${name}.${shown}of${shards} PROPERTIES LABELS unit
+            ENVIRONMENT "GTEST_TOTAL_SHARDS=${shards};GTEST_SHARD_INDEX=${i}")
+    endforeach()
+endfunction()
+
 file(GLOB_RECURSE unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(src IN LISTS unit_tests)
     get_filename_component(name ${src} NAME_WE)
@@ -41,7 +67,11 @@ foreach(src IN LISTS unit_tests)
         target_compile_definitions(${name} PRIVATE HANDD_FAKE_BIN="$<TARGET_FILE:handd-fake>")
         add_dependencies(${name} handd-fake)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+    if(HANDD_UNIT_CTEST STREQUAL "executable")
+        handd_unit_ctest_executable(${name} ${src})
+    else()
+        gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+    endif()
 endforeach()
 
 # One target that builds what the ThreadSanitizer run needs.

@@ -1,6 +1,7 @@
 // KeptScene on hand-built frames: COMPLETE replaces, CHANGED applies on its base only, a missed
 // base loses track until the next COMPLETE, and a long run of skipped frames ends exact.
 // links: handd_client
+// shards: 2
 #include <map>
 #include <random>
 

@@ -1,5 +1,6 @@
 // The broad phase leaves results bit-for-bit as they were, and culls far objects.
 // links: handd_sim
+// shards: 6
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // The step names exactly the objects whose result changed: what a frame of deltas carries.
 // links:
+// shards: 2
 #include <gtest/gtest.h>
 
 #include <cstring>

@@ -1,5 +1,6 @@
 // Left hands: the mirror image of the right one, and every scenario played by it mirrored.
 // links: handd_sim handd_messages
+// shards: 2
 #include <gtest/gtest.h>
 
 #include <string>

@@ -1,5 +1,6 @@
 // The step allocates nothing and locks nothing: counting allocator and lock interposers.
 // links: handd_sim
+// shards: 2
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -1,6 +1,7 @@
 // The same hand motion at any glove, tracker and tick rate gives the same sensor states (up to
 // one device period at transitions) and the same object motion (within 1 mm and 2 degrees).
 // links: handd_sim
+// shards: 3
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,5 +1,6 @@
 // The tracker filter on a noisy path: jitter at rest, lag in motion; docs/drivers.md's figures.
 // links:
+// shards: 2
 #include <gtest/gtest.h>
 
 #include <cstdio>

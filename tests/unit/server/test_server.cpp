@@ -1,6 +1,7 @@
 // Server over real loopback sockets, against fake daemon hooks and a publisher thread: the
 // handshake, contents, every-frame delivery, bad peers, control, ping, a paused reader.
 // links: handd_server handd_client handd_client_seam handd_wire
+// shards: 2
 #include "tests/client_seam/client_seam.hpp"
 #include "tests/unit/server/server_fixture.hpp"
 

@@ -3,6 +3,7 @@
 // it skipped; a minor-7 session's list every object. Over real sockets against a publisher of
 // frames as the loop makes them, whose scene at every seq the test knows.
 // links: handd_server handd_wire
+// shards: 2
 #include <atomic>
 #include <thread>
 

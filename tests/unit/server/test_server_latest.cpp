@@ -1,6 +1,7 @@
 // LATEST delivery through the real server: conflation for a slow reader, the newest frame after
 // a pause, paced LATEST (FrameRead), max_rate_hz, and the client library's defaults for them.
 // links: handd_server handd_client handd_wire
+// shards: 2
 #include "tests/unit/server/server_fixture.hpp"
 
 using namespace handd;

@@ -1,5 +1,6 @@
 // demo-two-hands: the three two-hand scenarios in turn, each at its station as it plays alone.
 // links: handd_sim
+// shards: 3
 #include <gtest/gtest.h>
 
 #include <string_view>

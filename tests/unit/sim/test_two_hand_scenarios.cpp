@@ -1,6 +1,7 @@
 // The two-hand scenarios through the model: the figures for hand-over, box-carry and
 // roll-held, exact and at device rates, in the roles as scripted and swapped.
 // links: handd_sim
+// shards: 4
 #include <gtest/gtest.h>
 
 #include <cmath>
