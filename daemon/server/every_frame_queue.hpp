@@ -53,6 +53,8 @@ public:
     std::uint64_t lastQueuedSeq() const { return last_queued_seq_; }
     bool empty() const { return frames_.empty(); }
     std::size_t size() const { return frames_.size(); }
+    // Frames lost that the client has not been told of yet (takeLoss).
+    bool lossPending() const { return lost_.count != 0; }
     // The oldest frame, out of the queue; its bytes stay charged to the account (in flight)
     // until the writer releases them.
     wire::SharedBytes pop();

@@ -93,8 +93,7 @@ public:
         asio::post(shards_.front()->io, [this] { acceptors_->close(); });
         for (auto& shard : shards_)
             asio::post(shard->io, [&shard] { shard->goodbyeAll(); });
-        // Give Goodbyes a moment to leave, then stop regardless of slow peers.
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        awaitGoodbyes();
         for (auto& shard : shards_) {
             std::promise<void> done;
             asio::post(shard->io, [&] {
@@ -126,6 +125,41 @@ public:
     std::vector<wire::Endpoint> boundEndpoints() const { return acceptors_->bound(); }
 
 private:
+    // Until every session has written its Goodbye, after the frames it had queued (a logger
+    // gets its stream to the end), for at most kStopDrain; then, for at most kStopLinger more,
+    // until their peers have closed, so that no reset destroys what is still in flight. What
+    // a session could not send in time is logged, counted by frame.
+    void awaitGoodbyes() {
+        using namespace std::chrono_literals;
+        const auto start = std::chrono::steady_clock::now();
+        SessionManager::Speaking left;
+        bool drained = false;
+        while (true) {
+            left = {};
+            for (auto& shard : shards_) {
+                std::promise<SessionManager::Speaking> p;
+                asio::post(shard->io, [&] { p.set_value(shard->speaking()); });
+                const auto s = p.get_future().get();
+                left.sessions += s.sessions;
+                left.frames_queued += s.frames_queued;
+                left.open += s.open;
+            }
+            const auto waited = std::chrono::steady_clock::now() - start;
+            if (!drained && (left.sessions == 0 || waited >= kStopDrain)) {
+                drained = true;
+                if (left.sessions > 0)
+                    log::server().warn("stopping: {} clients had not taken their last {} "
+                                       "frames after {} ms; closed without them",
+                                       left.sessions, left.frames_queued, kStopDrain.count());
+            }
+            if (drained && (left.open == 0 || waited >= kStopDrain + kStopLinger))
+                return;
+            std::this_thread::sleep_for(5ms);
+        }
+    }
+    static constexpr std::chrono::milliseconds kStopDrain{1000};
+    static constexpr std::chrono::milliseconds kStopLinger{200};
+
     // A new connection: round robin over the shards, its socket moved to its shard's
     // io_context, the session adopted there.
     void place(Acceptors::Protocol::socket socket, const wire::Endpoint& on) {

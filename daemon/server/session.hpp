@@ -77,15 +77,24 @@ public:
     void deliverEvent(const wire::SharedBytes& message);
     // Sends Goodbye, then closes once it is written (or the write times out).
     void goodbye(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
+    // The same, after the frames an EVERY_FRAME session has queued (the daemon stopping: a
+    // logger gets its stream to the end); no frame is taken meanwhile.
+    void goodbyeAfterQueued(v1::GoodbyeReason reason, const std::string& text,
+                            DisconnectReason why);
+    // Its Goodbye is written (the session only lingers for its peer to close), or it is closed.
+    bool doneSpeaking() const { return closed_ || said_goodbye_; }
+    bool closed() const { return closed_; }
+    // EVERY_FRAME frames still queued for it (Server::stop tells those it could not send).
+    std::size_t framesQueued() const;
     // Closes now, without a word.
     void close(DisconnectReason why);
     // The shard's sweep, every LatestFrame::kRetry: a LATEST frame a gate holds is looked at
     // again without a tick (should none come, a paused daemon: then it is due by the clock).
     void lookAgain();
 
-    bool streaming() const { return streaming_ && !closing_; }
-    bool wantsEvents() const { return (streaming_ || welcome_pending_) && !closing_; }
-    bool wantsFrames() const { return streaming_ && !closing_ && !sub_.no_frames; }
+    bool streaming() const { return streaming_ && !closing_ && !ending_; }
+    bool wantsEvents() const { return (streaming_ || welcome_pending_) && !closing_ && !ending_; }
+    bool wantsFrames() const { return streaming_ && !closing_ && !ending_ && !sub_.no_frames; }
     const SessionSubscription& subscription() const { return sub_; }
     std::uint64_t id() const { return id_; }
     const std::string& peer() const { return peer_; }
@@ -177,6 +186,11 @@ private:
     // and the session closes once that is written (or at the half-close deadline).
     bool peer_shut_ = false;
     bool closing_ = false; // Goodbye queued: nothing else is sent
+    // goodbyeAfterQueued: the queued frames go first, then this Goodbye (ending_goodbye_).
+    bool ending_ = false;
+    wire::SharedBytes ending_goodbye_;
+    DisconnectReason ending_why_ = DisconnectReason::Shutdown;
+    bool said_goodbye_ = false; // the Goodbye written, the send side shut
     bool closed_ = false;
     DisconnectReason close_reason_ = DisconnectReason::PeerClosed;
     SessionSubscription sub_;

@@ -89,6 +89,24 @@ void SessionManager::goodbyeAll(v1::GoodbyeReason reason, const std::string& tex
     forEach([&](Session& s) { s.goodbye(reason, text, why); });
 }
 
+void SessionManager::goodbyeAllAfterQueued(v1::GoodbyeReason reason, const std::string& text,
+                                           DisconnectReason why) {
+    forEach([&](Session& s) { s.goodbyeAfterQueued(reason, text, why); });
+}
+
+SessionManager::Speaking SessionManager::speaking() const {
+    Speaking out;
+    for (const auto& s : sessions_)
+        if (s) {
+            out.open += s->closed() ? 0 : 1;
+            if (!s->doneSpeaking()) {
+                ++out.sessions;
+                out.frames_queued += s->framesQueued();
+            }
+        }
+    return out;
+}
+
 void SessionManager::closeAll(DisconnectReason why) {
     forEach([&](Session& s) { s.close(why); });
 }

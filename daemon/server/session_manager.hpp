@@ -29,6 +29,16 @@ public:
     void fanOut(const wire::SharedBytes& message); // to every session past its handshake
     void goodbyeAll(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
     void closeAll(DisconnectReason why);
+    // Session::goodbyeAfterQueued on each.
+    void goodbyeAllAfterQueued(v1::GoodbyeReason reason, const std::string& text,
+                               DisconnectReason why);
+    // Sessions whose Goodbye is not yet written, and the EVERY_FRAME frames they still hold.
+    struct Speaking {
+        std::size_t sessions = 0;
+        std::size_t frames_queued = 0;
+        std::size_t open = 0; // sessions not yet closed (lingering ones too)
+    };
+    Speaking speaking() const;
     void lookAgainAll(); // Session::lookAgain on each
     // What the sessions want of the next frames: the earliest Session::wantsFrameAt of all
     // (kNoFrameWanted without sessions), and whether one wants every frame.

@@ -146,6 +146,16 @@ void Session::gatherFrames() {
 void Session::maybeWrite(SendBatch* batch) {
     if (writing_ || closed_ || (welcome_pending_ && !closing_))
         return;
+    if (ending_ && !closing_ && every_->empty() && !every_->lossPending()) {
+        // The queued frames are written: now the Goodbye (goodbyeAfterQueued), as goodbye()
+        // sends it.
+        closing_ = true;
+        close_reason_ = ending_why_;
+        ++deadline_generation_;
+        deadline_timer_.cancel();
+        pongs_.clear();
+        control_.push_back(std::move(ending_goodbye_));
+    }
     inflight_.clear();
     inflight_frames_ = 0;
     inflight_charged_ = 0;
@@ -277,7 +287,26 @@ void Session::goodbye(v1::GoodbyeReason reason, const std::string& text, Disconn
     maybeWrite();
 }
 
+void Session::goodbyeAfterQueued(v1::GoodbyeReason reason, const std::string& text,
+                                 DisconnectReason why) {
+    if (closing_ || closed_ || ending_)
+        return;
+    if (!every_ || (every_->empty() && !every_->lossPending()))
+        return goodbye(reason, text, why);
+    log::server().info("client {} ({}) '{}': goodbye after its {} queued frames: {}", id_, peer_,
+                       name_, every_->size(), text);
+    ending_ = true;
+    ending_goodbye_ = goodbyeBytes(reason, text);
+    ending_why_ = why;
+    maybeWrite();
+}
+
+std::size_t Session::framesQueued() const {
+    return every_ && !closed_ ? every_->size() : 0;
+}
+
 void Session::finishGracefully() {
+    said_goodbye_ = true;
     // Half-close so the peer reads the Goodbye before the FIN, and keep reading: closing
     // with unread input would send a reset that can destroy the Goodbye in flight.
     std::error_code ignored;

@@ -80,8 +80,13 @@ void Shard::adopt(std::shared_ptr<Session> session) {
 }
 
 void Shard::goodbyeAll() {
-    sessions_.goodbyeAll(v1::GOODBYE_REASON_SHUTDOWN, "daemon stopping",
-                         DisconnectReason::Shutdown);
+    for (bool more = true; more;) {
+        drain();
+        std::lock_guard lock(pending_mutex_);
+        more = pending_count_ > 0 || !messages_.empty();
+    }
+    sessions_.goodbyeAllAfterQueued(v1::GOODBYE_REASON_SHUTDOWN, "daemon stopping",
+                                    DisconnectReason::Shutdown);
 }
 
 void Shard::closeAll() {

@@ -39,8 +39,11 @@ public:
 
     // ---- the shard's own thread
     void adopt(std::shared_ptr<Session> session);
+    // The daemon stopping: the frames and events the loop handed over are fanned out, then
+    // each session says Goodbye after the frames it has queued.
     void goodbyeAll();
     void closeAll();
+    SessionManager::Speaking speaking() const { return sessions_.speaking(); }
 
     // ---- the loop thread
     // A fixed ring (no allocation on the loop thread). When the io thread is a whole ring
