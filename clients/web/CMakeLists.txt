@@ -1,5 +1,6 @@
 # handd-web: the gateway that shows the hand in a browser and to Foxglove-protocol viewers.
-# Boost.Beast (header-only, libboost-dev) is compiled in server.cpp alone: it is slow to parse.
+# Boost.Beast (header-only, libboost-dev) is compiled in server.cpp alone (with the header only
+# it includes, http_session.hpp): it is slow to parse. TLS through OpenSSL (handd_tls policy).
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Boost 1.74 REQUIRED)
@@ -9,7 +10,8 @@ set(HANDD_THREE_DIR /usr/share/javascript/three CACHE PATH
     "three.js's folder (libjs-three) that handd-web serves by default")
 add_executable(handd-web main.cpp server.cpp)
 handd_expose(handd-web ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handd-web PRIVATE handd_web_core Boost::headers CLI11::CLI11)
+target_link_libraries(handd-web PRIVATE handd_web_core handd_tls Boost::headers CLI11::CLI11
+    OpenSSL::SSL OpenSSL::Crypto)
 # The page: installed under share/handd/web (cmake/install.cmake); a build-tree binary reads it
 # from the sources (docs/web.md, --page-dir).
 include(GNUInstallDirs)

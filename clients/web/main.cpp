@@ -25,6 +25,16 @@ std::string defaultPageDir() {
     return HANDD_WEB_PAGE_DIR;
 }
 
+// The first line of a token file, without its line end; false when it is unreadable or empty.
+bool readToken(const std::string& file, std::string& token) {
+    std::ifstream in(file);
+    if (!in || !std::getline(in, token))
+        return false;
+    while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
+        token.pop_back();
+    return !token.empty();
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -34,9 +44,26 @@ int main(int argc, char** argv) {
     options.roots.three = HANDD_WEB_THREE_DIR;
     std::string listen = "127.0.0.1:8765";
     int stall_s = 10;
-    std::string token_file;
+    std::string token_file, read_token_file, viewer_token_file;
     app.add_option("--connect", options.connect,
-                   "handd's endpoint (tcp://HOST:PORT, unix:PATH); default tcp://127.0.0.1:7464");
+                   "handd's endpoint (tcp://HOST:PORT, tls://HOST:PORT, unix:PATH); default "
+                   "tcp://127.0.0.1:7464");
+    app.add_option("--tls-ca", options.tls_ca_file,
+                   "the CA file (PEM) a tls:// handd's certificate must chain to; default: the "
+                   "system's trust store");
+    app.add_option("--read-token-file", read_token_file,
+                   "handd's read token (its first line), for a handd with read_token_file");
+    app.add_option("--tls-cert", options.tls_cert_file,
+                   "this gateway's certificate chain (PEM): serve HTTPS and WSS");
+    app.add_option("--tls-key", options.tls_key_file, "the private key (PEM) of --tls-cert");
+    app.add_option("--viewer-token-file", viewer_token_file,
+                   "the viewer token (its first line): viewers beyond loopback sign in with it "
+                   "for a session cookie");
+    app.add_flag("--require-viewer-token", options.require_viewer_token,
+                 "loopback viewers need the viewer token too (behind a proxy or tunnel)");
+    app.add_flag("--allow-anonymous", options.allow_anonymous,
+                 "listen beyond loopback without a viewer token: anyone who reaches the port can "
+                 "watch");
     app.add_option("--listen", listen, "ADDR:PORT or [V6]:PORT to serve on (port 0: any)")
         ->capture_default_str();
     app.add_option("--token-file", token_file,
@@ -55,15 +82,22 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 3600));
     CLI11_PARSE(app, argc, argv);
     options.stall_timeout = std::chrono::seconds(stall_s);
-    if (!token_file.empty()) {
-        std::ifstream in(token_file);
-        if (!in || !std::getline(in, options.status_token)) {
-            std::fprintf(stderr, "handd-web: %s: cannot read the token\n", token_file.c_str());
+    const std::pair<const std::string*, std::string*> tokens[] = {
+        {&token_file, &options.status_token},
+        {&read_token_file, &options.read_token},
+        {&viewer_token_file, &options.viewer_token}};
+    for (const auto& [file, token] : tokens)
+        if (!file->empty() && !readToken(*file, *token)) {
+            std::fprintf(stderr, "handd-web: %s: cannot read the token\n", file->c_str());
             return 2;
         }
-        while (!options.status_token.empty() &&
-               (options.status_token.back() == '\r' || options.status_token.back() == ' '))
-            options.status_token.pop_back();
+    if (options.tls_cert_file.empty() != options.tls_key_file.empty()) {
+        std::fprintf(stderr, "handd-web: --tls-cert and --tls-key go together\n");
+        return 2;
+    }
+    if (options.require_viewer_token && options.viewer_token.empty()) {
+        std::fprintf(stderr, "handd-web: --require-viewer-token needs --viewer-token-file\n");
+        return 2;
     }
     const auto colon = listen.rfind(':');
     if (colon == std::string::npos || colon + 1 == listen.size()) {

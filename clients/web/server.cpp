@@ -1,5 +1,5 @@
-// Boost.Beast HTTP and WebSocket sessions, the fan-out of the source's messages to them, and
-// their pacing by what each socket's kernel queue has not yet delivered.
+// Boost.Beast WebSocket sessions (plain or TLS), the fan-out of the source's messages to them,
+// and their pacing by what each socket's kernel queue has not yet delivered.
 #include "clients/web/server.hpp"
 
 #include <atomic>
@@ -7,34 +7,21 @@
 #include <map>
 #include <memory>
 #include <unordered_set>
-#include <utility> // before Asio 1.74's awaitable.hpp, which uses std::exchange without it
 
-#include <boost/asio.hpp>
-#include <boost/beast/core.hpp>
-#include <boost/beast/http.hpp>
-#include <boost/beast/websocket.hpp>
 #include <linux/sockios.h>
+#include <openssl/ssl.h>
 #include <sys/ioctl.h>
 
-#include "clients/web/core/channels.hpp"
-#include "clients/web/core/counters.hpp"
 #include "clients/web/core/outbox.hpp"
 #include "clients/web/core/source.hpp"
+#include "clients/web/http_session.hpp"
+#include "tls/server_policy.hpp"
 
 namespace handd::web {
 
 namespace {
 
-namespace asio = boost::asio;
-namespace beast = boost::beast;
-namespace http = beast::http;
-namespace ws = beast::websocket;
-using tcp = asio::ip::tcp;
-
-constexpr std::size_t kHeaderLimit = 8 * 1024;
-constexpr std::size_t kBodyLimit = 4 * 1024;
 constexpr std::size_t kClientMessageLimit = 64 * 1024;
-constexpr auto kHttpTimeout = std::chrono::seconds(10);
 // Bytes the kernel may still hold for a peer (sent, unacknowledged) when the next message is
 // written: about one frame, so a slow link has one frame on its way and the next one waiting
 // is the newest (docs/web.md, "Pacing").
@@ -42,20 +29,22 @@ constexpr int kUnsentBudget = 16 * 1024;
 
 class Gateway;
 
-// An open connection, counted against max_connections until it is destroyed.
-struct Slot {
-    explicit Slot(Gateway& g);
-    ~Slot();
-    Gateway& gateway;
+// A WebSocket viewer as the fan-out sees it, whatever its stream.
+class Viewer {
+public:
+    virtual ~Viewer() = default;
+    virtual void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) = 0;
+    virtual bool wants(Channel channel) const = 0;
 };
 
-class WsSession : public std::enable_shared_from_this<WsSession> {
+template <class Stream>
+class WsSession : public Viewer, public std::enable_shared_from_this<WsSession<Stream>> {
 public:
-    WsSession(Gateway& gateway, tcp::socket socket);
-    void start(http::request<http::string_body> request);
-    void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns);
+    WsSession(Gateway& gateway, Stream&& stream);
+    void start(Request request);
+    void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) override;
     void close(const char* why);
-    bool wants(Channel channel) const { return outbox_.subscribed(channel); }
+    bool wants(Channel channel) const override { return outbox_.subscribed(channel); }
 
 private:
     void read();
@@ -65,7 +54,7 @@ private:
 
     Gateway& gateway_;
     Slot slot_;
-    ws::stream<beast::tcp_stream> ws_;
+    ws::stream<Stream> ws_;
     beast::flat_buffer in_;
     Outbox outbox_;
     Outgoing current_;
@@ -76,10 +65,11 @@ private:
     asio::steady_timer drain_;
 };
 
-class Gateway : public SourceSink {
+class Gateway : public SourceSink, public HttpHost {
 public:
     explicit Gateway(const ServerOptions& options)
         : options_(options)
+        , access_(options.viewer_token, options.require_viewer_token)
         , acceptor_(io_)
         , signals_(io_, SIGINT, SIGTERM) {}
 
@@ -108,21 +98,29 @@ public:
     bool wantsScene() const override { return scene_subscribers_.load() > 0; }
 
     // io thread.
-    const ServerOptions& options() const { return options_; }
-    Counters& counters() { return counters_; }
+    const ServerOptions& options() const override { return options_; }
+    Counters& counters() override { return counters_; }
+    ViewerAccess& access() override { return access_; }
+    void upgrade(beast::tcp_stream&& stream, Request request) override {
+        std::make_shared<WsSession<beast::tcp_stream>>(*this, std::move(stream))
+            ->start(std::move(request));
+    }
+    void upgrade(TlsStream&& stream, Request request) override {
+        std::make_shared<WsSession<TlsStream>>(*this, std::move(stream))->start(std::move(request));
+    }
     PayloadPtr latched(Channel c) const {
         return c == Channel::Welcome ? welcome_ : c == Channel::Status ? status_ : nullptr;
     }
-    void add(const std::shared_ptr<WsSession>& s) { sessions_.insert(s); }
-    void remove(const std::shared_ptr<WsSession>& s) { sessions_.erase(s), recount(); }
+    void add(const std::shared_ptr<Viewer>& s) { sessions_.insert(s); }
+    void remove(const std::shared_ptr<Viewer>& s) { sessions_.erase(s), recount(); }
     void recount() {
         int n = 0;
         for (const auto& s : sessions_)
             n += s->wants(Channel::Scene) ? 1 : 0;
         scene_subscribers_ = n;
     }
-    void opened() { ++open_; }
-    void closed() { --open_; }
+    void opened() override { ++open_; }
+    void closed() override { --open_; }
     const std::string& sessionId() const { return session_id_; }
 
 private:
@@ -130,17 +128,19 @@ private:
     void publish(Channel channel, const PayloadPtr& payload) {
         const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
         // A copy: a session that fails closes and removes itself meanwhile.
-        const std::vector<std::shared_ptr<WsSession>> all(sessions_.begin(), sessions_.end());
+        const std::vector<std::shared_ptr<Viewer>> all(sessions_.begin(), sessions_.end());
         for (const auto& s : all)
             s->offer(channel, payload, now);
     }
 
     ServerOptions options_;
+    ViewerAccess access_;
+    std::optional<asio::ssl::context> tls_;
     std::size_t open_ = 0; // before io_: its handlers' sessions count down as they go
     asio::io_context io_{1};
     tcp::acceptor acceptor_;
     asio::signal_set signals_;
-    std::unordered_set<std::shared_ptr<WsSession>> sessions_;
+    std::unordered_set<std::shared_ptr<Viewer>> sessions_;
     std::atomic<int> scene_subscribers_{0};
     PayloadPtr welcome_, status_;
     Counters counters_;
@@ -148,120 +148,14 @@ private:
         std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
 };
 
-class HttpSession : public std::enable_shared_from_this<HttpSession> {
-public:
-    HttpSession(Gateway& gateway, tcp::socket socket)
-        : gateway_(gateway)
-        , slot_(gateway)
-        , stream_(std::move(socket)) {}
-    void start() { read(); }
-
-private:
-    void read() {
-        parser_.emplace();
-        parser_->header_limit(kHeaderLimit);
-        parser_->body_limit(kBodyLimit);
-        stream_.expires_after(kHttpTimeout);
-        http::async_read(stream_, buffer_, *parser_,
-                         [self = shared_from_this()](beast::error_code ec, std::size_t) {
-                             self->onRequest(ec);
-                         });
-    }
-
-    void onRequest(beast::error_code ec) {
-        if (ec == http::error::end_of_stream || ec == beast::error::timeout ||
-            ec == asio::error::operation_aborted)
-            return;
-        if (ec == http::error::header_limit || ec == http::error::buffer_overflow)
-            return refuse(http::status::request_header_fields_too_large, "header too large", ec);
-        if (ec == http::error::body_limit)
-            return refuse(http::status::payload_too_large, "body too large", ec);
-        if (ec)
-            return refuse(http::status::bad_request, "malformed request", ec);
-        auto request = parser_->release();
-        if (ws::is_upgrade(request))
-            return upgrade(std::move(request));
-        if (request.method() != http::verb::get && request.method() != http::verb::head)
-            return respond(request, http::status::method_not_allowed, "GET only\n", "text/plain");
-        const std::string_view target(request.target().data(), request.target().size());
-        const StaticFile file = serveStatic(gateway_.options().roots, target);
-        if (file.status != 200)
-            gateway_.counters().count("HTTP " + std::to_string(file.status),
-                                      std::string(target.substr(0, 120)));
-        respond(request, static_cast<http::status>(file.status), file.body, file.content_type);
-    }
-
-    void upgrade(http::request<http::string_body> request) {
-        const auto protocols = request[http::field::sec_websocket_protocol];
-        bool ok = request.target() == "/";
-        bool found = false;
-        http::token_list list(protocols);
-        for (const auto& p : list)
-            found = found || p == kSubprotocol;
-        if (!ok || !found) {
-            gateway_.counters().count("WebSocket refused",
-                                      "needs / and " + std::string(kSubprotocol));
-            return respond(request, http::status::bad_request,
-                           std::string("WebSocket: path / and subprotocol ") + kSubprotocol + "\n",
-                           "text/plain");
-        }
-        stream_.expires_never();
-        std::make_shared<WsSession>(gateway_, stream_.release_socket())->start(std::move(request));
-    }
-
-    void refuse(http::status status, const char* what, beast::error_code ec) {
-        gateway_.counters().count(std::string("HTTP refused: ") + what, ec.message());
-        http::request<http::string_body> none;
-        none.keep_alive(false);
-        respond(none, status, std::string(what) + "\n", "text/plain");
-    }
-
-    void respond(const http::request<http::string_body>& request, http::status status,
-                 std::string body, const char* type) {
-        auto res = std::make_shared<http::response<http::string_body>>(status, 11);
-        res->set(http::field::server, "handd-web");
-        res->set(http::field::content_type, type);
-        res->set(http::field::cache_control, "no-cache");
-        res->set("X-Content-Type-Options", "nosniff");
-        const bool keep = request.keep_alive() && static_cast<int>(status) < 400;
-        res->keep_alive(keep);
-        const bool head = request.method() == http::verb::head;
-        res->body() = std::move(body);
-        res->prepare_payload();
-        if (head)
-            res->body().clear();
-        stream_.expires_after(kHttpTimeout);
-        auto write = [self = shared_from_this(), res, keep](beast::error_code e, std::size_t) {
-            if (!e && keep)
-                return self->read();
-            beast::error_code ignored;
-            self->stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
-        };
-        http::async_write(stream_, *res, std::move(write));
-    }
-
-    Gateway& gateway_;
-    Slot slot_;
-    beast::tcp_stream stream_;
-    beast::flat_buffer buffer_{kHeaderLimit + kBodyLimit};
-    std::optional<http::request_parser<http::string_body>> parser_;
-};
-
-Slot::Slot(Gateway& g)
-    : gateway(g) {
-    gateway.opened();
-}
-Slot::~Slot() {
-    gateway.closed();
-}
-
-WsSession::WsSession(Gateway& gateway, tcp::socket socket)
+template <class Stream>
+WsSession<Stream>::WsSession(Gateway& gateway, Stream&& stream)
     : gateway_(gateway)
     , slot_(gateway)
-    , ws_(std::move(socket))
+    , ws_(std::move(stream))
     , drain_(ws_.get_executor()) {}
 
-void WsSession::start(http::request<http::string_body> request) {
+template <class Stream> void WsSession<Stream>::start(Request request) {
     ws::stream_base::timeout timeout{};
     timeout.handshake_timeout = std::chrono::seconds(10);
     timeout.idle_timeout = gateway_.options().stall_timeout;
@@ -272,8 +166,8 @@ void WsSession::start(http::request<http::string_body> request) {
         res.set(http::field::server, "handd-web");
     }));
     ws_.read_message_max(kClientMessageLimit);
-    gateway_.add(shared_from_this());
-    ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) {
+    gateway_.add(this->shared_from_this());
+    ws_.async_accept(request, [self = this->shared_from_this()](beast::error_code ec) {
         if (ec) {
             self->gateway_.counters().count("WebSocket handshake failed", ec.message());
             return self->close(nullptr);
@@ -285,7 +179,7 @@ void WsSession::start(http::request<http::string_body> request) {
     });
 }
 
-void WsSession::close(const char* why) {
+template <class Stream> void WsSession<Stream>::close(const char* why) {
     if (closed_)
         return;
     closed_ = true;
@@ -295,11 +189,11 @@ void WsSession::close(const char* why) {
     beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
     beast::get_lowest_layer(ws_).socket().close(ignored);
     drain_.cancel();
-    gateway_.remove(shared_from_this());
+    gateway_.remove(this->shared_from_this());
 }
 
-void WsSession::read() {
-    ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, std::size_t) {
+template <class Stream> void WsSession<Stream>::read() {
+    ws_.async_read(in_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) {
             if (ec == ws::error::message_too_big)
                 self->gateway_.counters().count("WebSocket message too large");
@@ -317,12 +211,12 @@ void WsSession::read() {
     });
 }
 
-void WsSession::reply(int level, const std::string& text) {
+template <class Stream> void WsSession<Stream>::reply(int level, const std::string& text) {
     if (!outbox_.queueText(statusJson(level, text)))
         close("slow consumer (status replies)");
 }
 
-void WsSession::onMessage() {
+template <class Stream> void WsSession<Stream>::onMessage() {
     const std::string text = beast::buffers_to_string(in_.data());
     in_.consume(in_.size());
     if (!ws_.got_text()) {
@@ -365,7 +259,8 @@ void WsSession::onMessage() {
     pump();
 }
 
-void WsSession::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) {
+template <class Stream>
+void WsSession<Stream>::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) {
     if (closed_)
         return;
     if (!outbox_.offer(channel, payload, now_ns))
@@ -373,7 +268,7 @@ void WsSession::offer(Channel channel, const PayloadPtr& payload, std::int64_t n
     pump();
 }
 
-void WsSession::pump() {
+template <class Stream> void WsSession<Stream>::pump() {
     if (closed_ || writing_ || waiting_ || outbox_.empty())
         return;
     // Pace by the link: write only once the kernel has handed the peer (nearly) all of the
@@ -387,7 +282,7 @@ void WsSession::pump() {
         waiting_ = true;
         drain_.expires_after(poll_);
         poll_ = std::min(poll_ * 2, std::chrono::milliseconds(50));
-        drain_.async_wait([self = shared_from_this()](beast::error_code ec) {
+        drain_.async_wait([self = this->shared_from_this()](beast::error_code ec) {
             self->waiting_ = false;
             if (!ec)
                 self->pump();
@@ -401,7 +296,7 @@ void WsSession::pump() {
         return;
     current_ = std::move(*next);
     writing_ = true;
-    auto done = [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    auto done = [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         self->current_ = {};
         if (ec)
@@ -431,7 +326,18 @@ void Gateway::accept() {
                 socket.close(ignored);
             } else {
                 socket.set_option(tcp::no_delay(true), ec);
-                std::make_shared<HttpSession>(*this, std::move(socket))->start();
+                auto peer = socket.remote_endpoint(ec).address();
+                if (peer.is_v6() && peer.to_v6().is_v4_mapped())
+                    peer = asio::ip::make_address_v4(asio::ip::v4_mapped, peer.to_v6());
+                const bool loopback = !ec && peer.is_loopback();
+                if (tls_)
+                    std::make_shared<HttpSession<TlsStream>>(
+                        *this, TlsStream(beast::tcp_stream(std::move(socket)), *tls_), loopback)
+                        ->start();
+                else
+                    std::make_shared<HttpSession<beast::tcp_stream>>(
+                        *this, beast::tcp_stream(std::move(socket)), loopback)
+                        ->start();
             }
         } else {
             counters_.count("accept failed", ec.message());
@@ -441,10 +347,28 @@ void Gateway::accept() {
 }
 
 int Gateway::run() {
+    if (!options_.tls_cert_file.empty()) {
+        tls_.emplace(asio::ssl::context::tls_server);
+        try {
+            tls::configureServer(
+                tls_->native_handle(),
+                {options_.tls_cert_file, options_.tls_key_file, "", "--tls-cert", "--tls-key", ""});
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "handd-web: %s\n", e.what());
+            return 2;
+        }
+    }
     beast::error_code ec;
     const auto address = asio::ip::make_address(options_.listen_address, ec);
     if (ec) {
         std::fprintf(stderr, "handd-web: --listen: bad address %s\n",
+                     options_.listen_address.c_str());
+        return 2;
+    }
+    if (!address.is_loopback() && options_.viewer_token.empty() && !options_.allow_anonymous) {
+        std::fprintf(stderr,
+                     "handd-web: listening on %s, beyond loopback, needs --viewer-token-file "
+                     "(or --allow-anonymous: anyone who reaches it can watch the hand)\n",
                      options_.listen_address.c_str());
         return 2;
     }
@@ -464,20 +388,28 @@ int Gateway::run() {
     const auto bound = acceptor_.local_endpoint();
     const std::string host = bound.address().is_v6() ? "[" + bound.address().to_string() + "]"
                                                      : bound.address().to_string();
-    if (!bound.address().is_loopback())
+    const bool beyond = !bound.address().is_loopback();
+    if (beyond && !tls_)
         std::fprintf(stderr,
-                     "handd-web: warning: listening beyond loopback without TLS: anyone "
-                     "who reaches %s can watch the hand\n",
+                     "handd-web: warning: listening beyond loopback without TLS: anyone on the "
+                     "path to %s can read the frames%s\n",
+                     host.c_str(), options_.viewer_token.empty() ? "" : " and the viewer token");
+    if (beyond && options_.viewer_token.empty())
+        std::fprintf(stderr,
+                     "handd-web: warning: no viewer token (--allow-anonymous): anyone who "
+                     "reaches %s can watch the hand\n",
                      host.c_str());
-    std::printf("handd-web: page http://%s:%u/ (Foxglove WebSocket ws://%s:%u)\n", host.c_str(),
-                bound.port(), host.c_str(), bound.port());
+    const char* s = tls_ ? "s" : "";
+    std::printf("handd-web: page http%s://%s:%u/ (Foxglove WebSocket ws%s://%s:%u)\n", s,
+                host.c_str(), bound.port(), s, host.c_str(), bound.port());
     std::fflush(stdout);
     accept();
     signals_.async_wait([this](beast::error_code, int) {
         acceptor_.close();
         io_.stop();
     });
-    Source source(options_.connect, options_.status_token, *this);
+    Source source(options_.connect, options_.status_token, *this,
+                  {options_.read_token, options_.tls_ca_file});
     io_.run();
     return 0;
 }

@@ -21,6 +21,16 @@ struct ServerOptions {
     // A WebSocket whose kernel send queue has not drained for this long, while it has a message
     // waiting, is dropped; so is one that sends nothing (not even a pong) for this long.
     std::chrono::seconds stall_timeout{10};
+    // handd's read token (its read_token_file) and a tls:// endpoint's CA file.
+    std::string read_token, tls_ca_file;
+    // The gateway's own TLS (both or neither): HTTPS and WSS on the listen port.
+    std::string tls_cert_file, tls_key_file;
+    // The viewer token (empty: none): peers beyond loopback, and with require_viewer_token
+    // every peer, sign in with it for a session cookie (docs/web.md, "The viewer token").
+    std::string viewer_token;
+    bool require_viewer_token = false;
+    // Listening beyond loopback without a viewer token: refused unless this is set.
+    bool allow_anonymous = false;
 };
 
 // Runs until SIGINT or SIGTERM; prints the URL once listening. Returns the exit status.

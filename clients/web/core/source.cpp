@@ -28,9 +28,11 @@ PayloadPtr payloadOf(const google::protobuf::MessageLite& message, std::uint64_t
 
 } // namespace
 
-Source::Source(std::string endpoint, std::string status_token, SourceSink& sink)
+Source::Source(std::string endpoint, std::string status_token, SourceSink& sink,
+               SourceAccess access)
     : endpoint_(std::move(endpoint))
     , status_token_(std::move(status_token))
+    , access_(std::move(access))
     , sink_(sink) {
     frames_ = std::thread([this] { frames(); });
     status_ = std::thread([this] { status(); });
@@ -55,6 +57,8 @@ void Source::frames() {
             client::Client c;
             client::Options options;
             options.client_name = "handd-web";
+            options.read_token = access_.read_token;
+            options.tls_ca_file = access_.tls_ca_file;
             options.subscription.set_delivery(v1::DELIVERY_LATEST);
             options.max_rate_hz = 0.0; // every tick; conflated to the newest by the library
             c.connect(endpoint_, options);
@@ -105,6 +109,8 @@ void Source::status() {
             client::Client c;
             client::Options options;
             options.client_name = "handd-web status";
+            options.read_token = access_.read_token;
+            options.tls_ca_file = access_.tls_ca_file;
             options.subscription.set_no_frames(true);
             options.auth_token = status_token_;
             c.connect(endpoint_, options);

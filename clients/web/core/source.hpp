@@ -23,13 +23,21 @@ public:
     virtual bool wantsScene() const = 0;
 };
 
+// How the source reaches a handd beyond its Unix socket: the read token a daemon with
+// read_token_file wants (sent in each Hello), and the CA file of a tls:// endpoint.
+struct SourceAccess {
+    std::string read_token;
+    std::string tls_ca_file; // empty: the system's trust store
+};
+
 class Source {
 public:
     // The frames are LATEST at every tick (the newest frame each read, never a backlog):
     // the gateway's subscribers then take what their rate and link allow (docs/web.md).
     // `status_token`: the daemon's control token, for the status thread's StatusRequest (a TCP
     // peer or another user's needs it); its only use.
-    Source(std::string endpoint, std::string status_token, SourceSink& sink);
+    Source(std::string endpoint, std::string status_token, SourceSink& sink,
+           SourceAccess access = {});
     ~Source(); // stops and joins both threads
     Source(const Source&) = delete;
     Source& operator=(const Source&) = delete;
@@ -40,6 +48,7 @@ private:
     bool sleepUnlessStopped(int ms);
 
     std::string endpoint_, status_token_;
+    SourceAccess access_;
     SourceSink& sink_;
     std::atomic<bool> stop_{false};
     std::thread frames_, status_;
