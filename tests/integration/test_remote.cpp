@@ -20,6 +20,7 @@
 #include "tests/client_seam/client_seam.hpp"
 #include "tests/integration/daemon_process.hpp"
 #include "tests/integration/raw_peer.hpp"
+#include "tests/integration/test_pki.hpp"
 #include "tests/unit/harness/listen_port.hpp"
 
 namespace handd {
@@ -27,38 +28,7 @@ namespace {
 
 using namespace std::chrono_literals;
 using testing::DaemonProcess;
-
-// Made at test time with the openssl CLI: a CA, a server certificate it signed for the name
-// "localhost" alone (no IP address), and a second CA that signed nothing of the daemon's.
-struct TestPki {
-    std::string dir, ca, other_ca, cert, key;
-    explicit TestPki(const std::string& at)
-        : dir(at) {
-        ca = dir + "/ca.pem";
-        other_ca = dir + "/other-ca.pem";
-        cert = dir + "/server.pem";
-        key = dir + "/server.key";
-        std::ofstream(dir + "/san.cnf") << "subjectAltName=DNS:localhost\n";
-        const std::string ec = " -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes ";
-        const std::string d = " 2>&1 && cd " + dir + " && ";
-        run("cd " + dir + " && openssl req -x509" + ec +
-            "-keyout ca.key -out ca.pem -days 2 -subj /CN=handd-test-ca" + d + "openssl req" + ec +
-            "-keyout server.key -out server.csr -subj /CN=localhost" + d +
-            "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
-            "-out server.pem -days 2 -extfile san.cnf" +
-            d + "openssl req -x509" + ec +
-            "-keyout other-ca.key -out other-ca.pem -days 2 -subj /CN=handd-other-ca" + d +
-            "openssl req" + ec + "-keyout client.key -out client.csr -subj /CN=viewer" + d +
-            "openssl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
-            "-out client.pem -days 2 2>&1");
-    }
-    static void run(const std::string& command) {
-        int status = 0;
-        const std::string out = testing::runCommand(command, status);
-        if (status != 0)
-            throw std::runtime_error("openssl failed (" + command + "): " + out);
-    }
-};
+using testing::TestPki;
 
 std::string writeToken(const std::string& path, const std::string& token) {
     std::ofstream(path) << token << "\n";

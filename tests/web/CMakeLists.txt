@@ -1,14 +1,17 @@
 # handd-web's tests: its HTTP side, the Foxglove protocol from a C++ client (decoded with the
 # advertised schema, compared with the client library's frames), hostile input, Foxglove's own
-# Node client, and the page in headless Chromium. One executable; Beast in ws_client.cpp alone.
+# Node client, the page in headless Chromium, TLS and the viewer token. One executable; Beast in
+# ws_client.cpp alone.
 find_package(Boost 1.74 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 add_executable(test_web test_web_http.cpp test_web_stream.cpp test_web_hostile.cpp
-    test_web_node.cpp test_web_page.cpp test_web_slow_link.cpp gateway_process.cpp ws_client.cpp)
+    test_web_node.cpp test_web_page.cpp test_web_slow_link.cpp test_web_tls.cpp
+    test_web_access.cpp gateway_process.cpp ws_client.cpp)
 handd_test_pch(test_web)
 handd_expose(test_web ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_web PRIVATE handd_test_daemon handd_client handd_view_image
-    nlohmann_json::nlohmann_json Boost::headers GTest::gtest_main)
+    handd_web_core nlohmann_json::nlohmann_json Boost::headers OpenSSL::SSL OpenSSL::Crypto
+    GTest::gtest_main)
 add_dependencies(test_web handd handd-web)
 set(handd_web_node_dir ${CMAKE_CURRENT_BINARY_DIR}/node)
 target_compile_definitions(test_web PRIVATE

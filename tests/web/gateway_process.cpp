@@ -44,7 +44,7 @@ GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::str
         execChild(std::move(args));
     }
     ::close(out[1]);
-    // The first line: "handd-web: page http://127.0.0.1:PORT/ ...".
+    // The first line: "handd-web: page http[s]://127.0.0.1:PORT/ ...".
     std::string line;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     while (line.find('\n') == std::string::npos && std::chrono::steady_clock::now() < deadline) {
@@ -58,14 +58,15 @@ GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::str
         line.append(c, static_cast<std::size_t>(n));
     }
     ::close(out[0]);
-    const auto at = line.find("http://127.0.0.1:");
-    if (at == std::string::npos) {
+    const auto at = line.find("://127.0.0.1:");
+    if (at == std::string::npos || at < 4) {
         kill(pid_, SIGKILL);
         waitpid(pid_, nullptr, 0);
         pid_ = -1;
         throw std::runtime_error("handd-web printed no URL: '" + line + "' " + log());
     }
-    port_ = std::stoi(line.substr(at + 17));
+    tls_ = line.compare(at - 5, 5, "https") == 0;
+    port_ = std::stoi(line.substr(at + 13));
 }
 
 GatewayProcess::~GatewayProcess() {
@@ -109,6 +110,40 @@ std::string httpGet(int port, const std::string& target, const std::string& extr
     }
     ::close(fd);
     return response;
+}
+
+int rawConnect(int port, int receive_buffer) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (receive_buffer > 0)
+        ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<std::uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
+        ::close(fd);
+        return -1;
+    }
+    return fd;
+}
+
+void sendAll(int fd, const std::string& bytes) {
+    (void)::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
+}
+
+// true when the server closed `fd` (EOF or reset) within `ms`, whatever it sent before.
+bool closedByServer(int fd, int ms) {
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
+    char buffer[65536];
+    while (std::chrono::steady_clock::now() < deadline) {
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, 50) <= 0)
+            continue;
+        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
+        if (n <= 0)
+            return true;
+    }
+    return false;
 }
 
 int httpStatus(const std::string& response) {

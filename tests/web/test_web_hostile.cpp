@@ -14,25 +14,6 @@
 namespace handd::testing {
 namespace {
 
-int rawConnect(int port, int receive_buffer = 0) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    if (receive_buffer > 0)
-        ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd);
-        return -1;
-    }
-    return fd;
-}
-
-void sendAll(int fd, const std::string& bytes) {
-    (void)::send(fd, bytes.data(), bytes.size(), MSG_NOSIGNAL);
-}
-
 // A raw socket upgraded to foxglove.websocket.v1 (the 101 response read, nothing else).
 int rawWebSocket(int port, int receive_buffer = 0) {
     const int fd = rawConnect(port, receive_buffer);
@@ -67,21 +48,6 @@ std::string clientFrame(unsigned char first, const std::string& payload, std::ui
     for (std::size_t i = 0; i < payload.size(); ++i)
         f.push_back(static_cast<char>(payload[i] ^ "\x01\x02\x03\x04"[i % 4]));
     return f;
-}
-
-// true when the server closed `fd` (EOF or reset) within `ms`, whatever it sent before.
-bool closedByServer(int fd, int ms) {
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
-    char buffer[65536];
-    while (std::chrono::steady_clock::now() < deadline) {
-        pollfd p{fd, POLLIN, 0};
-        if (::poll(&p, 1, 50) <= 0)
-            continue;
-        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-        if (n <= 0)
-            return true;
-    }
-    return false;
 }
 
 // The healthy viewer: subscribed to frames, it gets `count` new ones.

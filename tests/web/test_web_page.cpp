@@ -1,5 +1,6 @@
-// The page in headless Chromium (WebGL on SwiftShader), driven over the DevTools protocol:
-// the sphere and the hand on screen, and the plots moving between two screenshots.
+// The page in headless Chromium (WebGL on SwiftShader), driven over the DevTools protocol, from
+// the TLS gateway with a viewer token: the sign-in form, then the sphere and the hand on screen,
+// and the plots moving between two screenshots.
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -14,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "clients/handview/image/png_io.hpp"
+#include "tests/web/tls_fixture.hpp"
 #include "tests/web/web_fixture.hpp"
 
 namespace handd::testing {
@@ -34,10 +36,13 @@ public:
             dup2(fd, 1);
             dup2(fd, 2);
             const std::string profile = "--user-data-dir=" + dir + "/profile";
+            // The test CA is in no trust store Chromium reads (its NSS database is the
+            // profile's): certificate errors are ignored, the name and chain checked by the
+            // other TLS tests.
             execlp("chromium", "chromium", "--headless", "--no-sandbox", "--use-gl=swiftshader",
                    "--enable-unsafe-swiftshader", "--window-size=900,520", "--no-first-run",
-                   "--remote-debugging-port=0", profile.c_str(), "about:blank",
-                   static_cast<char*>(nullptr));
+                   "--ignore-certificate-errors", "--remote-debugging-port=0", profile.c_str(),
+                   "about:blank", static_cast<char*>(nullptr));
             _exit(127);
         }
         const std::regex listening("DevTools listening on ws://127\\.0\\.0\\.1:(\\d+)(/\\S+)");
@@ -141,7 +146,7 @@ int countPixels(const view::Image& image, int x0, int x1, int y0, int y1, F test
     return n;
 }
 
-TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
+TEST_F(WebTls, ThePageOverHttpsSignsInAndShowsTheHandTheSphereAndMovingPlots) {
 #ifdef HANDD_WEB_NO_BROWSER
     GTEST_SKIP() << "the browser test runs in the release build (tests/web/CMakeLists.txt)";
 #endif
@@ -156,6 +161,19 @@ TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
     DevTools dev(chromium.port(), chromium.path());
     dev.open(gateway_->url());
     stamp("opened");
+    // The sign-in form first: the token typed in and posted, never in a URL.
+    const std::string fill = std::string("document.getElementById('token') ? (document."
+                                         "getElementById('token').value = '") +
+                             kViewerToken + "', document.getElementById('login').submit(), 1) : 0";
+    double filled = 0;
+    for (int i = 0; i < 300 && filled < 1; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        filled = dev.number(fill);
+    }
+    ASSERT_EQ(filled, 1) << "no sign-in form; " << gateway_->log();
+    const double url_has_token =
+        dev.number(std::string("location.href.indexOf('") + kViewerToken + "') >= 0 ? 1 : 0");
+    EXPECT_NE(url_has_token, 1);
     // Wait for frames drawn (not for a time): the page counts them.
     double applied = 0;
     for (int i = 0; i < 600 && applied < 5; ++i) {
@@ -163,6 +181,10 @@ TEST_F(WebStream, ThePageShowsTheHandTheSphereAndMovingPlots) {
         applied = dev.number("window.handd ? window.handd.applied : 0");
     }
     ASSERT_GE(applied, 5) << "the page drew no frames; " << gateway_->log();
+    // Signed in, the page is /, with no token (nor anything else) in its URL.
+    EXPECT_EQ(dev.number("location.pathname === '/' && location.search === '' && "
+                         "location.hash === '' ? 1 : 0"),
+              1);
     stamp("drawn");
     const view::Image first = dev.screenshot(dir + "/page-1.png");
     stamp("shot 1");
