@@ -9,11 +9,7 @@
 #include <memory>
 #include <string>
 
-#include <openssl/bio.h>
-#include <openssl/evp.h>
-#include <openssl/pem.h>
 #include <openssl/ssl.h>
-#include <openssl/x509.h>
 #include <unistd.h>
 
 #include <asio/ssl.hpp>
@@ -21,33 +17,16 @@
 #include "daemon/server/client_input.hpp"
 #include "daemon/server/tls_context.hpp"
 #include "tests/fuzz/fuzz_check.hpp"
+#include "tests/fuzz/tls_pair.hpp"
 #include "wire/framing.hpp"
 
 namespace {
 
-// A self-signed EC certificate for localhost, made once and written where TlsContext reads.
+// A self-signed certificate for localhost, made once and written where TlsContext reads.
 std::unique_ptr<handd::server::TlsContext> makeContext() {
     const std::string dir =
         std::filesystem::temp_directory_path() / ("handd-fuzz-tls-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(dir);
-    EVP_PKEY* key = EVP_EC_gen("P-256");
-    X509* cert = X509_new();
-    ASN1_INTEGER_set(X509_get_serialNumber(cert), 1);
-    X509_gmtime_adj(X509_getm_notBefore(cert), 0);
-    X509_gmtime_adj(X509_getm_notAfter(cert), 86400);
-    X509_set_pubkey(cert, key);
-    X509_NAME_add_entry_by_txt(X509_get_subject_name(cert), "CN", MBSTRING_ASC,
-                               reinterpret_cast<const unsigned char*>("localhost"), -1, -1, 0);
-    X509_set_issuer_name(cert, X509_get_subject_name(cert));
-    X509_sign(cert, key, EVP_sha256());
-    FILE* c = std::fopen((dir + "/cert.pem").c_str(), "w");
-    PEM_write_X509(c, cert);
-    std::fclose(c);
-    FILE* k = std::fopen((dir + "/key.pem").c_str(), "w");
-    PEM_write_PrivateKey(k, key, nullptr, nullptr, 0, nullptr, nullptr);
-    std::fclose(k);
-    X509_free(cert);
-    EVP_PKEY_free(key);
+    handd::fuzz::writeSelfSigned(dir);
     auto context = std::make_unique<handd::server::TlsContext>(dir + "/cert.pem", dir + "/key.pem");
     std::filesystem::remove_all(dir);
     return context;
@@ -57,24 +36,6 @@ handd::server::TlsContext& context() {
     static const auto made = makeContext();
     return *made;
 }
-
-// One side over memory BIOs: what it writes waits in `out` for the other side.
-struct Side {
-    SSL* ssl;
-    BIO* in = BIO_new(BIO_s_mem());
-    BIO* out = BIO_new(BIO_s_mem());
-    explicit Side(SSL* s)
-        : ssl(s) {
-        BIO_set_mem_eof_return(in, -1);
-        SSL_set_bio(ssl, in, out);
-    }
-    ~Side() { SSL_free(ssl); }
-    void sendTo(Side& other) {
-        char buf[16384];
-        for (int n; (n = BIO_read(out, buf, sizeof(buf))) > 0;)
-            BIO_write(other.in, buf, n);
-    }
-};
 
 // The session's reading of decrypted bytes: every message checked, a refusal ends it.
 void readAsSession(const std::string& bytes) {
@@ -105,6 +66,7 @@ void readAsSession(const std::string& bytes) {
 } // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+    using handd::fuzz::Side;
     if (size < 1)
         return 0;
     SSL_CTX* server_ctx = context().context().native_handle();
@@ -119,27 +81,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         handd::fuzz::require(r != 1);
         return 0;
     }
-    static SSL_CTX* client_ctx = [] {
-        SSL_CTX* x = SSL_CTX_new(TLS_client_method());
-        SSL_CTX_set_verify(x, SSL_VERIFY_NONE, nullptr); // the target's own certificate
-        return x;
-    }();
-    Side client(SSL_new(client_ctx));
+    Side client(SSL_new(handd::fuzz::anyServerClient()));
     SSL_set_connect_state(client.ssl);
-    int done = 0;
-    for (int round = 0; round < 8 && done != 2; ++round) {
-        done = (SSL_do_handshake(client.ssl) == 1) + (SSL_do_handshake(server.ssl) == 1);
-        client.sendTo(server);
-        server.sendTo(client);
-    }
-    handd::fuzz::require(done == 2);
-    if (length > 0)
-        handd::fuzz::require(SSL_write(client.ssl, bytes, length) == length);
-    client.sendTo(server);
-    std::string plain;
-    char buf[16384];
-    for (int n; (n = SSL_read(server.ssl, buf, sizeof(buf))) > 0;)
-        plain.append(buf, static_cast<std::size_t>(n));
+    handd::fuzz::require(handd::fuzz::handshake(client, server));
+    const std::string plain = handd::fuzz::throughTls(client, server, bytes, length);
     handd::fuzz::require(plain.size() == static_cast<std::size_t>(length));
     readAsSession(plain);
     return 0;

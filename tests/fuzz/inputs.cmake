@@ -14,7 +14,7 @@ set(handd_input_fuzz_targets
 if(HANDD_FUZZ)
     # Coverage in the libraries the targets reach, for libFuzzer's guidance.
     foreach(lib handd_config handd_messages handd_model handd_app handd_runtime handd_server
-                handd_wire handd_recording_input handd_web_core)
+                handd_wire handd_recording_input handd_web_core handd_tls)
         target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
     endforeach()
     # clang (only this build uses it) sees an unused constant in model/hand.cpp that
@@ -44,6 +44,9 @@ foreach(entry IN LISTS handd_input_fuzz_targets)
     target_link_libraries(${name} PRIVATE ${lib} handd_messages handd_recording_input handd_wire
                                           handd_config)
 endforeach()
-# fuzz_web serves from the page's folder (its own files as the only ones there are).
+# fuzz_web serves from the page's folder (its own files as the only ones there are); its TLS
+# entry is the gateway's (handd_tls's policy, Beast's detection of a ClientHello).
+find_package(Boost 1.74 REQUIRED)
 target_compile_definitions(fuzz_web PRIVATE
     HANDD_WEB_PAGE_DIR="${PROJECT_SOURCE_DIR}/clients/web/page")
+target_link_libraries(fuzz_web PRIVATE handd_tls Boost::headers OpenSSL::SSL OpenSSL::Crypto)
