@@ -201,13 +201,22 @@ TEST_F(WebTls, ReachesHanddOverTlsWithTheReadToken) {
     }
     EXPECT_EQ(with.log().find(kReadToken), std::string::npos);
 
+    auto waitFor = [](const GatewayProcess& g, const std::string& text) {
+        const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+        while (g.log().find(text) == std::string::npos &&
+               std::chrono::steady_clock::now() < deadline)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        return g.log().find(text) != std::string::npos;
+    };
     GatewayProcess without(endpoint, {"--tls-ca", pki_->ca});
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-    while (without.log().find("read token") == std::string::npos &&
-           std::chrono::steady_clock::now() < deadline)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    EXPECT_NE(without.log().find("read token"), std::string::npos) << without.log();
+    EXPECT_TRUE(waitFor(without, "read token")) << without.log();
     EXPECT_EQ(without.log().find("handd up"), std::string::npos) << without.log();
+    // handd's certificate names localhost, not its address: refused, and said so.
+    GatewayProcess by_address(
+        "tls://127.0.0.1:" + std::to_string(handd_tls_port_),
+        {"--tls-ca", pki_->ca, "--read-token-file", pki_->dir + "/read.token"});
+    EXPECT_TRUE(waitFor(by_address, "certificate is refused")) << by_address.log();
+    EXPECT_EQ(by_address.log().find("handd up"), std::string::npos) << by_address.log();
 }
 
 // A certificate or key the gateway cannot use stops it at start with exit status 2 and the
