@@ -19,6 +19,11 @@ export class FoxgloveClient {
     ws.onopen = () => { this.topics.clear(); this.acked.clear(); this.onState('connected', true); };
     ws.onclose = () => {
       this.onState('reconnecting', false);
+      // A gateway with a viewer token refuses an expired session's upgrade (401), which a
+      // WebSocket cannot tell: the page asks, and reloads into the sign-in form.
+      fetch('/', { method: 'HEAD', cache: 'no-store' })
+        .then((r) => { if (r.status === 401) location.reload(); })
+        .catch(() => {});
       setTimeout(() => this.connect(), 1000);
     };
     ws.onmessage = (e) => {
