@@ -38,8 +38,6 @@ using TlsStream = beast::ssl_stream<beast::tcp_stream>;
 constexpr std::size_t kHeaderLimit = 8 * 1024;
 constexpr std::size_t kBodyLimit = 4 * 1024;
 constexpr auto kHttpTimeout = std::chrono::seconds(10);
-// From accept to the end of the TLS handshake: a peer that stops halfway frees its slot then.
-constexpr auto kTlsHandshakeTimeout = std::chrono::seconds(5);
 
 // What an HTTP connection needs of the gateway (its io thread's).
 class HttpHost {
@@ -90,7 +88,7 @@ private:
     using Headers = std::vector<std::pair<std::string, std::string>>;
 
     void detect() {
-        beast::get_lowest_layer(stream_).expires_after(kTlsHandshakeTimeout);
+        beast::get_lowest_layer(stream_).expires_after(host_.options().tls_handshake_timeout);
         beast::async_detect_ssl(beast::get_lowest_layer(stream_), buffer_,
                                 [self = this->shared_from_this()](beast::error_code ec, bool tls) {
                                     if (ec)

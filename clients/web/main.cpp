@@ -56,6 +56,11 @@ int main(int argc, char** argv) {
     app.add_option("--tls-cert", options.tls_cert_file,
                    "this gateway's certificate chain (PEM): serve HTTPS and WSS");
     app.add_option("--tls-key", options.tls_key_file, "the private key (PEM) of --tls-cert");
+    int handshake_s = 5;
+    app.add_option("--tls-handshake-timeout", handshake_s,
+                   "seconds from accept to the end of a TLS handshake, then closed")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 60));
     app.add_option("--viewer-token-file", viewer_token_file,
                    "the viewer token (its first line): viewers beyond loopback sign in with it "
                    "for a session cookie");
@@ -82,6 +87,7 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(1, 3600));
     CLI11_PARSE(app, argc, argv);
     options.stall_timeout = std::chrono::seconds(stall_s);
+    options.tls_handshake_timeout = std::chrono::seconds(handshake_s);
     const std::pair<const std::string*, std::string*> tokens[] = {
         {&token_file, &options.status_token},
         {&read_token_file, &options.read_token},

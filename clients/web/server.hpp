@@ -25,6 +25,8 @@ struct ServerOptions {
     std::string read_token, tls_ca_file;
     // The gateway's own TLS (both or neither): HTTPS and WSS on the listen port.
     std::string tls_cert_file, tls_key_file;
+    // From accept to the end of the TLS handshake: a peer that stops halfway frees its slot then.
+    std::chrono::seconds tls_handshake_timeout{5};
     // The viewer token (empty: none): peers beyond loopback, and with require_viewer_token
     // every peer, sign in with it for a session cookie (docs/web.md, "The viewer token").
     std::string viewer_token;

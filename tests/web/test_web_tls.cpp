@@ -170,7 +170,8 @@ TEST_F(WebTls, HostileTlsInputLeavesAHealthyViewerItsFrames) {
     expectTlsFrames(viewer, 20, *gateway_);
 
     EXPECT_TRUE(closedByServer(garbage, 10000));
-    // The handshake deadline (5 s) frees the half-open and the idle ones: no slot held forever.
+    // The handshake deadline (1 s here) frees the half-open and the idle ones: no slot held
+    // forever.
     EXPECT_TRUE(closedByServer(half, 20000));
     for (const int fd : {idle.front(), idle[100], idle.back()})
         EXPECT_TRUE(closedByServer(fd, 20000));
@@ -209,12 +210,12 @@ TEST_F(WebTls, ReachesHanddOverTlsWithTheReadToken) {
         return g.log().find(text) != std::string::npos;
     };
     GatewayProcess without(endpoint, {"--tls-ca", pki_->ca});
-    EXPECT_TRUE(waitFor(without, "read token")) << without.log();
-    EXPECT_EQ(without.log().find("handd up"), std::string::npos) << without.log();
     // handd's certificate names localhost, not its address: refused, and said so.
     GatewayProcess by_address(
         "tls://127.0.0.1:" + std::to_string(handd_tls_port_),
         {"--tls-ca", pki_->ca, "--read-token-file", pki_->dir + "/read.token"});
+    EXPECT_TRUE(waitFor(without, "read token")) << without.log();
+    EXPECT_EQ(without.log().find("handd up"), std::string::npos) << without.log();
     EXPECT_TRUE(waitFor(by_address, "certificate is refused")) << by_address.log();
     EXPECT_EQ(by_address.log().find("handd up"), std::string::npos) << by_address.log();
 }

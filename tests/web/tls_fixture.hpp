@@ -49,7 +49,8 @@ protected:
         std::ofstream(pki_->dir + "/" + name) << token << "\n";
         ::chmod((pki_->dir + "/" + name).c_str(), 0600);
     }
-    // The gateway's own TLS and its viewer token, required of loopback viewers too.
+    // The gateway's own TLS and its viewer token, required of loopback viewers too; a short
+    // handshake deadline, so the test of half-open handshakes waits 1 s for it, not 5.
     static std::vector<std::string> gatewayTls() {
         return {"--tls-cert",
                 pki_->cert,
@@ -57,7 +58,9 @@ protected:
                 pki_->key,
                 "--viewer-token-file",
                 pki_->dir + "/viewer.token",
-                "--require-viewer-token"};
+                "--require-viewer-token",
+                "--tls-handshake-timeout",
+                "1"};
     }
     static Link trusted() {
         Link link;
