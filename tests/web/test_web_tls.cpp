@@ -40,7 +40,7 @@ std::string tlsRefusal(int port, const Link& link) {
     }
 }
 
-TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFrames) {
+TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFramesPlainHttpIsTold) {
     Link other = trusted();
     other.ca_file = pki_->other_ca;
     EXPECT_NE(tlsRefusal(gateway_->port(), other).find("certificate verify failed"),
@@ -57,15 +57,13 @@ TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFrames) {
     viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     expectTlsFrames(viewer, 20, *gateway_);
     EXPECT_NE(gateway_->log().find("TLS handshake failed"), std::string::npos) << gateway_->log();
-}
-
-TEST_F(WebTls, PlainHttpOnTheTlsPortIsToldToUseHttps) {
+    // Plain HTTP on the TLS port is told, in plain HTTP, to use HTTPS.
     const std::string r = httpGet(gateway_->port(), "/");
     EXPECT_EQ(httpStatus(r), 400) << r;
     EXPECT_NE(httpBody(r).find("speaks HTTPS"), std::string::npos) << r;
 }
 
-TEST_F(WebTls, WithoutASessionThePageIsTheSignInFormAndTheUpgradeIs401) {
+TEST_F(WebTls, WithoutASessionItIs401TheTokenBuysACookieAndNeverReachesTheLog) {
     const int port = gateway_->port();
     const std::string page =
         exchange(port, "GET / HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n", trusted());
@@ -110,10 +108,8 @@ TEST_F(WebTls, WithoutASessionThePageIsTheSignInFormAndTheUpgradeIs401) {
     viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     expectTlsFrames(viewer, 5, *gateway_);
     EXPECT_NE(gateway_->log().find("viewer token refused"), std::string::npos);
-}
 
-TEST_F(WebTls, TheViewerTokenNeverReachesTheLog) {
-    const int port = gateway_->port();
+    // The token never reaches the log.
     // Where a careless viewer might put it: a URL, a header, a wrong form field, the form.
     const std::string token = kViewerToken;
     (void)exchange(
@@ -124,10 +120,10 @@ TEST_F(WebTls, TheViewerTokenNeverReachesTheLog) {
                        token + "\r\nConnection: close\r\n\r\n",
                    trusted());
     (void)signIn(port, token + "x", trusted());
-    const Link in = signedIn(port);
+    const Link again = signedIn(port);
     // Signed in, a file that is not there: its target is logged, unless it holds the token.
     (void)exchange(port,
-                   "GET /" + token + ".js HTTP/1.1\r\nHost: localhost\r\nCookie: " + in.cookie +
+                   "GET /" + token + ".js HTTP/1.1\r\nHost: localhost\r\nCookie: " + again.cookie +
                        "\r\nConnection: close\r\n\r\n",
                    trusted());
     // And over plain HTTP on the TLS port.
@@ -222,28 +218,33 @@ TEST_F(WebTls, ReachesHanddOverTlsWithTheReadToken) {
 
 // A certificate or key the gateway cannot use stops it at start with exit status 2 and the
 // file named, as handd does; so does listening beyond loopback without a viewer token.
-TEST_F(WebTls, BadCertificatesAndAnOpenListenStopItAtStart) {
+// No daemon needed (a fixture of its own would start one): a PKI of its own.
+TEST(WebTlsStart, BadCertificatesAndAnOpenListenStopItAtStart) {
+    char tmpl[] = "/tmp/handd-web-start-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const auto pki = std::make_unique<TestPki>(tmpl);
     auto run = [](const std::string& args, int& status) {
         return runCommand(
             std::string(HANDD_WEB_BIN) + " --connect unix:/nonexistent " + args + " 2>&1", status);
     };
     int status = 0;
     std::string out =
-        run("--listen 127.0.0.1:0 --tls-cert " + pki_->dir + "/missing.pem --tls-key " + pki_->key,
+        run("--listen 127.0.0.1:0 --tls-cert " + pki->dir + "/missing.pem --tls-key " + pki->key,
             status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
-    EXPECT_NE(out.find("--tls-cert " + pki_->dir + "/missing.pem"), std::string::npos) << out;
-    out = run("--listen 127.0.0.1:0 --tls-cert " + pki_->cert + " --tls-key " + pki_->dir +
+    EXPECT_NE(out.find("--tls-cert " + pki->dir + "/missing.pem"), std::string::npos) << out;
+    out = run("--listen 127.0.0.1:0 --tls-cert " + pki->cert + " --tls-key " + pki->dir +
                   "/other-ca.key",
               status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
-    EXPECT_NE(out.find("--tls-key " + pki_->dir + "/other-ca.key"), std::string::npos) << out;
-    out = run("--listen 127.0.0.1:0 --tls-cert " + pki_->cert, status);
+    EXPECT_NE(out.find("--tls-key " + pki->dir + "/other-ca.key"), std::string::npos) << out;
+    out = run("--listen 127.0.0.1:0 --tls-cert " + pki->cert, status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     // Refused before it binds: nothing listens on the other addresses meanwhile.
     out = run("--listen 0.0.0.0:0", status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     EXPECT_NE(out.find("needs --viewer-token-file"), std::string::npos) << out;
+    std::filesystem::remove_all(pki->dir);
 }
 
 } // namespace
