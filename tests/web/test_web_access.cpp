@@ -1,5 +1,6 @@
 // The viewer token's sessions without a network: the form and cookie parsing, the bounded
-// session table, the session lifetime, and the rate limit on wrong tokens.
+// session table, the session lifetime, and the rate limit on wrong tokens. Two tests only:
+// CTest starts the test binary for each, which costs more than these checks.
 #include <gtest/gtest.h>
 
 #include "clients/web/core/viewer_access.hpp"
@@ -12,7 +13,7 @@ constexpr const char* kToken = "a+b/c=d%e 0123456789abcdef";
 // kToken as a form field: '+' is a space there, so the token's own '+' is escaped.
 constexpr const char* kForm = "other=1&token=a%2Bb%2Fc%3Dd%25e+0123456789abcdef";
 
-TEST(WebAccess, FormFieldsAndCookiesAreParsed) {
+TEST(WebAccess, FormsAndCookiesAreParsedAndLoopbackIsFreeUnlessRequired) {
     EXPECT_EQ(ViewerAccess::formField(kForm, "token"), kToken);
     EXPECT_EQ(ViewerAccess::formField(kForm, "other"), "1");
     EXPECT_EQ(ViewerAccess::formField("token=%zz", "token"), "");
@@ -20,16 +21,14 @@ TEST(WebAccess, FormFieldsAndCookiesAreParsed) {
     EXPECT_EQ(ViewerAccess::formField("tokens=x", "token"), "");
     EXPECT_EQ(ViewerAccess::cookie("a=1; handd_session=ab12 ;b=2", "handd_session"), "ab12");
     EXPECT_EQ(ViewerAccess::cookie("xhandd_session=ab12", "handd_session"), "");
-}
-
-TEST(WebAccess, WhoNeedsTheToken) {
+    // Who needs the token.
     EXPECT_FALSE(ViewerAccess("", false).needed(false));
     EXPECT_FALSE(ViewerAccess("t", false).needed(true));
     EXPECT_TRUE(ViewerAccess("t", false).needed(false));
     EXPECT_TRUE(ViewerAccess("t", true).needed(true));
 }
 
-TEST(WebAccess, TheRightTokenOpensASessionThatExpires) {
+TEST(WebAccess, SessionsOfTheRightTokenExpireAreBoundedAndWrongTokensLimited) {
     ViewerAccess access(kToken, true);
     const auto t0 = ViewerAccess::Clock::time_point{} + 1000h;
     EXPECT_EQ(access.login("token=wrong", t0).outcome, ViewerAccess::Outcome::Refused);
@@ -45,16 +44,14 @@ TEST(WebAccess, TheRightTokenOpensASessionThatExpires) {
     EXPECT_EQ(access.sessions(), 0u);
     // Two sessions differ.
     EXPECT_NE(access.login(kForm, t0).session, access.login(kForm, t0).session);
-}
 
-TEST(WebAccess, WrongTokensAreRateLimitedAndSessionsBounded) {
-    ViewerAccess access(kToken, true);
-    const auto t0 = ViewerAccess::Clock::time_point{} + 1000h;
+    // Wrong tokens are rate-limited (a window later than the two wrong ones above).
+    const auto t1 = t0 + 1h;
     for (int i = 0; i < ViewerAccess::kMaxFailures; ++i)
-        EXPECT_EQ(access.login("token=x", t0).outcome, ViewerAccess::Outcome::Refused);
+        EXPECT_EQ(access.login("token=x", t1).outcome, ViewerAccess::Outcome::Refused);
     // The limit holds the right token back too, until the window ends.
-    EXPECT_EQ(access.login(kForm, t0 + 1s).outcome, ViewerAccess::Outcome::Limited);
-    EXPECT_EQ(access.login(kForm, t0 + ViewerAccess::kFailureWindow).outcome,
+    EXPECT_EQ(access.login(kForm, t1 + 1s).outcome, ViewerAccess::Outcome::Limited);
+    EXPECT_EQ(access.login(kForm, t1 + ViewerAccess::kFailureWindow).outcome,
               ViewerAccess::Outcome::Accepted);
     // Beyond kMaxSessions the oldest goes.
     ViewerAccess many(kToken, true);

@@ -146,10 +146,10 @@ int countPixels(const view::Image& image, int x0, int x1, int y0, int y1, F test
     return n;
 }
 
+// Not built where the browser does not run (tests/web/CMakeLists.txt): a skipped test would
+// still cost its suite's set-up, a daemon and a gateway.
+#ifndef HANDD_WEB_NO_BROWSER
 TEST_F(WebTls, ThePageOverHttpsSignsInAndShowsTheHandTheSphereAndMovingPlots) {
-#ifdef HANDD_WEB_NO_BROWSER
-    GTEST_SKIP() << "the browser test runs in the release build (tests/web/CMakeLists.txt)";
-#endif
     const std::string dir = daemon_->dir();
     Chromium chromium(dir);
     ASSERT_NE(chromium.port(), 0) << "chromium did not start";
@@ -220,6 +220,7 @@ TEST_F(WebTls, ThePageOverHttpsSignsInAndShowsTheHandTheSphereAndMovingPlots) {
         });
     EXPECT_GT(states, 200) << "the contact-state timeline is empty";
 }
+#endif
 
 } // namespace
 } // namespace handd::testing
