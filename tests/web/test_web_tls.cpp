@@ -57,6 +57,12 @@ TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFramesPlainHtt
     viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     expectTlsFrames(viewer, 20, *gateway_);
     EXPECT_NE(gateway_->log().find("TLS handshake failed"), std::string::npos) << gateway_->log();
+    // The HTTP bounds hold over TLS: a header beyond 8 KiB is 431 before any sign-in.
+    const std::string big = exchange(
+        gateway_->port(),
+        "GET / HTTP/1.1\r\nHost: localhost\r\nX-Big: " + std::string(10000, 'a') + "\r\n\r\n",
+        trusted());
+    EXPECT_EQ(httpStatus(big), 431) << big.substr(0, 200);
     // Plain HTTP on the TLS port is told, in plain HTTP, to use HTTPS.
     const std::string r = httpGet(gateway_->port(), "/");
     EXPECT_EQ(httpStatus(r), 400) << r;
