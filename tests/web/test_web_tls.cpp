@@ -40,7 +40,11 @@ std::string tlsRefusal(int port, const Link& link) {
     }
 }
 
-TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFramesPlainHttpIsTold) {
+// One test for the certificates, the sign-in and the log (CTest runs each test in its own
+// process, the suite's set-up included): a client with the wrong CA or name is refused, the
+// right one gets frames; plain HTTP is told to use HTTPS; without a session it is 401, the
+// token buys a cookie, and it never reaches the log.
+TEST_F(WebTls, CertificatesAreCheckedTheTokenBuysASessionAndNeverReachesTheLog) {
     Link other = trusted();
     other.ca_file = pki_->other_ca;
     EXPECT_NE(tlsRefusal(gateway_->port(), other).find("certificate verify failed"),
@@ -67,9 +71,8 @@ TEST_F(WebTls, AClientWithTheWrongCaOrNameIsRefusedTheRightOneGetsFramesPlainHtt
     const std::string r = httpGet(gateway_->port(), "/");
     EXPECT_EQ(httpStatus(r), 400) << r;
     EXPECT_NE(httpBody(r).find("speaks HTTPS"), std::string::npos) << r;
-}
 
-TEST_F(WebTls, WithoutASessionItIs401TheTokenBuysACookieAndNeverReachesTheLog) {
+    // Without a session: the sign-in form, 401.
     const int port = gateway_->port();
     const std::string page =
         exchange(port, "GET / HTTP/1.1\r\nHost: localhost\r\nConnection: close\r\n\r\n", trusted());
@@ -110,9 +113,9 @@ TEST_F(WebTls, WithoutASessionItIs401TheTokenBuysACookieAndNeverReachesTheLog) {
                                        trusted());
     EXPECT_EQ(httpStatus(index), 200) << index;
     EXPECT_NE(index.find("/js/app.js"), std::string::npos);
-    WsClient viewer(port, {"foxglove.websocket.v1"}, "/", in);
-    viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
-    expectTlsFrames(viewer, 5, *gateway_);
+    WsClient cookied(port, {"foxglove.websocket.v1"}, "/", in);
+    cookied.sendText(subscribeJson({{1, kFrameChannel, 0}}));
+    expectTlsFrames(cookied, 5, *gateway_);
     EXPECT_NE(gateway_->log().find("viewer token refused"), std::string::npos);
 
     // The token never reaches the log.
