@@ -62,8 +62,14 @@ SensorDecision decideSensor(const SensorMemory& memory, const Vec3& p, double ra
 SensorDecision decideAttached(const SensorMemory& memory, const Vec3& p, double radius,
                               const Object& object, const Params& params,
                               const MuReference& reference) {
+    return decideAttached(memory, p, radius, object, params, reference, signedDistance(object, p));
+}
+
+SensorDecision decideAttached(const SensorMemory& memory, const Vec3& p, double radius,
+                              const Object& object, const Params& params,
+                              const MuReference& reference, double distance) {
     SensorDecision decision;
-    const bool colliding = signedDistance(object, p) < radius;
+    const bool colliding = distance < radius;
     const ContactProfile profile = contactProfile(memory, p, params.epsilon, reference);
     const bool holds = profile.mu < object.mu_max;
     decision.profile = profile;

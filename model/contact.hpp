@@ -75,6 +75,10 @@ SensorDecision firstPenetration(const Object& object, int index, const Vec3& p);
 SensorDecision decideAttached(const SensorMemory& memory, const Vec3& p, double radius,
                               const Object& object, const Params& params,
                               const MuReference& reference);
+// The same with `distance` = signedDistance(object, p), which the caller took.
+SensorDecision decideAttached(const SensorMemory& memory, const Vec3& p, double radius,
+                              const Object& object, const Params& params,
+                              const MuReference& reference, double distance);
 
 // One sensor, one contact, the paper's per-step µ: A or B for a FREE memory (the deepest
 // colliding object), else decideAttached with p − p̄. `bounds`, when given, holds each

@@ -184,15 +184,45 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
           &angles[jointIndex(finger, 0)], frames, PlainTurns{});
 }
 
-void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
-                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+namespace {
+
+template <typename Turns>
+void fingerAfter(const HandGeometry& hand, const JointAngles& angles, int finger, int flex,
+                 std::array<Pose, kSegmentsPerFinger + 1>& frames, Turns&& turns) {
     const double* a = &angles[jointIndex(finger, 0)];
     // The same operations as chain()'s from segment flex on, so the frames are bit for bit
     // those of the whole chain: segment flex's joint is where segment flex - 1 ends.
     const Pose frame{frames[flex].position,
                      turnAboutX(frames[flex - 1].orientation,
-                                PlainTurns{}(jointIndex(finger, kFlex0 + flex), a[kFlex0 + flex]))};
-    chainFrom(hand.fingers[finger], finger, a, frame, flex, frames, PlainTurns{});
+                                turns(jointIndex(finger, kFlex0 + flex), a[kFlex0 + flex]))};
+    chainFrom(hand.fingers[finger], finger, a, frame, flex, frames, turns);
+}
+
+// A cache's turns for the posture correction's chains: a type of their own, so that the
+// measured posture's chains (handKinematics with the cache itself) stay inlined there.
+struct PassTurns {
+    JointTurnCache& cache;
+    HalfTurn operator()(int joint, double angle) const { return cache(joint, angle); }
+};
+
+} // namespace
+
+void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
+                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames) {
+    fingerAfter(hand, angles, finger, flex, frames, PlainTurns{});
+}
+
+void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                      const JointAngles& angles, int finger,
+                      std::array<Pose, kSegmentsPerFinger + 1>& frames, JointTurnCache& turns) {
+    chain(hand.fingers[finger], finger, abductionSense(hand.side), world_from_wrist,
+          &angles[jointIndex(finger, 0)], frames, PassTurns{turns});
+}
+
+void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
+                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames,
+                           JointTurnCache& turns) {
+    fingerAfter(hand, angles, finger, flex, frames, PassTurns{turns});
 }
 
 HalfTurn JointTurnCache::operator()(int joint, double angle) {

@@ -113,6 +113,15 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
 void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
                            int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames);
 
+// The same two, the turns taken from (and kept in) `turns`: the posture correction recomputes
+// a finger's chain after each joint it turns, and the joints it did not turn need no sin or cos.
+void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                      const JointAngles& angles, int finger,
+                      std::array<Pose, kSegmentsPerFinger + 1>& frames, JointTurnCache& turns);
+void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
+                           int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames,
+                           JointTurnCache& turns);
+
 // Centre of one sensor (any kind) for a given posture.
 Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist, const JointAngles& angles,
                   int sensor);

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <memory>
 #include <new>
 #include <type_traits>
@@ -133,6 +134,9 @@ struct StepScratch {
     std::array<int, kMaxSensors> attached_count{}; // decisions of contacts held before the tick
     std::array<PostureTarget, kMaxSensors> targets{};
     PostureOutcome posture;
+    // Each sensor's penetrationIn() at its measured centre, as decide() found the objects:
+    // the posture correction's, while no object has moved since (set for every sensor).
+    std::array<double, kMaxSensors> measured_depth;
 };
 static_assert(std::is_trivially_destructible_v<StepScratch>);
 
@@ -229,7 +233,12 @@ MuReference muReference(const Model& model, const State& state, const StepScratc
 // New contacts (B) of one sensor: the objects it now collides with and had no contact with at
 // the start of the tick, deepest first, as many as it has room for. An object it just left
 // (D, H) is among those it had, so a still-colliding sensor comes back through B next tick.
-void newContacts(const Model& model, const State& state, int s, const Vec3& p, StepScratch& tick) {
+// On the way, the sensor's measured penetration (`measured_depth`): the deepest over the same
+// objects and the same cull as penetrationIn(), the attached objects' distances taken from
+// `attached_distance` (the automaton's, index by index with the sensor's memories).
+void newContacts(const Model& model, const State& state, int s, const Vec3& p,
+                 const std::array<double, kMaxContactsPerSensor>& attached_distance,
+                 StepScratch& tick) {
     const auto hand = static_cast<std::size_t>(tick.hand);
     const SensorContacts& contacts = state.hands[hand].sensors[static_cast<std::size_t>(s)];
     const double r = model.hands[hand].sensors[static_cast<std::size_t>(s)].radius;
@@ -237,21 +246,31 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p, S
     int& n = tick.decision_count[static_cast<std::size_t>(s)];
     const int attached = n;
     std::array<double, kMaxContactsPerSensor> depth{};
+    double deepest = r; // as deepestPenetratedIn() takes it
     forEachObject(nearScene(state), [&](std::size_t o) {
         const Vec3 gap = p - state.objects[o].world_from_object.position;
         const double reach = state.bounds[o] + r;
         if (glm::dot(gap, gap) >= reach * reach) {
             return;
         }
-        const double phi = signedDistance(state.objects[o], p);
-        if (phi >= r) {
+        // An object it already has a contact with is decided by decideAttached(), whose
+        // distance this is: no distance is taken twice a tick.
+        int known = -1;
+        for (int j = 0; j < kMaxContactsPerSensor; ++j) {
+            const SensorMemory& m = contacts[static_cast<std::size_t>(j)];
+            if (known < 0 && m.state != SensorState::Free && m.object == static_cast<int>(o)) {
+                known = j;
+            }
+        }
+        if (known >= 0) {
+            const double phi = known < attached ? attached_distance[static_cast<std::size_t>(known)]
+                                                : signedDistance(state.objects[o], p);
+            deepest = phi < deepest ? phi : deepest;
             return;
         }
-        bool known = false;
-        for (const SensorMemory& m : contacts) {
-            known = known || (m.state != SensorState::Free && m.object == static_cast<int>(o));
-        }
-        if (known) {
+        const double phi = signedDistance(state.objects[o], p);
+        deepest = phi < deepest ? phi : deepest;
+        if (phi >= r) {
             return;
         }
         // Insertion into the new ones, deepest first; the shallowest falls off when full.
@@ -271,6 +290,9 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p, S
         depth[static_cast<std::size_t>(at)] = phi;
         n = std::min(n + 1, kMaxContactsPerSensor);
     });
+    // penetrationIn(): 0 when nothing is within r.
+    tick.measured_depth[static_cast<std::size_t>(s)] =
+        deepest < r ? std::max(0.0, r - deepest) : 0.0;
 }
 
 // Decide: every contact's transition against the objects as they stand, before any moves, so
@@ -292,19 +314,23 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
         }
         int& n = tick.decision_count[i];
         n = 0;
+        std::array<double, kMaxContactsPerSensor> distance;
         for (const SensorMemory& m : hand.sensors[i]) {
             if (m.state == SensorState::Free) {
                 break;
             }
             const Object& object = state.objects[static_cast<std::size_t>(m.object)];
+            distance[static_cast<std::size_t>(n)] = signedDistance(object, p);
             // Constructed in its slot: a copy of the returned decision would cost more than
             // the store-to-load forwarding it stalls on.
-            ::new (&tick.decisions[i][static_cast<std::size_t>(n++)].d) SensorDecision(
+            ::new (&tick.decisions[i][static_cast<std::size_t>(n)].d) SensorDecision(
                 decideAttached(m, p, geometry.sensors[i].radius, object, model.params,
-                               muReference(model, state, tick, s, m, p, input.time_s)));
+                               muReference(model, state, tick, s, m, p, input.time_s),
+                               distance[static_cast<std::size_t>(n)]));
+            ++n;
         }
         tick.attached_count[i] = n;
-        newContacts(model, state, s, p, tick);
+        newContacts(model, state, s, p, distance, tick);
         if (model.params.mode == Mode::Grasp) {
             continue;
         }
@@ -469,18 +495,46 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
     }
 }
 
+bool sameVecBits(const Vec3& a, const Vec3& b) {
+    static_assert(sizeof(Vec3) == 3 * sizeof(double));
+    return std::memcmp(&a, &b, sizeof(Vec3)) == 0;
+}
+
+bool samePoseBits(const Pose& a, const Pose& b) {
+    static_assert(sizeof(Pose) == 7 * sizeof(double)); // no padding to compare
+    return std::memcmp(&a, &b, sizeof(Pose)) == 0;
+}
+
+// Did every object stay where decide() saw it, bit for bit? Then the distances it took at the
+// measured centres hold for the posture correction (the fingers moved nothing, or by a
+// displacement that rounds away, as a slab held still in the benchmark's contact15).
+bool objectsWhereDecided(const State& state) {
+    bool still = true;
+    forEachObject(nearScene(state), [&](std::size_t o) {
+        const ObjectScratch& scratch = state.scratch[o];
+        still = still && (!scratch.moved ||
+                          samePoseBits(state.objects[o].world_from_object, scratch.before_fingers));
+    });
+    return still;
+}
+
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.
+// `still`: objectsWhereDecided().
 void correctHandPosture(const Model& model, const State& state, TickResult& result,
-                        StepScratch& tick) {
+                        StepScratch& tick, bool still) {
     const auto h = static_cast<std::size_t>(tick.hand);
     const HandGeometry& hand = model.hands[h];
     HandResult& hand_out = result.hands[h];
     const SceneView scene = nearScene(state);
     const auto sensor_count = static_cast<std::size_t>(hand.sensor_count);
+    const std::span<const double> measured_depth =
+        still ? std::span<const double>(tick.measured_depth.data(), sensor_count)
+              : std::span<const double>();
     correctPostureFrom(hand, hand_out.measured_pose, hand_out.measured_angles, scene,
                        std::span<const PostureTarget>(tick.targets.data(), sensor_count),
                        model.params.tangency_tolerance, hand_out.corrected_angles,
-                       hand_out.corrected_pose, tick.posture);
+                       hand_out.corrected_pose, tick.posture, &state.hands[h].measured_turns,
+                       measured_depth);
     for (std::size_t i = 0; i < sensor_count; ++i) {
         SensorResult& out = hand_out.sensors[i];
         const SensorMemory& m = state.hands[h].sensors[i][0];
@@ -489,10 +543,15 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
         out.object = m.object;
         out.object_id = m.object >= 0 ? state.objects[static_cast<std::size_t>(m.object)].id : -1;
         out.displayed_centre = hand_out.corrected_pose.sensor_centre[i];
-        out.residual_penetration =
-            tick.posture.penetration_known[i]
-                ? tick.posture.penetration[i]
-                : penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
+        if (tick.posture.penetration_known[i]) {
+            out.residual_penetration = tick.posture.penetration[i];
+        } else if (still &&
+                   sameVecBits(out.displayed_centre, hand_out.measured_pose.sensor_centre[i])) {
+            out.residual_penetration = tick.measured_depth[i];
+        } else {
+            out.residual_penetration =
+                penetrationIn(scene, out.displayed_centre, hand.sensors[i].radius);
+        }
     }
 }
 
@@ -515,8 +574,9 @@ void stepHands(const Model& model, State& state, std::span<const TickInput> inpu
         correctLocations(model, state, result, tick);
     }
     updateGrasps(model, state, inputs[0].time_s, hands, result);
+    const bool still = objectsWhereDecided(state);
     for (StepScratch& tick : ticks) {
-        correctHandPosture(model, state, result, tick);
+        correctHandPosture(model, state, result, tick, still);
     }
     reportObjects(state, result);
     followObjects(state);

@@ -2,7 +2,9 @@
 #include "model/posture.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <optional>
 
 namespace handd::model {
 
@@ -17,25 +19,45 @@ constexpr int kMaxBisections = 60; // refinement steps, a bound never met in pra
 constexpr double kFullTurn = 6.283185307179586;
 constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
 
+const PostureTarget kFreeTarget{}; // a sensor beyond `targets`
+
+// What a pass over the fingers keeps: the half turns of the joints as it last set them, so
+// that each chain takes a sin and cos only for the joints it turned (the same values, bit for
+// bit), starting from the measured posture's; and the frames openLaterally() tries.
+struct PassScratch {
+    explicit PassScratch(const JointTurnCache* measured)
+        : turns(measured != nullptr ? *measured : JointTurnCache{}) {}
+    JointTurnCache turns;
+    Frames trial;
+};
+
 // The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
 // sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
 // only once it is clear of every one, and folding stops at the first it meets.
 // Each object's inverse pose is taken once: a root find queries the same few objects a
 // dozen times (signedDistance() computes the same inverse, so the distances are the same).
+// Only the first `count` entries are ever set or read, so the rest are left unconstructed
+// (15 sets a tick, each zeroing 200 bytes, were some 500 instructions a contact15 step).
 struct ObjectSet {
-    std::array<const Object*, kMaxContactsPerSensor> objects{};
-    std::array<Pose, kMaxContactsPerSensor> object_from_world{};
+    union Inverse {
+        Inverse() {} // constructs nothing: add() does
+        Pose pose;
+    };
+    std::array<const Object*, kMaxContactsPerSensor> objects;
+    std::array<Inverse, kMaxContactsPerSensor> inverse;
     int count = 0;
 
     void add(const Object& o) {
         if (count < kMaxContactsPerSensor) {
-            object_from_world[static_cast<std::size_t>(count)] = o.world_from_object.inverse();
+            ::new (&inverse[static_cast<std::size_t>(count)].pose)
+                Pose(o.world_from_object.inverse());
             objects[static_cast<std::size_t>(count++)] = &o;
         }
     }
+    const Pose& objectFromWorld(int i) const { return inverse[static_cast<std::size_t>(i)].pose; }
     double distanceTo(int i, const Vec3& x) const {
-        const auto k = static_cast<std::size_t>(i);
-        return signedDistanceLocal(objects[k]->shape, object_from_world[k].apply(x));
+        return signedDistanceLocal(objects[static_cast<std::size_t>(i)]->shape,
+                                   objectFromWorld(i).apply(x));
     }
     double distance(const Vec3& x) const {
         double d = distanceTo(0, x);
@@ -49,11 +71,12 @@ struct ObjectSet {
 // After joint kFlex0 + k of `finger` changed: the frames from segment k on (all of them for
 // k = 0, whose joint follows the abduction).
 void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
-                   const JointAngles& angles, int finger, int k, Frames& frames) {
+                   const JointAngles& angles, int finger, int k, Frames& frames,
+                   JointTurnCache& turns) {
     if (k == 0) {
-        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+        fingerKinematics(hand, world_from_wrist, angles, finger, frames, turns);
     } else {
-        fingerKinematicsAfter(hand, angles, finger, k, frames);
+        fingerKinematicsAfter(hand, angles, finger, k, frames, turns);
     }
 }
 
@@ -63,15 +86,15 @@ void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
 // two multiply-adds and a distance, instead of the finger's chain or two rotations.
 struct JointSearch {
     struct Circle {
-        Vec3 centre{0.0}; // the sensor's circle, in one object's frame
-        Vec3 u{0.0};
-        Vec3 w{0.0};
+        Vec3 centre; // the sensor's circle, in one object's frame
+        Vec3 u;
+        Vec3 w;
     };
     const ObjectSet& objects;
     double radius;
     double theta0 = 0.0;
-    double arm = 0.0; // the sensor's distance from the joint axis
-    std::array<Circle, kMaxContactsPerSensor> circles{};
+    double arm = 0.0;                                  // the sensor's distance from the joint axis
+    std::array<Circle, kMaxContactsPerSensor> circles; // the first objects.count set
 
     JointSearch(const ObjectSet& set, double r, const Frames& frames, int segment,
                 int sensor_segment, double angle)
@@ -92,7 +115,7 @@ struct JointSearch {
         const Vec3 d = arm * Vec3{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x),
                                   1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
         for (int i = 0; i < set.count; ++i) {
-            const Pose& from_world = set.object_from_world[static_cast<std::size_t>(i)];
+            const Pose& from_world = set.objectFromWorld(i);
             circles[static_cast<std::size_t>(i)] =
                 Circle{from_world.apply(a), from_world.rotate(b), from_world.rotate(d)};
         }
@@ -196,13 +219,35 @@ double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double
     return outside;
 }
 
+bool sameCentreBits(const Vec3& a, const Vec3& b) {
+    return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+           std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y) &&
+           std::bit_cast<std::uint64_t>(a.z) == std::bit_cast<std::uint64_t>(b.z);
+}
+
+// A finger sensor's penetration at `centre`: the automaton's, taken at the measured centre,
+// when `centre` is that centre bit for bit (the measured finger, a finger the pass left alone)
+// and the caller has it; else taken here.
+struct Depths {
+    const HandPose& measured_pose;
+    std::span<const double> measured; // per sensor, or empty
+
+    double operator()(const SceneView& scene, const HandGeometry& hand, int finger, int k,
+                      const Vec3& centre) const {
+        const auto s = static_cast<std::size_t>(fingerSensorIndex(finger, k));
+        if (s < measured.size() && sameCentreBits(centre, measured_pose.sensor_centre[s])) {
+            return measured[s];
+        }
+        return penetrationIn(scene, centre, hand.sensors[s].radius);
+    }
+};
+
 // Largest penetration of the finger's sensors [first, last) into any object.
 double proximalPenetration(const SceneView& scene, const HandGeometry& hand, const Frames& frames,
-                           int finger, int first, int last) {
+                           int finger, int first, int last, const Depths& depths) {
     double worst = 0.0;
     for (int k = first; k < last; ++k) {
-        const double r = hand.sensors[fingerSensorIndex(finger, k)].radius;
-        worst = std::max(worst, penetrationIn(scene, frames[k + 1].position, r));
+        worst = std::max(worst, depths(scene, hand, finger, k, frames[k + 1].position));
     }
     return worst;
 }
@@ -212,7 +257,8 @@ double proximalPenetration(const SceneView& scene, const HandGeometry& hand, con
 // without pushing any proximal sensor of the finger deeper (abduction moves them all).
 void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
                    const ObjectSet& object, const Vec3& desired, int finger, int k, double radius,
-                   JointAngles& angles, Frames& frames) {
+                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
+                   const Depths& depths) {
     const FingerGeometry& g = hand.fingers[finger];
     const Pose world_from_base = world_from_wrist * g.wrist_from_base;
     const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
@@ -235,12 +281,11 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
         return;
     }
     const double before_self = radius - object.distance(centre);
-    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k);
+    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k, depths);
     angles[joint] = new_angle;
-    Frames trial;
-    fingerKinematics(hand, world_from_wrist, angles, finger, trial);
+    fingerKinematics(hand, world_from_wrist, angles, finger, trial, turns);
     const double after_self = radius - object.distance(trial[k + 1].position);
-    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k);
+    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k, depths);
     if (after_self < before_self && after_prox <= before_prox) {
         frames = trial;
     } else {
@@ -289,7 +334,8 @@ ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, co
 // Corrects one sensor of one finger (one iteration of the paper's inner loop).
 void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
                    const PostureTarget& target, int finger, int k, double tolerance,
-                   JointAngles& angles, Frames& frames, PostureOutcome& outcome) {
+                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
+                   const Depths& depths, PostureOutcome& outcome) {
     const int sensor = fingerSensorIndex(finger, k);
     const double r = hand.sensors[sensor].radius;
     const Vec3 centre = frames[k + 1].position;
@@ -313,8 +359,8 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
                 const SurfaceQuery q = query(*set.objects[0], centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles,
-                          frames);
+            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles, frames,
+                          trial, turns, depths);
             phi = set.distance(frames[k + 1].position);
         }
         if (phi < r) {
@@ -322,7 +368,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             angles[joint] =
                 tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
             outcome.limit_reached[sensor] = !found;
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
         }
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
@@ -332,7 +378,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             tangentAngle(search, angles, joint, lim.upper, false, tolerance, phi - r, found);
         if (found) {
             angles[joint] = folded;
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
         }
     }
 }
@@ -362,12 +408,17 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
 void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                         const JointAngles& measured, const SceneView& scene,
                         std::span<const PostureTarget> targets, double tolerance,
-                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome,
+                        const JointTurnCache* measured_turns,
+                        std::span<const double> measured_depth) {
     const Pose& world_from_wrist = measured_pose.world_from_wrist;
     corrected = measured;
     corrected_pose = measured_pose; // the fingers the pass leaves alone, and the palm
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
+    const Depths depths{measured_pose, measured_depth};
+    // Made for the first finger the pass corrects (a free hand's step makes none).
+    std::optional<PassScratch> pass;
     for (int f = 0; f < kFingers; ++f) {
         // The non-FREE sensor closest to the base starts this finger's pass.
         int first = -1;
@@ -380,9 +431,14 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
         if (first < 0) {
             continue;
         }
+        if (!pass) {
+            pass.emplace(measured_turns);
+        }
+        JointTurnCache& turns = pass->turns;
+        Frames& trial = pass->trial;
         Frames frames = measured_pose.bone[f];
         const double measured_worst =
-            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger);
+            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger, depths);
         // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
         std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage{};
         const auto save = [&](int m) {
@@ -394,11 +450,10 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
         int stages = 1;
         for (int k = first; k < kSensorsPerFinger; ++k) {
             const int s = fingerSensorIndex(f, k);
-            const PostureTarget free_target{};
             const PostureTarget& target =
-                s < static_cast<int>(targets.size()) ? targets[s] : free_target;
+                s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
             correctSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, frames,
-                          outcome);
+                          trial, turns, depths, outcome);
             save(stages++);
         }
         // A proximal fix can push a distal sensor deeper than anything measured, and that
@@ -410,13 +465,12 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                 for (int j = 0; j < kJointsPerFinger; ++j) {
                     corrected[jointIndex(f, j)] = stage[m][j];
                 }
-                fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+                fingerKinematics(hand, world_from_wrist, corrected, f, frames, turns);
             }
             std::array<double, kSensorsPerFinger> depth{};
             double worst = 0.0; // as proximalPenetration() takes it
             for (int k = 0; k < kSensorsPerFinger; ++k) {
-                const double r = hand.sensors[fingerSensorIndex(f, k)].radius;
-                depth[k] = penetrationIn(scene, frames[k + 1].position, r);
+                depth[k] = depths(scene, hand, f, k, frames[k + 1].position);
                 worst = std::max(worst, depth[k]);
             }
             if (m == 0 || worst <= measured_worst) {

@@ -152,6 +152,37 @@ TEST(StepShortcuts, CorrectedPoseAndDepthsAreTheKinematicsOfTheCorrectedAnglesBi
         for (int j = 0; j < kJoints; ++j) {
             ASSERT_TRUE(same(corrected[j], plain[j])) << "trial " << trial << " joint " << j;
         }
+        // Started from the measured posture's turns and depths (what the step hands it): the
+        // same angles, frames and outcome.
+        JointTurnCache turns;
+        HandPose cached_pose;
+        forwardKinematics(hand, wrist, measured, cached_pose, turns);
+        std::array<double, kMaxSensors> depths{};
+        for (int s = 0; s < hand.sensor_count; ++s) {
+            depths[s] =
+                penetrationIn(scene, measured_pose.sensor_centre[s], hand.sensors[s].radius);
+        }
+        JointAngles seeded;
+        HandPose seeded_pose;
+        PostureOutcome seeded_outcome;
+        correctPostureFrom(hand, measured_pose, measured, scene, span, 1e-5, seeded, seeded_pose,
+                           seeded_outcome, &turns,
+                           std::span<const double>(depths.data(), hand.sensor_count));
+        for (int j = 0; j < kJoints; ++j) {
+            ASSERT_TRUE(same(seeded[j], plain[j])) << "trial " << trial << " joint " << j;
+        }
+        for (int f = 0; f < kFingers; ++f) {
+            for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                ASSERT_TRUE(same(seeded_pose.bone[f][k], reference.bone[f][k]))
+                    << "trial " << trial << " finger " << f << " frame " << k;
+            }
+        }
+        for (int s = 0; s < hand.sensor_count; ++s) {
+            ASSERT_EQ(seeded_outcome.limit_reached[s], plain_outcome.limit_reached[s]) << s;
+            ASSERT_EQ(seeded_outcome.penetration_known[s], outcome.penetration_known[s]) << s;
+            ASSERT_TRUE(same(seeded_outcome.penetration[s], outcome.penetration[s]))
+                << "trial " << trial << " " << s;
+        }
         corrected_fingers += corrected != measured;
         ASSERT_TRUE(same(pose.world_from_wrist, reference.world_from_wrist));
         for (int f = 0; f < kFingers; ++f) {
@@ -204,6 +235,57 @@ TEST(StepShortcuts, StepsCorrectedPoseAndResidualsAreThePlainOnesBitwise) {
             }
         }
         EXPECT_GT(touching, 1000) << name;
+    }
+}
+
+// The posture correction takes the automaton's depths at the measured centres only while the
+// objects stand where the automaton saw them: a slab held still (kt = kr = 0, as the
+// benchmark's contact15) and the same slab pushed by the fingers, the glove moving.
+TEST(StepShortcuts, ResidualsWithAStillOrAMovedObjectAreThePlainOnesBitwise) {
+    for (const double gain : {0.0, 1.0}) {
+        Model model;
+        model.hands[0] = HandGeometry::defaults();
+        model.params.mode = Mode::Contact;
+        model.params.kt = model.params.kr = gain;
+        Object slab;
+        slab.id = 1;
+        slab.shape.kind = ShapeKind::Box;
+        slab.shape.half_extents = Vec3(0.2, 0.2, 0.018);
+        slab.world_from_object.position = Vec3(0.0, 0.1, 0.014);
+        State state = makeState(model, {slab});
+        TickResult result = makeResult(state);
+        std::mt19937 rng(29u);
+        std::uniform_real_distribution<double> unit(0.0, 1.0);
+        TickInput input;
+        int inside = 0;
+        int moved = 0;
+        for (int tick = 0; tick < 300; ++tick) {
+            input.time_s = 1e-3 * tick;
+            input.world_from_tracker.position = Vec3((tick & 1) * 1e-4, 0.0, 0.0);
+            if (tick % 4 == 0) { // a glove sample held over four ticks
+                for (double& a : input.measured) {
+                    a = 0.3 * unit(rng) - 0.1;
+                }
+            }
+            const Pose before = state.objects[0].world_from_object;
+            step(model, state, std::span<const TickInput>(&input, 1), result);
+            moved += !same(before, state.objects[0].world_from_object);
+            const SceneView scene{state.objects, {}, {}, false};
+            const HandResult& hand = result.hands[0];
+            for (int s = 0; s < hand.sensor_count; ++s) {
+                const double depth = penetrationIn(scene, hand.sensors[s].displayed_centre,
+                                                   model.hands[0].sensors[s].radius);
+                ASSERT_TRUE(same(hand.sensors[s].residual_penetration, depth))
+                    << "gain " << gain << " tick " << tick << " sensor " << s;
+                inside += depth > 0.0;
+            }
+        }
+        EXPECT_GT(inside, 100) << gain; // sensors the correction leaves inside
+        if (gain == 0.0) {
+            EXPECT_EQ(moved, 0);
+        } else {
+            EXPECT_GT(moved, 100);
+        }
     }
 }
 
