@@ -13,6 +13,8 @@ SensorPaths::SensorPaths()
 void SensorPaths::clear() {
     count_.fill(0);
     latest_.fill(0);
+    hint_.fill(0);
+    unordered_.fill(false);
 }
 
 const PathPoint& SensorPaths::point(int sensor, std::size_t age) const {
@@ -31,6 +33,7 @@ void SensorPaths::record(int sensor, double t, const Vec3& p) {
     if (count_[s] > 0 && point(sensor, 0).p == p) {
         return;
     }
+    unordered_[s] = count_[s] == 0 ? false : unordered_[s] || !(t >= point(sensor, 0).t); // or NaN
     latest_[s] = count_[s] == 0 || latest_[s] + 1 == capacity_ ? 0 : latest_[s] + 1;
     count_[s] = std::min(count_[s] + 1, capacity_);
     points_[s * capacity_ + latest_[s]] = PathPoint{t, since, p};
@@ -44,6 +47,17 @@ Vec3 SensorPaths::at(int sensor, double s, double ramp) const {
     if (point(sensor, hi).t > s) {
         return point(sensor, hi).p;
     }
+    // With times that never fall the answer is the one age a with t(a) <= s < t(a - 1): try
+    // the last answer and the one after it before searching.
+    const auto i = static_cast<std::size_t>(sensor);
+    if (!unordered_[i]) {
+        for (std::size_t a = hint_[i]; a <= hint_[i] + 1 && a < n; ++a) {
+            if (point(sensor, a).t <= s && (a == 0 || point(sensor, a - 1).t > s)) {
+                lo = hi = a;
+                break;
+            }
+        }
+    }
     while (lo < hi) {
         const std::size_t mid = (lo + hi) / 2;
         if (point(sensor, mid).t <= s) {
@@ -52,6 +66,7 @@ Vec3 SensorPaths::at(int sensor, double s, double ramp) const {
             lo = mid + 1;
         }
     }
+    hint_[i] = lo;
     const PathPoint& before = point(sensor, lo);
     if (lo == 0) {
         return before.p;

@@ -47,6 +47,11 @@ private:
     std::array<std::size_t, kMaxSensors> latest_{}; // slot of the latest point
     std::array<std::size_t, kMaxSensors> count_{};
     std::array<double, kMaxSensors> seen_{}; // time of the sensor's previous record()
+    // at()'s last answer (an age) per sensor: the next query's is mostly the same or one older,
+    // which two probes confirm where the search takes a dozen. Used only while the sensor's
+    // points have times that never fall, where the answer is the one age that brackets s.
+    mutable std::array<std::size_t, kMaxSensors> hint_{};
+    std::array<bool, kMaxSensors> unordered_{}; // a point's time fell below the one before
 };
 
 } // namespace handd::model
