@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <utility>
+#include <vector>
 
 #include "model/path.hpp"
 
@@ -83,6 +86,31 @@ TEST(SensorPaths, TheRingWrapsAndKeepsTheLatestTau) {
     EXPECT_NEAR(paths.motion(3, t, kTau).y, 0.01 * kTau, 1e-12);
     // Other sensors are untouched.
     EXPECT_EQ(paths.motion(2, t, kTau), Vec3(0.0));
+}
+
+// A query starts from the last one's answer: the same motion, bit for bit, as a fresh memory
+// of the same points gives (whose search starts from nothing), through held samples, a gap, and
+// times that fall back (a clock stepped back), where the last answer may bracket the wrong point.
+TEST(SensorPaths, TheLastAnswersShortcutGivesTheSearchsAnswerBitwise) {
+    std::vector<std::pair<double, Vec3>> points;
+    SensorPaths warm;
+    double t = 0.0;
+    int compared = 0;
+    for (int k = 0; k < 400; ++k) {
+        t += k == 150 ? 0.02 : (k == 300 ? -0.03 : 0.001); // a gap, then the clock stepped back
+        const Vec3 p(k % 7 == 3 ? points.back().second.x : 1e-4 * k, 0.0, 0.0); // some held
+        points.emplace_back(t, p);
+        warm.record(0, t, p);
+        SensorPaths fresh;
+        for (const auto& [ti, pi] : points) {
+            fresh.record(0, ti, pi);
+        }
+        const Vec3 a = warm.motion(0, t, kTau);
+        const Vec3 b = fresh.motion(0, t, kTau);
+        ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "point " << k;
+        compared += a.x != 0.0;
+    }
+    EXPECT_GT(compared, 300);
 }
 
 } // namespace
