@@ -65,34 +65,6 @@ void resetContacts(State& state) {
 
 namespace {
 
-// A secure grasp carries its object with the holder's wrist: the object and the memories of
-// the sensors touching it, of either hand, take the wrist's rigid increment, so that the
-// contact model then sees only the fingers' motion relative to the holding hand (the
-// hand-frame reading of §7).
-void carryGraspedObjects(State& state, int holder, const Pose& world_from_wrist) {
-    const HandState& hand = state.hands[static_cast<std::size_t>(holder)];
-    const Pose increment = world_from_wrist * hand.prev_world_from_wrist.inverse();
-    forEachObject(nearScene(state), [&](std::size_t i) {
-        if (hand.grasp[i].state != GraspState::SecureGrasp) {
-            return;
-        }
-        Pose& pose = state.objects[i].world_from_object;
-        pose = increment * pose;
-        pose.orientation = glm::normalize(pose.orientation);
-        for (int h = 0; h < state.hand_count; ++h) {
-            for (SensorContacts& contacts : state.hands[static_cast<std::size_t>(h)].sensors) {
-                for (SensorMemory& m : contacts) {
-                    if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
-                        m.prev_measured = increment.apply(m.prev_measured);
-                        m.prev_corrected = increment.apply(m.prev_corrected);
-                        m.prev_normal = increment.rotate(m.prev_normal);
-                    }
-                }
-            }
-        }
-    });
-}
-
 // The corrected location of a sensor that stays in CORRECTION: along `normal` from p, out
 // of the (possibly moved) object, then the object's normal there (§5, Fig. 7).
 void correctAlongNormal(const Object& object, const Vec3& p, const Vec3& normal, double radius,
@@ -498,24 +470,6 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
 bool sameVecBits(const Vec3& a, const Vec3& b) {
     static_assert(sizeof(Vec3) == 3 * sizeof(double));
     return std::memcmp(&a, &b, sizeof(Vec3)) == 0;
-}
-
-bool samePoseBits(const Pose& a, const Pose& b) {
-    static_assert(sizeof(Pose) == 7 * sizeof(double)); // no padding to compare
-    return std::memcmp(&a, &b, sizeof(Pose)) == 0;
-}
-
-// Did every object stay where decide() saw it, bit for bit? Then the distances it took at the
-// measured centres hold for the posture correction (the fingers moved nothing, or by a
-// displacement that rounds away, as a slab held still in the benchmark's contact15).
-bool objectsWhereDecided(const State& state) {
-    bool still = true;
-    forEachObject(nearScene(state), [&](std::size_t o) {
-        const ObjectScratch& scratch = state.scratch[o];
-        still = still && (!scratch.moved ||
-                          samePoseBits(state.objects[o].world_from_object, scratch.before_fingers));
-    });
-    return still;
 }
 
 // Correct posture: the displayed hand, and each sensor's residual penetration in it.

@@ -36,6 +36,12 @@ bool sameBits(const Vec3& a, const Vec3& b) {
     return sameBits(a.x, b.x) && sameBits(a.y, b.y) && sameBits(a.z, b.z);
 }
 
+bool sameBits(const Pose& a, const Pose& b) {
+    return sameBits(a.position, b.position) && sameBits(a.orientation.w, b.orientation.w) &&
+           sameBits(a.orientation.x, b.orientation.x) &&
+           sameBits(a.orientation.y, b.orientation.y) && sameBits(a.orientation.z, b.orientation.z);
+}
+
 // Bit for bit, so that -0.0 after 0.0 counts as a change: a client kept up to date by the
 // changes holds exactly the daemon's values.
 bool sameBits(const ObjectResult& a, const ObjectResult& b) {
@@ -239,6 +245,44 @@ void followObjects(State& state) {
     for (std::size_t o = 0; o < state.objects.size(); ++o) {
         state.grid.update(static_cast<int>(o), state.objects[o].world_from_object.position);
     }
+}
+
+bool objectsWhereDecided(const State& state) {
+    bool still = true;
+    forEachObject(nearScene(state), [&](std::size_t o) {
+        const ObjectScratch& scratch = state.scratch[o];
+        still = still && (!scratch.moved ||
+                          sameBits(state.objects[o].world_from_object, scratch.before_fingers));
+    });
+    return still;
+}
+
+// A secure grasp carries its object with the holder's wrist: the object and the memories of
+// the sensors touching it, of either hand, take the wrist's rigid increment, so that the
+// contact model then sees only the fingers' motion relative to the holding hand (the
+// hand-frame reading of §7).
+void carryGraspedObjects(State& state, int holder, const Pose& world_from_wrist) {
+    const HandState& hand = state.hands[static_cast<std::size_t>(holder)];
+    const Pose increment = world_from_wrist * hand.prev_world_from_wrist.inverse();
+    forEachObject(nearScene(state), [&](std::size_t i) {
+        if (hand.grasp[i].state != GraspState::SecureGrasp) {
+            return;
+        }
+        Pose& pose = state.objects[i].world_from_object;
+        pose = increment * pose;
+        pose.orientation = glm::normalize(pose.orientation);
+        for (int h = 0; h < state.hand_count; ++h) {
+            for (SensorContacts& contacts : state.hands[static_cast<std::size_t>(h)].sensors) {
+                for (SensorMemory& m : contacts) {
+                    if (m.state != SensorState::Free && m.object == static_cast<int>(i)) {
+                        m.prev_measured = increment.apply(m.prev_measured);
+                        m.prev_corrected = increment.apply(m.prev_corrected);
+                        m.prev_normal = increment.rotate(m.prev_normal);
+                    }
+                }
+            }
+        }
+    });
 }
 
 } // namespace handd::model
