@@ -50,6 +50,7 @@ private:
     // at()'s last answer (an age) per sensor: the next query's is mostly the same or one older,
     // which two probes confirm where the search takes a dozen. Used only while the sensor's
     // points have times that never fall, where the answer is the one age that brackets s.
+    // Written by the const queries: a State's paths are read by the one thread stepping it.
     mutable std::array<std::size_t, kMaxSensors> hint_{};
     std::array<bool, kMaxSensors> unordered_{}; // a point's time fell below the one before
 };
