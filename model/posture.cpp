@@ -1,208 +1,75 @@
 // Joint-space posture correction (§5 of the paper, docs/contact-model.md §6), base to tip.
 #include "model/posture.hpp"
 
+#include "model/joint_search.hpp"
+
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <optional>
 
 namespace handd::model {
 
 namespace {
 
-using Frames = std::array<Pose, kSegmentsPerFinger + 1>;
+using joint_search::Frames;
+using joint_search::JointSearch;
+using joint_search::ObjectSet;
+using joint_search::tangentAngle;
 
-constexpr double kStep = 0.025;    // rad: bracketing step of the root finds (~1 mm at 5 cm)
-constexpr int kMaxBisections = 60; // refinement steps, a bound never met in practice
-// A sweep covers at most one full turn (past it the sensor only retraces its circle), in at
-// most kMaxSweepSteps steps: a bound on the loop whatever the limits (even +-1e300 or NaN).
-constexpr double kFullTurn = 6.283185307179586;
-constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
+const PostureTarget kFreeTarget{}; // a sensor beyond `targets`
 
-// The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
-// sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
-// only once it is clear of every one, and folding stops at the first it meets.
-// Each object's inverse pose is taken once: a root find queries the same few objects a
-// dozen times (signedDistance() computes the same inverse, so the distances are the same).
-struct ObjectSet {
-    std::array<const Object*, kMaxContactsPerSensor> objects{};
-    std::array<Pose, kMaxContactsPerSensor> object_from_world{};
-    int count = 0;
-
-    void add(const Object& o) {
-        if (count < kMaxContactsPerSensor) {
-            object_from_world[static_cast<std::size_t>(count)] = o.world_from_object.inverse();
-            objects[static_cast<std::size_t>(count++)] = &o;
-        }
-    }
-    double distanceTo(int i, const Vec3& x) const {
-        const auto k = static_cast<std::size_t>(i);
-        return signedDistanceLocal(objects[k]->shape, object_from_world[k].apply(x));
-    }
-    double distance(const Vec3& x) const {
-        double d = distanceTo(0, x);
-        for (int i = 1; i < count; ++i) {
-            d = std::min(d, distanceTo(i, x));
-        }
-        return d;
-    }
+// What a pass over the fingers keeps: the half turns of the joints as it last set them, so
+// that each chain takes a sin and cos only for the joints it turned (the same values, bit for
+// bit), starting from the measured posture's; and the frames openLaterally() tries.
+struct PassScratch {
+    explicit PassScratch(const JointTurnCache* measured)
+        : turns(measured != nullptr ? *measured : JointTurnCache{}) {}
+    JointTurnCache turns;
+    Frames trial;
 };
 
 // After joint kFlex0 + k of `finger` changed: the frames from segment k on (all of them for
 // k = 0, whose joint follows the abduction).
 void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
-                   const JointAngles& angles, int finger, int k, Frames& frames) {
+                   const JointAngles& angles, int finger, int k, Frames& frames,
+                   JointTurnCache& turns) {
     if (k == 0) {
-        fingerKinematics(hand, world_from_wrist, angles, finger, frames);
+        fingerKinematics(hand, world_from_wrist, angles, finger, frames, turns);
     } else {
-        fingerKinematicsAfter(hand, angles, finger, k, frames);
+        fingerKinematicsAfter(hand, angles, finger, k, frames, turns);
     }
 }
 
-// Everything a root find on one flexion joint of one finger needs. Turning that joint
-// moves the sensor on a circle fixed by the frames of the moment: in each object's frame the
-// sensor is at centre + cos(t) u + sin(t) w for a turn t, so an evaluation is a sin and cos,
-// two multiply-adds and a distance, instead of the finger's chain or two rotations.
-struct JointSearch {
-    struct Circle {
-        Vec3 centre{0.0}; // the sensor's circle, in one object's frame
-        Vec3 u{0.0};
-        Vec3 w{0.0};
-    };
-    const ObjectSet& objects;
-    double radius;
-    double theta0 = 0.0;
-    double arm = 0.0; // the sensor's distance from the joint axis
-    std::array<Circle, kMaxContactsPerSensor> circles{};
+bool sameCentreBits(const Vec3& a, const Vec3& b) {
+    return std::bit_cast<std::uint64_t>(a.x) == std::bit_cast<std::uint64_t>(b.x) &&
+           std::bit_cast<std::uint64_t>(a.y) == std::bit_cast<std::uint64_t>(b.y) &&
+           std::bit_cast<std::uint64_t>(a.z) == std::bit_cast<std::uint64_t>(b.z);
+}
 
-    JointSearch(const ObjectSet& set, double r, const Frames& frames, int segment,
-                int sensor_segment, double angle)
-        : objects(set)
-        , radius(r)
-        , theta0(angle) {
-        // The sensor sits at the end of its segment, v = (0, length, 0) in the joint's frame,
-        // and turns about local x: (0, c l, s l) = a + c b + s d with a the joint, b and d its
-        // frame's y and z axes times l.
-        const Pose& joint = frames[segment];
-        const Vec3 end = frames[sensor_segment + 1].position - joint.position;
-        arm = glm::length(end);
-        const Quat& q = joint.orientation;
-        const Vec3 a = joint.position;
-        const Vec3 b =
-            arm * Vec3{2.0 * (q.x * q.y - q.w * q.z), 1.0 - 2.0 * (q.x * q.x + q.z * q.z),
-                       2.0 * (q.y * q.z + q.w * q.x)};
-        const Vec3 d = arm * Vec3{2.0 * (q.x * q.z + q.w * q.y), 2.0 * (q.y * q.z - q.w * q.x),
-                                  1.0 - 2.0 * (q.x * q.x + q.y * q.y)};
-        for (int i = 0; i < set.count; ++i) {
-            const Pose& from_world = set.object_from_world[static_cast<std::size_t>(i)];
-            circles[static_cast<std::size_t>(i)] =
-                Circle{from_world.apply(a), from_world.rotate(b), from_world.rotate(d)};
+// A finger sensor's penetration at `centre`: the automaton's, taken at the measured centre,
+// when `centre` is that centre bit for bit (the measured finger, a finger the pass left alone)
+// and the caller has it; else taken here.
+struct Depths {
+    const HandPose& measured_pose;
+    std::span<const double> measured; // per sensor, or empty
+
+    double operator()(const SceneView& scene, const HandGeometry& hand, int finger, int k,
+                      const Vec3& centre) const {
+        const auto s = static_cast<std::size_t>(fingerSensorIndex(finger, k));
+        if (s < measured.size() && sameCentreBits(centre, measured_pose.sensor_centre[s])) {
+            return measured[s];
         }
-    }
-
-    // The largest turn that cannot cross tangency from a gap g: the sensor runs on a circle
-    // of radius `arm` and a distance changes no faster than the point moving it.
-    double safeTurn(double g) const { return arm > 0.0 ? std::abs(g) / arm : 0.0; }
-
-    // phi - r of the sensor with the joint at `theta`: the smallest over the objects.
-    double gap(JointAngles& /*angles*/, int /*joint*/, double theta) const {
-        const double c = std::cos(theta - theta0);
-        const double s = std::sin(theta - theta0);
-        double d = 0.0;
-        for (int i = 0; i < objects.count; ++i) {
-            const Circle& k = circles[static_cast<std::size_t>(i)];
-            const double here = signedDistanceLocal(
-                objects.objects[static_cast<std::size_t>(i)]->shape, k.centre + c * k.u + s * k.w);
-            d = i == 0 ? here : std::min(d, here);
-        }
-        return d - radius;
+        return penetrationIn(scene, centre, hand.sensors[s].radius);
     }
 };
 
-// Moves joint `joint` from its current angle towards `limit` and returns the first angle
-// where the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when
-// folding onto it), refined to tangency on the non-penetrating side.
-// found = false when no sign change exists before the limit (unfolding then returns the
-// least penetrating angle swept, folding the start).
-// g_start: the gap at the start, which the caller has (its distance query at the sensor).
-double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
-                    bool to_outside, double tolerance, double g_start, bool& found) {
-    const double start = angles[joint];
-    // Unfolding decreases the angle, folding increases it; a joint already at or past the
-    // limit in that direction stays where it is.
-    const double dir = to_outside ? -1.0 : 1.0;
-    found = false;
-    if (!((limit - start) * dir > 0.0)) {
-        return start; // at or past the limit, or a limit that is no number
-    }
-    limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
-    auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
-    double prev = start;
-    double g_prev = g_start;
-    double next = start;
-    double g_next = g_prev;
-    // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
-    // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
-    double best = start;
-    double best_gap = g_prev;
-    for (int steps = 0; next != limit && steps < kMaxSweepSteps; ++steps) {
-        // Sphere-tracing along the arc: far from tangency take the long safe turn.
-        const double turn = std::max(kStep, s.safeTurn(g_prev));
-        next = dir > 0.0 ? std::min(prev + turn, limit) : std::max(prev - turn, limit);
-        g_next = s.gap(angles, joint, next);
-        if (reached(g_next)) {
-            found = true;
-            break;
-        }
-        if (g_next > best_gap) {
-            best_gap = g_next;
-            best = next;
-        }
-        prev = next;
-        g_prev = g_next;
-    }
-    if (!found) {
-        return to_outside ? best : start;
-    }
-    // Bracket [inside (gap < 0), outside (gap >= 0)]; the answer is the outside end.
-    double inside = to_outside ? prev : next;
-    double g_in = to_outside ? g_prev : g_next;
-    double outside = to_outside ? next : prev;
-    double g_out = to_outside ? g_next : g_prev;
-    if (g_in >= 0.0) {
-        return inside; // folding landed exactly on tangency
-    }
-    // Regula falsi with the Illinois weighting: the gap is smooth along the arc, so this
-    // converges in a few evaluations where bisection needs a dozen.
-    double w_in = g_in;
-    double w_out = g_out;
-    int side = 0;
-    for (int i = 0; i < kMaxBisections && g_out > tolerance; ++i) {
-        double mid = outside - w_out * (outside - inside) / (w_out - w_in);
-        if (!(mid > std::min(inside, outside) && mid < std::max(inside, outside))) {
-            mid = 0.5 * (inside + outside);
-        }
-        const double gm = s.gap(angles, joint, mid);
-        if (gm >= 0.0) {
-            outside = mid;
-            g_out = w_out = gm;
-            w_in *= side == 1 ? 0.5 : 1.0;
-            side = 1;
-        } else {
-            inside = mid;
-            w_in = gm;
-            w_out *= side == -1 ? 0.5 : 1.0;
-            side = -1;
-        }
-    }
-    return outside;
-}
-
 // Largest penetration of the finger's sensors [first, last) into any object.
 double proximalPenetration(const SceneView& scene, const HandGeometry& hand, const Frames& frames,
-                           int finger, int first, int last) {
+                           int finger, int first, int last, const Depths& depths) {
     double worst = 0.0;
     for (int k = first; k < last; ++k) {
-        const double r = hand.sensors[fingerSensorIndex(finger, k)].radius;
-        worst = std::max(worst, penetrationIn(scene, frames[k + 1].position, r));
+        worst = std::max(worst, depths(scene, hand, finger, k, frames[k + 1].position));
     }
     return worst;
 }
@@ -212,7 +79,8 @@ double proximalPenetration(const SceneView& scene, const HandGeometry& hand, con
 // without pushing any proximal sensor of the finger deeper (abduction moves them all).
 void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
                    const ObjectSet& object, const Vec3& desired, int finger, int k, double radius,
-                   JointAngles& angles, Frames& frames) {
+                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
+                   const Depths& depths) {
     const FingerGeometry& g = hand.fingers[finger];
     const Pose world_from_base = world_from_wrist * g.wrist_from_base;
     const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
@@ -235,12 +103,11 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
         return;
     }
     const double before_self = radius - object.distance(centre);
-    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k);
+    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k, depths);
     angles[joint] = new_angle;
-    Frames trial;
-    fingerKinematics(hand, world_from_wrist, angles, finger, trial);
+    fingerKinematics(hand, world_from_wrist, angles, finger, trial, turns);
     const double after_self = radius - object.distance(trial[k + 1].position);
-    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k);
+    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k, depths);
     if (after_self < before_self && after_prox <= before_prox) {
         frames = trial;
     } else {
@@ -289,7 +156,8 @@ ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, co
 // Corrects one sensor of one finger (one iteration of the paper's inner loop).
 void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
                    const PostureTarget& target, int finger, int k, double tolerance,
-                   JointAngles& angles, Frames& frames, PostureOutcome& outcome) {
+                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
+                   const Depths& depths, PostureOutcome& outcome) {
     const int sensor = fingerSensorIndex(finger, k);
     const double r = hand.sensors[sensor].radius;
     const Vec3 centre = frames[k + 1].position;
@@ -313,8 +181,8 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
                 const SurfaceQuery q = query(*set.objects[0], centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles,
-                          frames);
+            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles, frames,
+                          trial, turns, depths);
             phi = set.distance(frames[k + 1].position);
         }
         if (phi < r) {
@@ -322,7 +190,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             angles[joint] =
                 tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
             outcome.limit_reached[sensor] = !found;
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
         }
     } else if (attached) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
@@ -332,7 +200,7 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             tangentAngle(search, angles, joint, lim.upper, false, tolerance, phi - r, found);
         if (found) {
             angles[joint] = folded;
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames);
+            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
         }
     }
 }
@@ -362,12 +230,17 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
 void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                         const JointAngles& measured, const SceneView& scene,
                         std::span<const PostureTarget> targets, double tolerance,
-                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+                        JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome,
+                        const JointTurnCache* measured_turns,
+                        std::span<const double> measured_depth) {
     const Pose& world_from_wrist = measured_pose.world_from_wrist;
     corrected = measured;
     corrected_pose = measured_pose; // the fingers the pass leaves alone, and the palm
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
+    const Depths depths{measured_pose, measured_depth};
+    // Made for the first finger the pass corrects (a free hand's step makes none).
+    std::optional<PassScratch> pass;
     for (int f = 0; f < kFingers; ++f) {
         // The non-FREE sensor closest to the base starts this finger's pass.
         int first = -1;
@@ -380,9 +253,14 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
         if (first < 0) {
             continue;
         }
+        if (!pass) {
+            pass.emplace(measured_turns);
+        }
+        JointTurnCache& turns = pass->turns;
+        Frames& trial = pass->trial;
         Frames frames = measured_pose.bone[f];
         const double measured_worst =
-            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger);
+            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger, depths);
         // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
         std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage{};
         const auto save = [&](int m) {
@@ -394,11 +272,10 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
         int stages = 1;
         for (int k = first; k < kSensorsPerFinger; ++k) {
             const int s = fingerSensorIndex(f, k);
-            const PostureTarget free_target{};
             const PostureTarget& target =
-                s < static_cast<int>(targets.size()) ? targets[s] : free_target;
+                s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
             correctSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, frames,
-                          outcome);
+                          trial, turns, depths, outcome);
             save(stages++);
         }
         // A proximal fix can push a distal sensor deeper than anything measured, and that
@@ -410,13 +287,12 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                 for (int j = 0; j < kJointsPerFinger; ++j) {
                     corrected[jointIndex(f, j)] = stage[m][j];
                 }
-                fingerKinematics(hand, world_from_wrist, corrected, f, frames);
+                fingerKinematics(hand, world_from_wrist, corrected, f, frames, turns);
             }
             std::array<double, kSensorsPerFinger> depth{};
             double worst = 0.0; // as proximalPenetration() takes it
             for (int k = 0; k < kSensorsPerFinger; ++k) {
-                const double r = hand.sensors[fingerSensorIndex(f, k)].radius;
-                depth[k] = penetrationIn(scene, frames[k + 1].position, r);
+                depth[k] = depths(scene, hand, f, k, frames[k + 1].position);
                 worst = std::max(worst, depth[k]);
             }
             if (m == 0 || worst <= measured_worst) {
