@@ -3,12 +3,43 @@
 
 #include <algorithm>
 #include <cmath>
+#include <type_traits>
 
 namespace handd::model {
 
+static_assert(std::is_trivially_default_constructible_v<PathPoint>,
+              "the rings' storage must not be written before it is used");
+
 SensorPaths::SensorPaths()
     : capacity_(static_cast<std::size_t>(std::ceil(kMaxTau * kMaxTickHz)) + 2)
-    , points_(capacity_ * kMaxSensors) {}
+    , points_(std::make_unique_for_overwrite<PathPoint[]>(capacity_ * kMaxSensors)) {
+    ring_.fill(std::min(kFirstRing, capacity_));
+}
+
+// Copies each ring's points alone: the storage past them stays untouched.
+SensorPaths::SensorPaths(const SensorPaths& other)
+    : capacity_(other.capacity_)
+    , points_(std::make_unique_for_overwrite<PathPoint[]>(capacity_ * kMaxSensors)) {
+    *this = other;
+}
+
+SensorPaths& SensorPaths::operator=(const SensorPaths& other) {
+    if (this == &other)
+        return *this;
+    if (capacity_ != other.capacity_ || !points_) {
+        capacity_ = other.capacity_;
+        points_ = std::make_unique_for_overwrite<PathPoint[]>(capacity_ * kMaxSensors);
+    }
+    for (std::size_t s = 0; s < kMaxSensors; ++s)
+        std::copy_n(other.slab(s), other.count_[s], slab(s)); // the slots written: [0, count)
+    ring_ = other.ring_;
+    latest_ = other.latest_;
+    count_ = other.count_;
+    seen_ = other.seen_;
+    hint_ = other.hint_;
+    unordered_ = other.unordered_;
+    return *this;
+}
 
 void SensorPaths::clear() {
     count_.fill(0);
@@ -22,8 +53,17 @@ const PathPoint& SensorPaths::point(int sensor, std::size_t age) const {
     // (latest - age) mod capacity, age < capacity, without a division: at() looks a dozen
     // points up per query.
     const std::size_t latest = latest_[s];
-    const std::size_t slot = age <= latest ? latest - age : latest + capacity_ - age;
-    return points_[s * capacity_ + slot];
+    const std::size_t slot = age <= latest ? latest - age : latest + ring_[s] - age;
+    return slab(s)[slot];
+}
+
+// The full ring laid out oldest first, then twice the room (at most capacity_): the ages stay.
+void SensorPaths::grow(std::size_t s) {
+    PathPoint* base = slab(s);
+    const std::size_t oldest = latest_[s] + 1 == ring_[s] ? 0 : latest_[s] + 1;
+    std::rotate(base, base + oldest, base + ring_[s]);
+    latest_[s] = ring_[s] - 1;
+    ring_[s] = std::min(2 * ring_[s], capacity_);
 }
 
 void SensorPaths::record(int sensor, double t, const Vec3& p) {
@@ -34,9 +74,14 @@ void SensorPaths::record(int sensor, double t, const Vec3& p) {
         return;
     }
     unordered_[s] = count_[s] == 0 ? false : unordered_[s] || !(t >= point(sensor, 0).t); // or NaN
-    latest_[s] = count_[s] == 0 || latest_[s] + 1 == capacity_ ? 0 : latest_[s] + 1;
-    count_[s] = std::min(count_[s] + 1, capacity_);
-    points_[s * capacity_ + latest_[s]] = PathPoint{t, since, p};
+    // Full: the oldest point goes only once the one after it is at least kMaxTau older than
+    // this one (no query reaches past it), unless the ring has all the room it may have.
+    if (count_[s] == ring_[s] && ring_[s] < capacity_ &&
+        (unordered_[s] || !(point(sensor, count_[s] - 2).t <= t - kMaxTau)))
+        grow(s);
+    latest_[s] = count_[s] == 0 || latest_[s] + 1 == ring_[s] ? 0 : latest_[s] + 1;
+    count_[s] = std::min(count_[s] + 1, ring_[s]);
+    slab(s)[latest_[s]] = PathPoint{t, since, p};
 }
 
 Vec3 SensorPaths::at(int sensor, double s, double ramp) const {

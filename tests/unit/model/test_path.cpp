@@ -2,8 +2,10 @@
 // links:
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <random>
 #include <utility>
 #include <vector>
 
@@ -111,6 +113,96 @@ TEST(SensorPaths, TheLastAnswersShortcutGivesTheSearchsAnswerBitwise) {
         compared += a.x != 0.0;
     }
     EXPECT_GT(compared, 300);
+}
+
+// The path with every point ever recorded, queried by a plain scan: what a ring of all the
+// room (2,002 points a sensor) answers wherever times never fall.
+class FullHistory {
+public:
+    void record(double t, const Vec3& p) {
+        const double since = points_.empty() ? t : seen_;
+        seen_ = t;
+        if (!points_.empty() && points_.back().p == p)
+            return;
+        points_.push_back(PathPoint{t, since, p});
+    }
+    Vec3 motion(double now, double tau) const {
+        if (points_.size() < 2)
+            return Vec3(0.0);
+        const PathPoint& latest = points_.back();
+        if (now - latest.t >= tau)
+            return Vec3(0.0);
+        const double s = latest.t - tau;
+        const double ramp = 0.5 * tau;
+        if (points_.front().t > s)
+            return latest.p - points_.front().p;
+        std::size_t b = points_.size() - 1; // the youngest point at or before s
+        while (points_[b].t > s)
+            --b;
+        const PathPoint& before = points_[b];
+        if (b + 1 == points_.size())
+            return latest.p - before.p;
+        const PathPoint& after = points_[b + 1];
+        const double start = std::max(before.t, std::min(after.t - ramp, after.since));
+        if (s <= start)
+            return latest.p - before.p;
+        return latest.p - (before.p + (after.p - before.p) * ((s - start) / (after.t - start)));
+    }
+
+private:
+    std::vector<PathPoint> points_;
+    double seen_ = 0.0;
+};
+
+// Rings that start small and grow only while their oldest point may still be asked for give
+// the motion of the whole history bit for bit, at loop rates from 100 Hz to the fastest, with
+// held samples and gaps; at 1 kHz a ring stays at 128 points, at the fastest it has all its
+// room; a copy answers as the original does.
+TEST(SensorPaths, GrowingRingsAnswerAsTheWholeHistoryBitwise) {
+    std::mt19937 random(7);
+    const double rates[] = {100.0, 500.0, 1000.0, 2000.0, 10000.0, kMaxTickHz};
+    const double taus[] = {0.01, kTau, kMaxTau};
+    SensorPaths paths;
+    FullHistory reference;
+    double t = 0.0, x = 0.0;
+    int compared = 0;
+    for (int segment = 0; segment < 24; ++segment) {
+        const double hz = rates[random() % 6];
+        const int ticks = static_cast<int>(hz * 0.15) + static_cast<int>(random() % 200);
+        for (int k = 0; k < ticks; ++k) {
+            t += (random() % 500 == 0) ? 0.03 : 1.0 / hz; // now and then a late loop's gap
+            if (random() % 4 != 0)
+                x += 1e-5 * static_cast<double>(random() % 100); // some samples held
+            const Vec3 p(x, 0.5 * x, 0.0);
+            paths.record(0, t, p);
+            reference.record(t, p);
+            const double tau = taus[random() % 3];
+            const Vec3 a = paths.motion(0, t, tau), b = reference.motion(t, tau);
+            ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "segment " << segment << " tick " << k;
+            compared += a.x != 0.0;
+        }
+    }
+    EXPECT_GT(compared, 1000);
+    EXPECT_LE(paths.ringSize(0), static_cast<std::size_t>(std::ceil(kMaxTau * kMaxTickHz)) + 2);
+
+    SensorPaths copy = paths;
+    for (int k = 0; k < 300; ++k) {
+        t += 1e-3;
+        x += 1e-4;
+        paths.record(0, t, Vec3(x, 0.0, 0.0));
+        copy.record(0, t, Vec3(x, 0.0, 0.0));
+        const Vec3 a = paths.motion(0, t, kTau), b = copy.motion(0, t, kTau);
+        ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << "copy, tick " << k;
+    }
+
+    SensorPaths at1k, fastest;
+    for (int k = 0; k < 5000; ++k) {
+        at1k.record(1, k * 1e-3, Vec3(k * 1e-6, 0.0, 0.0));
+        fastest.record(1, k / kMaxTickHz, Vec3(k * 1e-6, 0.0, 0.0));
+    }
+    EXPECT_EQ(at1k.ringSize(1), 128u) << "0.1 s of 1 kHz points and the one before";
+    EXPECT_EQ(fastest.ringSize(1), static_cast<std::size_t>(std::ceil(kMaxTau * kMaxTickHz)) + 2);
+    EXPECT_EQ(at1k.ringSize(2), SensorPaths::kFirstRing) << "a sensor never recorded";
 }
 
 } // namespace
