@@ -37,27 +37,33 @@ bool LatestFrame::attach(wire::SharedBytes bytes) {
     return true;
 }
 
-wire::SharedBytes LatestFrame::take(bool grouped) {
+wire::SharedBytes LatestFrame::take(bool grouped, std::int64_t now_ns) {
     schedule_.taken(tick_ns_, grouped);
     due_ = false;
     unread_since_ns_ = 0;
     cleared_ = false;
     // The gate let it go: fewer than window_ (<= kMaxWindow) were unread.
-    if (paced_ && unread_count_ < kMaxWindow)
-        unread_[unread_count_++] = seq_;
+    if (paced_ && unread_count_ < kMaxWindow) {
+        unread_[unread_count_] = Unread{seq_, now_ns, unread_count_, window()};
+        ++unread_count_;
+    }
     frame_.reset();
     return std::move(bytes_);
 }
 
 // Reading a frame reads every one written before it (a conflating client returns the newest
 // of what it has read).
-bool LatestFrame::frameRead(std::uint64_t seq) {
+bool LatestFrame::frameRead(std::uint64_t seq, std::int64_t now_ns) {
     std::uint32_t read = 0;
-    while (read < unread_count_ && unread_[read] <= seq)
+    while (read < unread_count_ && unread_[read].seq <= seq)
         ++read;
     if (!paced_ || read == 0)
         return false;
     const bool was_held = awaitingRead();
+    // The newest frame read says how long the link took (a conflating client reads the
+    // others unparsed, at the same time).
+    if (const Unread& newest = unread_[read - 1]; now_ns != kNoTime && newest.written_ns != kNoTime)
+        watch_.read(newest.written_ns, newest.ahead, newest.window, window_, now_ns);
     for (std::uint32_t i = read; i < unread_count_; ++i)
         unread_[i - read] = unread_[i];
     unread_count_ -= read;

@@ -1,6 +1,7 @@
 // A LATEST session's one waiting frame, and the gates that hold it back (pure: no socket).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -8,6 +9,7 @@
 #include <optional>
 
 #include "daemon/server/frame_budget.hpp"
+#include "daemon/server/queue_watch.hpp"
 #include "daemon/server/rate_schedule.hpp"
 #include "handd/v1/handd.pb.h"
 #include "wire/framing.hpp"
@@ -23,9 +25,10 @@ namespace handd::server {
 // as `kernel_busy`).
 //
 // The paced window is one frame, unless the link's round trip is long against the frame
-// interval: then 1 + round trip x rate frames (setLinkDelay), so that a far link that drains
-// fast still gets its asked rate, while a slow one (whose own round trip, without its
-// queue, is short) keeps one frame on its way: the newest the link could carry.
+// interval: then up to 1 + round trip x rate frames (setLinkDelay), so that a far link that
+// drains fast still gets its asked rate; but no more than the frames' own loop times say
+// the link carries without a queue (QueueWatch), so a slow one keeps one frame on its way:
+// the newest the link could carry.
 class LatestFrame {
 public:
     // How often the shard looks at every held frame again (Session::lookAgain), should no
@@ -79,18 +82,25 @@ public:
     bool attach(wire::SharedBytes bytes);
     // The waiting frame (encoded, cleared) leaves for the socket; its bytes stay charged
     // until the writer releases them. The schedule moves on (`grouped`: on its grouped grid,
-    // RateSchedule); paced, the next waits for the client's FrameRead of this one.
-    wire::SharedBytes take(bool grouped);
+    // RateSchedule); paced, the next waits for the client's FrameRead of this one. `now_ns`
+    // (CLOCK_MONOTONIC, or kNoTime) times the write for the queue watch (timesReads()).
+    static constexpr std::int64_t kNoTime = -1;
+    wire::SharedBytes take(bool grouped, std::int64_t now_ns = kNoTime);
     bool rateLimited() const { return schedule_.limited(); }
     // The client's FrameRead of `seq`: reading the frame written last (or claiming a later
     // one) opens the paced gate. True when a frame waits (it goes with the next tick, or the
     // next look again without one).
-    bool frameRead(std::uint64_t seq);
-    bool awaitingRead() const { return paced_ && unread_count_ >= window_; }
-    // The link's round trip without its queues (TCP's minimum RTT; 0: none known, a Unix
-    // socket): the paced window becomes 1 + floor(rtt x rate), at most kMaxWindow.
+    // `now_ns` (CLOCK_MONOTONIC, or kNoTime): when it came, for the queue watch.
+    bool frameRead(std::uint64_t seq, std::int64_t now_ns = kNoTime);
+    bool awaitingRead() const { return paced_ && unread_count_ >= window(); }
+    // The link's round trip (TCP's minimum RTT; 0: none known, a Unix socket): the paced
+    // window may be up to 1 + floor(rtt x rate), at most kMaxWindow.
     void setLinkDelay(std::int64_t round_trip_ns);
-    std::uint32_t window() const { return window_; }
+    // The window: what the round trip allows, and no more than the queue watch's limit.
+    std::uint32_t window() const { return std::min(window_, watch_.limit()); }
+    // Whether writes and reads are worth timing: paced, with room for more than one frame.
+    bool timesReads() const { return paced_ && window_ > 1; }
+    const QueueWatch& queueWatch() const { return watch_; }
     // The earliest tick time of a frame that matters to this session: the schedule's next due
     // time (0 before the first frame), any frame (0) without a rate. It moves on only when a
     // frame is taken, so while a due frame waits every newer frame matters (it replaces the
@@ -129,8 +139,15 @@ private:
     double rate_hz_;                   // max_rate_hz, or kUnlimitedRateHz
     // Paced: the seqs of the frames written and not yet read, oldest first.
     std::uint32_t window_ = 1;
-    std::array<std::uint64_t, kMaxWindow> unread_{};
+    struct Unread {
+        std::uint64_t seq = 0;
+        std::int64_t written_ns = kNoTime;
+        std::uint32_t ahead = 0;  // frames unread when it was written
+        std::uint32_t window = 1; // the window it was written under
+    };
+    std::array<Unread, kMaxWindow> unread_{};
     std::uint32_t unread_count_ = 0;
+    QueueWatch watch_;
 };
 
 } // namespace handd::server

@@ -76,21 +76,25 @@ void Session::gatherLatest() {
         }
     }
     frameGiven(latest_->seq());
+    std::int64_t now = LatestFrame::kNoTime;
     if (sub_.paced && !peer_key_.unix_peer)
-        measureLink();
-    inflight_.push_back(latest_->take(shard_.groupsRates()));
+        now = measureLink();
+    inflight_.push_back(
+        latest_->take(shard_.groupsRates(), latest_->timesReads() ? now : LatestFrame::kNoTime));
     inflight_charged_ += inflight_.back()->size();
     ++inflight_frames_;
 }
 
-// A paced TCP session's window follows the link's round trip, looked at once a second (the
-// kernel's minimum moves only when the path changes).
-void Session::measureLink() {
+// A paced TCP session's window cap follows the link's round trip, looked at once a second
+// (the kernel's minimum moves only when the path changes); CLOCK_MONOTONIC now, which times
+// the write.
+std::int64_t Session::measureLink() {
     const std::int64_t now = os::monotonicNs();
-    if (now < link_measured_until_ns_)
-        return;
-    link_measured_until_ns_ = now + 1'000'000'000;
-    latest_->setLinkDelay(tcpMinRttNs(socket_.native_handle()));
+    if (now >= link_measured_until_ns_) {
+        link_measured_until_ns_ = now + 1'000'000'000;
+        latest_->setLinkDelay(tcpMinRttNs(socket_.native_handle()));
+    }
+    return now;
 }
 
 // The client has read up to `seq`. Reading the last frame written (or claiming a later one)
@@ -100,7 +104,7 @@ void Session::measureLink() {
 // sends the held one should no tick come. An older seq, or an unpaced session, changes nothing.
 void Session::onFrameRead(std::uint64_t seq) {
     if (latest_)
-        latest_->frameRead(seq);
+        latest_->frameRead(seq, latest_->timesReads() ? os::monotonicNs() : LatestFrame::kNoTime);
 }
 
 // One timer per shard instead of one per session: a renderer's own retry timer was re-armed

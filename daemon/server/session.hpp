@@ -137,7 +137,7 @@ private:
     LatestFrame::Verdict latestGate();
     void gatherLatest();
     void onFrameRead(std::uint64_t seq);
-    void measureLink();
+    std::int64_t measureLink();
     // ---- session_deltas.cpp: object deltas
     void onSceneRequest();
     // Frame `seq` went to this session (queued whole, or taken to be written): the next lists

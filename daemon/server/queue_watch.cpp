@@ -1,0 +1,43 @@
+// A paced session's queue watch: the least loop time, the limit, its hold and its tries.
+#include "daemon/server/queue_watch.hpp"
+
+#include <algorithm>
+
+namespace handd::server {
+
+void QueueWatch::read(std::int64_t written_ns, std::uint32_t ahead, std::uint32_t window,
+                      std::uint32_t cap, std::int64_t now_ns) {
+    const std::int64_t loop = now_ns - written_ns;
+    if (loop < 0)
+        return;
+    // Two periods remembered: a path that got longer is learnt within 20 s, and the least of
+    // a period is never forgotten the moment it ends.
+    if (now_ns >= period_end_ns_) {
+        base_ns_ = period_min_ns_;
+        period_min_ns_ = kNone;
+        period_end_ns_ = now_ns + kBasePeriodNs;
+    }
+    period_min_ns_ = std::min(period_min_ns_, loop);
+    base_ns_ = std::min(base_ns_, loop);
+    const std::int64_t slack = std::max(base_ns_ / 4, kMinSlackNs);
+    if (ahead > 0 && loop > base_ns_ + slack) {
+        ++queued_;
+        limit_ = std::max<std::uint32_t>(1, std::min(window - 1, ahead));
+        if (trying_)
+            hold_ns_ = std::min(2 * hold_ns_, kMaxHoldNs);
+        trying_ = false;
+        grow_at_ns_ = now_ns + hold_ns_;
+        return;
+    }
+    const bool full = ahead + 1 >= window; // written when the window was full: it was tried
+    if (trying_ && full) {
+        trying_ = false;
+        hold_ns_ = kFirstHoldNs;
+    }
+    if (limit_ != kUnlimited && limit_ < cap && full && !trying_ && now_ns >= grow_at_ns_) {
+        ++limit_;
+        trying_ = true;
+    }
+}
+
+} // namespace handd::server
