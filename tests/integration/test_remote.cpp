@@ -348,8 +348,10 @@ Ages viewOver(const std::string& endpoint, const client::Options& options, doubl
 // Over 2 Mbit/s a 60 Hz viewer's frame takes longer to send than its interval: unpaced, the
 // frames written whenever the kernel's send queue is empty queue in the link (77 ms old at
 // p50, issue 24), paced the newest goes when the last one was read, about one frame's
-// transmit time old. The library's defaults must give the latter: asserted on the default
-// viewer, relative to the transmit time this link gives, not to a wall-clock figure.
+// transmit time old, at p99 too (the second viewer's handshake and frames crossed a link
+// still busy with the first's: its RTT alone gave it a window of 4, then 2). The library's defaults
+// must give the latter: asserted on the default viewer, relative to the transmit time this link
+// gives, not to a wall-clock figure.
 TEST(SlowLink, TheDefaultViewerGetsFreshFramesOverTwoMegabits) {
     if (!haveNetAdmin())
         GTEST_SKIP() << "no CAP_NET_ADMIN: cannot make a rate-limited network namespace";
@@ -366,9 +368,11 @@ TEST(SlowLink, TheDefaultViewerGetsFreshFramesOverTwoMegabits) {
     DaemonProcess daemon;
     client::Options unpaced;
     unpaced.pace_latest = false;
-    const Ages before = viewOver(daemon.tcp(), unpaced, 1.5);
+    const Ages before = viewOver(daemon.tcp(), unpaced, 1.0);
+    // 3 s: about 120 frames, so that p99 is not the one frame a loaded host's scheduler
+    // held for 100 ms (seen beside two CPU hogs).
     const client::Options defaults;
-    const Ages after = viewOver(daemon.tcp(), defaults, 1.5);
+    const Ages after = viewOver(daemon.tcp(), defaults, 3.0);
     std::printf("2 Mbit/s, 60 Hz LATEST: unpaced p50 %.1f ms p99 %.1f ms (%.1f Hz); defaults "
                 "p50 %.1f ms p99 %.1f ms (%.1f Hz); one frame's transmit time %.1f ms\n",
                 before.p50_ms, before.p99_ms, before.rate_hz, after.p50_ms, after.p99_ms,
@@ -376,6 +380,10 @@ TEST(SlowLink, TheDefaultViewerGetsFreshFramesOverTwoMegabits) {
     ASSERT_GT(after.transmit_ms, 0.0) << "no frames over the link";
     EXPECT_LT(after.p50_ms, 2.0 * after.transmit_ms)
         << "the default viewer's frames queue in the link";
+    // One frame on its way: its transmit time and a tick (25 and 27 ms here). A window the
+    // link's RTT sized alone kept two to four frames in it (p99 69-73 ms).
+    EXPECT_LT(after.p99_ms, 2.0 * after.transmit_ms + 10.0)
+        << "some of the default viewer's frames waited behind others in the link";
     EXPECT_GT(after.rate_hz, 5.0) << "frames must keep coming";
 }
 

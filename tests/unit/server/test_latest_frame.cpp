@@ -1,8 +1,11 @@
 // LatestFrame alone: newest replaces, what counts as conflated, and its gates in order: the
 // paced FrameRead, max_rate_hz, the kernel's queue, the retry without a tick.
 // links: handd_server
+#include <algorithm>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -295,4 +298,107 @@ TEST(LatestFrame, AFrameNotYetDueIsNoSignOfAnUnreadClient) {
         latest.replace(frame(static_cast<std::uint64_t>(ms)));
         EXPECT_FALSE(latest.unreadFor(kStart + 5'000 * kMs + ms * kMs, 100 * kMs)) << ms;
     }
+}
+
+// A link that carries one frame at a time: each takes `transmit` once those before it are
+// through, then the path's `round_trip` until the client's FrameRead is back.
+struct ModelLink {
+    std::int64_t transmit, round_trip, free_at = 0;
+    std::int64_t readAt(std::int64_t written) {
+        free_at = std::max(free_at, written) + transmit;
+        return free_at + round_trip;
+    }
+};
+
+struct LinkRun {
+    int frames = 0;             // written in the measured span
+    std::int64_t worst_age = 0; // of those, the oldest at its read (tick to FrameRead)
+    std::uint32_t window = 0;   // at the end
+};
+
+// `seconds` of 1 kHz ticks at 60 Hz through `link`, the window capped by `rtt`; measured
+// after the first `warm_up` ms. `timed`: the session times writes and reads, as handd does.
+LinkRun over(ModelLink link, std::int64_t rtt, int seconds, int warm_up, bool timed = true) {
+    FrameBudget budget(1 << 20);
+    FrameAccount account(budget);
+    LatestFrame latest(account, 60, 1, true);
+    latest.setLinkDelay(rtt);
+    Kernel kernel;
+    std::vector<std::pair<std::int64_t, std::uint64_t>> reads; // (when, seq), in order
+    LinkRun run;
+    const auto time = [&](std::int64_t t) { return timed ? t : LatestFrame::kNoTime; };
+    for (std::uint64_t seq = 1; seq <= static_cast<std::uint64_t>(seconds) * 1000; ++seq) {
+        const std::int64_t now = kStart + static_cast<std::int64_t>(seq) * kMs;
+        while (!reads.empty() && reads.front().first <= now) {
+            const auto [when, read] = reads.front();
+            latest.frameRead(read, time(when));
+            reads.erase(reads.begin());
+            if (read > static_cast<std::uint64_t>(warm_up))
+                run.worst_age = std::max(run.worst_age,
+                                         when - (kStart + static_cast<std::int64_t>(read) * kMs));
+        }
+        latest.replace(frame(seq));
+        if (latest.gate(std::nullopt, kernel.check()) != Verdict::Write)
+            continue;
+        latest.attach(bytes(10));
+        latest.take(false, time(now));
+        reads.emplace_back(link.readAt(now), seq);
+        run.frames += seq > static_cast<std::uint64_t>(warm_up);
+    }
+    run.window = latest.window();
+    return run;
+}
+
+// Over 2 Mbit/s a 6.3 kB frame takes 25 ms and its segment's RTT is that long: the RTT alone
+// allows a window of two, which keeps a frame waiting behind another (ages of two transmit
+// times). The loop times show the queue: one frame on its way, as old as its transmit time
+// and the tick it waited for.
+TEST(LatestFrame, ASlowLinkKeepsOneFrameOnItsWay) {
+    const ModelLink slow{25 * kMs, kMs / 5};
+    const LinkRun rtt_only = over(slow, 25 * kMs, 3, 500, false);
+    EXPECT_EQ(rtt_only.window, 2u);
+    EXPECT_GT(rtt_only.worst_age, 40 * kMs) << "two frames in the link";
+    const LinkRun watched = over(slow, 25 * kMs, 3, 500);
+    EXPECT_EQ(watched.window, 1u);
+    EXPECT_LE(watched.worst_age, 27 * kMs) << "transmit time, the path and a tick";
+    EXPECT_GE(watched.frames, 2500 / 26) << "and the link kept busy: 40 frames a second";
+}
+
+// A far link that drains fast keeps its window of 7 and its 60 Hz: its loop times are long
+// but do not grow with the frames ahead.
+TEST(LatestFrame, AFarFastLinkKeepsItsWindowWhenWatched) {
+    const LinkRun far = over(ModelLink{kMs / 10, 100 * kMs}, 100 * kMs, 3, 500);
+    EXPECT_EQ(far.window, 7u);
+    EXPECT_GE(far.frames, 2500 * 60 / 1000 - 1);
+    EXPECT_LE(far.worst_age, 102 * kMs);
+}
+
+// The limit goes down to the frames ahead of one that queued, tries one more after the hold,
+// the hold doubling while tries queue; a try whose frames come back on time keeps it, and the
+// limit climbs one frame per round trip back to its cap.
+TEST(QueueWatch, HoldsTriesAndClimbsBack) {
+    QueueWatch watch;
+    const std::int64_t s = 1'000'000'000;
+    EXPECT_EQ(watch.limit(), QueueWatch::kUnlimited);
+    watch.read(0, 0, 4, 4, 25 * kMs);        // alone: the base, 25 ms
+    watch.read(10 * kMs, 1, 4, 4, 60 * kMs); // behind one, 50 ms: queued
+    EXPECT_EQ(watch.limit(), 1u);
+    EXPECT_EQ(watch.queued(), 1u);
+    watch.read(s, 0, 1, 4, s + 25 * kMs); // before the hold: no try
+    EXPECT_EQ(watch.limit(), 1u);
+    watch.read(5 * s, 0, 1, 4, 5 * s + 26 * kMs); // the hold is over: tries 2
+    EXPECT_EQ(watch.limit(), 2u);
+    watch.read(5 * s, 1, 2, 4, 5 * s + 50 * kMs); // it queued: back, and hold 8 s
+    EXPECT_EQ(watch.limit(), 1u);
+    watch.read(12 * s, 0, 1, 4, 12 * s + 25 * kMs); // 7 s later: still held
+    EXPECT_EQ(watch.limit(), 1u);
+    watch.read(14 * s, 0, 1, 4, 14 * s + 25 * kMs); // 9 s: tries 2 again
+    EXPECT_EQ(watch.limit(), 2u);
+    watch.read(14 * s, 1, 2, 4, 14 * s + 26 * kMs); // on time: kept, and the next try at once
+    EXPECT_EQ(watch.limit(), 3u);
+    watch.read(14 * s, 2, 3, 4, 14 * s + 27 * kMs);
+    EXPECT_EQ(watch.limit(), 4u);
+    watch.read(14 * s, 3, 4, 4, 14 * s + 27 * kMs);
+    EXPECT_EQ(watch.limit(), 4u) << "no more than the cap";
+    EXPECT_EQ(watch.baseNs(), 25 * kMs);
 }
