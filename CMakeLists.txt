@@ -68,6 +68,7 @@ target_compile_definitions(handd_asio INTERFACE ASIO_STANDALONE ASIO_NO_DEPRECAT
 add_subdirectory(proto)
 add_subdirectory(os)
 add_subdirectory(wire)
+add_subdirectory(pacing)
 add_subdirectory(model)
 add_subdirectory(messages)
 add_subdirectory(recording)

@@ -19,6 +19,7 @@
 #include "clients/web/core/channels.hpp"
 #include "clients/web/core/counters.hpp"
 #include "clients/web/core/outbox.hpp"
+#include "clients/web/core/send_pace.hpp"
 #include "clients/web/core/source.hpp"
 
 namespace handd::web {
@@ -35,10 +36,9 @@ constexpr std::size_t kHeaderLimit = 8 * 1024;
 constexpr std::size_t kBodyLimit = 4 * 1024;
 constexpr std::size_t kClientMessageLimit = 64 * 1024;
 constexpr auto kHttpTimeout = std::chrono::seconds(10);
-// Bytes the kernel may still hold for a peer (sent, unacknowledged) when the next message is
-// written: about one frame, so a slow link has one frame on its way and the next one waiting
-// is the newest (docs/web.md, "Pacing").
-constexpr int kUnsentBudget = 16 * 1024;
+// While messages are on their way (SendPace), the socket is looked at again this often, at
+// first 1 ms after the write, doubling (docs/web.md, "Pacing").
+constexpr auto kMaxPoll = std::chrono::milliseconds(4);
 
 class Gateway;
 
@@ -61,6 +61,7 @@ private:
     void read();
     void onMessage();
     void pump();
+    void wrote(std::int64_t at_ns);
     void reply(int level, const std::string& text);
 
     Gateway& gateway_;
@@ -68,6 +69,7 @@ private:
     ws::stream<beast::tcp_stream> ws_;
     beast::flat_buffer in_;
     Outbox outbox_;
+    SendPace pace_;
     Outgoing current_;
     std::uint8_t header_[kMessageDataHeader] = {};
     bool writing_ = false, waiting_ = false, closed_ = false;
@@ -373,20 +375,39 @@ void WsSession::offer(Channel channel, const PayloadPtr& payload, std::int64_t n
     pump();
 }
 
+// The message written at `at_ns` is wholly in the kernel: the stream ends at what TCP has
+// acknowledged and what the kernel still holds (SIOCOUTQ).
+void WsSession::wrote(std::int64_t at_ns) {
+    const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
+    std::uint64_t acked = 0;
+    int held = 0;
+    if (tcpBytesAcked(fd, acked) && ::ioctl(fd, SIOCOUTQ, &held) == 0 && held >= 0)
+        pace_.wrote(acked + static_cast<std::uint64_t>(held), at_ns);
+}
+
 void WsSession::pump() {
-    if (closed_ || writing_ || waiting_ || outbox_.empty())
+    if (closed_ || writing_ || waiting_)
         return;
-    // Pace by the link: write only once the kernel has handed the peer (nearly) all of the
-    // last message, so what waits in the outbox, the newest, is what goes next.
-    int unsent = 0;
+    // Acks are counted at every look while messages are on their way, with or without one to
+    // write: a loop time counted late would look like a queue.
     const auto now = std::chrono::steady_clock::now();
-    if (::ioctl(beast::get_lowest_layer(ws_).socket().native_handle(), SIOCOUTQ, &unsent) == 0 &&
-        unsent > kUnsentBudget) {
+    const std::int64_t now_ns = now.time_since_epoch().count();
+    std::uint64_t acked = 0;
+    const bool room =
+        pace_.onTheirWay() == 0 ||
+        !tcpBytesAcked(beast::get_lowest_layer(ws_).socket().native_handle(), acked) ||
+        pace_.mayWrite(acked, now_ns);
+    if (outbox_.empty())
+        return;
+    // Pace by the link: write only while fewer messages than the window are on their way, so
+    // what waits in the outbox, the newest, is what goes next. A socket that says nothing of
+    // its acks (not TCP) is not held.
+    if (!room) {
         if (now - drained_at_ > gateway_.options().stall_timeout)
             return close("stalled (its kernel queue did not drain)");
         waiting_ = true;
         drain_.expires_after(poll_);
-        poll_ = std::min(poll_ * 2, std::chrono::milliseconds(50));
+        poll_ = std::min(poll_ * 2, std::chrono::milliseconds(kMaxPoll));
         drain_.async_wait([self = shared_from_this()](beast::error_code ec) {
             self->waiting_ = false;
             if (!ec)
@@ -401,11 +422,12 @@ void WsSession::pump() {
         return;
     current_ = std::move(*next);
     writing_ = true;
-    auto done = [self = shared_from_this()](beast::error_code ec, std::size_t) {
+    auto done = [self = shared_from_this(), now_ns](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         self->current_ = {};
         if (ec)
             return self->close(nullptr);
+        self->wrote(now_ns);
         self->pump();
     };
     if (current_.text) {

@@ -8,7 +8,7 @@ if(HANDD_LIBURING)
     pkg_check_modules(LIBURING IMPORTED_TARGET liburing)
 endif()
 handd_module(handd_server ${CMAKE_CURRENT_SOURCE_DIR}
-    PUBLIC handd_wire handd_os handd_asio PRIVATE handd_log Threads::Threads OpenSSL::SSL OpenSSL::Crypto)
+    PUBLIC handd_wire handd_os handd_asio handd_pacing PRIVATE handd_log Threads::Threads OpenSSL::SSL OpenSSL::Crypto)
 if(LIBURING_FOUND)
     message(STATUS "handd: liburing ${LIBURING_VERSION} found: frame writes can use io_uring")
     target_link_libraries(handd_server PRIVATE PkgConfig::LIBURING)

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "daemon/server/frame_budget.hpp"
-#include "daemon/server/queue_watch.hpp"
+#include "pacing/queue_watch.hpp"
 #include "daemon/server/rate_schedule.hpp"
 #include "handd/v1/handd.pb.h"
 #include "wire/framing.hpp"
@@ -100,7 +100,7 @@ public:
     std::uint32_t window() const { return std::min(window_, watch_.limit()); }
     // Whether writes and reads are worth timing: paced, with room for more than one frame.
     bool timesReads() const { return paced_ && window_ > 1; }
-    const QueueWatch& queueWatch() const { return watch_; }
+    const pacing::QueueWatch& queueWatch() const { return watch_; }
     // The earliest tick time of a frame that matters to this session: the schedule's next due
     // time (0 before the first frame), any frame (0) without a rate. It moves on only when a
     // frame is taken, so while a due frame waits every newer frame matters (it replaces the
@@ -147,7 +147,7 @@ private:
     };
     std::array<Unread, kMaxWindow> unread_{};
     std::uint32_t unread_count_ = 0;
-    QueueWatch watch_;
+    pacing::QueueWatch watch_;
 };
 
 } // namespace handd::server

@@ -7,7 +7,7 @@ add_executable(test_web test_web_http.cpp test_web_stream.cpp test_web_hostile.c
     test_web_node.cpp test_web_page.cpp test_web_slow_link.cpp gateway_process.cpp ws_client.cpp)
 handd_test_pch(test_web)
 handd_expose(test_web ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_web PRIVATE handd_test_daemon handd_client handd_view_image
+target_link_libraries(test_web PRIVATE handd_test_daemon handd_client handd_view_image handd_web_core
     nlohmann_json::nlohmann_json Boost::headers GTest::gtest_main)
 add_dependencies(test_web handd handd-web)
 set(handd_web_node_dir ${CMAKE_CURRENT_BINARY_DIR}/node)

@@ -67,7 +67,9 @@ bool Outbox::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_
             queued_bytes_ += payload->bytes.size();
             continue;
         }
-        if (s.period_ns > 0) {
+        // One that was due still waits (the link, or the client's ack, holds it): the newer
+        // replaces it, and is due as it was; it would stay older by up to a period otherwise.
+        if (s.period_ns > 0 && !s.latest) {
             if (now_ns < s.next_due_ns)
                 continue;
             // The next one a period after this one's due time, so the rate holds on average;

@@ -1,6 +1,6 @@
 // LatestFrame alone: newest replaces, what counts as conflated, and its gates in order: the
 // paced FrameRead, max_rate_hz, the kernel's queue, the retry without a tick.
-// links: handd_server
+// links: handd_server handd_pacing
 #include <algorithm>
 #include <memory>
 #include <string>
@@ -377,28 +377,45 @@ TEST(LatestFrame, AFarFastLinkKeepsItsWindowWhenWatched) {
 // the hold doubling while tries queue; a try whose frames come back on time keeps it, and the
 // limit climbs one frame per round trip back to its cap.
 TEST(QueueWatch, HoldsTriesAndClimbsBack) {
-    QueueWatch watch;
+    pacing::QueueWatch watch;
     const std::int64_t s = 1'000'000'000;
-    EXPECT_EQ(watch.limit(), QueueWatch::kUnlimited);
+    EXPECT_EQ(watch.limit(), pacing::QueueWatch::kUnlimited);
     watch.read(0, 0, 4, 4, 25 * kMs);        // alone: the base, 25 ms
     watch.read(10 * kMs, 1, 4, 4, 60 * kMs); // behind one, 50 ms: queued
     EXPECT_EQ(watch.limit(), 1u);
     EXPECT_EQ(watch.queued(), 1u);
     watch.read(s, 0, 1, 4, s + 25 * kMs); // before the hold: no try
     EXPECT_EQ(watch.limit(), 1u);
-    watch.read(5 * s, 0, 1, 4, 5 * s + 26 * kMs); // the hold is over: tries 2
+    watch.read(11 * s, 0, 1, 4, 11 * s + 26 * kMs); // the hold is over: tries 2
     EXPECT_EQ(watch.limit(), 2u);
-    watch.read(5 * s, 1, 2, 4, 5 * s + 50 * kMs); // it queued: back, and hold 8 s
+    watch.read(11 * s, 1, 2, 4, 11 * s + 50 * kMs); // it queued: back, and hold 20 s
     EXPECT_EQ(watch.limit(), 1u);
-    watch.read(12 * s, 0, 1, 4, 12 * s + 25 * kMs); // 7 s later: still held
+    watch.read(30 * s, 0, 1, 4, 30 * s + 25 * kMs); // 19 s later: still held
     EXPECT_EQ(watch.limit(), 1u);
-    watch.read(14 * s, 0, 1, 4, 14 * s + 25 * kMs); // 9 s: tries 2 again
+    watch.read(32 * s, 0, 1, 4, 32 * s + 25 * kMs); // 21 s: tries 2 again
     EXPECT_EQ(watch.limit(), 2u);
-    watch.read(14 * s, 1, 2, 4, 14 * s + 26 * kMs); // on time: kept, and the next try at once
+    watch.read(32 * s, 1, 2, 4, 32 * s + 26 * kMs); // on time: kept, and the next try at once
     EXPECT_EQ(watch.limit(), 3u);
-    watch.read(14 * s, 2, 3, 4, 14 * s + 27 * kMs);
+    watch.read(32 * s, 2, 3, 4, 32 * s + 27 * kMs);
     EXPECT_EQ(watch.limit(), 4u);
-    watch.read(14 * s, 3, 4, 4, 14 * s + 27 * kMs);
+    watch.read(32 * s, 3, 4, 4, 32 * s + 27 * kMs);
     EXPECT_EQ(watch.limit(), 4u) << "no more than the cap";
     EXPECT_EQ(watch.baseNs(), 25 * kMs);
+}
+
+// The limit goes down to what the loop times say the link carries: jitter on a far link costs
+// it one frame, a slow link's queue all but one.
+TEST(QueueWatch, LowersTheLimitToWhatTheLinkCarries) {
+    pacing::QueueWatch far;
+    far.read(0, 0, 7, 7, 100 * kMs);
+    far.read(kMs, 6, 7, 7, kMs + 130 * kMs); // 30 ms late behind 6: 100 x 6 / 30 = 20
+    EXPECT_EQ(far.limit(), 6u) << "one fewer, no more";
+    pacing::QueueWatch stalled;
+    stalled.read(0, 0, 7, 7, 100 * kMs);
+    stalled.read(kMs, 6, 7, 7, kMs + 300 * kMs); // 100 x 6 / 200 = 3
+    EXPECT_EQ(stalled.limit(), 3u);
+    pacing::QueueWatch slow;
+    slow.read(0, 0, 4, 4, 25 * kMs);
+    slow.read(kMs, 3, 4, 4, kMs + 100 * kMs); // 25 x 3 / 75 = 1
+    EXPECT_EQ(slow.limit(), 1u);
 }

@@ -55,7 +55,7 @@ function viewer(port, acked, maxRateHz) {
   await sleep(Number(secondsText) * 1000);
   const out = {};
   for (const [name, v] of [['page', page], ['foxglove', foxglove]])
-    out[name] = { p50_ms: pct(v.ages, 0.5), p90_ms: pct(v.ages, 0.9), frames: v.ages.length };
+    out[name] = { p50_ms: pct(v.ages, 0.5), p90_ms: pct(v.ages, 0.9), p99_ms: pct(v.ages, 0.99), frames: v.ages.length };
   console.log(JSON.stringify(out));
   page.ws.terminate(); foxglove.ws.terminate();
   web.kill('SIGTERM'); handd.kill('SIGTERM');

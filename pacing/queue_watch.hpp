@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <limits>
 
-namespace handd::server {
+namespace handd::pacing {
 
 // The kernel's minimum RTT cannot tell a far link from a slow one: over a slow link it is a
 // frame's own transmit time (a 6.3 kB frame in one segment takes 25 ms at 2 Mbit/s), or it
@@ -14,17 +14,20 @@ namespace handd::server {
 // to the FrameRead that reads it) is its transmit time plus the path's round trip plus the
 // queue before it. The least loop time of the last seconds is the link without a queue; a
 // frame that was written behind others and came back more than a quarter of that (at least
-// 2 ms) later waited for them: the link is what limits, and the limit goes down to the frames
-// that were ahead of it, one at the least. After a hold (4 s, doubled after each try that
-// queued again, to 64 s) the limit tries one frame more; kept while frames written at it come
+// 5 ms) later waited for them: the link is what limits. It waited about one transmit time
+// per frame ahead, so the link carries the least loop time over that many frames on their way
+// without a queue: the limit goes down to that, one at the least and one fewer than before at
+// the most. After a hold (10 s, doubled after each try that
+// queued again, to 160 s: a try over a slow link costs a frame or two a transmit time older)
+// the limit tries one frame more; kept while frames written at it come
 // back without a queue, so a far link whose reads are merely late climbs back to its cap one
 // frame per round trip.
 class QueueWatch {
 public:
     static constexpr std::int64_t kBasePeriodNs = 10'000'000'000; // the least loop time's memory
-    static constexpr std::int64_t kFirstHoldNs = 4'000'000'000;
-    static constexpr std::int64_t kMaxHoldNs = 64'000'000'000;
-    static constexpr std::int64_t kMinSlackNs = 2'000'000;
+    static constexpr std::int64_t kFirstHoldNs = 10'000'000'000;
+    static constexpr std::int64_t kMaxHoldNs = 160'000'000'000;
+    static constexpr std::int64_t kMinSlackNs = 5'000'000;
     static constexpr std::uint32_t kUnlimited = std::numeric_limits<std::uint32_t>::max();
 
     // A frame written at `written_ns` with `ahead` frames written and unread before it was
@@ -52,4 +55,4 @@ private:
     std::uint64_t queued_ = 0;
 };
 
-} // namespace handd::server
+} // namespace handd::pacing

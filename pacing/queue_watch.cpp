@@ -1,9 +1,9 @@
 // A paced session's queue watch: the least loop time, the limit, its hold and its tries.
-#include "daemon/server/queue_watch.hpp"
+#include "pacing/queue_watch.hpp"
 
 #include <algorithm>
 
-namespace handd::server {
+namespace handd::pacing {
 
 void QueueWatch::read(std::int64_t written_ns, std::uint32_t ahead, std::uint32_t window,
                       std::uint32_t cap, std::int64_t now_ns) {
@@ -22,7 +22,12 @@ void QueueWatch::read(std::int64_t written_ns, std::uint32_t ahead, std::uint32_
     const std::int64_t slack = std::max(base_ns_ / 4, kMinSlackNs);
     if (ahead > 0 && loop > base_ns_ + slack) {
         ++queued_;
-        limit_ = std::max<std::uint32_t>(1, std::min(window - 1, ahead));
+        // It waited about `ahead` transmit times: each took (loop - base) / ahead, and the
+        // link without a queue carries base / that many frames on their way.
+        const double fit =
+            static_cast<double>(base_ns_) * ahead / static_cast<double>(loop - base_ns_);
+        const std::uint32_t most = std::max<std::uint32_t>(1, window - 1);
+        limit_ = fit < 1 ? 1 : fit >= most ? most : static_cast<std::uint32_t>(fit);
         if (trying_)
             hold_ns_ = std::min(2 * hold_ns_, kMaxHoldNs);
         trying_ = false;
@@ -40,4 +45,4 @@ void QueueWatch::read(std::int64_t written_ns, std::uint32_t ahead, std::uint32_
     }
 }
 
-} // namespace handd::server
+} // namespace handd::pacing

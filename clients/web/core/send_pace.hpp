@@ -1,0 +1,49 @@
+// Messages one WebSocket has written and its peer's TCP has not yet acknowledged, and whether
+// the next may go (pure: the socket's counts are given).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include "pacing/queue_watch.hpp"
+
+namespace handd::web {
+
+// A message is on its way from its write until TCP has acknowledged its last byte. The next
+// is written only while fewer than the window are on their way, so what waits in the outbox,
+// the newest, is what goes next. The window is up to 8 messages (a far link that drains fast
+// keeps its rate: 8 per round trip), no more than the queue watch finds the link carries
+// without a queue (one, over a slow link), from the messages' own loop times.
+class SendPace {
+public:
+    static constexpr std::uint32_t kMaxOnTheirWay = 8;
+
+    // The socket's stream offsets: `acked` bytes TCP has acknowledged, in all. Messages wholly
+    // acknowledged are counted off (their loop times to the queue watch). True when the next
+    // message may be written.
+    bool mayWrite(std::uint64_t acked, std::int64_t now_ns);
+    // A message was written at `at_ns`, and the socket's stream now ends at `end` (bytes
+    // acknowledged and bytes the kernel still holds).
+    void wrote(std::uint64_t end, std::int64_t at_ns);
+    std::uint32_t onTheirWay() const { return count_; }
+    std::uint32_t window() const {
+        return watch_.limit() < kMaxOnTheirWay ? watch_.limit() : kMaxOnTheirWay;
+    }
+    const pacing::QueueWatch& queueWatch() const { return watch_; }
+
+private:
+    struct Sent {
+        std::uint64_t end = 0;
+        std::int64_t at_ns = 0;
+        std::uint32_t ahead = 0, window = 1;
+    };
+    std::array<Sent, kMaxOnTheirWay> sent_{};
+    std::uint32_t count_ = 0;
+    pacing::QueueWatch watch_;
+};
+
+// The bytes TCP has acknowledged on `fd` in all (TCP_INFO's tcpi_bytes_acked); false when the
+// socket says none (not TCP, an old kernel).
+bool tcpBytesAcked(int fd, std::uint64_t& acked);
+
+} // namespace handd::web
