@@ -13,8 +13,6 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
-#include <linux/sockios.h>
-#include <sys/ioctl.h>
 
 #include "clients/web/core/channels.hpp"
 #include "clients/web/core/counters.hpp"
@@ -36,8 +34,8 @@ constexpr std::size_t kHeaderLimit = 8 * 1024;
 constexpr std::size_t kBodyLimit = 4 * 1024;
 constexpr std::size_t kClientMessageLimit = 64 * 1024;
 constexpr auto kHttpTimeout = std::chrono::seconds(10);
-// While messages are on their way (SendPace), the socket is looked at again this often, at
-// first 1 ms after the write, doubling (docs/web.md, "Pacing").
+// While messages are on their way (SendPace), the socket is looked at again after 1 ms,
+// doubling to this (docs/web.md, "Reading handd, pacing viewers").
 constexpr auto kMaxPoll = std::chrono::milliseconds(4);
 
 class Gateway;
@@ -61,7 +59,6 @@ private:
     void read();
     void onMessage();
     void pump();
-    void wrote(std::int64_t at_ns);
     void reply(int level, const std::string& text);
 
     Gateway& gateway_;
@@ -375,33 +372,16 @@ void WsSession::offer(Channel channel, const PayloadPtr& payload, std::int64_t n
     pump();
 }
 
-// The message written at `at_ns` is wholly in the kernel: the stream ends at what TCP has
-// acknowledged and what the kernel still holds (SIOCOUTQ).
-void WsSession::wrote(std::int64_t at_ns) {
-    const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
-    std::uint64_t acked = 0;
-    int held = 0;
-    if (tcpBytesAcked(fd, acked) && ::ioctl(fd, SIOCOUTQ, &held) == 0 && held >= 0)
-        pace_.wrote(acked + static_cast<std::uint64_t>(held), at_ns);
-}
-
 void WsSession::pump() {
     if (closed_ || writing_ || waiting_)
         return;
-    // Acks are counted at every look while messages are on their way, with or without one to
-    // write: a loop time counted late would look like a queue.
+    // Pace by the link (SendPace): acks counted at every look, a message or not to write.
     const auto now = std::chrono::steady_clock::now();
     const std::int64_t now_ns = now.time_since_epoch().count();
-    std::uint64_t acked = 0;
-    const bool room =
-        pace_.onTheirWay() == 0 ||
-        !tcpBytesAcked(beast::get_lowest_layer(ws_).socket().native_handle(), acked) ||
-        pace_.mayWrite(acked, now_ns);
+    const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
+    const bool room = roomOn(pace_, fd, now_ns);
     if (outbox_.empty())
         return;
-    // Pace by the link: write only while fewer messages than the window are on their way, so
-    // what waits in the outbox, the newest, is what goes next. A socket that says nothing of
-    // its acks (not TCP) is not held.
     if (!room) {
         if (now - drained_at_ > gateway_.options().stall_timeout)
             return close("stalled (its kernel queue did not drain)");
@@ -422,12 +402,12 @@ void WsSession::pump() {
         return;
     current_ = std::move(*next);
     writing_ = true;
-    auto done = [self = shared_from_this(), now_ns](beast::error_code ec, std::size_t) {
+    auto done = [self = shared_from_this(), fd, now_ns](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         self->current_ = {};
         if (ec)
             return self->close(nullptr);
-        self->wrote(now_ns);
+        wroteOn(self->pace_, fd, now_ns);
         self->pump();
     };
     if (current_.text) {

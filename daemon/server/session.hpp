@@ -94,6 +94,8 @@ public:
     void setAdmitted() { admitted_ = true; }
     // LATEST frames replaced, while due, by a newer one (a gate still held the last one).
     std::uint64_t conflated() const { return conflated_; }
+    // Paced: how often its frames' loop times showed a queue in the link (QueueWatch).
+    std::uint64_t linkQueued() const { return latest_ ? latest_->queueWatch().queued() : 0; }
 
 private:
     using Clock = std::chrono::steady_clock;

@@ -57,9 +57,12 @@ void Shard::updateWakeAt() {
 
 void Shard::sessionEnded(Session& session, DisconnectReason reason) {
     log::server().info(
-        "client {} ({}) disconnected: {}{}", session.id(), session.peer(), reasonName(reason),
+        "client {} ({}) disconnected: {}{}{}", session.id(), session.peer(), reasonName(reason),
         session.conflated() > 0 ? ", " + std::to_string(session.conflated()) + " frames conflated"
-                                : std::string());
+                                : std::string(),
+        session.linkQueued() > 0
+            ? ", its link seen to queue " + std::to_string(session.linkQueued()) + " times"
+            : std::string());
     state().countDisconnect(reason);
     if (sessions_.remove(session))
         --state().counters.clients;

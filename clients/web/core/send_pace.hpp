@@ -42,8 +42,12 @@ private:
     pacing::QueueWatch watch_;
 };
 
-// The bytes TCP has acknowledged on `fd` in all (TCP_INFO's tcpi_bytes_acked); false when the
-// socket says none (not TCP, an old kernel).
-bool tcpBytesAcked(int fd, std::uint64_t& acked);
+// The socket `fd` under `pace`: whether the next message may go, messages TCP acknowledged
+// (TCP_INFO's tcpi_bytes_acked) counted off first. A socket that says nothing of its acks
+// (not TCP, an old kernel) is not held.
+bool roomOn(SendPace& pace, int fd, std::int64_t now_ns);
+// The message written at `at_ns` is wholly in the kernel: the stream ends at what TCP has
+// acknowledged and what the kernel still holds (SIOCOUTQ).
+void wroteOn(SendPace& pace, int fd, std::int64_t at_ns);
 
 } // namespace handd::web

@@ -1,15 +1,20 @@
-// TCP_INFO's tcpi_bytes_acked, from the kernel's own struct (glibc's lags behind it).
+// A WebSocket's SendPace against its socket: TCP_INFO's tcpi_bytes_acked, from the kernel's own
+// struct (glibc's lags behind it), and SIOCOUTQ.
 #include <cstddef>
 
+#include <linux/sockios.h>
 #include <linux/tcp.h>
 #include <netinet/in.h>
+#include <sys/ioctl.h>
 #include <sys/socket.h>
 
 #include "clients/web/core/send_pace.hpp"
 
 namespace handd::web {
 
-bool tcpBytesAcked(int fd, std::uint64_t& acked) {
+namespace {
+
+bool bytesAcked(int fd, std::uint64_t& acked) {
     tcp_info info{};
     socklen_t len = sizeof(info);
     if (::getsockopt(fd, IPPROTO_TCP, TCP_INFO, &info, &len) != 0 ||
@@ -17,6 +22,20 @@ bool tcpBytesAcked(int fd, std::uint64_t& acked) {
         return false;
     acked = info.tcpi_bytes_acked;
     return true;
+}
+
+} // namespace
+
+bool roomOn(SendPace& pace, int fd, std::int64_t now_ns) {
+    std::uint64_t acked = 0;
+    return pace.onTheirWay() == 0 || !bytesAcked(fd, acked) || pace.mayWrite(acked, now_ns);
+}
+
+void wroteOn(SendPace& pace, int fd, std::int64_t at_ns) {
+    std::uint64_t acked = 0;
+    int held = 0;
+    if (bytesAcked(fd, acked) && ::ioctl(fd, SIOCOUTQ, &held) == 0 && held >= 0)
+        pace.wrote(acked + static_cast<std::uint64_t>(held), at_ns);
 }
 
 } // namespace handd::web

@@ -1,5 +1,6 @@
 // LatestFrame alone: newest replaces, what counts as conflated, and its gates in order: the
-// paced FrameRead, max_rate_hz, the kernel's queue, the retry without a tick.
+// paced FrameRead and its window (the queue watch, on model links), max_rate_hz, the
+// kernel's queue, the retry without a tick.
 // links: handd_server handd_pacing
 #include <algorithm>
 #include <memory>
