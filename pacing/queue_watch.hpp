@@ -14,7 +14,8 @@ namespace handd::pacing {
 // to the FrameRead that reads it) is its transmit time plus the path's round trip plus the
 // queue before it. The least loop time of the last seconds is the link without a queue; a
 // frame that was written behind others and came back more than a quarter of that (at least
-// 5 ms) later waited for them: the link is what limits. It waited about one transmit time
+// 8 ms) later waited for them (two such in a row: one late read alone is the host's or the
+// peer's), and the link is what limits. It waited about one transmit time
 // per frame ahead, so the link carries the least loop time over that many frames on their way
 // without a queue: the limit goes down to that, one at the least and one fewer than before at
 // the most. After a hold (10 s, doubled after each try that
@@ -27,8 +28,13 @@ public:
     static constexpr std::int64_t kBasePeriodNs = 10'000'000'000; // the least loop time's memory
     static constexpr std::int64_t kFirstHoldNs = 10'000'000'000;
     static constexpr std::int64_t kMaxHoldNs = 160'000'000'000;
-    static constexpr std::int64_t kMinSlackNs = 5'000'000;
+    static constexpr std::int64_t kMinSlackNs = 8'000'000;
     static constexpr std::uint32_t kUnlimited = std::numeric_limits<std::uint32_t>::max();
+
+    // `first_limit`: kUnlimited, the cap alone until a queue is seen; or a limit to climb
+    // from, so that the least loop time is learnt before any queue can stand in the link.
+    explicit QueueWatch(std::uint32_t first_limit = kUnlimited)
+        : limit_(first_limit) {}
 
     // A frame written at `written_ns` with `ahead` frames written and unread before it was
     // read at `now_ns`; `window`: the window it was written under (the cap and this limit),
@@ -45,13 +51,14 @@ public:
 private:
     static constexpr std::int64_t kNone = std::numeric_limits<std::int64_t>::max();
 
-    std::uint32_t limit_ = kUnlimited;
+    std::uint32_t limit_;
     std::int64_t base_ns_ = kNone; // the least loop time, of this period and the one before
     std::int64_t period_min_ns_ = kNone;
     std::int64_t period_end_ns_ = 0;
     std::int64_t hold_ns_ = kFirstHoldNs;
     std::int64_t grow_at_ns_ = 0;
     bool trying_ = false; // the limit was raised and no frame written at it has come back yet
+    std::uint32_t late_in_row_ = 0; // reads in a row that came back late behind others
     std::uint64_t queued_ = 0;
 };
 

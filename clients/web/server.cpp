@@ -373,15 +373,13 @@ void WsSession::offer(Channel channel, const PayloadPtr& payload, std::int64_t n
 }
 
 void WsSession::pump() {
-    if (closed_ || writing_ || waiting_)
+    if (closed_ || writing_ || waiting_ || outbox_.empty())
         return;
-    // Pace by the link (SendPace): acks counted at every look, a message or not to write.
+    // Pace by the link (SendPace; the acks' times are the kernel's, however late this looks).
     const auto now = std::chrono::steady_clock::now();
     const std::int64_t now_ns = now.time_since_epoch().count();
     const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
     const bool room = roomOn(pace_, fd, now_ns);
-    if (outbox_.empty())
-        return;
     if (!room) {
         if (now - drained_at_ > gateway_.options().stall_timeout)
             return close("stalled (its kernel queue did not drain)");

@@ -66,7 +66,8 @@ TEST(SendPace, ASlowLinkHasOneMessageOnItsWay) {
 TEST(SendPace, AFarFastLinkKeepsItsRate) {
     const PacedRun far = paced(kMs / 10, 100 * kMs, 3);
     EXPECT_EQ(far.window, web::SendPace::kMaxOnTheirWay);
-    EXPECT_GE(far.written, 2 * 60) << "8 on their way a 100 ms round trip: 80 a second";
+    EXPECT_GE(far.written, 2 * 60)
+        << "64 on their way a 100 ms round trip: the source's 1000 a second";
     EXPECT_EQ(far.worst_wait, 0);
 }
 

@@ -382,13 +382,16 @@ TEST(QueueWatch, HoldsTriesAndClimbsBack) {
     const std::int64_t s = 1'000'000'000;
     EXPECT_EQ(watch.limit(), pacing::QueueWatch::kUnlimited);
     watch.read(0, 0, 4, 4, 25 * kMs);        // alone: the base, 25 ms
-    watch.read(10 * kMs, 1, 4, 4, 60 * kMs); // behind one, 50 ms: queued
+    watch.read(10 * kMs, 1, 4, 4, 60 * kMs); // behind one, 50 ms: late, once
+    EXPECT_EQ(watch.limit(), pacing::QueueWatch::kUnlimited) << "one late read is no queue";
+    watch.read(20 * kMs, 1, 4, 4, 70 * kMs); // twice in a row: queued
     EXPECT_EQ(watch.limit(), 1u);
     EXPECT_EQ(watch.queued(), 1u);
     watch.read(s, 0, 1, 4, s + 25 * kMs); // before the hold: no try
     EXPECT_EQ(watch.limit(), 1u);
     watch.read(11 * s, 0, 1, 4, 11 * s + 26 * kMs); // the hold is over: tries 2
     EXPECT_EQ(watch.limit(), 2u);
+    watch.read(11 * s, 1, 2, 4, 11 * s + 50 * kMs);
     watch.read(11 * s, 1, 2, 4, 11 * s + 50 * kMs); // it queued: back, and hold 20 s
     EXPECT_EQ(watch.limit(), 1u);
     watch.read(30 * s, 0, 1, 4, 30 * s + 25 * kMs); // 19 s later: still held
@@ -410,13 +413,16 @@ TEST(QueueWatch, LowersTheLimitToWhatTheLinkCarries) {
     pacing::QueueWatch far;
     far.read(0, 0, 7, 7, 100 * kMs);
     far.read(kMs, 6, 7, 7, kMs + 130 * kMs); // 30 ms late behind 6: 100 x 6 / 30 = 20
+    far.read(kMs, 6, 7, 7, kMs + 130 * kMs);
     EXPECT_EQ(far.limit(), 6u) << "one fewer, no more";
     pacing::QueueWatch stalled;
     stalled.read(0, 0, 7, 7, 100 * kMs);
     stalled.read(kMs, 6, 7, 7, kMs + 300 * kMs); // 100 x 6 / 200 = 3
+    stalled.read(kMs, 6, 7, 7, kMs + 300 * kMs);
     EXPECT_EQ(stalled.limit(), 3u);
     pacing::QueueWatch slow;
     slow.read(0, 0, 4, 4, 25 * kMs);
     slow.read(kMs, 3, 4, 4, kMs + 100 * kMs); // 25 x 3 / 75 = 1
+    slow.read(kMs, 3, 4, 4, kMs + 100 * kMs);
     EXPECT_EQ(slow.limit(), 1u);
 }
