@@ -18,11 +18,11 @@ namespace handd::pacing {
 // peer's), and the link is what limits. It waited about one transmit time
 // per frame ahead, so the link carries the least loop time over that many frames on their way
 // without a queue: the limit goes down to that, one at the least and one fewer than before at
-// the most. After a hold (10 s, doubled after each try that
-// queued again, to 160 s: a try over a slow link costs a frame or two a transmit time older)
-// the limit tries one frame more; kept while frames written at it come
-// back without a queue, so a far link whose reads are merely late climbs back to its cap one
-// frame per round trip.
+// the most. After a hold (10 s, doubled after each try that queued again, to 160 s: a try
+// over a slow link costs a frame or two a transmit time older) the limit tries one frame
+// more: the try ends at its first late read, back to the limit before it; kept while frames
+// written at it come back without a queue, so a far link whose reads were merely late climbs
+// back to its cap one frame per round trip.
 class QueueWatch {
 public:
     static constexpr std::int64_t kBasePeriodNs = 10'000'000'000; // the least loop time's memory
