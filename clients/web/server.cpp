@@ -1,5 +1,5 @@
 // Boost.Beast WebSocket sessions (plain or TLS), the fan-out of the source's messages to them,
-// and their pacing by what each socket's kernel queue has not yet delivered.
+// and their pacing by TCP's acks (SendPace: what each link carries without a queue).
 #include "clients/web/server.hpp"
 
 #include <atomic>
@@ -8,11 +8,10 @@
 #include <memory>
 #include <unordered_set>
 
-#include <linux/sockios.h>
 #include <openssl/ssl.h>
-#include <sys/ioctl.h>
 
 #include "clients/web/core/outbox.hpp"
+#include "clients/web/core/send_pace.hpp"
 #include "clients/web/core/source.hpp"
 #include "clients/web/http_session.hpp"
 #include "tls/server_policy.hpp"
@@ -22,10 +21,9 @@ namespace handd::web {
 namespace {
 
 constexpr std::size_t kClientMessageLimit = 64 * 1024;
-// Bytes the kernel may still hold for a peer (sent, unacknowledged) when the next message is
-// written: about one frame, so a slow link has one frame on its way and the next one waiting
-// is the newest (docs/web.md, "Pacing").
-constexpr int kUnsentBudget = 16 * 1024;
+// While messages are on their way (SendPace), the socket is looked at again after 1 ms,
+// doubling to this (docs/web.md, "Reading handd, pacing viewers").
+constexpr auto kMaxPoll = std::chrono::milliseconds(4);
 
 class Gateway;
 
@@ -57,6 +55,7 @@ private:
     ws::stream<Stream> ws_;
     beast::flat_buffer in_;
     Outbox outbox_;
+    SendPace pace_;
     Outgoing current_;
     std::uint8_t header_[kMessageDataHeader] = {};
     bool writing_ = false, waiting_ = false, closed_ = false;
@@ -271,17 +270,17 @@ void WsSession<Stream>::offer(Channel channel, const PayloadPtr& payload, std::i
 template <class Stream> void WsSession<Stream>::pump() {
     if (closed_ || writing_ || waiting_ || outbox_.empty())
         return;
-    // Pace by the link: write only once the kernel has handed the peer (nearly) all of the
-    // last message, so what waits in the outbox, the newest, is what goes next.
-    int unsent = 0;
+    // Pace by the link (SendPace; the acks' times are the kernel's, however late this looks).
     const auto now = std::chrono::steady_clock::now();
-    if (::ioctl(beast::get_lowest_layer(ws_).socket().native_handle(), SIOCOUTQ, &unsent) == 0 &&
-        unsent > kUnsentBudget) {
+    const std::int64_t now_ns = now.time_since_epoch().count();
+    const int fd = beast::get_lowest_layer(ws_).socket().native_handle();
+    const bool room = roomOn(pace_, fd, now_ns);
+    if (!room) {
         if (now - drained_at_ > gateway_.options().stall_timeout)
             return close("stalled (its kernel queue did not drain)");
         waiting_ = true;
         drain_.expires_after(poll_);
-        poll_ = std::min(poll_ * 2, std::chrono::milliseconds(50));
+        poll_ = std::min(poll_ * 2, std::chrono::milliseconds(kMaxPoll));
         drain_.async_wait([self = this->shared_from_this()](beast::error_code ec) {
             self->waiting_ = false;
             if (!ec)
@@ -296,11 +295,12 @@ template <class Stream> void WsSession<Stream>::pump() {
         return;
     current_ = std::move(*next);
     writing_ = true;
-    auto done = [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
+    auto done = [self = this->shared_from_this(), fd, now_ns](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         self->current_ = {};
         if (ec)
             return self->close(nullptr);
+        wroteOn(self->pace_, fd, now_ns);
         self->pump();
     };
     if (current_.text) {

@@ -103,6 +103,8 @@ public:
     void setAdmitted() { admitted_ = true; }
     // LATEST frames replaced, while due, by a newer one (a gate still held the last one).
     std::uint64_t conflated() const { return conflated_; }
+    // Paced: how often its frames' loop times showed a queue in the link (QueueWatch).
+    std::uint64_t linkQueued() const { return latest_ ? latest_->queueWatch().queued() : 0; }
 
 private:
     using Clock = std::chrono::steady_clock;
@@ -146,7 +148,7 @@ private:
     LatestFrame::Verdict latestGate();
     void gatherLatest();
     void onFrameRead(std::uint64_t seq);
-    void measureLink();
+    std::int64_t measureLink();
     // ---- session_deltas.cpp: object deltas
     void onSceneRequest();
     // Frame `seq` went to this session (queued whole, or taken to be written): the next lists
