@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <future>
+#include <limits>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -126,14 +127,18 @@ public:
 
 private:
     // Until every session has written its Goodbye, after the frames it had queued (a logger
-    // gets its stream to the end), for at most kStopDrain; then, for at most kStopLinger more,
+    // gets its stream to the end), as long as the queued frames keep leaving: at most
+    // kStopStall without one leaving, kStopDrain in all; then, for at most kStopLinger more,
     // until their peers have closed, so that no reset destroys what is still in flight. What
     // a session could not send in time is logged, counted by frame.
     void awaitGoodbyes() {
         using namespace std::chrono_literals;
         const auto start = std::chrono::steady_clock::now();
+        auto moved = start;
+        std::size_t queued_before = std::numeric_limits<std::size_t>::max();
         SessionManager::Speaking left;
         bool drained = false;
+        auto drained_at = start;
         while (true) {
             left = {};
             for (auto& shard : shards_) {
@@ -144,20 +149,28 @@ private:
                 left.frames_queued += s.frames_queued;
                 left.open += s.open;
             }
-            const auto waited = std::chrono::steady_clock::now() - start;
-            if (!drained && (left.sessions == 0 || waited >= kStopDrain)) {
+            const auto now = std::chrono::steady_clock::now();
+            if (left.frames_queued < queued_before)
+                moved = now;
+            queued_before = left.frames_queued;
+            if (!drained &&
+                (left.sessions == 0 || now - moved >= kStopStall || now - start >= kStopDrain)) {
                 drained = true;
+                drained_at = now;
                 if (left.sessions > 0)
-                    log::server().warn("stopping: {} clients had not taken their last {} "
-                                       "frames after {} ms; closed without them",
-                                       left.sessions, left.frames_queued, kStopDrain.count());
+                    log::server().warn(
+                        "stopping: {} clients had not taken their last {} frames after {} ms; "
+                        "closed without them",
+                        left.sessions, left.frames_queued,
+                        std::chrono::duration_cast<std::chrono::milliseconds>(now - start).count());
             }
-            if (drained && (left.open == 0 || waited >= kStopDrain + kStopLinger))
+            if (drained && (left.open == 0 || now - drained_at >= kStopLinger))
                 return;
             std::this_thread::sleep_for(5ms);
         }
     }
-    static constexpr std::chrono::milliseconds kStopDrain{1000};
+    static constexpr std::chrono::milliseconds kStopStall{500};
+    static constexpr std::chrono::milliseconds kStopDrain{5000};
     static constexpr std::chrono::milliseconds kStopLinger{200};
 
     // A new connection: round robin over the shards, its socket moved to its shard's

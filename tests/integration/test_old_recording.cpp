@@ -1,9 +1,12 @@
 // A one-hand run recorded before two hands (protocol minor 8, handd at ef6a2af) replayed through
 // today's handd: its frames, in the frame dump and to a client of protocol minor 4 over a real
 // socket, are the frames of the recorded run, field by field (tests/data/one-hand-minor8.*).
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
@@ -103,12 +106,17 @@ TEST(OldRecording, AMinor4ClientDecodesTheRecordedValues) {
     EXPECT_EQ(c.welcome().hands_size(), 0);
     int compared = 0;
     v1::ServerMessage m;
-    std::uint64_t last = 0;
+    std::uint64_t first = 0, last = 0;
+    std::vector<std::pair<std::uint64_t, std::uint64_t>> dropped; // told by FramesDropped
     while (c.next(m, 3000ms)) {
         if (m.has_goodbye())
             break;
+        if (m.has_event() && m.event().has_frames_dropped())
+            dropped.emplace_back(m.event().frames_dropped().first_seq(),
+                                 m.event().frames_dropped().last_seq());
         if (!m.has_frame())
             continue;
+        first = first == 0 ? m.frame().seq() : first;
         last = m.frame().seq();
         const auto it = was.find(m.frame().seq());
         if (it == was.end())
@@ -116,6 +124,19 @@ TEST(OldRecording, AMinor4ClientDecodesTheRecordedValues) {
         expectSameFrame(it->second, m.frame());
         ++compared;
     }
+    ASSERT_TRUE(c.goodbye().has_value()) << "the daemon said Goodbye at the replay's end";
+    EXPECT_EQ(c.goodbye()->reason(), v1::GOODBYE_REASON_SHUTDOWN);
     EXPECT_GE(last, 1500u) << "the client read to the recording's end";
-    EXPECT_GE(compared, 50) << "the frames after the client connected";
+    // Every recorded frame from the client's first one on (when it connected depends on the
+    // host), but those the daemon said it dropped.
+    int owed = 0;
+    for (const auto& recorded : was) {
+        const std::uint64_t seq = recorded.first;
+        const bool told = std::any_of(dropped.begin(), dropped.end(), [seq](const auto& d) {
+            return seq >= d.first && seq <= d.second;
+        });
+        owed += seq >= first && !told;
+    }
+    EXPECT_EQ(compared, owed);
+    EXPECT_GE(compared, 10) << "the frames after the client connected";
 }

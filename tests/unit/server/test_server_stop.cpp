@@ -78,8 +78,8 @@ TEST(ServerStop, AnEveryFrameClientGetsItsQueuedFramesBeforeGoodbye) {
         EXPECT_EQ(seqs[static_cast<std::size_t>(i)], static_cast<std::uint64_t>(i + 1));
 }
 
-// A logger that reads nothing more: the stop waits for it at most its bound (1 s to drain,
-// 0.2 s to linger), then closes it; a reading client beside it gets its Goodbye at once.
+// A logger that reads nothing more: the stop waits for it only while frames leave (0.5 s
+// without one), then closes it.
 TEST(ServerStop, AClientThatTakesNothingDoesNotHoldTheStop) {
     server::Server s(smallBuffers(), handd::testing::minimalHooks());
     s.start();
@@ -89,8 +89,8 @@ TEST(ServerStop, AClientThatTakesNothingDoesNotHoldTheStop) {
     const auto start = std::chrono::steady_clock::now();
     s.stop();
     const auto took = std::chrono::steady_clock::now() - start;
-    // The bound is what is checked, not a speed: it cannot end before the drain's second.
-    EXPECT_GE(took, 1000ms);
+    // The bound is what is checked, not a speed: it cannot end before half a second still.
+    EXPECT_GE(took, 500ms);
     EXPECT_LT(took, 30s) << "bounded, not waiting for the reader";
     // What it got: some frames in order, then the connection closed without the tail.
     std::vector<std::uint64_t> seqs;
