@@ -9,9 +9,9 @@
 #include <optional>
 
 #include "daemon/server/frame_budget.hpp"
-#include "pacing/queue_watch.hpp"
 #include "daemon/server/rate_schedule.hpp"
 #include "handd/v1/handd.pb.h"
+#include "pacing/queue_watch.hpp"
 #include "wire/framing.hpp"
 
 namespace handd::server {

@@ -84,15 +84,9 @@ std::string GatewayProcess::log() const {
 
 std::string httpGet(int port, const std::string& target, const std::string& extra_headers,
                     int timeout_ms) {
-    const int fd = ::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0);
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-        ::close(fd);
+    const int fd = rawConnect(port, 0);
+    if (fd < 0)
         return {};
-    }
     const std::string request = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" +
                                 extra_headers + "Connection: close\r\n\r\n";
     (void)::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
