@@ -62,6 +62,10 @@ private:
     std::chrono::steady_clock::time_point drained_at_ = std::chrono::steady_clock::now();
     std::chrono::milliseconds poll_{1};
     asio::steady_timer drain_;
+    // A write that has not completed within the stall timeout: a peer whose receive window
+    // stayed shut while the pace still had room (pump() sees no stall while writing).
+    asio::steady_timer write_stall_;
+    std::uint64_t writes_ = 0;
 };
 
 class Gateway : public SourceSink, public HttpHost {
@@ -152,7 +156,8 @@ WsSession<Stream>::WsSession(Gateway& gateway, Stream&& stream)
     : gateway_(gateway)
     , slot_(gateway)
     , ws_(std::move(stream))
-    , drain_(ws_.get_executor()) {}
+    , drain_(ws_.get_executor())
+    , write_stall_(ws_.get_executor()) {}
 
 template <class Stream> void WsSession<Stream>::start(Request request) {
     ws::stream_base::timeout timeout{};
@@ -188,6 +193,7 @@ template <class Stream> void WsSession<Stream>::close(const char* why) {
     beast::get_lowest_layer(ws_).socket().shutdown(tcp::socket::shutdown_both, ignored);
     beast::get_lowest_layer(ws_).socket().close(ignored);
     drain_.cancel();
+    write_stall_.cancel();
     gateway_.remove(this->shared_from_this());
 }
 
@@ -295,9 +301,16 @@ template <class Stream> void WsSession<Stream>::pump() {
         return;
     current_ = std::move(*next);
     writing_ = true;
+    write_stall_.expires_after(gateway_.options().stall_timeout);
+    write_stall_.async_wait(
+        [self = this->shared_from_this(), write = ++writes_](beast::error_code ec) {
+            if (!ec && self->writing_ && self->writes_ == write)
+                self->close("stalled (a write waited longer than the stall timeout)");
+        });
     auto done = [self = this->shared_from_this(), fd, now_ns](beast::error_code ec, std::size_t) {
         self->writing_ = false;
         self->current_ = {};
+        self->write_stall_.cancel();
         if (ec)
             return self->close(nullptr);
         wroteOn(self->pace_, fd, now_ns);
