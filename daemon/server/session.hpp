@@ -92,9 +92,9 @@ public:
     // again without a tick (should none come, a paused daemon: then it is due by the clock).
     void lookAgain();
 
-    bool streaming() const { return streaming_ && !closing_ && !ending_; }
-    bool wantsEvents() const { return (streaming_ || welcome_pending_) && !closing_ && !ending_; }
-    bool wantsFrames() const { return streaming_ && !closing_ && !ending_ && !sub_.no_frames; }
+    bool streaming() const { return streaming_ && !closing_ && !ending(); }
+    bool wantsEvents() const { return (streaming_ || welcome_pending_) && !closing_ && !ending(); }
+    bool wantsFrames() const { return streaming_ && !closing_ && !ending() && !sub_.no_frames; }
     const SessionSubscription& subscription() const { return sub_; }
     std::uint64_t id() const { return id_; }
     const std::string& peer() const { return peer_; }
@@ -139,6 +139,8 @@ private:
     void onAsyncWritten(std::error_code ec);
     void wrote();
     void finishGracefully();
+    void queueGoodbye(wire::SharedBytes bytes, DisconnectReason why);
+    bool ending() const { return ending_goodbye_ != nullptr; }
     // Half-closed: all it asked for answered and written. Then it closes.
     bool owesNothing() const;
     void onPeerShut();
@@ -188,8 +190,8 @@ private:
     // and the session closes once that is written (or at the half-close deadline).
     bool peer_shut_ = false;
     bool closing_ = false; // Goodbye queued: nothing else is sent
-    // goodbyeAfterQueued: the queued frames go first, then this Goodbye (ending_goodbye_).
-    bool ending_ = false;
+    // goodbyeAfterQueued's Goodbye, held while the queued frames go first (ending()); null
+    // once queued, when closing_ takes over.
     wire::SharedBytes ending_goodbye_;
     DisconnectReason ending_why_ = DisconnectReason::Shutdown;
     bool said_goodbye_ = false; // the Goodbye written, the send side shut

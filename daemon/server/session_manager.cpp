@@ -84,11 +84,6 @@ void SessionManager::fanOut(const wire::SharedBytes& message) {
     });
 }
 
-void SessionManager::goodbyeAll(v1::GoodbyeReason reason, const std::string& text,
-                                DisconnectReason why) {
-    forEach([&](Session& s) { s.goodbye(reason, text, why); });
-}
-
 void SessionManager::goodbyeAllAfterQueued(v1::GoodbyeReason reason, const std::string& text,
                                            DisconnectReason why) {
     forEach([&](Session& s) { s.goodbyeAfterQueued(reason, text, why); });

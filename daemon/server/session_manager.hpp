@@ -27,7 +27,6 @@ public:
                             std::uint64_t publication, FrameEncodings& encodings,
                             const wire::ObjectMirror& objects, SendBatch* batch = nullptr);
     void fanOut(const wire::SharedBytes& message); // to every session past its handshake
-    void goodbyeAll(v1::GoodbyeReason reason, const std::string& text, DisconnectReason why);
     void closeAll(DisconnectReason why);
     // Session::goodbyeAfterQueued on each.
     void goodbyeAllAfterQueued(v1::GoodbyeReason reason, const std::string& text,

@@ -146,16 +146,8 @@ void Session::gatherFrames() {
 void Session::maybeWrite(SendBatch* batch) {
     if (writing_ || closed_ || (welcome_pending_ && !closing_))
         return;
-    if (ending_ && !closing_ && every_->empty() && !every_->lossPending()) {
-        // The queued frames are written: now the Goodbye (goodbyeAfterQueued), as goodbye()
-        // sends it.
-        closing_ = true;
-        close_reason_ = ending_why_;
-        ++deadline_generation_;
-        deadline_timer_.cancel();
-        pongs_.clear();
-        control_.push_back(std::move(ending_goodbye_));
-    }
+    if (ending() && !closing_ && every_->empty() && !every_->lossPending())
+        queueGoodbye(std::move(ending_goodbye_), ending_why_); // the queued frames are written
     inflight_.clear();
     inflight_frames_ = 0;
     inflight_charged_ = 0;
@@ -277,25 +269,30 @@ void Session::goodbye(v1::GoodbyeReason reason, const std::string& text, Disconn
     if (tls_ &&
         !tls_ready_) // no TLS to say it through yet: the handshake's deadline, a full server
         return close(why);
+    queueGoodbye(goodbyeBytes(reason, text), why);
+    maybeWrite();
+}
+
+// Nothing is sent after the Goodbye but what is already on its way; the session closes once
+// it is written.
+void Session::queueGoodbye(wire::SharedBytes bytes, DisconnectReason why) {
     closing_ = true;
     close_reason_ = why;
     ++deadline_generation_;
     deadline_timer_.cancel();
     releaseQueued();
     pongs_.clear();
-    control_.push_back(goodbyeBytes(reason, text));
-    maybeWrite();
+    control_.push_back(std::move(bytes));
 }
 
 void Session::goodbyeAfterQueued(v1::GoodbyeReason reason, const std::string& text,
                                  DisconnectReason why) {
-    if (closing_ || closed_ || ending_)
+    if (closing_ || closed_ || ending())
         return;
     if (!every_ || (every_->empty() && !every_->lossPending()))
         return goodbye(reason, text, why);
     log::server().info("client {} ({}) '{}': goodbye after its {} queued frames: {}", id_, peer_,
                        name_, every_->size(), text);
-    ending_ = true;
     ending_goodbye_ = goodbyeBytes(reason, text);
     ending_why_ = why;
     maybeWrite();
