@@ -14,8 +14,8 @@ gtest_discover_tests(test_frame_json DISCOVERY_TIMEOUT 60)
 add_library(handd_view_testing STATIC scenario_daemon.cpp snapshot_check.cpp)
 handd_expose(handd_view_testing ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd_view_testing PUBLIC handd_client handd_recording_session handd_view_scene handd_view_image)
-target_link_libraries(handd_view_testing PRIVATE handd_test_unit) # listen_port.hpp
-target_compile_definitions(handd_view_testing PRIVATE HANDD_BIN="$<TARGET_FILE:handd>")
+target_link_libraries(handd_view_testing PRIVATE handd_test_unit # listen_port.hpp
+    handd_test_daemon) # execChild, stopChild
 
 add_executable(test_handlog_hands test_handlog_hands.cpp)
 handd_test_pch(test_handlog_hands)

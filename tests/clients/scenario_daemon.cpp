@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include "handd/client.hpp"
+#include "tests/integration/daemon_process.hpp"
 #include "tests/unit/harness/listen_port.hpp"
 
 namespace handd::testing {
@@ -44,12 +45,7 @@ ScenarioDaemon::ScenarioDaemon(const std::string& scenario, int port,
             dup2(fileno(f), 1);
             dup2(fileno(f), 2);
         }
-        std::vector<char*> argv;
-        for (auto& a : args)
-            argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
+        handd::testing::execChild(std::move(args));
     }
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
     for (;;) {
@@ -73,17 +69,7 @@ ScenarioDaemon::ScenarioDaemon(const std::string& scenario, int port,
 }
 
 void ScenarioDaemon::stop() {
-    if (pid_ <= 0)
-        return;
-    kill(pid_, SIGTERM);
-    int status = 0;
-    for (int i = 0; i < 100 && waitpid(pid_, &status, WNOHANG) == 0; ++i)
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    if (waitpid(pid_, &status, WNOHANG) == 0) {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status, 0);
-    }
-    pid_ = -1;
+    handd::testing::stopChild(pid_, SIGTERM, 5000);
 }
 
 ScenarioDaemon::~ScenarioDaemon() {
