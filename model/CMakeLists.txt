@@ -1,2 +1,9 @@
 # The contact model: pure, deterministic; depends on GLM only.
 handd_module(handd_model ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC glm::glm)
+# The step is the daemon's hot loop: -O3 made contact15 0.88 and objects100 0.77 of -O2, and
+# math errno and trapping math are never read here (sqrt inlines without its errno branch).
+# None of these changes a result bit: without -mfma GCC contracts nothing, and it reorders
+# no floating-point sum without -ffast-math (ModelDigest.MatchesTheCommittedDigests checks).
+# Debug builds (the sanitizers') keep their own -O.
+target_compile_options(handd_model PRIVATE
+    $<$<CONFIG:RelWithDebInfo,Release>:-O3 -fno-math-errno -fno-trapping-math>)

@@ -16,6 +16,19 @@ if(HANDD_BENCH)
         "^contact15: 10 steps, 20 calls of step\\(\\), 15 sensors touching")
     add_test(NAME ModelSteps.RefusesAnUnknownCase COMMAND model_steps contact16 10)
     set_tests_properties(ModelSteps.RefusesAnUnknownCase PROPERTIES WILL_FAIL TRUE)
+    # Every result bit of moving scenes, digested: the step's arithmetic unchanged by a
+    # change meant to keep it (another build's flags, a faster code path). A change that
+    # means to alter it rewrites model_digests.txt (`model_digest > model_digests.txt`) and
+    # says why in docs/performance.md.
+    add_executable(model_digest model_digest.cpp)
+    target_link_libraries(model_digest PRIVATE handd_model)
+    file(READ ${CMAKE_CURRENT_SOURCE_DIR}/model_digests.txt model_digests)
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+        ${CMAKE_CURRENT_SOURCE_DIR}/model_digests.txt)
+    string(STRIP "${model_digests}" model_digests)
+    add_test(NAME ModelDigest.MatchesTheCommittedDigests COMMAND model_digest)
+    set_tests_properties(ModelDigest.MatchesTheCommittedDigests PROPERTIES
+        PASS_REGULAR_EXPRESSION "^${model_digests}\n$" TIMEOUT 120)
     if(TARGET handd_frame_json)
         add_executable(bench_frame_json bench_frame_json.cpp)
         target_link_libraries(bench_frame_json PRIVATE handd_frame_json handd_client handd_recording_session
