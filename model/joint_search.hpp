@@ -117,6 +117,13 @@ struct JointSearch {
     }
 };
 
+// Can a root find from `start` move at all towards `limit`? Not at or past it, nor towards a
+// limit that is no number: tangentAngle() then returns `start`, so a caller need not build
+// its search.
+inline bool canTurn(double start, double limit, bool to_outside) {
+    return to_outside ? start - limit > 0.0 : limit - start > 0.0;
+}
+
 // Moves joint `joint` from its current angle towards `limit` and returns the first angle
 // where the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when
 // folding onto it), refined to tangency on the non-penetrating side.
@@ -130,8 +137,8 @@ inline double tangentAngle(const JointSearch& s, JointAngles& angles, int joint,
     // limit in that direction stays where it is.
     const double dir = to_outside ? -1.0 : 1.0;
     found = false;
-    if (!((limit - start) * dir > 0.0)) {
-        return start; // at or past the limit, or a limit that is no number
+    if (!canTurn(start, limit, to_outside)) {
+        return start;
     }
     limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
     auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdint>
 #include <cmath>
 #include <optional>
 
@@ -12,6 +13,7 @@ namespace handd::model {
 
 namespace {
 
+using joint_search::canTurn;
 using joint_search::Frames;
 using joint_search::JointSearch;
 using joint_search::ObjectSet;
@@ -186,13 +188,20 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             phi = set.distance(frames[k + 1].position);
         }
         if (phi < r) {
-            const JointSearch search(set, r, frames, k, k, angles[joint]);
-            angles[joint] =
-                tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
+            // A joint at its limit cannot unfold (no search to build), and a search that
+            // leaves its angle as it was leaves the frames as they are.
+            const double start = angles[joint];
+            if (canTurn(start, lim.lower, true)) {
+                const JointSearch search(set, r, frames, k, k, start);
+                angles[joint] =
+                    tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
+            }
             outcome.limit_reached[sensor] = !found;
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+            if (std::bit_cast<std::uint64_t>(angles[joint]) != std::bit_cast<std::uint64_t>(start)) {
+                refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+            }
         }
-    } else if (attached) {
+    } else if (attached && canTurn(angles[joint], lim.upper, false)) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
         // so folding never swings a finger at an object it cannot reach.
         const JointSearch search(set, r, frames, k, k, angles[joint]);
