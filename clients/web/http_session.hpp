@@ -71,11 +71,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
     static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
 
 public:
-    HttpSession(HttpHost& host, Stream stream, bool peer_is_loopback)
+    HttpSession(HttpHost& host, Stream stream, bool peer_is_loopback, std::string peer_key)
         : host_(host)
         , slot_(host)
         , stream_(std::move(stream))
-        , loopback_(peer_is_loopback) {}
+        , loopback_(peer_is_loopback)
+        , peer_key_(std::move(peer_key)) {}
 
     void start() {
         if constexpr (kTls)
@@ -198,7 +199,7 @@ private:
     }
 
     void signIn(const Request& request, ViewerAccess::Clock::time_point now) {
-        const auto login = host_.access().login(request.body(), now);
+        const auto login = host_.access().login(request.body(), peer_key_, now);
         switch (login.outcome) {
         case ViewerAccess::Outcome::Accepted: {
             host_.counters().count("viewer signed in");
@@ -218,7 +219,8 @@ private:
         case ViewerAccess::Outcome::Limited:
             host_.counters().count("viewer sign-in refused: too many wrong tokens");
             return respond(request, http::status::too_many_requests,
-                           "handd-web: too many wrong tokens; try again in a few seconds\n",
+                           "handd-web: too many wrong tokens from here; try again in a few "
+                           "seconds\n",
                            "text/plain",
                            {{"Retry-After", std::to_string(ViewerAccess::kFailureWindow.count())}});
         }
@@ -281,6 +283,7 @@ private:
     Slot slot_;
     Stream stream_;
     bool loopback_;
+    std::string peer_key_; // ViewerAccess::peerKey() of the peer: whom the sign-in limit counts
     beast::flat_buffer buffer_{kHeaderLimit + kBodyLimit};
     std::optional<http::request_parser<http::string_body>> parser_;
 };

@@ -343,13 +343,22 @@ void Gateway::accept() {
                 if (peer.is_v6() && peer.to_v6().is_v4_mapped())
                     peer = asio::ip::make_address_v4(asio::ip::v4_mapped, peer.to_v6());
                 const bool loopback = !ec && peer.is_loopback();
+                std::string key;
+                if (peer.is_v4()) {
+                    const auto bytes = peer.to_v4().to_bytes();
+                    key = ViewerAccess::peerKey(bytes.data(), bytes.size());
+                } else {
+                    const auto bytes = peer.to_v6().to_bytes();
+                    key = ViewerAccess::peerKey(bytes.data(), bytes.size());
+                }
                 if (tls_)
                     std::make_shared<HttpSession<TlsStream>>(
-                        *this, TlsStream(beast::tcp_stream(std::move(socket)), *tls_), loopback)
+                        *this, TlsStream(beast::tcp_stream(std::move(socket)), *tls_), loopback,
+                        std::move(key))
                         ->start();
                 else
                     std::make_shared<HttpSession<beast::tcp_stream>>(
-                        *this, beast::tcp_stream(std::move(socket)), loopback)
+                        *this, beast::tcp_stream(std::move(socket)), loopback, std::move(key))
                         ->start();
             }
         } else {

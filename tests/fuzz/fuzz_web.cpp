@@ -74,7 +74,7 @@ void tlsPort(std::uint8_t mode, const char* bytes, int length) {
     std::string given = ViewerAccess::formField(form, "token");
     while (!given.empty() && (given.back() == '\n' || given.back() == '\r' || given.back() == ' '))
         given.pop_back();
-    const auto login = access.login(form, now);
+    const auto login = access.login(form, cookie, now); // any bytes are a peer key
     require((login.outcome == ViewerAccess::Outcome::Accepted) == (given == kFuzzToken));
     if (login.outcome != ViewerAccess::Outcome::Accepted)
         return require(access.sessions() == 0 && !access.admitted(cookie, now));

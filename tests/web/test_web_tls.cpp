@@ -118,6 +118,20 @@ TEST_F(WebTls, CertificatesAreCheckedTheTokenBuysASessionAndNeverReachesTheLog) 
     expectTlsFrames(cookied, 5, *gateway_);
     EXPECT_NE(gateway_->log().find("viewer token refused"), std::string::npos);
 
+    // Wrong tokens are limited per address: 127.0.0.3 is held back (429 with Retry-After)
+    // after 5, the right token too, while 127.0.0.4 still signs in (so do the sign-ins
+    // from 127.0.0.1 below, which had two wrong ones of its own).
+    Link from3 = trusted();
+    from3.source = "127.0.0.3";
+    for (int i = 0; i < 5; ++i)
+        EXPECT_EQ(httpStatus(signIn(port, "guess" + std::to_string(i), from3)), 403) << i;
+    const std::string limited = signIn(port, kViewerToken, from3);
+    EXPECT_EQ(httpStatus(limited), 429) << limited;
+    EXPECT_NE(limited.find("Retry-After: 10"), std::string::npos) << limited;
+    Link from4 = trusted();
+    from4.source = "127.0.0.4";
+    EXPECT_EQ(httpStatus(signIn(port, kViewerToken, from4)), 303);
+
     // The token never reaches the log.
     // Where a careless viewer might put it: a URL, a header, a wrong form field, the form.
     const std::string token = kViewerToken;

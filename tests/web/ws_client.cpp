@@ -29,6 +29,18 @@ tcp::endpoint loopback(int port) {
     return {asio::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)};
 }
 
+// Connects to the gateway from the link's source address, or any.
+void connectFrom(tcp::socket& socket, int port, const Link& link, beast::error_code& ec) {
+    if (!link.source.empty()) {
+        socket.open(tcp::v4(), ec);
+        if (!ec)
+            socket.bind({asio::ip::make_address(link.source), 0}, ec);
+        if (ec)
+            return;
+    }
+    socket.connect(loopback(port), ec);
+}
+
 // A client context that checks the server's certificate against the link's CA and name.
 std::unique_ptr<ssl::context> clientContext(const Link& link) {
     auto ctx = std::make_unique<ssl::context>(ssl::context::tls_client);
@@ -149,13 +161,13 @@ std::string exchange(int port, const std::string& request, const Link& link, int
     if (link.tls) {
         ctx = clientContext(link);
         tls.emplace(io, *ctx);
-        tls->next_layer().connect(loopback(port), ec);
+        connectFrom(tls->next_layer(), port, link, ec);
         if (ec)
             return {};
         handshake(*tls, link);
     } else {
         plain.emplace(io);
-        plain->connect(loopback(port), ec);
+        connectFrom(*plain, port, link, ec);
         if (ec)
             return {};
     }

@@ -15,6 +15,7 @@ struct Link {
     std::string ca_file;
     std::string server_name = "localhost";
     std::string cookie;
+    std::string source; // exchange(): the local address to connect from (127.0.0.2, ...)
 };
 
 class WsClient {

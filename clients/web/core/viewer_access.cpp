@@ -116,16 +116,57 @@ bool ViewerAccess::admitted(std::string_view cookie_header, Clock::time_point no
     return true;
 }
 
-ViewerAccess::Login ViewerAccess::login(std::string_view form, Clock::time_point now) {
-    if (now - window_start_ >= kFailureWindow)
-        window_start_ = now, failures_ = 0;
-    if (failures_ >= kMaxFailures)
+void ViewerAccess::renew(Failures& f, Clock::time_point now) {
+    if (now - f.start >= kFailureWindow)
+        f = Failures{now, 0};
+}
+
+std::string ViewerAccess::peerKey(const unsigned char* bytes, std::size_t size) {
+    static constexpr char kHex[] = "0123456789abcdef";
+    std::string key;
+    if (size == 4) {
+        for (std::size_t i = 0; i < 4; ++i)
+            key += (i > 0 ? "." : "") + std::to_string(bytes[i]);
+        return key;
+    }
+    // The first 8 bytes in hex, then /64: one key for the whole prefix.
+    for (std::size_t i = 0; i < 8 && i < size; ++i) {
+        key += kHex[bytes[i] >> 4];
+        key += kHex[bytes[i] & 0xf];
+        if (i % 2 == 1)
+            key += ':';
+    }
+    return key + ":/64";
+}
+
+ViewerAccess::Login ViewerAccess::login(std::string_view form, std::string_view peer,
+                                        Clock::time_point now) {
+    renew(all_, now);
+    auto mine = failures_.find(peer);
+    if (mine != failures_.end()) {
+        renew(mine->second, now);
+        if (mine->second.count == 0) {
+            failures_.erase(mine);
+            mine = failures_.end();
+        }
+    }
+    if (all_.count >= kMaxFailuresAll ||
+        (mine != failures_.end() && mine->second.count >= kMaxFailures))
         return {Outcome::Limited, {}};
     std::string given = formField(form, "token");
     while (!given.empty() && (given.back() == '\n' || given.back() == '\r' || given.back() == ' '))
         given.pop_back();
     if (token_.empty() || given.size() > kMaxTokenBytes || !sameSecret(given, token_)) {
-        ++failures_;
+        ++all_.count;
+        if (mine == failures_.end()) {
+            if (failures_.size() >= kMaxTrackedPeers) {
+                std::erase_if(failures_, [now](const auto& f) {
+                    return now - f.second.start >= kFailureWindow;
+                });
+            }
+            mine = failures_.emplace(std::string(peer), Failures{now, 0}).first;
+        }
+        ++mine->second.count;
         return {Outcome::Refused, {}};
     }
     std::erase_if(sessions_, [now](const auto& s) { return s.second <= now; });
