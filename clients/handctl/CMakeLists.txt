@@ -4,5 +4,5 @@ file(GLOB handctl_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(handctl ${handctl_sources})
 handd_expose(handctl ${CMAKE_CURRENT_SOURCE_DIR})
 # The scene files and the parameter table are the daemon's own (config/).
-target_link_libraries(handctl PRIVATE handd_client handd_wire handd_config CLI11::CLI11)
+target_link_libraries(handctl PRIVATE handd_client handd_wire handd_config handd_client_flags CLI11::CLI11)
 handd_cli_source(main.cpp)

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <google/protobuf/util/json_util.h>
 
+#include "clients/flags/connection_flags.hpp"
 #include "clients/handctl/calibrate.hpp"
 #include "config/parameters.hpp"
 #include "config/scene_file.hpp"
@@ -109,18 +110,10 @@ struct Args {
 };
 
 void defineCommands(CLI::App& app, Args& a) {
-    app.add_option("--connect", a.connect,
-                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default: the "
-                   "daemon's Unix socket, or tcp://127.0.0.1:7464 with --token)");
-    app.add_option("--tls-cert", a.tls_cert,
-                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
-    app.add_option("--tls-key", a.tls_key, "tls://: the private key of --tls-cert (PEM)");
-    app.add_option("--tls-ca", a.tls_ca,
-                   "tls://: PEM file of the CA the daemon's certificate must chain to "
-                   "(default: the system's trust store)");
-    app.add_option("--read-token-file", a.read_token_file,
-                   "file whose first line is the daemon's read token (the auth token also "
-                   "serves)");
+    handd::client_flags::addConnectionFlags(
+        app, {a.connect, a.tls_cert, a.tls_key, a.tls_ca, a.read_token_file},
+        "the daemon's Unix socket, or tcp://127.0.0.1:7464 with --token",
+        "the auth token also serves");
     app.add_option("--token", a.token,
                    "auth token (needed over TCP); visible in ps: prefer --token-file or "
                    "HANDD_TOKEN");

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/flags/connection_flags.hpp"
 #include "clients/handlog/commands.hpp"
 #include "handd/client.hpp"
 
@@ -11,18 +12,10 @@ int main(int argc, char** argv) {
     CLI::App app{"handlog: log the frames of a handd daemon (JSON lines or CSV)"};
     LiveOptions live;
     bool json = false, csv = false;
-    app.add_option("--connect", live.connect,
-                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH (default "
-                   "tcp://127.0.0.1:7464)");
-    app.add_option("--tls-cert", live.tls_cert,
-                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
-    app.add_option("--tls-key", live.tls_key, "tls://: the private key of --tls-cert (PEM)");
-    app.add_option("--tls-ca", live.tls_ca,
-                   "tls://: PEM file of the CA the daemon's certificate must chain to "
-                   "(default: the system's trust store)");
     std::string read_token_file;
-    app.add_option("--read-token-file", read_token_file,
-                   "file whose first line is the daemon's read token (server.read_token_file)");
+    handd::client_flags::addConnectionFlags(
+        app, {live.connect, live.tls_cert, live.tls_key, live.tls_ca, read_token_file},
+        "tcp://127.0.0.1:7464", "server.read_token_file");
     auto* json_flag = app.add_flag("--json", json, "one canonical JSON Frame per line (default)");
     app.add_flag("--csv", csv, "a header line, then one row per frame")->excludes(json_flag);
     app.add_option("--count", live.count, "stop after N frames");

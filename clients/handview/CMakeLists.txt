@@ -9,5 +9,5 @@ file(GLOB handview_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(handview ${handview_sources})
 handd_expose(handview ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handview PRIVATE handd_view_stream handd_view_gl handd_view_image
-    handd_client handd_recording_session glfw CLI11::CLI11)
+    handd_client handd_recording_session handd_client_flags glfw CLI11::CLI11)
 handd_cli_source(main.cpp)

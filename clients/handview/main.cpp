@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/flags/connection_flags.hpp"
 #include "clients/handview/app.hpp"
 #include "handd/client.hpp"
 
@@ -34,18 +35,10 @@ int main(int argc, char** argv) {
     std::string size, camera;
     bool joints = false, ghost = false, no_normals = false, depth_sensors = false,
          no_overlay = false;
-    auto* connect = app.add_option("--connect", o.connect,
-                                   "endpoint: tcp://HOST:PORT, tls://HOST:PORT or unix:PATH "
-                                   "(default tcp://127.0.0.1:7464)");
-    app.add_option("--tls-cert", o.tls_cert,
-                   "tls://: this client's certificate (PEM), for a daemon that asks for one");
-    app.add_option("--tls-key", o.tls_key, "tls://: the private key of --tls-cert (PEM)");
-    app.add_option("--tls-ca", o.tls_ca,
-                   "tls://: PEM file of the CA the daemon's certificate must chain to "
-                   "(default: the system's trust store)");
     std::string read_token_file;
-    app.add_option("--read-token-file", read_token_file,
-                   "file whose first line is the daemon's read token (server.read_token_file)");
+    auto* connect = handd::client_flags::addConnectionFlags(
+        app, {o.connect, o.tls_cert, o.tls_key, o.tls_ca, read_token_file}, "tcp://127.0.0.1:7464",
+        "server.read_token_file");
     app.add_option("--replay", o.replay, "draw a handlog recording instead of a daemon")
         ->excludes(connect);
     auto* snapshot = app.add_option(
