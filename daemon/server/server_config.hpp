@@ -28,7 +28,7 @@ struct ServerConfig {
     // Largest message from an authorised peer: room for the largest scene (16,384 objects of
     // at most ~160 encoded bytes each, 2.5 MiB) with margin.
     std::size_t max_control_message_bytes = 4 * 1024 * 1024;
-    std::chrono::milliseconds write_timeout{2000}; // a write pending longer drops the client
+    std::chrono::milliseconds write_timeout{2000}; // a socket taking no byte this long: dropped
     // SO_SNDBUF of each client socket; 0 leaves the kernel's autotuning (up to tcp_wmem's
     // maximum, several MB per slow client, outside the frame budget).
     std::size_t send_buffer_bytes = 0;

@@ -136,6 +136,9 @@ private:
     void onBatchedWrite(long result, SendBatch& batch) override;
     // Hands the in-flight messages, less the `written` bytes already out, to Asio.
     void writeAsync(std::size_t written);
+    void armWriteDeadline();
+    void writeSome();
+    void onWroteSome(std::error_code ec, std::size_t n);
     void onAsyncWritten(std::error_code ec);
     void wrote();
     void finishGracefully();
@@ -216,6 +219,7 @@ private:
 
     bool writing_ = false;
     std::uint64_t write_generation_ = 0;
+    int write_unread_ = -1; // unreadBytes() when the write deadline was last set
     std::vector<wire::SharedBytes> inflight_;
     std::vector<asio::const_buffer> buffers_;
     std::vector<iovec> iov_;

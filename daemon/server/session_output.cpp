@@ -4,6 +4,9 @@
 #include <cerrno>
 #include <system_error>
 
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+
 #include "daemon/log/log.hpp"
 #include "daemon/server/session.hpp"
 #include "os/clock.hpp"
@@ -223,27 +226,70 @@ void Session::writeAsync(std::size_t written) {
         buffers_.emplace_back(asio::buffer(*b) + written);
         written = 0;
     }
+    if (tls_) {
+        // One piece: OpenSSL makes a record of each buffer it is given, so a batch of small
+        // messages would cost a record (and a send) each.
+        tls_out_.clear();
+        for (const auto& b : buffers_)
+            tls_out_.append(static_cast<const char*>(b.data()), b.size());
+        buffers_.assign(1, asio::buffer(tls_out_));
+    }
+    armWriteDeadline();
+    writeSome();
+}
+
+// Bytes the kernel holds for the peer (TCP: not yet acknowledged; Unix: not yet read), -1
+// when it cannot say.
+namespace {
+int unreadBytes(int fd) {
+    int n = 0;
+    return ::ioctl(fd, SIOCOUTQ, &n) == 0 ? n : -1;
+}
+} // namespace
+
+// The write timeout is for a client that takes nothing: each piece the socket takes gives the
+// write a new deadline, and so does a peer that read from the kernel's queue meanwhile (the
+// socket is writable again only once a good part of its buffer is free, which a slow reader
+// may take longer than the timeout to free). A reader that keeps reading, however slowly, is
+// the slow-consumer policy's (its queue's bound and slow_consumer_timeout), not dropped
+// mid-batch.
+void Session::armWriteDeadline() {
     const auto generation = ++write_generation_;
+    write_unread_ = unreadBytes(socket_.native_handle());
     write_timer_.expires_after(config_.write_timeout);
     write_timer_.async_wait([self = shared_from_this(), generation](std::error_code ec) {
         if (ec || self->closed_ || !self->writing_ || self->write_generation_ != generation)
             return;
-        log::server().warn("client {} ({}) '{}': write pending longer than {} ms; dropped",
-                           self->id_, self->peer_, self->name_,
-                           self->config_.write_timeout.count());
+        const int unread = unreadBytes(self->socket_.native_handle());
+        if (unread >= 0 && unread < self->write_unread_)
+            return self->armWriteDeadline();
+        log::server().warn("client {} ({}) '{}': took no byte for {} ms; dropped", self->id_,
+                           self->peer_, self->name_, self->config_.write_timeout.count());
         self->close(DisconnectReason::WriteTimeout);
     });
-    auto done = [self = shared_from_this()](std::error_code ec, std::size_t) {
-        self->onAsyncWritten(ec);
+}
+
+void Session::writeSome() {
+    auto done = [self = shared_from_this()](std::error_code ec, std::size_t n) {
+        self->onWroteSome(ec, n);
     };
-    if (!tls_)
-        return asio::async_write(socket_, buffers_, std::move(done));
-    // One piece: OpenSSL makes a record of each buffer it is given, so a batch of small
-    // messages would cost a record (and a send) each.
-    tls_out_.clear();
-    for (const auto& b : buffers_)
-        tls_out_.append(static_cast<const char*>(b.data()), b.size());
-    tls_->write(asio::buffer(tls_out_), std::move(done));
+    if (tls_)
+        return tls_->writeSome(buffers_.front(), std::move(done));
+    socket_.async_write_some(buffers_, std::move(done));
+}
+
+void Session::onWroteSome(std::error_code ec, std::size_t n) {
+    if (ec || closed_)
+        return onAsyncWritten(ec);
+    std::size_t done = 0;
+    while (done < buffers_.size() && n >= buffers_[done].size())
+        n -= buffers_[done++].size();
+    buffers_.erase(buffers_.begin(), buffers_.begin() + static_cast<std::ptrdiff_t>(done));
+    if (buffers_.empty())
+        return onAsyncWritten({});
+    buffers_.front() += n;
+    armWriteDeadline();
+    writeSome();
 }
 
 void Session::onAsyncWritten(std::error_code ec) {

@@ -38,6 +38,10 @@ void TlsStream::write(asio::const_buffer bytes, Done done) {
     asio::async_write(impl_->stream, bytes, std::move(done));
 }
 
+void TlsStream::writeSome(asio::const_buffer bytes, Done done) {
+    impl_->stream.async_write_some(bytes, std::move(done));
+}
+
 std::string TlsStream::describe(const std::error_code& ec) {
     if (ec.category() == asio::error::get_ssl_category()) {
         char text[256];

@@ -207,4 +207,48 @@ TEST_P(ServerTest, PausedReaderResumesOnAnIntactStream) {
     EXPECT_EQ(server_->stats().disconnects["write_timeout"], 0u);
 }
 
+// A reader slower than the stream that keeps reading: each write it has pending takes far
+// longer than the write timeout to drain (a batch of 32 KB frames through a 4 KiB receive
+// buffer read 4 KiB every 2 ms), yet the socket takes bytes all along, so the session stays;
+// its losses are told, which is the slow-consumer policy's business, not the write timeout's.
+TEST_P(ServerTest, ASlowReaderThatKeepsReadingIsNotDroppedByTheWriteTimeout) {
+    const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+    ASSERT_GE(fd, 0);
+    const int small = 4096;
+    ASSERT_EQ(::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &small, sizeof(small)), 0);
+    const auto ep = wire::Endpoint::parse(tcp_);
+    sockaddr_in sa{};
+    sa.sin_family = AF_INET;
+    sa.sin_port = htons(ep.port);
+    sa.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&sa), sizeof(sa)), 0);
+    v1::ClientMessage hello;
+    hello.mutable_hello()->set_protocol_major(1);
+    hello.mutable_hello()->set_protocol_minor(wire::kProtocolMinor);
+    hello.mutable_hello()->mutable_subscription()->set_delivery(v1::DELIVERY_EVERY_FRAME);
+    const auto bytes = wire::encodeDelimited(hello);
+    ASSERT_EQ(::send(fd, bytes->data(), bytes->size(), MSG_NOSIGNAL),
+              static_cast<ssize_t>(bytes->size()));
+    const auto deferred_before = server_->stats().writes_deferred;
+    std::size_t read = 0;
+    char buffer[4096];
+    const auto until = std::chrono::steady_clock::now() + 1500ms * kSlowdown;
+    while (std::chrono::steady_clock::now() < until) {
+        pollfd p{fd, POLLIN, 0};
+        ASSERT_EQ(::poll(&p, 1, 2000), 1) << "the stream stopped after " << read << " bytes";
+        const ssize_t n = ::recv(fd, buffer, sizeof(buffer), 0);
+        ASSERT_GT(n, 0) << "closed after " << read
+                        << " bytes: " << server_->stats().disconnects["write_timeout"]
+                        << " write timeouts";
+        read += static_cast<std::size_t>(n);
+        std::this_thread::sleep_for(2ms);
+    }
+    const auto timeouts = server_->stats().disconnects["write_timeout"];
+    ::close(fd);
+    EXPECT_EQ(timeouts, 0u) << "before the close";
+    EXPECT_GT(server_->stats().writes_deferred, deferred_before) << "no write was ever pending";
+    EXPECT_GT(read, 200'000u); // some 2 MB/s at most, far under the stream's 32 MB/s
+    EXPECT_EQ(server_->stats().disconnects["write_timeout"], 0u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Shards, ServerTest, HANDD_SHARDS, paramName);
