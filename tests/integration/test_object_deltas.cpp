@@ -59,15 +59,16 @@ std::string withoutObjects(v1::Frame f) {
 
 // Reads `peer` on its own thread until its frames span `duration` of the daemon's ticks (a
 // window of the scenario's time, which the wall clock is not on a loaded host: a daemon that
-// starts late or falls behind would shift it): every frame, and the scene its deltas left
-// after each (by seq).
+// starts late or falls behind would shift it): every frame, and, with `scenes`, the scene its
+// deltas left after each (by seq; a copy of every object per frame, which a reader that only
+// checks the chain need not pay for).
 struct Recorded {
     std::vector<v1::Frame> frames;
     std::map<std::uint64_t, std::vector<v1::ObjectFrame>> scenes;
     std::string error;
 };
 
-Recorded record(DeltaPeer& peer, std::chrono::milliseconds duration) {
+Recorded record(DeltaPeer& peer, std::chrono::milliseconds duration, bool scenes = true) {
     Recorded r;
     const auto give_up = std::chrono::steady_clock::now() + 10 * duration;
     const auto span = std::chrono::nanoseconds(duration).count();
@@ -82,7 +83,8 @@ Recorded record(DeltaPeer& peer, std::chrono::milliseconds duration) {
             r.error = "no frame within 2 s";
             break;
         }
-        r.scenes[f->seq()] = peer.scene.objects;
+        if (scenes)
+            r.scenes[f->seq()] = peer.scene.objects;
         r.frames.push_back(std::move(*f));
     }
     if (r.error.empty())
@@ -239,14 +241,12 @@ TEST_F(ObjectDeltas, ASceneRequestStormLeavesTheDaemonServing) {
             storm_frames += storm.frame(20ms) ? 1 : 0;
         }
     });
-    const Recorded logged = record(logger, 2000ms);
+    const Recorded logged = record(logger, 2000ms, false);
     stop = true;
     stormer.join();
     EXPECT_EQ(logged.error, "");
     // Kept up beside the storm: the ticks' frames in order, each a delta on the one before, and
-    // a few hundred of them (a daemon stalled by the storm sends a handful; 2000 at 1 kHz). A
-    // frame the logger's queue could not take on a loaded host (a sanitizer build beside three
-    // other tests once) is one the daemon told it of: every gap is counted in FramesDropped.
+    // a few hundred of them (a daemon stalled by the storm sends a handful; 2000 at 1 kHz).
     EXPECT_GT(logged.frames.size(), 300u) << "the logger kept up beside the storm";
     std::uint64_t gaps = 0;
     for (std::size_t i = 1; i < logged.frames.size(); ++i) {
@@ -255,7 +255,14 @@ TEST_F(ObjectDeltas, ASceneRequestStormLeavesTheDaemonServing) {
         ASSERT_EQ(logged.frames[i].objects_base_seq(), logged.frames[i - 1].seq());
     }
     EXPECT_LE(gaps, logger.dropped) << "a frame lost without a FramesDropped";
-    EXPECT_LT(gaps, logged.frames.size() / 10) << "the storm held the logger up";
+    // How many the logger lost is not the daemon's to keep: this reader (some 0.3 ms of CPU a
+    // frame of 6 KB under ASan, at normal priority) lags seconds behind the daemon's real-time
+    // threads when other tests or CPU hogs take its share, and its session's queue (4 MiB)
+    // then loses frames, storm or none (up to 250 of 2000 without one, beside two `yes`). What
+    // the storm must not do is hold up the daemon's fan-out: an io thread that falls a second
+    // behind the loop drops frames for every session before they reach any queue, and logs so
+    // (Shard::drain, daemon/server/shard.cpp).
+    EXPECT_EQ(daemon_.log().find("frames behind"), std::string::npos) << daemon_.log();
     EXPECT_EQ(logger.scene.complete, 1) << "the storm's whole scenes are the stormer's only";
     EXPECT_GE(storm_frames, 60);
     EXPECT_GE(storm.scene.complete, storm.scene.changed) << "mostly whole scenes, as asked";

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <arpa/inet.h>
@@ -125,7 +126,9 @@ public:
                 goodbye = true;
             if (m.has_frame()) {
                 scene.apply(m.frame());
-                return m.frame();
+                // Moved, not copied: a copy of every frame was a third of a 1 kHz reader's CPU
+                // under ASan, which a loaded host may not give it.
+                return std::move(*m.mutable_frame());
             }
         }
         return std::nullopt;
