@@ -80,7 +80,7 @@ Recorded record(DeltaPeer& peer, std::chrono::milliseconds duration, bool scenes
         }
         auto f = peer.frame(2000ms);
         if (!f) {
-            r.error = "no frame within 2 s";
+            r.error = peer.goodbye ? "a Goodbye, then no frame within 2 s" : "no frame within 2 s";
             break;
         }
         if (scenes)
@@ -141,12 +141,14 @@ TEST_F(ObjectDeltas, EveryFrameAndLowRateLatestKeepWhatAMinorSevenClientIsSent) 
     // so any such window holds at least 0.5 s of the push.
     std::thread ta([&] { a = record(every, 3000ms); });
     std::thread tb([&] { b = record(latest, 3000ms); });
-    c = record(old, 3200ms);
+    c = record(old, 3200ms, false); // compared with a's and b's scenes, its own frames
     ta.join();
     tb.join();
-    ASSERT_EQ(a.error, "");
-    ASSERT_EQ(b.error, "");
-    ASSERT_EQ(c.error, "");
+    // The daemon's log says why a session ended (a reader that lost frames for 10 s is a slow
+    // consumer, one that read nothing for 2 s a write timeout).
+    ASSERT_EQ(a.error, "") << daemon_.log();
+    ASSERT_EQ(b.error, "") << daemon_.log();
+    ASSERT_EQ(c.error, "") << daemon_.log();
     const int objects = kStatic + 2;
     for (const auto& f : c.frames)
         ASSERT_EQ(f.objects_size(), objects) << "minor 7: every object, every frame";
@@ -244,7 +246,7 @@ TEST_F(ObjectDeltas, ASceneRequestStormLeavesTheDaemonServing) {
     const Recorded logged = record(logger, 2000ms, false);
     stop = true;
     stormer.join();
-    EXPECT_EQ(logged.error, "");
+    EXPECT_EQ(logged.error, "") << daemon_.log();
     // Kept up beside the storm: the ticks' frames in order, each a delta on the one before, and
     // a few hundred of them (a daemon stalled by the storm sends a handful; 2000 at 1 kHz).
     EXPECT_GT(logged.frames.size(), 300u) << "the logger kept up beside the storm";
