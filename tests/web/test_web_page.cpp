@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <regex>
+#include <stdexcept>
+#include <string>
 #include <thread>
 
 #include <fcntl.h>
@@ -45,7 +47,9 @@ public:
                    "about:blank", static_cast<char*>(nullptr));
             _exit(127);
         }
-        const std::regex listening("DevTools listening on ws://127\\.0\\.0\\.1:(\\d+)(/\\S+)");
+        // The whole line, its newline included: the log is read while Chromium writes it, and
+        // a path cut short (a partial read) would name no target.
+        const std::regex listening("DevTools listening on ws://127\\.0\\.0\\.1:(\\d+)(/\\S+)\n");
         for (int i = 0; i < 300 && port_ == 0; ++i) {
             std::this_thread::sleep_for(std::chrono::milliseconds(100));
             std::ifstream in(log);
@@ -96,22 +100,39 @@ public:
         }
         return {};
     }
+    // Each reply's field looked up, never indexed: a reply may be an error (Runtime.evaluate
+    // while the page navigates: "Execution context was destroyed"), and a const json's
+    // operator[] on a key it lacks is undefined behaviour (an assert, or a crash with NDEBUG).
+    // A reply that never came (call's {}) has no field either.
+    static json field(const json& reply, const char* pointer) {
+        return reply.is_object() ? reply.value(json::json_pointer(pointer), json()) : json();
+    }
+    static std::string text(const json& reply, const char* pointer) {
+        const json v = field(reply, pointer);
+        return v.is_string() ? v.get<std::string>() : std::string();
+    }
+    // Throws with the reply when the target or its session is not there.
     void open(const std::string& url) {
         const json target = call("Target.createTarget", {{"url", url}}, false);
+        const std::string id = text(target, "/result/targetId");
+        if (id.empty())
+            throw std::runtime_error("Target.createTarget: " + target.dump());
         const json attached =
-            call("Target.attachToTarget",
-                 {{"targetId", target["result"]["targetId"]}, {"flatten", true}}, false);
-        session_ = attached["result"]["sessionId"];
+            call("Target.attachToTarget", {{"targetId", id}, {"flatten", true}}, false);
+        session_ = text(attached, "/result/sessionId");
+        if (session_.empty())
+            throw std::runtime_error("Target.attachToTarget: " + attached.dump());
     }
+    // The expression's value, -1 when it is not a number or the evaluation failed.
     double number(const std::string& expression) {
         const json r =
             call("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}});
-        const json& v = r["result"]["result"]["value"];
+        const json v = field(r, "/result/result/value");
         return v.is_number() ? v.get<double>() : -1.0;
     }
     view::Image screenshot(const std::string& path) {
         const json r = call("Page.captureScreenshot", {{"format", "png"}});
-        const std::string b64 = r["result"]["data"];
+        const std::string b64 = text(r, "/result/data");
         std::string png;
         int bits = 0, value = 0;
         static const std::string alphabet =

@@ -100,8 +100,11 @@ TEST(WebSlowLink, ViewersGetFreshFramesNotABacklog) {
         EXPECT_GE(v["frames"].get<int>(), 10) << viewer << ": " << out;
         // Unpaced, the 1 kHz stream would queue seconds of frames in the socket; paced by a
         // fixed 16 KiB of the kernel's queue (two or three frames), p99 was 97-120 ms. One frame
-        // on its way per viewer: its own transmit time and the other viewer's (37-68 ms).
-        EXPECT_LT(v["p99_ms"].get<double>(), 3 * kTransmitMs + 10.0) << viewer << ": " << out;
+        // on its way per viewer: its own transmit time and the other viewer's (37-68 ms). A
+        // backlog ages every frame; p90, not p99: of some 90 frames a viewer gets in 5 s, p99 is
+        // the oldest one or two, which one stall of handd, the gateway or node on a loaded host
+        // makes so (132 and 139 ms once beside two browser tests, p90 63 and 54 ms).
+        EXPECT_LT(v["p90_ms"].get<double>(), 3 * kTransmitMs + 10.0) << viewer << ": " << out;
     }
 }
 
