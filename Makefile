@@ -3,6 +3,9 @@
 
 BUILD     ?= build
 JOBS      ?= $(shell nproc)
+# What a configure needs first; `make test` installs it once, then configures its three builds at
+# once (each configure runs its checks' compilers one at a time, a fraction of a core).
+DEPS      := deps
 GENERATOR := -G Ninja
 RELEASE   := $(BUILD)/release
 ASAN      := $(BUILD)/asan
@@ -38,7 +41,7 @@ RELEASE_TESTS ?= -DHANDD_UNIT_TESTS=OFF
 
 # Line tables (-g1) rather than full debug information: perf, backtraces and sanitizer
 # reports need no more, and the build compiles faster.
-$(RELEASE)/build.ninja: | deps
+$(RELEASE)/build.ninja: | $(DEPS)
 	cmake -S . -B $(RELEASE) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG" -DHANDD_WERROR=ON \
 		$(RELEASE_TESTS)
@@ -52,14 +55,14 @@ SANITIZER_UNIT_CTEST ?= -DHANDD_UNIT_CTEST=executable
 # The sanitizer build is clang's, at -O1 (its tests much faster than at -O0), with the libFuzzer
 # targets in it: one build serves the suite under ASan + UBSan and the fuzzing. Line tables
 # are all the sanitizers' reports need, and they compile faster than -g, to smaller objects.
-$(ASAN)/build.ninja: | deps
+$(ASAN)/build.ninja: | $(DEPS)
 	cmake -S . -B $(ASAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=Debug \
 		"-DCMAKE_CXX_FLAGS_DEBUG=-O1 -gline-tables-only" \
 		-DCMAKE_CXX_COMPILER=clang++ -DHANDD_WERROR=ON -DHANDD_SANITIZE=ON -DHANDD_FUZZ=ON \
 		-DHANDD_BENCH=OFF $(SANITIZER_UNIT_CTEST)
 
 # ThreadSanitizer at -O1: what its documentation suggests, and a faster compile than -O2.
-$(TSAN)/build.ninja: | deps
+$(TSAN)/build.ninja: | $(DEPS)
 	cmake -S . -B $(TSAN) $(GENERATOR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 		"-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" -DHANDD_WERROR=ON -DHANDD_TSAN=ON \
 		-DHANDD_BENCH=OFF $(SANITIZER_UNIT_CTEST)
@@ -99,7 +102,9 @@ test-tsan: deps $(TSAN)/build.ninja
 # compile beside them, their output kept in a log printed when both are done; then the ASan
 # and TSan tests. The same steps as test-release, test-asan and test-tsan, overlapped.
 RELEASE_LOG := $(RELEASE)/ctest-beside-build.log
-test: deps $(RELEASE)/build.ninja $(ASAN)/build.ninja $(TSAN)/build.ninja
+test: deps
+	$(MAKE) --no-print-directory -j 3 -O DEPS= $(RELEASE)/build.ninja $(ASAN)/build.ninja \
+		$(TSAN)/build.ninja
 	cmake --build $(RELEASE) -j $(JOBS)
 	cd $(RELEASE) && ctest $(CTEST_ARGS) -j $(JOBS) -L fidelity
 	@echo "release tests (but fidelity) run beside the sanitizer builds; log: $(RELEASE_LOG)"
