@@ -37,9 +37,16 @@ foreach(src IN LISTS integration_tests)
     # them in the release build; the same scenarios run in-process under ASan
     # (test_paper_scenarios, test_left_hand, test_rate_independence).
     # One label each: gtest_discover_tests passes a list's items as separate properties.
-    set(label integration)
+    set(properties TIMEOUT 120 LABELS integration)
     if(name STREQUAL "test_paper_e2e" OR name STREQUAL "test_two_hands_e2e")
-        set(label fidelity)
+        set(properties TIMEOUT 120 LABELS fidelity)
     endif()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS ${label})
+    # CTest starts the costliest tests first, which in a fresh build tree (no timings of an
+    # earlier run, Testing/Temporary/CTestCostData.txt) are those with a COST: the two-hand
+    # scenarios (10 to 23 s each; the one-hand ones 1 to 8 s), lest the longest end the
+    # fidelity run alone (58 s at two at once in the files' order, 48 s this way).
+    if(name STREQUAL "test_two_hands_e2e")
+        list(APPEND properties COST 20)
+    endif()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endforeach()
