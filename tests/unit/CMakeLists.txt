@@ -10,10 +10,13 @@ handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 # runtime's loop, scene changes, slots and frame ring, the bounded queue, the recorders, the
 # server (and its encodings shared by the io threads), the log pipeline, the reload worker and
 # one tracker device shared between consumers (its device thread against start and stop).
-set(handd_tsan_tests test_runtime test_runtime_hands test_runtime_scene test_scene_load
-    test_recorders test_runtime_slot test_bounded_queue test_frame_pool test_server test_server_latest
-    test_send_batch test_log test_server_handoff test_frame_encoding test_server_fanout
-    test_reload_worker test_server_deltas test_tracker_sharing test_shared_trackers_pty)
+# CTest starts a fresh build tree's tests in the order they were added, which in the TSan build
+# is this list's: the server's, 4 to 15 s each under TSan, first, so that none of them is left
+# to run alone at the end (34 s for the run in the files' order, 28 s in this one).
+set(handd_tsan_tests test_server_deltas test_server_latest test_server_fanout test_server
+    test_server_handoff test_runtime test_runtime_hands test_runtime_scene test_scene_load
+    test_recorders test_runtime_slot test_bounded_queue test_frame_pool test_send_batch test_log
+    test_frame_encoding test_reload_worker test_tracker_sharing test_shared_trackers_pty)
 
 if(NOT HANDD_UNIT_TESTS)
     return() # the helpers above serve the integration tests and benchmarks too
@@ -46,11 +49,23 @@ function(handd_unit_ctest_executable name src)
 endfunction()
 
 file(GLOB_RECURSE unit_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+if(HANDD_TSAN) # the listed tests only, in the list's order
+    set(listed "")
+    foreach(name IN LISTS handd_tsan_tests)
+        foreach(src IN LISTS unit_tests)
+            get_filename_component(file_name ${src} NAME_WE)
+            if(file_name STREQUAL name)
+                list(APPEND listed ${src})
+            endif()
+        endforeach()
+        if(NOT listed MATCHES "/${name}\\.cpp(;|$)")
+            message(FATAL_ERROR "handd_tsan_tests: no tests/unit/**/${name}.cpp")
+        endif()
+    endforeach()
+    set(unit_tests ${listed})
+endif()
 foreach(src IN LISTS unit_tests)
     get_filename_component(name ${src} NAME_WE)
-    if(HANDD_TSAN AND NOT name IN_LIST handd_tsan_tests)
-        continue()
-    endif()
     file(STRINGS ${src} links REGEX "^// links:" LIMIT_COUNT 1)
     if(NOT links)
         message(FATAL_ERROR "${src}: no '// links:' line under its header comment")
