@@ -9,6 +9,13 @@ add_subdirectory(core)
 set(HANDD_THREE_DIR /usr/share/javascript/three CACHE PATH
     "three.js's folder (libjs-three) that handd-web serves by default")
 add_executable(handd-web main.cpp server.cpp)
+# Under ASan + UBSan (clang) server.cpp compiles unoptimised: clang's -O1 over its Beast
+# instantiations took 150 s of CPU, two thirds of it the optimiser's, against 47 s at -O0, the
+# ASan build's longest file by far; the sanitizers check at -O0 all that they check at -O1.
+# handd-web's own work (handd_web_core) and the release build keep their optimisation.
+if(HANDD_SANITIZE)
+    set_source_files_properties(server.cpp PROPERTIES COMPILE_OPTIONS -O0)
+endif()
 handd_expose(handd-web ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handd-web PRIVATE handd_web_core handd_tls Boost::headers CLI11::CLI11
     OpenSSL::SSL OpenSSL::Crypto)
