@@ -176,6 +176,7 @@ void Runtime::start() {
 // both are told before either is joined, so two stalled files cost that time once.
 void Runtime::stop() {
     const auto recorders_until = std::chrono::steady_clock::now() + kRecorderStopBudget;
+    stopping_.store(true);
     running_.store(false);
     if (thread_.joinable())
         thread_.join();

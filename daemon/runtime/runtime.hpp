@@ -249,6 +249,7 @@ private:
     bool record_every_object_ = true;
     std::atomic<bool> running_{false};
     std::atomic<bool> finished_{false};
+    std::atomic<bool> stopping_{false}; // stop() was called: controls are refused from then on
     std::atomic<std::uint64_t> heartbeat_{0}; // written by the loop thread only
     std::mutex failure_mutex_;
     std::string failure_;

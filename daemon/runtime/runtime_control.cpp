@@ -414,7 +414,10 @@ v1::ControlReply Runtime::replaceHand(int hand, const model::HandGeometry& geome
 }
 
 v1::ControlReply Runtime::submit(std::shared_ptr<ControlRequest> request) {
-    if (!running_.load())
+    // Before start() a request waits for the loop's first tick: the daemon accepts clients a
+    // moment before its loop starts, and a control sent then is no error of the client's. Once
+    // the loop has ended or been stopped nothing would apply it.
+    if (!running_.load() && (finished_.load() || stopping_.load()))
         return refuse(request->control, "the loop is not running");
     auto future = request->reply.get_future();
     if (!controls_.tryPush(request))

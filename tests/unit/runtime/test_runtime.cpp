@@ -1,4 +1,4 @@
-// Runtime with simulated devices: consecutive frames, controls applied between ticks or refused.
+// Runtime with simulated devices: consecutive frames; controls applied or refused, early ones too.
 // links: handd_runtime handd_sim
 #include <algorithm>
 #include <atomic>
@@ -74,9 +74,15 @@ TEST(Runtime, ControlsAreAppliedOrRefusedWithReasons) {
     Captured captured;
     auto rt = makeRuntime(captured);
 
-    // Before start: nobody runs the loop, so the request is refused rather than left hanging.
-    EXPECT_FALSE(rt->control(setNumber(v1::PARAMETER_KT, 0.5)).ok());
+    // Before start (the daemon accepts clients a moment before its loop starts): a request
+    // waits for the loop and is applied at its first tick, not refused.
+    v1::ControlReply early;
+    std::thread before([&] { early = rt->control(setNumber(v1::PARAMETER_KT, 0.25)); });
+    std::this_thread::sleep_for(100ms);
     rt->start();
+    before.join();
+    EXPECT_TRUE(early.ok()) << early.message();
+    EXPECT_EQ(rt->welcome().params().kt(), 0.25);
 
     auto reply = rt->control(setNumber(v1::PARAMETER_KT, 0.5));
     EXPECT_TRUE(reply.ok()) << reply.message();
@@ -118,6 +124,10 @@ TEST(Runtime, ControlsAreAppliedOrRefusedWithReasons) {
     EXPECT_EQ(reply.status().loop().tick_rate_hz(), 500.0);
     EXPECT_EQ(reply.status().devices_size(), 2);
     rt->stop();
+    // Stopped: nothing would apply it, so it is refused at once.
+    reply = rt->control(setNumber(v1::PARAMETER_KT, 0.75));
+    EXPECT_FALSE(reply.ok());
+    EXPECT_EQ(reply.message(), "the loop is not running");
 }
 
 namespace {
