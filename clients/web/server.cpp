@@ -202,9 +202,8 @@ template <class Stream> void WsSession<Stream>::read() {
         if (ec) {
             if (ec == ws::error::message_too_big)
                 self->gateway_.counters().count("WebSocket message too large");
-            else if (ec == beast::error::timeout)
-                self->gateway_.counters().count(
-                    "WebSocket dropped: stalled (no pong within the stall timeout)");
+            else if (ec == beast::error::timeout && !self->closed_)
+                return self->close("stalled (no pong within the stall timeout)");
             else if (ec != ws::error::closed && ec != asio::error::eof &&
                      ec != asio::error::operation_aborted && !self->closed_)
                 self->gateway_.counters().count("WebSocket read failed", ec.message());
@@ -311,8 +310,15 @@ template <class Stream> void WsSession<Stream>::pump() {
         self->writing_ = false;
         self->current_ = {};
         self->write_stall_.cancel();
-        if (ec)
+        if (ec) {
+            // Beast's idle timeout ends the pending write and read alike; whichever handler
+            // runs first says why the viewer went, so a stall reads the same in the log.
+            if (ec == beast::error::timeout && !self->closed_)
+                return self->close("stalled (no pong within the stall timeout)");
+            if (ec != asio::error::operation_aborted && ec != ws::error::closed && !self->closed_)
+                self->gateway_.counters().count("WebSocket write failed", ec.message());
             return self->close(nullptr);
+        }
         wroteOn(self->pace_, fd, now_ns);
         self->pump();
     };
