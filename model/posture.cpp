@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <bit>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 
 namespace handd::model {
@@ -197,7 +197,8 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
                     tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
             }
             outcome.limit_reached[sensor] = !found;
-            if (std::bit_cast<std::uint64_t>(angles[joint]) != std::bit_cast<std::uint64_t>(start)) {
+            if (std::bit_cast<std::uint64_t>(angles[joint]) !=
+                std::bit_cast<std::uint64_t>(start)) {
                 refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
             }
         }
