@@ -19,6 +19,13 @@ constexpr std::size_t kMaxControlLane = 1024; // replies/events waiting: more is
 constexpr std::size_t kMaxBatch = 64;         // messages gathered into one write
 constexpr auto kLinger = std::chrono::milliseconds(500); // after Goodbye, wait for the FIN
 
+// Bytes the kernel holds for the peer (TCP: not yet acknowledged; Unix: not yet read), -1
+// when it cannot say.
+int unreadBytes(int fd) {
+    int n = 0;
+    return ::ioctl(fd, SIOCOUTQ, &n) == 0 ? n : -1;
+}
+
 wire::SharedBytes goodbyeBytes(v1::GoodbyeReason reason, const std::string& text) {
     v1::ServerMessage m;
     m.mutable_goodbye()->set_reason(reason);
@@ -237,15 +244,6 @@ void Session::writeAsync(std::size_t written) {
     armWriteDeadline();
     writeSome();
 }
-
-// Bytes the kernel holds for the peer (TCP: not yet acknowledged; Unix: not yet read), -1
-// when it cannot say.
-namespace {
-int unreadBytes(int fd) {
-    int n = 0;
-    return ::ioctl(fd, SIOCOUTQ, &n) == 0 ? n : -1;
-}
-} // namespace
 
 // The write timeout is for a client that takes nothing: each piece the socket takes gives the
 // write a new deadline, and so does a peer that read from the kernel's queue meanwhile (the

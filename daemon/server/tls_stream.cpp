@@ -34,10 +34,6 @@ void TlsStream::readSome(asio::mutable_buffer into, Done done) {
                                   });
 }
 
-void TlsStream::write(asio::const_buffer bytes, Done done) {
-    asio::async_write(impl_->stream, bytes, std::move(done));
-}
-
 void TlsStream::writeSome(asio::const_buffer bytes, Done done) {
     impl_->stream.async_write_some(bytes, std::move(done));
 }

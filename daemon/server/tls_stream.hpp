@@ -30,8 +30,6 @@ public:
     // A peer that ends the TCP stream without TLS's close_notify is reported as EOF: the
     // session's half-close handling applies (its data is authenticated up to there).
     void readSome(asio::mutable_buffer into, Done done);
-    // All of `bytes`, as records of up to 16 kB.
-    void write(asio::const_buffer bytes, Done done);
     // Some of `bytes` (at most a record's worth): `done` says how many were taken.
     void writeSome(asio::const_buffer bytes, Done done);
     // What a failed handshake said: OpenSSL's reason, more precise than the error code's.
