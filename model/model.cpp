@@ -28,6 +28,7 @@ State makeState(const Model& model, std::vector<Object> objects) {
     }
     state.scratch.resize(objects.size());
     state.bounds.resize(objects.size());
+    state.increment.resize(objects.size());
     state.near.resize(objects.size());
     state.near_stamp.assign(objects.size(), 0u);
     state.visit_stamp.assign(objects.size(), 0u);
@@ -321,8 +322,11 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
 // among the broad phase's candidates, have any).
 void moveObjects(const Model& model, State& state) {
     forEachObject(nearScene(state), [&](std::size_t o) {
-        if (applyMotion(state.scratch[o].sum, model.params, state.objects[o].world_from_object)) {
-            state.scratch[o].moved = true;
+        ObjectScratch& scratch = state.scratch[o];
+        const Pose& pose = state.objects[o].world_from_object;
+        if (applyMotion(scratch.sum, model.params, state.objects[o].world_from_object)) {
+            scratch.moved = true;
+            state.increment[o] = pose * scratch.before_fingers.inverse();
         }
     });
 }
@@ -330,8 +334,8 @@ void moveObjects(const Model& model, State& state) {
 // The corrected location of a sensor that holds (E, F): its contact point anchored in the
 // object, moved with it. On E the anchor is first placed by the CORRECTION rule on the object
 // as it stood before the fingers moved it.
-void anchorContact(const Object& object, const ObjectScratch& scratch, const SensorDecision& d,
-                   const Vec3& p, double r, SensorMemory& m) {
+void anchorContact(const Object& object, const ObjectScratch& scratch, const Pose& increment,
+                   const SensorDecision& d, const Vec3& p, double r, SensorMemory& m) {
     Vec3 anchor = m.prev_corrected - r * m.prev_normal;
     Vec3 normal = m.prev_normal;
     if (d.transition == Transition::E) {
@@ -342,7 +346,6 @@ void anchorContact(const Object& object, const ObjectScratch& scratch, const Sen
         anchor = fresh.prev_corrected - r * normal;
     }
     if (scratch.moved) {
-        const Pose increment = object.world_from_object * scratch.before_fingers.inverse();
         anchor = increment.apply(anchor);
         normal = increment.rotate(normal);
     }
@@ -356,7 +359,7 @@ void advanceMemory(const State& state, const SensorDecision& d, const Vec3& p, d
                    SensorMemory& m) {
     const std::size_t o = static_cast<std::size_t>(d.object);
     if (d.next == SensorState::Contact) {
-        anchorContact(state.objects[o], state.scratch[o], d, p, r, m);
+        anchorContact(state.objects[o], state.scratch[o], state.increment[o], d, p, r, m);
     } else {
         const Vec3 along = d.transition == Transition::B ? d.first_normal : m.prev_normal;
         correctAlongNormal(state.objects[o], p, along, r, m);

@@ -76,6 +76,9 @@ struct State {
     int hand_count = 1;
     std::vector<ObjectScratch> scratch;
     std::vector<double> bounds; // boundingRadius() of each object (shapes never change)
+    // An object the fingers moved this tick: world_from_object · before_fingers⁻¹, the rigid
+    // increment every contact on it takes. Set by the move, read only while scratch.moved.
+    std::vector<Pose> increment;
     // The broad phase's candidates of this tick (model/broad_phase.hpp): near[0, near_count),
     // sized for every object so that the step never grows it.
     std::vector<int> near;
