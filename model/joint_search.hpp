@@ -103,7 +103,7 @@ struct JointSearch {
     double safeTurn(double g) const { return arm > 0.0 ? std::abs(g) / arm : 0.0; }
 
     // phi - r of the sensor with the joint at `theta`: the smallest over the objects.
-    double gap(JointAngles& /*angles*/, int /*joint*/, double theta) const {
+    double gap(double theta) const {
         const double c = std::cos(theta - theta0);
         const double s = std::sin(theta - theta0);
         double d = 0.0;
@@ -124,83 +124,167 @@ inline bool canTurn(double start, double limit, bool to_outside) {
     return to_outside ? start - limit > 0.0 : limit - start > 0.0;
 }
 
-// Moves joint `joint` from its current angle towards `limit` and returns the first angle
-// where the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when
-// folding onto it), refined to tangency on the non-penetrating side.
-// found = false when no sign change exists before the limit (unfolding then returns the
-// least penetrating angle swept, folding the start).
-// g_start: the gap at the start, which the caller has (its distance query at the sensor).
-inline double tangentAngle(const JointSearch& s, JointAngles& angles, int joint, double limit,
-                           bool to_outside, double tolerance, double g_start, bool& found) {
-    const double start = angles[joint];
-    // Unfolding decreases the angle, folding increases it; a joint already at or past the
-    // limit in that direction stays where it is.
-    const double dir = to_outside ? -1.0 : 1.0;
-    found = false;
-    if (!canTurn(start, limit, to_outside)) {
-        return start;
-    }
-    limit = dir > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
-    auto reached = [to_outside](double g) { return to_outside ? g >= 0.0 : g <= 0.0; };
-    double prev = start;
-    double g_prev = g_start;
-    double next = start;
-    double g_next = g_prev;
-    // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the gap
-    // need not grow monotonically up to the limit, and going deeper would defeat the purpose.
-    double best = start;
-    double best_gap = g_prev;
-    for (int steps = 0; next != limit && steps < kMaxSweepSteps; ++steps) {
-        // Sphere-tracing along the arc: far from tangency take the long safe turn.
-        const double turn = std::max(kStep, s.safeTurn(g_prev));
-        next = dir > 0.0 ? std::min(prev + turn, limit) : std::max(prev - turn, limit);
-        g_next = s.gap(angles, joint, next);
-        if (reached(g_next)) {
-            found = true;
-            break;
+// One root find: moves a joint from `start` towards `limit` and ends at the first angle where
+// the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when folding
+// onto it), refined to tangency on the non-penetrating side. found() is false when no sign
+// change exists before the limit (unfolding then ends at the least penetrating angle swept,
+// folding at the start). g_start: the gap at the start, which the caller has (its distance
+// query at the sensor).
+// Resumable: each advance() takes one evaluation of the gap. Each evaluation waits on the one
+// before (a sin and cos, a distance, a division), so a root find alone leaves the processor
+// idle most of its time; the fingers' root finds are independent of one another, and taking
+// their evaluations in turn lets it overlap their chains. Every value is the same as when
+// one search runs alone.
+class TangentSearch {
+public:
+    void start(const JointSearch& s, double start, double limit, bool to_outside, double tolerance,
+               double g_start) {
+        search_ = &s;
+        start_ = start;
+        to_outside_ = to_outside;
+        tolerance_ = tolerance;
+        found_ = false;
+        result_ = start;
+        phase_ = Phase::Done;
+        // Unfolding decreases the angle, folding increases it; a joint already at or past
+        // the limit in that direction stays where it is.
+        dir_ = to_outside ? -1.0 : 1.0;
+        if (!canTurn(start, limit, to_outside)) {
+            return;
         }
-        if (g_next > best_gap) {
-            best_gap = g_next;
-            best = next;
-        }
-        prev = next;
-        g_prev = g_next;
+        limit_ =
+            dir_ > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
+        prev_ = start;
+        g_prev_ = g_start;
+        next_ = start;
+        g_next_ = g_prev_;
+        // Unfolding that cannot free the sensor keeps the least penetrating angle swept: the
+        // gap need not grow monotonically up to the limit, and going deeper would defeat
+        // the purpose.
+        best_ = start;
+        best_gap_ = g_prev_;
+        steps_ = 0;
+        phase_ = Phase::Sweep;
+        sweepOrEnd();
     }
-    if (!found) {
-        return to_outside ? best : start;
+    bool done() const { return phase_ == Phase::Done; }
+    bool found() const { return found_; }
+    double angle() const { return result_; }
+
+    // One evaluation; only while !done().
+    void advance() {
+        if (phase_ == Phase::Sweep) {
+            // Sphere-tracing along the arc: far from tangency take the long safe turn.
+            const double turn = std::max(kStep, search_->safeTurn(g_prev_));
+            next_ = dir_ > 0.0 ? std::min(prev_ + turn, limit_) : std::max(prev_ - turn, limit_);
+            g_next_ = search_->gap(next_);
+            if (reached(g_next_)) {
+                found_ = true;
+                bracket();
+                return;
+            }
+            if (g_next_ > best_gap_) {
+                best_gap_ = g_next_;
+                best_ = next_;
+            }
+            prev_ = next_;
+            g_prev_ = g_next_;
+            ++steps_;
+            sweepOrEnd();
+            return;
+        }
+        // Regula falsi with the Illinois weighting: the gap is smooth along the arc, so this
+        // converges in a few evaluations where bisection needs a dozen.
+        double mid = outside_ - w_out_ * (outside_ - inside_) / (w_out_ - w_in_);
+        if (!(mid > std::min(inside_, outside_) && mid < std::max(inside_, outside_))) {
+            mid = 0.5 * (inside_ + outside_);
+        }
+        const double gm = search_->gap(mid);
+        if (gm >= 0.0) {
+            outside_ = mid;
+            g_out_ = w_out_ = gm;
+            w_in_ *= side_ == 1 ? 0.5 : 1.0;
+            side_ = 1;
+        } else {
+            inside_ = mid;
+            w_in_ = gm;
+            w_out_ *= side_ == -1 ? 0.5 : 1.0;
+            side_ = -1;
+        }
+        ++refinements_;
+        refineOrEnd();
+    }
+
+private:
+    enum class Phase : unsigned char { Sweep, Refine, Done };
+
+    bool reached(double g) const { return to_outside_ ? g >= 0.0 : g <= 0.0; }
+    void sweepOrEnd() {
+        if (!(next_ != limit_ && steps_ < kMaxSweepSteps)) {
+            result_ = to_outside_ ? best_ : start_;
+            phase_ = Phase::Done;
+        }
     }
     // Bracket [inside (gap < 0), outside (gap >= 0)]; the answer is the outside end.
-    double inside = to_outside ? prev : next;
-    double g_in = to_outside ? g_prev : g_next;
-    double outside = to_outside ? next : prev;
-    double g_out = to_outside ? g_next : g_prev;
-    if (g_in >= 0.0) {
-        return inside; // folding landed exactly on tangency
-    }
-    // Regula falsi with the Illinois weighting: the gap is smooth along the arc, so this
-    // converges in a few evaluations where bisection needs a dozen.
-    double w_in = g_in;
-    double w_out = g_out;
-    int side = 0;
-    for (int i = 0; i < kMaxBisections && g_out > tolerance; ++i) {
-        double mid = outside - w_out * (outside - inside) / (w_out - w_in);
-        if (!(mid > std::min(inside, outside) && mid < std::max(inside, outside))) {
-            mid = 0.5 * (inside + outside);
+    void bracket() {
+        inside_ = to_outside_ ? prev_ : next_;
+        const double g_in = to_outside_ ? g_prev_ : g_next_;
+        outside_ = to_outside_ ? next_ : prev_;
+        g_out_ = to_outside_ ? g_next_ : g_prev_;
+        if (g_in >= 0.0) {
+            result_ = inside_; // folding landed exactly on tangency
+            phase_ = Phase::Done;
+            return;
         }
-        const double gm = s.gap(angles, joint, mid);
-        if (gm >= 0.0) {
-            outside = mid;
-            g_out = w_out = gm;
-            w_in *= side == 1 ? 0.5 : 1.0;
-            side = 1;
-        } else {
-            inside = mid;
-            w_in = gm;
-            w_out *= side == -1 ? 0.5 : 1.0;
-            side = -1;
+        w_in_ = g_in;
+        w_out_ = g_out_;
+        side_ = 0;
+        refinements_ = 0;
+        phase_ = Phase::Refine;
+        refineOrEnd();
+    }
+    void refineOrEnd() {
+        if (!(refinements_ < kMaxBisections && g_out_ > tolerance_)) {
+            result_ = outside_;
+            phase_ = Phase::Done;
         }
     }
-    return outside;
+
+    const JointSearch* search_ = nullptr;
+    double start_ = 0.0;
+    double limit_ = 0.0;
+    double dir_ = 0.0;
+    double tolerance_ = 0.0;
+    double result_ = 0.0;
+    double prev_ = 0.0;
+    double g_prev_ = 0.0;
+    double next_ = 0.0;
+    double g_next_ = 0.0;
+    double best_ = 0.0;
+    double best_gap_ = 0.0;
+    double inside_ = 0.0;
+    double outside_ = 0.0;
+    double g_out_ = 0.0;
+    double w_in_ = 0.0;
+    double w_out_ = 0.0;
+    int steps_ = 0;
+    int refinements_ = 0;
+    int side_ = 0;
+    bool to_outside_ = false;
+    bool found_ = false;
+    Phase phase_ = Phase::Done;
+};
+
+// A root find run alone, to its end: TangentSearch's angle.
+inline double tangentAngle(const JointSearch& s, double start, double limit, bool to_outside,
+                           double tolerance, double g_start, bool& found) {
+    TangentSearch search;
+    search.start(s, start, limit, to_outside, tolerance, g_start);
+    while (!search.done()) {
+        search.advance();
+    }
+    found = search.found();
+    return search.angle();
 }
 
 } // namespace handd::model::joint_search

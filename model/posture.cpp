@@ -17,7 +17,7 @@ using joint_search::canTurn;
 using joint_search::Frames;
 using joint_search::JointSearch;
 using joint_search::ObjectSet;
-using joint_search::tangentAngle;
+using joint_search::TangentSearch;
 
 const PostureTarget kFreeTarget{}; // a sensor beyond `targets`
 
@@ -117,10 +117,11 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
     }
 }
 
-// The objects a sensor at `centre` is corrected out of (see ObjectSet); empty when none.
-ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, const Vec3& centre,
-                         double r, bool attached) {
-    ObjectSet set;
+// The objects a sensor at `centre` is corrected out of (see ObjectSet), into `set`; empty
+// when none.
+void objectsToClear(const SceneView& scene, const PostureTarget& target, const Vec3& centre,
+                    double r, bool attached, ObjectSet& set) {
+    set.count = 0;
     if (attached) {
         set.add(scene.objects[static_cast<std::size_t>(target.object)]);
         for (int i = 0; i < target.also_count; ++i) {
@@ -129,12 +130,12 @@ ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, co
                 set.add(scene.objects[static_cast<std::size_t>(o)]);
             }
         }
-        return set;
+        return;
     }
     double phi = 0.0;
     const int deepest = deepestPenetratedIn(scene, centre, r, phi);
     if (deepest < 0) {
-        return set;
+        return;
     }
     set.add(scene.objects[static_cast<std::size_t>(deepest)]);
     forEachObject(scene, [&](std::size_t o) {
@@ -152,27 +153,43 @@ ObjectSet objectsToClear(const SceneView& scene, const PostureTarget& target, co
             set.add(scene.objects[o]);
         }
     });
-    return set;
 }
 
-// Corrects one sensor of one finger (one iteration of the paper's inner loop).
-void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
-                   const PostureTarget& target, int finger, int k, double tolerance,
-                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
-                   const Depths& depths, PostureOutcome& outcome) {
-    const int sensor = fingerSensorIndex(finger, k);
-    const double r = hand.sensors[sensor].radius;
+// One sensor's correction between its two halves: what beginSensor() decided, and the root
+// find it started, which the pass advances beside the other fingers' (see TangentSearch).
+struct SensorFix {
+    enum class Kind : unsigned char { None, Unfold, Fold };
+    Kind kind = Kind::None;
+    bool searching = false; // `tangent` was started (its joint could move)
+    int sensor = 0;
+    int joint = 0;
+    double start = 0.0; // the joint's angle before the root find
+    ObjectSet set;      // `search` refers to it: a SensorFix stays where it is
+    std::optional<JointSearch> search;
+    TangentSearch tangent;
+};
+
+// The first half of one sensor of one finger (one iteration of the paper's inner loop): the
+// objects to clear, the lateral opening, and the root find that unfolds or folds its joint.
+void beginSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+                 const PostureTarget& target, int finger, int k, double tolerance,
+                 JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
+                 const Depths& depths, SensorFix& fix) {
+    fix.kind = SensorFix::Kind::None;
+    fix.searching = false;
+    fix.sensor = fingerSensorIndex(finger, k);
+    const double r = hand.sensors[fix.sensor].radius;
     const Vec3 centre = frames[k + 1].position;
     const bool attached = target.state != SensorState::Free && target.object >= 0 &&
                           target.object < static_cast<int>(scene.objects.size());
-    const ObjectSet set = objectsToClear(scene, target, centre, r, attached);
+    ObjectSet& set = fix.set;
+    objectsToClear(scene, target, centre, r, attached, set);
     if (set.count == 0) {
         return; // a FREE sensor touching nothing
     }
     double phi = set.distance(centre);
-    const int joint = jointIndex(finger, kFlex0 + k);
+    fix.joint = jointIndex(finger, kFlex0 + k);
     const JointLimit& lim = hand.fingers[finger].limits[kFlex0 + k];
-    bool found = false;
 
     if (phi < r) {
         if (hand.fingers[finger].lateral_opening) {
@@ -188,30 +205,160 @@ void correctSensor(const HandGeometry& hand, const Pose& world_from_wrist, const
             phi = set.distance(frames[k + 1].position);
         }
         if (phi < r) {
-            // A joint at its limit cannot unfold (no search to build), and a search that
-            // leaves its angle as it was leaves the frames as they are.
-            const double start = angles[joint];
-            if (canTurn(start, lim.lower, true)) {
-                const JointSearch search(set, r, frames, k, k, start);
-                angles[joint] =
-                    tangentAngle(search, angles, joint, lim.lower, true, tolerance, phi - r, found);
-            }
-            outcome.limit_reached[sensor] = !found;
-            if (std::bit_cast<std::uint64_t>(angles[joint]) !=
-                std::bit_cast<std::uint64_t>(start)) {
-                refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+            // A joint at its limit cannot unfold (no search to build).
+            fix.kind = SensorFix::Kind::Unfold;
+            fix.start = angles[fix.joint];
+            if (canTurn(fix.start, lim.lower, true)) {
+                fix.search.emplace(set, r, frames, k, k, fix.start);
+                fix.tangent.start(*fix.search, fix.start, lim.lower, true, tolerance, phi - r);
+                fix.searching = true;
             }
         }
-    } else if (attached && canTurn(angles[joint], lim.upper, false)) {
-        // Fold onto the surface; with no tangency before the upper limit the joint stays put,
-        // so folding never swings a finger at an object it cannot reach.
-        const JointSearch search(set, r, frames, k, k, angles[joint]);
-        const double folded =
-            tangentAngle(search, angles, joint, lim.upper, false, tolerance, phi - r, found);
-        if (found) {
-            angles[joint] = folded;
+    } else if (attached && canTurn(angles[fix.joint], lim.upper, false)) {
+        fix.kind = SensorFix::Kind::Fold;
+        fix.start = angles[fix.joint];
+        fix.search.emplace(set, r, frames, k, k, fix.start);
+        fix.tangent.start(*fix.search, fix.start, lim.upper, false, tolerance, phi - r);
+        fix.searching = true;
+    }
+}
+
+// The second half, once its root find has ended: the joint's new angle and the frames after it.
+void finishSensor(const HandGeometry& hand, const Pose& world_from_wrist, int finger, int k,
+                  const SensorFix& fix, JointAngles& angles, Frames& frames, JointTurnCache& turns,
+                  PostureOutcome& outcome) {
+    const bool found = fix.searching && fix.tangent.found();
+    if (fix.kind == SensorFix::Kind::Unfold) {
+        if (fix.searching) {
+            angles[fix.joint] = fix.tangent.angle();
+        }
+        outcome.limit_reached[fix.sensor] = !found;
+        // A search that leaves its angle as it was leaves the frames as they are.
+        if (std::bit_cast<std::uint64_t>(angles[fix.joint]) !=
+            std::bit_cast<std::uint64_t>(fix.start)) {
             refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
         }
+    } else if (fix.kind == SensorFix::Kind::Fold && found) {
+        // Fold onto the surface; with no tangency before the upper limit the joint stays put,
+        // so folding never swings a finger at an object it cannot reach.
+        angles[fix.joint] = fix.tangent.angle();
+        refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+    }
+}
+
+// Takes the started root finds' evaluations in turn, one each a round, until all have ended.
+void runSearches(std::span<SensorFix> fixes) {
+    for (bool any = true; any;) {
+        any = false;
+        for (SensorFix& fix : fixes) {
+            if (fix.searching && !fix.tangent.done()) {
+                fix.tangent.advance();
+                any = true;
+            }
+        }
+    }
+}
+
+// One finger's pass: its frames and joints as the pass leaves them, stage by stage.
+struct FingerPass {
+    int first = -1; // the non-FREE sensor closest to the base, -1: the finger is left alone
+    Frames frames;
+    double measured_worst = 0.0;
+    // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
+    std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage;
+    int stages = 0;
+
+    void save(int finger, const JointAngles& corrected) {
+        for (int j = 0; j < kJointsPerFinger; ++j) {
+            stage[stages][j] = corrected[jointIndex(finger, j)];
+        }
+        ++stages;
+    }
+};
+
+// The pass over the fingers that have a non-FREE sensor (`fingers`, set up by the caller).
+void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+                     std::span<const PostureTarget> targets, double tol, const Depths& depths,
+                     PassScratch& pass, std::array<FingerPass, kFingers>& fingers,
+                     JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+    JointTurnCache& turns = pass.turns;
+    Frames& trial = pass.trial;
+    // Sensor k of every finger, then k + 1: a finger's sensors in order, base to tip, as the
+    // paper's loop takes them, and the fingers' root finds of one k side by side. A finger's
+    // correction reads only its own joints and frames (and the turns of its own joints), so
+    // the order across fingers changes no value.
+    std::array<SensorFix, kFingers> fixes;
+    for (int k = 0; k < kSensorsPerFinger; ++k) {
+        int started = 0;
+        for (int f = 0; f < kFingers; ++f) {
+            FingerPass& finger = fingers[f];
+            fixes[f].searching = false;
+            fixes[f].kind = SensorFix::Kind::None;
+            if (finger.first < 0 || k < finger.first) {
+                continue;
+            }
+            const int s = fingerSensorIndex(f, k);
+            const PostureTarget& target =
+                s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
+            beginSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, finger.frames,
+                        trial, turns, depths, fixes[f]);
+            started += fixes[f].searching;
+        }
+        if (started > 0) {
+            runSearches(fixes);
+        }
+        for (int f = 0; f < kFingers; ++f) {
+            FingerPass& finger = fingers[f];
+            if (finger.first < 0 || k < finger.first) {
+                continue;
+            }
+            finishSensor(hand, world_from_wrist, f, k, fixes[f], corrected, finger.frames, turns,
+                         outcome);
+            finger.save(f, corrected);
+        }
+    }
+    for (int f = 0; f < kFingers; ++f) {
+        FingerPass& finger = fingers[f];
+        if (finger.first < 0) {
+            continue;
+        }
+        Frames& frames = finger.frames;
+        const int first = finger.first;
+        const int stages = finger.stages;
+        // A proximal fix can push a distal sensor deeper than anything measured, and that
+        // sensor's own joint may be unable to free it: keep the latest stage of the pass that
+        // penetrates no more than the measured finger, and flag the sensors it leaves colliding.
+        // The pass leaves `frames` at its last stage, so that one needs no kinematics.
+        for (int m = stages - 1; m >= 0; --m) {
+            if (m < stages - 1) {
+                for (int j = 0; j < kJointsPerFinger; ++j) {
+                    corrected[jointIndex(f, j)] = finger.stage[m][j];
+                }
+                fingerKinematics(hand, world_from_wrist, corrected, f, frames, turns);
+            }
+            std::array<double, kSensorsPerFinger> depth{};
+            double worst = 0.0; // as proximalPenetration() takes it
+            for (int k = 0; k < kSensorsPerFinger; ++k) {
+                depth[k] = depths(scene, hand, f, k, frames[k + 1].position);
+                worst = std::max(worst, depth[k]);
+            }
+            if (m == 0 || worst <= finger.measured_worst) {
+                for (int k = 0; k < kSensorsPerFinger; ++k) {
+                    const int s = fingerSensorIndex(f, k);
+                    if (k >= first + m && depth[k] > 0.0) {
+                        outcome.limit_reached[s] = true;
+                    }
+                    // The displayed centre's depth, when sensor s is this one's.
+                    const SensorSpec& spec = hand.sensors[s];
+                    if (spec.finger == f && spec.segment == k) {
+                        outcome.penetration[s] = depth[k];
+                        outcome.penetration_known[s] = true;
+                    }
+                }
+                break;
+            }
+        }
+        corrected_pose.bone[f] = frames;
     }
 }
 
@@ -249,79 +396,36 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
     outcome = PostureOutcome{};
     const double tol = std::max(tolerance, 1e-9);
     const Depths depths{measured_pose, measured_depth};
-    // Made for the first finger the pass corrects (a free hand's step makes none).
-    std::optional<PassScratch> pass;
+    // The non-FREE sensor closest to the base starts a finger's pass (-1: none). A free hand's
+    // step builds nothing of the pass.
+    std::array<int, kFingers> first{};
+    bool any = false;
     for (int f = 0; f < kFingers; ++f) {
-        // The non-FREE sensor closest to the base starts this finger's pass.
-        int first = -1;
-        for (int k = 0; k < kSensorsPerFinger && first < 0; ++k) {
+        first[f] = -1;
+        for (int k = 0; k < kSensorsPerFinger && first[f] < 0; ++k) {
             const int s = fingerSensorIndex(f, k);
             if (s < static_cast<int>(targets.size()) && targets[s].state != SensorState::Free) {
-                first = k;
+                first[f] = k;
             }
         }
-        if (first < 0) {
-            continue;
-        }
-        if (!pass) {
-            pass.emplace(measured_turns);
-        }
-        JointTurnCache& turns = pass->turns;
-        Frames& trial = pass->trial;
-        Frames frames = measured_pose.bone[f];
-        const double measured_worst =
-            proximalPenetration(scene, hand, frames, f, 0, kSensorsPerFinger, depths);
-        // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
-        std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage{};
-        const auto save = [&](int m) {
-            for (int j = 0; j < kJointsPerFinger; ++j) {
-                stage[m][j] = corrected[jointIndex(f, j)];
+        any = any || first[f] >= 0;
+    }
+    if (any) {
+        PassScratch pass(measured_turns);
+        std::array<FingerPass, kFingers> fingers;
+        for (int f = 0; f < kFingers; ++f) {
+            FingerPass& finger = fingers[f];
+            finger.first = first[f];
+            if (finger.first < 0) {
+                continue;
             }
-        };
-        save(0);
-        int stages = 1;
-        for (int k = first; k < kSensorsPerFinger; ++k) {
-            const int s = fingerSensorIndex(f, k);
-            const PostureTarget& target =
-                s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
-            correctSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, frames,
-                          trial, turns, depths, outcome);
-            save(stages++);
+            finger.frames = measured_pose.bone[f];
+            finger.measured_worst =
+                proximalPenetration(scene, hand, finger.frames, f, 0, kSensorsPerFinger, depths);
+            finger.save(f, corrected);
         }
-        // A proximal fix can push a distal sensor deeper than anything measured, and that
-        // sensor's own joint may be unable to free it: keep the latest stage of the pass that
-        // penetrates no more than the measured finger, and flag the sensors it leaves colliding.
-        // The pass leaves `frames` at its last stage, so that one needs no kinematics.
-        for (int m = stages - 1; m >= 0; --m) {
-            if (m < stages - 1) {
-                for (int j = 0; j < kJointsPerFinger; ++j) {
-                    corrected[jointIndex(f, j)] = stage[m][j];
-                }
-                fingerKinematics(hand, world_from_wrist, corrected, f, frames, turns);
-            }
-            std::array<double, kSensorsPerFinger> depth{};
-            double worst = 0.0; // as proximalPenetration() takes it
-            for (int k = 0; k < kSensorsPerFinger; ++k) {
-                depth[k] = depths(scene, hand, f, k, frames[k + 1].position);
-                worst = std::max(worst, depth[k]);
-            }
-            if (m == 0 || worst <= measured_worst) {
-                for (int k = 0; k < kSensorsPerFinger; ++k) {
-                    const int s = fingerSensorIndex(f, k);
-                    if (k >= first + m && depth[k] > 0.0) {
-                        outcome.limit_reached[s] = true;
-                    }
-                    // The displayed centre's depth, when sensor s is this one's.
-                    const SensorSpec& spec = hand.sensors[s];
-                    if (spec.finger == f && spec.segment == k) {
-                        outcome.penetration[s] = depth[k];
-                        outcome.penetration_known[s] = true;
-                    }
-                }
-                break;
-            }
-        }
-        corrected_pose.bone[f] = frames;
+        passOverFingers(hand, world_from_wrist, scene, targets, tol, depths, pass, fingers,
+                        corrected, corrected_pose, outcome);
     }
     for (int s = 0; s < hand.sensor_count; ++s) {
         const SensorSpec& spec = hand.sensors[s];
