@@ -268,6 +268,46 @@ void newContacts(const Model& model, const State& state, int s, const Vec3& p,
         deepest < r ? std::max(0.0, r - deepest) : 0.0;
 }
 
+// The decisions of the contacts the sensors have (decide()'s second and third loops), their
+// distances taken: µ's references for every sensor, then the decisions.
+void decideAttachedOnes(
+    const Model& model, const State& state, const TickInput& input, const TickResult& result,
+    StepScratch& tick,
+    const std::array<std::array<double, kMaxContactsPerSensor>, kMaxSensors>& distances) {
+    const auto h = static_cast<std::size_t>(tick.hand);
+    const HandGeometry& geometry = model.hands[h];
+    const HandState& hand = state.hands[h];
+    // Left unconstructed, as the decisions are: only the first attached_count[s] are read.
+    union ReferenceSlot {
+        ReferenceSlot() {}
+        MuReference reference;
+    };
+    std::array<std::array<ReferenceSlot, kMaxContactsPerSensor>, kMaxSensors> references;
+    for (int s = 0; s < geometry.sensor_count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
+        for (int j = 0; j < tick.attached_count[i]; ++j) {
+            ::new (&references[i][static_cast<std::size_t>(j)].reference) MuReference(
+                muReference(model, state, tick, s, hand.sensors[i][static_cast<std::size_t>(j)], p,
+                            input.time_s));
+        }
+    }
+    for (int s = 0; s < geometry.sensor_count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
+        for (int j = 0; j < tick.attached_count[i]; ++j) {
+            const SensorMemory& m = hand.sensors[i][static_cast<std::size_t>(j)];
+            const Object& object = state.objects[static_cast<std::size_t>(m.object)];
+            // Constructed in its slot: a copy of the returned decision would cost more than
+            // the store-to-load forwarding it stalls on.
+            ::new (&tick.decisions[i][static_cast<std::size_t>(j)].d) SensorDecision(
+                decideAttached(m, p, geometry.sensors[i].radius, object, model.params,
+                               references[i][static_cast<std::size_t>(j)].reference,
+                               distances[i][static_cast<std::size_t>(j)]));
+        }
+    }
+}
+
 // Decide: every contact's transition against the objects as they stand, before any moves, so
 // the result does not depend on sensor order; displacements are summed per object.
 void decide(const Model& model, State& state, const TickInput& input, const TickResult& result,
@@ -277,6 +317,13 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
     HandState& hand = state.hands[h];
     const Pose wrist_from_world = tick.world_from_wrist.inverse();
     const bool two = tick.hands == 2;
+    // In loops over the sensors, each part for every sensor before the next (the paths and the
+    // attached objects' distances, µ's references, the decisions, the new contacts and sums): a
+    // sensor's work is independent of the others', and in short loops the processor overlaps
+    // one sensor's chains of dependent operations (square roots, a division) with the next
+    // one's. Only the sums depend on the order, and they keep the sensors'.
+    std::array<std::array<double, kMaxContactsPerSensor>, kMaxSensors> distances;
+    bool any = false;
     for (int s = 0; s < geometry.sensor_count; ++s) {
         const std::size_t i = static_cast<std::size_t>(s);
         const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
@@ -285,24 +332,25 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
         if (two) {
             hand.other_wrist_paths.record(s, input.time_s, hand.other_wrist_from_world.apply(p));
         }
-        int& n = tick.decision_count[i];
-        n = 0;
-        std::array<double, kMaxContactsPerSensor> distance;
+        int n = 0;
         for (const SensorMemory& m : hand.sensors[i]) {
             if (m.state == SensorState::Free) {
                 break;
             }
-            const Object& object = state.objects[static_cast<std::size_t>(m.object)];
-            distance[static_cast<std::size_t>(n)] = signedDistance(object, p);
-            // Constructed in its slot: a copy of the returned decision would cost more than
-            // the store-to-load forwarding it stalls on.
-            ::new (&tick.decisions[i][static_cast<std::size_t>(n)].d) SensorDecision(
-                decideAttached(m, p, geometry.sensors[i].radius, object, model.params,
-                               muReference(model, state, tick, s, m, p, input.time_s),
-                               distance[static_cast<std::size_t>(n)]));
-            ++n;
+            distances[i][static_cast<std::size_t>(n++)] =
+                signedDistance(state.objects[static_cast<std::size_t>(m.object)], p);
         }
-        tick.attached_count[i] = n;
+        tick.decision_count[i] = tick.attached_count[i] = n;
+        any = any || n > 0;
+    }
+    if (any) {
+        decideAttachedOnes(model, state, input, result, tick, distances);
+    }
+    for (int s = 0; s < geometry.sensor_count; ++s) {
+        const std::size_t i = static_cast<std::size_t>(s);
+        const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
+        const std::array<double, kMaxContactsPerSensor>& distance = distances[i];
+        const int& n = tick.decision_count[i];
         newContacts(model, state, s, p, distance, tick);
         if (model.params.mode == Mode::Grasp) {
             continue;
