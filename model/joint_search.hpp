@@ -118,8 +118,8 @@ struct JointSearch {
 };
 
 // Can a root find from `start` move at all towards `limit`? Not at or past it, nor towards a
-// limit that is no number: tangentAngle() then returns `start`, so a caller need not build
-// its search.
+// limit that is no number: a TangentSearch then ends at once at `start`, so a caller need not
+// build its search.
 inline bool canTurn(double start, double limit, bool to_outside) {
     return to_outside ? start - limit > 0.0 : limit - start > 0.0;
 }
@@ -274,17 +274,5 @@ private:
     bool found_ = false;
     Phase phase_ = Phase::Done;
 };
-
-// A root find run alone, to its end: TangentSearch's angle.
-inline double tangentAngle(const JointSearch& s, double start, double limit, bool to_outside,
-                           double tolerance, double g_start, bool& found) {
-    TangentSearch search;
-    search.start(s, start, limit, to_outside, tolerance, g_start);
-    while (!search.done()) {
-        search.advance();
-    }
-    found = search.found();
-    return search.angle();
-}
 
 } // namespace handd::model::joint_search
