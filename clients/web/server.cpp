@@ -45,6 +45,7 @@ public:
     bool wants(Channel channel) const override { return outbox_.subscribed(channel); }
 
 private:
+    void closeAborted();
     void read();
     void onMessage();
     void pump();
@@ -60,6 +61,8 @@ private:
     std::uint8_t header_[kMessageDataHeader] = {};
     bool writing_ = false, waiting_ = false, closed_ = false;
     std::chrono::steady_clock::time_point drained_at_ = std::chrono::steady_clock::now();
+    // The last message or control frame (ping, pong, close) the viewer sent.
+    std::chrono::steady_clock::time_point heard_at_ = std::chrono::steady_clock::now();
     std::chrono::milliseconds poll_{1};
     asio::steady_timer drain_;
     // A write that has not completed within the stall timeout: a peer whose receive window
@@ -170,6 +173,11 @@ template <class Stream> void WsSession<Stream>::start(Request request) {
         res.set(http::field::server, "handd-web");
     }));
     ws_.read_message_max(kClientMessageLimit);
+    // Beast's idle timeout counts control frames as heard too (a viewer that only answers the
+    // keep-alive pings is alive): so does heard_at_.
+    ws_.control_callback([this](ws::frame_type, beast::string_view) {
+        heard_at_ = std::chrono::steady_clock::now();
+    });
     gateway_.add(this->shared_from_this());
     ws_.async_accept(request, [self = this->shared_from_this()](beast::error_code ec) {
         if (ec) {
@@ -197,6 +205,19 @@ template <class Stream> void WsSession<Stream>::close(const char* why) {
     gateway_.remove(this->shared_from_this());
 }
 
+// An operation of ours ended with operation_aborted though this session closed nothing: Beast
+// closed the socket under it. Its idle timeout does so after a silence of over half the stall
+// timeout (a ping at half, the end at the next tick of its timer), and tells only the first
+// operation to look, which may be its own keep-alive ping, blocked on the full socket, rather
+// than our read or write. So a silence that long is the stall; anything else (the ping's own
+// write failing on a vanished peer) closes without a reason, as before.
+template <class Stream> void WsSession<Stream>::closeAborted() {
+    const auto silent = std::chrono::steady_clock::now() - heard_at_;
+    const auto half =
+        std::chrono::duration_cast<std::chrono::milliseconds>(gateway_.options().stall_timeout) / 2;
+    close(silent > half ? "stalled (no pong within the stall timeout)" : nullptr);
+}
+
 template <class Stream> void WsSession<Stream>::read() {
     ws_.async_read(in_, [self = this->shared_from_this()](beast::error_code ec, std::size_t) {
         if (ec) {
@@ -204,11 +225,13 @@ template <class Stream> void WsSession<Stream>::read() {
                 self->gateway_.counters().count("WebSocket message too large");
             else if (ec == beast::error::timeout && !self->closed_)
                 return self->close("stalled (no pong within the stall timeout)");
-            else if (ec != ws::error::closed && ec != asio::error::eof &&
-                     ec != asio::error::operation_aborted && !self->closed_)
+            else if (ec == asio::error::operation_aborted && !self->closed_)
+                return self->closeAborted();
+            else if (ec != ws::error::closed && ec != asio::error::eof && !self->closed_)
                 self->gateway_.counters().count("WebSocket read failed", ec.message());
             return self->close(nullptr);
         }
+        self->heard_at_ = std::chrono::steady_clock::now();
         self->onMessage();
         if (!self->closed_)
             self->read();
@@ -315,7 +338,9 @@ template <class Stream> void WsSession<Stream>::pump() {
             // runs first says why the viewer went, so a stall reads the same in the log.
             if (ec == beast::error::timeout && !self->closed_)
                 return self->close("stalled (no pong within the stall timeout)");
-            if (ec != asio::error::operation_aborted && ec != ws::error::closed && !self->closed_)
+            if (ec == asio::error::operation_aborted && !self->closed_)
+                return self->closeAborted();
+            if (ec != ws::error::closed && !self->closed_)
                 self->gateway_.counters().count("WebSocket write failed", ec.message());
             return self->close(nullptr);
         }
