@@ -148,12 +148,11 @@ public:
         phase_ = Phase::Done;
         // Unfolding decreases the angle, folding increases it; a joint already at or past
         // the limit in that direction stays where it is.
-        dir_ = to_outside ? -1.0 : 1.0;
         if (!canTurn(start, limit, to_outside)) {
             return;
         }
         limit_ =
-            dir_ > 0.0 ? std::min(limit, start + kFullTurn) : std::max(limit, start - kFullTurn);
+            to_outside ? std::max(limit, start - kFullTurn) : std::min(limit, start + kFullTurn);
         prev_ = start;
         g_prev_ = g_start;
         next_ = start;
@@ -176,7 +175,7 @@ public:
         if (phase_ == Phase::Sweep) {
             // Sphere-tracing along the arc: far from tangency take the long safe turn.
             const double turn = std::max(kStep, search_->safeTurn(g_prev_));
-            next_ = dir_ > 0.0 ? std::min(prev_ + turn, limit_) : std::max(prev_ - turn, limit_);
+            next_ = to_outside_ ? std::max(prev_ - turn, limit_) : std::min(prev_ + turn, limit_);
             g_next_ = search_->gap(next_);
             if (reached(g_next_)) {
                 found_ = true;
@@ -253,7 +252,6 @@ private:
     const JointSearch* search_ = nullptr;
     double start_ = 0.0;
     double limit_ = 0.0;
-    double dir_ = 0.0;
     double tolerance_ = 0.0;
     double result_ = 0.0;
     double prev_ = 0.0;

@@ -371,8 +371,8 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
 void moveObjects(const Model& model, State& state) {
     forEachObject(nearScene(state), [&](std::size_t o) {
         ObjectScratch& scratch = state.scratch[o];
-        const Pose& pose = state.objects[o].world_from_object;
-        if (applyMotion(scratch.sum, model.params, state.objects[o].world_from_object)) {
+        Pose& pose = state.objects[o].world_from_object;
+        if (applyMotion(scratch.sum, model.params, pose)) {
             scratch.moved = true;
             state.increment[o] = pose * scratch.before_fingers.inverse();
         }

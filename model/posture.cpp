@@ -289,12 +289,10 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
     // the order across fingers changes no value.
     std::array<SensorFix, kFingers> fixes;
     for (int k = 0; k < kSensorsPerFinger; ++k) {
-        int started = 0;
         for (int f = 0; f < kFingers; ++f) {
             FingerPass& finger = fingers[f];
-            fixes[f].searching = false;
-            fixes[f].kind = SensorFix::Kind::None;
             if (finger.first < 0 || k < finger.first) {
+                fixes[f].searching = false; // nothing for runSearches() this k
                 continue;
             }
             const int s = fingerSensorIndex(f, k);
@@ -302,11 +300,8 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
                 s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
             beginSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, finger.frames,
                         trial, turns, depths, fixes[f]);
-            started += fixes[f].searching;
         }
-        if (started > 0) {
-            runSearches(fixes);
-        }
+        runSearches(fixes);
         for (int f = 0; f < kFingers; ++f) {
             FingerPass& finger = fingers[f];
             if (finger.first < 0 || k < finger.first) {
