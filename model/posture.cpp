@@ -79,10 +79,15 @@ double proximalPenetration(const SceneView& scene, const HandGeometry& hand, con
 // Lateral opening (Fig. 10): realise the desired correction's component along the direction
 // the abduction joint moves the sensor. Kept only when it reduces this sensor's penetration
 // without pushing any proximal sensor of the finger deeper (abduction moves them all).
+// `phi`: the set's distance at the sensor, which the caller has; a kept trial leaves it the
+// distance where the trial moved the sensor. The proximal sensors' depths are taken only for a
+// trial that frees this sensor, and no further than the first one deeper than before: the
+// answer is the same as with every depth taken (a NaN depth counts for neither, as in
+// proximalPenetration()'s max).
 void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
                    const ObjectSet& object, const Vec3& desired, int finger, int k, double radius,
-                   JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
-                   const Depths& depths) {
+                   double& phi, JointAngles& angles, Frames& frames, Frames& trial,
+                   JointTurnCache& turns, const Depths& depths) {
     const FingerGeometry& g = hand.fingers[finger];
     const Pose world_from_base = world_from_wrist * g.wrist_from_base;
     const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
@@ -104,14 +109,21 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
     if (new_angle == old_angle) {
         return;
     }
-    const double before_self = radius - object.distance(centre);
-    const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k, depths);
+    const double before_self = radius - phi;
     angles[joint] = new_angle;
     fingerKinematics(hand, world_from_wrist, angles, finger, trial, turns);
-    const double after_self = radius - object.distance(trial[k + 1].position);
-    const double after_prox = proximalPenetration(scene, hand, trial, finger, 0, k, depths);
-    if (after_self < before_self && after_prox <= before_prox) {
+    const double after = object.distance(trial[k + 1].position);
+    const double after_self = radius - after;
+    bool keep = after_self < before_self;
+    if (keep) {
+        const double before_prox = proximalPenetration(scene, hand, frames, finger, 0, k, depths);
+        for (int j = 0; j < k && keep; ++j) {
+            keep = !(depths(scene, hand, finger, j, trial[j + 1].position) > before_prox);
+        }
+    }
+    if (keep) {
         frames = trial;
+        phi = after;
     } else {
         angles[joint] = old_angle;
     }
@@ -200,9 +212,8 @@ void beginSensor(const HandGeometry& hand, const Pose& world_from_wrist, const S
                 const SurfaceQuery q = query(*set.objects[0], centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, angles, frames,
-                          trial, turns, depths);
-            phi = set.distance(frames[k + 1].position);
+            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, phi, angles,
+                          frames, trial, turns, depths);
         }
         if (phi < r) {
             // A joint at its limit cannot unfold (no search to build).
