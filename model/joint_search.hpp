@@ -1,11 +1,12 @@
-// A root find on one flexion joint: the sensor's circle, the sweep to tangency, its refinement.
-// Only model/posture.cpp includes it: the posture correction's hot loop, inlined there.
+// A root find on one flexion joint: the sensor's circle, the closed form or a sweep and refinement.
+// refinement. Only model/posture.cpp includes it: the posture correction's hot loop, inlined there.
 #pragma once
 
 #include <algorithm>
 #include <cmath>
 #include <new>
 
+#include "model/circle_roots.hpp"
 #include "model/hand.hpp"
 #include "model/shape.hpp"
 
@@ -126,15 +127,17 @@ inline bool canTurn(double start, double limit, bool to_outside) {
 
 // One root find: moves a joint from `start` towards `limit` and ends at the first angle where
 // the gap reaches the sign wanted (>= 0 when unfolding out of the object, <= 0 when folding
-// onto it), refined to tangency on the non-penetrating side. found() is false when no sign
-// change exists before the limit (unfolding then ends at the least penetrating angle swept,
-// folding at the start). g_start: the gap at the start, which the caller has (its distance
-// query at the sensor).
-// Resumable: each advance() takes one evaluation of the gap. Each evaluation waits on the one
-// before (a sin and cos, a distance, a division), so a root find alone leaves the processor
-// idle most of its time; the fingers' root finds are independent of one another, and taking
-// their evaluations in turn lets it overlap their chains. Every value is the same as when
-// one search runs alone.
+// onto it), on the non-penetrating side of tangency. found() is false when no sign change
+// exists before the limit (unfolding then ends at the least penetrating angle, folding at the
+// start). g_start: the gap at the start, which the caller has (its distance query at the
+// sensor).
+// Against one sphere or one box face the answer is the closed form's (circle_roots.hpp),
+// tolerance / 2 clear, and start() ends the search. Otherwise a sweep brackets the crossing and
+// regula falsi refines it to within the tolerance, resumably: each advance() takes one
+// evaluation of the gap. Each evaluation waits on the one before (a sin and cos, a distance, a
+// division), so a root find alone leaves the processor idle most of its time; the fingers'
+// root finds are independent of one another, and taking their evaluations in turn lets it
+// overlap their chains. Every value is the same as when one search runs alone.
 class TangentSearch {
 public:
     void start(const JointSearch& s, double start, double limit, bool to_outside, double tolerance,
@@ -163,6 +166,9 @@ public:
         best_ = start;
         best_gap_ = g_prev_;
         steps_ = 0;
+        if (closedForm(s, to_outside, std::abs(limit_ - start), g_start)) {
+            return;
+        }
         phase_ = Phase::Sweep;
         sweepOrEnd();
     }
@@ -216,6 +222,28 @@ public:
 
 private:
     enum class Phase : unsigned char { Sweep, Refine, Done };
+
+    // One object, a sphere or a box's face: the answer at once, `tolerance_` / 2 clear (the
+    // middle of what the refinement would give, [0, tolerance]). False: sweep.
+    bool closedForm(const JointSearch& s, bool to_outside, double span, double g_start) {
+        if (s.objects.count != 1) {
+            return false;
+        }
+        const JointSearch::Circle& k = s.circles[0];
+        // Unfolding turns the joint back: the circle's sine changes sign.
+        const circle_roots::Arc arc{k.centre, k.u, to_outside ? -k.w : k.w, s.arm, span};
+        const Shape& shape = s.objects.objects[0]->shape;
+        const circle_roots::Answer a =
+            to_outside ? circle_roots::leave(shape, s.radius, arc, 0.5 * tolerance_, g_start)
+                       : circle_roots::meet(shape, s.radius, arc, 0.5 * tolerance_, g_start);
+        if (a.outcome == circle_roots::Outcome::Unknown) {
+            return false;
+        }
+        found_ = a.outcome == circle_roots::Outcome::Reached;
+        // s <= span, but start - span may round past the limit.
+        result_ = to_outside ? std::max(start_ - a.s, limit_) : std::min(start_ + a.s, limit_);
+        return true;
+    }
 
     bool reached(double g) const { return to_outside_ ? g >= 0.0 : g <= 0.0; }
     void sweepOrEnd() {

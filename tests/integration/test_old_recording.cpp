@@ -1,7 +1,9 @@
 // A one-hand run recorded before two hands (protocol minor 8, handd at ef6a2af) replayed through
 // today's handd: its frames, in the frame dump and to a client of protocol minor 4 over a real
-// socket, are the frames of the recorded run, field by field (tests/data/one-hand-minor8.*).
+// socket, are the frames of the recorded run, field by field, the corrected posture within a
+// tolerance (tests/data/one-hand-minor8.*).
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <string>
@@ -47,14 +49,74 @@ std::map<std::uint64_t, v1::Frame> readFrames(const std::string& path) {
     return out;
 }
 
-// Field by field, the wall clock (the one thing a replay cannot repeat) aside; every field
-// that differs is named.
+// The posture correction's root finds became closed-form after the recording (docs/model-hand.md,
+// "Root finds"): they end 5 um clear of the object, where the refinement of then ended anywhere
+// from 0 to 10 um clear. What the corrected posture shows moves a little (its joints by up to
+// some 1e-3 rad, its bones and the sensors' displayed centres by some 20 um); nothing else does.
+constexpr double kAngleTolerance = 2e-3;    // rad, and a quaternion's components
+constexpr double kPositionTolerance = 1e-4; // m
+
+void expectNear(const v1::Vec3& was, const v1::Vec3& now, const std::string& what) {
+    EXPECT_NEAR(was.x(), now.x(), kPositionTolerance) << what;
+    EXPECT_NEAR(was.y(), now.y(), kPositionTolerance) << what;
+    EXPECT_NEAR(was.z(), now.z(), kPositionTolerance) << what;
+}
+
+void expectNear(const v1::Pose& was, const v1::Pose& now, const std::string& what) {
+    expectNear(was.position(), now.position(), what);
+    const auto& a = was.orientation();
+    const auto& b = now.orientation();
+    EXPECT_NEAR(a.w(), b.w(), kAngleTolerance) << what;
+    EXPECT_NEAR(a.x(), b.x(), kAngleTolerance) << what;
+    EXPECT_NEAR(a.y(), b.y(), kAngleTolerance) << what;
+    EXPECT_NEAR(a.z(), b.z(), kAngleTolerance) << what;
+}
+
+// What the corrected posture shows, within the tolerances.
+void expectNearPosture(const v1::Frame& was, const v1::Frame& now) {
+    const std::string seq = "seq " + std::to_string(was.seq());
+    ASSERT_EQ(was.corrected().joint_angles_size(), now.corrected().joint_angles_size()) << seq;
+    for (int j = 0; j < was.corrected().joint_angles_size(); ++j)
+        EXPECT_NEAR(was.corrected().joint_angles(j), now.corrected().joint_angles(j),
+                    kAngleTolerance)
+            << seq << " joint " << j;
+    expectNear(was.corrected().world_from_wrist(), now.corrected().world_from_wrist(), seq);
+    ASSERT_EQ(was.corrected().bones_size(), now.corrected().bones_size()) << seq;
+    for (int b = 0; b < was.corrected().bones_size(); ++b)
+        expectNear(was.corrected().bones(b), now.corrected().bones(b), seq + " bone");
+    ASSERT_EQ(was.openxr_joints_size(), now.openxr_joints_size()) << seq;
+    for (int j = 0; j < was.openxr_joints_size(); ++j) {
+        expectNear(was.openxr_joints(j).pose(), now.openxr_joints(j).pose(), seq + " joint");
+        EXPECT_EQ(was.openxr_joints(j).radius(), now.openxr_joints(j).radius()) << seq;
+    }
+    ASSERT_EQ(was.sensors_size(), now.sensors_size()) << seq;
+    for (int s = 0; s < was.sensors_size(); ++s)
+        expectNear(was.sensors(s).displayed_centre(), now.sensors(s).displayed_centre(),
+                   seq + " displayed centre");
+}
+
+// The frame with what the corrected posture shows cleared.
+v1::Frame withoutPosture(v1::Frame f) {
+    f.clear_tick_wall_ns();
+    f.clear_corrected();
+    f.clear_openxr_joints();
+    for (auto& s : *f.mutable_sensors())
+        s.clear_displayed_centre();
+    return f;
+}
+
+// Field by field, the wall clock (the one thing a replay cannot repeat) aside, and the
+// corrected posture within its tolerances; every field that differs is named.
 void expectSameFrame(const v1::Frame& was, const v1::Frame& now) {
     google::protobuf::util::MessageDifferencer differ;
     differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("tick_wall_ns"));
+    differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("corrected"));
+    differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("openxr_joints"));
+    differ.IgnoreField(v1::SensorFrame::descriptor()->FindFieldByName("displayed_centre"));
     std::string report;
     differ.ReportDifferencesToString(&report);
     EXPECT_TRUE(differ.Compare(was, now)) << "seq " << was.seq() << ":\n" << report;
+    expectNearPosture(was, now);
     EXPECT_EQ(now.hands_size(), 0) << "a one-hand daemon's frames carry no hands";
     EXPECT_TRUE(now.GetReflection()->GetUnknownFields(now).empty());
 }
@@ -74,22 +136,25 @@ TEST(OldRecording, ReplaysIntoTheRecordedFramesBitForBit) {
                                status);
     ASSERT_EQ(status, 0);
     const auto now = readFrames(dump);
-    int compared = 0, grasped = 0;
+    int compared = 0, grasped = 0, moved = 0;
     for (const auto& [seq, frame] : was) {
         const auto it = now.find(seq);
         ASSERT_NE(it, now.end()) << seq;
         expectSameFrame(frame, it->second);
-        // Bit for bit, too: the bytes a minor-8 client was sent.
-        v1::Frame a = frame, b = it->second;
-        a.clear_tick_wall_ns();
-        b.clear_tick_wall_ns();
-        EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString()) << seq;
+        // Bit for bit, too, the corrected posture aside: the bytes a minor-8 client was sent.
+        EXPECT_EQ(withoutPosture(frame).SerializeAsString(),
+                  withoutPosture(it->second).SerializeAsString())
+            << seq;
+        moved += !google::protobuf::util::MessageDifferencer::Equals(frame.corrected(),
+                                                                     it->second.corrected());
         ++compared;
         grasped +=
             frame.objects_size() > 0 && frame.objects(0).grasp() == v1::GRASP_STATE_SECURE_GRASP;
     }
     EXPECT_EQ(compared, 60);
     EXPECT_GT(grasped, 10) << "the recording reaches a secure grasp";
+    std::printf("%d of %d frames with the corrected posture moved within the tolerances\n", moved,
+                compared);
 }
 
 // The same replay to a client that says protocol minor 4 (every object in every frame), over

@@ -1,5 +1,8 @@
 // Recordings made before two hands: a one-hand recording of fe1ca2a replays to its frames of
-// then, field by field; a two-hand run of the real handd replays bit for bit.
+// then, field by field (the corrected posture within a tolerance); a two-hand run of the real
+// handd replays bit for bit.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -79,9 +82,7 @@ void project(pb::Message& m, const std::set<std::string>& known) {
 }
 
 // FNV-1a of a frame's bytes, wall time cleared (the one field a replay cannot repeat).
-std::uint64_t digest(handd::v1::Frame frame, const std::set<std::string>& known) {
-    frame.set_tick_wall_ns(0);
-    project(frame, known);
+std::uint64_t fnv(const handd::v1::Frame& frame) {
     std::string bytes;
     frame.SerializeToString(&bytes);
     std::uint64_t h = 1469598103934665603ull;
@@ -92,51 +93,112 @@ std::uint64_t digest(handd::v1::Frame frame, const std::set<std::string>& known)
     return h;
 }
 
+std::uint64_t digest(handd::v1::Frame frame, const std::set<std::string>& known) {
+    frame.set_tick_wall_ns(0);
+    project(frame, known);
+    return fnv(frame);
+}
+
+// The digest without what the corrected posture shows: its angles and bones, the OpenXR joints
+// taken from them, and the displayed centres. Everything else (the contact model's states,
+// forces, corrected centres, objects; the residual penetrations and limit flags) is the same.
+std::uint64_t contactDigest(handd::v1::Frame frame, const std::set<std::string>& known) {
+    frame.set_tick_wall_ns(0);
+    project(frame, known);
+    frame.clear_corrected();
+    frame.clear_openxr_joints();
+    for (auto& s : *frame.mutable_sensors())
+        s.clear_displayed_centre();
+    return fnv(frame);
+}
+
+bool corrects(const handd::v1::Frame& f) {
+    const auto& a = f.corrected().joint_angles();
+    const auto& m = f.measured().joint_angles();
+    return !std::equal(a.begin(), a.end(), m.begin(), m.end());
+}
+
 constexpr const char* kRecording = HANDD_TEST_DATA "/one-hand-v1.rec";
 constexpr const char* kDigests = HANDD_TEST_DATA "/one-hand-v1.digests";
 
+// One frame of then: its digest, the digest without the corrected posture, and the corrected
+// joint angles when the posture correction moved any.
+struct Then {
+    std::uint64_t whole = 0;
+    std::uint64_t contact = 0;
+    std::vector<double> angles;
+};
+
 struct Reference {
     std::set<std::string> fields;
-    std::vector<std::uint64_t> digests;
+    std::vector<Then> frames;
 };
 
 Reference readReference() {
     Reference r;
     std::ifstream in(kDigests);
     for (std::string line; std::getline(in, line);) {
-        if (line.rfind("field ", 0) == 0)
+        if (line.rfind("field ", 0) == 0) {
             r.fields.insert(line.substr(6));
-        else if (line.rfind("frame ", 0) == 0)
-            r.digests.push_back(std::stoull(line.substr(6), nullptr, 16));
+        } else if (line.rfind("frame ", 0) == 0) {
+            std::istringstream words(line.substr(6));
+            std::string whole, contact;
+            words >> whole >> contact;
+            // (A reference of before the posture's tolerance has the whole digest alone.)
+            Then t{std::stoull(whole, nullptr, 16),
+                   contact.empty() ? 0 : std::stoull(contact, nullptr, 16),
+                   {}};
+            for (double a; words >> a;)
+                t.angles.push_back(a);
+            r.frames.push_back(t);
+        }
     }
     return r;
 }
 
 } // namespace
 
+// The posture correction's root finds became closed-form after fe1ca2a (docs/model-hand.md,
+// "Root finds"): they end 5 um clear of the object, where the refinement of then ended anywhere
+// from 0 to 10 um clear. A corrected joint then moves by up to some 1e-3 rad (8.7e-4 rad in this
+// recording), a displayed centre by some 20 um; nothing else in a frame changed.
+constexpr double kAngleTolerance = 2e-3; // rad
+
 // HANDD_WRITE_DIGESTS=FRAMES (a --record-frames file of the recording's replay by the handd of
-// the recording) writes the reference: how tests/data/one-hand-v1.digests was made, with the
-// handd of fe1ca2a.
+// the recording) writes the reference: how tests/data/one-hand-v1.digests was made, from the
+// frames that the handd of fe1ca2a replayed (those of f2404a8, bit for bit the same).
 TEST(ReplayCompat, AOneHandRecordingOfBeforeReplaysToTheFramesOfThenFieldByField) {
     if (const char* source = std::getenv("HANDD_WRITE_DIGESTS")) {
-        std::set<std::string> fields;
-        fieldsOf(handd::v1::Frame::descriptor(), fields);
+        // The fields a Frame had then: the reference's own list, once there is one.
+        std::set<std::string> fields = readReference().fields;
+        if (fields.empty())
+            fieldsOf(handd::v1::Frame::descriptor(), fields);
         std::ofstream out(kDigests);
-        out << "# one-hand-v1.rec replayed by handd fe1ca2a (--record-frames), each frame's "
-               "FNV-1a 64 with tick_wall_ns 0, over the fields a Frame had then\n";
+        out << "# one-hand-v1.rec replayed by handd fe1ca2a (--record-frames): each frame's "
+               "FNV-1a 64 with tick_wall_ns 0 over the fields a Frame had then, the same without "
+               "the corrected posture (corrected, openxr_joints, sensors.displayed_centre), and "
+               "the corrected joint angles where they differ from the measured ones\n";
         for (const auto& f : fields)
             out << "field " << f << "\n";
-        char hex[32];
+        char text[64];
         for (const auto& frame : frames(source)) {
-            std::snprintf(hex, sizeof hex, "%016llx",
-                          static_cast<unsigned long long>(digest(frame, fields)));
-            out << "frame " << hex << "\n";
+            std::snprintf(text, sizeof text, "%016llx %016llx",
+                          static_cast<unsigned long long>(digest(frame, fields)),
+                          static_cast<unsigned long long>(contactDigest(frame, fields)));
+            out << "frame " << text;
+            if (corrects(frame)) {
+                for (double a : frame.corrected().joint_angles()) {
+                    std::snprintf(text, sizeof text, " %.17g", a);
+                    out << text;
+                }
+            }
+            out << "\n";
         }
         GTEST_SKIP() << "wrote " << kDigests;
     }
     const Reference ref = readReference();
     ASSERT_GT(ref.fields.size(), 20u);
-    ASSERT_GT(ref.digests.size(), 300u);
+    ASSERT_GT(ref.frames.size(), 300u);
     const std::string dir = ::testing::TempDir();
     const std::string out = dir + "compat.frames", log = dir + "compat.log";
     ASSERT_EQ(runHandd(std::string("--glove replay:") + kRecording +
@@ -146,14 +208,41 @@ TEST(ReplayCompat, AOneHandRecordingOfBeforeReplaysToTheFramesOfThenFieldByField
               0)
         << slurp(log);
     const auto replayed = frames(out);
-    ASSERT_EQ(replayed.size(), ref.digests.size());
-    std::size_t differ = 0, first = replayed.size();
-    for (std::size_t i = 0; i < replayed.size(); ++i)
-        if (digest(replayed[i], ref.fields) != ref.digests[i]) {
+    ASSERT_EQ(replayed.size(), ref.frames.size());
+    // Each frame is then's bit for bit, or differs only in the corrected posture, by less than
+    // the tolerance.
+    std::size_t same = 0, corrected = 0, differ = 0, first = replayed.size();
+    double worst = 0.0;
+    for (std::size_t i = 0; i < replayed.size(); ++i) {
+        const Then& then = ref.frames[i];
+        if (digest(replayed[i], ref.fields) == then.whole) {
+            ++same;
+            continue;
+        }
+        bool ok = contactDigest(replayed[i], ref.fields) == then.contact &&
+                  then.angles.size() ==
+                      static_cast<std::size_t>(replayed[i].corrected().joint_angles_size());
+        for (std::size_t j = 0; ok && j < then.angles.size(); ++j) {
+            const double d = std::abs(replayed[i].corrected().joint_angles(static_cast<int>(j)) -
+                                      then.angles[j]);
+            worst = std::max(worst, d);
+            ok = d <= kAngleTolerance;
+        }
+        if (ok) {
+            ++corrected;
+        } else {
             ++differ;
             first = std::min(first, i);
         }
+    }
     EXPECT_EQ(differ, 0u) << "first differing frame: " << first;
+    // The recording's frames of contact are the ones that moved: the test compares something.
+    EXPECT_GT(same, 50u);
+    EXPECT_GT(corrected, 100u);
+    EXPECT_LT(worst, kAngleTolerance);
+    std::printf("%zu frames as then, %zu with the corrected posture within %.4f rad (largest "
+                "difference %.2e rad)\n",
+                same, corrected, kAngleTolerance, worst);
 }
 
 // Two [[hand]] tables of simulated devices, each hand its own scenario: recorded (version 2)
