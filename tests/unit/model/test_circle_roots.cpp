@@ -61,6 +61,22 @@ struct Random {
         out.span = uniform(0.05, 6.28);
         return out;
     }
+    // A random sensor of radius r on a random arc through (about) a point within `spread` of
+    // a random shape's centre, and its gap at the start.
+    struct Case {
+        Shape shape;
+        double r = 0.0;
+        Arc arc;
+        double g0 = 0.0;
+    };
+    Case next(double spread) {
+        Case c;
+        c.shape = shape();
+        c.r = uniform(0.005, 0.01);
+        c.arc = arc(vec(-spread, spread));
+        c.g0 = gap(c.shape, c.r, c.arc, 0.0);
+        return c;
+    }
     Shape shape() {
         Shape s;
         if (uniform(0.0, 1.0) < 0.5) {
@@ -83,10 +99,7 @@ TEST(CircleRoots, LeaveIsTheFirstTurnAtTheClearanceOrTheLeastPenetrating) {
     Random rnd;
     int known = 0, reached = 0, tried = 0;
     for (int n = 0; n < 2000; ++n) {
-        const Shape shape = rnd.shape();
-        const double r = rnd.uniform(0.005, 0.01);
-        const Arc arc = rnd.arc(rnd.vec(-0.05, 0.05));
-        const double g0 = gap(shape, r, arc, 0.0);
+        const auto [shape, r, arc, g0] = rnd.next(0.05);
         if (!(g0 < 0.0)) {
             continue;
         }
@@ -128,10 +141,7 @@ TEST(CircleRoots, MeetIsTheLastTurnAtTheClearanceBeforeTangency) {
     Random rnd;
     int known = 0, reached = 0, stayed = 0, tried = 0;
     for (int n = 0; n < 2500; ++n) {
-        const Shape shape = rnd.shape();
-        const double r = rnd.uniform(0.005, 0.01);
-        const Arc arc = rnd.arc(rnd.vec(-0.12, 0.12));
-        const double g0 = gap(shape, r, arc, 0.0);
+        const auto [shape, r, arc, g0] = rnd.next(0.12);
         if (!(g0 > 0.0)) {
             continue;
         }
