@@ -71,13 +71,13 @@ struct Sinusoid {
         return k >= -1.0 && k <= 1.0 ? std::acos(k) : -1.0;
     }
     double at(double s) const { return a + rho * std::cos(s - psi); }
-    // Where F is largest over [0, span], and how large.
-    double argmax(double span, double f0) const {
+    // Where F is largest over [0, span].
+    double argmax(double span) const {
         const double crest = firstAfterZero(psi);
         if (crest <= span) {
             return crest;
         }
-        return at(span) > f0 ? span : 0.0;
+        return at(span) > at(0.0) ? span : 0.0;
     }
 };
 
@@ -101,19 +101,11 @@ inline bool staysWithin(const Vec3& h, const Arc& arc, int axis, double span, do
 }
 
 // The face pair a start's nearest feature lies across: inside, the face of largest excess
-// (ties z, y, x, as queryLocal()); outside, the one axis with an excess (-1 at an edge or a
-// corner).
+// (as queryLocal()); outside, the one axis with an excess (-1 at an edge or a corner).
 inline int faceAxis(const Vec3& h, const Vec3& p, bool inside) {
     const Vec3 q = glm::abs(p) - h;
     if (inside) {
-        int k = 2;
-        if (q.y > q[k]) {
-            k = 1;
-        }
-        if (q.x > q[k]) {
-            k = 0;
-        }
-        return k;
+        return largestExcessAxis(q);
     }
     if ((q.x > 0.0) + (q.y > 0.0) + (q.z > 0.0) != 1) {
         return -1;
@@ -192,14 +184,14 @@ inline Answer leave(const Shape& shape, double r, const Arc& arc, double clearan
         // Never clear: the least penetrating turn, where the gap is a function of F alone (a
         // sphere; a box whose faces on `axis` stay the nearest all the way).
         if (axis < 0) {
-            return Answer{Outcome::NotReached, near.f.argmax(arc.span, near.f.at(0.0))};
+            return Answer{Outcome::NotReached, near.f.argmax(arc.span)};
         }
         const Vec3& h = shape.half_extents;
         if (!staysWithin(h, arc, axis, arc.span, h[axis])) {
             return {};
         }
-        const double s_near = near.f.argmax(arc.span, near.f.at(0.0));
-        const double s_opposite = far.f.argmax(arc.span, far.f.at(0.0));
+        const double s_near = near.f.argmax(arc.span);
+        const double s_opposite = far.f.argmax(arc.span);
         return Answer{Outcome::NotReached,
                       near.f.at(s_near) >= far.f.at(s_opposite) ? s_near : s_opposite};
     }

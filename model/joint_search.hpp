@@ -156,6 +156,9 @@ public:
         }
         limit_ =
             to_outside ? std::max(limit, start - kFullTurn) : std::min(limit, start + kFullTurn);
+        if (closedForm(s, to_outside, std::abs(limit_ - start), g_start)) {
+            return;
+        }
         prev_ = start;
         g_prev_ = g_start;
         next_ = start;
@@ -166,9 +169,6 @@ public:
         best_ = start;
         best_gap_ = g_prev_;
         steps_ = 0;
-        if (closedForm(s, to_outside, std::abs(limit_ - start), g_start)) {
-            return;
-        }
         phase_ = Phase::Sweep;
         sweepOrEnd();
     }

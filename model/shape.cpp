@@ -63,14 +63,8 @@ SurfaceQuery queryBox(const Vec3& h, const Vec3& p) {
         const double dist = glm::length(d);
         return SurfaceQuery{dist, c, d / dist};
     }
-    // Inside or on the surface: the face of largest excess (ties: z, then y, then x).
-    int k = 2;
-    if (q.y > q[k]) {
-        k = 1;
-    }
-    if (q.x > q[k]) {
-        k = 0;
-    }
+    // Inside or on the surface: the face of largest excess.
+    const int k = largestExcessAxis(q);
     const double s = signOf(p[k]);
     SurfaceQuery out{q[k], p, Vec3{0.0}};
     out.closest[k] = s * h[k];
@@ -126,14 +120,7 @@ double signedDistanceLocal(const Shape& shape, const Vec3& p) {
         if (q.x > 0.0 || q.y > 0.0 || q.z > 0.0) {
             return glm::length(p - glm::clamp(p, -h, h));
         }
-        int k = 2;
-        if (q.y > q[k]) {
-            k = 1;
-        }
-        if (q.x > q[k]) {
-            k = 0;
-        }
-        return q[k];
+        return q[largestExcessAxis(q)];
     }
     }
     return 0.0;

@@ -27,6 +27,19 @@ struct SurfaceQuery {
     Vec3 normal{0.0, 0.0, 1.0};
 };
 
+// The axis of a box's largest excess q = |p| - h: from inside, its nearest face's (ties: z,
+// then y, then x, so that replays are bit-identical).
+inline int largestExcessAxis(const Vec3& q) {
+    int k = 2;
+    if (q.y > q[k]) {
+        k = 1;
+    }
+    if (q.x > q[k]) {
+        k = 0;
+    }
+    return k;
+}
+
 SurfaceQuery queryLocal(const Shape& shape, const Vec3& p);
 double signedDistanceLocal(const Shape& shape, const Vec3& p);
 double boundingRadius(const Shape& shape);

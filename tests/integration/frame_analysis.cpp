@@ -74,6 +74,20 @@ std::vector<v1::Frame> readFrames(const std::string& path) {
     return frames;
 }
 
+v1::Frame withoutCorrectedPosture(v1::Frame frame) {
+    frame.clear_corrected();
+    frame.clear_openxr_joints();
+    for (auto& s : *frame.mutable_sensors())
+        s.clear_displayed_centre();
+    for (auto& hand : *frame.mutable_hands()) {
+        hand.clear_corrected();
+        hand.clear_openxr_joints();
+        for (auto& s : *hand.mutable_sensors())
+            s.clear_displayed_centre();
+    }
+    return frame;
+}
+
 int runHandd(const std::string& args, const std::string& log) {
     const int status =
         std::system((std::string(HANDD_BIN) + " " + args + " >" + log + " 2>&1").c_str());

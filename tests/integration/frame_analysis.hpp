@@ -54,6 +54,11 @@ V3 rotated(const v1::Quat& q, V3 v);
 // The frames of a --record-frames file, in order.
 std::vector<v1::Frame> readFrames(const std::string& path);
 
+// The frame without what the corrected posture shows (every hand's): its angles and bones, the
+// OpenXR joints taken from them, the sensors' displayed centres. What the old recordings'
+// replays compare exactly, the posture aside.
+v1::Frame withoutCorrectedPosture(v1::Frame frame);
+
 // handd with `args`, stdout and stderr to `log`; its exit status (-1 if it did not exit).
 int runHandd(const std::string& args, const std::string& log);
 std::string slurp(const std::string& path);

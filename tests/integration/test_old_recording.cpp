@@ -4,18 +4,16 @@
 // tolerance (tests/data/one-hand-minor8.*).
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <string>
 #include <utility>
 #include <vector>
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <gtest/gtest.h>
 
 #include "daemon_process.hpp"
+#include "frame_analysis.hpp"
 #include "handd/client.hpp"
 #include "tests/client_seam/client_seam.hpp"
 
@@ -30,22 +28,11 @@ const std::string kNoRealtime = " --realtime-priority 0";
 
 const std::string kData = std::string(HANDD_SOURCE_DIR) + "/tests/data/";
 
-// Delimited Frames of a file (a --record-frames dump), by seq.
+// The frames of a --record-frames dump, by seq.
 std::map<std::uint64_t, v1::Frame> readFrames(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    google::protobuf::io::IstreamInputStream raw(&in);
-    google::protobuf::io::CodedInputStream coded(&raw);
-    coded.SetTotalBytesLimit(1 << 30);
     std::map<std::uint64_t, v1::Frame> out;
-    std::uint32_t size = 0;
-    while (coded.ReadVarint32(&size)) {
-        std::string bytes;
-        if (!coded.ReadString(&bytes, static_cast<int>(size)))
-            break;
-        v1::Frame f;
-        EXPECT_TRUE(f.ParseFromString(bytes));
-        out[f.seq()] = f;
-    }
+    for (auto& f : handd::testing::readFrames(path))
+        out[f.seq()] = std::move(f);
     return out;
 }
 
@@ -95,27 +82,17 @@ void expectNearPosture(const v1::Frame& was, const v1::Frame& now) {
                    seq + " displayed centre");
 }
 
-// The frame with what the corrected posture shows cleared.
-v1::Frame withoutPosture(v1::Frame f) {
-    f.clear_tick_wall_ns();
-    f.clear_corrected();
-    f.clear_openxr_joints();
-    for (auto& s : *f.mutable_sensors())
-        s.clear_displayed_centre();
-    return f;
-}
-
 // Field by field, the wall clock (the one thing a replay cannot repeat) aside, and the
 // corrected posture within its tolerances; every field that differs is named.
 void expectSameFrame(const v1::Frame& was, const v1::Frame& now) {
     google::protobuf::util::MessageDifferencer differ;
     differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("tick_wall_ns"));
-    differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("corrected"));
-    differ.IgnoreField(v1::Frame::descriptor()->FindFieldByName("openxr_joints"));
-    differ.IgnoreField(v1::SensorFrame::descriptor()->FindFieldByName("displayed_centre"));
     std::string report;
     differ.ReportDifferencesToString(&report);
-    EXPECT_TRUE(differ.Compare(was, now)) << "seq " << was.seq() << ":\n" << report;
+    EXPECT_TRUE(differ.Compare(handd::testing::withoutCorrectedPosture(was),
+                               handd::testing::withoutCorrectedPosture(now)))
+        << "seq " << was.seq() << ":\n"
+        << report;
     expectNearPosture(was, now);
     EXPECT_EQ(now.hands_size(), 0) << "a one-hand daemon's frames carry no hands";
     EXPECT_TRUE(now.GetReflection()->GetUnknownFields(now).empty());
@@ -142,9 +119,11 @@ TEST(OldRecording, ReplaysIntoTheRecordedFramesBitForBit) {
         ASSERT_NE(it, now.end()) << seq;
         expectSameFrame(frame, it->second);
         // Bit for bit, too, the corrected posture aside: the bytes a minor-8 client was sent.
-        EXPECT_EQ(withoutPosture(frame).SerializeAsString(),
-                  withoutPosture(it->second).SerializeAsString())
-            << seq;
+        v1::Frame a = handd::testing::withoutCorrectedPosture(frame),
+                  b = handd::testing::withoutCorrectedPosture(it->second);
+        a.clear_tick_wall_ns();
+        b.clear_tick_wall_ns();
+        EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString()) << seq;
         moved += !google::protobuf::util::MessageDifferencer::Equals(frame.corrected(),
                                                                      it->second.corrected());
         ++compared;

@@ -13,8 +13,6 @@
 
 #include <sys/wait.h>
 
-#include <google/protobuf/io/coded_stream.h>
-#include <google/protobuf/io/zero_copy_stream_impl.h>
 #include <gtest/gtest.h>
 
 #include "handd/v1/handd.pb.h"
@@ -26,26 +24,10 @@ namespace {
 // SCHED_FIFO loop of this run could starve its recording's writer past the stop's budget.
 const std::string kNoRealtime = " --realtime-priority 0";
 
+using handd::testing::readFrames;
 using handd::testing::runHandd;
 using handd::testing::slurp;
 namespace pb = google::protobuf;
-
-std::vector<handd::v1::Frame> frames(const std::string& path) {
-    std::ifstream in(path, std::ios::binary);
-    pb::io::IstreamInputStream raw(&in);
-    pb::io::CodedInputStream coded(&raw);
-    coded.SetTotalBytesLimit(1 << 30);
-    std::vector<handd::v1::Frame> out;
-    std::uint32_t size = 0;
-    while (coded.ReadVarint32(&size)) {
-        std::string bytes;
-        if (!coded.ReadString(&bytes, static_cast<int>(size)))
-            break;
-        out.emplace_back();
-        EXPECT_TRUE(out.back().ParseFromString(bytes));
-    }
-    return out;
-}
 
 // Every field of the messages a Frame holds, by full name: what a frame had when the digests
 // were written.
@@ -99,17 +81,11 @@ std::uint64_t digest(handd::v1::Frame frame, const std::set<std::string>& known)
     return fnv(frame);
 }
 
-// The digest without what the corrected posture shows: its angles and bones, the OpenXR joints
-// taken from them, and the displayed centres. Everything else (the contact model's states,
-// forces, corrected centres, objects; the residual penetrations and limit flags) is the same.
-std::uint64_t contactDigest(handd::v1::Frame frame, const std::set<std::string>& known) {
-    frame.set_tick_wall_ns(0);
-    project(frame, known);
-    frame.clear_corrected();
-    frame.clear_openxr_joints();
-    for (auto& s : *frame.mutable_sensors())
-        s.clear_displayed_centre();
-    return fnv(frame);
+// The digest without what the corrected posture shows (withoutCorrectedPosture()); everything
+// else (the contact model's states, forces, corrected centres, objects; the residual
+// penetrations and limit flags) is the same.
+std::uint64_t contactDigest(const handd::v1::Frame& frame, const std::set<std::string>& known) {
+    return digest(handd::testing::withoutCorrectedPosture(frame), known);
 }
 
 bool corrects(const handd::v1::Frame& f) {
@@ -181,7 +157,7 @@ TEST(ReplayCompat, AOneHandRecordingOfBeforeReplaysToTheFramesOfThenFieldByField
         for (const auto& f : fields)
             out << "field " << f << "\n";
         char text[64];
-        for (const auto& frame : frames(source)) {
+        for (const auto& frame : readFrames(source)) {
             std::snprintf(text, sizeof text, "%016llx %016llx",
                           static_cast<unsigned long long>(digest(frame, fields)),
                           static_cast<unsigned long long>(contactDigest(frame, fields)));
@@ -207,7 +183,7 @@ TEST(ReplayCompat, AOneHandRecordingOfBeforeReplaysToTheFramesOfThenFieldByField
                        log),
               0)
         << slurp(log);
-    const auto replayed = frames(out);
+    const auto replayed = readFrames(out);
     ASSERT_EQ(replayed.size(), ref.frames.size());
     // Each frame is then's bit for bit, or differs only in the corrected posture, by less than
     // the tolerance.
@@ -267,7 +243,7 @@ TEST(ReplayCompat, ATwoHandRunReplaysBitForBit) {
                        dir + "two_b.log"),
               0)
         << slurp(dir + "two_b.log");
-    auto live = frames(a), replayed = frames(b);
+    auto live = readFrames(a), replayed = readFrames(b);
     ASSERT_GT(live.size(), 500u);
     ASSERT_EQ(replayed.size(), live.size());
     std::size_t differ = 0;
