@@ -69,14 +69,20 @@ std::uint32_t nextMark(std::vector<std::uint32_t>& stamps, std::uint32_t& mark) 
 
 double handReach(const HandGeometry& hand) {
     constexpr double kNone = std::numeric_limits<double>::infinity();
-    // Each finger's base distance once: the step calls this every tick.
-    std::array<double, kFingers> base{};
-    for (std::size_t f = 0; f < base.size(); ++f) {
-        const Pose& wrist_from_base = hand.fingers[f].wrist_from_base;
-        if (!unitRotation(wrist_from_base.orientation)) {
+    // Each finger's distances from the wrist to its segments' ends, summed once (its base,
+    // then each segment in turn: the sums a sensor's loop over its segments would take). The
+    // step calls this every tick.
+    std::array<std::array<double, kSegmentsPerFinger>, kFingers> end{};
+    for (std::size_t f = 0; f < end.size(); ++f) {
+        const FingerGeometry& g = hand.fingers[f];
+        if (!unitRotation(g.wrist_from_base.orientation)) {
             return kNone;
         }
-        base[f] = glm::length(wrist_from_base.position);
+        double distance = glm::length(g.wrist_from_base.position);
+        for (std::size_t k = 0; k < end[f].size(); ++k) {
+            distance += std::abs(g.segment_length[k]);
+            end[f][k] = distance;
+        }
     }
     double reach = 0.0;
     for (int s = 0; s < hand.sensor_count; ++s) {
@@ -86,11 +92,8 @@ double handReach(const HandGeometry& hand) {
             distance = glm::length(spec.wrist_position);
         } else if (spec.finger < kFingers && spec.segment >= 0 &&
                    spec.segment < kSegmentsPerFinger) {
-            const FingerGeometry& g = hand.fingers[static_cast<std::size_t>(spec.finger)];
-            distance = base[static_cast<std::size_t>(spec.finger)];
-            for (int k = 0; k <= spec.segment; ++k) {
-                distance += std::abs(g.segment_length[static_cast<std::size_t>(k)]);
-            }
+            distance =
+                end[static_cast<std::size_t>(spec.finger)][static_cast<std::size_t>(spec.segment)];
         } else {
             return kNone;
         }
@@ -119,12 +122,15 @@ void findNearObjects(const Model& model, State& state, int hand_count, const Tic
         if (!unitRotation(world_from_wrist.orientation)) {
             reach = std::numeric_limits<double>::infinity();
         }
+        // x - x is 0 for a finite x and NaN otherwise: one test for every sensor's coordinates.
+        double nonfinite = 0.0;
         for (int s = 0; s < hand.sensor_count; ++s) {
             const Vec3& p =
                 result.hands[h].measured_pose.sensor_centre[static_cast<std::size_t>(s)];
-            if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) {
-                reach = std::numeric_limits<double>::infinity();
-            }
+            nonfinite += (p.x - p.x) + (p.y - p.y) + (p.z - p.z);
+        }
+        if (nonfinite != 0.0) {
+            reach = std::numeric_limits<double>::infinity();
         }
         for (const SensorContacts& contacts : state.hands[h].sensors) {
             for (const SensorMemory& m : contacts) {

@@ -48,9 +48,19 @@ constexpr double kHair = 1e-12; // m
 // a crest): the sweep decides.
 constexpr double kLeast = 1e-9; // rad
 
-// The smallest s > 0 with s = x (mod 2 pi).
+// The smallest s > 0 with s = x (mod 2 pi). Most x are within a turn of 0, where the floor is
+// known without the division (0 or -1: the same arithmetic after it, so the same bits); a
+// margin keeps the quotient far from an integer there.
 inline double firstAfterZero(double x) {
-    const double s = x - kTwoPi * std::floor(x / kTwoPi);
+    constexpr double kSure = 0.999 * kTwoPi;
+    double s = 0.0;
+    if (x > 0.0 && x < kSure) {
+        s = x; // x - kTwoPi * 0.0
+    } else if (x > -kSure && x <= 0.0) {
+        s = x + kTwoPi; // x - kTwoPi * -1.0
+    } else {
+        s = x - kTwoPi * std::floor(x / kTwoPi);
+    }
     return s > 0.0 ? s : kTwoPi;
 }
 

@@ -83,17 +83,31 @@ void chainFrom(const FingerGeometry& g, int finger, const double* a, Pose frame,
     }
 }
 
+// glm::angleAxis(abduction_sense * a, z) for the finger's abduction, its sin and cos from
+// `turns`.
+template <typename Turns>
+Pose abductionTurn(int finger, double abduction_sense, const double* a, Turns&& turns) {
+    const HalfTurn ab = turns(jointIndex(finger, kAbduction), abduction_sense * a[kAbduction]);
+    return Pose{Vec3{0.0}, Quat{ab.c, kAxisZ * ab.s}};
+}
+
+// The finger's frames from its base frame turned by the abduction.
+template <typename Turns>
+void chainAbducted(const FingerGeometry& g, int finger, const double* a, Pose frame,
+                   std::array<Pose, kSegmentsPerFinger + 1>& frames, Turns&& turns) {
+    frame.orientation = turnAboutX(frame.orientation, turns(jointIndex(finger, kFlex0), a[kFlex0]));
+    chainFrom(g, finger, a, frame, 0, frames, turns);
+}
+
 // Frames of one finger from its geometry and its four angles (world_from_wrist applied).
 template <typename Turns>
 void chain(const FingerGeometry& g, int finger, double abduction_sense,
            const Pose& world_from_wrist, const double* a,
            std::array<Pose, kSegmentsPerFinger + 1>& frames, Turns&& turns) {
-    // glm::angleAxis(abduction_sense * a, z), its sin and cos from `turns`.
-    const HalfTurn ab = turns(jointIndex(finger, kAbduction), abduction_sense * a[kAbduction]);
-    const Pose abduction{Vec3{0.0}, Quat{ab.c, kAxisZ * ab.s}};
-    Pose frame = world_from_wrist * g.wrist_from_base * abduction;
-    frame.orientation = turnAboutX(frame.orientation, turns(jointIndex(finger, kFlex0), a[kFlex0]));
-    chainFrom(g, finger, a, frame, 0, frames, turns);
+    chainAbducted(g, finger, a,
+                  world_from_wrist * g.wrist_from_base *
+                      abductionTurn(finger, abduction_sense, a, turns),
+                  frames, turns);
 }
 
 } // namespace
@@ -212,11 +226,27 @@ void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, 
     fingerAfter(hand, angles, finger, flex, frames, PlainTurns{});
 }
 
-void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                      const JointAngles& angles, int finger,
-                      std::array<Pose, kSegmentsPerFinger + 1>& frames, JointTurnCache& turns) {
-    chain(hand.fingers[finger], finger, abductionSense(hand.side), world_from_wrist,
-          &angles[jointIndex(finger, 0)], frames, PassTurns{turns});
+FingerRoot::FingerRoot(const HandGeometry& hand, const Pose& world_from_wrist, int finger)
+    : world_from_base_(world_from_wrist * hand.fingers[finger].wrist_from_base) {}
+
+const Pose& FingerRoot::abducted(const HandGeometry& hand, int finger, const double* a,
+                                 JointTurnCache& turns) {
+    const auto bits = std::bit_cast<std::uint64_t>(a[kAbduction]);
+    if (!known_ || bits != angle_bits_) {
+        abducted_ = world_from_base_ *
+                    abductionTurn(finger, abductionSense(hand.side), a, PassTurns{turns});
+        angle_bits_ = bits;
+        known_ = true;
+    }
+    return abducted_;
+}
+
+void fingerKinematics(const HandGeometry& hand, FingerRoot& root, const JointAngles& angles,
+                      int finger, std::array<Pose, kSegmentsPerFinger + 1>& frames,
+                      JointTurnCache& turns) {
+    const double* a = &angles[jointIndex(finger, 0)];
+    chainAbducted(hand.fingers[finger], finger, a, root.abducted(hand, finger, a, turns), frames,
+                  PassTurns{turns});
 }
 
 void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,

@@ -113,11 +113,32 @@ void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
 void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
                            int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames);
 
+// Where one finger's chain starts under one wrist pose: world_from_wrist · wrist_from_base, and
+// that times the abduction's turn for the abduction angle it last had, as fingerKinematics()
+// takes them (the same products, so the same bits). The posture correction recomputes a finger
+// many times under one wrist pose, mostly with its abduction as it was.
+class FingerRoot {
+public:
+    FingerRoot() = default;
+    FingerRoot(const HandGeometry& hand, const Pose& world_from_wrist, int finger);
+    const Pose& worldFromBase() const { return world_from_base_; }
+    // The base frame turned by the abduction, for the finger's angles `a` (4, abduction first).
+    const Pose& abducted(const HandGeometry& hand, int finger, const double* a,
+                         JointTurnCache& turns);
+
+private:
+    Pose world_from_base_;
+    Pose abducted_;
+    std::uint64_t angle_bits_ = 0; // the abduction angle abducted_ was taken for
+    bool known_ = false;
+};
+
 // The same two, the turns taken from (and kept in) `turns`: the posture correction recomputes
 // a finger's chain after each joint it turns, and the joints it did not turn need no sin or cos.
-void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                      const JointAngles& angles, int finger,
-                      std::array<Pose, kSegmentsPerFinger + 1>& frames, JointTurnCache& turns);
+// `root`: the finger's, for the wrist pose of the frames.
+void fingerKinematics(const HandGeometry& hand, FingerRoot& root, const JointAngles& angles,
+                      int finger, std::array<Pose, kSegmentsPerFinger + 1>& frames,
+                      JointTurnCache& turns);
 void fingerKinematicsAfter(const HandGeometry& hand, const JointAngles& angles, int finger,
                            int flex, std::array<Pose, kSegmentsPerFinger + 1>& frames,
                            JointTurnCache& turns);

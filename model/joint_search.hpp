@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <new>
 
 #include "model/circle_roots.hpp"
@@ -24,8 +25,9 @@ constexpr int kMaxSweepSteps = static_cast<int>(kFullTurn / kStep) + 2;
 // The objects one sensor is corrected out of: the ones it is attached to, or for a FREE
 // sensor the ones it penetrates. Its clearance is the smallest over them, so unfolding stops
 // only once it is clear of every one, and folding stops at the first it meets.
-// Each object's inverse pose is taken once: a root find queries the same few objects a
-// dozen times (signedDistance() computes the same inverse, so the distances are the same).
+// Each object's inverse pose is taken once (a pass's InverseMemo): a root find queries the same
+// few objects a dozen times, and the pass's sensors mostly the same one (signedDistance()
+// computes the same inverse, so the distances are the same).
 // Only the first `count` entries are ever set or read, so the rest are left unconstructed
 // (15 sets a tick, each zeroing 200 bytes, were some 500 instructions a contact15 step).
 struct ObjectSet {
@@ -37,10 +39,9 @@ struct ObjectSet {
     std::array<Inverse, kMaxContactsPerSensor> inverse;
     int count = 0;
 
-    void add(const Object& o) {
+    void add(const Object& o, InverseMemo& memo) {
         if (count < kMaxContactsPerSensor) {
-            ::new (&inverse[static_cast<std::size_t>(count)].pose)
-                Pose(o.world_from_object.inverse());
+            ::new (&inverse[static_cast<std::size_t>(count)].pose) Pose(memo.of(o));
             objects[static_cast<std::size_t>(count++)] = &o;
         }
     }
@@ -148,6 +149,7 @@ public:
         tolerance_ = tolerance;
         found_ = false;
         result_ = start;
+        end_gap_ = -std::numeric_limits<double>::infinity();
         phase_ = Phase::Done;
         // Unfolding decreases the angle, folding increases it; a joint already at or past
         // the limit in that direction stays where it is.
@@ -175,6 +177,9 @@ public:
     bool done() const { return phase_ == Phase::Done; }
     bool found() const { return found_; }
     double angle() const { return result_; }
+    // Once found(): the gap at angle() as the search has it along the circle (the closed form's
+    // clearance, the sweep's last evaluation there).
+    double endGap() const { return end_gap_; }
 
     // One evaluation; only while !done().
     void advance() {
@@ -240,6 +245,8 @@ private:
             return false;
         }
         found_ = a.outcome == circle_roots::Outcome::Reached;
+        // A fold that stays put (within the clearance at the start) keeps the start's gap.
+        end_gap_ = a.s == 0.0 ? g_start : 0.5 * tolerance_;
         // s <= span, but start - span may round past the limit.
         result_ = to_outside ? std::max(start_ - a.s, limit_) : std::min(start_ + a.s, limit_);
         return true;
@@ -260,6 +267,7 @@ private:
         g_out_ = to_outside_ ? g_next_ : g_prev_;
         if (g_in >= 0.0) {
             result_ = inside_; // folding landed exactly on tangency
+            end_gap_ = g_in;
             phase_ = Phase::Done;
             return;
         }
@@ -273,6 +281,7 @@ private:
     void refineOrEnd() {
         if (!(refinements_ < kMaxBisections && g_out_ > tolerance_)) {
             result_ = outside_;
+            end_gap_ = g_out_;
             phase_ = Phase::Done;
         }
     }
@@ -282,6 +291,7 @@ private:
     double limit_ = 0.0;
     double tolerance_ = 0.0;
     double result_ = 0.0;
+    double end_gap_ = 0.0;
     double prev_ = 0.0;
     double g_prev_ = 0.0;
     double next_ = 0.0;

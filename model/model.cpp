@@ -333,17 +333,27 @@ void decide(const Model& model, State& state, const TickInput& input, const Tick
             hand.other_wrist_paths.record(s, input.time_s, hand.other_wrist_from_world.apply(p));
         }
         int n = 0;
-        for (const SensorMemory& m : hand.sensors[i]) {
-            if (m.state == SensorState::Free) {
-                break;
-            }
-            distances[i][static_cast<std::size_t>(n++)] =
-                signedDistance(state.objects[static_cast<std::size_t>(m.object)], p);
+        while (n < kMaxContactsPerSensor &&
+               hand.sensors[i][static_cast<std::size_t>(n)].state != SensorState::Free) {
+            ++n;
         }
         tick.decision_count[i] = tick.attached_count[i] = n;
         any = any || n > 0;
     }
     if (any) {
+        // The attached objects' distances, each object's inverse pose taken once: the
+        // sensors mostly touch one object, and none moves before the decisions.
+        InverseMemo inverse;
+        for (int s = 0; s < geometry.sensor_count; ++s) {
+            const std::size_t i = static_cast<std::size_t>(s);
+            const Vec3& p = result.hands[h].measured_pose.sensor_centre[i];
+            for (int j = 0; j < tick.attached_count[i]; ++j) {
+                const Object& object =
+                    state.objects[static_cast<std::size_t>(hand.sensors[i][j].object)];
+                distances[i][static_cast<std::size_t>(j)] =
+                    signedDistance(object, inverse.of(object), p);
+            }
+        }
         decideAttachedOnes(model, state, input, result, tick, distances);
     }
     for (int s = 0; s < geometry.sensor_count; ++s) {
@@ -484,8 +494,10 @@ void correctLocations(const Model& model, State& state, TickResult& result, Step
             }
             advanceMemory(state, d, p, r, m);
             if (kept == 0) {
-                out.transition = d.transition;
-                out.profile = d.profile;
+                if (j != 0) { // decision 0's are there already
+                    out.transition = d.transition;
+                    out.profile = d.profile;
+                }
                 out.displacement = d.emits ? d.displacement : Vec3(0.0);
                 out.corrected_centre = m.prev_corrected;
                 out.normal = m.prev_normal;

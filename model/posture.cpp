@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -29,15 +30,15 @@ struct PassScratch {
         : turns(measured != nullptr ? *measured : JointTurnCache{}) {}
     JointTurnCache turns;
     Frames trial;
+    InverseMemo inverse; // no object moves in the pass
 };
 
 // After joint kFlex0 + k of `finger` changed: the frames from segment k on (all of them for
 // k = 0, whose joint follows the abduction).
-void refreshFrames(const HandGeometry& hand, const Pose& world_from_wrist,
-                   const JointAngles& angles, int finger, int k, Frames& frames,
-                   JointTurnCache& turns) {
+void refreshFrames(const HandGeometry& hand, FingerRoot& root, const JointAngles& angles,
+                   int finger, int k, Frames& frames, JointTurnCache& turns) {
     if (k == 0) {
-        fingerKinematics(hand, world_from_wrist, angles, finger, frames, turns);
+        fingerKinematics(hand, root, angles, finger, frames, turns);
     } else {
         fingerKinematicsAfter(hand, angles, finger, k, frames, turns);
     }
@@ -84,19 +85,20 @@ double proximalPenetration(const SceneView& scene, const HandGeometry& hand, con
 // trial that frees this sensor, and no further than the first one deeper than before: the
 // answer is the same as with every depth taken (a NaN depth counts for neither, as in
 // proximalPenetration()'s max).
-void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+// True when it kept the trial (every frame of the finger moved).
+bool openLaterally(const HandGeometry& hand, FingerRoot& root, const SceneView& scene,
                    const ObjectSet& object, const Vec3& desired, int finger, int k, double radius,
                    double& phi, JointAngles& angles, Frames& frames, Frames& trial,
                    JointTurnCache& turns, const Depths& depths) {
     const FingerGeometry& g = hand.fingers[finger];
-    const Pose world_from_base = world_from_wrist * g.wrist_from_base;
+    const Pose& world_from_base = root.worldFromBase();
     const Vec3 axis = world_from_base.rotate(Vec3{0.0, 0.0, 1.0});
     const Vec3 centre = frames[k + 1].position;
     const Vec3 arm = centre - world_from_base.position;
     const Vec3 radial = arm - glm::dot(arm, axis) * axis;
     const double distance = glm::length(radial);
     if (distance < 1e-9) {
-        return;
+        return false;
     }
     const Vec3 lateral_dir = glm::cross(axis, radial) / distance;
     const double lateral = glm::dot(desired - centre, lateral_dir);
@@ -107,11 +109,11 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
     const double turn = abductionSense(hand.side) * std::atan2(lateral, distance);
     const double new_angle = std::clamp(old_angle + turn, lim.lower, lim.upper);
     if (new_angle == old_angle) {
-        return;
+        return false;
     }
     const double before_self = radius - phi;
     angles[joint] = new_angle;
-    fingerKinematics(hand, world_from_wrist, angles, finger, trial, turns);
+    fingerKinematics(hand, root, angles, finger, trial, turns);
     const double after = object.distance(trial[k + 1].position);
     const double after_self = radius - after;
     bool keep = after_self < before_self;
@@ -127,19 +129,20 @@ void openLaterally(const HandGeometry& hand, const Pose& world_from_wrist, const
     } else {
         angles[joint] = old_angle;
     }
+    return keep;
 }
 
 // The objects a sensor at `centre` is corrected out of (see ObjectSet), into `set`; empty
 // when none.
 void objectsToClear(const SceneView& scene, const PostureTarget& target, const Vec3& centre,
-                    double r, bool attached, ObjectSet& set) {
+                    double r, bool attached, InverseMemo& memo, ObjectSet& set) {
     set.count = 0;
     if (attached) {
-        set.add(scene.objects[static_cast<std::size_t>(target.object)]);
+        set.add(scene.objects[static_cast<std::size_t>(target.object)], memo);
         for (int i = 0; i < target.also_count; ++i) {
             const int o = target.also[static_cast<std::size_t>(i)];
             if (o >= 0 && o < static_cast<int>(scene.objects.size())) {
-                set.add(scene.objects[static_cast<std::size_t>(o)]);
+                set.add(scene.objects[static_cast<std::size_t>(o)], memo);
             }
         }
         return;
@@ -149,7 +152,7 @@ void objectsToClear(const SceneView& scene, const PostureTarget& target, const V
     if (deepest < 0) {
         return;
     }
-    set.add(scene.objects[static_cast<std::size_t>(deepest)]);
+    set.add(scene.objects[static_cast<std::size_t>(deepest)], memo);
     forEachObject(scene, [&](std::size_t o) {
         if (static_cast<int>(o) == deepest) {
             return;
@@ -162,7 +165,7 @@ void objectsToClear(const SceneView& scene, const PostureTarget& target, const V
             }
         }
         if (signedDistance(scene.objects[o], centre) < r) {
-            set.add(scene.objects[o]);
+            set.add(scene.objects[o], memo);
         }
     });
 }
@@ -173,6 +176,7 @@ struct SensorFix {
     enum class Kind : unsigned char { None, Unfold, Fold };
     Kind kind = Kind::None;
     bool searching = false; // `tangent` was started (its joint could move)
+    bool opened = false;    // a lateral opening moved the finger
     int sensor = 0;
     int joint = 0;
     double start = 0.0; // the joint's angle before the root find
@@ -183,19 +187,20 @@ struct SensorFix {
 
 // The first half of one sensor of one finger (one iteration of the paper's inner loop): the
 // objects to clear, the lateral opening, and the root find that unfolds or folds its joint.
-void beginSensor(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+void beginSensor(const HandGeometry& hand, FingerRoot& root, const SceneView& scene,
                  const PostureTarget& target, int finger, int k, double tolerance,
                  JointAngles& angles, Frames& frames, Frames& trial, JointTurnCache& turns,
-                 const Depths& depths, SensorFix& fix) {
+                 InverseMemo& memo, const Depths& depths, SensorFix& fix) {
     fix.kind = SensorFix::Kind::None;
     fix.searching = false;
+    fix.opened = false;
     fix.sensor = fingerSensorIndex(finger, k);
     const double r = hand.sensors[fix.sensor].radius;
     const Vec3 centre = frames[k + 1].position;
     const bool attached = target.state != SensorState::Free && target.object >= 0 &&
                           target.object < static_cast<int>(scene.objects.size());
     ObjectSet& set = fix.set;
-    objectsToClear(scene, target, centre, r, attached, set);
+    objectsToClear(scene, target, centre, r, attached, memo, set);
     if (set.count == 0) {
         return; // a FREE sensor touching nothing
     }
@@ -209,11 +214,11 @@ void beginSensor(const HandGeometry& hand, const Pose& world_from_wrist, const S
             // the deepest object. An attached one realises its primary contact's.
             Vec3 desired = target.corrected_centre;
             if (!attached) {
-                const SurfaceQuery q = query(*set.objects[0], centre);
+                const SurfaceQuery q = query(*set.objects[0], set.objectFromWorld(0), centre);
                 desired = q.closest + r * q.normal;
             }
-            openLaterally(hand, world_from_wrist, scene, set, desired, finger, k, r, phi, angles,
-                          frames, trial, turns, depths);
+            fix.opened = openLaterally(hand, root, scene, set, desired, finger, k, r, phi, angles,
+                                       frames, trial, turns, depths);
         }
         if (phi < r) {
             // A joint at its limit cannot unfold (no search to build).
@@ -235,7 +240,7 @@ void beginSensor(const HandGeometry& hand, const Pose& world_from_wrist, const S
 }
 
 // The second half, once its root find has ended: the joint's new angle and the frames after it.
-void finishSensor(const HandGeometry& hand, const Pose& world_from_wrist, int finger, int k,
+void finishSensor(const HandGeometry& hand, FingerRoot& root, int finger, int k,
                   const SensorFix& fix, JointAngles& angles, Frames& frames, JointTurnCache& turns,
                   PostureOutcome& outcome) {
     const bool found = fix.searching && fix.tangent.found();
@@ -247,14 +252,93 @@ void finishSensor(const HandGeometry& hand, const Pose& world_from_wrist, int fi
         // A search that leaves its angle as it was leaves the frames as they are.
         if (std::bit_cast<std::uint64_t>(angles[fix.joint]) !=
             std::bit_cast<std::uint64_t>(fix.start)) {
-            refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+            refreshFrames(hand, root, angles, finger, k, frames, turns);
         }
     } else if (fix.kind == SensorFix::Kind::Fold && found) {
         // Fold onto the surface; with no tangency before the upper limit the joint stays put,
         // so folding never swings a finger at an object it cannot reach.
         angles[fix.joint] = fix.tangent.angle();
-        refreshFrames(hand, world_from_wrist, angles, finger, k, frames, turns);
+        refreshFrames(hand, root, angles, finger, k, frames, turns);
     }
+}
+
+// What the pass knows of a sensor's depth at its frames, from its fix: that it is clear of the
+// objects it was corrected out of (or, touching nothing, of every object), so that the check of
+// the pass's last stage takes no distance to them. Exact where the fix took the distance at
+// those frames (phi >= r); where a root find moved the joint, its gap along the circle at the
+// end was at least kClearMargin: the circle's arithmetic and the kinematics' give the same point
+// to some 1e-16 m, a million times less. A lateral opening of a later sensor, which moves the
+// whole finger, forgets the claims of the sensors before it.
+struct Clearance {
+    enum class Kind : unsigned char { Unknown, OfSet, OfAll };
+    static constexpr double kClearMargin = 1e-9; // m
+    Kind kind = Kind::Unknown;
+    int count = 0;
+    std::array<const Object*, kMaxContactsPerSensor> objects;
+
+    static Clearance after(const SensorFix& fix) {
+        Clearance c;
+        const bool moved_clear =
+            fix.searching && fix.tangent.found() && fix.tangent.endGap() >= kClearMargin;
+        const bool set_clear =
+            fix.kind == SensorFix::Kind::None || // phi >= r at these frames (or nothing near)
+            (fix.kind == SensorFix::Kind::Fold && !(fix.searching && fix.tangent.found())) ||
+            moved_clear;
+        if (!set_clear) {
+            return c;
+        }
+        if (fix.set.count == 0) {
+            c.kind = Kind::OfAll; // deepestPenetratedIn() found nothing at these frames
+            return c;
+        }
+        c.kind = Kind::OfSet;
+        c.count = fix.set.count;
+        std::copy_n(fix.set.objects.begin(), fix.set.count, c.objects.begin());
+        return c;
+    }
+    bool has(const Object* o) const {
+        for (int i = 0; i < count; ++i) {
+            if (objects[static_cast<std::size_t>(i)] == o) {
+                return true;
+            }
+        }
+        return false;
+    }
+};
+
+// penetrationIn() of a sensor with what `clear` knows of it: the same value, the objects it is
+// known clear of left out of the search for the deepest (they could not be it). Debug builds
+// check the claim against the whole query.
+double knownDepth(const SceneView& scene, const HandGeometry& hand, int finger, int k,
+                  const Vec3& centre, const Depths& depths, const Clearance& clear) {
+    double depth = 0.0;
+    if (clear.kind == Clearance::Kind::Unknown) {
+        return depths(scene, hand, finger, k, centre);
+    }
+    const double r = hand.sensors[static_cast<std::size_t>(fingerSensorIndex(finger, k))].radius;
+    if (clear.kind == Clearance::Kind::OfSet) {
+        // deepestPenetratedIn()'s loop and cull, without the claimed objects.
+        int best = -1;
+        double distance = r;
+        forEachObject(scene, [&](std::size_t i) {
+            const Object& object = scene.objects[i];
+            const double reach =
+                (scene.bounds.empty() ? boundingRadius(object.shape) : scene.bounds[i]) + r;
+            const Vec3 offset = centre - object.world_from_object.position;
+            if (glm::dot(offset, offset) >= reach * reach || clear.has(&object)) {
+                return;
+            }
+            const double d = signedDistance(object, centre);
+            if (d < distance) {
+                distance = d;
+                best = static_cast<int>(i);
+            }
+        });
+        depth = best < 0 ? 0.0 : std::max(0.0, r - distance);
+    }
+    assert(std::bit_cast<std::uint64_t>(depth) ==
+           std::bit_cast<std::uint64_t>(penetrationIn(scene, centre, r)));
+    return depth;
 }
 
 // Takes the started root finds' evaluations in turn, one each a round, until all have ended.
@@ -273,25 +357,26 @@ void runSearches(std::span<SensorFix> fixes) {
 // One finger's pass: its frames and joints as the pass leaves them, stage by stage.
 struct FingerPass {
     int first = -1; // the non-FREE sensor closest to the base, -1: the finger is left alone
-    Frames frames;
+    FingerRoot root;
+    Frames* frames = nullptr; // the corrected pose's bones of the finger, worked on in place
+    std::array<Clearance, kSensorsPerFinger> clear; // each sensor's at `frames`, from its fix
     double measured_worst = 0.0;
     // stage[m]: the finger's joints after m sensors of the pass (stage[0]: measured).
     std::array<std::array<double, kJointsPerFinger>, kSensorsPerFinger + 1> stage;
     int stages = 0;
 
     void save(int finger, const JointAngles& corrected) {
-        for (int j = 0; j < kJointsPerFinger; ++j) {
-            stage[stages][j] = corrected[jointIndex(finger, j)];
-        }
+        std::copy_n(&corrected[jointIndex(finger, 0)], kJointsPerFinger, stage[stages].begin());
         ++stages;
     }
 };
 
-// The pass over the fingers that have a non-FREE sensor (`fingers`, set up by the caller).
-void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, const SceneView& scene,
+// The pass over the fingers that have a non-FREE sensor (`fingers`, set up by the caller,
+// each working on its bones in the corrected pose).
+void passOverFingers(const HandGeometry& hand, const SceneView& scene,
                      std::span<const PostureTarget> targets, double tol, const Depths& depths,
                      PassScratch& pass, std::array<FingerPass, kFingers>& fingers,
-                     JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome) {
+                     JointAngles& corrected, PostureOutcome& outcome) {
     JointTurnCache& turns = pass.turns;
     Frames& trial = pass.trial;
     // Sensor k of every finger, then k + 1: a finger's sensors in order, base to tip, as the
@@ -309,8 +394,13 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
             const int s = fingerSensorIndex(f, k);
             const PostureTarget& target =
                 s < static_cast<int>(targets.size()) ? targets[s] : kFreeTarget;
-            beginSensor(hand, world_from_wrist, scene, target, f, k, tol, corrected, finger.frames,
-                        trial, turns, depths, fixes[f]);
+            beginSensor(hand, finger.root, scene, target, f, k, tol, corrected, *finger.frames,
+                        trial, turns, pass.inverse, depths, fixes[f]);
+            if (fixes[f].opened) {
+                for (int j = 0; j < k; ++j) {
+                    finger.clear[j] = Clearance{};
+                }
+            }
         }
         runSearches(fixes);
         for (int f = 0; f < kFingers; ++f) {
@@ -318,8 +408,9 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
             if (finger.first < 0 || k < finger.first) {
                 continue;
             }
-            finishSensor(hand, world_from_wrist, f, k, fixes[f], corrected, finger.frames, turns,
+            finishSensor(hand, finger.root, f, k, fixes[f], corrected, *finger.frames, turns,
                          outcome);
+            finger.clear[k] = Clearance::after(fixes[f]);
             finger.save(f, corrected);
         }
     }
@@ -328,7 +419,7 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
         if (finger.first < 0) {
             continue;
         }
-        Frames& frames = finger.frames;
+        Frames& frames = *finger.frames;
         const int first = finger.first;
         const int stages = finger.stages;
         // A proximal fix can push a distal sensor deeper than anything measured, and that
@@ -340,12 +431,15 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
                 for (int j = 0; j < kJointsPerFinger; ++j) {
                     corrected[jointIndex(f, j)] = finger.stage[m][j];
                 }
-                fingerKinematics(hand, world_from_wrist, corrected, f, frames, turns);
+                fingerKinematics(hand, finger.root, corrected, f, frames, turns);
             }
             std::array<double, kSensorsPerFinger> depth{};
             double worst = 0.0; // as proximalPenetration() takes it
             for (int k = 0; k < kSensorsPerFinger; ++k) {
-                depth[k] = depths(scene, hand, f, k, frames[k + 1].position);
+                // The fixes' claims hold for the frames the pass left (its last stage).
+                depth[k] = m == stages - 1 ? knownDepth(scene, hand, f, k, frames[k + 1].position,
+                                                        depths, finger.clear[k])
+                                           : depths(scene, hand, f, k, frames[k + 1].position);
                 worst = std::max(worst, depth[k]);
             }
             if (m == 0 || worst <= finger.measured_worst) {
@@ -364,7 +458,6 @@ void passOverFingers(const HandGeometry& hand, const Pose& world_from_wrist, con
                 break;
             }
         }
-        corrected_pose.bone[f] = frames;
     }
 }
 
@@ -425,13 +518,13 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
             if (finger.first < 0) {
                 continue;
             }
-            finger.frames = measured_pose.bone[f];
+            finger.root = FingerRoot(hand, world_from_wrist, f);
+            finger.frames = &corrected_pose.bone[f]; // the measured bones, copied above
             finger.measured_worst =
-                proximalPenetration(scene, hand, finger.frames, f, 0, kSensorsPerFinger, depths);
+                proximalPenetration(scene, hand, *finger.frames, f, 0, kSensorsPerFinger, depths);
             finger.save(f, corrected);
         }
-        passOverFingers(hand, world_from_wrist, scene, targets, tol, depths, pass, fingers,
-                        corrected, corrected_pose, outcome);
+        passOverFingers(hand, scene, targets, tol, depths, pass, fingers, corrected, outcome);
     }
     for (int s = 0; s < hand.sensor_count; ++s) {
         const SensorSpec& spec = hand.sensors[s];

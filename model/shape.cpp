@@ -141,8 +141,12 @@ double boundingRadius(const Shape& shape) {
 
 // World query: into the object frame, query, closest point and normal back to world.
 SurfaceQuery query(const Object& object, const Vec3& world_point) {
+    return query(object, object.world_from_object.inverse(), world_point);
+}
+
+SurfaceQuery query(const Object& object, const Pose& object_from_world, const Vec3& world_point) {
     const Pose& pose = object.world_from_object;
-    SurfaceQuery q = queryLocal(object.shape, pose.inverse().apply(world_point));
+    SurfaceQuery q = queryLocal(object.shape, object_from_world.apply(world_point));
     q.closest = pose.apply(q.closest);
     q.normal = pose.rotate(q.normal);
     return q;
@@ -150,6 +154,11 @@ SurfaceQuery query(const Object& object, const Vec3& world_point) {
 
 double signedDistance(const Object& object, const Vec3& world_point) {
     return signedDistanceLocal(object.shape, object.world_from_object.inverse().apply(world_point));
+}
+
+double signedDistance(const Object& object, const Pose& object_from_world,
+                      const Vec3& world_point) {
+    return signedDistanceLocal(object.shape, object_from_world.apply(world_point));
 }
 
 // Ray exit: the set {phi < clearance} is convex, so g(t) = phi(o + t d) - clearance is convex

@@ -54,6 +54,28 @@ struct Object {
 
 SurfaceQuery query(const Object& object, const Vec3& world_point);
 double signedDistance(const Object& object, const Vec3& world_point);
+// The same, with `object_from_world` = world_from_object.inverse() taken by the caller once for
+// many queries: the same values, bit for bit.
+SurfaceQuery query(const Object& object, const Pose& object_from_world, const Vec3& world_point);
+double signedDistance(const Object& object, const Pose& object_from_world, const Vec3& world_point);
+
+// The inverse pose of the object last asked for, kept: a loop that queries one object from
+// many sensors (the automaton's distances, the posture pass's object sets) takes it once.
+// Only while no object moves.
+class InverseMemo {
+public:
+    const Pose& of(const Object& object) {
+        if (&object != object_) {
+            inverse_ = object.world_from_object.inverse();
+            object_ = &object;
+        }
+        return inverse_;
+    }
+
+private:
+    const Object* object_ = nullptr;
+    Pose inverse_;
+};
 
 // What a query over the scene visits: every object, or (culled) only `candidates`, indices
 // in increasing order from the broad phase, which leaves out only objects every bounding-sphere

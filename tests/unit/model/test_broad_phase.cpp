@@ -397,5 +397,24 @@ TEST(BroadPhase, AWristRotationThatIsNotUnitCullsNothing) {
     EXPECT_EQ(state.near_count, 1000);
 }
 
+// A measured sensor centre that is not finite (a NaN joint angle: an infinite one is clamped to
+// its limit): no reach can be trusted either, every object is a candidate; finite angles cull
+// again.
+TEST(BroadPhase, ANonFiniteSensorCentreCullsNothing) {
+    Model model;
+    model.hands[0] = HandGeometry::defaults();
+    State state = makeState(model, grid(40, 25));
+    TickResult result = makeResult(state);
+    TickInput input;
+    input.measured[jointIndex(kRing, kFlex2)] = std::nan("");
+    step(model, state, input, result);
+    EXPECT_EQ(state.near_count, 1000);
+    input.measured[jointIndex(kRing, kFlex2)] = 0.3;
+    input.time_s += 1e-3;
+    step(model, state, input, result);
+    EXPECT_LT(state.near_count, 1000);
+    EXPECT_GT(state.near_count, 0);
+}
+
 } // namespace
 } // namespace handd::model

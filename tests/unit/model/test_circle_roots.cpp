@@ -2,8 +2,11 @@
 // links:
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <random>
+#include <vector>
 
 #include "model/circle_roots.hpp"
 
@@ -222,4 +225,39 @@ TEST(CircleRoots, SaysUnknownWhereItCannotBeSure) {
     // Beyond an edge (two excesses): no face's prism.
     arc.centre = Vec3{0.02, 0.0, 0.06} - arc.u;
     EXPECT_EQ(meet(box, r, arc, kClearance, gap(box, r, arc, 0.0)).outcome, Outcome::Unknown);
+}
+
+// firstAfterZero()'s shortcuts within a turn of 0 give the bits of the plain reduction.
+TEST(CircleRoots, TurnReductionIsThePlainOneBitwise) {
+    const auto plain = [](double x) {
+        const double s = x - detail::kTwoPi * std::floor(x / detail::kTwoPi);
+        return s > 0.0 ? s : detail::kTwoPi;
+    };
+    const auto same = [](double a, double b) {
+        return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+    };
+    std::vector<double> xs{0.0,
+                           -0.0,
+                           1e-300,
+                           -1e-300,
+                           detail::kTwoPi,
+                           -detail::kTwoPi,
+                           detail::kPi,
+                           -detail::kPi,
+                           0.999 * detail::kTwoPi,
+                           -0.999 * detail::kTwoPi,
+                           3.0 * detail::kTwoPi,
+                           -5.5};
+    for (double x : std::vector<double>(xs)) {
+        xs.push_back(std::nextafter(x, 1e9));
+        xs.push_back(std::nextafter(x, -1e9));
+    }
+    std::mt19937 rng(23u);
+    std::uniform_real_distribution<double> wide(-20.0, 20.0);
+    for (int i = 0; i < 200000; ++i) {
+        xs.push_back(wide(rng));
+    }
+    for (double x : xs) {
+        ASSERT_TRUE(same(detail::firstAfterZero(x), plain(x))) << x;
+    }
 }

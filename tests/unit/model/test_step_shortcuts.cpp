@@ -73,6 +73,71 @@ TEST(StepShortcuts, FingerKinematicsAfterOneJointIsTheWholeChainBitwise) {
     }
 }
 
+// A finger's chain from its FingerRoot, through changes of every joint (the abduction's
+// among them, and back), is the plain chain bit for bit; so is the root's base frame.
+TEST(StepShortcuts, FingerRootChainIsThePlainChainBitwise) {
+    std::mt19937 rng(17u);
+    std::uniform_int_distribution<int> joint(0, kJointsPerFinger - 1);
+    std::uniform_real_distribution<double> turn(-0.5, 0.5);
+    for (Side side : {Side::Right, Side::Left}) {
+        const HandGeometry hand = HandGeometry::defaults(false, side);
+        for (int trial = 0; trial < 100; ++trial) {
+            const Pose wrist = randomPose(rng);
+            JointAngles a = randomAngles(hand, rng);
+            JointTurnCache turns;
+            for (int f = 0; f < kFingers; ++f) {
+                FingerRoot root(hand, wrist, f);
+                ASSERT_TRUE(same(root.worldFromBase(), wrist * hand.fingers[f].wrist_from_base));
+                const double first_abduction = a[jointIndex(f, kAbduction)];
+                for (int change = 0; change < 12; ++change) {
+                    const int j = jointIndex(f, joint(rng));
+                    // Now and then the abduction goes back to an angle the root had before.
+                    a[j] = change % 5 == 4 && j == jointIndex(f, kAbduction) ? first_abduction
+                                                                             : a[j] + turn(rng);
+                    std::array<Pose, kSegmentsPerFinger + 1> frames;
+                    fingerKinematics(hand, root, a, f, frames, turns);
+                    std::array<Pose, kSegmentsPerFinger + 1> plain;
+                    fingerKinematics(hand, wrist, a, f, plain);
+                    for (int k = 0; k <= kSegmentsPerFinger; ++k) {
+                        ASSERT_TRUE(same(frames[k], plain[k]))
+                            << "finger " << f << " change " << change << " frame " << k;
+                    }
+                }
+            }
+        }
+    }
+}
+
+// A query with the inverse pose taken once (InverseMemo, as the posture pass keeps it) is the
+// plain query bit for bit, however the memo's objects alternate.
+TEST(StepShortcuts, QueriesWithAKeptInversePoseArePlainQueriesBitwise) {
+    std::mt19937 rng(19u);
+    std::uniform_real_distribution<double> unit(-0.1, 0.1);
+    std::vector<Object> objects(3);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+        objects[i].shape.kind = static_cast<ShapeKind>(i);
+        objects[i].shape.radius = 0.03;
+        objects[i].shape.half_height = 0.04;
+        objects[i].shape.half_extents = Vec3{0.02, 0.03, 0.05};
+        objects[i].world_from_object = randomPose(rng);
+    }
+    InverseMemo memo;
+    for (int q = 0; q < 3000; ++q) {
+        const Object& object = objects[static_cast<std::size_t>(q % 7 % 3)];
+        const Vec3 p = object.world_from_object.position + Vec3{unit(rng), unit(rng), unit(rng)};
+        const Pose& inverse = memo.of(object);
+        ASSERT_TRUE(same(inverse, object.world_from_object.inverse()));
+        const SurfaceQuery kept = query(object, inverse, p);
+        const SurfaceQuery plain = query(object, p);
+        ASSERT_TRUE(same(kept.distance, plain.distance)) << q;
+        ASSERT_TRUE(same(kept.closest, plain.closest)) << q;
+        ASSERT_TRUE(same(kept.normal, plain.normal)) << q;
+        ASSERT_TRUE(
+            same(signedDistanceLocal(object.shape, inverse.apply(p)), signedDistance(object, p)))
+            << q;
+    }
+}
+
 // The distance alone is queryLocal()'s distance, inside, outside, on faces, edges and axes.
 TEST(StepShortcuts, SignedDistanceLocalIsTheQuerysDistanceBitwise) {
     std::mt19937 rng(11u);
@@ -108,34 +173,43 @@ TEST(StepShortcuts, SignedDistanceLocalIsTheQuerysDistanceBitwise) {
 }
 
 // The corrected posture's kinematics and penetrations from the correction are those that
-// forwardKinematics() and penetrationIn() give for the corrected angles.
+// forwardKinematics() and penetrationIn() give for the corrected angles: in scenes of one object
+// and of two (the pass's depths leave out the objects a fix cleared, never the others).
 TEST(StepShortcuts, CorrectedPoseAndDepthsAreTheKinematicsOfTheCorrectedAnglesBitwise) {
     std::mt19937 rng(13u);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
     const HandGeometry hand = HandGeometry::defaults(true);
     int corrected_fingers = 0;
     int deep = 0;
-    for (int trial = 0; trial < 300; ++trial) {
-        const Pose wrist = Pose{Vec3{0.01 * unit(rng), 0.0, 0.0}, Quat{1.0, 0.0, 0.0, 0.0}};
-        const JointAngles measured = randomAngles(hand, rng);
+    const auto randomObject = [&](int kind) {
         Object o;
-        o.shape.kind = static_cast<ShapeKind>(trial % 3);
+        o.shape.kind = static_cast<ShapeKind>(kind);
         o.shape.radius = 0.01 + 0.03 * unit(rng);
         o.shape.half_extents = Vec3{0.02 + 0.03 * unit(rng), 0.02 + 0.03 * unit(rng), 0.02};
         o.world_from_object =
             Pose{Vec3{-0.04 + 0.1 * unit(rng), 0.08 + 0.1 * unit(rng), -0.01 + 0.08 * unit(rng)},
                  glm::normalize(Quat{unit(rng) - 0.5, unit(rng) - 0.5, unit(rng) - 0.5, 0.3})};
-        const std::vector<Object> objects{o};
+        return o;
+    };
+    for (int trial = 0; trial < 400; ++trial) {
+        const Pose wrist = Pose{Vec3{0.01 * unit(rng), 0.0, 0.0}, Quat{1.0, 0.0, 0.0, 0.0}};
+        const JointAngles measured = randomAngles(hand, rng);
+        std::vector<Object> objects{randomObject(trial % 3)};
+        if (trial % 4 == 3) {
+            objects.push_back(randomObject((trial / 4) % 3));
+        }
         const SceneView scene{objects, {}, {}, false};
         HandPose measured_pose;
         forwardKinematics(hand, wrist, measured, measured_pose);
         std::array<PostureTarget, kMaxSensors> targets{};
         for (int s = 0; s < hand.sensor_count; ++s) {
             const Vec3 p = measured_pose.sensor_centre[s];
-            if (penetrationIn(scene, p, hand.sensors[s].radius) > 0.0) {
-                const SurfaceQuery q = query(o, p);
+            double phi = 0.0;
+            const int o = deepestPenetratedIn(scene, p, hand.sensors[s].radius, phi);
+            if (o >= 0) {
+                const SurfaceQuery q = query(objects[static_cast<std::size_t>(o)], p);
                 targets[s] =
-                    PostureTarget{SensorState::Correction, 0, q.closest + 0.008 * q.normal};
+                    PostureTarget{SensorState::Correction, o, q.closest + 0.008 * q.normal};
             }
         }
         const std::span<const PostureTarget> span(targets.data(), hand.sensor_count);
