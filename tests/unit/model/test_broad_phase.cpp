@@ -385,35 +385,44 @@ TEST(BroadPhase, ALargeSceneTickVisitsOnlyTheObjectsNearTheHand) {
     }
 }
 
+// One hand beside the 40 x 25 grid (1,000 objects, some 100 within its reach): how many
+// candidates a step with `input` finds.
+struct BesideTheGrid {
+    Model model;
+    State state;
+    TickResult result;
+    BesideTheGrid() {
+        model.hands[0] = HandGeometry::defaults();
+        state = makeState(model, grid(40, 25));
+        result = makeResult(state);
+    }
+    int candidates(TickInput& input) {
+        step(model, state, input, result);
+        input.time_s += 1e-3;
+        return state.near_count;
+    }
+};
+
 // Not a unit rotation at the wrist: no reach can be trusted, every object is a candidate.
 TEST(BroadPhase, AWristRotationThatIsNotUnitCullsNothing) {
-    Model model;
-    model.hands[0] = HandGeometry::defaults();
-    State state = makeState(model, grid(40, 25));
-    TickResult result = makeResult(state);
+    BesideTheGrid run;
     TickInput input;
     input.world_from_tracker.orientation = Quat(2.0, 0.0, 0.0, 0.0);
-    step(model, state, input, result);
-    EXPECT_EQ(state.near_count, 1000);
+    EXPECT_EQ(run.candidates(input), 1000);
 }
 
 // A measured sensor centre that is not finite (a NaN joint angle: an infinite one is clamped to
 // its limit): no reach can be trusted either, every object is a candidate; finite angles cull
 // again.
 TEST(BroadPhase, ANonFiniteSensorCentreCullsNothing) {
-    Model model;
-    model.hands[0] = HandGeometry::defaults();
-    State state = makeState(model, grid(40, 25));
-    TickResult result = makeResult(state);
+    BesideTheGrid run;
     TickInput input;
     input.measured[jointIndex(kRing, kFlex2)] = std::nan("");
-    step(model, state, input, result);
-    EXPECT_EQ(state.near_count, 1000);
+    EXPECT_EQ(run.candidates(input), 1000);
     input.measured[jointIndex(kRing, kFlex2)] = 0.3;
-    input.time_s += 1e-3;
-    step(model, state, input, result);
-    EXPECT_LT(state.near_count, 1000);
-    EXPECT_GT(state.near_count, 0);
+    const int culled = run.candidates(input);
+    EXPECT_LT(culled, 1000);
+    EXPECT_GT(culled, 0);
 }
 
 } // namespace
