@@ -317,24 +317,10 @@ double knownDepth(const SceneView& scene, const HandGeometry& hand, int finger, 
     }
     const double r = hand.sensors[static_cast<std::size_t>(fingerSensorIndex(finger, k))].radius;
     if (clear.kind == Clearance::Kind::OfSet) {
-        // deepestPenetratedIn()'s loop and cull, without the claimed objects.
-        int best = -1;
         double distance = r;
-        forEachObject(scene, [&](std::size_t i) {
-            const Object& object = scene.objects[i];
-            const double reach =
-                (scene.bounds.empty() ? boundingRadius(object.shape) : scene.bounds[i]) + r;
-            const Vec3 offset = centre - object.world_from_object.position;
-            if (glm::dot(offset, offset) >= reach * reach || clear.has(&object)) {
-                return;
-            }
-            const double d = signedDistance(object, centre);
-            if (d < distance) {
-                distance = d;
-                best = static_cast<int>(i);
-            }
-        });
-        depth = best < 0 ? 0.0 : std::max(0.0, r - distance);
+        const int best = deepestPenetratedExcept(scene, centre, r, distance,
+                                                 [&](const Object& o) { return clear.has(&o); });
+        depth = best < 0 ? 0.0 : std::max(0.0, r - distance); // as penetrationIn()
     }
     assert(std::bit_cast<std::uint64_t>(depth) ==
            std::bit_cast<std::uint64_t>(penetrationIn(scene, centre, r)));

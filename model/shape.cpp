@@ -204,23 +204,8 @@ int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, doubl
 
 int deepestPenetratedIn(const SceneView& scene, const Vec3& centre, double radius,
                         double& distance) {
-    int best = -1;
-    distance = radius;
-    forEachObject(scene, [&](std::size_t i) {
-        const Object& object = scene.objects[i];
-        const double reach =
-            (scene.bounds.empty() ? boundingRadius(object.shape) : scene.bounds[i]) + radius;
-        const Vec3 offset = centre - object.world_from_object.position;
-        if (glm::dot(offset, offset) >= reach * reach) {
-            return;
-        }
-        const double d = signedDistance(object, centre);
-        if (d < distance) {
-            distance = d;
-            best = static_cast<int>(i);
-        }
-    });
-    return best;
+    return deepestPenetratedExcept(scene, centre, radius, distance,
+                                   [](const Object&) { return false; });
 }
 
 } // namespace handd::model

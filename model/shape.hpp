@@ -109,6 +109,29 @@ int deepestPenetrated(std::span<const Object> objects, const Vec3& centre, doubl
                       double& distance, std::span<const double> bounds = {});
 int deepestPenetratedIn(const SceneView& scene, const Vec3& centre, double radius,
                         double& distance);
+// The same, leaving out the objects `skip(object)` names (the caller knows the sphere clear of
+// them, so none of them could be the answer): the same answer without their distances.
+template <typename Skip>
+int deepestPenetratedExcept(const SceneView& scene, const Vec3& centre, double radius,
+                            double& distance, Skip&& skip) {
+    int best = -1;
+    distance = radius;
+    forEachObject(scene, [&](std::size_t i) {
+        const Object& object = scene.objects[i];
+        const double reach =
+            (scene.bounds.empty() ? boundingRadius(object.shape) : scene.bounds[i]) + radius;
+        const Vec3 offset = centre - object.world_from_object.position;
+        if (glm::dot(offset, offset) >= reach * reach || skip(object)) {
+            return;
+        }
+        const double d = signedDistance(object, centre);
+        if (d < distance) {
+            distance = d;
+            best = static_cast<int>(i);
+        }
+    });
+    return best;
+}
 
 // Smallest t >= 0 with signedDistance(origin + t*dir) >= clearance (dir a unit vector).
 // Exact up to 1e-9 m: the inflated convex set is convex, so the ray leaves it once.
