@@ -7,3 +7,6 @@ handd_module(handd_model ${CMAKE_CURRENT_SOURCE_DIR} PUBLIC glm::glm)
 # Debug builds (the sanitizers') keep their own -O.
 target_compile_options(handd_model PRIVATE
     $<$<CONFIG:RelWithDebInfo,Release>:-O3 -fno-math-errno -fno-trapping-math>)
+# And with profile feedback from a training run of its own (cmake/model_pgo.cmake).
+include(${PROJECT_SOURCE_DIR}/cmake/model_pgo.cmake)
+handd_model_pgo()

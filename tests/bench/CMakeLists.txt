@@ -29,6 +29,15 @@ if(HANDD_BENCH)
     add_test(NAME ModelDigest.MatchesTheCommittedDigests COMMAND model_digest)
     set_tests_properties(ModelDigest.MatchesTheCommittedDigests PROPERTIES
         PASS_REGULAR_EXPRESSION "^${model_digests}\n$" TIMEOUT 120)
+    # The profile-guided build (cmake/model_pgo.cmake) puts the functions its training found
+    # hot in .text.hot sections: none there means the model was compiled without the counts.
+    get_property(model_pgo GLOBAL PROPERTY HANDD_MODEL_PGO_ACTIVE)
+    if(model_pgo AND CMAKE_OBJDUMP)
+        add_test(NAME ModelPgo.TheModelIsCompiledWithItsProfile
+            COMMAND ${CMAKE_OBJDUMP} -h $<TARGET_FILE:handd_model>)
+        set_tests_properties(ModelPgo.TheModelIsCompiledWithItsProfile PROPERTIES
+            PASS_REGULAR_EXPRESSION "[.]text[.]hot")
+    endif()
     if(TARGET handd_frame_json)
         add_executable(bench_frame_json bench_frame_json.cpp)
         target_link_libraries(bench_frame_json PRIVATE handd_frame_json handd_client handd_recording_session
