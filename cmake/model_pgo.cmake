@@ -10,8 +10,9 @@
 # for them; then handd_model compiles with -fprofile-use. The feedback changes what is
 # inlined, unrolled and laid out where, and no floating-point operation
 # (ModelDigest.MatchesTheCommittedDigests checks the result bits). The model is deterministic
-# and the training single-threaded, run with the address space laid out alike where setarch -R
-# may, so the counts, and the objects, are the same on every build of one tree.
+# and the training single-threaded, run in an empty environment with the address space laid
+# out alike where setarch -R may, so the counts, and the objects, are the same on every build
+# of one tree.
 #
 # Only GCC from 11 (the -dumpbase this relies on), only the optimised single-configuration
 # builds, never the sanitizers' (their instrumentation and the profile's do not mix).
@@ -52,7 +53,10 @@ function(handd_model_pgo)
 
     set(driver ${twin}_digest)
     add_executable(${driver} EXCLUDE_FROM_ALL ${PROJECT_SOURCE_DIR}/tests/bench/model_digest.cpp)
-    target_link_libraries(${driver} PRIVATE ${twin})
+    # Every object of the twin, even one the driver calls nothing of: GCC writes counts only
+    # for the objects a program holds, and a model object with none fails -Wmissing-profile
+    # (built without unity batches, calibration.cpp's would be one).
+    target_link_libraries(${driver} PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,${twin}>")
     target_include_directories(${driver} PRIVATE
         $<TARGET_PROPERTY:${model},INTERFACE_INCLUDE_DIRECTORIES>)
 

@@ -14,14 +14,19 @@ if(old)
 endif()
 
 # Value profiles record addresses (a copy's alignment): with the address space laid out alike
-# every run (setarch -R), the counts are the same on every build of one tree.
+# every run (setarch -R) and the stack starting alike (an empty environment: its size moves the
+# stack), the counts are the same on every build of one tree.
 set(fixed "")
+find_program(ENV_PROGRAM env)
+if(ENV_PROGRAM)
+    set(fixed ${ENV_PROGRAM} -i)
+endif()
 find_program(SETARCH setarch)
 if(SETARCH)
     execute_process(COMMAND ${SETARCH} ${CMAKE_HOST_SYSTEM_PROCESSOR} -R true
         RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
     if(rc EQUAL 0)
-        set(fixed ${SETARCH} ${CMAKE_HOST_SYSTEM_PROCESSOR} -R)
+        list(APPEND fixed ${SETARCH} ${CMAKE_HOST_SYSTEM_PROCESSOR} -R)
     endif()
 endif()
 
