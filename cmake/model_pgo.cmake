@@ -60,21 +60,19 @@ function(handd_model_pgo)
     target_include_directories(${driver} PRIVATE
         $<TARGET_PROPERTY:${model},INTERFACE_INCLUDE_DIRECTORIES>)
 
-    set(stamp ${CMAKE_CURRENT_BINARY_DIR}/${model}.profile.stamp)
     set(digest ${CMAKE_CURRENT_BINARY_DIR}/${model}_profile.h)
-    add_custom_command(OUTPUT ${stamp} ${digest}
+    add_custom_command(OUTPUT ${digest}
         COMMAND ${CMAKE_COMMAND}
             -DDIGEST=$<TARGET_FILE:${driver}>
             -DCOUNTS=${CMAKE_CURRENT_BINARY_DIR}/CMakeFiles/${model}.dir
             -DHEADER=${digest}
             -P ${PROJECT_SOURCE_DIR}/cmake/model_pgo_train.cmake
-        COMMAND ${CMAKE_COMMAND} -E touch ${stamp}
         DEPENDS ${driver}
             ${PROJECT_SOURCE_DIR}/cmake/model_pgo_train.cmake
             ${PROJECT_SOURCE_DIR}/cmake/model_pgo_cc.sh
         COMMENT "Training the model's profile (cmake/model_pgo.cmake)"
         VERBATIM)
-    add_custom_target(${model}_profile DEPENDS ${stamp})
+    add_custom_target(${model}_profile DEPENDS ${digest})
     # The model's objects compile after the training. They include a header that holds the
     # counts' SHA-256 and nothing else, rewritten only when the counts change: a new training
     # (other scenes, another compiler) recompiles the model, the same counts do not.
