@@ -213,7 +213,7 @@ void fingerAfter(const HandGeometry& hand, const JointAngles& angles, int finger
 }
 
 // A cache's turns for the posture correction's chains: a type of their own, so that the
-// measured posture's chains (handKinematics with the cache itself) stay inlined there.
+// measured posture's chains (forwardKinematics() with the cache itself) stay inlined there.
 struct PassTurns {
     JointTurnCache& cache;
     HalfTurn operator()(int joint, double angle) const { return cache(joint, angle); }
@@ -269,6 +269,14 @@ HalfTurn JointTurnCache::operator()(int joint, double angle) {
 
 namespace {
 
+void sensorCentres(const HandGeometry& hand, const Pose& world_from_wrist, HandPose& out) {
+    for (int s = 0; s < hand.sensor_count; ++s) {
+        const SensorSpec& spec = hand.sensors[s];
+        out.sensor_centre[s] = spec.finger < 0 ? world_from_wrist.apply(spec.wrist_position)
+                                               : out.bone[spec.finger][spec.segment + 1].position;
+    }
+}
+
 template <typename Turns>
 void handKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                     const JointAngles& angles, HandPose& out, Turns&& turns) {
@@ -277,11 +285,7 @@ void handKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
         chain(hand.fingers[f], f, abductionSense(hand.side), world_from_wrist,
               &angles[jointIndex(f, 0)], out.bone[f], turns);
     }
-    for (int s = 0; s < hand.sensor_count; ++s) {
-        const SensorSpec& spec = hand.sensors[s];
-        out.sensor_centre[s] = spec.finger < 0 ? world_from_wrist.apply(spec.wrist_position)
-                                               : out.bone[spec.finger][spec.segment + 1].position;
-    }
+    sensorCentres(hand, world_from_wrist, out);
 }
 
 } // namespace
@@ -291,9 +295,19 @@ void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
     handKinematics(hand, world_from_wrist, angles, out, PlainTurns{});
 }
 
+// handKinematics() with the cache, each finger's chain from its root: root.abducted() is chain()'s
+// world_from_wrist * wrist_from_base * abductionTurn(), the same products in the same order.
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                       const JointAngles& angles, HandPose& out, JointTurnCache& turns) {
-    handKinematics(hand, world_from_wrist, angles, out, turns);
+                       const JointAngles& angles, HandPose& out, JointTurnCache& turns,
+                       FingerRoots& roots) {
+    out.world_from_wrist = world_from_wrist;
+    for (int f = 0; f < kFingers; ++f) {
+        const double* a = &angles[jointIndex(f, 0)];
+        FingerRoot& root = roots[static_cast<std::size_t>(f)];
+        root = FingerRoot(hand, world_from_wrist, f);
+        chainAbducted(hand.fingers[f], f, a, root.abducted(hand, f, a, turns), out.bone[f], turns);
+    }
+    sensorCentres(hand, world_from_wrist, out);
 }
 
 Vec3 sensorCentre(const HandGeometry& hand, const Pose& world_from_wrist, const JointAngles& angles,

@@ -98,10 +98,6 @@ private:
     std::array<bool, kJoints> known_{};
 };
 
-// The same, the turns taken from (and kept in) `turns`.
-void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                       const JointAngles& angles, HandPose& out, JointTurnCache& turns);
-
 // Frames of one finger only, for the posture correction's root finds.
 void fingerKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                       const JointAngles& angles, int finger,
@@ -132,6 +128,15 @@ private:
     std::uint64_t angle_bits_ = 0; // the abduction angle abducted_ was taken for
     bool known_ = false;
 };
+
+// Each finger's FingerRoot, for one wrist pose and posture.
+using FingerRoots = std::array<FingerRoot, kFingers>;
+
+// forwardKinematics(), the turns taken from (and kept in) `turns`, and each finger's root left in
+// `roots` as its chain took it (the same products): the posture correction starts from them.
+void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
+                       const JointAngles& angles, HandPose& out, JointTurnCache& turns,
+                       FingerRoots& roots);
 
 // The same two, the turns taken from (and kept in) `turns`: the posture correction recomputes
 // a finger's chain after each joint it turns, and the joints it did not turn need no sin or cos.

@@ -473,7 +473,7 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                         const JointAngles& measured, const SceneView& scene,
                         std::span<const PostureTarget> targets, double tolerance,
                         JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome,
-                        const JointTurnCache* measured_turns,
+                        const JointTurnCache* measured_turns, const FingerRoots* measured_roots,
                         std::span<const double> measured_depth) {
     const Pose& world_from_wrist = measured_pose.world_from_wrist;
     corrected = measured;
@@ -504,7 +504,8 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
             if (finger.first < 0) {
                 continue;
             }
-            finger.root = FingerRoot(hand, world_from_wrist, f);
+            finger.root = measured_roots != nullptr ? (*measured_roots)[static_cast<std::size_t>(f)]
+                                                    : FingerRoot(hand, world_from_wrist, f);
             finger.frames = &corrected_pose.bone[f]; // the measured bones, copied above
             finger.measured_worst =
                 proximalPenetration(scene, hand, *finger.frames, f, 0, kSensorsPerFinger, depths);

@@ -41,7 +41,8 @@ void correctPostureIn(const HandGeometry& hand, const Pose& world_from_wrist,
 // The same from the measured posture's kinematics (forwardKinematics() of `measured` from
 // measured_pose.world_from_wrist), also writing the corrected posture's: bit for bit what
 // forwardKinematics() gives for `corrected`. `measured_turns`, when given, is the cache that
-// forwardKinematics() made the measured posture with: the pass starts from its sines and cosines.
+// forwardKinematics() made the measured posture with: the pass starts from its sines and cosines;
+// `measured_roots`, when given, the fingers' roots it left: the pass starts from those products.
 // `measured_depth`, when given, holds each sensor's penetrationIn() at its measured centre
 // (measured_pose.sensor_centre) into `scene` as it stands: those are not taken again.
 void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
@@ -49,6 +50,7 @@ void correctPostureFrom(const HandGeometry& hand, const HandPose& measured_pose,
                         std::span<const PostureTarget> targets, double tolerance,
                         JointAngles& corrected, HandPose& corrected_pose, PostureOutcome& outcome,
                         const JointTurnCache* measured_turns = nullptr,
+                        const FingerRoots* measured_roots = nullptr,
                         std::span<const double> measured_depth = {});
 
 // Penetration depth of a sphere at `centre` with `radius` into the deepest object, >= 0.

@@ -229,8 +229,9 @@ TEST(StepShortcuts, CorrectedPoseAndDepthsAreTheKinematicsOfTheCorrectedAnglesBi
         // Started from the measured posture's turns and depths (what the step hands it): the
         // same angles, frames and outcome.
         JointTurnCache turns;
+        FingerRoots roots;
         HandPose cached_pose;
-        forwardKinematics(hand, wrist, measured, cached_pose, turns);
+        forwardKinematics(hand, wrist, measured, cached_pose, turns, roots);
         std::array<double, kMaxSensors> depths{};
         for (int s = 0; s < hand.sensor_count; ++s) {
             depths[s] =
@@ -240,7 +241,7 @@ TEST(StepShortcuts, CorrectedPoseAndDepthsAreTheKinematicsOfTheCorrectedAnglesBi
         HandPose seeded_pose;
         PostureOutcome seeded_outcome;
         correctPostureFrom(hand, measured_pose, measured, scene, span, 1e-5, seeded, seeded_pose,
-                           seeded_outcome, &turns,
+                           seeded_outcome, &turns, &roots,
                            std::span<const double>(depths.data(), hand.sensor_count));
         for (int j = 0; j < kJoints; ++j) {
             ASSERT_TRUE(same(seeded[j], plain[j])) << "trial " << trial << " joint " << j;
@@ -363,7 +364,8 @@ TEST(StepShortcuts, ResidualsWithAStillOrAMovedObjectAreThePlainOnesBitwise) {
     }
 }
 
-// The cached turns are the fresh ones: repeated angles, both zeros, a NaN, both hands.
+// The cached turns are the fresh ones, and the roots the chains leave are FingerRoot's own
+// products: repeated angles, both zeros, a NaN, both hands.
 TEST(StepShortcuts, JointTurnCacheGivesTheFreshKinematicsBitwise) {
     std::mt19937 rng(17u);
     for (Side side : {Side::Right, Side::Left}) {
@@ -392,9 +394,21 @@ TEST(StepShortcuts, JointTurnCacheGivesTheFreshKinematicsBitwise) {
             const Pose wrist = randomPose(rng);
             HandPose cached;
             HandPose plain;
-            forwardKinematics(hand, wrist, a, cached, cache);
+            FingerRoots roots;
+            forwardKinematics(hand, wrist, a, cached, cache, roots);
             forwardKinematics(hand, wrist, a, plain);
             for (int f = 0; f < kFingers; ++f) {
+                // The kept root's frames (its abducted one kept, not taken again) against a fresh
+                // root's products.
+                FingerRoot fresh(hand, wrist, f);
+                FingerRoot kept = roots[static_cast<std::size_t>(f)];
+                JointTurnCache turns;
+                const Pose kept_abducted = kept.abducted(hand, f, &a[jointIndex(f, 0)], turns);
+                ASSERT_TRUE(same(kept.worldFromBase(), fresh.worldFromBase())) << trial;
+                ASSERT_TRUE(
+                    same(kept_abducted, fresh.abducted(hand, f, &a[jointIndex(f, 0)], turns)) ||
+                    std::isnan(a[jointIndex(f, 0)]))
+                    << "trial " << trial << " finger " << f;
                 for (int k = 0; k <= kSegmentsPerFinger; ++k) {
                     ASSERT_TRUE(same(cached.bone[f][k], plain.bone[f][k]) ||
                                 std::isnan(a[jointIndex(f, 0)]) ||
