@@ -110,6 +110,8 @@ struct StepScratch {
     // Each sensor's penetrationIn() at its measured centre, as decide() found the objects:
     // the posture correction's, while no object has moved since (set for every sensor).
     std::array<double, kMaxSensors> measured_depth;
+    // The measured posture's finger roots, as its kinematics took them: the posture pass's.
+    FingerRoots measured_roots;
 };
 static_assert(std::is_trivially_destructible_v<StepScratch>);
 
@@ -149,7 +151,7 @@ void measure(const Model& model, State& state, std::span<const TickInput> inputs
         hand_state.world_from_wrist = tick.world_from_wrist;
         out.measured_angles = clampToLimits(hand, inputs[i].measured);
         forwardKinematics(hand, tick.world_from_wrist, out.measured_angles, out.measured_pose,
-                          hand_state.measured_turns, hand_state.measured_roots);
+                          hand_state.measured_turns, tick.measured_roots);
     }
     if (hands == 2) {
         state.hands[0].other_wrist_from_world = state.hands[1].world_from_wrist.inverse();
@@ -551,7 +553,7 @@ void correctHandPosture(const Model& model, const State& state, TickResult& resu
                        std::span<const PostureTarget>(tick.targets.data(), sensor_count),
                        model.params.tangency_tolerance, hand_out.corrected_angles,
                        hand_out.corrected_pose, tick.posture, &state.hands[h].measured_turns,
-                       &state.hands[h].measured_roots, measured_depth);
+                       &tick.measured_roots, measured_depth);
     for (std::size_t i = 0; i < sensor_count; ++i) {
         SensorResult& out = hand_out.sensors[i];
         const SensorMemory& m = state.hands[h].sensors[i][0];

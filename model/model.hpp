@@ -63,7 +63,6 @@ struct HandState {
     SensorPaths wrist_paths;
     SensorPaths other_wrist_paths;
     JointTurnCache measured_turns; // the measured posture's joint rotations
-    FingerRoots measured_roots;    // and its fingers' roots, this tick's
     Pose world_from_wrist;         // this tick's, set first in the step
     Pose other_wrist_from_world;   // with two hands: the other hand's, inverted, this tick
     Pose prev_world_from_wrist;
