@@ -277,25 +277,19 @@ void sensorCentres(const HandGeometry& hand, const Pose& world_from_wrist, HandP
     }
 }
 
-template <typename Turns>
-void handKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
-                    const JointAngles& angles, HandPose& out, Turns&& turns) {
-    out.world_from_wrist = world_from_wrist;
-    for (int f = 0; f < kFingers; ++f) {
-        chain(hand.fingers[f], f, abductionSense(hand.side), world_from_wrist,
-              &angles[jointIndex(f, 0)], out.bone[f], turns);
-    }
-    sensorCentres(hand, world_from_wrist, out);
-}
-
 } // namespace
 
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                        const JointAngles& angles, HandPose& out) {
-    handKinematics(hand, world_from_wrist, angles, out, PlainTurns{});
+    out.world_from_wrist = world_from_wrist;
+    for (int f = 0; f < kFingers; ++f) {
+        chain(hand.fingers[f], f, abductionSense(hand.side), world_from_wrist,
+              &angles[jointIndex(f, 0)], out.bone[f], PlainTurns{});
+    }
+    sensorCentres(hand, world_from_wrist, out);
 }
 
-// handKinematics() with the cache, each finger's chain from its root: root.abducted() is chain()'s
+// The same with the cache, each finger's chain from its root: root.abducted() is chain()'s
 // world_from_wrist * wrist_from_base * abductionTurn(), the same products in the same order.
 void forwardKinematics(const HandGeometry& hand, const Pose& world_from_wrist,
                        const JointAngles& angles, HandPose& out, JointTurnCache& turns,
