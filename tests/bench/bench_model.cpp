@@ -1,6 +1,8 @@
-// Google Benchmark of the model step: free hand, 15 sensors in contact, 100 to 10,000 objects.
+// Google Benchmark of the model step (free hand, contacts, 100 to 10,000 objects) and its pass.
 #include <benchmark/benchmark.h>
 
+#include "model/hand.hpp"
+#include "model/posture.hpp"
 #include "model_cases.hpp"
 
 namespace handd::model::bench {
@@ -36,6 +38,66 @@ void contact15Scene10000(benchmark::State& bs) {
     run(bs, bench::contact15Scene10000());
 }
 
+// contact15's posture pass alone, with what the step hands it (the measured posture with its
+// turns and roots, the targets, the measured depths), for each of the two sway positions in
+// turn: the step's time less this is the rest of the step, so that a change to one part can
+// be told from a change to the other.
+struct PassInputs {
+    HandGeometry hand;
+    std::vector<Object> objects;
+    double tolerance = 0.0;
+    struct Tick {
+        JointAngles measured{};
+        HandPose pose;
+        JointTurnCache turns;
+        FingerRoots roots;
+        std::array<double, kMaxSensors> depth{};
+        std::array<PostureTarget, kMaxSensors> targets{};
+    };
+    std::array<Tick, 2> ticks;
+    JointAngles corrected{};
+    HandPose corrected_pose;
+    PostureOutcome outcome;
+
+    explicit PassInputs(Bench b)
+        : hand(b.model.hands[0])
+        , objects(b.state.objects)
+        , tolerance(b.model.params.tangency_tolerance) {
+        const SceneView scene{objects, {}, {}, false};
+        for (Tick& t : ticks) {
+            b.step();
+            const HandResult& r = b.result.hands[0];
+            t.measured = r.measured_angles;
+            forwardKinematics(hand, b.state.hands[0].world_from_wrist, t.measured, t.pose, t.turns,
+                              t.roots);
+            for (int s = 0; s < hand.sensor_count; ++s) {
+                const auto i = static_cast<std::size_t>(s);
+                t.depth[i] = penetrationIn(scene, t.pose.sensor_centre[i], hand.sensors[i].radius);
+                t.targets[i].state = r.sensors[i].state;
+                t.targets[i].object = r.sensors[i].object;
+                t.targets[i].corrected_centre = r.sensors[i].corrected_centre;
+            }
+        }
+    }
+    void correct(const Tick& t) {
+        const auto n = static_cast<std::size_t>(hand.sensor_count);
+        correctPostureFrom(hand, t.pose, t.measured, SceneView{objects, {}, {}, false},
+                           std::span<const PostureTarget>(t.targets.data(), n), tolerance,
+                           corrected, corrected_pose, outcome, &t.turns, &t.roots,
+                           std::span<const double>(t.depth.data(), n));
+    }
+};
+
+void pass15(benchmark::State& bs) {
+    PassInputs p(bench::contact15());
+    std::size_t i = 0;
+    for (auto _ : bs) {
+        p.correct(p.ticks[i]);
+        i ^= 1;
+        benchmark::DoNotOptimize(p.corrected.data());
+    }
+}
+
 BENCHMARK(free15)->Name("ModelStep/free15");
 BENCHMARK(contact15)->Name("ModelStep/contact15");
 BENCHMARK(contact15x2)->Name("ModelStep/contact15x2");
@@ -43,6 +105,7 @@ BENCHMARK(objects100)->Name("ModelStep/objects100");
 BENCHMARK(objects1000)->Name("ModelStep/objects1000");
 BENCHMARK(objects10000)->Name("ModelStep/objects10000");
 BENCHMARK(contact15Scene10000)->Name("ModelStep/contact15_scene10000");
+BENCHMARK(pass15)->Name("PosturePass/contact15");
 
 } // namespace
 } // namespace handd::model::bench
