@@ -1,6 +1,7 @@
 // Google Benchmark of the model step (free hand, contacts, 100 to 10,000 objects) and its pass.
 #include <benchmark/benchmark.h>
 
+#include "model/broad_phase.hpp"
 #include "model/hand.hpp"
 #include "model/posture.hpp"
 #include "model_cases.hpp"
@@ -43,9 +44,8 @@ void contact15Scene10000(benchmark::State& bs) {
 // turn: the step's time less this is the rest of the step, so that a change to one part can
 // be told from a change to the other.
 struct PassInputs {
-    HandGeometry hand;
-    std::vector<Object> objects;
-    double tolerance = 0.0;
+    Bench bench;
+    SceneView scene; // the step's: nearScene() of the bench's state
     struct Tick {
         JointAngles measured{};
         HandPose pose;
@@ -60,16 +60,16 @@ struct PassInputs {
     PostureOutcome outcome;
 
     explicit PassInputs(Bench b)
-        : hand(b.model.hands[0])
-        , objects(b.state.objects)
-        , tolerance(b.model.params.tangency_tolerance) {
-        const SceneView scene{objects, {}, {}, false};
+        : bench(std::move(b)) {
+        const HandGeometry& hand = bench.model.hands[0];
         for (Tick& t : ticks) {
-            b.step();
-            const HandResult& r = b.result.hands[0];
+            bench.step();
+            const HandResult& r = bench.result.hands[0];
             t.measured = r.measured_angles;
-            forwardKinematics(hand, b.state.hands[0].world_from_wrist, t.measured, t.pose, t.turns,
-                              t.roots);
+            forwardKinematics(hand, bench.state.hands[0].world_from_wrist, t.measured, t.pose,
+                              t.turns, t.roots);
+            // The objects stand still (kt = kr = 0): each tick's scene is the same.
+            scene = nearScene(bench.state);
             for (int s = 0; s < hand.sensor_count; ++s) {
                 const auto i = static_cast<std::size_t>(s);
                 t.depth[i] = penetrationIn(scene, t.pose.sensor_centre[i], hand.sensors[i].radius);
@@ -80,11 +80,12 @@ struct PassInputs {
         }
     }
     void correct(const Tick& t) {
+        const HandGeometry& hand = bench.model.hands[0];
         const auto n = static_cast<std::size_t>(hand.sensor_count);
-        correctPostureFrom(hand, t.pose, t.measured, SceneView{objects, {}, {}, false},
-                           std::span<const PostureTarget>(t.targets.data(), n), tolerance,
-                           corrected, corrected_pose, outcome, &t.turns, &t.roots,
-                           std::span<const double>(t.depth.data(), n));
+        correctPostureFrom(hand, t.pose, t.measured, scene,
+                           std::span<const PostureTarget>(t.targets.data(), n),
+                           bench.model.params.tangency_tolerance, corrected, corrected_pose,
+                           outcome, &t.turns, &t.roots, std::span<const double>(t.depth.data(), n));
     }
 };
 
