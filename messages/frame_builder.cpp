@@ -1,10 +1,13 @@
-// TickResult -> v1::Frame, Model + scene -> v1::Welcome, a new scene -> its Event.
+// TickResult -> v1::Frame, Model + scene -> v1::Welcome.
 #include "messages/frame_builder.hpp"
 
 #include <algorithm>
+#include <memory>
+#include <vector>
 
 #include "messages/convert.hpp"
 #include "messages/openxr_joints.hpp"
+#include "model/bounds.hpp"
 
 namespace handd::messages {
 
@@ -18,6 +21,33 @@ template <class T> T* slot(google::protobuf::RepeatedPtrField<T>* field, int i) 
 template <class T> void truncate(google::protobuf::RepeatedPtrField<T>* field, int n) {
     while (field->size() > n)
         field->RemoveLast();
+}
+
+// ObjectFrames that no frame of this thread lists now, whole. RemoveLast() clears an element,
+// and protobuf's Clear() frees a message's sub-messages: the frame of every object after a
+// scene change (up to 16,384) would allocate some 80,000 of them and the short frames after
+// it free them again, on the loop, for each frame of its pool. Kept here instead (at most a
+// largest scene's worth), they go back whole into the next frame that grows; fillObject()
+// sets every field of one.
+constexpr auto kMaxSpareObjects = static_cast<std::size_t>(model::bounds::kMaxSceneObjects);
+thread_local std::vector<std::unique_ptr<v1::ObjectFrame>> spare_objects;
+
+v1::ObjectFrame* objectSlot(google::protobuf::RepeatedPtrField<v1::ObjectFrame>* field, int i) {
+    if (i < field->size())
+        return field->Mutable(i);
+    if (spare_objects.empty())
+        return field->Add();
+    field->AddAllocated(spare_objects.back().release());
+    spare_objects.pop_back();
+    return field->Mutable(i);
+}
+
+void truncateObjects(google::protobuf::RepeatedPtrField<v1::ObjectFrame>* field, int n) {
+    while (field->size() > n) {
+        std::unique_ptr<v1::ObjectFrame> spare(field->ReleaseLast());
+        if (spare_objects.size() < kMaxSpareObjects)
+            spare_objects.push_back(std::move(spare));
+    }
 }
 
 void fillTiming(std::int64_t sample_ns, bool stale, std::int64_t tick_ns, v1::SampleTiming& out) {
@@ -169,17 +199,17 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
     const int changed = std::clamp(result.changed_count, 0, m);
     if (which == FrameObjects::All || changed == m) {
         for (int i = 0; i < m; ++i)
-            fillObject(result.objects[static_cast<std::size_t>(i)], *slot(objects, i));
-        truncate(objects, m);
+            fillObject(result.objects[static_cast<std::size_t>(i)], *objectSlot(objects, i));
+        truncateObjects(objects, m);
         out.set_objects_scope(v1::OBJECTS_SCOPE_COMPLETE);
         out.clear_objects_base_seq();
     } else {
         for (int k = 0; k < changed; ++k) {
             const auto i =
                 static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(k)]);
-            fillObject(result.objects[i], *slot(objects, k));
+            fillObject(result.objects[i], *objectSlot(objects, k));
         }
-        truncate(objects, changed);
+        truncateObjects(objects, changed);
         out.set_objects_scope(v1::OBJECTS_SCOPE_CHANGED);
         out.set_objects_base_seq(timing.seq - 1);
     }
@@ -267,16 +297,6 @@ void toProto(std::span<const model::Object> objects, v1::Scene& out) {
     out.clear_objects();
     for (const auto& o : objects)
         toProto(o, *out.add_objects());
-}
-
-v1::Event buildSceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
-                            std::int64_t monotonic_ns) {
-    v1::Event event;
-    event.set_monotonic_ns(monotonic_ns);
-    auto& changed = *event.mutable_scene_changed();
-    toProto(objects, *changed.mutable_scene());
-    changed.set_first_seq(first_seq);
-    return event;
 }
 
 } // namespace handd::messages

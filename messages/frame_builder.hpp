@@ -77,9 +77,6 @@ v1::Welcome buildWelcome(const model::Model& model, std::span<const model::Objec
 // The scene as the Welcome and the SceneChanged event carry it.
 void toProto(std::span<const model::Object> objects, v1::Scene& out);
 
-// The Event that tells clients the scene was replaced by `objects`: frames from `first_seq`
-// on carry them. Allocates (a scene change is a control, not a tick).
-v1::Event buildSceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
-                            std::int64_t monotonic_ns);
+// The event that tells clients of a new scene: messages/scene_event.hpp.
 
 } // namespace handd::messages

@@ -302,7 +302,8 @@ int run(const Options& options, int argc, char** argv) {
                       (event.device().role() == v1::DEVICE_ROLE_GLOVE ? glove0 : tracker0)))
                  device_states.update(event.device());
              server.publishEvent(event);
-         }});
+         },
+         [&server](wire::SharedBytes encoded) { server.publishEncoded(std::move(encoded)); }});
     rt->start();
     MainLoop(options, argc, argv, *rt, server, rewind, device_states, sideWatches(*rt, hands))
         .run();

@@ -98,6 +98,7 @@ Runtime::~Runtime() {
 void Runtime::setPublishers(Publishers publishers) {
     publishers_ = std::move(publishers);
     events_.setPublisher(publishers_.event);
+    events_.setEncodedPublisher(publishers_.encoded_event);
 }
 
 // A file that cannot be opened (a FIFO without a reader among the reasons) is a start-up

@@ -59,6 +59,9 @@ struct RuntimeConfig {
 struct Publishers {
     std::function<void(std::shared_ptr<const v1::Frame>)> frame;
     std::function<void(const v1::Event&)> event;
+    // Events the loop gets encoded (a delimited ServerMessage): the SceneChanged, as large as
+    // the scene, whose bytes are made where the scene is prepared.
+    std::function<void(wire::SharedBytes)> encoded_event;
 };
 
 // Every tick's model result and the samples it used, on the loop thread before its frame is

@@ -51,7 +51,8 @@ void Runtime::installScene(PreparedScene& scene) {
     events_.resetObjects(state_.objects.size());
     publishStaticInfo(scene.objects);
     // A replay's frames carry the recording's clock: the event the same one, its latest tick.
-    events_.sceneChanged(state_.objects, seq_ + 1, source_->live() ? monotonicNs() : last_.tick_ns);
+    events_.sceneChanged(*scene.scene_bytes, seq_ + 1,
+                         source_->live() ? monotonicNs() : last_.tick_ns);
 }
 
 void Runtime::publishStaticInfo(std::shared_ptr<const std::vector<model::Object>> scene) {

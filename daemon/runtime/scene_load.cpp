@@ -6,6 +6,7 @@
 #include <set>
 
 #include "messages/convert.hpp"
+#include "messages/scene_event.hpp"
 #include "model/bounds.hpp"
 
 namespace handd::runtime {
@@ -19,6 +20,7 @@ PreparedScene prepareScene(std::vector<model::Object> objects, int hand_count) {
     hands.hand_count = hand_count;
     out.state = model::makeState(hands, std::move(objects));
     out.result = model::makeResult(out.state);
+    out.scene_bytes = messages::encodeScene(out.state.objects);
     return out;
 }
 

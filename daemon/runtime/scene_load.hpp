@@ -10,6 +10,7 @@
 
 #include "handd/v1/handd.pb.h"
 #include "model/model.hpp"
+#include "wire/framing.hpp"
 
 namespace handd::runtime {
 
@@ -19,6 +20,9 @@ struct PreparedScene {
     model::TickResult result;
     // The objects as loaded, shared with the Welcome and status readers.
     std::shared_ptr<const std::vector<model::Object>> objects;
+    // The state's objects as a serialised v1::Scene, for the SceneChanged event: some 135
+    // bytes an object, made here so that the loop's share of a 16,384-object load is a copy.
+    wire::SharedBytes scene_bytes;
 };
 
 // `hand_count`: the model's hands, each with its grasp memories of every object.

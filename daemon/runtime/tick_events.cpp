@@ -7,6 +7,7 @@
 #include "daemon/log/log.hpp"
 #include "messages/convert.hpp"
 #include "messages/frame_builder.hpp"
+#include "messages/scene_event.hpp"
 
 namespace handd::runtime {
 
@@ -52,10 +53,10 @@ void TickEvents::resetObjects(std::size_t count) {
     grasp_hand_.assign(count, 0);
 }
 
-void TickEvents::sceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
+void TickEvents::sceneChanged(const std::string& scene, std::uint64_t first_seq,
                               std::int64_t now_ns) {
-    if (publish_)
-        publish_(messages::buildSceneChanged(objects, first_seq, now_ns));
+    if (publish_encoded_)
+        publish_encoded_(messages::encodeSceneChanged(scene, first_seq, now_ns));
 }
 
 // Only the objects the step changed can have a new grasp state (it is part of what changed

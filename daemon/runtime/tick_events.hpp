@@ -11,6 +11,7 @@
 #include "daemon/runtime/tick_source.hpp"
 #include "handd/v1/handd.pb.h"
 #include "model/model.hpp"
+#include "wire/framing.hpp"
 
 namespace handd::runtime {
 
@@ -26,16 +27,19 @@ v1::HandSide toProto(drivers::Handedness side);
 class TickEvents {
 public:
     using Publish = std::function<void(const v1::Event&)>;
+    // An event already encoded: a delimited ServerMessage.
+    using PublishEncoded = std::function<void(wire::SharedBytes)>;
 
     void setPublisher(Publish publish) { publish_ = std::move(publish); }
+    void setEncodedPublisher(PublishEncoded publish) { publish_encoded_ = std::move(publish); }
     // With more than one hand, logs name the hand a device belongs to ("hand 1 glove ...").
     void setHandCount(int hands) { hand_count_ = hands; }
     // A new scene: every object starts FREE_HAND.
     void resetObjects(std::size_t count);
     // A new scene replaced the old one: its SceneChanged event, before the frame `first_seq`
-    // that is the first to carry it. Only on a change, so it may allocate.
-    void sceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
-                      std::int64_t now_ns);
+    // that is the first to carry it, published encoded. `scene`: the new objects as a
+    // serialised v1::Scene (PreparedScene::scene_bytes, made off the loop), copied once.
+    void sceneChanged(const std::string& scene, std::uint64_t first_seq, std::int64_t now_ns);
     // Grasp state changes of this tick's result (frame `seq`), each naming its hand: a secure
     // grasp passing from one hand to the other is a change too.
     void grasp(const model::TickResult& result, std::uint64_t seq, std::int64_t now_ns);
@@ -49,6 +53,7 @@ public:
 
 private:
     Publish publish_;
+    PublishEncoded publish_encoded_;
     std::vector<model::GraspState> grasp_;
     std::string handLabel(int hand) const; // "" with one hand, else "hand H "
     std::vector<int> grasp_hand_;          // the hand whose state grasp_ is: 0 for FREE_HAND

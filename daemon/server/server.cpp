@@ -118,7 +118,10 @@ public:
     void publishEvent(const v1::Event& event) {
         v1::ServerMessage m;
         *m.mutable_event() = event;
-        const auto bytes = encodeServerMessage(m);
+        publishEncoded(encodeServerMessage(m));
+    }
+
+    void publishEncoded(wire::SharedBytes bytes) {
         for (auto& shard : shards_)
             shard->publishMessage(bytes);
     }
@@ -223,6 +226,9 @@ void Server::publish(std::shared_ptr<const v1::Frame> frame) {
 }
 void Server::publishEvent(const v1::Event& event) {
     impl_->publishEvent(event);
+}
+void Server::publishEncoded(wire::SharedBytes bytes) {
+    impl_->publishEncoded(std::move(bytes));
 }
 ServerStats Server::stats() const {
     return impl_->stats();

@@ -9,6 +9,7 @@
 
 #include "daemon/server/server_config.hpp"
 #include "handd/v1/handd.pb.h"
+#include "wire/framing.hpp"
 
 namespace handd::server {
 
@@ -77,6 +78,9 @@ public:
     void publish(std::shared_ptr<const v1::Frame> frame);
     // Device, grasp events: to every session. Any thread.
     void publishEvent(const v1::Event& event);
+    // An event already encoded (a delimited ServerMessage, as encodeServerMessage writes it):
+    // the SceneChanged of a large scene, made off the loop. Any thread.
+    void publishEncoded(wire::SharedBytes bytes);
 
     ServerStats stats() const;
 

@@ -3,11 +3,46 @@
 // links: handd_messages handd_sim
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 
 #include "messages/convert.hpp"
 #include "messages/frame_builder.hpp"
+#include "messages/scene_event.hpp"
 #include "tests/unit/harness/scenario_runner.hpp"
+#include "wire/framing.hpp"
+
+namespace {
+std::atomic<long> g_allocations{0};
+} // namespace
+
+// Counted, so that a test can say a build allocated nothing. GCC sees the replaced operators
+// inline and takes our own malloc/free pairing for a mismatch; the pairing is the point.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+    g_allocations.fetch_add(1, std::memory_order_relaxed);
+    if (void* p = std::malloc(n != 0 ? n : 1))
+        return p;
+    throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) {
+    return operator new(n);
+}
+void operator delete(void* p) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p) noexcept {
+    std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+    std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+    std::free(p);
+}
 
 namespace handd::messages {
 namespace {
@@ -156,6 +191,29 @@ TEST(Welcome, CarriesHandSceneAndClock) {
     EXPECT_EQ(w.params().mode(), v1::MODE_COUPLED);
 }
 
+// The delimited ServerMessage that encodeSceneChanged() writes, read back: its event.
+v1::Event readEvent(const std::string& bytes) {
+    std::uint64_t length = 0;
+    const int n = wire::decodeVarint(bytes, length);
+    EXPECT_GT(n, 0);
+    EXPECT_EQ(length + static_cast<std::uint64_t>(n), bytes.size()) << "one whole message";
+    v1::ServerMessage m;
+    EXPECT_TRUE(m.ParseFromArray(bytes.data() + n, static_cast<int>(length)));
+    EXPECT_TRUE(m.has_event());
+    return m.event();
+}
+
+// What protobuf writes for the same event, built as a message: the bytes to match.
+std::string protobufSceneChanged(std::span<const model::Object> objects, std::uint64_t first_seq,
+                                 std::int64_t monotonic_ns) {
+    v1::ServerMessage m;
+    m.mutable_event()->set_monotonic_ns(monotonic_ns);
+    auto& changed = *m.mutable_event()->mutable_scene_changed();
+    toProto(objects, *changed.mutable_scene());
+    changed.set_first_seq(first_seq);
+    return *wire::encodeDelimited(m);
+}
+
 // The event of a new scene carries it exactly as a Welcome does, and the first frame of it.
 TEST(SceneChanged, CarriesTheSceneAsTheWelcomeDoesAndItsFirstFrame) {
     ScenarioRunner run("press-two-boxes");
@@ -164,7 +222,8 @@ TEST(SceneChanged, CarriesTheSceneAsTheWelcomeDoesAndItsFirstFrame) {
     objects[1].id = 42;
     objects[1].mu_max = 0.7;
     objects[1].world_from_object.position = model::Vec3(0.1, -0.2, 0.3);
-    const v1::Event e = buildSceneChanged(objects, 1234, 987'654'321);
+    const wire::SharedBytes bytes = encodeSceneChanged(*encodeScene(objects), 1234, 987'654'321);
+    const v1::Event e = readEvent(*bytes);
     EXPECT_EQ(e.monotonic_ns(), 987'654'321);
     ASSERT_TRUE(e.has_scene_changed());
     EXPECT_EQ(e.scene_changed().first_seq(), 1234u);
@@ -179,10 +238,101 @@ TEST(SceneChanged, CarriesTheSceneAsTheWelcomeDoesAndItsFirstFrame) {
     const v1::Welcome w = buildWelcome(run.model, objects, WelcomeInfo{});
     EXPECT_EQ(scene.SerializeAsString(), w.scene().SerializeAsString());
     // An empty scene is a change too: the event says so with no objects.
-    const v1::Event none = buildSceneChanged({}, 5, 0);
+    const v1::Event none = readEvent(*encodeSceneChanged(*encodeScene({}), 5, 0));
     EXPECT_TRUE(none.has_scene_changed());
+    EXPECT_EQ(none.scene_changed().first_seq(), 5u);
     EXPECT_EQ(none.scene_changed().scene().objects_size(), 0);
     EXPECT_GE(kProtocolMinor, 5u) << "scene_changed is minor 5";
+}
+
+// Written by hand around bytes made beforehand, the event is what protobuf writes for it, byte
+// for byte: for the values proto3 leaves out (0), a negative clock (ten bytes), seqs whose
+// varints take one to ten bytes, and scenes whose lengths cross varint widths (the largest
+// scene's 2 MiB among them).
+TEST(SceneChanged, IsWhatProtobufWritesByteForByte) {
+    ScenarioRunner run("press-two-boxes");
+    const model::Object like = run.state.objects[1];
+    for (const int count : {0, 1, 2, 127, 1000, 16384}) {
+        std::vector<model::Object> objects(static_cast<std::size_t>(count), like);
+        for (int i = 0; i < count; ++i) {
+            auto& o = objects[static_cast<std::size_t>(i)];
+            o.id = i * 37 - 500;
+            o.world_from_object.position = model::Vec3(0.001 * i, -0.5, 0.25 * (i % 7));
+            o.shape.kind = static_cast<model::ShapeKind>(i % 3);
+        }
+        const wire::SharedBytes scene = encodeScene(objects);
+        for (const std::uint64_t seq : {std::uint64_t{0}, std::uint64_t{1}, std::uint64_t{300},
+                                        std::uint64_t{1} << 35, ~std::uint64_t{0}}) {
+            for (const std::int64_t ns :
+                 {std::int64_t{0}, std::int64_t{-1}, std::int64_t{1'700'000'000'000'000'000}}) {
+                const std::string ours = *encodeSceneChanged(*scene, seq, ns);
+                const std::string theirs = protobufSceneChanged(objects, seq, ns);
+                // Not EXPECT_EQ: a failure would print both, megabytes each.
+                const auto differ =
+                    std::mismatch(ours.begin(), ours.end(), theirs.begin(), theirs.end());
+                EXPECT_TRUE(ours == theirs)
+                    << count << " objects, seq " << seq << ", ns " << ns << ": " << ours.size()
+                    << " bytes against " << theirs.size() << ", the first difference at byte "
+                    << (differ.first - ours.begin());
+            }
+        }
+    }
+}
+
+// The same objects' result, m of them, with values of their own by `salt`.
+void manyObjects(model::TickResult& result, int m, double salt) {
+    result.objects.resize(static_cast<std::size_t>(m));
+    result.changed_objects.resize(static_cast<std::size_t>(m));
+    for (int i = 0; i < m; ++i) {
+        model::ObjectResult& o = result.objects[static_cast<std::size_t>(i)];
+        o.id = i + 1;
+        o.world_from_object.position = model::Vec3(salt + i, -salt, 0.5 * i);
+        o.linear_increment = model::Vec3(salt * 1e-3, 0.0, i * 1e-6);
+        o.angular_increment = model::Vec3(0.0, salt * 1e-4, 0.0);
+        o.grasp = i % 5 == 0 ? model::GraspState::Grasping : model::GraspState::FreeHand;
+        o.hand = o.grasp == model::GraspState::FreeHand ? -1 : 0;
+        result.changed_objects[static_cast<std::size_t>(i)] = i;
+    }
+    result.changed_count = m;
+}
+
+// A frame of every object, then one of the few that changed, then every object again (a scene
+// change, the short frames after it, the next change): the objects the short frame dropped go
+// back whole into the next long one, which allocates nothing and is what a new frame would be,
+// every field its own (none left from what the object was before).
+TEST(Frame, ObjectsAFrameDropsGoWholeIntoTheNextThatGrows) {
+    ScenarioRunner run("press-two-boxes");
+    model::TickResult result = run.result;
+    FrameTiming timing;
+    v1::Frame frame;
+    manyObjects(result, 1000, 1.0);
+    timing.seq = 1;
+    const long first = g_allocations.load();
+    buildFrame(run.model, result, timing, frame);
+    EXPECT_GT(g_allocations.load() - first, 1000) << "the first, into a new frame, does";
+    ASSERT_EQ(frame.objects_size(), 1000);
+    result.changed_count = 1;
+    result.changed_objects[0] = 7;
+    timing.seq = 2;
+    buildFrame(run.model, result, timing, frame);
+    ASSERT_EQ(frame.objects_size(), 1);
+    EXPECT_EQ(frame.objects_scope(), v1::OBJECTS_SCOPE_CHANGED);
+    EXPECT_EQ(frame.objects(0).id(), 8);
+
+    manyObjects(result, 1000, 2.0);
+    result.objects[3].grasp = model::GraspState::FreeHand; // fields back to their defaults
+    result.objects[3].hand = -1;
+    result.objects[3].linear_increment = model::Vec3(0.0);
+    timing.seq = 3;
+    const long before = g_allocations.load();
+    buildFrame(run.model, result, timing, frame);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "the objects came back with their messages";
+    v1::Frame fresh;
+    buildFrame(run.model, result, timing, fresh);
+    ASSERT_EQ(frame.objects_size(), 1000);
+    EXPECT_EQ(frame.objects_scope(), v1::OBJECTS_SCOPE_COMPLETE);
+    EXPECT_EQ(frame.objects(3).SerializeAsString(), fresh.objects(3).SerializeAsString());
+    EXPECT_EQ(frame.SerializeAsString(), fresh.SerializeAsString());
 }
 
 // A sensor on two objects streams the second contact beside the first.

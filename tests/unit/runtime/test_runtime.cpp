@@ -39,6 +39,7 @@ std::unique_ptr<runtime::Runtime> makeRuntime(Captured& captured) {
                            captured.objects.apply(*f);
                            captured.objects_in_last = captured.objects.size();
                        },
+                       {},
                        {}});
     return rt;
 }
@@ -179,12 +180,14 @@ TEST(Runtime, DevicesAreReportedConnectedThenLost) {
                                                  sim::makeTracker("still-hand"));
     std::mutex m;
     std::vector<v1::DeviceEvent> events;
-    rt->setPublishers({{}, [&](const v1::Event& e) {
+    rt->setPublishers({{},
+                       [&](const v1::Event& e) {
                            if (e.has_device()) {
                                std::lock_guard lock(m);
                                events.push_back(e.device());
                            }
-                       }});
+                       },
+                       {}});
     rt->start();
     // 20 samples take 0.2 s; lost 0.5 s after the last one.
     for (int i = 0; i < 300; ++i) {
@@ -230,6 +233,7 @@ TEST(Runtime, HeartbeatStandsStillWhileTheLoopIsStuck) {
                               std::this_thread::sleep_for(1ms);
                           }
                       },
+                      {},
                       {}});
     EXPECT_EQ(rt.heartbeat(), 0u);
     rt.start();

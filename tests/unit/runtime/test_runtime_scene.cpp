@@ -14,6 +14,7 @@
 #include "daemon/sim/scenario.hpp"
 #include "daemon/sim/sim_devices.hpp"
 #include "recording/input/input_recording.hpp"
+#include "wire/framing.hpp"
 #include "wire/object_mirror.hpp"
 
 using namespace handd;
@@ -45,9 +46,19 @@ public:
                     }
                     entries_.push_back(std::move(p));
                 },
-                [this](const v1::Event& e) {
-                    if (!e.has_scene_changed())
-                        return;
+                [](const v1::Event& e) {
+                    EXPECT_FALSE(e.has_scene_changed()) << "a scene change comes encoded";
+                },
+                [this](wire::SharedBytes bytes) {
+                    // As a client reads it: one delimited ServerMessage.
+                    std::uint64_t length = 0;
+                    const int n = wire::decodeVarint(*bytes, length);
+                    v1::ServerMessage m;
+                    ASSERT_GT(n, 0);
+                    ASSERT_EQ(length + static_cast<std::uint64_t>(n), bytes->size());
+                    ASSERT_TRUE(m.ParseFromArray(bytes->data() + n, static_cast<int>(length)));
+                    ASSERT_TRUE(m.has_event() && m.event().has_scene_changed());
+                    const v1::Event& e = m.event();
                     Published p;
                     p.scene = e.scene_changed();
                     for (const auto& o : e.scene_changed().scene().objects())
