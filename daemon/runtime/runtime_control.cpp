@@ -284,12 +284,16 @@ v1::ControlReply Runtime::control(const v1::Control& control, std::int64_t recei
     if (!source_->live())
         return refuse(control, "replaying a recording: only status requests are accepted");
     auto request = std::make_shared<ControlRequest>();
-    request->control = control;
     if (control.command_case() == v1::Control::kLoadScene) {
+        // The loop takes the scene prepared and reads only the request's id: the objects (up
+        // to 16,384) are not copied.
+        request->control.set_request_id(control.request_id());
         if (auto refused = prepareLoad(control, *request, received_ns))
             return *refused;
-    } else if (input_recorder_) {
-        request->recorded = control.SerializeAsString();
+    } else {
+        request->control = control;
+        if (input_recorder_)
+            request->recorded = control.SerializeAsString();
     }
     v1::ControlReply reply = submit(request);
     // The old scene's state came back in the request: freed here, on the caller's thread.

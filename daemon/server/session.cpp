@@ -192,7 +192,8 @@ void Session::onInput(ClientInput input) {
     case ClientInput::Kind::SceneRequest:
         return onSceneRequest();
     case ClientInput::Kind::Control:
-        return onControl(input.message.control(), input.reply_error);
+        // Moved, not copied: a scene load holds up to 16,384 objects.
+        return onControl(std::move(*input.message.mutable_control()), input.reply_error);
     case ClientInput::Kind::Ignored:
         // A message of a newer minor version: ignored, so such clients still work.
         log::server().debug("client {}: ignoring an unknown message", id_);
@@ -361,7 +362,7 @@ void Session::answerAfter(wire::SharedBytes reply, std::chrono::milliseconds del
     });
 }
 
-void Session::onControl(const v1::Control& control, const std::string& reply_error) {
+void Session::onControl(v1::Control control, const std::string& reply_error) {
     const auto id = control.request_id();
     if (!authorised(control))
         return refuseControl(control);
@@ -374,7 +375,8 @@ void Session::onControl(const v1::Control& control, const std::string& reply_err
         return deliver(replyBytes(errorReply(id, reply_error)));
     ++controls_pending_;
     const std::int64_t received_ns = os::monotonicNs();
-    asio::post(server_.worker, [self = shared_from_this(), control, received_ns] {
+    asio::post(server_.worker, [self = shared_from_this(), control = std::move(control),
+                                received_ns] {
         v1::ControlReply reply;
         try {
             reply = self->server_.hooks.control(control, received_ns);

@@ -118,7 +118,7 @@ private:
     void processInput();
     void onInput(ClientInput input);
     void onHello(const v1::Hello& hello);
-    void onControl(const v1::Control& control, const std::string& reply_error);
+    void onControl(v1::Control control, const std::string& reply_error);
     void onPing(const v1::Ping& ping);
     void refuseControl(const v1::Control& control);
     void controlAnswered(wire::SharedBytes reply);

@@ -1,5 +1,6 @@
 // CPU per frame of handlog's JSON: the fast Frame emitter against protobuf's reflection printer,
-// on the full frames of the recorded roll-sphere run, and with the parse handlog does first.
+// on the full frames of the recorded roll-sphere run, and with the parse handlog does first;
+// and the SceneChanged event of the largest scene through its emitter and through reflection.
 #include <benchmark/benchmark.h>
 
 #include "clients/handlog/json/frame_json.hpp"
@@ -67,6 +68,49 @@ void BM_ParseAndFrameJsonFast(benchmark::State& state) {
     }
 }
 BENCHMARK(BM_ParseAndFrameJsonFast);
+
+// The event a load of the largest scene (16,384 objects) sends, as scene_storm.py loads it.
+const v1::ServerMessage& largestSceneChanged() {
+    static const v1::ServerMessage m = [] {
+        v1::ServerMessage out;
+        auto& c = *out.mutable_event()->mutable_scene_changed();
+        out.mutable_event()->set_monotonic_ns(1'766'000'000'000'000'000);
+        c.set_first_seq(123'456);
+        for (int i = 0; i < 16384; ++i) {
+            auto& o = *c.mutable_scene()->add_objects();
+            o.set_id(i + 1);
+            o.mutable_shape()->set_kind(v1::SHAPE_KIND_SPHERE);
+            o.mutable_shape()->set_radius(0.02);
+            auto& p = *o.mutable_world_from_object();
+            p.mutable_position()->set_x(1.0 + 0.05 * (i % 32));
+            p.mutable_position()->set_y(1.0 + 0.05 * (i / 32));
+            p.mutable_position()->set_z(0.5);
+            p.mutable_orientation()->set_w(1.0);
+            o.set_mu_max(0.5);
+        }
+        return out;
+    }();
+    return m;
+}
+
+void BM_SceneChangedJsonFast(benchmark::State& state) {
+    std::string out;
+    for (auto _ : state) {
+        out.clear();
+        handlog::appendJsonLine(largestSceneChanged(), out);
+        benchmark::DoNotOptimize(out.data());
+    }
+    state.counters["json_bytes"] = benchmark::Counter(static_cast<double>(out.size()));
+}
+BENCHMARK(BM_SceneChangedJsonFast)->Unit(benchmark::kMillisecond);
+
+void BM_SceneChangedJsonReflection(benchmark::State& state) {
+    for (auto _ : state) {
+        auto out = handlog::reflectionJson(largestSceneChanged());
+        benchmark::DoNotOptimize(out.data());
+    }
+}
+BENCHMARK(BM_SceneChangedJsonReflection)->Unit(benchmark::kMillisecond);
 
 } // namespace
 

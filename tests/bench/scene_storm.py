@@ -63,7 +63,8 @@ def count_frames(stream, counts):
 
 def thread_cpu(pid):
     """CPU seconds (utime + stime) of each named thread of `pid`: the loop's own cost, which
-    the host's noise does not inflate the way it does missed ticks."""
+    the host's noise does not inflate the way it does missed ticks. Threads of one name add
+    up: "handd" is the main thread and the worker that prepares the loads together."""
     out = {}
     tick = os.sysconf("SC_CLK_TCK")
     for tid in os.listdir("/proc/%d/task" % pid):
@@ -185,7 +186,7 @@ def main():
         cpu1 = thread_cpu(daemon.pid)
         elapsed = time.monotonic() - t0
         cpu = {name: round(100.0 * (cpu1[name] - cpu0.get(name, 0.0)) / elapsed, 1)
-               for name in cpu1 if name.startswith("handd-")}
+               for name in cpu1 if name == "handd" or name.startswith("handd-")}
         reader.join()
         frames, gaps, missing = counts
         log.wait()

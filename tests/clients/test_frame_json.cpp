@@ -1,5 +1,6 @@
-// The fast Frame emitter against protobuf's printer: the same bytes, the same JSON values, and
-// numbers that read back to the exact doubles, on recorded and on randomised edge-value frames.
+// The fast Frame and SceneChanged emitters against protobuf's printer: the same bytes, the same
+// JSON values, and numbers that read back to the exact doubles, on recorded and on randomised
+// edge-value messages.
 // links: handd_frame_json handd_client nlohmann_json::nlohmann_json
 #include <bit>
 #include <cmath>
@@ -105,6 +106,34 @@ public:
             }
         }
         return f;
+    }
+
+    // A SceneChanged event as a ServerMessage, its scene of up to `max_objects` objects.
+    v1::ServerMessage sceneChanged(int max_objects) {
+        v1::ServerMessage m;
+        auto& e = *m.mutable_event();
+        e.set_monotonic_ns(anyI64());
+        auto& c = *e.mutable_scene_changed();
+        c.set_first_seq(anyU64());
+        if (!coin())
+            return m; // no scene at all: the emitter must leave the key out too
+        auto& scene = *c.mutable_scene();
+        for (int i = count(max_objects); i > 0; --i) {
+            auto& o = *scene.add_objects();
+            o.set_id(anyI32());
+            if (coin()) {
+                auto& shape = *o.mutable_shape();
+                shape.set_kind(static_cast<v1::ShapeKind>(anyEnum(3)));
+                shape.set_radius(anyDouble());
+                shape.set_half_height(anyDouble());
+                if (coin())
+                    vec3(*shape.mutable_half_extents());
+            }
+            if (coin())
+                pose(*o.mutable_world_from_object());
+            o.set_mu_max(anyDouble());
+        }
+        return m;
     }
 
     double anyDouble() {
@@ -420,6 +449,69 @@ TEST(FrameJson, EveryFormattedDoubleReadsBack) {
         ASSERT_TRUE(sameDouble(v, back)) << out;
         ASSERT_LE(out.size(), 24u) << out;
     }
+}
+
+// One SceneChanged through both printers, as checkFrame() does a frame.
+void checkSceneChanged(const v1::ServerMessage& m) {
+    const std::string reference = handlog::reflectionJson(m);
+    ASSERT_NE(reference, "{}");
+    std::string ours;
+    handlog::appendJsonLine(m, ours); // the emitter, as handlog takes it
+    EXPECT_EQ(ours, reference);
+    EXPECT_EQ(nlohmann::json::parse(ours), nlohmann::json::parse(reference));
+    v1::ServerMessage back;
+    const auto status = google::protobuf::util::JsonStringToMessage(ours, &back);
+    ASSERT_TRUE(status.ok()) << status.ToString() << "\n" << ours;
+    expectSameBits(m, back, "message");
+}
+
+TEST(SceneChangedJson, EmitterKnowsTheEventOfThisProto) {
+    std::string why;
+    EXPECT_TRUE(handlog::sceneChangedJsonMatchesSchema(&why)) << why;
+}
+
+TEST(SceneChangedJson, RandomisedEdgeValueEvents) {
+    FrameFuzzer fuzz(20261225);
+    for (int i = 0; i < kFuzzFrames / 5; ++i) {
+        SCOPED_TRACE("event " + std::to_string(i));
+        checkSceneChanged(fuzz.sceneChanged(40));
+        if (HasFatalFailure())
+            return;
+    }
+    // An empty scene, and the fields at their defaults.
+    v1::ServerMessage m;
+    m.mutable_event()->mutable_scene_changed()->mutable_scene();
+    checkSceneChanged(m);
+    m.mutable_event()->mutable_scene_changed()->mutable_scene()->add_objects();
+    checkSceneChanged(m);
+}
+
+// What the daemon sends: a scene of spheres, boxes and cylinders as a load gives them.
+TEST(SceneChangedJson, ASceneAsTheDaemonSendsIt) {
+    v1::ServerMessage m;
+    auto& c = *m.mutable_event()->mutable_scene_changed();
+    m.mutable_event()->set_monotonic_ns(1'766'000'000'000'000'000);
+    c.set_first_seq(123'456);
+    for (int i = 0; i < 300; ++i) {
+        auto& o = *c.mutable_scene()->add_objects();
+        o.set_id(i + 1);
+        o.mutable_shape()->set_kind(static_cast<v1::ShapeKind>(1 + i % 3));
+        o.mutable_shape()->set_radius(0.02);
+        if (i % 3 == 1)
+            o.mutable_shape()->set_half_height(0.05);
+        if (i % 3 == 2) {
+            auto& h = *o.mutable_shape()->mutable_half_extents();
+            h.set_x(0.03);
+            h.set_y(0.01 * (i % 7));
+            h.set_z(0.2);
+        }
+        auto& p = *o.mutable_world_from_object();
+        p.mutable_position()->set_x(1.0 + 0.05 * (i % 32));
+        p.mutable_position()->set_y(-0.25 * (i / 32));
+        p.mutable_orientation()->set_w(1.0);
+        o.set_mu_max(0.5);
+    }
+    checkSceneChanged(m);
 }
 
 TEST(FrameJson, OtherMessagesGoThroughReflection) {

@@ -377,9 +377,38 @@ TEST(Limits, TheMaximumSceneLoadsThroughHandctl) {
     ASSERT_TRUE(over.goodbye.has_value());
     EXPECT_EQ(over.goodbye->reason(), v1::GOODBYE_REASON_MESSAGE_TOO_LARGE);
     const std::string big = sceneFile("max_scene.toml", 16384);
+    client::Client viewer; // streaming before the load: it is told of the new scene
+    viewer.connect(d.unix());
     std::string out;
     EXPECT_EQ(handctl("--connect " + d.unix() + " scene load " + big, &out), 0) << out;
     EXPECT_NE(out.find("16384 objects"), std::string::npos) << out;
+    // Its SceneChanged (2.2 MiB, written around the scene that was serialised off the loop) holds
+    // the file's objects, in its order; the frames from first_seq on carry them all.
+    v1::ServerMessage told;
+    std::uint64_t first_seq = 0;
+    const auto until = Clock::now() + 20s;
+    while (first_seq == 0 && Clock::now() < until && viewer.next(told, 1000ms)) {
+        if (!told.has_event() || !told.event().has_scene_changed())
+            continue;
+        const v1::Scene& scene = told.event().scene_changed().scene();
+        ASSERT_EQ(scene.objects_size(), 16384);
+        for (int i = 0; i < scene.objects_size(); ++i)
+            ASSERT_EQ(scene.objects(i).id(), i);
+        const v1::Object& last = scene.objects(16383);
+        EXPECT_EQ(last.shape().kind(), v1::SHAPE_KIND_BOX);
+        EXPECT_EQ(last.shape().half_extents().y(), 0.0223456789);
+        EXPECT_EQ(last.world_from_object().position().z(), 0.2123456789);
+        EXPECT_EQ(last.mu_max(), 0.7123456789);
+        first_seq = told.event().scene_changed().first_seq();
+    }
+    ASSERT_GT(first_seq, 0u) << "no SceneChanged within 20 s";
+    while (Clock::now() < until && viewer.scene().seq() < first_seq && viewer.next(told, 1000ms)) {
+    }
+    ASSERT_GE(viewer.scene().seq(), first_seq);
+    ASSERT_EQ(viewer.scene().objects().size(), 16384);
+    EXPECT_EQ(viewer.scene().objects()[16383].id(), 16383);
+    EXPECT_EQ(viewer.scene().objects()[16383].world_from_object().position().z(), 0.2123456789);
+    viewer.close();
     EXPECT_EQ(handctl("--connect tcp://127.0.0.1:" + std::to_string(d.port()) + " --token-file " +
                           token + " scene load " + big,
                       &out),

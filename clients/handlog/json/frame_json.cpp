@@ -1,4 +1,5 @@
-// The Frame emitter: every field in declaration order, as protobuf's printer would.
+// The Frame and SceneChanged emitters: every field in declaration order, as protobuf's printer
+// would.
 #include "clients/handlog/json/frame_json.hpp"
 
 #include <vector>
@@ -50,6 +51,7 @@ struct Enums {
     EnumNames grasp{v1::GraspState_descriptor()};
     EnumNames objects_scope{v1::ObjectsScope_descriptor()};
     EnumNames side{v1::HandSide_descriptor()};
+    EnumNames shape_kind{v1::ShapeKind_descriptor()};
 };
 
 const Enums& enums() {
@@ -293,6 +295,35 @@ void handFrame(const v1::HandFrame& h, std::string& out) {
     out += '}';
 }
 
+// ---------------------------------------------------------------- the SceneChanged event
+
+void shape(const v1::Shape& s, std::string& out) {
+    put(out, "{\"kind\":");
+    enums().shape_kind.append(s.kind(), out);
+    put(out, ",\"radius\":");
+    number(s.radius(), out);
+    put(out, ",\"halfHeight\":");
+    number(s.half_height(), out);
+    optionalVec3(s.has_half_extents(), ",\"halfExtents\":", s.half_extents(), out);
+    out += '}';
+}
+
+void sceneObject(const v1::Object& o, std::string& out) {
+    put(out, "{\"id\":");
+    appendJsonInt(o.id(), out);
+    if (o.has_shape()) {
+        put(out, ",\"shape\":");
+        shape(o.shape(), out);
+    }
+    if (o.has_world_from_object()) {
+        put(out, ",\"worldFromObject\":");
+        pose(o.world_from_object(), out);
+    }
+    put(out, ",\"muMax\":");
+    number(o.mu_max(), out);
+    out += '}';
+}
+
 // ---------------------------------------------------------------- schema check
 
 struct Field {
@@ -421,8 +452,47 @@ std::string fieldMismatch(const FieldDescriptor& f, const Field& want) {
     return {};
 }
 
-std::string schemaMismatch() {
-    for (const auto& spec : expectedSchema()) {
+// What the SceneChanged emitter prints beyond the Frame's Vec3, Quat and Pose: the event's
+// way from ServerMessage down to the scene's objects.
+std::vector<MessageSpec> expectedEventSchema() {
+    using FD = FieldDescriptor;
+    const auto vec = v1::Vec3::descriptor();
+    auto specs = expectedSchema();
+    specs.erase(specs.begin() + 3, specs.end()); // Vec3, Quat, Pose
+    specs.push_back({v1::Shape::descriptor(),
+                     {{1, "kind", FD::TYPE_ENUM, false, nullptr, v1::ShapeKind_descriptor()},
+                      {2, "radius", FD::TYPE_DOUBLE, false},
+                      {3, "halfHeight", FD::TYPE_DOUBLE, false},
+                      {4, "halfExtents", FD::TYPE_MESSAGE, false, vec}}});
+    specs.push_back({v1::Object::descriptor(),
+                     {{1, "id", FD::TYPE_INT32, false},
+                      {2, "shape", FD::TYPE_MESSAGE, false, v1::Shape::descriptor()},
+                      {3, "worldFromObject", FD::TYPE_MESSAGE, false, v1::Pose::descriptor()},
+                      {4, "muMax", FD::TYPE_DOUBLE, false}}});
+    specs.push_back({v1::Scene::descriptor(),
+                     {{1, "objects", FD::TYPE_MESSAGE, true, v1::Object::descriptor()}}});
+    specs.push_back({v1::SceneChanged::descriptor(),
+                     {{1, "scene", FD::TYPE_MESSAGE, false, v1::Scene::descriptor()},
+                      {2, "firstSeq", FD::TYPE_UINT64, false}}});
+    specs.push_back(
+        {v1::Event::descriptor(),
+         {{1, "monotonicNs", FD::TYPE_INT64, false},
+          {2, "device", FD::TYPE_MESSAGE, false, v1::DeviceEvent::descriptor()},
+          {3, "grasp", FD::TYPE_MESSAGE, false, v1::GraspEvent::descriptor()},
+          {4, "framesDropped", FD::TYPE_MESSAGE, false, v1::FramesDropped::descriptor()},
+          {5, "sceneChanged", FD::TYPE_MESSAGE, false, v1::SceneChanged::descriptor()}}});
+    specs.push_back({v1::ServerMessage::descriptor(),
+                     {{1, "welcome", FD::TYPE_MESSAGE, false, v1::Welcome::descriptor()},
+                      {2, "frame", FD::TYPE_MESSAGE, false, v1::Frame::descriptor()},
+                      {3, "event", FD::TYPE_MESSAGE, false, v1::Event::descriptor()},
+                      {4, "controlReply", FD::TYPE_MESSAGE, false, v1::ControlReply::descriptor()},
+                      {5, "pong", FD::TYPE_MESSAGE, false, v1::Pong::descriptor()},
+                      {6, "goodbye", FD::TYPE_MESSAGE, false, v1::Goodbye::descriptor()}}});
+    return specs;
+}
+
+std::string schemaMismatch(const std::vector<MessageSpec>& schema) {
+    for (const auto& spec : schema) {
         const Descriptor* d = spec.descriptor;
         if (d->field_count() != static_cast<int>(spec.fields.size()))
             return d->full_name() + " has " + std::to_string(d->field_count()) +
@@ -438,7 +508,7 @@ std::string schemaMismatch() {
 } // namespace
 
 bool frameJsonMatchesSchema(std::string* why) {
-    static const std::string mismatch = schemaMismatch();
+    static const std::string mismatch = schemaMismatch(expectedSchema());
     if (why != nullptr)
         *why = mismatch;
     return mismatch.empty();
@@ -488,6 +558,29 @@ void appendFrameJson(const v1::Frame& f, std::string& out) {
     put(out, ",\"hands\":");
     list(f.hands(), out, handFrame);
     out += '}';
+}
+
+bool sceneChangedJsonMatchesSchema(std::string* why) {
+    static const std::string mismatch = schemaMismatch(expectedEventSchema());
+    if (why != nullptr)
+        *why = mismatch;
+    return mismatch.empty();
+}
+
+void appendSceneChangedJson(const v1::ServerMessage& m, std::string& out) {
+    const v1::Event& e = m.event();
+    const v1::SceneChanged& c = e.scene_changed();
+    put(out, "{\"event\":{\"monotonicNs\":");
+    appendJsonQuotedInt(e.monotonic_ns(), out);
+    put(out, ",\"sceneChanged\":{");
+    if (c.has_scene()) {
+        put(out, "\"scene\":{\"objects\":");
+        list(c.scene().objects(), out, sceneObject);
+        put(out, "},");
+    }
+    put(out, "\"firstSeq\":");
+    appendJsonQuotedUint(c.first_seq(), out);
+    put(out, "}}}");
 }
 
 } // namespace handd::handlog

@@ -23,6 +23,12 @@ void appendJsonLine(const google::protobuf::Message& message, std::string& out) 
         appendFrameJson(*frame, out);
         return;
     }
+    if (const auto* m = dynamic_cast<const v1::ServerMessage*>(&message);
+        m != nullptr && m->has_event() && m->event().has_scene_changed() &&
+        sceneChangedJsonMatchesSchema()) {
+        appendSceneChangedJson(*m, out);
+        return;
+    }
     out += reflectionJson(message);
 }
 

@@ -4,49 +4,19 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
 #include "messages/convert.hpp"
 #include "messages/frame_builder.hpp"
 #include "messages/scene_event.hpp"
+#include "tests/unit/harness/counting_allocator.hpp"
 #include "tests/unit/harness/scenario_runner.hpp"
 #include "wire/framing.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-} // namespace
-
-// Counted, so that a test can say a build allocated nothing. GCC sees the replaced operators
-// inline and takes our own malloc/free pairing for a mismatch; the pairing is the point.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-void* operator new(std::size_t n) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(n != 0 ? n : 1))
-        return p;
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) {
-    return operator new(n);
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-    std::free(p);
-}
 
 namespace handd::messages {
 namespace {
 
+using handd::testing::g_allocations;
 using handd::testing::ScenarioRunner;
 
 void expectVec(const v1::Vec3& wire, const model::Vec3& v) {

@@ -15,11 +15,12 @@
 
 #include "model/bounds.hpp"
 #include "model/tracker_filter.hpp"
+#include "tests/unit/harness/counting_allocator.hpp"
 #include "tests/unit/harness/object_grid.hpp"
 #include "tests/unit/harness/scenario_runner.hpp"
 
 namespace {
-std::atomic<long> g_allocations{0};
+using handd::testing::g_allocations;
 std::atomic<long> g_locks{0};
 
 // The real function behind an interposed one.
@@ -54,33 +55,6 @@ extern "C" int pthread_spin_lock(pthread_spinlock_t* l) {
     static const auto next = real<int (*)(pthread_spinlock_t*)>("pthread_spin_lock");
     g_locks.fetch_add(1, std::memory_order_relaxed);
     return next(l);
-}
-
-// GCC sees the replaced operators inline and takes our own malloc/free pairing for a
-// mismatch; the pairing is the point of the replacement.
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-
-void* operator new(std::size_t size) {
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-    if (void* p = std::malloc(size == 0 ? 1 : size)) {
-        return p;
-    }
-    throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-    return operator new(size);
-}
-void operator delete(void* p) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p) noexcept {
-    std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-    std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-    std::free(p);
 }
 
 namespace handd::model {
