@@ -1,5 +1,4 @@
-// The Frame and SceneChanged emitters: every field in declaration order, as protobuf's printer
-// would.
+// The Frame and SceneChanged emitters: every field in declaration order, as protobuf prints it.
 #include "clients/handlog/json/frame_json.hpp"
 
 #include <vector>
@@ -458,7 +457,10 @@ std::vector<MessageSpec> expectedEventSchema() {
     using FD = FieldDescriptor;
     const auto vec = v1::Vec3::descriptor();
     auto specs = expectedSchema();
-    specs.erase(specs.begin() + 3, specs.end()); // Vec3, Quat, Pose
+    std::erase_if(specs, [](const MessageSpec& m) {
+        return m.descriptor != v1::Vec3::descriptor() && m.descriptor != v1::Quat::descriptor() &&
+               m.descriptor != v1::Pose::descriptor();
+    });
     specs.push_back({v1::Shape::descriptor(),
                      {{1, "kind", FD::TYPE_ENUM, false, nullptr, v1::ShapeKind_descriptor()},
                       {2, "radius", FD::TYPE_DOUBLE, false},
