@@ -13,40 +13,40 @@ namespace handd::messages {
 
 namespace {
 
-// Reuses a repeated field's element i when it exists, so a warm Frame allocates nothing.
+// The elements of one message type that a frame of this thread dropped, whole. Dropping by
+// RemoveLast() would clear an element, and protobuf's Clear() frees a message's sub-messages:
+// the frame of every object after a scene change (up to 16,384) would allocate some 80,000 of
+// them and the short frames after it free them again, on the loop, for each frame of its pool
+// (and a sensor's second contacts each time one comes back). Kept here instead (at most a
+// largest scene's worth of a type), they go back whole into the next field that grows; every
+// fill function sets every field of the element it is given, as it does for one reused in
+// place.
+constexpr auto kMaxSpares = static_cast<std::size_t>(model::bounds::kMaxSceneObjects);
+
+template <class T> std::vector<std::unique_ptr<T>>& spares() {
+    thread_local std::vector<std::unique_ptr<T>> kept;
+    return kept;
+}
+
+// Element i of a field that holds at least i: reused when it exists, else a spare or a new
+// one, so a warm Frame allocates nothing.
 template <class T> T* slot(google::protobuf::RepeatedPtrField<T>* field, int i) {
-    return i < field->size() ? field->Mutable(i) : field->Add();
-}
-
-template <class T> void truncate(google::protobuf::RepeatedPtrField<T>* field, int n) {
-    while (field->size() > n)
-        field->RemoveLast();
-}
-
-// ObjectFrames that no frame of this thread lists now, whole. RemoveLast() clears an element,
-// and protobuf's Clear() frees a message's sub-messages: the frame of every object after a
-// scene change (up to 16,384) would allocate some 80,000 of them and the short frames after
-// it free them again, on the loop, for each frame of its pool. Kept here instead (at most a
-// largest scene's worth), they go back whole into the next frame that grows; fillObject()
-// sets every field of one.
-constexpr auto kMaxSpareObjects = static_cast<std::size_t>(model::bounds::kMaxSceneObjects);
-thread_local std::vector<std::unique_ptr<v1::ObjectFrame>> spare_objects;
-
-v1::ObjectFrame* objectSlot(google::protobuf::RepeatedPtrField<v1::ObjectFrame>* field, int i) {
     if (i < field->size())
         return field->Mutable(i);
-    if (spare_objects.empty())
+    auto& kept = spares<T>();
+    if (kept.empty())
         return field->Add();
-    field->AddAllocated(spare_objects.back().release());
-    spare_objects.pop_back();
+    field->AddAllocated(kept.back().release());
+    kept.pop_back();
     return field->Mutable(i);
 }
 
-void truncateObjects(google::protobuf::RepeatedPtrField<v1::ObjectFrame>* field, int n) {
+template <class T> void truncate(google::protobuf::RepeatedPtrField<T>* field, int n) {
+    auto& kept = spares<T>();
     while (field->size() > n) {
-        std::unique_ptr<v1::ObjectFrame> spare(field->ReleaseLast());
-        if (spare_objects.size() < kMaxSpareObjects)
-            spare_objects.push_back(std::move(spare));
+        std::unique_ptr<T> spare(field->ReleaseLast());
+        if (kept.size() < kMaxSpares)
+            kept.push_back(std::move(spare));
     }
 }
 
@@ -199,17 +199,17 @@ void buildFrame(const model::Model& model, const model::TickResult& result,
     const int changed = std::clamp(result.changed_count, 0, m);
     if (which == FrameObjects::All || changed == m) {
         for (int i = 0; i < m; ++i)
-            fillObject(result.objects[static_cast<std::size_t>(i)], *objectSlot(objects, i));
-        truncateObjects(objects, m);
+            fillObject(result.objects[static_cast<std::size_t>(i)], *slot(objects, i));
+        truncate(objects, m);
         out.set_objects_scope(v1::OBJECTS_SCOPE_COMPLETE);
         out.clear_objects_base_seq();
     } else {
         for (int k = 0; k < changed; ++k) {
             const auto i =
                 static_cast<std::size_t>(result.changed_objects[static_cast<std::size_t>(k)]);
-            fillObject(result.objects[i], *objectSlot(objects, k));
+            fillObject(result.objects[i], *slot(objects, k));
         }
-        truncateObjects(objects, changed);
+        truncate(objects, changed);
         out.set_objects_scope(v1::OBJECTS_SCOPE_CHANGED);
         out.set_objects_base_seq(timing.seq - 1);
     }

@@ -305,6 +305,41 @@ TEST(Frame, ObjectsAFrameDropsGoWholeIntoTheNextThatGrows) {
     EXPECT_EQ(frame.SerializeAsString(), fresh.SerializeAsString());
 }
 
+// A sensor's further contacts go and come back (a second object touched, let go, touched):
+// the frame that has them again takes back the ones it dropped, whole, as it does objects.
+TEST(Frame, ASensorsContactsThatComeBackAllocateNothing) {
+    ScenarioRunner run("press-two-boxes", model::Mode::Contact);
+    run.runUntil(0.05); // a result with its sensors
+    model::TickResult result = run.result;
+    ASSERT_GT(result.hands[0].sensor_count, 0);
+    model::SensorResult& s = result.hands[0].sensors[0];
+    s.also_count = 2;
+    for (int j = 0; j < 2; ++j) {
+        model::ContactResult& c = s.also[static_cast<std::size_t>(j)];
+        c.state = model::SensorState::Contact;
+        c.object_id = 7 + j;
+        c.corrected_centre = model::Vec3(0.01 * j, 0.02, 0.03);
+        c.normal = model::Vec3(0.0, 0.0, 1.0);
+        c.profile.fc = 0.5 + j;
+    }
+    v1::Frame frame;
+    buildFrame(run.model, result, FrameTiming{}, frame);
+    ASSERT_EQ(frame.sensors(0).also_size(), 2);
+    s.also_count = 0;
+    buildFrame(run.model, result, FrameTiming{}, frame);
+    ASSERT_EQ(frame.sensors(0).also_size(), 0);
+    s.also_count = 2;
+    s.also[1].profile.fc = 4.0;
+    const long before = g_allocations.load();
+    buildFrame(run.model, result, FrameTiming{}, frame);
+    EXPECT_EQ(g_allocations.load() - before, 0) << "the contacts came back with their messages";
+    v1::Frame fresh;
+    buildFrame(run.model, result, FrameTiming{}, fresh);
+    ASSERT_EQ(frame.sensors(0).also_size(), 2);
+    EXPECT_EQ(frame.sensors(0).also(1).fc(), 4.0);
+    EXPECT_EQ(frame.SerializeAsString(), fresh.SerializeAsString());
+}
+
 // A sensor on two objects streams the second contact beside the first.
 TEST(Frame, ASensorOnTwoObjectsCarriesBoth) {
     ScenarioRunner run("press-two-boxes", model::Mode::Contact);
