@@ -8,29 +8,31 @@ namespace handd::messages {
 
 namespace {
 
-// Length-delimited field `number`: its key (wire type 2) and its length.
+// A field's key: its number and wire type (0: varint, 2: length-delimited).
+std::uint64_t key(int number, unsigned wire_type) {
+    return (static_cast<std::uint64_t>(number) << 3) | wire_type;
+}
+
+// Length-delimited field `number`: its key and its length.
 void appendLengthKey(int number, std::size_t length, std::string& out) {
-    wire::appendVarint((static_cast<std::uint64_t>(number) << 3) | 2u, out);
+    wire::appendVarint(key(number, 2), out);
     wire::appendVarint(length, out);
 }
 
 std::size_t lengthFieldSize(int number, std::size_t length) {
-    return wire::varintSize((static_cast<std::uint64_t>(number) << 3) | 2u) +
-           wire::varintSize(length) + length;
+    return wire::varintSize(key(number, 2)) + wire::varintSize(length) + length;
 }
 
-// A varint field (wire type 0); proto3 writes none for 0.
+// A varint field; proto3 writes none for 0.
 void appendVarintField(int number, std::uint64_t value, std::string& out) {
     if (value == 0)
         return;
-    wire::appendVarint(static_cast<std::uint64_t>(number) << 3, out);
+    wire::appendVarint(key(number, 0), out);
     wire::appendVarint(value, out);
 }
 
 std::size_t varintFieldSize(int number, std::uint64_t value) {
-    return value == 0 ? 0
-                      : wire::varintSize(static_cast<std::uint64_t>(number) << 3) +
-                            wire::varintSize(value);
+    return value == 0 ? 0 : wire::varintSize(key(number, 0)) + wire::varintSize(value);
 }
 
 } // namespace
