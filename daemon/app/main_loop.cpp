@@ -126,9 +126,7 @@ void MainLoop::everyWake(std::int64_t now_ns) {
     if (options_.status && now_ns >= next_status_line_ns_) {
         next_status_line_ns_ += 1'000'000'000;
         const auto stats = server_.stats();
-        v1::Control status;
-        status.mutable_status();
-        std::fprintf(stderr, "%s%s\n", deviceLine(rt_.control(status).status()).c_str(),
+        std::fprintf(stderr, "%s%s\n", deviceLine(rt_.deviceStatus()).c_str(),
                      statusLine(rt_.snapshot(),
                                 {stats.clients, stats.frames_dropped, stats.written_frames,
                                  stats.written_p99_ns, stats.written_max_ns},

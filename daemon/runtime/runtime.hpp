@@ -138,6 +138,9 @@ public:
     // counts loads by their arrival, so that how long each took to answer (a slow host, a
     // queue behind a big scene) neither lets more through nor refuses fewer.
     v1::ControlReply control(const v1::Control& control, std::int64_t received_ns = 0);
+    // Any thread: a Status of the devices alone, what the status line prints each second; the
+    // full one (control()'s) copies the scene too, 16,384 objects at most.
+    v1::Status deviceStatus();
     // Any thread: a reload's controls (parameters, a scene), applied in one go between two
     // ticks, every one or none: a refusal of any leaves everything as it was. Scene loads here
     // are the operator's, not a client's: not rate-limited.

@@ -247,6 +247,13 @@ std::vector<v1::DeviceStatus> Runtime::devices(const LoopSnapshot& s) const {
     return out;
 }
 
+v1::Status Runtime::deviceStatus() {
+    v1::Status status;
+    for (auto& d : devices(snapshot()))
+        *status.add_devices() = std::move(d);
+    return status;
+}
+
 v1::Status Runtime::status() {
     std::shared_ptr<const StaticInfo> info;
     {

@@ -95,7 +95,18 @@ TEST(RuntimeHands, EachHandFollowsItsOwnGloveAndTracker) {
             break;
         std::this_thread::sleep_for(10ms);
     }
+    // The status line's: the same devices in the same order, and nothing else (no scene).
+    const v1::Status line = rt->deviceStatus();
     rt->stop();
+    ASSERT_EQ(line.devices_size(), 4);
+    EXPECT_TRUE(reply.status().has_loop());
+    EXPECT_FALSE(line.has_scene());
+    EXPECT_FALSE(line.has_loop());
+    for (int i = 0; i < 4; ++i) {
+        EXPECT_EQ(line.devices(i).spec(), reply.status().devices(i).spec());
+        EXPECT_EQ(line.devices(i).hand(), reply.status().devices(i).hand());
+        EXPECT_GT(line.devices(i).samples(), 0u);
+    }
 
     std::lock_guard lock(m);
     ASSERT_EQ(last.hand_count, 2);
