@@ -12,6 +12,12 @@ add_library(handd_proto STATIC)
 protobuf_generate(TARGET handd_proto LANGUAGE cpp PROTOS ${handd_proto_files}
     PROTOC_OUT_DIR ${handd_proto_out})
 target_compile_options(handd_proto PRIVATE -w)
+# Nor is it ours to sanitise: in the ASan + UBSan build it compiled in 23 s instead of 5, and
+# libprotobuf, which does the parsing it calls, is not instrumented either. ThreadSanitizer
+# keeps it, for the races on messages that threads share.
+if(HANDD_SANITIZE)
+    target_compile_options(handd_proto PRIVATE -fno-sanitize=address,undefined)
+endif()
 target_include_directories(handd_proto SYSTEM PUBLIC ${handd_proto_out})
 target_link_libraries(handd_proto PUBLIC protobuf::libprotobuf)
 set_target_properties(handd_proto PROPERTIES POSITION_INDEPENDENT_CODE ON)
