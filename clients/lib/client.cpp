@@ -131,8 +131,12 @@ const std::optional<v1::Goodbye>& Client::goodbye() const {
 }
 
 bool Client::next(v1::ServerMessage& out, std::chrono::milliseconds timeout, std::string* raw) {
-    if (!impl_->next(out, timeout, raw))
+    const bool kept = impl_->keepHandedFrame(out);
+    if (!impl_->next(out, timeout, raw)) {
+        if (kept)
+            impl_->giveBackHandedFrame(out); // nothing read: `out` as it was
         return false;
+    }
     if (out.has_frame())
         impl_->handOut(*out.mutable_frame());
     return true;

@@ -211,6 +211,8 @@ void Client::Impl::handOut(v1::Frame& frame) {
         return;
     }
     if (options.complete_objects || (missed && replaced && scene.current())) {
+        if (handed_frame_ && handed_frame_->objects_size() > frame.objects_size())
+            frame.mutable_objects()->Swap(handed_frame_->mutable_objects());
         scene.fill(frame);
     } else if (missed && scene.current()) {
         // The changes of the frames not handed out, at their newest, with this one's.
@@ -224,6 +226,23 @@ void Client::Impl::handOut(v1::Frame& frame) {
         frame.set_objects_base_seq(before);
     }
     changed_since_handout_.clear();
+}
+
+bool Client::Impl::keepHandedFrame(v1::ServerMessage& out) {
+    // Only a frame of many objects: a small one (and without complete_objects the frames are
+    // as sent, small) is better freed by the parse first, whose allocations then reuse its
+    // memory at once (handd-web's gateway at 1 kHz spent 8 % more keeping it).
+    constexpr int kManyObjects = 64;
+    if (!keeping_scene || !options.complete_objects || !out.has_frame() ||
+        out.frame().objects_size() < kManyObjects)
+        return false;
+    handed_frame_.reset(out.release_frame());
+    return true;
+}
+
+void Client::Impl::giveBackHandedFrame(v1::ServerMessage& out) {
+    if (handed_frame_)
+        out.set_allocated_frame(handed_frame_.release());
 }
 
 void Client::Impl::requestScene() {

@@ -61,6 +61,13 @@ struct Client::Impl {
     // a control waited) folded in.
     void handOut(v1::Frame& frame);
     void resetScene(); // a new session
+    // The frame the caller's message holds from the call before, taken out of it before the
+    // next message is parsed into it (a parse deletes it): its ObjectFrames, a whole scene
+    // with complete_objects, are what handOut() fills the next frame's objects into, so that
+    // no frame allocates and frees the scene again. Given back when next() reads nothing.
+    // Frames of a few objects are left to the parse.
+    bool keepHandedFrame(v1::ServerMessage& out);
+    void giveBackHandedFrame(v1::ServerMessage& out);
 
     void open(const wire::Endpoint& ep);
     void handshake();
@@ -99,6 +106,7 @@ private:
     std::vector<int> changed_since_handout_;
     bool replaced_since_handout_ = false;
     std::uint64_t handed_out_seq_ = 0;
+    std::unique_ptr<v1::Frame> handed_frame_; // keepHandedFrame()'s
     template <typename Wanted>
     v1::ServerMessage awaitReply(std::chrono::milliseconds timeout, Wanted wanted,
                                  const char* what);

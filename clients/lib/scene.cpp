@@ -3,7 +3,29 @@
 
 #include <algorithm>
 
+#include "clients/lib/object_copy.hpp"
+
 namespace handd::client {
+
+namespace {
+
+// `to` becomes `from`, reusing the ObjectFrames `to` has (and their sub-messages). `plain`:
+// `from` has no fields unknown to this build.
+void copyObjects(const google::protobuf::RepeatedPtrField<v1::ObjectFrame>& from,
+                 google::protobuf::RepeatedPtrField<v1::ObjectFrame>& to, bool plain) {
+    const int n = from.size();
+    for (int i = 0; i < n; ++i) {
+        v1::ObjectFrame& into = i < to.size() ? *to.Mutable(i) : *to.Add();
+        if (plain)
+            copyKnownObject(from.Get(i), into);
+        else
+            copyObject(from.Get(i), into);
+    }
+    while (to.size() > n)
+        to.RemoveLast(); // kept for reuse
+}
+
+} // namespace
 
 bool carriesObjects(const v1::Subscription& subscription) {
     const auto& c = subscription.contents();
@@ -12,11 +34,14 @@ bool carriesObjects(const v1::Subscription& subscription) {
 }
 
 KeptScene::Update KeptScene::apply(const v1::Frame& frame) {
+    // Every object given, before anything may return.
+    for (const auto& o : frame.objects())
+        plain_ = plain_ && !hasUnknownFields(o);
     if (frame.objects_scope() != v1::OBJECTS_SCOPE_CHANGED) {
         // COMPLETE, or a daemon before minor 8 (UNSPECIFIED), or a scope newer than this
         // library: every object. Read as the whole scene, which a newer scope would have to
         // be to stay readable by clients that treat unknown enum values as unspecified.
-        objects_ = frame.objects();
+        copyObjects(frame.objects(), objects_, plain_);
         index_.clear();
         index_.reserve(static_cast<std::size_t>(objects_.size()));
         for (int i = 0; i < objects_.size(); ++i)
@@ -38,13 +63,14 @@ KeptScene::Update KeptScene::apply(const v1::Frame& frame) {
             return Update::Lost;
         }
     for (const auto& o : frame.objects())
-        objects_.Mutable(index_.find(o.id())->second)->CopyFrom(o);
+        copyObject(o, *objects_.Mutable(index_.find(o.id())->second));
     seq_ = frame.seq();
     return Update::Applied;
 }
 
 void KeptScene::clear() {
     objects_.Clear();
+    plain_ = true;
     index_.clear();
     seq_ = 0;
     current_ = false;
@@ -68,16 +94,7 @@ int KeptScene::indexOf(std::int32_t id) const {
 }
 
 void KeptScene::fill(v1::Frame& frame) const {
-    auto* out = frame.mutable_objects();
-    const int n = objects_.size();
-    for (int i = 0; i < n; ++i) {
-        if (i < out->size())
-            out->Mutable(i)->CopyFrom(objects_.Get(i));
-        else
-            out->Add()->CopyFrom(objects_.Get(i));
-    }
-    while (out->size() > n)
-        out->RemoveLast(); // kept for reuse
+    copyObjects(objects_, *frame.mutable_objects(), plain_);
     if (current_) {
         frame.set_objects_scope(v1::OBJECTS_SCOPE_COMPLETE);
         frame.clear_objects_base_seq();

@@ -67,6 +67,9 @@ private:
     std::unordered_map<std::int32_t, int> index_; // id -> position in objects_
     std::uint64_t seq_ = 0;
     bool current_ = false;
+    // No object given to apply() since clear() had fields unknown to this build (a newer
+    // daemon's): the copies of the table's objects then need not look for any in them.
+    bool plain_ = true;
 };
 
 } // namespace handd::client

@@ -12,6 +12,7 @@
 #include "handd/client.hpp"
 #include "tests/unit/client/scene_frames.hpp"
 #include "tests/unit/client/unix_listener.hpp"
+#include "tests/unit/harness/counting_allocator.hpp"
 #include "wire/framing.hpp"
 
 using namespace handd;
@@ -19,6 +20,7 @@ using namespace std::chrono_literals;
 using handd::testing::bytesOf;
 using handd::testing::changedFrame;
 using handd::testing::completeFrame;
+using handd::testing::g_allocations;
 using handd::testing::objectAt;
 
 namespace {
@@ -280,4 +282,43 @@ TEST(ClientScene, WithoutCompleteObjectsADroppedCompleteFrameMakesItComplete) {
     ASSERT_TRUE(c.next(m, 2s));
     ASSERT_TRUE(c.next(m, 2s));
     EXPECT_EQ(bytesOf(m.frame()), bytesOf(completeFrame(3, {objectAt(7, 2)})));
+}
+
+// A frame with every object, read into the message the last one was read into: the objects of
+// that last frame are refilled, not freed by the parse and allocated again (with a 1,000-object
+// scene, some 5,000 allocations a frame before). What is left is the parse's own: the frame,
+// the one object it changes.
+TEST(ClientScene, EveryObjectOfTheLastFrameIsReusedForTheNext) {
+    std::vector<v1::ObjectFrame> objects;
+    for (int i = 0; i < 1000; ++i)
+        objects.push_back(objectAt(i, 1));
+    std::string script = frameMessage(completeFrame(1, objects));
+    for (std::uint64_t seq = 2; seq <= 12; ++seq)
+        script += frameMessage(changedFrame(seq, seq - 1, {objectAt(static_cast<int>(seq), seq)}));
+    script += eventMessage();
+    ScriptedServer server(script);
+    client::Options o;
+    o.subscription.set_delivery(v1::DELIVERY_EVERY_FRAME); // each frame read, none conflated
+    client::Client c;
+    c.connect(server.endpoint(), o);
+    v1::ServerMessage m;
+    ASSERT_TRUE(c.next(m, 2s));
+    ASSERT_TRUE(c.next(m, 2s)); // the first CHANGED frame filled: its objects allocated once
+    ASSERT_EQ(m.frame().objects_size(), 1000);
+    long most = 0;
+    for (std::uint64_t seq = 3; seq <= 12; ++seq) {
+        const long before = g_allocations.load();
+        ASSERT_TRUE(c.next(m, 2s));
+        most = std::max(most, g_allocations.load() - before);
+        ASSERT_EQ(m.frame().seq(), seq);
+        objects[seq - 1] = objectAt(static_cast<int>(seq - 1), seq - 1);
+    }
+    objects[12] = objectAt(12, 12);
+    EXPECT_LT(most, 50);
+    EXPECT_EQ(bytesOf(m.frame()), bytesOf(completeFrame(12, objects)));
+    // An event between frames: the frame's objects wait for the next frame, which has them all.
+    ASSERT_TRUE(c.next(m, 2s));
+    EXPECT_TRUE(m.has_event());
+    EXPECT_FALSE(c.next(m, 100ms)); // nothing more: the event stays
+    EXPECT_TRUE(m.has_event());
 }
