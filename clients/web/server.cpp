@@ -32,7 +32,7 @@ class Viewer {
 public:
     virtual ~Viewer() = default;
     virtual void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) = 0;
-    virtual bool wants(Channel channel) const = 0;
+    virtual std::int64_t wantedAt(Channel channel) const = 0; // Outbox::wantedAt
 };
 
 template <class Stream>
@@ -42,10 +42,13 @@ public:
     void start(Request request);
     void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) override;
     void close(const char* why);
-    bool wants(Channel channel) const override { return outbox_.subscribed(channel); }
+    std::int64_t wantedAt(Channel channel) const override { return outbox_.wantedAt(channel); }
 
 private:
     void closeAborted();
+    // The gateway told when this viewer's wants changed (a rate's next due time, an ack): a
+    // viewer that wants every frame, whose want stays "now", costs it no look at the others.
+    void wantsChanged();
     void read();
     void onMessage();
     void pump();
@@ -69,6 +72,7 @@ private:
     // stayed shut while the pace still had room (pump() sees no stall while writing).
     asio::steady_timer write_stall_;
     std::uint64_t writes_ = 0;
+    std::int64_t wanted_frame_ = Outbox::kNever, wanted_scene_ = Outbox::kNever;
 };
 
 class Gateway : public SourceSink, public HttpHost {
@@ -87,9 +91,11 @@ public:
     }
     void onFrame(PayloadPtr frame, PayloadPtr scene) override {
         asio::post(io_, [this, frame, scene] {
-            publish(Channel::Frame, frame);
+            if (frame)
+                publish(Channel::Frame, frame);
             if (scene)
                 publish(Channel::Scene, scene);
+            rewant();
         });
     }
     void onEvent(PayloadPtr p) override {
@@ -101,7 +107,10 @@ public:
     void onLink(bool connected, const std::string& what) override {
         std::fprintf(stderr, "handd-web: handd %s: %s\n", connected ? "up" : "down", what.c_str());
     }
-    bool wantsScene() const override { return scene_subscribers_.load() > 0; }
+    bool wants(Channel channel, std::int64_t now_ns) const override {
+        const auto& at = channel == Channel::Scene ? scene_wanted_at_ : frame_wanted_at_;
+        return now_ns >= at.load(std::memory_order_relaxed);
+    }
 
     // io thread.
     const ServerOptions& options() const override { return options_; }
@@ -118,12 +127,17 @@ public:
         return c == Channel::Welcome ? welcome_ : c == Channel::Status ? status_ : nullptr;
     }
     void add(const std::shared_ptr<Viewer>& s) { sessions_.insert(s); }
-    void remove(const std::shared_ptr<Viewer>& s) { sessions_.erase(s), recount(); }
-    void recount() {
-        int n = 0;
-        for (const auto& s : sessions_)
-            n += s->wants(Channel::Scene) ? 1 : 0;
-        scene_subscribers_ = n;
+    void remove(const std::shared_ptr<Viewer>& s) { sessions_.erase(s), rewant(); }
+    // After anything that changes what a viewer would take (its subscriptions, an offer, a
+    // message taken to write, an ack): when the source is next to build frames and scenes.
+    void rewant() {
+        std::int64_t frame = Outbox::kNever, scene = Outbox::kNever;
+        for (const auto& s : sessions_) {
+            frame = std::min(frame, s->wantedAt(Channel::Frame));
+            scene = std::min(scene, s->wantedAt(Channel::Scene));
+        }
+        frame_wanted_at_.store(frame, std::memory_order_relaxed);
+        scene_wanted_at_.store(scene, std::memory_order_relaxed);
     }
     void opened() override { ++open_; }
     void closed() override { --open_; }
@@ -147,7 +161,8 @@ private:
     tcp::acceptor acceptor_;
     asio::signal_set signals_;
     std::unordered_set<std::shared_ptr<Viewer>> sessions_;
-    std::atomic<int> scene_subscribers_{0};
+    std::atomic<std::int64_t> frame_wanted_at_{Outbox::kNever};
+    std::atomic<std::int64_t> scene_wanted_at_{Outbox::kNever};
     PayloadPtr welcome_, status_;
     Counters counters_;
     std::string session_id_ =
@@ -265,17 +280,18 @@ template <class Stream> void WsSession<Stream>::onMessage() {
                 if (const PayloadPtr p = gateway_.latched(*c))
                     outbox_.offerTo(item.id, p);
         }
-        gateway_.recount();
+        gateway_.rewant();
         break;
     case ClientOp::Kind::Unsubscribe:
         for (const auto id : op.unsubscribe)
             if (!outbox_.unsubscribe(id))
                 reply(1, "unsubscribe: no subscription " + std::to_string(id));
-        gateway_.recount();
+        gateway_.rewant();
         break;
     case ClientOp::Kind::Ack:
         if (!outbox_.ack(op.unsubscribe.front()))
             reply(1, "ack: no subscription " + std::to_string(op.unsubscribe.front()));
+        wantsChanged();
         break;
     case ClientOp::Kind::Unsupported:
     case ClientOp::Kind::Invalid:
@@ -293,6 +309,15 @@ void WsSession<Stream>::offer(Channel channel, const PayloadPtr& payload, std::i
     if (!outbox_.offer(channel, payload, now_ns))
         return close("slow consumer (event queue over its budget)");
     pump();
+}
+
+template <class Stream> void WsSession<Stream>::wantsChanged() {
+    const std::int64_t frame = outbox_.wantedAt(Channel::Frame);
+    const std::int64_t scene = outbox_.wantedAt(Channel::Scene);
+    if (frame != wanted_frame_ || scene != wanted_scene_) {
+        wanted_frame_ = frame, wanted_scene_ = scene;
+        gateway_.rewant();
+    }
 }
 
 template <class Stream> void WsSession<Stream>::pump() {
@@ -321,6 +346,8 @@ template <class Stream> void WsSession<Stream>::pump() {
     auto next = outbox_.next();
     if (!next)
         return;
+    if (!next->text)
+        wantsChanged(); // a newest-wins slot emptied: its next message may be due later
     current_ = std::move(*next);
     writing_ = true;
     write_stall_.expires_after(gateway_.options().stall_timeout);

@@ -1,8 +1,11 @@
 // handd-web's foxglove.websocket.v1 stream from a C++ client: the handshake, the advertised
-// channels and schemas, frames decoded with that schema alone against the client library's.
+// channels and schemas, frames decoded with that schema alone against the client library's; the
+// scene update following a loaded scene.
+#include <cmath>
 #include <map>
 #include <thread>
 
+#include <foxglove/scene_update.pb.h>
 #include <google/protobuf/descriptor.pb.h>
 #include <google/protobuf/dynamic_message.h>
 #include <google/protobuf/util/json_util.h>
@@ -245,4 +248,76 @@ TEST_F(WebStream, StatusComesAndUnsubscribeStopsAChannel) {
 }
 
 } // namespace
+} // namespace handd::testing
+
+namespace handd::testing {
+
+// A scene loaded while a viewer watches /handd/scene: its updates draw the new objects, each
+// with its own shape and size, found by id whatever the order (ids descending here, shapes
+// in turn), and nothing of the old scene.
+TEST(WebScene, ALoadedSceneIsDrawnWithEachObjectsShape) {
+    DaemonProcess daemon;
+    GatewayProcess gateway(daemon.unix());
+    WsClient c(gateway.port());
+    c.sendText(subscribeJson({{4, kSceneChannel, 0}}));
+    MessageData s;
+    foxglove::SceneUpdate update;
+    ASSERT_TRUE(nextData(c, 4, s));
+    ASSERT_TRUE(update.ParseFromString(s.payload));
+
+    constexpr int kObjects = 300;
+    v1::Control load;
+    for (int i = 0; i < kObjects; ++i) {
+        auto* o = load.mutable_load_scene()->add_objects();
+        o->set_id(1000 - i);
+        auto& shape = *o->mutable_shape();
+        const double size = 0.002 + 0.0001 * i; // each object's own: tells them apart
+        shape.set_kind(static_cast<v1::ShapeKind>(1 + i % 3));
+        if (shape.kind() == v1::SHAPE_KIND_BOX) {
+            shape.mutable_half_extents()->set_x(size);
+            shape.mutable_half_extents()->set_y(size);
+            shape.mutable_half_extents()->set_z(size);
+        } else {
+            shape.set_radius(size);
+            shape.set_half_height(size);
+        }
+        // A grid beyond the hand's reach: nothing moves them.
+        o->mutable_world_from_object()->mutable_position()->set_x(1.0 + 0.05 * i);
+        o->mutable_world_from_object()->mutable_position()->set_y(1.0);
+        o->mutable_world_from_object()->mutable_orientation()->set_w(1.0);
+    }
+    client::Client control;
+    client::Options control_only;
+    control_only.subscription.set_no_frames(true); // the daemon's uid on its socket: authorised
+    control.connect(daemon.unix(), control_only);
+    const v1::ControlReply reply = control.control(load);
+    ASSERT_TRUE(reply.ok()) << reply.message();
+
+    const foxglove::SceneEntity* objects = nullptr;
+    for (int i = 0; i < 200 && objects == nullptr; ++i) {
+        ASSERT_TRUE(nextData(c, 4, s));
+        ASSERT_TRUE(update.ParseFromString(s.payload));
+        for (const auto& e : update.entities())
+            if (e.id() == "objects" &&
+                e.spheres_size() + e.cylinders_size() + e.cubes_size() == kObjects)
+                objects = &e;
+    }
+    ASSERT_NE(objects, nullptr) << "no update drew the loaded scene";
+    EXPECT_EQ(objects->spheres_size(), kObjects / 3);
+    EXPECT_EQ(objects->cylinders_size(), kObjects / 3);
+    EXPECT_EQ(objects->cubes_size(), kObjects / 3);
+    // Object i stands at x = 1 + 0.05 i with its size 0.002 + 0.0001 i: diameter, or full edge.
+    const auto check = [](const foxglove::Pose& pose, double full, int kind) {
+        const int i = static_cast<int>(std::lround((pose.position().x() - 1.0) / 0.05));
+        EXPECT_EQ(i % 3 + 1, kind) << "object " << i;
+        EXPECT_NEAR(full, 2 * (0.002 + 0.0001 * i), 1e-12) << "object " << i;
+    };
+    for (const auto& p : objects->spheres())
+        check(p.pose(), p.size().x(), v1::SHAPE_KIND_SPHERE);
+    for (const auto& p : objects->cylinders())
+        check(p.pose(), p.size().z(), v1::SHAPE_KIND_CYLINDER);
+    for (const auto& p : objects->cubes())
+        check(p.pose(), p.size().y(), v1::SHAPE_KIND_BOX);
+}
+
 } // namespace handd::testing

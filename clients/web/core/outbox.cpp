@@ -94,6 +94,24 @@ bool Outbox::queueText(std::string json) {
     return true;
 }
 
+std::int64_t Outbox::wantedAt(Channel channel) const {
+    std::int64_t at = kNever;
+    for (const auto& s : subs_) {
+        if (s.channel != channel)
+            continue;
+        // A waiting message is replaced by a newer one (offer()): wanted, to stay the newest.
+        if (!isLatest(channel) || s.latest)
+            return kNow;
+        // Unacked, a message would wait for the ack; the one after the ack is the newest then.
+        if (s.acked && s.in_flight)
+            continue;
+        if (s.period_ns == 0)
+            return kNow;
+        at = std::min(at, s.next_due_ns);
+    }
+    return at;
+}
+
 std::optional<Outgoing> Outbox::next() {
     if (!texts_.empty()) {
         Outgoing out;

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -54,6 +55,15 @@ public:
     // The newest message of a latched channel, for a subscription just made to it.
     void offerTo(std::uint32_t subscription, const PayloadPtr& payload);
     bool queueText(std::string json);
+
+    // From when (the clock of offer()) an offer of `channel` would be taken: kNow when one
+    // would be at once (a subscription without a rate, one whose due message still waits, an
+    // EVERY channel's), a rate's next due time, kNever with no subscription that would take
+    // one (none, or an acked one whose message the client has not acked). The source builds a
+    // frame's messages only for a channel someone wants (docs/web.md, "Reading handd").
+    static constexpr std::int64_t kNow = std::numeric_limits<std::int64_t>::min();
+    static constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+    std::int64_t wantedAt(Channel channel) const;
 
     // The next message to write: text first, then queued, then the waiting newest ones in turn.
     std::optional<Outgoing> next();

@@ -1,7 +1,9 @@
 // Joints, bones, sensors and objects as Foxglove scene primitives.
 #include "clients/web/core/scene_update.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "handd/hands.hpp"
 
@@ -139,16 +141,13 @@ void addHand(const client::FrameHand& hand, const v1::HandModel& model, foxglove
     }
 }
 
-void addObjects(const v1::Welcome& welcome, const v1::Frame& frame, foxglove::SceneEntity& e) {
+void addObjects(const SceneShapes& shapes, const v1::Frame& frame, foxglove::SceneEntity& e) {
     for (const auto& object : frame.objects()) {
-        const v1::Object* shape = nullptr;
-        for (const auto& o : welcome.scene().objects())
-            if (o.id() == object.id())
-                shape = &o;
+        const v1::Shape* shape = shapes.find(object.id());
         if (shape == nullptr)
             continue;
         const Rgba& colour = object.grasp() == v1::GRASP_STATE_SECURE_GRASP ? kGrasped : kObject;
-        const auto& k = shape->shape();
+        const auto& k = *shape;
         foxglove::Pose* pose = nullptr;
         foxglove::Vector3* size = nullptr;
         if (k.kind() == v1::SHAPE_KIND_SPHERE) {
@@ -187,7 +186,24 @@ void stamp(foxglove::SceneEntity& e, const v1::Frame& frame, const char* id) {
 
 } // namespace
 
-void buildSceneUpdate(const v1::Welcome& welcome, const v1::Frame& frame,
+void SceneShapes::assign(const v1::Scene& scene) {
+    by_id_.clear();
+    by_id_.reserve(static_cast<std::size_t>(scene.objects_size()));
+    for (const auto& o : scene.objects())
+        by_id_.emplace_back(o.id(), o.shape());
+    std::stable_sort(by_id_.begin(), by_id_.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+}
+
+const v1::Shape* SceneShapes::find(int id) const {
+    const auto after = std::upper_bound(by_id_.begin(), by_id_.end(), id,
+                                        [](int i, const auto& entry) { return i < entry.first; });
+    if (after == by_id_.begin() || std::prev(after)->first != id)
+        return nullptr;
+    return &std::prev(after)->second;
+}
+
+void buildSceneUpdate(const v1::Welcome& welcome, const SceneShapes& shapes, const v1::Frame& frame,
                       foxglove::SceneUpdate& out) {
     out.Clear();
     static const char* const kHandIds[client::kMaxHands] = {"hand0", "hand1"};
@@ -199,7 +215,7 @@ void buildSceneUpdate(const v1::Welcome& welcome, const v1::Frame& frame,
     }
     auto& objects = *out.add_entities();
     stamp(objects, frame, "objects");
-    addObjects(welcome, frame, objects);
+    addObjects(shapes, frame, objects);
 }
 
 } // namespace handd::web

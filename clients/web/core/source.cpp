@@ -61,6 +61,9 @@ void Source::frames() {
             options.tls_ca_file = access_.tls_ca_file;
             options.subscription.set_delivery(v1::DELIVERY_LATEST);
             options.max_rate_hz = 0.0; // every tick; conflated to the newest by the library
+            // Frames as deltas: every object is filled in below, only into the frames a viewer
+            // is sent (the library's complete frames copied the whole scene at every tick).
+            options.complete_objects = false;
             c.connect(endpoint_, options);
             v1::Welcome welcome = c.welcome();
             sink_.onWelcome(payloadOf(welcome, wallNs()));
@@ -68,23 +71,43 @@ void Source::frames() {
             last_error.clear();
             v1::ServerMessage message;
             foxglove::SceneUpdate scene;
+            SceneShapes shapes(welcome.scene());
+            // A whole scene's ObjectFrames, filled again for each frame a viewer takes.
+            google::protobuf::RepeatedPtrField<v1::ObjectFrame> every;
             while (!stop_ && c.connected()) {
                 if (!c.next(message, std::chrono::milliseconds(200)))
                     continue;
                 if (message.has_frame()) {
-                    const v1::Frame& frame = message.frame();
+                    const std::int64_t now =
+                        std::chrono::steady_clock::now().time_since_epoch().count();
+                    const bool frames = sink_.wants(Channel::Frame, now);
+                    const bool scenes = sink_.wants(Channel::Scene, now);
+                    if (!frames && !scenes)
+                        continue; // read all the same: the library keeps the scene from it
+                    v1::Frame& frame = *message.mutable_frame();
+                    // As the library's complete_objects has it: once it has had a whole scene.
+                    const bool filled = c.scene().seq() > 0;
+                    if (filled) {
+                        frame.mutable_objects()->Swap(&every);
+                        c.scene().fill(frame);
+                    }
                     const auto ts = static_cast<std::uint64_t>(frame.tick_wall_ns());
-                    PayloadPtr scene_payload;
-                    if (sink_.wantsScene()) {
-                        buildSceneUpdate(welcome, frame, scene);
+                    PayloadPtr scene_payload, frame_payload;
+                    if (scenes) {
+                        buildSceneUpdate(welcome, shapes, frame, scene);
                         scene_payload = payloadOf(scene, ts);
                     }
-                    sink_.onFrame(payloadOf(frame, ts), std::move(scene_payload));
+                    if (frames)
+                        frame_payload = payloadOf(frame, ts);
+                    if (filled)
+                        frame.mutable_objects()->Swap(&every);
+                    sink_.onFrame(std::move(frame_payload), std::move(scene_payload));
                 } else if (message.has_event()) {
                     const v1::Event& event = message.event();
                     // A new scene: the shapes the scene channel and the page draw from.
                     if (event.has_scene_changed()) {
                         *welcome.mutable_scene() = event.scene_changed().scene();
+                        shapes.assign(welcome.scene());
                         sink_.onWelcome(payloadOf(welcome, wallNs()));
                     }
                     sink_.onEvent(payloadOf(event, wallNs()));

@@ -15,12 +15,15 @@ class SourceSink {
 public:
     virtual ~SourceSink() = default;
     virtual void onWelcome(PayloadPtr welcome) = 0;
-    // `scene` is null unless wantsScene() said true before the frame was read.
+    // Each null unless wants() said true of its channel when the frame was read.
     virtual void onFrame(PayloadPtr frame, PayloadPtr scene) = 0;
     virtual void onEvent(PayloadPtr event) = 0;
     virtual void onStatus(PayloadPtr status) = 0;
     virtual void onLink(bool connected, const std::string& what) = 0;
-    virtual bool wantsScene() const = 0;
+    // Whether a viewer would take a message of `channel` (Frame or Scene) at `now_ns`
+    // (steady_clock): the source builds a frame's messages only then, so that a large scene's
+    // frames cost what the viewers are sent, not what handd ticks.
+    virtual bool wants(Channel channel, std::int64_t now_ns) const = 0;
 };
 
 // How the source reaches a handd beyond its Unix socket: the read token a daemon with
