@@ -311,6 +311,12 @@ TEST(ViewStats, ConflationDropsRatesAndDevices) {
     EXPECT_NEAR(s.tickHz(), 1000.0, 1e-6);
     EXPECT_NEAR(s.frameHz(), 3.0 / 0.080, 1e-6);
     EXPECT_NEAR(*s.latencyReceiveMs(), 0.3, 1e-9);
+    // A better offset estimate (a faster round trip) restarts the average: what the first,
+    // slower pings got wrong (here 2 ms) does not linger.
+    s.onFrame(frame(112), 112'000'000 + 300'000, 16, std::int64_t{-2'000'000});
+    EXPECT_NEAR(*s.latencyReceiveMs(), -1.7, 1e-9);
+    s.onFrame(frame(128), 128'000'000 + 300'000, 16, std::int64_t{0});
+    EXPECT_NEAR(*s.latencyReceiveMs(), 0.3, 1e-9);
     v1::Event e;
     e.mutable_frames_dropped()->set_count(5);
     s.onEvent(e);

@@ -23,6 +23,7 @@ void FrameStats::reset() {
     window_.clear();
     last_seq_.reset();
     latency_ms_.reset();
+    latency_offset_ns_.reset();
 }
 
 void FrameStats::onFrame(const v1::Frame& f, std::int64_t received_ns, std::uint32_t decimation,
@@ -40,6 +41,9 @@ void FrameStats::onFrame(const v1::Frame& f, std::int64_t received_ns, std::uint
     if (offset_ns) {
         const double ms =
             static_cast<double>(received_ns + *offset_ns - f.tick_monotonic_ns()) / 1e6;
+        if (latency_offset_ns_ != offset_ns)
+            latency_ms_.reset();
+        latency_offset_ns_ = offset_ns;
         latency_ms_ = latency_ms_ ? *latency_ms_ + kLatencySmoothing * (ms - *latency_ms_) : ms;
     }
     const std::pair<int, const v1::SampleTiming*> timings[] = {

@@ -37,6 +37,9 @@ private:
     std::deque<Seen> window_;
     std::optional<std::uint64_t> last_seq_;
     std::optional<double> latency_ms_;
+    // The offset latency_ms_ was reckoned with: a better one (a round trip less delayed)
+    // restarts it, so that the first pings' error does not linger in the average.
+    std::optional<std::int64_t> latency_offset_ns_;
     std::uint64_t dropped_ = 0, conflated_ = 0;
     struct Device {
         bool from_event = false, connected = false;
