@@ -12,6 +12,9 @@ const plots = new Plots($('mu'), $('timeline'), SPAN_S);
 $('span-s').textContent = SPAN_S;
 
 let welcome = null, status = null;
+// The scene's objects by id, taken from each Welcome once: a frame looks its objects up in it
+// (made for every frame, it parsed the whole scene of the Welcome again 60 times a second).
+let objectsById = new Map();
 let newest = null, newestAt = 0, shown = null;
 let paused = false, stepOnce = false;
 let received = 0, rate = 0, rateSince = performance.now();
@@ -27,7 +30,10 @@ new FoxgloveClient(url, [
   { topic: '/handd/status' },
 ], (topic, bytes) => {
   if (topic === '/handd/frame') { newest = bytes.slice(); newestAt = performance.now(); ++received; }
-  else if (topic === '/handd/welcome') welcome = new Msg(bytes.slice());
+  else if (topic === '/handd/welcome') {
+    welcome = new Msg(bytes.slice());
+    objectsById = new Map(welcome.msg(6).msgs(1).map((o) => [o.num(1), o]));
+  }
   else if (topic === '/handd/status') status = new Msg(bytes.slice());
 }, (text, ok) => { $('link').textContent = text; $('link').className = ok ? 'ok' : 'bad'; });
 
@@ -53,7 +59,6 @@ function handModels() {
 function apply(bytes) {
   const frame = new Msg(bytes);
   const models = handModels();
-  const objectsById = new Map((welcome ? welcome.msg(6).msgs(1) : []).map((o) => [o.num(1), o]));
   const defaultMuMax = welcome ? welcome.msg(8).num(10) : 0;
   const hands = handsOf(frame).map((h, i) => {
     const radii = new Map((models[i] ? models[i].msgs(3) : []).map((s) => [s.num(1), s.num(5)]));
