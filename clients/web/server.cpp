@@ -32,7 +32,13 @@ class Viewer {
 public:
     virtual ~Viewer() = default;
     virtual void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) = 0;
-    virtual std::int64_t wantedAt(Channel channel) const = 0; // Outbox::wantedAt
+    // Its Outbox::wantedAt of the frames and the scene, now; kept as what the gateway last
+    // heard of it (WsSession::wantsChanged).
+    struct Wants {
+        std::int64_t frame = Outbox::kNever, scene = Outbox::kNever;
+        bool operator==(const Wants&) const = default;
+    };
+    virtual Wants refreshWants() = 0;
 };
 
 template <class Stream>
@@ -42,12 +48,16 @@ public:
     void start(Request request);
     void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) override;
     void close(const char* why);
-    std::int64_t wantedAt(Channel channel) const override { return outbox_.wantedAt(channel); }
+    Wants refreshWants() override { return told_ = wants(); }
 
 private:
     void closeAborted();
-    // The gateway told when this viewer's wants changed (a rate's next due time, an ack): a
-    // viewer that wants every frame, whose want stays "now", costs it no look at the others.
+    Wants wants() const {
+        return {outbox_.wantedAt(Channel::Frame), outbox_.wantedAt(Channel::Scene)};
+    }
+    // The gateway told when this viewer's wants differ from what it last heard of them (a
+    // rate's next due time, an ack): a viewer that wants every frame, whose want stays "now",
+    // costs it no look at the others.
     void wantsChanged();
     void read();
     void onMessage();
@@ -72,7 +82,7 @@ private:
     // stayed shut while the pace still had room (pump() sees no stall while writing).
     asio::steady_timer write_stall_;
     std::uint64_t writes_ = 0;
-    std::int64_t wanted_frame_ = Outbox::kNever, wanted_scene_ = Outbox::kNever;
+    Wants told_; // what the gateway's last rewant() heard
 };
 
 class Gateway : public SourceSink, public HttpHost {
@@ -133,8 +143,9 @@ public:
     void rewant() {
         std::int64_t frame = Outbox::kNever, scene = Outbox::kNever;
         for (const auto& s : sessions_) {
-            frame = std::min(frame, s->wantedAt(Channel::Frame));
-            scene = std::min(scene, s->wantedAt(Channel::Scene));
+            const Viewer::Wants w = s->refreshWants();
+            frame = std::min(frame, w.frame);
+            scene = std::min(scene, w.scene);
         }
         frame_wanted_at_.store(frame, std::memory_order_relaxed);
         scene_wanted_at_.store(scene, std::memory_order_relaxed);
@@ -312,12 +323,10 @@ void WsSession<Stream>::offer(Channel channel, const PayloadPtr& payload, std::i
 }
 
 template <class Stream> void WsSession<Stream>::wantsChanged() {
-    const std::int64_t frame = outbox_.wantedAt(Channel::Frame);
-    const std::int64_t scene = outbox_.wantedAt(Channel::Scene);
-    if (frame != wanted_frame_ || scene != wanted_scene_) {
-        wanted_frame_ = frame, wanted_scene_ = scene;
+    // Against what the gateway last heard, however it heard it (an offer, a subscription):
+    // a want that changed back to what this viewer itself last told would go unheard.
+    if (wants() != told_)
         gateway_.rewant();
-    }
 }
 
 template <class Stream> void WsSession<Stream>::pump() {

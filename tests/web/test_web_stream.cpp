@@ -321,3 +321,26 @@ TEST(WebScene, ALoadedSceneIsDrawnWithEachObjectsShape) {
 }
 
 } // namespace handd::testing
+
+namespace handd::testing {
+
+// The gateway builds frames only while some viewer wants one. A viewer with two subscriptions,
+// one wanting every frame and one acked, drops the first while the acked one waits for its ack
+// (handd at 2 Hz: no frame comes between): once it acks, its next frame comes. The gateway
+// must learn of the ack whatever it last heard of the viewer's wants.
+TEST(WebWants, AnAckAfterAnUnsubscribeBringsTheNextFrame) {
+    DaemonProcess daemon({"--rate", "2"});
+    GatewayProcess gateway(daemon.unix()); // this viewer alone: no other wants hide its own
+    WsClient c(gateway.port());
+    c.sendText(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1},)"
+               R"({"id":2,"channelId":1,"acked":true}]})");
+    MessageData d;
+    ASSERT_TRUE(nextData(c, 2, d)); // a tick's frame, to both: 2 is in flight until acked
+    c.sendText(R"({"op":"unsubscribe","subscriptionIds":[1]})");
+    c.sendText(R"({"op":"ack","subscriptionId":2})");
+    ASSERT_TRUE(nextData(c, 2, d, std::chrono::seconds(5))) << "no frame after the ack";
+    v1::Frame f;
+    EXPECT_TRUE(f.ParseFromString(d.payload));
+}
+
+} // namespace handd::testing
