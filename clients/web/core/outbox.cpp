@@ -51,11 +51,6 @@ bool Outbox::ack(std::uint32_t id) {
     return true;
 }
 
-bool Outbox::subscribed(Channel channel) const {
-    return std::any_of(subs_.begin(), subs_.end(),
-                       [&](const Sub& s) { return s.channel == channel; });
-}
-
 bool Outbox::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) {
     for (auto& s : subs_) {
         if (s.channel != channel)

@@ -46,7 +46,6 @@ public:
     bool unsubscribe(std::uint32_t id);
     // The client took the last message of an acked subscription; false: no such subscription.
     bool ack(std::uint32_t id);
-    bool subscribed(Channel channel) const;
 
     // A message of `channel` at `now_ns` (any monotonic clock). A LATEST channel's replaces the
     // one still waiting (newest wins), unless the subscription's maxRateHz says it is not yet
