@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 
 #include <asio.hpp>
@@ -16,6 +17,7 @@
 #include "daemon/server/frame_budget.hpp"
 #include "daemon/server/frame_encoding.hpp"
 #include "daemon/server/server.hpp"
+#include "wire/object_mirror.hpp"
 
 namespace handd::server {
 
@@ -26,6 +28,17 @@ struct ServerCounters {
         frames_conflated{0}, writes_deferred{0}, bytes_sent{0}, control_refused{0}, accepted{0},
         pings_unanswered{0}, frames_skipped{0}, scene_requests{0}, object_resyncs{0};
     std::atomic<bool> io_uring_writes{false}; // every shard's batch on io_uring
+};
+
+// The objects as of the newest frame published, applied once for every shard (a mirror per
+// shard cost the loop a whole scene's serialisation per shard at each scene load): a shard
+// whose io thread let frames go catches its own mirror up from it. The publisher holds
+// `mutex` exclusively across the apply and every shard's hand-off, so whoever holds it finds
+// each ring's newest frame applied here; the shards' catch-ups share it, and take it before
+// their own pending mutex, never after.
+struct NewestObjects {
+    std::shared_mutex mutex;
+    wire::ObjectMirror objects;
 };
 
 class ServerState {
@@ -44,6 +57,7 @@ public:
     AuthBackoff backoff;
     FrameEncodings encodings;
     ServerCounters counters;
+    NewestObjects newest;
     asio::thread_pool worker{1};
 
     void countDisconnect(DisconnectReason reason) {

@@ -2,6 +2,7 @@
 #include "daemon/server/shard.hpp"
 
 #include <cstring>
+#include <shared_mutex>
 #include <string>
 #include <utility>
 
@@ -101,7 +102,6 @@ void Shard::publish(const std::shared_ptr<const v1::Frame>& frame, std::uint64_t
     {
         std::lock_guard lock(pending_mutex_);
         published_seq_ = frame->seq();
-        loop_objects_.apply(*frame);
         if (!drain_posted_ && frame->tick_monotonic_ns() < wake_at_) {
             // Wanted by none: what waits in the ring is only the frames skipped before.
             while (pending_count_ > 0) {
@@ -189,7 +189,8 @@ Shard::Pending Shard::takeOldest() {
 }
 
 // A frame the io thread never took was let go: its objects are not in objects_. Only the
-// newest frame of the ring stays, and objects_ becomes loop_objects_, which is at that frame
+// newest frame of the ring stays, and objects_ becomes the server's newest objects, which are
+// at that frame (the caller holds their mutex)
 // (the objects changed since objects_'s frame are copied, the whole scene if it was
 // replaced). The frames let go here are lost to every session as the skipped ones were: an
 // EVERY_FRAME session sees the gap, the next frame of any session lists the objects changed
@@ -197,7 +198,7 @@ Shard::Pending Shard::takeOldest() {
 void Shard::catchUpObjects() {
     while (pending_count_ > 1)
         takeOldest();
-    objects_.catchUp(loop_objects_);
+    objects_.catchUp(state().newest.objects);
     objects_behind_ = false;
     state().counters.object_resyncs.fetch_add(1, std::memory_order_relaxed);
 }
@@ -207,9 +208,16 @@ void Shard::catchUpObjects() {
 void Shard::drain() {
     std::uint64_t lost = 0;
     {
-        std::lock_guard lock(pending_mutex_);
-        if (objects_behind_)
+        // A catch-up reads the newest objects, whose mutex comes first. Only this thread
+        // clears objects_behind_, so it is still set once both are held.
+        std::shared_lock<std::shared_mutex> newest;
+        std::unique_lock lock(pending_mutex_);
+        if (objects_behind_) {
+            lock.unlock();
+            newest = std::shared_lock(state().newest.mutex);
+            lock.lock();
             catchUpObjects();
+        }
         lost = std::exchange(handoff_lost_, 0);
         while (draining_.size() < kDrainStep) {
             if (!messages_.empty() && messages_.front().after_frames <= frames_in_) {

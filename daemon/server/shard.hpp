@@ -51,9 +51,10 @@ public:
     // offered and tells its client (EveryFrameQueue::offer). A frame older than every
     // session's wantsFrameAt does not wake the io thread: it stays in the ring alone, the
     // newest, replaced by the next (the sweep offers it should no tick follow). `publication`:
-    // the server's number for this frame, the key of its shared encodings. Every frame's
-    // objects go into loop_objects_ too, so that the io thread's mirror can catch up when a
-    // frame it never took was let go (docs/protocol.md, Object deltas).
+    // the server's number for this frame, the key of its shared encodings. The caller has
+    // applied the frame to the server's newest objects and holds their mutex (Server::publish),
+    // so that the io thread's mirror can catch up when a frame it never took was let go
+    // (docs/protocol.md, Object deltas).
     void publish(const std::shared_ptr<const v1::Frame>& frame, std::uint64_t publication);
     // An event (any thread), to every streaming session. It goes through the same hand-off
     // as the frames, after those published before it and before those published after it:
@@ -82,7 +83,7 @@ private:
         wire::SharedBytes bytes;
     };
     Pending takeOldest();  // under pending_mutex_
-    void catchUpObjects(); // under pending_mutex_
+    void catchUpObjects(); // under the newest objects' mutex, then pending_mutex_
     void drain();
     void sweep();        // every LatestFrame::kRetry: the held LATEST frames looked at again
     void updateWakeAt(); // after a pass over the sessions: wake_at_, groups_rates_
@@ -98,11 +99,10 @@ private:
     std::size_t pending_head_ = 0, pending_count_ = 0;
     std::uint64_t handoff_lost_ = 0;  // since the last drain step, for the log
     std::uint64_t published_seq_ = 0; // the newest frame given to publish()
-    // The objects as of the newest frame published (under pending_mutex_), and whether a
-    // frame was let go from the ring before the io thread took it (skipped, or lost to a
-    // full ring): then objects_ is behind, and the next drain catches it up, keeping only
-    // the newest frame of the ring (the one loop_objects_ is at).
-    wire::ObjectMirror loop_objects_;
+    // Whether a frame was let go from the ring before the io thread took it (skipped, or lost
+    // to a full ring; under pending_mutex_): then objects_ is behind, and the next drain
+    // catches it up from the server's newest objects, keeping only the newest frame of the
+    // ring (the one they are at).
     bool objects_behind_ = false;
     // The io thread's: the objects as of the last frame it took, the frame being fanned out.
     wire::ObjectMirror objects_;

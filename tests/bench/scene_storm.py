@@ -5,10 +5,13 @@ Unix socket (authorised as the daemon's own user) that loads scenes of OBJECTS o
 to back, IN_FLIGHT requests outstanding, for DURATION seconds. Reports the loop's lowest
 per-second tick rate and the ticks it missed (from handd's --status lines), the logger's
 gaps and the frames the daemon told it it dropped, and how many loads were accepted and
-refused (a refusal names the limit).
+refused (a refusal names the limit). With --io-threads N the daemon serves its sessions on N
+shards; --viewers K adds K LATEST viewers at 30 frames a second (handlog --rate 30, output
+discarded), spread with the logger over the shards.
 
     PYTHONPATH=build/release/clients/python tests/bench/scene_storm.py \
-        --build build/release [--handd PATH] [--duration 8] [--objects 1024] [--in-flight 4]
+        --build build/release [--handd PATH] [--duration 8] [--objects 1024] [--in-flight 4] \
+        [--io-threads N] [--viewers K]
 """
 
 import argparse
@@ -153,6 +156,10 @@ def main():
     ap.add_argument("--in-flight", type=int, default=4)
     ap.add_argument("--logger-contents", default="measured,corrected,sensors",
                     help="what the logger subscribes to (objects: 1024 poses a frame, 60 MB/s)")
+    ap.add_argument("--io-threads", type=int, default=0,
+                    help="[server] io_threads of the daemon (0: its default, half the cores)")
+    ap.add_argument("--viewers", type=int, default=0,
+                    help="LATEST viewers at 30 frames a second beside the logger")
     ap.add_argument("--json", help="write the result here too")
     args = ap.parse_args()
     handd = args.handd or os.path.join(args.build, "daemon", "handd")
@@ -160,12 +167,20 @@ def main():
     tmp = tempfile.mkdtemp(prefix="handd-storm-")
     sock = os.path.join(tmp, "handd.sock")
     err_path = os.path.join(tmp, "handd.err")
+    config = []
+    if args.io_threads:
+        config_path = os.path.join(tmp, "handd.toml")
+        with open(config_path, "w") as f:
+            f.write("[server]\nio_threads = %d\n" % args.io_threads)
+        config = ["--config", config_path]
     with open(err_path, "wb") as err:
-        daemon = subprocess.Popen([handd, "--listen", "unix:" + sock, "--rate", "1000",
+        daemon = subprocess.Popen([handd] + config + [
+                                   "--listen", "unix:" + sock, "--rate", "1000",
                                    "--glove", "sim:demo", "--tracker", "sim:demo", "--status",
                                    "--duration", str(args.duration + 30)],
                                   stdout=subprocess.DEVNULL, stderr=err)
     log = None
+    viewers = []
     # handlog prints events (each SceneChanged with its 1024 objects) on stderr: to a file, so
     # that a pipe nobody reads cannot stall it.
     log_err = open(os.path.join(tmp, "handlog.err"), "w+b")
@@ -177,6 +192,11 @@ def main():
         counts = [0, 0, 0]  # frames, gaps, frames missing in them
         reader = threading.Thread(target=count_frames, args=(log.stdout, counts))
         reader.start()  # read as it comes: a full pipe would stall handlog, not the daemon
+        for _ in range(args.viewers):
+            viewers.append(subprocess.Popen(
+                [handlog, "--connect", "unix:" + sock, "--json", "--rate", "30",
+                 "--duration", str(args.duration + 2)],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         time.sleep(1.0)
         with open(err_path, "rb") as f:
             mark = len(f.read())
@@ -225,6 +245,10 @@ def main():
     finally:
         if log and log.poll() is None:
             log.kill()
+        for v in viewers:
+            if v.poll() is None:
+                v.kill()
+            v.wait()
         daemon.terminate()
         try:
             daemon.wait(10)

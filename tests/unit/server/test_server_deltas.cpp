@@ -263,6 +263,32 @@ TEST_P(DeltasTest, ASceneRequestStormCostsAtMostOneWholeSceneAFrame) {
     EXPECT_EQ(logger.scene.complete, 1);
 }
 
+// Sessions go round robin over the shards: with two, `late` is the first of the second shard,
+// whose io thread took no frame before it came. Its mirror catches up from the server's newest
+// objects, across the scene change and the thousand frames let go since.
+TEST_P(DeltasTest, ASessionOnAShardThatSawNoFrameGetsTheSceneAsItIsNow) {
+    DeltaPeer first(endpoint_, {.delivery = v1::DELIVERY_LATEST, .max_rate_hz = 30});
+    ASSERT_EQ(check(first, 3).size(), 3u);
+    script_.scene_b_from = published_ + 100;
+    const std::uint64_t until = script_.scene_b_from + 1000;
+    const auto deadline = std::chrono::steady_clock::now() + 60s * kSlowdown;
+    while (published_ < until && std::chrono::steady_clock::now() < deadline)
+        std::this_thread::sleep_for(10ms);
+    ASSERT_GE(published_, until) << "the publisher stood still";
+    const auto before = server_->stats();
+    DeltaPeer late(endpoint_, {.delivery = v1::DELIVERY_LATEST, .max_rate_hz = 30});
+    const auto frames = check(late, 10);
+    ASSERT_EQ(frames.size(), 10u);
+    EXPECT_GE(frames[0].seq(), until);
+    EXPECT_EQ(frames[0].objects_scope(), v1::OBJECTS_SCOPE_COMPLETE);
+    EXPECT_EQ(frames[0].objects_size(), 25);
+    EXPECT_EQ(frames.back().objects_scope(), v1::OBJECTS_SCOPE_CHANGED);
+    if (GetParam() == 2) { // the late one's shard caught up (one shard may have had no need)
+        EXPECT_GT(server_->stats().object_resyncs, before.object_resyncs);
+    }
+    ASSERT_EQ(check(first, 3).size(), 3u);
+}
+
 TEST_P(DeltasTest, AnEveryFrameSessionThatLostFramesGoesOnSinceItsLastOne) {
     DeltaPeer peer(endpoint_, {});
     ASSERT_EQ(check(peer, 20).size(), 20u);
