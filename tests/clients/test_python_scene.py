@@ -95,6 +95,13 @@ class KeptSceneCases(unittest.TestCase):
         s.fill(f)
         self.assertEqual(raw(f), raw(complete(2, [obj(4, 1), obj(2, 2)])))
 
+    def test_among_gives_the_ids_asked_in_scene_order(self):
+        s = kept.KeptScene()
+        s.apply(complete(1, [obj(4, 1), obj(2, 1), obj(9, 1)]))
+        s.apply(changed(2, 1, [obj(9, 2), obj(4, 2)]))
+        self.assertEqual([raw(o) for o in s.among({9, 77, 4})], [raw(obj(4, 2)), raw(obj(9, 2))])
+        self.assertEqual(s.among(set()), [])
+
     def test_frame_objects_reads_what_a_parse_would(self):
         f = changed(9, 8, [obj(1, 1), obj(2, 2)])
         f.sensors.add().fc = 3.0

@@ -44,6 +44,12 @@ class KeptScene:
         i = self._index.get(object_id)
         return None if i is None else self.objects[i]
 
+    def among(self, ids):
+        """The objects of those ids (unknown ones left out), in scene order: looked up by id,
+        not found by a walk of the scene, which costs a millisecond at 16,384 objects."""
+        found = (self._index.get(i) for i in ids)
+        return [self.objects[i] for i in sorted(i for i in found if i is not None)]
+
     def apply(self, frame):
         """One pb.Frame; returns REPLACED, APPLIED, LOST or WAITING."""
         if frame.objects_scope != pb.OBJECTS_SCOPE_CHANGED:
@@ -130,7 +136,7 @@ class SceneStream:
             s.fill(frame)
         elif missed and s.current:
             del frame.objects[:]
-            frame.objects.extend(o for o in s.objects if o.id in changed)
+            frame.objects.extend(s.among(changed))
             frame.objects_base_seq = before
 
 
