@@ -190,11 +190,11 @@ Shard::Pending Shard::takeOldest() {
 
 // A frame the io thread never took was let go: its objects are not in objects_. Only the
 // newest frame of the ring stays, and objects_ becomes the server's newest objects, which are
-// at that frame (the caller holds their mutex)
-// (the objects changed since objects_'s frame are copied, the whole scene if it was
-// replaced). The frames let go here are lost to every session as the skipped ones were: an
-// EVERY_FRAME session sees the gap, the next frame of any session lists the objects changed
-// since its last. Under pending_mutex_.
+// at that frame while the caller holds their mutex (the objects changed since objects_'s
+// frame are copied, the whole scene if it was replaced). The frames let go here are lost to every
+// session as the skipped ones were: an EVERY_FRAME session sees the gap, the next frame of any
+// session lists the objects changed since its last. Under the newest objects' mutex, then
+// pending_mutex_.
 void Shard::catchUpObjects() {
     while (pending_count_ > 1)
         takeOldest();
