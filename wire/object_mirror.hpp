@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,9 +27,19 @@ public:
     // CHANGED: each one listed replaces the one of its id (an id not in the scene is counted
     // and ignored). Allocates only when the scene grows.
     void apply(const v1::Frame& frame);
+    // As apply(), but the objects of a frame that replaces the scene are not encoded: the
+    // mirror holds the frame, and an object of it is encoded where it is read (most often
+    // by catchUp() into another mirror, on that one's thread). For the server's mirror of the
+    // newest frame, which is only caught up from: encoding a scene of 16,384 objects there
+    // cost the loop some 2 ms a scene load. Every reader gives what apply() would.
+    void applyHeld(const std::shared_ptr<const v1::Frame>& frame);
     // Takes from `newer` (the same stream, further on) what changed after this one's seq:
-    // the whole scene when it was replaced since, else the objects changed since.
+    // the whole scene when it was replaced since, else the objects changed since. The objects
+    // `newer` holds unencoded are held here too (sharing its frame) until encodeHeld(), so
+    // that a catch-up under a lock copies no more than pointers.
     void catchUp(const ObjectMirror& newer);
+    // Every held object encoded, the held frame let go: what apply() would have left.
+    void encodeHeld();
 
     std::uint64_t seq() const { return seq_; }            // of the last frame applied (0: none)
     std::uint64_t sceneSeq() const { return scene_seq_; } // of the last COMPLETE applied
@@ -48,11 +59,19 @@ private:
     struct Entry {
         int id = 0;
         std::uint64_t changed_seq = 0;
-        std::string body; // the ObjectFrame, serialised
+        std::string body; // the ObjectFrame, serialised, unless `held` stands for it
+        const v1::ObjectFrame* held = nullptr; // in held_, not yet encoded (applyHeld())
     };
     void set(std::size_t index, const v1::ObjectFrame& object, std::uint64_t seq);
+    void replaceScene(const v1::Frame& frame, bool hold);
+    void applyChanges(const v1::Frame& frame);
+    // Entry `e` of another mirror as this one's entry `i` (a held one points into the same
+    // frame, which the caller makes this one's held_ too).
+    void take(std::size_t i, const Entry& e);
+    static std::size_t bodySize(const Entry& e);
 
     std::vector<Entry> entries_;
+    std::shared_ptr<const v1::Frame> held_; // the frame that replaced the scene (applyHeld())
     std::vector<std::pair<int, std::size_t>> by_id_; // (id, index), sorted by id
     std::uint64_t seq_ = 0;
     std::uint64_t scene_seq_ = 0;

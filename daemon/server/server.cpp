@@ -112,7 +112,7 @@ public:
     void publish(std::shared_ptr<const v1::Frame> frame) {
         const std::uint64_t publication = ++state_.counters.frames_published;
         std::unique_lock lock(state_.newest.mutex);
-        state_.newest.objects.apply(*frame);
+        state_.newest.objects.applyHeld(frame); // a new scene's objects encoded off the loop
         for (auto& shard : shards_)
             shard->publish(frame, publication);
     }

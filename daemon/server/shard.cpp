@@ -230,6 +230,9 @@ void Shard::drain() {
             }
         }
     }
+    // A scene taken from the newest objects is encoded here, outside both locks: on neither
+    // the loop nor its wait for the newest objects' lock.
+    objects_.encodeHeld();
     if (lost > 0)
         log::server().warn("io thread {} frames behind: {} frames dropped for every session "
                            "(each EVERY_FRAME client is told)",

@@ -1,6 +1,10 @@
 // ObjectMirror alone: a scene replaced by a COMPLETE frame, changes applied by id, the objects
 // changed since a frame written out, and catching up with a mirror further on.
 // links: handd_wire
+#include <memory>
+#include <random>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "wire/object_mirror.hpp"
@@ -122,4 +126,91 @@ TEST(ObjectMirror, CatchUpTakesWhatChangedSince) {
     EXPECT_EQ(written(behind, 0), (Objects{{9, 9.6}}));
     EXPECT_EQ(behind.sceneSeq(), 5u);
     EXPECT_EQ(written(behind, 4), (Objects{{9, 9.6}}));
+}
+
+namespace {
+
+// Everything a reader of a mirror can see, as bytes: its figures, the objects written out
+// since each base, and each object parsed.
+std::string view(const wire::ObjectMirror& m, std::uint64_t newest) {
+    std::string out = std::to_string(m.seq()) + "/" + std::to_string(m.sceneSeq()) + "/" +
+                      std::to_string(m.size()) + "/" + std::to_string(m.unknownIds()) + "|";
+    for (std::uint64_t base : {std::uint64_t{0}, newest / 2, newest - 1, newest}) {
+        const std::size_t n = m.appendObjects(base, out);
+        out += "#" + std::to_string(n) + "#" + std::to_string(m.objectsBytes(base)) + "|";
+    }
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        v1::ObjectFrame o;
+        EXPECT_TRUE(m.object(i, o));
+        out += o.SerializeAsString() + std::to_string(m.changedSeq(i)) + ";";
+    }
+    return out;
+}
+
+} // namespace
+
+// The server's mirror of the newest frame holds a new scene's frame instead of encoding it
+// (applyHeld), and a mirror caught up from it holds the same until encodeHeld(): over random
+// streams (scenes in any id order, changes with unknown ids, catch-ups at random), every reader
+// of either sees what the mirrors that encode at once show, byte for byte. Each frame is
+// referenced by the held mirror alone once applied, so a held object outliving its frame is a
+// use after free (the ASan build).
+TEST(ObjectMirror, AHeldSceneReadsAsTheEncodedOne) {
+    std::mt19937 rng(23);
+    auto uniform = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+    wire::ObjectMirror eager, held, eager_behind, held_behind;
+    bool behind = true;
+    std::vector<int> ids;
+    for (std::uint64_t seq = 1; seq <= 3000; ++seq) {
+        auto frame = std::make_shared<v1::Frame>();
+        frame->set_seq(seq);
+        if (seq == 1 || uniform(0, 60) == 0) {
+            ids.clear();
+            const int n = uniform(0, 40);
+            for (int k = 0; k < n; ++k)
+                ids.push_back(uniform(0, 3) == 0 ? 1000 - 7 * k : 10 * k + 1); // not all sorted
+            frame->set_objects_scope(uniform(0, 4) == 0 ? v1::OBJECTS_SCOPE_UNSPECIFIED
+                                                        : v1::OBJECTS_SCOPE_COMPLETE);
+            for (int id : ids) {
+                v1::ObjectFrame* o = frame->add_objects();
+                *o = object(id, uniform(-1000, 1000) * 0.25);
+                if (uniform(0, 2) == 0)
+                    o->mutable_linear_increment()->set_z(-0.0); // present, all zero
+                o->set_grasp(static_cast<v1::GraspState>(uniform(0, 3)));
+            }
+        } else {
+            frame->set_objects_scope(v1::OBJECTS_SCOPE_CHANGED);
+            frame->set_objects_base_seq(seq - 1);
+            const int n = uniform(0, 4);
+            for (int k = 0; k < n && !ids.empty(); ++k)
+                *frame->add_objects() =
+                    object(uniform(0, 9) == 0 ? 77777
+                                              : ids[static_cast<std::size_t>(
+                                                    uniform(0, static_cast<int>(ids.size()) - 1))],
+                           static_cast<double>(seq) + k);
+        }
+        eager.apply(*frame);
+        held.applyHeld(frame);
+        ASSERT_EQ(view(held, seq), view(eager, seq)) << "at seq " << seq;
+        // The mirrors behind take some frames as an io thread does: after frames let go, a
+        // catch-up first (to the newest, this frame), then the frame itself.
+        if (uniform(0, 2) == 0) {
+            if (behind) {
+                eager_behind.catchUp(eager);
+                held_behind.catchUp(held);
+                if (uniform(0, 1) == 0)
+                    held_behind.encodeHeld();
+                ASSERT_EQ(view(held_behind, seq), view(eager_behind, seq)) << "caught up " << seq;
+                behind = false;
+            }
+            eager_behind.apply(*frame);
+            held_behind.apply(*frame);
+            ASSERT_EQ(view(held_behind, seq), view(eager_behind, seq)) << "took " << seq;
+        } else {
+            behind = true;
+        }
+        frame.reset();
+    }
+    held_behind.encodeHeld();
+    EXPECT_EQ(view(held_behind, 3000), view(eager_behind, 3000));
 }
