@@ -2,6 +2,7 @@
 #include "wire/object_mirror.hpp"
 
 #include <algorithm>
+#include <cassert>
 #include <utility>
 
 #include "wire/framing.hpp"
@@ -54,26 +55,23 @@ void ObjectMirror::applyChanges(const v1::Frame& frame) {
     }
 }
 
-void ObjectMirror::apply(const v1::Frame& frame) {
+void ObjectMirror::update(const v1::Frame& frame, const std::shared_ptr<const v1::Frame>& hold) {
     seq_ = frame.seq();
     if (frame.objects_scope() != v1::OBJECTS_SCOPE_CHANGED) {
-        // A held frame is let go once no entry points into it.
-        const std::shared_ptr<const v1::Frame> before = std::move(held_);
-        replaceScene(frame, false);
+        // The frame held before is let go once no entry points into it.
+        const std::shared_ptr<const v1::Frame> before = std::exchange(held_, hold);
+        replaceScene(frame, hold != nullptr);
         return;
     }
     applyChanges(frame);
 }
 
+void ObjectMirror::apply(const v1::Frame& frame) {
+    update(frame, nullptr);
+}
+
 void ObjectMirror::applyHeld(const std::shared_ptr<const v1::Frame>& frame) {
-    seq_ = frame->seq();
-    if (frame->objects_scope() != v1::OBJECTS_SCOPE_CHANGED) {
-        // The frame before is let go once no entry points into it.
-        const std::shared_ptr<const v1::Frame> before = std::exchange(held_, frame);
-        replaceScene(*frame, true);
-        return;
-    }
-    applyChanges(*frame);
+    update(*frame, frame);
 }
 
 void ObjectMirror::take(std::size_t i, const Entry& e) {
@@ -98,12 +96,10 @@ void ObjectMirror::catchUp(const ObjectMirror& newer) {
         // before seq_, so only encoded ones are taken.
         for (std::size_t i = 0; i < entries_.size(); ++i) {
             const Entry& e = newer.entries_[i];
-            if (e.changed_seq <= seq_)
-                continue;
-            if (e.held != nullptr)
-                set(i, *e.held, e.changed_seq); // not so by the rule above; encoded to be safe
-            else
+            if (e.changed_seq > seq_) {
+                assert(e.held == nullptr);
                 take(i, e);
+            }
         }
     }
     seq_ = newer.seq_;

@@ -63,6 +63,8 @@ private:
         const v1::ObjectFrame* held = nullptr; // in held_, not yet encoded (applyHeld())
     };
     void set(std::size_t index, const v1::ObjectFrame& object, std::uint64_t seq);
+    // apply() (no `hold`) or applyHeld() (`hold` is the frame).
+    void update(const v1::Frame& frame, const std::shared_ptr<const v1::Frame>& hold);
     void replaceScene(const v1::Frame& frame, bool hold);
     void applyChanges(const v1::Frame& frame);
     // Entry `e` of another mirror as this one's entry `i` (a held one points into the same

@@ -31,12 +31,12 @@ struct ServerCounters {
 };
 
 // The objects as of the newest frame published, applied once for every shard (a mirror per
-// shard cost the loop a whole scene's serialisation per shard at each scene load), a new
-// scene held unencoded (ObjectMirror::applyHeld): a shard whose io thread let frames go
-// catches its own mirror up from it, and encodes what it took outside the lock. The publisher holds
-// `mutex` exclusively across the apply and every shard's hand-off, so whoever holds it finds
-// each ring's newest frame applied here; the shards' catch-ups share it, and take it before
-// their own pending mutex, never after.
+// shard cost the loop a whole scene's serialisation per shard at each scene load), and a new
+// scene held unencoded (ObjectMirror::applyHeld). A shard whose io thread let frames go
+// catches its own mirror up from it, then encodes what it took outside the lock. The
+// publisher holds `mutex` exclusively across the apply and every shard's hand-off, so whoever
+// holds it finds each ring's newest frame applied here; the shards' catch-ups share it, and
+// take it before their own pending mutex, never after.
 struct NewestObjects {
     std::shared_mutex mutex;
     wire::ObjectMirror objects;
