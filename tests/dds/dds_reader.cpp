@@ -1,6 +1,7 @@
 // The test subscriber: readers of the generated types, samples copied out of their loans.
 #include "tests/dds/dds_reader.hpp"
 
+#include <chrono>
 #include <stdexcept>
 
 #include "clients/dds/bridge/publisher.hpp"
@@ -76,6 +77,9 @@ Subscriber::~Subscriber() {
 
 void Subscriber::take() {
     using dds::TopicId;
+    const std::int64_t now_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                    std::chrono::steady_clock::now().time_since_epoch())
+                                    .count();
     takeAll<sensor_msgs_msg_dds__JointState_>(reader(TopicId::JointStates), [&](const auto& m) {
         joint_states.push_back(copyJoints(m));
     });
@@ -124,8 +128,13 @@ void Subscriber::take() {
         }
     });
     takeAll<handd_msgs_msg_dds__Status_>(reader(TopicId::Status), [&](const auto& m) {
-        status.push_back({m.daemon_connected_, m.reconnects_, m.last_tick_, m.frames_dropped_,
-                          m.tick_rate_hz_, m.devices_._length});
+        StatusCopy& out = status.emplace_back();
+        out = {m.daemon_connected_, m.reconnects_,      m.last_tick_, m.frames_dropped_,
+               m.tick_rate_hz_,     m.devices_._length, {},           now_ns};
+        for (std::uint32_t i = 0; i < m.devices_._length; ++i) {
+            const auto& d = m.devices_._buffer[i];
+            out.device.push_back({d.role_, d.samples_, d.errors_, d.sample_rate_hz_});
+        }
     });
     takeAll<handd_msgs_msg_dds__Scene_>(
         reader(TopicId::Scene), [&](const auto& m) { scenes.push_back(m.objects_._length); });

@@ -55,11 +55,18 @@ struct ContactCopy {
     std::vector<std::array<std::int64_t, 3>> objects; // id, grasp, hand
 };
 
+struct DeviceCopy {
+    std::uint8_t role = 0;
+    std::uint64_t samples = 0, errors = 0;
+    double sample_rate_hz = 0;
+};
 struct StatusCopy {
     bool daemon_connected = false;
     std::uint64_t reconnects = 0, last_tick = 0, frames_dropped = 0;
     double tick_rate_hz = 0;
     std::size_t devices = 0;
+    std::vector<DeviceCopy> device; // each of the `devices`
+    std::int64_t received_ns = 0;   // the subscriber's CLOCK_MONOTONIC at take()
 };
 
 // One participant on `domain` with a reader of each topic under namespace `ns`, of the QoS

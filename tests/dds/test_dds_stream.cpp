@@ -2,6 +2,8 @@
 // DDS equals the client library's frames of the same ticks, at the rates asked, across a
 // restart of handd.
 #include <csignal>
+#include <fstream>
+#include <map>
 #include <mutex>
 #include <thread>
 
@@ -120,6 +122,18 @@ void expectJoints(const JointStateCopy& got, const v1::HandState& want) {
     }
 }
 
+// The frame's object a frame id or name "<prefix><id>" names, or null.
+const v1::ObjectFrame* objectOf(const v1::Frame& frame, const std::string& name,
+                                const std::string& prefix) {
+    if (!name.starts_with(prefix))
+        return nullptr;
+    const int id = std::stoi(name.substr(prefix.size()));
+    for (const v1::ObjectFrame& o : frame.objects())
+        if (o.id() == id)
+            return &o;
+    return nullptr;
+}
+
 // The median of the intervals between the samples' stamps, in ms.
 template <typename T, typename F> double medianIntervalMs(const std::vector<T>& items, F stamp) {
     std::vector<double> gaps;
@@ -224,13 +238,17 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
         expectJoints(j, frame->measured());
         ++compared;
     }
+    std::map<std::int32_t, int> tf_objects; // samples that carried each object
     for (const TfCopy& tf : sub.tf) {
         if (tf.empty() || tf[0].stamp_ns <= from || tf[0].stamp_ns > newest)
             continue;
         const auto frame = frames.of(tf[0].stamp_ns);
         if (!frame)
             continue;
-        ASSERT_EQ(tf.size(), 1U + 26U + static_cast<std::size_t>(frame->objects_size()));
+        // The hand's frames, then the objects this sample carries (those that changed since
+        // the last, and the refresh's slice): at most every object, each at its frame's pose.
+        ASSERT_GE(tf.size(), 1U + 26U);
+        ASSERT_LE(tf.size(), 1U + 26U + static_cast<std::size_t>(frame->objects_size()));
         for (const TransformCopy& t : tf) {
             EXPECT_EQ(t.parent, "lab");
             EXPECT_EQ(t.stamp_ns, tf[0].stamp_ns);
@@ -241,12 +259,17 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
             expectPose(tf[1 + k].pose, frame->openxr_joints(k).pose());
         // HAND_JOINT_INDEX_TIP is 11, openxr_joints is indexed by value - 1.
         EXPECT_EQ(tf[1 + 10].child, "it_right_xr_index_tip");
-        for (int o = 0; o < frame->objects_size(); ++o) {
-            EXPECT_EQ(tf[27 + o].child, "it_object_" + std::to_string(frame->objects(o).id()));
-            expectPose(tf[27 + o].pose, frame->objects(o).world_from_object());
+        for (std::size_t k = 27; k < tf.size(); ++k) {
+            const v1::ObjectFrame* o = objectOf(*frame, tf[k].child, "it_object_");
+            ASSERT_NE(o, nullptr) << tf[k].child;
+            expectPose(tf[k].pose, o->world_from_object());
+            ++tf_objects[o->id()];
         }
         ++compared;
     }
+    // Both objects, the rolled sphere and the still box, within the samples compared.
+    EXPECT_GT(tf_objects[1], 0);
+    EXPECT_GT(tf_objects[2], 0);
     const v1::Welcome& welcome = frames.welcome();
     for (const MarkerArrayCopy& markers : sub.markers) {
         if (markers.empty() || markers.back().stamp_ns <= from || markers.back().stamp_ns > newest)
@@ -271,8 +294,10 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
                 EXPECT_EQ(m.r, contact ? 0.9F : correcting ? 1.0F : 0.2F);
                 EXPECT_EQ(m.g, contact ? 0.1F : correcting ? 0.8F : 0.7F);
             } else if (m.ns == "it_objects" && m.action == 0) {
-                const v1::ObjectFrame& o = frame->objects(static_cast<int>(objects++));
-                EXPECT_EQ(m.id, o.id());
+                const v1::ObjectFrame* found = objectOf(*frame, "o_" + std::to_string(m.id), "o_");
+                ASSERT_NE(found, nullptr) << m.id;
+                const v1::ObjectFrame& o = *found;
+                ++objects;
                 expectPose(m.pose, o.world_from_object());
                 // The test daemon's scene: sphere 1 of radius 0.04, box 2 of 0.02 x 0.03 x 0.04.
                 if (o.id() == 1) {
@@ -290,7 +315,7 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
             }
         }
         EXPECT_EQ(sensors, static_cast<std::size_t>(frame->sensors_size()));
-        EXPECT_EQ(objects, static_cast<std::size_t>(frame->objects_size()));
+        EXPECT_LE(objects, static_cast<std::size_t>(frame->objects_size()));
         EXPECT_EQ(bones, 1U);
         ++compared;
     }
@@ -325,10 +350,18 @@ TEST(DdsStream, SamplesEqualTheClientsFramesAtTheRatesAskedAcrossARestart) {
                                                           : welcome.params().mu_max();
             EXPECT_EQ(s.mu_max, mu_max);
         }
-        ASSERT_EQ(c.objects.size(), static_cast<std::size_t>(frame->objects_size()));
-        for (std::size_t o = 0; o < c.objects.size(); ++o) {
-            EXPECT_EQ(c.objects[o][0], frame->objects(static_cast<int>(o)).id());
-            EXPECT_EQ(c.objects[o][1], frame->objects(static_cast<int>(o)).grasp());
+        // Every object a hand holds, each at its grasp state; the others are free (one just
+        // released is listed once as free).
+        for (const v1::ObjectFrame& o : frame->objects()) {
+            const auto listed = std::find_if(c.objects.begin(), c.objects.end(),
+                                             [&](const auto& x) { return x[0] == o.id(); });
+            if (o.grasp() == v1::GRASP_STATE_GRASPING ||
+                o.grasp() == v1::GRASP_STATE_SECURE_GRASP) {
+                ASSERT_NE(listed, c.objects.end()) << "held object " << o.id() << " not listed";
+                EXPECT_EQ((*listed)[1], o.grasp());
+            } else if (listed != c.objects.end()) {
+                EXPECT_EQ((*listed)[1], v1::GRASP_STATE_FREE_HAND);
+            }
         }
         ++compared;
     }
@@ -405,7 +438,8 @@ TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
             EXPECT_EQ(j->position[h * 20 + k], frame->hands(h).corrected().joint_angles(k));
         }
     }
-    ASSERT_EQ(tf->size(), 2U * 27U + static_cast<std::size_t>(tf_frame->objects_size()));
+    ASSERT_GE(tf->size(), 2U * 27U);
+    ASSERT_LE(tf->size(), 2U * 27U + static_cast<std::size_t>(tf_frame->objects_size()));
     EXPECT_EQ((*tf)[0].child, "it_right_wrist");
     expectPose((*tf)[0].pose, tf_frame->hands(0).corrected().world_from_wrist());
     EXPECT_EQ((*tf)[27].child, "it_left_wrist");
@@ -427,6 +461,175 @@ TEST(DdsStream, TwoHandsInOneMessageNamedBySide) {
     if (sub.status.back().frames_dropped == 0 && sub.status.back().reconnects == 0) {
         EXPECT_EQ(gaps, 0U);
     }
+}
+
+// A scene of many still objects: a sample carries what changed and a slice of the rest, not
+// the whole scene each time, and every object is re-sent within its refresh period (tf2's
+// buffer, a late RViz). Contacts list only the objects held: none here.
+TEST(DdsObjects, StillObjectsAreRefreshedNotSentInEverySample) {
+    LoopbackDds dds;
+    const std::string socket = dds.dir() + "/handd.sock";
+    constexpr int kObjects = 2000;
+    const std::string scene = dds.dir() + "/still.toml";
+    {
+        std::ofstream out(scene);
+        for (int id = 1; id <= kObjects; ++id)
+            out << "[[object]]\nid = " << id << "\nshape = \"sphere\"\nradius = 0.01\n"
+                << "position = [" << 10.0 + 0.03 * (id % 100) << ", " << 10.0 + 0.03 * (id / 100)
+                << ", 1.0]\n\n";
+    }
+    DaemonProcess daemon({"--scene", scene, "--listen", "unix:" + socket});
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"unix:" + socket + "\"\n" + R"(
+namespace = "it"
+frame_prefix = "it_"
+[topics.tf]
+rate_hz = 50
+[topics.markers]
+rate_hz = 20
+[topics.contacts]
+rate_hz = 50
+)");
+    // 50 Hz TF refreshing 2,000 objects once a second (the default): 40 a sample; 3 s of
+    // samples.
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        return sub.tf.size() >= 150 && sub.contacts.size() >= 20;
+    })) << bridge.log();
+    std::size_t full = 0, most = 0;
+    std::map<std::string, int> seen;
+    for (std::size_t i = 0; i < sub.tf.size(); ++i) {
+        const std::size_t objects = sub.tf[i].size() - 27U;
+        if (objects == kObjects) {
+            ++full;
+            continue;
+        }
+        most = std::max(most, objects);
+        if (i + 50 >= sub.tf.size())
+            continue; // a second before the end: all of the refresh's round
+        for (std::size_t k = 27; k < sub.tf[i].size(); ++k) {
+            const TransformCopy& t = sub.tf[i][k];
+            ++seen[t.child];
+            const int id = std::stoi(t.child.substr(std::string("it_object_").size()));
+            EXPECT_NEAR(t.pose.px, 10.0 + 0.03 * (id % 100), 1e-9) << t.child;
+            EXPECT_NEAR(t.pose.py, 10.0 + 0.03 * (id / 100), 1e-9) << t.child;
+        }
+    }
+    // The session's first sample has the whole scene (a COMPLETE frame; volatile, it may
+    // have gone before the reader matched), the others a slice.
+    EXPECT_LE(full, 2U);
+    EXPECT_LT(most, static_cast<std::size_t>(kObjects) / 4) << "samples carry the whole scene";
+    EXPECT_EQ(seen.size(), static_cast<std::size_t>(kObjects)) << "objects never refreshed";
+    for (const ContactCopy& c : sub.contacts)
+        EXPECT_TRUE(c.objects.empty()) << c.objects.size() << " objects, none held";
+    std::size_t marker_objects = 0;
+    for (std::size_t i = 0; i < sub.markers.size(); ++i) {
+        std::size_t n = 0;
+        for (const MarkerCopy& m : sub.markers[i])
+            n += m.ns == "it_objects" && m.action == 0 ? 1 : 0;
+        if (n != static_cast<std::size_t>(kObjects))
+            marker_objects = std::max(marker_objects, n);
+    }
+    EXPECT_LT(marker_objects, static_cast<std::size_t>(kObjects) / 4);
+}
+
+// The devices' counters and rates move during a session: the daemon's status replies, not the
+// Welcome's figures of its first tenth of a second.
+TEST(DdsStatus, DeviceCountersFollowTheDaemon) {
+    LoopbackDds dds;
+    const std::string socket = dds.dir() + "/handd.sock";
+    DaemonProcess daemon({"--listen", "unix:" + socket});
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig +
+                                        "[topics.status]\nrate_hz = 4\n");
+    std::optional<StatusCopy> first;
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        for (const StatusCopy& st : sub.status) {
+            if (!st.daemon_connected || st.device.empty())
+                continue;
+            if (!first)
+                first = st;
+            else if (st.received_ns - first->received_ns > 3'000'000'000LL)
+                return true;
+        }
+        return false;
+    })) << bridge.log();
+    const StatusCopy& last = sub.status.back();
+    ASSERT_EQ(last.device.size(), first->device.size());
+    for (std::size_t d = 0; d < last.device.size(); ++d) {
+        // 3 s of a 100 or 120 Hz sim device: hundreds of samples more (wide: a loaded host).
+        EXPECT_GT(last.device[d].samples, first->device[d].samples + 100) << "device " << d;
+        EXPECT_GT(last.device[d].sample_rate_hz, 50.0);
+        EXPECT_LT(last.device[d].sample_rate_hz, 200.0);
+    }
+}
+
+// The heartbeat goes on while the daemon is stopped (SIGSTOP: connected, silent) and while it
+// is away, saying daemon_connected false in both.
+TEST(DdsStatus, HeartbeatGoesOnWhileTheDaemonIsHungOrAway) {
+    LoopbackDds dds;
+    const std::string socket = dds.dir() + "/handd.sock";
+    auto daemon =
+        std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"unix:" + socket + "\"\n" + kConfig +
+                                        "[topics.status]\nrate_hz = 5\n");
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        return !sub.status.empty() && sub.status.back().daemon_connected;
+    })) << bridge.log();
+    // Hung: within the 2 s bound and a heartbeat, daemon_connected false; samples go on.
+    ASSERT_EQ(::kill(daemon->pid(), SIGSTOP), 0);
+    const std::size_t at_stop = sub.status.size();
+    const bool said_silent = waitFor(sub, bridge, [&] {
+        return sub.status.size() > at_stop && !sub.status.back().daemon_connected;
+    });
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    sub.take();
+    const std::size_t while_stopped = sub.status.size() - at_stop;
+    const bool still_silent = !sub.status.back().daemon_connected;
+    ::kill(daemon->pid(), SIGCONT);
+    ASSERT_TRUE(said_silent) << bridge.log();
+    EXPECT_TRUE(still_silent);
+    // 5 Hz for over 2 s (wide: a loaded host).
+    EXPECT_GE(while_stopped, 5U);
+    ASSERT_TRUE(waitFor(sub, bridge, [&] { return sub.status.back().daemon_connected; }));
+
+    // Away: the heartbeat goes on, not connected.
+    daemon.reset();
+    ASSERT_TRUE(waitFor(sub, bridge, [&] { return !sub.status.back().daemon_connected; }));
+    const std::size_t at_loss = sub.status.size();
+    std::this_thread::sleep_for(std::chrono::seconds(2));
+    sub.take();
+    EXPECT_GE(sub.status.size() - at_loss, 5U);
+    for (std::size_t i = at_loss; i < sub.status.size(); ++i)
+        EXPECT_FALSE(sub.status[i].daemon_connected);
+    EXPECT_TRUE(bridge.running());
+}
+
+// Over TCP without the control token the daemon refuses the status request: handd-dds says so
+// once, does not ask again that session (each refusal costs the peer's back-off), and streams
+// on with the counters as of the connection.
+TEST(DdsStatus, ARefusedStatusRequestIsNotRepeated) {
+    LoopbackDds dds;
+    DaemonProcess daemon;
+    Subscriber sub(dds.domain(), "it");
+    BridgeProcess bridge(dds.dir(), "domain_id = " + std::to_string(dds.domain()) +
+                                        "\nconnect = \"" + daemon.tcp() + "\"\n" + kConfig +
+                                        "[topics.status]\nrate_hz = 4\n");
+    ASSERT_TRUE(waitFor(sub, bridge, [&] {
+        return bridge.log().find("status refused") != std::string::npos &&
+               sub.joint_states.size() >= 100;
+    })) << bridge.log();
+    std::this_thread::sleep_for(std::chrono::seconds(3));
+    sub.take();
+    const std::string log = bridge.log();
+    EXPECT_EQ(log.find("status refused"), log.rfind("status refused")) << log;
+    EXPECT_NE(log.find("not authorised"), std::string::npos) << log;
+    ASSERT_FALSE(sub.status.empty());
+    EXPECT_TRUE(sub.status.back().daemon_connected);
+    EXPECT_EQ(sub.status.back().devices, 2U);
 }
 
 } // namespace

@@ -1,6 +1,7 @@
 // Reads handd-dds.toml: every key checked, unknown keys refused (a typo must not pass).
 #include "clients/dds/bridge/config.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -38,9 +39,10 @@ std::string readString(const toml::table& table, const char* key, const std::str
     return *value;
 }
 
-// A ROS name or frame id of the characters ROS allows (letters, digits, '_', '/').
-void checkName(const std::string& value, bool allow_empty, const std::string& origin,
-               const std::string& key) {
+// Letters, digits, '_' and '/': what a ROS name allows (without substitutions: handd-dds is no
+// node, so '~' and '{}' mean nothing here), and a frame id that tf2 and RViz take.
+void checkCharacters(const std::string& value, bool allow_empty, const std::string& origin,
+                     const std::string& key) {
     if (value.empty() && !allow_empty)
         fail(origin, key, "must not be empty");
     for (const char c : value) {
@@ -53,12 +55,42 @@ void checkName(const std::string& value, bool allow_empty, const std::string& or
         fail(origin, key, "'" + value + "': empty name component");
 }
 
-void readTopic(const toml::table& table, TopicSetting& topic, const std::string& origin,
-               const std::string& where) {
-    refuseUnknown(table, {"name", "rate_hz", "enabled", "reliability", "durability", "depth"},
-                  origin, where);
+// ROS 2's rules for topic names and namespaces (rcl_validate_topic_name,
+// rmw_validate_namespace; the design article "Topic and Service name mapping to DDS"): no
+// trailing '/', no token that starts with a digit. `ros2 topic echo` cannot name a topic that
+// breaks them. A namespace may be empty or "/" (the root).
+void checkRosName(const std::string& value, bool is_namespace, const std::string& origin,
+                  const std::string& key) {
+    checkCharacters(value, is_namespace, origin, key);
+    if (is_namespace && (value.empty() || value == "/"))
+        return;
+    if (value.ends_with('/'))
+        fail(origin, key, "'" + value + "': must not end with '/' (ROS 2 name rules)");
+    for (std::size_t i = 0; i < value.size(); ++i) {
+        if ((i == 0 || value[i - 1] == '/') && value[i] >= '0' && value[i] <= '9')
+            fail(origin, key,
+                 "'" + value + "': a name token must not start with a digit (ROS 2 name rules)");
+    }
+}
+
+// tf2 refuses frame ids that start with '/' (a ROS 1 habit): RViz with such a fixed frame
+// shows nothing. Every frame id handd-dds gives is the world frame or begins with the prefix.
+void checkFrameId(const std::string& value, bool allow_empty, const std::string& origin,
+                  const std::string& key) {
+    checkCharacters(value, allow_empty, origin, key);
+    if (value.starts_with('/'))
+        fail(origin, key, "'" + value + "': tf2 frame ids must not start with '/'");
+}
+
+void readTopic(const toml::table& table, TopicSetting& topic, bool carries_objects,
+               const std::string& origin, const std::string& where) {
+    std::set<std::string> known = {"name",        "rate_hz",    "enabled",
+                                   "reliability", "durability", "depth"};
+    if (carries_objects)
+        known.insert("objects_refresh_hz");
+    refuseUnknown(table, known, origin, where);
     topic.ros_name = readString(table, "name", topic.ros_name, origin, where);
-    checkName(topic.ros_name, false, origin, where + "name");
+    checkRosName(topic.ros_name, false, origin, where + "name");
     if (const toml::node* node = table.get("rate_hz")) {
         const auto rate = node->value<double>();
         if (!rate || !(*rate >= 0.0 && *rate <= kMaxRateHz))
@@ -89,6 +121,13 @@ void readTopic(const toml::table& table, TopicSetting& topic, const std::string&
         if (!node->is_integer() || !depth || *depth < 1 || *depth > kMaxDepth)
             fail(origin, where + "depth", "must be an integer from 1 to 100000");
         topic.qos.depth = static_cast<std::int32_t>(*depth);
+    }
+    if (const toml::node* node = table.get("objects_refresh_hz")) {
+        const auto rate = node->value<double>();
+        if (!rate || !(*rate >= 0.0 && *rate <= kMaxRateHz))
+            fail(origin, where + "objects_refresh_hz",
+                 "must be a number from 0 (every object in every sample) to 100000");
+        topic.objects_refresh_hz = *rate;
     }
 }
 
@@ -128,11 +167,11 @@ BridgeConfig parseConfig(const std::string& text, const std::string& origin) {
         config.domain_id = static_cast<std::uint32_t>(*id);
     }
     config.ns = readString(root, "namespace", config.ns, origin, "");
-    checkName(config.ns, true, origin, "namespace");
+    checkRosName(config.ns, true, origin, "namespace");
     config.world_frame = readString(root, "world_frame", config.world_frame, origin, "");
-    checkName(config.world_frame, false, origin, "world_frame");
+    checkFrameId(config.world_frame, false, origin, "world_frame");
     config.frame_prefix = readString(root, "frame_prefix", config.frame_prefix, origin, "");
-    checkName(config.frame_prefix, true, origin, "frame_prefix");
+    checkFrameId(config.frame_prefix, true, origin, "frame_prefix");
     if (const toml::node* node = root.get("reconnect_max_ms")) {
         const auto ms = node->value<std::int64_t>();
         if (!node->is_integer() || !ms || *ms < 10 || *ms > 60000)
@@ -154,14 +193,57 @@ BridgeConfig parseConfig(const std::string& text, const std::string& origin) {
             const std::string where = "topics." + std::string(spec.key) + ".";
             if (!entry->is_table())
                 fail(origin, where, "must be a table");
-            readTopic(*entry->as_table(), config.topics[static_cast<std::size_t>(spec.id)], origin,
-                      where);
+            readTopic(*entry->as_table(), config.topics[static_cast<std::size_t>(spec.id)],
+                      spec.id == TopicId::Tf || spec.id == TopicId::Markers, origin, where);
         }
     }
+    // rmw's limit on a fully qualified topic name (RMW_TOPIC_MAX_NAME_LENGTH, 255 less room
+    // for its prefixes): longer ones no ROS 2 node can create.
+    constexpr std::size_t kMaxFullName = 255 - 8;
+    for (const TopicSpec& spec : topicTable()) {
+        const std::string full = ddsTopicName(config.ns, config.topic(spec.id).ros_name).substr(2);
+        if (full.size() > kMaxFullName)
+            fail(origin, "topics." + std::string(spec.key) + ".name",
+                 "'" + full + "': longer than 247 characters with the namespace (ROS 2's limit)");
+    }
+    // Status is no stream of ticks: its rate is the heartbeat's, which a watchdog counts on
+    // (it is also published on each change). "Every tick" has no meaning for it, and 0 as
+    // "never" would silence the heartbeat: refused.
+    if (config.topic(TopicId::Status).rate_hz == 0.0)
+        fail(origin, "topics.status.rate_hz",
+             "must be above 0: the heartbeat's rate (status is also published on each change)");
     return config;
 }
 
+namespace {
+
+// What a path is, for the refusal of one that is no regular file (handd's words).
+std::string fileKind(std::filesystem::file_type type) {
+    switch (type) {
+    case std::filesystem::file_type::directory:
+        return "a directory";
+    case std::filesystem::file_type::fifo:
+        return "a FIFO";
+    case std::filesystem::file_type::character:
+        return "a character device";
+    case std::filesystem::file_type::block:
+        return "a block device";
+    case std::filesystem::file_type::socket:
+        return "a socket";
+    default:
+        return "not a file";
+    }
+}
+
+} // namespace
+
 BridgeConfig loadConfig(const std::string& path) {
+    // A directory opens as an empty stream and would parse as an empty file: the defaults, on
+    // domain 0, where the operator meant their file (a FIFO would block the start).
+    std::error_code error;
+    const std::filesystem::file_status status = std::filesystem::status(path, error);
+    if (!error && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status))
+        throw BridgeConfigError(path + ": not a regular file (" + fileKind(status.type()) + ")");
     std::ifstream in(path);
     if (!in)
         throw BridgeConfigError(path + ": cannot be read");

@@ -16,6 +16,9 @@ struct TopicSetting {
     QosSpec qos;
     double rate_hz = 0; // 0: every tick
     bool enabled = true;
+    // tf and markers: every object re-sent at least this often, a slice of the scene per
+    // sample beside the objects that changed (ObjectSchedule); 0: every object every sample.
+    double objects_refresh_hz = 1.0;
 };
 
 struct BridgeConfig {

@@ -53,6 +53,22 @@ void DaemonView::device(const v1::DeviceEvent& event) {
     }
 }
 
+void DaemonView::status(const v1::Status& status) {
+    // The daemon's own counters and rates, as of its reply; the sample ages the frames give
+    // after it are fresher, so they stay.
+    for (const v1::DeviceStatus& fresh : status.devices()) {
+        for (v1::DeviceStatus& device : devices_) {
+            if (device.role() != fresh.role() || device.spec() != fresh.spec() ||
+                device.hand() != fresh.hand())
+                continue;
+            const std::int64_t age = device.last_sample_age_ns();
+            device = fresh;
+            device.set_last_sample_age_ns(age);
+            break;
+        }
+    }
+}
+
 void DaemonView::frame(const v1::Frame& frame) {
     last_tick_ = frame.tick();
     wall_minus_monotonic_ns_ = frame.tick_wall_ns() - frame.tick_monotonic_ns();
@@ -76,8 +92,11 @@ const v1::Object* DaemonView::object(std::int32_t id) const {
 }
 
 double DaemonView::muMax(std::int32_t id) const {
+    // The daemon sends every object's effective µmax (a scene file's object without one has the
+    // default filled in), and proto3 cannot tell 0 from absent: a 0 is a frictionless object's
+    // own, never "unset". The default is for an id the scene does not have.
     const v1::Object* o = object(id);
-    return o != nullptr && o->mu_max() > 0.0 ? o->mu_max() : welcome_.params().mu_max();
+    return o != nullptr ? o->mu_max() : welcome_.params().mu_max();
 }
 
 double DaemonView::sensorRadius(int hand, std::int32_t index) const {

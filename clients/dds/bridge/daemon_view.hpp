@@ -18,6 +18,8 @@ public:
     void scene(const v1::Scene& scene, std::uint64_t first_seq);
     // A device changed state (DeviceEvent).
     void device(const v1::DeviceEvent& event);
+    // A status reply (StatusRequest): the devices' counters, rates, states and last errors.
+    void status(const v1::Status& status);
     // A frame: the clocks' offset and the samples' ages.
     void frame(const v1::Frame& frame);
     void disconnected() { connected_ = false; }
@@ -28,7 +30,8 @@ public:
     const std::vector<v1::Object>& objects() const { return objects_; }
     std::uint64_t sceneFirstSeq() const { return scene_first_seq_; }
     const v1::Object* object(std::int32_t id) const;
-    // The object's µmax: its own, else the daemon's default (Params.mu_max).
+    // The object's µmax as the daemon sent it (0: frictionless); the daemon's default
+    // (Params.mu_max) for an id the scene lacks.
     double muMax(std::int32_t id) const;
     // Sensor `index`'s radius on hand `hand` (0 when the model does not list it).
     double sensorRadius(int hand, std::int32_t index) const;

@@ -25,9 +25,9 @@ std::uint8_t small(int value) {
 
 } // namespace
 
-bool ContactBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, const Names& names) {
+bool ContactBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, const Names& names,
+                          const std::vector<handd_msgs_msg_dds__ObjectGrasp_>& objects) {
     hands_.clear();
-    objects_.clear();
     const int hands = client::handCount(frame);
     for (int h = 0; h < hands; ++h) {
         const client::FrameHand hand = client::frameHand(frame, h, daemon.welcomeMessage());
@@ -60,18 +60,18 @@ bool ContactBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, cons
         out.tracker_stale_ = hand.tracker().stale();
         out.sensors_ = sequence<dds_sequence_handd_msgs_msg_dds__SensorContact_>(sensors);
     }
-    for (const v1::ObjectFrame& o : frame.objects())
-        objects_.push_back({o.id(), small(o.grasp()), o.hand()});
     msg_.header_ = {rosTime(frame.tick_wall_ns()), cText(names.world())};
     msg_.tick_ = frame.tick();
     msg_.seq_ = frame.seq();
     msg_.hands_ = sequence<dds_sequence_handd_msgs_msg_dds__HandContacts_>(hands_);
-    msg_.objects_ = sequence<dds_sequence_handd_msgs_msg_dds__ObjectGrasp_>(objects_);
+    // The sample only reads them (Cyclone's C types hold non-const pointers).
+    auto& grasps = const_cast<std::vector<handd_msgs_msg_dds__ObjectGrasp_>&>(objects);
+    msg_.objects_ = sequence<dds_sequence_handd_msgs_msg_dds__ObjectGrasp_>(grasps);
     return true;
 }
 
 void StatusBuilder::fill(const DaemonView& daemon, const Names& names, std::int64_t now_wall_ns,
-                         std::uint64_t reconnects, std::uint64_t frames_dropped) {
+                         std::uint64_t reconnects, std::uint64_t frames_dropped, bool silent) {
     devices_.clear();
     if (daemon.connected()) {
         for (const v1::DeviceStatus& d : daemon.devices()) {
@@ -92,7 +92,8 @@ void StatusBuilder::fill(const DaemonView& daemon, const Names& names, std::int6
     }
     const v1::Welcome& welcome = daemon.welcomeMessage();
     msg_.header_ = {rosTime(now_wall_ns), cText(names.world())};
-    msg_.daemon_connected_ = daemon.connected();
+    // A session whose daemon says nothing (hung, stopped) is not one a watchdog should trust.
+    msg_.daemon_connected_ = daemon.connected() && !silent;
     msg_.endpoint_ = cText(daemon.endpoint());
     msg_.daemon_version_ = cText(welcome.daemon_version());
     msg_.tick_rate_hz_ = welcome.tick_rate_hz();

@@ -47,10 +47,18 @@ private:
     std::vector<double> position_;
 };
 
-// tf2_msgs/TFMessage: each hand's wrist and OpenXR joints, every object, under the world.
+// The objects of the kept scene (KeptScene::objects()) a sample carries, by position
+// (ObjectSchedule::take()).
+struct ObjectPick {
+    const google::protobuf::RepeatedPtrField<v1::ObjectFrame>* scene = nullptr;
+    const std::vector<int>* positions = nullptr;
+};
+
+// tf2_msgs/TFMessage: each hand's wrist and OpenXR joints, the objects picked, under the world.
 class TfBuilder {
 public:
-    bool fill(const v1::Frame& frame, const v1::Welcome& welcome, Names& names);
+    bool fill(const v1::Frame& frame, const v1::Welcome& welcome, Names& names,
+              const ObjectPick& objects);
     const tf2_msgs_msg_dds__TFMessage_& sample() const { return msg_; }
 
 private:
@@ -59,10 +67,11 @@ private:
 };
 
 // visualization_msgs/MarkerArray: bones (a line list per hand), sensors (a sphere each,
-// coloured by state), objects (by shape, coloured by grasp state).
+// coloured by state), the objects picked (by shape, coloured by grasp state).
 class MarkerBuilder {
 public:
-    bool fill(const v1::Frame& frame, const DaemonView& daemon, Names& names);
+    bool fill(const v1::Frame& frame, const DaemonView& daemon, Names& names,
+              const ObjectPick& objects);
     // The next sample starts by deleting every marker of the objects' namespace (the scene
     // was replaced, and objects it lost must go).
     void sceneReplaced() { clear_objects_ = true; }
@@ -77,25 +86,26 @@ private:
     bool clear_objects_ = true;
 };
 
-// handd_msgs/ContactStates: per hand the sensors' contacts and sample times, the objects'
-// grasp states.
+// handd_msgs/ContactStates: per hand the sensors' contacts and sample times; the grasp states
+// of the objects held and of those just released (GraspSet::take()).
 class ContactBuilder {
 public:
-    bool fill(const v1::Frame& frame, const DaemonView& daemon, const Names& names);
+    bool fill(const v1::Frame& frame, const DaemonView& daemon, const Names& names,
+              const std::vector<handd_msgs_msg_dds__ObjectGrasp_>& objects);
     const handd_msgs_msg_dds__ContactStates_& sample() const { return msg_; }
 
 private:
     handd_msgs_msg_dds__ContactStates_ msg_{};
     std::vector<handd_msgs_msg_dds__HandContacts_> hands_;
     std::array<std::vector<handd_msgs_msg_dds__SensorContact_>, kSides> sensors_;
-    std::vector<handd_msgs_msg_dds__ObjectGrasp_> objects_;
 };
 
-// handd_msgs/Status: the connection, the loop and every device.
+// handd_msgs/Status: the connection, the loop and every device. `silent`: the session's
+// daemon has sent nothing for longer than the bound (docs/dds.md): daemon_connected false.
 class StatusBuilder {
 public:
     void fill(const DaemonView& daemon, const Names& names, std::int64_t now_wall_ns,
-              std::uint64_t reconnects, std::uint64_t frames_dropped);
+              std::uint64_t reconnects, std::uint64_t frames_dropped, bool silent = false);
     const handd_msgs_msg_dds__Status_& sample() const { return msg_; }
 
 private:

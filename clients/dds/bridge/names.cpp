@@ -54,4 +54,8 @@ const std::string& Names::object(std::int32_t id) {
     return it->second;
 }
 
+void Names::pruneObjects(const std::function<bool(std::int32_t)>& keep) {
+    std::erase_if(objects_, [&](const auto& entry) { return !keep(entry.first); });
+}
+
 } // namespace handd::dds

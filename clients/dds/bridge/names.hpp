@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <unordered_map>
 
@@ -37,8 +38,13 @@ public:
     const std::string& bonesNs(int side) const { return bones_ns_[side]; }
     const std::string& sensorsNs(int side) const { return sensors_ns_[side]; }
     const std::string& objectsNs() const { return objects_ns_; }
-    // "<prefix>object_<id>"; kept, so that the reference stays valid.
+    // "<prefix>object_<id>"; kept, so that the reference stays valid until the names are
+    // pruned (pruneObjects).
     const std::string& object(std::int32_t id);
+    // Drops the names of the objects `keep` refuses (on a scene change: the ids the new scene
+    // lacks), so that scenes of ever new ids do not grow the cache without bound.
+    void pruneObjects(const std::function<bool(std::int32_t)>& keep);
+    std::size_t objectNames() const { return objects_.size(); }
 
 private:
     std::string prefix_, world_;

@@ -98,10 +98,11 @@ bool Publisher::write(TopicId id, const void* sample) {
         return true;
     // Rare (a reliable reader that stopped acknowledging beyond the blocking time); one line
     // per thousand keeps a stuck peer from flooding the journal.
-    if (write_errors_++ % 1000 == 0)
+    const std::uint64_t errors = ++write_errors_;
+    if (errors % 1000 == 1)
         std::fprintf(stderr, "handd-dds: write on %s failed: %s (%llu so far)\n",
                      names_[index(id)].c_str(), dds_strretcode(rc),
-                     static_cast<unsigned long long>(write_errors_));
+                     static_cast<unsigned long long>(errors));
     return false;
 }
 

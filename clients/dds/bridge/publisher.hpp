@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -38,7 +39,7 @@ private:
     std::array<dds_entity_t, kTopicCount> topics_{};
     std::array<dds_entity_t, kTopicCount> writers_{};
     std::array<std::string, kTopicCount> names_;
-    std::uint64_t write_errors_ = 0;
+    std::atomic<std::uint64_t> write_errors_{0}; // status is written by the heartbeat thread too
 };
 
 } // namespace handd::dds

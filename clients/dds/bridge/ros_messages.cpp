@@ -98,7 +98,8 @@ bool JointStateBuilder::fill(const v1::Frame& frame, const v1::Welcome& welcome,
     return true;
 }
 
-bool TfBuilder::fill(const v1::Frame& frame, const v1::Welcome& welcome, Names& names) {
+bool TfBuilder::fill(const v1::Frame& frame, const v1::Welcome& welcome, Names& names,
+                     const ObjectPick& objects) {
     transforms_.clear();
     const std_msgs_msg_dds__Header_ head = header(frame, names);
     const int hands = client::handCount(frame);
@@ -118,9 +119,13 @@ bool TfBuilder::fill(const v1::Frame& frame, const v1::Welcome& welcome, Names& 
                                    rosTransform(hand.openxrJoints().Get(k).pose())});
         }
     }
-    for (const v1::ObjectFrame& object : frame.objects())
-        transforms_.push_back(
-            {head, cText(names.object(object.id())), rosTransform(object.world_from_object())});
+    if (objects.scene != nullptr && objects.positions != nullptr) {
+        for (const int i : *objects.positions) {
+            const v1::ObjectFrame& object = objects.scene->Get(i);
+            transforms_.push_back(
+                {head, cText(names.object(object.id())), rosTransform(object.world_from_object())});
+        }
+    }
     if (transforms_.empty())
         return false;
     msg_.transforms_ = {static_cast<std::uint32_t>(transforms_.size()),
@@ -145,7 +150,8 @@ visualization_msgs_msg_dds__Marker_& MarkerBuilder::add(const v1::Frame& frame,
     return m;
 }
 
-bool MarkerBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, Names& names) {
+bool MarkerBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, Names& names,
+                         const ObjectPick& objects) {
     markers_.clear();
     if (clear_objects_) {
         visualization_msgs_msg_dds__Marker_& m = add(frame, names);
@@ -204,7 +210,10 @@ bool MarkerBuilder::fill(const v1::Frame& frame, const DaemonView& daemon, Names
         m.points_ = {static_cast<std::uint32_t>(points.size()),
                      static_cast<std::uint32_t>(points.size()), points.data(), false};
     }
-    for (const v1::ObjectFrame& object : frame.objects()) {
+    const std::vector<int> none;
+    const std::vector<int>& picked = objects.positions != nullptr ? *objects.positions : none;
+    for (const int i : picked) {
+        const v1::ObjectFrame& object = objects.scene->Get(i);
         const v1::Object* model = daemon.object(object.id());
         if (model == nullptr)
             continue;
