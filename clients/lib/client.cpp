@@ -235,9 +235,10 @@ v1::Status Client::resetContacts() {
     return std::move(*impl_->command(std::move(c)).mutable_status());
 }
 
-v1::GloveCalibration Client::calibrate(v1::CalibrationPose pose) {
+v1::GloveCalibration Client::calibrate(v1::CalibrationPose pose, std::uint32_t hand) {
     v1::Control c;
     c.mutable_calibrate()->set_pose(pose);
+    c.mutable_calibrate()->set_hand(hand);
     return std::move(*impl_->command(std::move(c)).mutable_calibration());
 }
 

@@ -175,8 +175,9 @@ public:
     // Drops every contact and grasp.
     v1::Status resetContacts();
     // Takes `pose` from the glove's current reading (CALIBRATION_POSE_DEFAULTS: back to the
-    // layout's defaults); the calibration now in force.
-    v1::GloveCalibration calibrate(v1::CalibrationPose pose);
+    // layout's defaults); the calibration now in force. `hand`: whose glove, on a daemon that
+    // drives two (protocol minor 9; 0, the first, is what a daemon before it calibrates).
+    v1::GloveCalibration calibrate(v1::CalibrationPose pose, std::uint32_t hand = 0);
 
     // The Goodbye that ended the connection, if the server said one.
     const std::optional<v1::Goodbye>& goodbye() const;

@@ -110,6 +110,12 @@ add_test(NAME python_client_scene
 set_tests_properties(python_client_scene PROPERTIES TIMEOUT 60
     ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python")
 
+# The Python client against peers that are not handd, and every parameter set through it.
+add_test(NAME python_client_peers
+    COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_peers.py)
+set_tests_properties(python_client_peers PROPERTIES TIMEOUT 60 LABELS integration
+    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python:${CMAKE_CURRENT_SOURCE_DIR};HANDD_BIN=$<TARGET_FILE:handd>")
+
 # The Python client's hands of a frame (minor 9), on hand-built frames and a one-hand daemon's.
 add_test(NAME python_client_hands
     COMMAND ${HANDD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_python_hands.py)

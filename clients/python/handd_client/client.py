@@ -5,9 +5,11 @@ import socket
 import ssl
 import time
 
+from google.protobuf.message import DecodeError
+
 from . import handd_pb2 as pb
 from .endpoint import is_tls, parse_endpoint
-from .framing import DelimitedReader, encode_delimited, only_records_of
+from .framing import DelimitedReader, FramingError, encode_delimited, only_records_of
 from .hands import frame_hands
 from .scene import SceneStream, carries_objects
 
@@ -27,6 +29,12 @@ PARAMETERS = {
     "mode": pb.PARAMETER_MODE,
     "t_durable": pb.PARAMETER_T_DURABLE,
     "t_release": pb.PARAMETER_T_RELEASE,
+    "epsilon": pb.PARAMETER_EPSILON,
+    "rho": pb.PARAMETER_RHO,
+    "tangency_tolerance": pb.PARAMETER_TANGENCY_TOLERANCE,
+    "mu_over": pb.PARAMETER_MU_OVER,
+    "tau": pb.PARAMETER_TAU,
+    "torsor": pb.PARAMETER_TORSOR,
     # Protocol minor 7: the tracker filter ([tracker] filter, min_cutoff, beta, d_cutoff).
     "tracker.filter": pb.PARAMETER_TRACKER_FILTER,
     "tracker.min_cutoff": pb.PARAMETER_TRACKER_MIN_CUTOFF,
@@ -34,6 +42,18 @@ PARAMETERS = {
     "tracker.d_cutoff": pb.PARAMETER_TRACKER_D_CUTOFF,
 }
 
+# The parameters that take a name, not a number: the SetParameter field and the names
+# (handctl's, config/parameters.cpp).
+CHOICES = {
+    "weighting": ("weighting", {"paper": pb.MOMENT_WEIGHTING_PAPER,
+                                "inverse-square": pb.MOMENT_WEIGHTING_INVERSE_SQUARE}),
+    "mode": ("mode", {"contact": pb.MODE_CONTACT, "grasp": pb.MODE_GRASP,
+                      "coupled": pb.MODE_COUPLED}),
+    "mu_over": ("mu_over", {"tau": pb.MU_OVER_TAU, "step": pb.MU_OVER_STEP}),
+    "torsor": ("torsor", {"mean": pb.TORSOR_MEAN, "sum": pb.TORSOR_SUM}),
+    "tracker.filter": ("tracker_filter", {"off": pb.TRACKER_FILTER_OFF,
+                                          "one-euro": pb.TRACKER_FILTER_ONE_EURO}),
+}
 
 # The protocol this package speaks; the same as wire/version.hpp (its test checks).
 PROTOCOL_MAJOR = 1
@@ -225,7 +245,7 @@ class Client:
         """The next ServerMessage from the socket; None on timeout; ClientError on close."""
         deadline = None if timeout is None else time.monotonic() + max(timeout, 0.0)
         while True:
-            body = self._reader.next()
+            body = self._next_body()
             if body is not None:
                 return self._parse(body)
             if self._sock is None:
@@ -360,15 +380,30 @@ class Client:
             self._reader.feed(data)
             read += len(data)
         while True:
-            body = self._reader.next()
+            body = self._next_body()
             if body is None:
                 return
             yield body
 
+    def _next_body(self):
+        """The next whole message body, None until more arrives. A peer that is not handd
+        (an HTTP server, a wrong port) ends the connection with a ClientError."""
+        try:
+            return self._reader.next()
+        except FramingError as e:
+            self.close()
+            raise ClientError("server sent a bad or oversized length prefix: %s (is it handd?)"
+                              % e, self.goodbye) from e
+
     def _parse(self, body):
         """One ServerMessage from its bytes; a Goodbye is kept for ``goodbye``."""
         m = pb.ServerMessage()
-        m.ParseFromString(body)
+        try:
+            m.ParseFromString(body)
+        except DecodeError as e:
+            self.close()
+            raise ClientError("server sent a message that does not parse (is it handd?)",
+                              self.goodbye) from e
         if m.HasField("goodbye"):
             self.goodbye = m.goodbye
         elif m.HasField("event") and m.event.HasField("scene_changed"):
@@ -459,24 +494,22 @@ class Client:
         return self.control(c, **kw).status
 
     def set_parameter(self, name, value, object_id=None, **kw):
-        """name: mu_max, kt, kr, t_durable, t_release (numbers), weighting
-        ('paper' | 'inverse-square'), mode ('contact' | 'grasp' | 'coupled'); the tracker
-        filter (protocol minor 7): tracker.filter ('off' | 'one-euro'), tracker.min_cutoff,
-        tracker.beta, tracker.d_cutoff (numbers)."""
+        """name: mu_max, kt, kr, t_durable, t_release, epsilon, rho, tangency_tolerance, tau
+        (numbers), weighting ('paper' | 'inverse-square'), mode ('contact' | 'grasp' |
+        'coupled'), mu_over ('tau' | 'step'), torsor ('mean' | 'sum'); the tracker filter
+        (protocol minor 7): tracker.filter ('off' | 'one-euro'), tracker.min_cutoff,
+        tracker.beta, tracker.d_cutoff (numbers). The names and values are handctl's."""
         if name not in PARAMETERS:
             raise ValueError("unknown parameter '%s' (known: %s)" % (name, ", ".join(PARAMETERS)))
         c = pb.Control()
         p = c.set_parameter
         p.parameter = PARAMETERS[name]
-        if name == "weighting":
-            p.weighting = {"paper": pb.MOMENT_WEIGHTING_PAPER,
-                           "inverse-square": pb.MOMENT_WEIGHTING_INVERSE_SQUARE}[value]
-        elif name == "mode":
-            p.mode = {"contact": pb.MODE_CONTACT, "grasp": pb.MODE_GRASP,
-                      "coupled": pb.MODE_COUPLED}[value]
-        elif name == "tracker.filter":
-            p.tracker_filter = {"off": pb.TRACKER_FILTER_OFF,
-                                "one-euro": pb.TRACKER_FILTER_ONE_EURO}[value]
+        if name in CHOICES:
+            field, names = CHOICES[name]
+            if value not in names:
+                raise ValueError("parameter '%s' takes %s, not %r"
+                                 % (name, " | ".join(names), value))
+            setattr(p, field, names[value])
         else:
             p.number = float(value)
         if object_id is not None:

@@ -128,6 +128,8 @@ TEST_F(Helpers, EachSendsItsOwnCommandWithTheToken) {
     EXPECT_EQ(c.resetContacts().daemon_version(), R"(auth_token: "sesame" reset_contacts { })");
     EXPECT_EQ(c.calibrate(v1::CALIBRATION_POSE_FIST).layout(),
               R"(auth_token: "sesame" calibrate { pose: CALIBRATION_POSE_FIST })");
+    EXPECT_EQ(c.calibrate(v1::CALIBRATION_POSE_FLAT, 1).layout(),
+              R"(auth_token: "sesame" calibrate { pose: CALIBRATION_POSE_FLAT hand: 1 })");
     v1::Object ball;
     ball.set_id(7);
     EXPECT_EQ(c.loadScene({ball}).daemon_version(),
