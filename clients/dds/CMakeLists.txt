@@ -26,5 +26,5 @@ handd_module(handd_dds_bridge ${CMAKE_CURRENT_SOURCE_DIR}/bridge
 
 add_executable(handd-dds main.cpp)
 handd_expose(handd-dds ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handd-dds PRIVATE handd_dds_bridge CLI11::CLI11)
+target_link_libraries(handd-dds PRIVATE handd_dds_bridge handd_client_flags CLI11::CLI11)
 handd_cli_source(main.cpp)

@@ -9,6 +9,7 @@
 
 #include "clients/dds/bridge/bridge.hpp"
 #include "clients/dds/bridge/config.hpp"
+#include "clients/flags/command_line.hpp"
 
 namespace {
 
@@ -26,6 +27,7 @@ int main(int argc, char** argv) {
     CLI::App app{"handd-dds: handd's joint states, TF, markers, contacts and status on DDS, "
                  "as ROS 2 (rmw_cyclonedds) names and types them. Network settings: "
                  "CYCLONEDDS_URI (docs/dds.md)."};
+    handd::client_flags::addVersionFlag(app, "handd-dds");
     std::string connect;
     std::string config_path;
     app.add_option("--connect", connect,
@@ -33,7 +35,8 @@ int main(int argc, char** argv) {
                    "file's, else the daemon's default Unix socket");
     app.add_option("--config", config_path,
                    std::string("settings file (default: ") + kDefaultConfig + " when it exists)");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit = handd::client_flags::parseCommandLine(app, argc, argv, "handd-dds"))
+        return *exit;
 
     handd::dds::BridgeConfig config;
     try {
@@ -47,6 +50,14 @@ int main(int argc, char** argv) {
     }
     if (!connect.empty())
         config.connect = connect;
+    // A daemon that is down is waited for; an endpoint that can never parse would be retried
+    // as if it were, forever, so it is refused here, naming where it came from.
+    if (const std::string problem = handd::client_flags::endpointProblem(config.connect);
+        !problem.empty()) {
+        const std::string origin = connect.empty() ? config_path + ": connect" : "--connect";
+        std::fprintf(stderr, "handd-dds: %s: %s\n", origin.c_str(), problem.c_str());
+        return handd::client_flags::kUsageExit;
+    }
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);

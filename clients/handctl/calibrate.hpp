@@ -20,7 +20,9 @@ std::string defaultCalibrationPath();
 
 // The guide reads a line from `in` before each pose ("" go, "s" skip, "q" quit). Exit status:
 // 0 written (or the one step done), 1 nothing written (quit, end of input, the daemon gone),
-// 2 a step refused in one-step mode.
+// 2 a step refused in one-step mode, or the file's path names something other than a regular
+// file (refused before the daemon is asked anything). A symlink is followed: its target is
+// replaced, not the link.
 int runCalibrate(client::Client& c, const CalibrateArgs& args, std::istream& in, std::ostream& out,
                  std::ostream& err);
 

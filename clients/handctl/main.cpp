@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <google/protobuf/util/json_util.h>
 
+#include "clients/flags/command_line.hpp"
 #include "clients/flags/connection_flags.hpp"
 #include "clients/handctl/calibrate.hpp"
 #include "config/parameters.hpp"
@@ -97,7 +98,8 @@ struct Args {
     std::string connect, token, token_file, tls_ca, tls_cert, tls_key, read_token_file;
     bool as_json = false;
     std::string scene_file;
-    double default_mu = 0.0;
+    double default_mu = 0.0; // with --default-mu; else the daemon's mu_max, asked before the load
+    CLI::Option* default_mu_opt = nullptr;
     std::string key, value;
     std::optional<int> object_id;
     handctl::CalibrateArgs calibrate_args;
@@ -121,12 +123,12 @@ void defineCommands(CLI::App& app, Args& a) {
     app.add_flag("--json", a.as_json, "print the reply as canonical JSON");
     a.status = app.add_subcommand("status", "devices, rates, jitter, clients, drops");
     auto* scene = app.add_subcommand("scene", "scene commands");
-    const double mu_default = config::defaultNumber(*config::findParameter("mu_max"));
-    a.default_mu = mu_default;
     a.load = scene->add_subcommand("load", "replace the scene with a TOML scene file");
     a.load->add_option("FILE", a.scene_file, "scene TOML ([[object]] tables)")->required();
-    a.load->add_option("--default-mu", a.default_mu, "mu_max of objects without one")
-        ->default_val(mu_default);
+    a.default_mu_opt = a.load->add_option(
+        "--default-mu", a.default_mu,
+        "mu_max of objects without one (default: the daemon's running [model] mu_max, as when "
+        "it loads the file itself)");
     scene->require_subcommand(1);
     a.set = app.add_subcommand("set", "set a model parameter (handctl params lists them)");
     a.set->add_option("KEY", a.key, config::parameterNames())->required();
@@ -137,27 +139,43 @@ void defineCommands(CLI::App& app, Args& a) {
     a.calibrate = app.add_subcommand(
         "calibrate", "calibrate the glove: flat hand, fist, thumb out; write the calibration file");
     a.calibrate->add_option("--out", a.calibrate_args.out,
-                            "calibration file to write (default " +
-                                handctl::defaultCalibrationPath() + " for the guide)");
+                            "calibration file to write, a regular file or a new path (a "
+                            "symlink's target is replaced); default " +
+                                handctl::defaultCalibrationPath() +
+                                " for the guide, none with --pose");
     a.calibrate->add_option("--pose", a.calibrate_args.pose,
                             "one step only: flat, fist, thumb-out or defaults (no prompts)");
     a.calibrate
         ->add_option("--hand", a.calibrate_args.hand,
                      "the hand whose glove: 0 (default) or, with two hands, 1")
-        ->check(CLI::Range(0u, 1u));
+        ->check(client_flags::integerIn(0, 1));
     app.require_subcommand(1);
 }
 
+// mu_max's row of the parameter table: --default-mu's range and the default a load is
+// checked with before the daemon's own is known.
+const config::ParameterSpec& muSpec() {
+    return *config::findParameter("mu_max");
+}
+
 // The Control the subcommand sends (calibrate sends its own); throws on a bad scene file or
-// parameter.
+// parameter. A scene load without --default-mu is read here with the table's default, so that
+// a bad file is refused before anything is sent; send() reads it again with the daemon's.
 v1::Control controlFor(const Args& a) {
     v1::Control control;
     control.set_auth_token(a.token);
-    if (*a.status)
+    if (*a.status) {
         control.mutable_status();
-    else if (*a.load)
-        config::loadSceneFile(a.scene_file, a.default_mu, *control.mutable_load_scene());
-    else if (*a.set)
+    } else if (*a.load) {
+        const config::ParameterSpec& mu = muSpec();
+        const bool given = a.default_mu_opt->count() > 0;
+        // The flag is blamed for its own value, not the objects of the file that took it.
+        if (given && !(a.default_mu >= mu.min && a.default_mu <= mu.max))
+            throw std::invalid_argument("--default-mu: expected " + config::expectation(mu) +
+                                        ", got " + a.default_mu_opt->as<std::string>());
+        config::loadSceneFile(a.scene_file, given ? a.default_mu : config::defaultNumber(mu),
+                              *control.mutable_load_scene());
+    } else if (*a.set)
         *control.mutable_set_parameter() = config::parseParameter(a.key, a.value, a.object_id);
     else if (*a.reset)
         control.mutable_reset_contacts();
@@ -186,7 +204,11 @@ int send(Args& a, const v1::Control& control) {
         a.calibrate_args.token = a.token;
         return handctl::runCalibrate(c, a.calibrate_args, std::cin, std::cout, std::cerr);
     }
-    if (control.ByteSizeLong() > kUnauthorisedMessageBytes) {
+    // Objects without mu_max take the daemon's running [model] mu_max, as they do when it
+    // loads the file itself (--scene, a reload): its status has it.
+    const bool daemon_mu = *a.load && a.default_mu_opt->count() == 0;
+    v1::Control to_send = control;
+    if (daemon_mu || control.ByteSizeLong() > kUnauthorisedMessageBytes) {
         v1::Control first;
         first.set_auth_token(a.token);
         first.mutable_status();
@@ -195,8 +217,15 @@ int send(Args& a, const v1::Control& control) {
             std::cerr << "handctl: " << authorised.message() << '\n';
             return 2;
         }
+        // A status without its parameters (none of this tree's daemons sends one) leaves the
+        // table's default, which the file was already read with.
+        if (daemon_mu && authorised.status().has_params()) {
+            to_send.clear_load_scene();
+            config::loadSceneFile(a.scene_file, authorised.status().params().mu_max(),
+                                  *to_send.mutable_load_scene());
+        }
     }
-    const auto reply = c.control(control);
+    const auto reply = c.control(to_send);
     if (a.as_json)
         std::cout << json(reply) << '\n';
     else if (!reply.ok())
@@ -212,9 +241,11 @@ int send(Args& a, const v1::Control& control) {
 
 int main(int argc, char** argv) {
     CLI::App app{"handctl: control a running handd"};
+    client_flags::addVersionFlag(app, "handctl");
     Args a;
     defineCommands(app, a);
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit = client_flags::parseCommandLine(app, argc, argv, "handctl"))
+        return *exit;
     if (*a.params) {
         std::cout << config::markdownTable();
         return 0;

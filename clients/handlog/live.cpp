@@ -1,8 +1,10 @@
 // handlog's live mode: subscribe, print each frame (JSON or CSV), optionally record.
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 
@@ -101,7 +103,10 @@ int runLive(const LiveOptions& o) {
     if (o.rate_hz > 0.0) {
         // The tick rate is known only from the Welcome: ask again with the decimation.
         const double tick = c.welcome().tick_rate_hz();
-        const auto n = static_cast<std::uint32_t>(std::max(1.0, std::round(tick / o.rate_hz)));
+        // Bounded before the cast: a tiny rate (1e-9 Hz) gives a decimation beyond uint32.
+        const auto n = static_cast<std::uint32_t>(
+            std::clamp(std::round(tick / o.rate_hz), 1.0,
+                       static_cast<double>(std::numeric_limits<std::uint32_t>::max())));
         if (n > 1)
             c.connect(o.connect, optionsFor(o, n));
     }

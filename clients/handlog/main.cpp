@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/flags/command_line.hpp"
 #include "clients/flags/connection_flags.hpp"
 #include "clients/handlog/commands.hpp"
 #include "handd/client.hpp"
@@ -10,6 +11,7 @@
 int main(int argc, char** argv) {
     using namespace handd::handlog;
     CLI::App app{"handlog: log the frames of a handd daemon (JSON lines or CSV)"};
+    handd::client_flags::addVersionFlag(app, "handlog");
     LiveOptions live;
     bool json = false, csv = false;
     std::string read_token_file;
@@ -18,10 +20,16 @@ int main(int argc, char** argv) {
         "tcp://127.0.0.1:7464", "server.read_token_file");
     auto* json_flag = app.add_flag("--json", json, "one canonical JSON Frame per line (default)");
     app.add_flag("--csv", csv, "a header line, then one row per frame")->excludes(json_flag);
-    app.add_option("--count", live.count, "stop after N frames");
-    app.add_option("--duration", live.duration_s, "stop after S seconds");
+    namespace flags = handd::client_flags;
+    app.add_option("--count", live.count, "stop after N frames (N >= 1)")
+        ->check(flags::countAtLeastOne());
+    app.add_option("--duration", live.duration_s, "stop after S seconds (0 < S <= 1e9)")
+        ->check(flags::positiveNumber(1e9));
     app.add_flag("--every-frame", live.every_frame, "every frame (else the latest at each read)");
-    app.add_option("--rate", live.rate_hz, "frames per second wanted (maps to a decimation)");
+    app.add_option("--rate", live.rate_hz,
+                   "frames per second wanted, > 0 (maps to a decimation; at or above the tick "
+                   "rate: every tick)")
+        ->check(flags::positiveNumber());
     app.add_option("--record", live.record, "write the received frames to FILE");
     const char* all_objects_help =
         "every object of the scene in each frame (JSON objects, CSV cells), kept from the "
@@ -55,7 +63,8 @@ int main(int argc, char** argv) {
     convert->add_flag("--all-objects", convert_all, all_objects_help);
     app.require_subcommand(0, 1);
 
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit = handd::client_flags::parseCommandLine(app, argc, argv, "handlog"))
+        return *exit;
     try {
         if (*play)
             return runPlay(play_file, play_all);

@@ -3,6 +3,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "clients/flags/command_line.hpp"
 #include "clients/flags/connection_flags.hpp"
 #include "clients/handview/app.hpp"
 #include "handd/client.hpp"
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
     using namespace handd::view;
     CLI::App app{"handview: draw the corrected hand, the sensors and the objects a handd "
                  "daemon streams"};
+    handd::client_flags::addVersionFlag(app, "handview");
     AppOptions o;
     std::string size, camera;
     bool joints = false, ghost = false, no_normals = false, depth_sensors = false,
@@ -49,12 +51,15 @@ int main(int argc, char** argv) {
     app.add_option("--dump-frame", o.dump_frame,
                    "snapshot: also write the Welcome and the frame drawn, as a recording")
         ->needs(snapshot);
-    app.add_option("--timeout", o.timeout_s, "snapshot: give up after S seconds (default 30)")
-        ->needs(snapshot);
+    namespace flags = handd::client_flags;
+    app.add_option("--timeout", o.timeout_s,
+                   "snapshot: give up after S seconds, 0 < S <= 1e9 (default 30)")
+        ->needs(snapshot)
+        ->check(flags::positiveNumber(1e9));
     app.add_option("--size", size, "window or image size WxH (default 960x640)");
     app.add_option("--camera", camera,
                    "az,el,dist: azimuth and elevation in degrees (world +z up), distance in m "
-                   "(default -60,25 and a distance that fits the hand)");
+                   "(default 30,45 and a distance that fits the hand); elevation in [-90, 90]");
     app.add_flag("--joints", joints, "draw the 26 OpenXR joints instead of the bones");
     app.add_flag("--ghost", ghost, "also draw the measured hand, translucent");
     app.add_flag("--no-normals", no_normals, "no contact normals");
@@ -62,12 +67,15 @@ int main(int argc, char** argv) {
                  "sensors hidden behind the hand or objects (default: drawn over them)");
     app.add_flag("--no-overlay", no_overlay, "no text");
     app.add_option("--display-rate", o.display_hz,
-                   "frames per second to subscribe to (default: the monitor's, 60 offscreen)");
+                   "frames per second to subscribe to, > 0 (default: the monitor's, 60 "
+                   "offscreen)")
+        ->check(flags::positiveNumber());
     app.add_flag("--paced,!--unpaced", o.paced,
                  "paced LATEST (default; protocol minor 4): the daemon keeps at most its window "
                  "of frames unread, so a slow link gets the newest frame, not a backlog; "
                  "--unpaced: written whenever the daemon's socket queue is empty");
-    CLI11_PARSE(app, argc, argv);
+    if (const auto exit = handd::client_flags::parseCommandLine(app, argc, argv, "handview"))
+        return *exit;
     try {
         if (!read_token_file.empty())
             o.read_token = handd::client::readTokenFile(read_token_file);
@@ -81,7 +89,7 @@ int main(int argc, char** argv) {
         if (!camera.empty())
             o.camera = parseCameraSpec(camera);
     } catch (const CLI::ValidationError& e) {
-        return app.exit(e);
+        return handd::client_flags::usageExit(app, e);
     } catch (const std::invalid_argument& e) {
         std::cerr << "handview: --camera: " << e.what() << '\n';
         return 2;

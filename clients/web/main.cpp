@@ -1,14 +1,18 @@
 // handd-web: the hand in a browser and in Foxglove-protocol viewers (docs/web.md).
+#include <charconv>
 #include <climits>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <system_error>
 
 #include <stdlib.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
+#include "clients/flags/command_line.hpp"
 #include "clients/web/server.hpp"
 
 namespace {
@@ -38,7 +42,9 @@ bool readToken(const std::string& file, std::string& token) {
 } // namespace
 
 int main(int argc, char** argv) {
+    namespace flags = handd::client_flags;
     CLI::App app{"handd-web: HTTP page and foxglove.websocket.v1 gateway in front of handd"};
+    flags::addVersionFlag(app, "handd-web");
     handd::web::ServerOptions options;
     options.roots.page = defaultPageDir();
     options.roots.three = HANDD_WEB_THREE_DIR;
@@ -60,7 +66,7 @@ int main(int argc, char** argv) {
     app.add_option("--tls-handshake-timeout", handshake_s,
                    "seconds from accept to the end of a TLS handshake, then closed")
         ->capture_default_str()
-        ->check(CLI::Range(1, 60));
+        ->check(flags::integerIn(1, 60));
     app.add_option("--viewer-token-file", viewer_token_file,
                    "the viewer token (its first line): viewers beyond loopback sign in with it "
                    "for a session cookie");
@@ -74,18 +80,40 @@ int main(int argc, char** argv) {
     app.add_option("--token-file", token_file,
                    "handd's control token (its first line), for the status channel's "
                    "StatusRequest: needed over TCP or as another user; nothing else uses it");
-    app.add_option("--page-dir", options.roots.page, "the page's files")->capture_default_str();
-    app.add_option("--three-dir", options.roots.three, "three.js's folder (Debian's libjs-three)")
-        ->capture_default_str();
+    auto* page_dir =
+        app.add_option("--page-dir", options.roots.page, "the page's files")->capture_default_str();
+    auto* three_dir = app.add_option("--three-dir", options.roots.three,
+                                     "three.js's folder (Debian's libjs-three)")
+                          ->capture_default_str();
     app.add_option("--max-connections", options.max_connections,
                    "HTTP and WebSocket connections at once")
         ->capture_default_str()
-        ->check(CLI::Range(1, 100000));
+        ->check(flags::integerIn(1, 100000));
     app.add_option("--stall-timeout", stall_s,
                    "seconds a WebSocket may leave its messages undelivered before it is dropped")
         ->capture_default_str()
-        ->check(CLI::Range(1, 3600));
-    CLI11_PARSE(app, argc, argv);
+        ->check(flags::integerIn(1, 3600));
+    if (const auto exit = flags::parseCommandLine(app, argc, argv, "handd-web"))
+        return *exit;
+    // A daemon that is down is waited for; an endpoint that can never parse would be retried
+    // as if it were, forever, so it is refused here.
+    if (const std::string problem = flags::endpointProblem(options.connect); !problem.empty()) {
+        std::fprintf(stderr, "handd-web: --connect: %s\n", problem.c_str());
+        return flags::kUsageExit;
+    }
+    // A missing page folder would serve a 404 for every request.
+    if (page_dir->count() && !std::filesystem::is_directory(options.roots.page)) {
+        std::fprintf(stderr, "handd-web: --page-dir %s: not a folder\n",
+                     options.roots.page.c_str());
+        return flags::kUsageExit;
+    }
+    // Without three.js the page loads blank, its only sign a module error in the browser.
+    if (!std::filesystem::is_directory(options.roots.three)) {
+        std::fprintf(stderr, "handd-web: --three-dir %s: not a folder%s\n",
+                     options.roots.three.c_str(),
+                     three_dir->count() ? "" : " (install libjs-three, or give --three-dir)");
+        return flags::kUsageExit;
+    }
     options.stall_timeout = std::chrono::seconds(stall_s);
     options.tls_handshake_timeout = std::chrono::seconds(handshake_s);
     const std::pair<const std::string*, std::string*> tokens[] = {
@@ -113,15 +141,16 @@ int main(int argc, char** argv) {
     std::string host = listen.substr(0, colon);
     if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
         host = host.substr(1, host.size() - 2);
-    try {
-        const int port = std::stoi(listen.substr(colon + 1));
-        if (port < 0 || port > 65535)
-            throw std::out_of_range("port");
-        options.listen_port = static_cast<std::uint16_t>(port);
-    } catch (const std::exception&) {
+    // Digits only, all of them: stoi would take "17125oops" or "+1" as a port.
+    const std::string port_text = listen.substr(colon + 1);
+    unsigned port = 0;
+    const auto [end, error] =
+        std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
+    if (error != std::errc{} || end != port_text.data() + port_text.size() || port > 65535) {
         std::fprintf(stderr, "handd-web: --listen: bad port in %s\n", listen.c_str());
         return 2;
     }
+    options.listen_port = static_cast<std::uint16_t>(port);
     options.listen_address = host;
     return handd::web::runServer(options);
 }

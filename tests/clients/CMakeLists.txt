@@ -146,3 +146,22 @@ if(NOT HANDD_SANITIZE)
     set_tests_properties(python_client_pip_install PROPERTIES TIMEOUT 300 LABELS integration
         ENVIRONMENT "HANDD_BIN=$<TARGET_FILE:handd>;HANDD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()
+
+# Every client's command line: --version, usage errors exit 2, range checks, handd-web's and
+# handd-dds's refusal of an endpoint that can never parse (the real binaries, no daemon).
+add_executable(test_client_cli test_client_cli.cpp)
+handd_test_pch(test_client_cli)
+target_link_libraries(test_client_cli PRIVATE handd_test_daemon GTest::gtest_main)
+target_compile_definitions(test_client_cli PRIVATE HANDVIEW_BIN="$<TARGET_FILE:handview>")
+add_dependencies(test_client_cli handd handctl handlog handview)
+if(TARGET handd-web)
+    target_compile_definitions(test_client_cli PRIVATE HANDD_WEB_BIN="$<TARGET_FILE:handd-web>")
+    add_dependencies(test_client_cli handd-web)
+endif()
+if(TARGET handd-dds)
+    # LoopbackDds (tests/dds) keeps the bridge's DDS on this machine.
+    target_link_libraries(test_client_cli PRIVATE handd_test_dds)
+    target_compile_definitions(test_client_cli PRIVATE HANDD_DDS_BIN="$<TARGET_FILE:handd-dds>")
+    add_dependencies(test_client_cli handd-dds)
+endif()
+gtest_discover_tests(test_client_cli DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS integration)

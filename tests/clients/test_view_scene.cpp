@@ -88,6 +88,11 @@ TEST(ViewCamera, SpecParsesAndRefusesWhatIsNotAzElDist) {
     EXPECT_THROW(parseCameraSpec("30,x,1"), std::invalid_argument);
     EXPECT_THROW(parseCameraSpec("30,60,0"), std::invalid_argument);
     EXPECT_THROW(parseCameraSpec("30,60,1,2"), std::invalid_argument);
+    // An elevation is within the poles: [-90, 90] degrees.
+    EXPECT_DOUBLE_EQ(*parseCameraSpec("0,90,1").elevation_deg, 90.0);
+    EXPECT_DOUBLE_EQ(*parseCameraSpec("0,-90,1").elevation_deg, -90.0);
+    EXPECT_THROW(parseCameraSpec("0,100,1"), std::invalid_argument);
+    EXPECT_THROW(parseCameraSpec("0,-90.5,1"), std::invalid_argument);
 }
 
 TEST(ViewScene, SensorsAtTheirDisplayedCentresColouredByState) {

@@ -24,6 +24,10 @@ CameraSpec parseCameraSpec(std::string_view text) {
     }
     if (!(v[2] > 0.0))
         throw std::invalid_argument("the distance in az,el,dist must be positive");
+    // An elevation is an angle above the xy plane: past ±90 it would be the other azimuth's
+    // (the camera draws at most ±89, where its +z up is still defined).
+    if (v[1] < -90.0 || v[1] > 90.0)
+        throw std::invalid_argument("the elevation in az,el,dist must be in [-90, 90] degrees");
     return {v[0], v[1], v[2]};
 }
 
