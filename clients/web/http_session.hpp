@@ -168,7 +168,13 @@ private:
         if (ws::is_upgrade(request))
             return upgrade(std::move(request));
         if (request.method() != http::verb::get && request.method() != http::verb::head)
-            return respond(request, http::status::method_not_allowed, "GET only\n", "text/plain");
+            // A 405 names the methods the target has (RFC 9110 15.5.6).
+            return respond(request, http::status::method_not_allowed, "GET only\n", "text/plain",
+                           {{"Allow", "GET, HEAD"}});
+        // Browsers ask for it whatever the page says (a viewer's other tabs, a bookmark): no
+        // icon, and no 404 in the log at every page load.
+        if (target == "/favicon.ico")
+            return respond(request, http::status::no_content, "", "image/x-icon");
         const StaticFile file = serveStatic(host_.options().roots, target);
         if (file.status != 200)
             host_.counters().count("HTTP " + std::to_string(file.status), loggable(target));

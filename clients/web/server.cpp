@@ -10,6 +10,7 @@
 
 #include <openssl/ssl.h>
 
+#include "clients/web/core/file_limit.hpp"
 #include "clients/web/core/outbox.hpp"
 #include "clients/web/core/send_pace.hpp"
 #include "clients/web/core/source.hpp"
@@ -39,6 +40,8 @@ public:
         bool operator==(const Wants&) const = default;
     };
     virtual Wants refreshWants() = 0;
+    // A text message to this viewer alone (the link's status).
+    virtual void notice(const std::string& json) = 0;
 };
 
 template <class Stream>
@@ -49,6 +52,7 @@ public:
     void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) override;
     void close(const char* why);
     Wants refreshWants() override { return told_ = wants(); }
+    void notice(const std::string& json) override;
 
 private:
     void closeAborted();
@@ -91,6 +95,7 @@ public:
         : options_(options)
         , access_(options.viewer_token, options.require_viewer_token)
         , acceptor_(io_)
+        , accept_pause_(io_)
         , signals_(io_, SIGINT, SIGTERM) {}
 
     int run();
@@ -112,10 +117,16 @@ public:
         asio::post(io_, [this, p] { publish(Channel::Event, p); });
     }
     void onStatus(PayloadPtr p) override {
-        asio::post(io_, [this, p] { status_ = p, publish(Channel::Status, p); });
+        asio::post(io_, [this, p] {
+            // One the status thread read before the link went down (or before the frames'
+            // link is up) would latch a daemon that is not there.
+            if (handd_up_)
+                status_ = p, publish(Channel::Status, p);
+        });
     }
     void onLink(bool connected, const std::string& what) override {
         std::fprintf(stderr, "handd-web: handd %s: %s\n", connected ? "up" : "down", what.c_str());
+        asio::post(io_, [this, connected, what] { link(connected, what); });
     }
     bool wants(Channel channel, std::int64_t now_ns) const override {
         const auto& at = channel == Channel::Scene ? scene_wanted_at_ : frame_wanted_at_;
@@ -153,9 +164,36 @@ public:
     void opened() override { ++open_; }
     void closed() override { --open_; }
     const std::string& sessionId() const { return session_id_; }
+    // The warning status a viewer gets at connect while handd is down ("" while it is up).
+    const std::string& linkNotice() const { return link_notice_; }
 
 private:
     void accept();
+    // handd's link lost: nothing it last said is latched (a new viewer would take a dead
+    // daemon's Status and Welcome for a live one), and every viewer is told, as a Foxglove
+    // warning status, until it is back.
+    void link(bool connected, const std::string& what) {
+        if (connected) {
+            handd_up_ = true;
+            if (link_notice_.empty())
+                return;
+            link_notice_.clear();
+            notifyAll(removeStatusJson(kLinkStatusId));
+            // Without the id: a note, not a status that stays shown.
+            notifyAll(statusJson(0, "handd is up again: " + what));
+            return;
+        }
+        handd_up_ = false;
+        status_.reset();
+        welcome_.reset();
+        link_notice_ = statusJson(1, "handd is down: " + what + " (retrying)", kLinkStatusId);
+        notifyAll(link_notice_);
+    }
+    void notifyAll(const std::string& json) {
+        const std::vector<std::shared_ptr<Viewer>> all(sessions_.begin(), sessions_.end());
+        for (const auto& s : all)
+            s->notice(json);
+    }
     void publish(Channel channel, const PayloadPtr& payload) {
         const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
         // A copy: a session that fails closes and removes itself meanwhile.
@@ -170,11 +208,15 @@ private:
     std::size_t open_ = 0; // before io_: its handlers' sessions count down as they go
     asio::io_context io_{1};
     tcp::acceptor acceptor_;
+    asio::steady_timer accept_pause_; // accept's back-off while descriptors are out
+    AcceptBackoff backoff_;
     asio::signal_set signals_;
     std::unordered_set<std::shared_ptr<Viewer>> sessions_;
     std::atomic<std::int64_t> frame_wanted_at_{Outbox::kNever};
     std::atomic<std::int64_t> scene_wanted_at_{Outbox::kNever};
     PayloadPtr welcome_, status_;
+    bool handd_up_ = false;   // the frames' link to handd (Source's onLink)
+    std::string link_notice_; // statusJson of the link's warning while handd is down
     Counters counters_;
     std::string session_id_ =
         std::to_string(std::chrono::system_clock::now().time_since_epoch().count());
@@ -212,6 +254,8 @@ template <class Stream> void WsSession<Stream>::start(Request request) {
         }
         self->outbox_.queueText(serverInfoJson(self->gateway_.sessionId()));
         self->outbox_.queueText(advertiseJson());
+        if (!self->gateway_.linkNotice().empty())
+            self->outbox_.queueText(self->gateway_.linkNotice());
         self->pump();
         self->read();
     });
@@ -269,6 +313,14 @@ template <class Stream> void WsSession<Stream>::reply(int level, const std::stri
         close("slow consumer (status replies)");
 }
 
+template <class Stream> void WsSession<Stream>::notice(const std::string& json) {
+    if (closed_)
+        return;
+    if (!outbox_.queueText(json))
+        return close("slow consumer (status replies)");
+    pump();
+}
+
 template <class Stream> void WsSession<Stream>::onMessage() {
     const std::string text = beast::buffers_to_string(in_.data());
     in_.consume(in_.size());
@@ -306,7 +358,7 @@ template <class Stream> void WsSession<Stream>::onMessage() {
         break;
     case ClientOp::Kind::Unsupported:
     case ClientOp::Kind::Invalid:
-        gateway_.counters().count("client message refused", op.error);
+        gateway_.counters().count("client message refused", op.loggable);
         reply(2, op.error);
         break;
     }
@@ -400,6 +452,9 @@ void Gateway::accept() {
         if (ec == asio::error::operation_aborted)
             return;
         if (!ec) {
+            if (const std::string line = backoff_.succeeded(std::chrono::steady_clock::now());
+                !line.empty())
+                std::fprintf(stderr, "handd-web: %s\n", line.c_str());
             if (open_ >= options_.max_connections) {
                 counters_.count("connection refused: at max_connections");
                 beast::error_code ignored;
@@ -428,6 +483,19 @@ void Gateway::accept() {
                         *this, beast::tcp_stream(std::move(socket)), loopback, std::move(key))
                         ->start();
             }
+        } else if (ec.category() == asio::error::get_system_category() &&
+                   AcceptBackoff::exhausted(ec.value())) {
+            // The connection stays in the backlog: an accept now would fail at once again.
+            std::string line;
+            const auto pause = backoff_.failed(ec.message(), open_, options_.max_connections, line);
+            if (!line.empty())
+                std::fprintf(stderr, "handd-web: %s\n", line.c_str());
+            accept_pause_.expires_after(pause);
+            accept_pause_.async_wait([this](beast::error_code e) {
+                if (!e)
+                    accept();
+            });
+            return;
         } else {
             counters_.count("accept failed", ec.message());
         }
@@ -447,6 +515,12 @@ int Gateway::run() {
             return 2;
         }
     }
+    // A connection past the descriptors would fail at accept, not be closed there as
+    // --max-connections says: the soft limit is raised to fit, or the cap lowered to it.
+    const FileLimit files = fitFileLimit(options_.max_connections);
+    if (!files.warning.empty())
+        std::fprintf(stderr, "handd-web: warning: %s\n", files.warning.c_str());
+    options_.max_connections = files.max_connections;
     beast::error_code ec;
     const auto address = asio::ip::make_address(options_.listen_address, ec);
     if (ec) {
@@ -494,6 +568,7 @@ int Gateway::run() {
     std::fflush(stdout);
     accept();
     signals_.async_wait([this](beast::error_code, int) {
+        accept_pause_.cancel();
         acceptor_.close();
         io_.stop();
     });

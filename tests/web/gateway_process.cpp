@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -16,19 +17,24 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 namespace handd::testing {
 
-GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args) {
+GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args,
+                               std::pair<unsigned long, unsigned long> nofile) {
     char tmpl[] = "/tmp/handd-web-XXXXXX";
     if (mkdtemp(tmpl) == nullptr)
         throw std::runtime_error("mkdtemp failed");
     dir_ = tmpl;
-    std::vector<std::string> args = {HANDD_WEB_BIN, "--connect", endpoint, "--listen",
-                                     "127.0.0.1:0"};
+    // HANDD_WEB_TEST_BIN: another handd-web to run the tests against (an older build, to see
+    // a test fail without its fix).
+    const char* other = std::getenv("HANDD_WEB_TEST_BIN");
+    std::vector<std::string> args = {other != nullptr && *other != '\0' ? other : HANDD_WEB_BIN,
+                                     "--connect", endpoint, "--listen", "127.0.0.1:0"};
     args.insert(args.end(), extra_args.begin(), extra_args.end());
     int out[2];
     if (pipe2(out, O_CLOEXEC) != 0)
@@ -41,6 +47,14 @@ GatewayProcess::GatewayProcess(const std::string& endpoint, std::vector<std::str
         const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
         if (e >= 0)
             dup2(e, 2);
+        rlimit limit{};
+        if ((nofile.first > 0 || nofile.second > 0) && getrlimit(RLIMIT_NOFILE, &limit) == 0) {
+            if (nofile.second > 0)
+                limit.rlim_max = nofile.second;
+            if (nofile.first > 0)
+                limit.rlim_cur = nofile.first;
+            setrlimit(RLIMIT_NOFILE, &limit);
+        }
         execChild(std::move(args));
     }
     ::close(out[1]);

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <sys/types.h>
@@ -12,7 +13,10 @@ class GatewayProcess {
 public:
     // handd-web --connect `endpoint` --listen 127.0.0.1:0 plus `extra_args`; waits for the URL
     // it prints, http:// or https:// (throws if it exits or prints none within 10 s).
-    GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args = {});
+    // `nofile`: the child's RLIMIT_NOFILE (soft, hard; 0 leaves one as it is), set before it
+    // execs.
+    GatewayProcess(const std::string& endpoint, std::vector<std::string> extra_args = {},
+                   std::pair<unsigned long, unsigned long> nofile = {0, 0});
     ~GatewayProcess();
     GatewayProcess(const GatewayProcess&) = delete;
     GatewayProcess& operator=(const GatewayProcess&) = delete;

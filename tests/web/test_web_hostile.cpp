@@ -1,10 +1,13 @@
 // Hostile WebSocket input and idle crowds leave a healthy viewer its frames.
+#include <cstdio>
+#include <fstream>
 #include <thread>
 #include <vector>
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <stdlib.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -146,6 +149,43 @@ TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
     for (const int fd : idle)
         ::close(fd);
     expectFrames(viewer, 10, *gateway_);
+}
+
+// A client's text never reaches the log as it is: an op named with the viewer token (a
+// viewer who pasted it into the wrong field) is refused, and the log gives its length alone;
+// a Foxglove op the gateway does not take is still named.
+TEST(WebLog, AnUnknownOpsNameIsNotLogged) {
+    constexpr const char* kToken = "viewer-token-0123456789abcdef0123456789abcdef";
+    char tmpl[] = "/tmp/handd-web-log-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const std::string file = std::string(tmpl) + "/viewer.token";
+    std::ofstream(file) << kToken << "\n";
+    DaemonProcess daemon;
+    {
+        // Loopback needs no token here: the viewer comes in without signing in.
+        GatewayProcess gateway(daemon.unix(), {"--viewer-token-file", file});
+        WsClient c(gateway.port());
+        c.sendText(std::string(R"({"op":")") + kToken + R"("})");
+        c.sendText(R"({"op":"getParameters","parameterNames":[]})");
+        int refused = 0;
+        WsClient::Message m;
+        while (refused < 2 && c.read(m, std::chrono::seconds(5)))
+            if (m.text && m.data.find("\"level\":2") != std::string::npos)
+                ++refused;
+        EXPECT_EQ(refused, 2);
+        for (int i = 0; i < 100 && gateway.log().find("getParameters") == std::string::npos; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        const std::string log = gateway.log();
+        EXPECT_EQ(log.find(kToken), std::string::npos) << log;
+        EXPECT_EQ(log.find("viewer-token-"), std::string::npos) << log; // no part of it either
+        EXPECT_NE(log.find("client message refused: an op unknown to foxglove.websocket.v1 "
+                           "(its name 45 bytes, not shown)"),
+                  std::string::npos)
+            << log;
+        EXPECT_NE(log.find("op \"getParameters\" is not supported"), std::string::npos) << log;
+    }
+    std::remove(file.c_str());
+    ::rmdir(tmpl);
 }
 
 } // namespace

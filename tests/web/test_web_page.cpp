@@ -3,6 +3,7 @@
 // and the plots moving between two screenshots.
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <regex>
 #include <stdexcept>
 #include <string>
@@ -10,6 +11,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <stdlib.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -240,6 +242,58 @@ TEST_F(WebTls, ThePageOverHttpsSignsInAndShowsTheHandTheSphereAndMovingPlots) {
                    (r > 130 && g > 140 && b > 150 && r < 160); // free
         });
     EXPECT_GT(states, 200) << "the contact-state timeline is empty";
+}
+
+// handd stopped under the page: its link indicator says so, and its devices are not shown as
+// streaming (the last Status was a daemon that is gone), in a page loaded meanwhile too; handd
+// back on the same socket, the page is connected again.
+TEST(WebPage, ThePageSaysWhenHanddIsDown) {
+    char tmpl[] = "/tmp/handd-web-page-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const std::string dir = tmpl, socket = dir + "/handd.sock";
+    auto daemon =
+        std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
+    {
+        GatewayProcess gateway("unix:" + socket);
+        Chromium chromium(dir);
+        ASSERT_NE(chromium.port(), 0) << "chromium did not start";
+        DevTools dev(chromium.port(), chromium.path());
+        dev.open(gateway.url());
+        const auto waitFor = [&](const std::string& condition, int seconds) {
+            double ok = 0;
+            for (int i = 0; i < seconds * 10 && ok != 1; ++i) {
+                std::this_thread::sleep_for(std::chrono::milliseconds(100));
+                ok = dev.number("(" + condition + ") ? 1 : 0");
+            }
+            return ok == 1;
+        };
+        const std::string link = "document.getElementById('link').textContent";
+        const std::string devices = "document.getElementById('devices').textContent";
+        ASSERT_TRUE(
+            waitFor("window.handd && window.handd.applied > 0 && " + link + " === 'connected'", 60))
+            << gateway.log();
+        ASSERT_TRUE(waitFor(devices + ".includes('streaming')", 30)) << gateway.log();
+
+        daemon.reset();
+        EXPECT_TRUE(waitFor(link + " === 'handd down'", 20)) << gateway.log();
+        EXPECT_TRUE(waitFor(devices + ".startsWith('handd is down')", 5)) << gateway.log();
+        EXPECT_EQ(dev.number("document.getElementById('link').className === 'bad' ? 1 : 0"), 1);
+        // A page loaded while handd is down.
+        dev.number("location.reload(), 1");
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+        EXPECT_TRUE(
+            waitFor(link + " === 'handd down' && " + devices + ".startsWith('handd is down')", 30))
+            << gateway.log();
+        EXPECT_EQ(dev.number(devices + ".includes('streaming') ? 1 : 0"), 0);
+
+        daemon =
+            std::make_unique<DaemonProcess>(std::vector<std::string>{"--listen", "unix:" + socket});
+        EXPECT_TRUE(waitFor(link + " === 'connected'", 20)) << gateway.log();
+        EXPECT_TRUE(waitFor(devices + ".includes('streaming')", 30)) << gateway.log();
+    }
+    daemon.reset();
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
 }
 #endif
 

@@ -1,6 +1,7 @@
 // Channel table, schemas and the JSON side of foxglove.websocket.v1.
 #include "clients/web/core/channels.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -59,7 +60,24 @@ ClientOp invalid(std::string why) {
     ClientOp op;
     op.kind = ClientOp::Kind::Invalid;
     op.error = std::move(why);
+    op.loggable = op.error; // handd-web's own words alone
     return op;
+}
+
+// The client ops of foxglove.websocket.v1 that handd-web does not take: the log names these;
+// any other op name is the client's text, and the log gives its length alone.
+bool foxgloveOp(std::string_view name) {
+    static constexpr std::string_view kOps[] = {"clientAdvertise",
+                                                "clientUnadvertise",
+                                                "getParameters",
+                                                "setParameters",
+                                                "subscribeParameterUpdates",
+                                                "unsubscribeParameterUpdates",
+                                                "subscribeConnectionGraph",
+                                                "unsubscribeConnectionGraph",
+                                                "fetchAsset",
+                                                "serviceCallRequest"};
+    return std::find(std::begin(kOps), std::end(kOps), name) != std::end(kOps);
 }
 
 } // namespace
@@ -143,6 +161,16 @@ std::string statusJson(int level, std::string_view message) {
         -1, ' ', false, json::error_handler_t::replace);
 }
 
+std::string statusJson(int level, std::string_view message, std::string_view id) {
+    return json{{"op", "status"}, {"level", level}, {"message", message}, {"id", id}}.dump(
+        -1, ' ', false, json::error_handler_t::replace);
+}
+
+std::string removeStatusJson(std::string_view id) {
+    return json{{"op", "removeStatus"}, {"statusIds", json::array({id})}}.dump(
+        -1, ' ', false, json::error_handler_t::replace);
+}
+
 ClientOp parseClientOp(std::string_view text) {
     const json doc = json::parse(text, nullptr, false);
     if (doc.is_discarded() || !doc.is_object())
@@ -208,6 +236,9 @@ ClientOp parseClientOp(std::string_view text) {
     }
     out.kind = ClientOp::Kind::Unsupported;
     out.error = "op \"" + name.substr(0, 64) + "\" is not supported by handd-web";
+    out.loggable = foxgloveOp(name) ? out.error
+                                    : "an op unknown to foxglove.websocket.v1 (its name " +
+                                          std::to_string(name.size()) + " bytes, not shown)";
     return out;
 }
 

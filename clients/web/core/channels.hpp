@@ -39,6 +39,11 @@ std::string base64(std::string_view bytes);
 std::string serverInfoJson(const std::string& session_id);
 std::string advertiseJson(); // every channel, schemas included (built once, then cached)
 std::string statusJson(int level, std::string_view message); // 0 info, 1 warning, 2 error
+// A status with an id (Foxglove shows one per id, until a removeStatus of it), and its removal.
+std::string statusJson(int level, std::string_view message, std::string_view id);
+std::string removeStatusJson(std::string_view id);
+// The id of the status that says handd is down (a warning, removed when it is back).
+inline constexpr const char* kLinkStatusId = "handd-link";
 
 // What a client sent in a text message. Subscriptions may carry "maxRateHz", handd-web's
 // extension (docs/web.md): at most that many messages a second on that subscription.
@@ -56,6 +61,10 @@ struct ClientOp {
     std::vector<SubscribeItem> subscribe;
     std::vector<std::uint32_t> unsubscribe; // Unsubscribe: the ids; Ack: the one id
     std::string error; // Invalid / Unsupported: what was wrong, for the status reply
+    // The same for the log: never the client's own text (an op's name could be anything, the
+    // viewer token pasted into it included), only handd-web's words, a Foxglove op's name and
+    // a length.
+    std::string loggable;
 };
 // At most kMaxItemsPerOp items per message; a message with more, bad JSON, a missing or
 // mistyped field or an id beyond 32 bits is Invalid.

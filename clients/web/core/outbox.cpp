@@ -52,12 +52,18 @@ bool Outbox::ack(std::uint32_t id) {
 }
 
 bool Outbox::offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) {
+    if (!isLatest(channel)) {
+        // Against the budget once for all of its subscriptions: two of one channel take a large
+        // message twice, and the second must not find the first "already waiting".
+        const auto takers = static_cast<std::size_t>(std::count_if(
+            subs_.begin(), subs_.end(), [&](const Sub& s) { return s.channel == channel; }));
+        if (takers > 0 && !fits(takers * payload->bytes.size()))
+            return false;
+    }
     for (auto& s : subs_) {
         if (s.channel != channel)
             continue;
         if (!isLatest(channel)) {
-            if (queued_bytes_ + payload->bytes.size() > limits_.max_queued_bytes)
-                return false;
             s.queue.push_back(payload);
             queued_bytes_ += payload->bytes.size();
             continue;
@@ -81,8 +87,14 @@ void Outbox::offerTo(std::uint32_t subscription, const PayloadPtr& payload) {
         s->latest = payload;
 }
 
+bool Outbox::fits(std::size_t bytes) const {
+    // One message over the budget alone in the queue is one large message (a scene of 16,384
+    // objects' SceneChanged is 1.7 MB), not a slow viewer; behind another it is.
+    return queued_bytes_ == 0 || queued_bytes_ + bytes <= limits_.max_queued_bytes;
+}
+
 bool Outbox::queueText(std::string json) {
-    if (queued_bytes_ + json.size() > limits_.max_queued_bytes)
+    if (!fits(json.size()))
         return false;
     queued_bytes_ += json.size();
     texts_.push_back(std::move(json));

@@ -34,6 +34,7 @@ public:
     struct Limits {
         std::size_t max_subscriptions = 16;
         // Text messages and EVERY channels' messages waiting: beyond, the viewer is too slow.
+        // A message larger than this is taken into an empty queue all the same.
         std::size_t max_queued_bytes = 1 << 20;
     };
     Outbox() = default;
@@ -49,7 +50,8 @@ public:
 
     // A message of `channel` at `now_ns` (any monotonic clock). A LATEST channel's replaces the
     // one still waiting (newest wins), unless the subscription's maxRateHz says it is not yet
-    // due; an EVERY channel's is queued. false: the queue's budget is spent.
+    // due; an EVERY channel's is queued. false: the queue's budget is spent (a message over
+    // the whole budget is taken while nothing else waits: it is large, not the viewer slow).
     bool offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns);
     // The newest message of a latched channel, for a subscription just made to it.
     void offerTo(std::uint32_t subscription, const PayloadPtr& payload);
@@ -80,6 +82,7 @@ private:
         std::deque<PayloadPtr> queue;          // EVERY: in order
     };
     Sub* find(std::uint32_t id);
+    bool fits(std::size_t bytes) const;
 
     Limits limits_;
     std::vector<Sub> subs_;

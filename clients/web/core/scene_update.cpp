@@ -213,6 +213,18 @@ void buildSceneUpdate(const v1::Welcome& welcome, const SceneShapes& shapes, con
         stamp(e, frame, kHandIds[h]);
         addHand(client::frameHand(frame, h, welcome), client::handModel(welcome, h), e);
     }
+    // A hand this frame lacks (handd restarted with one, or its second dropped) is deleted: an
+    // entity stays drawn until replaced or deleted (its lifetime is 0). In every update, not
+    // once: a viewer takes the newest update at its own rate and may never see a given one,
+    // and a deletion of an entity it does not have is nothing to it. "objects" needs none: it
+    // is always sent, every object of the scene in it, and replaces the last one whole.
+    for (int h = std::max(hands, 0); h < client::kMaxHands; ++h) {
+        auto& d = *out.add_deletions();
+        d.set_type(foxglove::SceneEntityDeletion::MATCHING_ID);
+        d.set_id(kHandIds[h]);
+        d.mutable_timestamp()->set_seconds(frame.tick_wall_ns() / 1000000000);
+        d.mutable_timestamp()->set_nanos(static_cast<int>(frame.tick_wall_ns() % 1000000000));
+    }
     auto& objects = *out.add_entities();
     stamp(objects, frame, "objects");
     addObjects(shapes, frame, objects);

@@ -30,7 +30,7 @@ private:
 // its normal; "objects": every object by its shape, coloured by its grasp. `frame` has every
 // object (the client library's complete_objects), `welcome` the shapes and sensor radii, as of
 // the frame (its scene replaced on SceneChanged), `shapes` its scene's. Frame id "world",
-// handd's world axes.
+// handd's world axes. Every hand id the frame lacks gets a MATCHING_ID deletion.
 void buildSceneUpdate(const v1::Welcome& welcome, const SceneShapes& shapes, const v1::Frame& frame,
                       foxglove::SceneUpdate& out);
 

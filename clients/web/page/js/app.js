@@ -12,6 +12,8 @@ const plots = new Plots($('mu'), $('timeline'), SPAN_S);
 $('span-s').textContent = SPAN_S;
 
 let welcome = null, status = null;
+// The WebSocket's state, and the gateway's word that handd is down (its text; null: up).
+let linkText = 'connecting', linkOk = false, daemonDown = null;
 // The scene's objects by id, taken from each Welcome once: a frame looks its objects up in it
 // (made for every frame, it parsed the whole scene of the Welcome again 60 times a second).
 let objectsById = new Map();
@@ -35,7 +37,23 @@ new FoxgloveClient(url, [
     objectsById = new Map(welcome.msg(6).msgs(1).map((o) => [o.num(1), o]));
   }
   else if (topic === '/handd/status') status = new Msg(bytes.slice());
-}, (text, ok) => { $('link').textContent = text; $('link').className = ok ? 'ok' : 'bad'; });
+}, (text, ok) => {
+  // A new connection: the gateway says again, at once, if handd is still down.
+  linkText = text; linkOk = ok; daemonDown = null;
+  showLink();
+}, (up, message) => {
+  // The last Status was a daemon that is gone: the devices are not "streaming" now.
+  daemonDown = up ? null : message;
+  if (!up) status = null;
+  showLink();
+});
+
+function showLink() {
+  const down = linkOk && daemonDown !== null;
+  $('link').textContent = down ? 'handd down' : linkText;
+  $('link').className = down ? 'bad' : linkOk ? 'ok' : 'bad';
+  $('link').title = down ? daemonDown : '';
+}
 
 $('pause').onclick = () => {
   paused = !paused;
@@ -98,7 +116,9 @@ function text() {
   }
   // The daemon's status when the gateway may ask for it, else the devices its Welcome listed.
   const devices = status ? status.msgs(1) : welcome ? welcome.msgs(11) : null;
-  if (devices) {
+  if (daemonDown !== null) {
+    $('devices').textContent = daemonDown;
+  } else if (devices) {
     const roles = { 1: 'glove', 2: 'tracker' }, states = { 1: 'connecting', 2: 'streaming', 3: 'LOST' };
     const lines = devices.map((d) =>
       `${(roles[d.num(1)] || '?').padEnd(8)} ${states[d.num(8)] || (d.bool(3) ? 'up' : 'down')}` +

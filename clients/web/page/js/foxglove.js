@@ -1,12 +1,14 @@
 // A foxglove.websocket.v1 client for the page: advertise, subscribe by topic, Message Data.
 
 export class FoxgloveClient {
-  // onMessage(topic, Uint8Array payload, timestamp_ns); onState(text, ok)
-  constructor(url, subscriptions, onMessage, onState) {
+  // onMessage(topic, Uint8Array payload, timestamp_ns); onState(text, ok); onDaemon(up, text):
+  // the gateway's word on its link to handd (its "handd-link" status while handd is down).
+  constructor(url, subscriptions, onMessage, onState, onDaemon = () => {}) {
     this.url = url;
     this.wanted = subscriptions; // [{topic, maxRateHz}]
     this.onMessage = onMessage;
     this.onState = onState;
+    this.onDaemon = onDaemon;
     this.topics = new Map(); // subscription id -> topic
     this.acked = new Set();  // subscriptions whose every message this client acknowledges
     this.connect();
@@ -55,6 +57,10 @@ export class FoxgloveClient {
         subs.push(sub);
       }
       this.ws.send(JSON.stringify({ op: 'subscribe', subscriptions: subs }));
+    } else if (msg.op === 'status' && msg.id === 'handd-link') {
+      this.onDaemon(msg.level === 0, msg.message);
+    } else if (msg.op === 'removeStatus' && (msg.statusIds || []).includes('handd-link')) {
+      this.onDaemon(true, '');
     } else if (msg.op === 'status' && msg.level > 0) {
       console.warn('handd-web:', msg.message);
     }
