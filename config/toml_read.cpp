@@ -56,6 +56,13 @@ std::string string(const toml::node& node, const Where& where) {
     fail(where, "a string");
 }
 
+std::string fileName(const toml::node& node, const Where& where) {
+    std::string name = string(node, where);
+    if (name.empty())
+        fail(where, "a file name (got an empty string)");
+    return name;
+}
+
 toml::table parse(std::string_view text, std::string_view source_name) {
     try {
         return toml::parse(text, source_name);

@@ -29,6 +29,9 @@ double nonNegative(const toml::node& node, const Where& where); // >= 0
 std::int64_t integer(const toml::node& node, const Where& where);
 bool boolean(const toml::node& node, const Where& where);
 std::string string(const toml::node& node, const Where& where);
+// A string naming a file: never empty, which would otherwise read as "not given" (or as the
+// config file's own folder, once made relative to it).
+std::string fileName(const toml::node& node, const Where& where);
 template <std::size_t N> std::array<double, N> numbers(const toml::node& node, const Where& where) {
     const toml::array* array = node.as_array();
     if (!array || array->size() != N)

@@ -275,6 +275,10 @@ std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& e
     model::Object out;
     out.id = o.id();
     const std::string who = "object " + std::to_string(o.id()) + ": ";
+    // The scene file's rule: -1 is the frames' "no object" (a FREE sensor's object_id), so an
+    // object with it would read as no contact at all.
+    if (o.id() < 0)
+        return error = who + "id: expected an integer in 0..2147483647", std::nullopt;
     const auto& s = o.shape();
     switch (s.kind()) {
     case v1::SHAPE_KIND_SPHERE:

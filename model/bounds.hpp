@@ -12,7 +12,7 @@ namespace handd::model::bounds {
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kMinLength = 1e-3;    // m: segments, radii, half sizes
 inline constexpr double kMaxLength = 10.0;    // m
-inline constexpr double kMaxPosition = 100.0; // m from the origin (hand offsets, objects)
+inline constexpr double kMaxPosition = 100.0; // m, |x|, |y|, |z| each (hand offsets, objects)
 inline constexpr double kMaxJointLimit = kPi; // rad: every limit within [-pi, pi]
 inline constexpr double kMaxGain = 1e6;       // calibration gains and offsets, in magnitude
 inline constexpr double kMaxMu = 100.0;       // the parameter table's mu_max bound

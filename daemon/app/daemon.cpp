@@ -142,6 +142,17 @@ runtime::TrackerPlacement placementFor(const TrackerOptions& tracker, const Hand
     return p;
 }
 
+// The runtime checks this too, without the file's name to give: here the refusal names the
+// file and its key, as every configuration error does.
+void checkCalibrationLayout(const model::Calibration& calibration,
+                            const drivers::GloveDriver& glove, const std::string& file) {
+    const std::string layout(model::layoutName(calibration.layout));
+    if (layout != glove.layout())
+        throw config::ConfigError(file + ": layout: expected " + glove.layout() +
+                                  ", the layout of " + glove.spec() + " (the file says " + layout +
+                                  ")");
+}
+
 // The runtime on the devices (or the recording) the options name, with its model and scene.
 std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& devices,
                                               const std::vector<HandPlan>& hands) {
@@ -160,8 +171,14 @@ std::unique_ptr<runtime::Runtime> makeRuntime(const Options& options, Devices& d
         else if (tracker.tracker_from_wrist)
             config.model.hands[h].tracker_from_wrist = *tracker.tracker_from_wrist;
         config.tracker_placements[h] = placementFor(tracker, plan.options);
-        if (!plan.options.calibration_file.empty())
+        if (!plan.options.calibration_file.empty()) {
             config.calibrations[h] = config::loadCalibration(plan.options.calibration_file);
+            const drivers::GloveDriver* glove =
+                h == 0 ? devices.glove.get() : devices.more_hands[h - 1].glove.get();
+            if (glove)
+                checkCalibrationLayout(*config.calibrations[h], *glove,
+                                       plan.options.calibration_file);
+        }
     }
     config.model.params = options.params;
     config.scene = startingScene(options, devices, config.scene_source);
@@ -206,13 +223,20 @@ std::vector<GloveSideWatch> sideWatches(runtime::Runtime& rt, const std::vector<
 
 // A fan-out above the loop could delay a tick: the io threads stay below it, and with the
 // loop at normal scheduling (0) so do they.
-int ioPriorityBelowLoop(int io_priority, int loop_priority) {
+int ioPriorityBelowLoop(int io_priority, int loop_priority, const std::string& io_origin) {
     const int allowed = std::max(0, loop_priority - 1);
     if (io_priority <= allowed)
         return io_priority;
-    log::app().warn("server.io_realtime_priority {} lowered to {}: the io threads run below the "
-                    "loop (realtime_priority {})",
-                    io_priority, allowed, loop_priority);
+    // The default lowered is the documented behaviour (a loop at 0 takes the io threads
+    // with it): worth a warning only when the operator asked for the priority.
+    if (io_origin.empty())
+        log::app().info("io threads at priority {} instead of the default {}: never above the "
+                        "loop's realtime_priority {} (0: normal scheduling)",
+                        allowed, io_priority, loop_priority);
+    else
+        log::app().warn("{} {} lowered to {}: the io threads run below the loop "
+                        "(realtime_priority {})",
+                        io_origin, io_priority, allowed, loop_priority);
     return allowed;
 }
 
@@ -228,7 +252,8 @@ server::ServerConfig serverConfig(const Options& options) {
                         config.inherited.size());
     }
     config.io_realtime_priority = ioPriorityBelowLoop(options.server.io_realtime_priority,
-                                                      static_cast<int>(options.realtime_priority));
+                                                      static_cast<int>(options.realtime_priority),
+                                                      options.io_realtime_priority_origin);
     config.io_threads =
         options.io_threads > 0
             ? static_cast<int>(options.io_threads)
@@ -337,6 +362,10 @@ int main(int argc, char** argv) {
         status = run(*outcome.options, argc, argv);
     } catch (const config::ConfigError& e) {
         log::flush(); // what was logged before comes first
+        std::cerr << "handd: " << e.what() << std::endl;
+        status = kUsageExit;
+    } catch (const server::UnsafeSocketFolder& e) { // the listen endpoint's, as configured
+        log::flush();
         std::cerr << "handd: " << e.what() << std::endl;
         status = kUsageExit;
     } catch (const std::exception& e) {

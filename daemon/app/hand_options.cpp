@@ -50,9 +50,9 @@ HandOptions readHand(const toml::table& table, std::string_view file, std::size_
             h.tracker_origin = origin;
             tracker = true;
         } else if (k == "hand") {
-            h.hand_file = relativeTo(file, tomlread::string(node, at));
+            h.hand_file = relativeTo(file, tomlread::fileName(node, at));
         } else if (k == "calibration") {
-            h.calibration_file = relativeTo(file, tomlread::string(node, at));
+            h.calibration_file = relativeTo(file, tomlread::fileName(node, at));
         } else if (k == "tracker_from_wrist") {
             h.tracker_from_wrist = readPose(node, at);
         } else if (k == "world_from_transmitter") {

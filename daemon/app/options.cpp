@@ -48,6 +48,26 @@ void checkEndpoint(const std::string& text, const std::string& where) {
     }
 }
 
+// Where an endpoint binds: a TCP (or TLS) host and port, or a Unix path. Two entries binding
+// the same place would have the second fail as "another server is answering there" when
+// that other server is the daemon itself.
+std::string bindsAt(const std::string& text) {
+    const wire::Endpoint e = wire::Endpoint::parse(text);
+    if (e.kind == wire::Endpoint::Unix)
+        return "unix:" + std::filesystem::path(e.path).lexically_normal().string();
+    return "tcp:" + e.host + ":" + std::to_string(e.port);
+}
+
+// `where(i)` names entry i ("--listen TEXT", "FILE: listen[1]"); each entry parsed already.
+template <typename WhereOf>
+void checkDistinct(const std::vector<std::string>& texts, const WhereOf& where) {
+    for (std::size_t i = 0; i < texts.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            if (bindsAt(texts[i]) == bindsAt(texts[j]))
+                bad(where(i), "each endpoint once (" + texts[i] + " binds where " + texts[j] +
+                                  " does: a duplicate)");
+}
+
 model::Mode parseMode(const std::string& text, const std::string& where) {
     const auto mode = config::modeFromName(text);
     if (!mode)
@@ -84,53 +104,86 @@ void applyModelTable(const toml::table& table, std::string_view file, Options& o
 }
 
 // [server]: limits and authorisation of the socket server. Each limit is bounded, its default
-// the one in ServerConfig (docs/configuration.md lists them).
+// the one in ServerConfig (docs/configuration.md lists them). Each key is read and written
+// through these tables, which serverKeyValues() walks too: a key added here is one a reload
+// compares, so it cannot be left out of the "needs a restart" report.
 struct ServerKey {
     const char* name;
     std::int64_t lo, hi;
     void (*apply)(Options&, std::int64_t);
+    std::int64_t (*read)(const Options&);
 };
 
-template <auto Field> void setSize(Options& o, std::int64_t v) {
-    o.server.*Field = static_cast<std::size_t>(v);
+template <auto Field>
+constexpr ServerKey sizeKey(const char* name, std::int64_t lo, std::int64_t hi) {
+    return {name, lo, hi,
+            [](Options& o, std::int64_t v) { o.server.*Field = static_cast<std::size_t>(v); },
+            [](const Options& o) { return static_cast<std::int64_t>(o.server.*Field); }};
 }
-template <auto Field> void setMs(Options& o, std::int64_t v) {
-    o.server.*Field = std::chrono::milliseconds(v);
+template <auto Field>
+constexpr ServerKey msKey(const char* name, std::int64_t lo, std::int64_t hi) {
+    return {name, lo, hi,
+            [](Options& o, std::int64_t v) { o.server.*Field = std::chrono::milliseconds(v); },
+            [](const Options& o) { return static_cast<std::int64_t>((o.server.*Field).count()); }};
+}
+template <auto Field>
+constexpr ServerKey intKey(const char* name, std::int64_t lo, std::int64_t hi) {
+    return {name, lo, hi, [](Options& o, std::int64_t v) { o.server.*Field = static_cast<int>(v); },
+            [](const Options& o) { return static_cast<std::int64_t>(o.server.*Field); }};
 }
 
 using SC = server::ServerConfig;
 const ServerKey kServerKeys[] = {
-    {"write_timeout_ms", 10, 600'000, setMs<&SC::write_timeout>},
-    {"latest_unread_timeout_ms", 1000, 3'600'000, setMs<&SC::latest_unread_timeout>},
-    {"send_buffer_bytes", 0, 64 << 20, setSize<&SC::send_buffer_bytes>},
-    {"every_frame_queue", 1, 1'000'000, setSize<&SC::every_frame_queue>},
-    {"max_clients", 1, 100'000, setSize<&SC::max_clients>},
-    {"max_tcp_clients", 0, 100'000, setSize<&SC::max_tcp_clients>},
-    {"max_unix_clients", 1, 100'000, setSize<&SC::max_unix_clients>},
-    {"own_uid_reserved", 0, 1'000, setSize<&SC::own_uid_reserved>},
-    {"max_clients_per_peer", 1, 100'000, setSize<&SC::max_clients_per_peer>},
-    {"max_message_bytes", 1024, 16 << 20, setSize<&SC::max_message_bytes>},
-    {"max_control_message_bytes", 1024, 64 << 20, setSize<&SC::max_control_message_bytes>},
-    {"session_queue_bytes", 64 << 10, std::int64_t{1} << 30, setSize<&SC::session_queue_bytes>},
-    {"queued_bytes_budget", 1 << 20, std::int64_t{16} << 30, setSize<&SC::queued_bytes_budget>},
-    {"slow_consumer_timeout_ms", 100, 600'000, setMs<&SC::slow_consumer_timeout>},
-    {"handshake_timeout_ms", 50, 600'000, setMs<&SC::handshake_timeout>},
-    {"partial_message_timeout_ms", 50, 600'000, setMs<&SC::partial_message_timeout>},
-    {"auth_failures_free", 0, 1'000,
-     [](Options& o, std::int64_t v) { o.server.auth_failures_free = static_cast<int>(v); }},
-    {"auth_backoff_ms", 0, 60'000, setMs<&SC::auth_backoff>},
-    {"max_queued_pongs", 1, 4'096, setSize<&SC::max_queued_pongs>},
-    {"io_threads", 0, 64, [](Options& o, std::int64_t v) { o.io_threads = v; }},
-    {"io_realtime_priority", 0, 99,
-     [](Options& o, std::int64_t v) { o.server.io_realtime_priority = static_cast<int>(v); }},
+    msKey<&SC::write_timeout>("write_timeout_ms", 10, 600'000),
+    msKey<&SC::latest_unread_timeout>("latest_unread_timeout_ms", 1000, 3'600'000),
+    sizeKey<&SC::send_buffer_bytes>("send_buffer_bytes", 0, 64 << 20),
+    sizeKey<&SC::every_frame_queue>("every_frame_queue", 1, 1'000'000),
+    sizeKey<&SC::max_clients>("max_clients", 1, 100'000),
+    sizeKey<&SC::max_tcp_clients>("max_tcp_clients", 0, 100'000),
+    sizeKey<&SC::max_unix_clients>("max_unix_clients", 1, 100'000),
+    sizeKey<&SC::own_uid_reserved>("own_uid_reserved", 0, 1'000),
+    sizeKey<&SC::max_clients_per_peer>("max_clients_per_peer", 1, 100'000),
+    sizeKey<&SC::max_message_bytes>("max_message_bytes", 1024, 16 << 20),
+    sizeKey<&SC::max_control_message_bytes>("max_control_message_bytes", 1024, 64 << 20),
+    sizeKey<&SC::session_queue_bytes>("session_queue_bytes", 64 << 10, std::int64_t{1} << 30),
+    sizeKey<&SC::queued_bytes_budget>("queued_bytes_budget", 1 << 20, std::int64_t{16} << 30),
+    msKey<&SC::slow_consumer_timeout>("slow_consumer_timeout_ms", 100, 600'000),
+    msKey<&SC::handshake_timeout>("handshake_timeout_ms", 50, 600'000),
+    msKey<&SC::partial_message_timeout>("partial_message_timeout_ms", 50, 600'000),
+    intKey<&SC::auth_failures_free>("auth_failures_free", 0, 1'000),
+    msKey<&SC::auth_backoff>("auth_backoff_ms", 0, 60'000),
+    sizeKey<&SC::max_queued_pongs>("max_queued_pongs", 1, 4'096),
+    {"io_threads", 0, 64, [](Options& o, std::int64_t v) { o.io_threads = v; },
+     [](const Options& o) { return o.io_threads; }},
+    intKey<&SC::io_realtime_priority>("io_realtime_priority", 0, 99),
+};
+
+// The paths (relative to the config file's folder) and the booleans of [server]. `field`
+// gives the member to write; read through a const_cast, it is only read.
+struct ServerPathKey {
+    const char* name;
+    std::string& (*field)(Options&);
+};
+const ServerPathKey kServerPaths[] = {
+    {"auth_token_file", [](Options& o) -> std::string& { return o.auth_token_file; }},
+    {"read_token_file", [](Options& o) -> std::string& { return o.read_token_file; }},
+    {"tls_cert", [](Options& o) -> std::string& { return o.server.tls_cert_file; }},
+    {"tls_key", [](Options& o) -> std::string& { return o.server.tls_key_file; }},
+    {"tls_client_ca", [](Options& o) -> std::string& { return o.server.tls_client_ca_file; }},
+};
+struct ServerFlagKey {
+    const char* name;
+    bool& (*field)(Options&);
+};
+const ServerFlagKey kServerFlags[] = {
+    {"require_read_token", [](Options& o) -> bool& { return o.server.require_read_token; }},
+    {"io_uring", [](Options& o) -> bool& { return o.server.io_uring; }},
 };
 
 std::string serverKeyNames() {
-    std::string out = "auth_token_file, read_token_file, require_read_token, tls_cert, tls_key, "
-                      "tls_client_ca, "
-                      "io_uring";
-    for (const auto& k : kServerKeys)
-        out += std::string(", ") + k.name;
+    std::string out;
+    for (const std::string& name : serverKeys())
+        out += (out.empty() ? "" : ", ") + name;
     return out;
 }
 
@@ -138,43 +191,22 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
     for (const auto& [key, node] : table) {
         const std::string k(key.str());
         const Where at{file, "server." + k};
-        // Paths relative to the config file's folder. (A structured binding is named through
-        // a reference: clang does not capture one.)
-        const auto& value = node;
-        auto path = [&] {
-            std::filesystem::path p = tomlread::string(value, at);
-            if (p.is_relative())
-                p = std::filesystem::path(file).parent_path() / p;
-            return p.string();
-        };
-        if (k == "auth_token_file") {
-            o.auth_token_file = path();
+        bool done = false;
+        for (const auto& p : kServerPaths)
+            if (k == p.name) {
+                std::filesystem::path path = tomlread::fileName(node, at);
+                if (path.is_relative())
+                    path = std::filesystem::path(file).parent_path() / path;
+                p.field(o) = path.string();
+                done = true;
+            }
+        for (const auto& f : kServerFlags)
+            if (k == f.name) {
+                f.field(o) = tomlread::boolean(node, at);
+                done = true;
+            }
+        if (done)
             continue;
-        }
-        if (k == "read_token_file") {
-            o.read_token_file = path();
-            continue;
-        }
-        if (k == "tls_cert") {
-            o.server.tls_cert_file = path();
-            continue;
-        }
-        if (k == "tls_key") {
-            o.server.tls_key_file = path();
-            continue;
-        }
-        if (k == "tls_client_ca") {
-            o.server.tls_client_ca_file = path();
-            continue;
-        }
-        if (k == "require_read_token") {
-            o.server.require_read_token = tomlread::boolean(node, at);
-            continue;
-        }
-        if (k == "io_uring") {
-            o.server.io_uring = tomlread::boolean(node, at);
-            continue;
-        }
         const ServerKey* spec = nullptr;
         for (const auto& candidate : kServerKeys)
             if (k == candidate.name)
@@ -186,6 +218,8 @@ void applyServerTable(const toml::table& table, const std::string& file, Options
             tomlread::fail(at, "an integer in " + std::to_string(spec->lo) + ".." +
                                    std::to_string(spec->hi));
         spec->apply(o, v);
+        if (k == "io_realtime_priority")
+            o.io_realtime_priority_origin = file + ": server.io_realtime_priority";
     }
 }
 
@@ -226,6 +260,10 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             if (array->size() > kMaxListen)
                 tomlread::fail(at, "at most " + std::to_string(kMaxListen) + " endpoints (got " +
                                        std::to_string(array->size()) + ")");
+            // Empty would mean the defaults (TCP 7464 among them), which a config that
+            // names its endpoints most likely means to avoid.
+            if (array->empty())
+                tomlread::fail(at, "at least one endpoint (leave the key out for the defaults)");
             o.listen.clear();
             for (std::size_t i = 0; i < array->size(); ++i) {
                 const Where item{file, "listen[" + std::to_string(i) + "]"};
@@ -233,6 +271,9 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
                 checkEndpoint(text_i, file + ": " + item.key);
                 o.listen.push_back(text_i);
             }
+            checkDistinct(o.listen, [&](std::size_t i) {
+                return file + ": listen[" + std::to_string(i) + "]";
+            });
             o.listen_origin = origin("listen");
         } else if (k == "rate") {
             o.rate_hz = tomlread::number(node, at);
@@ -245,7 +286,7 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
             o.tracker_origin = origin(k);
         } else if (k == "scene") {
             // Relative to the config file, so a config and its scene move together.
-            std::filesystem::path scene = tomlread::string(node, at);
+            std::filesystem::path scene = tomlread::fileName(node, at);
             if (scene.is_relative())
                 scene = std::filesystem::path(file).parent_path() / scene;
             o.scene = scene.string();
@@ -257,7 +298,7 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
         } else if (k == "hand" && node.is_array()) {
             o.hands = readHandTables(node, file);
         } else if (k == "hand" || k == "calibration") {
-            std::filesystem::path path = tomlread::string(node, at);
+            std::filesystem::path path = tomlread::fileName(node, at);
             if (path.is_relative())
                 path = std::filesystem::path(file).parent_path() / path;
             (k == "hand" ? o.hand_file : o.calibration_file) = path.string();
@@ -269,7 +310,7 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
         } else if (k == "mode") {
             o.params.mode = parseMode(tomlread::string(node, at), origin(k));
         } else if (k == "record_input") {
-            o.record_input = tomlread::string(node, at);
+            o.record_input = tomlread::fileName(node, at);
         } else if (k == "log_level") {
             o.log_level = parseLogLevel(tomlread::string(node, at), origin(k));
         } else if (k == "log_target") {
@@ -294,11 +335,41 @@ void applyConfigText(std::string_view text, std::string_view source_name, Option
     }
     if (!o.hands.empty())
         refuseSingleHandKeys(doc, file);
+    // Both name the one parameter; two that differ would make which one counts a rule to know.
+    // The same value twice, which a config written for either form may have, is no conflict.
+    if (const toml::table* model = doc["model"].as_table();
+        doc.contains("mode") && model && model->contains("mode") &&
+        doc["mode"].value<std::string>() != (*model)["mode"].value<std::string>())
+        tomlread::fail({file, "model.mode"}, "the mode given once (the top-level mode gives "
+                                             "another: keep one of them)");
 }
 
 void applyConfigFile(const std::string& path, Options& options) {
     applyConfigText(tomlread::readFile(path, tomlread::kConfigFile), path, options);
     options.config_file = path;
+}
+
+std::vector<std::string> serverKeys() {
+    std::vector<std::string> out;
+    for (const auto& p : kServerPaths)
+        out.emplace_back(p.name);
+    for (const auto& f : kServerFlags)
+        out.emplace_back(f.name);
+    for (const auto& k : kServerKeys)
+        out.emplace_back(k.name);
+    return out;
+}
+
+std::vector<std::pair<std::string, std::string>> serverKeyValues(const Options& o) {
+    std::vector<std::pair<std::string, std::string>> out;
+    auto& readable = const_cast<Options&>(o); // the fields are only read
+    for (const auto& p : kServerPaths)
+        out.emplace_back(p.name, p.field(readable));
+    for (const auto& f : kServerFlags)
+        out.emplace_back(f.name, f.field(readable) ? "true" : "false");
+    for (const auto& k : kServerKeys)
+        out.emplace_back(k.name, std::to_string(k.read(o)));
+    return out;
 }
 
 namespace {
@@ -313,13 +384,14 @@ struct Flags {
     double rate = 0.0, duration = 0.0;
     int rt_priority = 0;
     bool status = false;
-    CLI::Option *listen_opt, *rate_opt, *glove_opt, *tracker_opt, *scene_opt, *rt_opt, *hand_opt,
-        *calibration_opt, *token_opt, *mode_opt, *record_opt, *duration_opt, *log_level_opt,
-        *log_target_opt;
+    CLI::Option *config_opt, *listen_opt, *rate_opt, *glove_opt, *tracker_opt, *scene_opt, *rt_opt,
+        *hand_opt, *calibration_opt, *token_opt, *mode_opt, *record_opt, *duration_opt,
+        *log_level_opt, *log_target_opt;
 };
 
 void defineFlags(CLI::App& app, Flags& f) {
-    app.add_option("--config", f.config_file, "TOML config file (flags override it)");
+    f.config_opt =
+        app.add_option("--config", f.config_file, "TOML config file (flags override it)");
     f.listen_opt = app.add_option("--listen", f.listen,
                                   "endpoint tcp://HOST:PORT or unix:PATH (repeatable); "
                                   "default tcp://127.0.0.1:7464 and the runtime-dir socket");
@@ -352,6 +424,19 @@ void defineFlags(CLI::App& app, Flags& f) {
                                       "stream (default)");
 }
 
+// A file flag given with an empty value (`--config "$CFG"` with CFG unset) would read as not
+// given at all, and the daemon would run on its defaults without a word.
+void refuseEmptyFileFlags(const Flags& f) {
+    for (const auto& [opt, name, value] : {std::tuple{f.config_opt, "--config", &f.config_file},
+                                           {f.scene_opt, "--scene", &f.scene},
+                                           {f.hand_opt, "--hand", &f.hand},
+                                           {f.calibration_opt, "--calibration", &f.calibration},
+                                           {f.token_opt, "--auth-token-file", &f.token_file},
+                                           {f.record_opt, "--record-input", &f.record_input}})
+        if (opt->count() && value->empty())
+            bad(name, "a file name (got an empty value)");
+}
+
 // Flags given on the command line override the config file, key by key.
 void applyFlags(const Flags& f, Options& options) {
     if (f.listen_opt->count()) {
@@ -360,6 +445,7 @@ void applyFlags(const Flags& f, Options& options) {
                                 std::to_string(f.listen.size()) + ")");
         for (const auto& text : f.listen)
             checkEndpoint(text, "--listen " + text);
+        checkDistinct(f.listen, [&](std::size_t i) { return "--listen " + f.listen[i]; });
         options.listen = f.listen;
         options.listen_origin = "--listen";
     }
@@ -439,6 +525,7 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
         return out;
     }
     try {
+        refuseEmptyFileFlags(flags);
         Options options;
         if (!flags.config_file.empty())
             applyConfigFile(flags.config_file, options);

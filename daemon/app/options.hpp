@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "daemon/app/hand_options.hpp"
@@ -40,7 +41,9 @@ struct Options {
     // The server's limits, its own defaults unless the config file says otherwise (its
     // listen endpoints and token are filled in at start from the fields here).
     server::ServerConfig server;
-    std::int64_t io_threads = 0;           // 0: half the cores, 1..4
+    std::int64_t io_threads = 0; // 0..64; 0: half the cores, at most 4
+    // "FILE: server.io_realtime_priority" when the config sets it; empty: the default
+    std::string io_realtime_priority_origin;
     std::string record_frames;             // test aid, hidden flag
     std::uint64_t fail_after_ticks = 0;    // test aid, hidden flag: the loop throws at this tick
     std::int64_t reload_read_delay_ms = 0; // test aid, hidden flag: a reload's read hangs this long
@@ -70,5 +73,11 @@ ParseOutcome parseOptions(int argc, const char* const* argv, const std::string& 
 // The config file's keys applied over `options`; throws ConfigError "FILE: key: expected ...".
 void applyConfigFile(const std::string& path, Options& options);
 void applyConfigText(std::string_view text, std::string_view source_name, Options& options);
+
+// Every key of the [server] table, as the config file spells it.
+std::vector<std::string> serverKeys();
+// Each of them with its value in `options` as text, read through the parser's own tables: a
+// reload compares these (reload.cpp), so no [server] key can change unreported.
+std::vector<std::pair<std::string, std::string>> serverKeyValues(const Options& options);
 
 } // namespace handd::app

@@ -23,8 +23,17 @@ std::string text(const std::vector<std::string>& values) {
     return out + "]";
 }
 
-std::string text(bool value) {
-    return value ? "true" : "false";
+// As the config file spells it (log::targetFromName's names).
+std::string targetName(log::Target target) {
+    switch (target) {
+    case log::Target::Auto:
+        return "auto";
+    case log::Target::Journal:
+        return "journal";
+    case log::Target::Stderr:
+        return "stderr";
+    }
+    return "auto";
 }
 
 // Every option bound at start, as (name, running value, fresh value).
@@ -45,23 +54,12 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
     if (!(a.tracker_placement == b.tracker_placement))
         out.push_back("[tracker] placement changed");
     check("record_input", a.record_input, b.record_input);
-    check("log_target", text(static_cast<int>(a.log_target)), text(static_cast<int>(b.log_target)));
-    check("server.auth_token_file", a.auth_token_file, b.auth_token_file);
-    check("server.read_token_file", a.read_token_file, b.read_token_file);
-    check("server.require_read_token", text(a.server.require_read_token),
-          text(b.server.require_read_token));
-    check("server.tls_cert", a.server.tls_cert_file, b.server.tls_cert_file);
-    check("server.tls_key", a.server.tls_key_file, b.server.tls_key_file);
-    check("server.tls_client_ca", a.server.tls_client_ca_file, b.server.tls_client_ca_file);
-    check("server.write_timeout_ms", text(a.server.write_timeout.count()),
-          text(b.server.write_timeout.count()));
-    check("server.every_frame_queue", text(a.server.every_frame_queue),
-          text(b.server.every_frame_queue));
-    check("server.max_clients", text(a.server.max_clients), text(b.server.max_clients));
-    check("server.io_threads", text(a.io_threads), text(b.io_threads));
-    check("server.io_realtime_priority", text(a.server.io_realtime_priority),
-          text(b.server.io_realtime_priority));
-    check("server.io_uring", text(a.server.io_uring), text(b.server.io_uring));
+    check("log_target", targetName(a.log_target), targetName(b.log_target));
+    // The whole [server] table, key by key, through the parser's own list of its keys.
+    const auto was = serverKeyValues(a);
+    const auto now = serverKeyValues(b);
+    for (std::size_t i = 0; i < was.size(); ++i)
+        check(("server." + was[i].first).c_str(), was[i].second, now[i].second);
 }
 
 } // namespace

@@ -135,8 +135,12 @@ TEST(DaemonCli, CalibrationForAnotherGloveIsRefused) {
     const Outcome run =
         runHandd("--calibration " + cal + " " + privateListen("cli_cal") + " --duration 5");
     EXPECT_EQ(run.exit_code, 2);
-    EXPECT_NE(run.output.find("layout 5dt5"), std::string::npos) << run.output;
-    EXPECT_NE(run.output.find("cyberglove22"), std::string::npos) << run.output;
+    // The file and its key, as every configuration error names them (cli.md #15).
+    EXPECT_NE(run.output.find("handd: " + cal +
+                              ": layout: expected cyberglove22, the layout of sim:demo (the file "
+                              "says 5dt5)"),
+              std::string::npos)
+        << run.output;
 }
 
 TEST(DaemonCli, ShortAuthTokenIsRefused) {
@@ -160,4 +164,63 @@ TEST(DaemonCli, BadServerKeyNamesFileAndKey) {
 TEST(DaemonCli, RunsForItsDurationAndExitsZero) {
     const Outcome run = runHandd("--duration 0.5 --rate 500 " + privateListen("cli_run"));
     EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+// cli.md #4: two equal endpoints are one endpoint given twice, not "another server".
+TEST(DaemonCli, AnEndpointGivenTwiceIsRefused) {
+    const std::string listen = privateListen("cli_twice");
+    const Outcome run = runHandd(listen + " " + listen + " --duration 5");
+    EXPECT_EQ(run.exit_code, 2);
+    EXPECT_NE(run.output.find(": expected each endpoint once"), std::string::npos) << run.output;
+    EXPECT_EQ(run.output.find("another server"), std::string::npos) << run.output;
+}
+
+// cli.md #7: `--config "$CFG"` with CFG empty ran on the defaults without a word.
+TEST(DaemonCli, AnEmptyFileFlagIsRefused) {
+    for (const char* flag : {"--config", "--scene", "--hand", "--calibration", "--auth-token-file",
+                             "--record-input"}) {
+        const Outcome run =
+            runHandd(std::string(flag) + " '' " + privateListen("cli_empty") + " --duration 0.5");
+        EXPECT_EQ(run.exit_code, 2) << flag << ": " << run.output;
+        EXPECT_NE(run.output.find(std::string("handd: ") + flag +
+                                  ": expected a file name (got an empty value)"),
+                  std::string::npos)
+            << run.output;
+    }
+}
+
+// cli.md #15: the default io priority lowered under a loop at 0 is the documented behaviour,
+// not a warning; a priority the config set and the daemon lowers is one, naming the file.
+TEST(DaemonCli, TheIoPriorityWarningIsForAValueTheOperatorSet) {
+    Outcome run = runHandd("--realtime-priority 0 " + privateListen("cli_io") + " --duration 0.5");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    // (Other warnings, a loop late on a loaded machine, are not this test's.)
+    EXPECT_EQ(run.output.find("[warn] server.io_realtime_priority"), std::string::npos)
+        << run.output;
+    EXPECT_EQ(run.output.find("lowered to"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("[info] io threads at priority 0 instead of the default 10"),
+              std::string::npos)
+        << run.output;
+    const std::string config =
+        writeTemp("io_priority.toml", "[server]\nio_realtime_priority = 5\n");
+    run = runHandd("--config " + config + " --realtime-priority 0 " + privateListen("cli_io") +
+                   " --duration 0.5");
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_NE(run.output.find("[warn] " + config +
+                              ": server.io_realtime_priority 5 lowered to 0: the io threads run "
+                              "below the loop (realtime_priority 0)"),
+              std::string::npos)
+        << run.output;
+}
+
+// cli.md #15: `mode` and `[model] mode` in one file: which one counted was [model]'s.
+TEST(DaemonCli, TheModeGivenTwiceIsRefused) {
+    const std::string config =
+        writeTemp("mode_twice.toml", "mode = \"grasp\"\n[model]\nmode = \"contact\"\n");
+    const Outcome run =
+        runHandd("--config " + config + " " + privateListen("cli_mode") + " --duration 0.5");
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find(config + ": model.mode: expected the mode given once"),
+              std::string::npos)
+        << run.output;
 }

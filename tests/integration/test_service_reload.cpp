@@ -74,7 +74,7 @@ protected:
 TEST_F(ReloadTest, SighupAppliesModelValuesAndTheSceneFile) {
     ASSERT_NE(status().find(" kr=0.5 "), std::string::npos) << status();
     ASSERT_EQ(sceneSize(daemon_->unix()), 2);
-    writeConfig("kr = 0.25\nkt = 0.75", "max_clients = 50");
+    writeConfig("kr = 0.25\nkt = 0.75", "max_clients = 50\nhandshake_timeout_ms = 100");
     std::ofstream(daemon_->dir() + "/scene.toml") << kThreeObjects;
     ASSERT_EQ(kill(daemon_->pid(), SIGHUP), 0);
     ASSERT_TRUE(reloadOutcomes(1)) << daemon_->log();
@@ -85,6 +85,11 @@ TEST_F(ReloadTest, SighupAppliesModelValuesAndTheSceneFile) {
     const std::string log = daemon_->log();
     EXPECT_NE(log.find("reload: server.max_clients 100 -> 50: needs a restart, not applied"),
               std::string::npos)
+        << log;
+    // One of the [server] keys a reload once neither applied nor reported (cli.md #2).
+    EXPECT_NE(
+        log.find("reload: server.handshake_timeout_ms 2000 -> 100: needs a restart, not applied"),
+        std::string::npos)
         << log;
     EXPECT_NE(log.find("kr 0.5 -> 0.25"), std::string::npos) << log;
     EXPECT_NE(log.find("reload done: "), std::string::npos) << log;

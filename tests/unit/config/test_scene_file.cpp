@@ -175,3 +175,19 @@ TEST(SceneFile, ADirectoryIsRefusedNotReadAsAnEmptyScene) {
             << e.what();
     }
 }
+
+// The 100 m bound is per coordinate (docs/configuration.md, model/bounds.hpp): a cube, so a
+// corner 173 m from the origin loads and one coordinate past 100 m does not.
+TEST(SceneFile, PositionsAreBoundedPerCoordinate) {
+    auto at = [](const std::string& position) {
+        return errorOf(
+            "[[object]]\nid = 1\nshape = \"sphere\"\nradius = 0.04\nposition = " + position + "\n");
+    };
+    EXPECT_EQ(at("[70.8, 70.8, 0]"), "");
+    EXPECT_EQ(at("[100, 100, 100]"), "");
+    EXPECT_EQ(at("[-100, 0, -100]"), "");
+    EXPECT_EQ(at("[101, 0, 0]"),
+              "scene.toml: object[0].position: expected finite coordinates within 100 m");
+    EXPECT_EQ(at("[0, 0, -100.5]"),
+              "scene.toml: object[0].position: expected finite coordinates within 100 m");
+}

@@ -422,6 +422,18 @@ TEST(Convert, ObjectsRoundTripAndBadOnesAreRefused) {
     bad = wire;
     bad.set_mu_max(-0.1);
     EXPECT_FALSE(objectFromProto(bad, error));
+
+    // -1 means "no object" in frames, so an object may not have it (nor any negative id).
+    bad = wire;
+    bad.set_id(-1);
+    EXPECT_FALSE(objectFromProto(bad, error));
+    EXPECT_EQ(error, "object -1: id: expected an integer in 0..2147483647");
+    bad.set_id(-2147483647 - 1);
+    EXPECT_FALSE(objectFromProto(bad, error));
+    bad.set_id(0);
+    ASSERT_TRUE(objectFromProto(bad, error)) << error;
+    bad.set_id(2147483647);
+    EXPECT_EQ(objectFromProto(bad, error)->id, 2147483647);
 }
 
 } // namespace

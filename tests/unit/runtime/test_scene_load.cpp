@@ -1,5 +1,6 @@
 // Scene loads prepared off the loop: the checks of a LoadScene, the state they build, the limit.
 // links: handd_runtime handd_sim
+#include <climits>
 #include <optional>
 
 #include <gtest/gtest.h>
@@ -89,6 +90,18 @@ TEST(PrepareScene, RefusesWhatTheLoopWouldHaveRefused) {
     flat.mutable_load_scene()->mutable_objects(1)->mutable_shape()->set_radius(0.0);
     EXPECT_FALSE(runtime::prepareScene(flat.load_scene(), error));
     EXPECT_EQ(error.rfind("objects[1]: ", 0), 0u) << error;
+
+    // -1 is the frames' "no object": the scene file's 0..INT32_MAX rule, with the index.
+    v1::Control none = sceneOf(3);
+    none.mutable_load_scene()->mutable_objects(1)->set_id(-1);
+    EXPECT_FALSE(runtime::prepareScene(none.load_scene(), error));
+    EXPECT_EQ(error, "objects[1]: object -1: id: expected an integer in 0..2147483647");
+    none.mutable_load_scene()->mutable_objects(1)->set_id(INT32_MIN);
+    EXPECT_FALSE(runtime::prepareScene(none.load_scene(), error));
+    EXPECT_EQ(error.rfind("objects[1]: ", 0), 0u) << error;
+    none.mutable_load_scene()->mutable_objects(1)->set_id(0);
+    none.mutable_load_scene()->mutable_objects(2)->set_id(INT32_MAX);
+    EXPECT_TRUE(runtime::prepareScene(none.load_scene(), error)) << error;
 
     EXPECT_FALSE(runtime::prepareScene(sceneOf(16385).load_scene(), error));
     EXPECT_EQ(error, "scene has more than 16384 objects");
