@@ -14,8 +14,9 @@ struct XrJoint {
     double radius = 0.0;
 };
 
-// Maps the model's bone frames (y distal, z palmar) to OpenXR joint frames. Metacarpal
-// and palm joints, which the model does not have, are placed between wrist and knuckles.
+// Maps the model's bone frames (y distal, z palmar) to OpenXR joint frames. The long
+// fingers' metacarpal joints, which the model does not have, are placed between wrist and
+// knuckles, -Z along their metacarpal; the palm at the centre of the middle metacarpal.
 void openXrJoints(const model::HandGeometry& hand, const model::HandPose& pose,
                   std::array<XrJoint, kOpenXrJoints>& out);
 

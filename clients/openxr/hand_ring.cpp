@@ -33,12 +33,19 @@ Pick HandRing::copyFor(std::int64_t t_ns, HandSample& out, HandSample& before, d
     if (count_ == 0)
         return Pick::None;
     const HandSample& last = newest();
+    const std::int64_t period =
+        count_ >= 2 ? (last.tick_ns - at(0).tick_ns) / static_cast<std::int64_t>(count_ - 1) : 0;
+    // Older than the ring: the frames of that time were dropped (or never read); answering
+    // with the oldest kept one would give a pose up to the ring's length off, as tracked.
+    if (t_ns < at(0).tick_ns - period)
+        return Pick::None;
     if (t_ns > last.tick_ns) {
         out = last;
+        out.frame_period_ns = period;
         if (count_ >= 2) {
             before = at(count_ - 2);
-            const double period = static_cast<double>(last.tick_ns - before.tick_ns);
-            s = std::min(1.0, static_cast<double>(t_ns - last.tick_ns) / period);
+            const double interval = static_cast<double>(last.tick_ns - before.tick_ns);
+            s = std::min(1.0, static_cast<double>(t_ns - last.tick_ns) / interval);
         }
         return Pick::Extrapolated;
     }
@@ -54,6 +61,7 @@ Pick HandRing::copyFor(std::int64_t t_ns, HandSample& out, HandSample& before, d
     if (lo > 0 && t_ns - at(lo - 1).tick_ns <= at(lo).tick_ns - t_ns)
         --lo;
     out = at(lo);
+    out.frame_period_ns = period;
     return Pick::Nearest;
 }
 

@@ -25,6 +25,9 @@ struct HandSample {
     bool glove_valid = false, glove_stale = true;
     bool tracker_valid = false, tracker_stale = true;
     std::int64_t tracker_age_ns = 0; // tick time minus the tracker sample's time
+    // Set by the ring on the copies it gives: its mean interval between frames (0 with one
+    // frame), which bounds how far from its frame a time is still tracked (handHealth).
+    std::int64_t frame_period_ns = 0;
     std::array<JointPose, kJoints> joints{};
 };
 
@@ -47,7 +50,9 @@ public:
     // The sample for `t_ns`: the one nearest it (the older of two equally near), or, after
     // the newest, the newest moved on by its velocity since the one before for at most one
     // frame period (Pick::Extrapolated; the frame's own values when there is no earlier
-    // one). Pick::None when the ring is empty.
+    // one). Pick::None when the ring is empty, or when `t_ns` is before the oldest kept
+    // frame by more than a frame period (the ring's mean interval; any time before it with
+    // one frame): the frames of that time are gone, and the oldest is not the hand then.
     Pick sampleAt(std::int64_t t_ns, HandSample& out) const;
     // sampleAt's copies alone, for a caller that extrapolates after letting go of a lock:
     // Pick::Extrapolated gives the newest in `out`, the one before in `before` (when `s` > 0)

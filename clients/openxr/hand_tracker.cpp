@@ -193,7 +193,8 @@ XRAPI_ATTR XrResult XRAPI_CALL layerLocateHandJoints(XrHandTrackerEXT handle,
     if (tracker->runtime_tracker != XR_NULL_HANDLE && !instance.store.drives(side))
         return instance.next.locateHandJoints(tracker->runtime_tracker, info, locations);
 
-    std::int64_t t_ns = monotonicNow();
+    const std::int64_t now_ns = monotonicNow();
+    std::int64_t t_ns = now_ns;
     if (instance.next.convertTimeToTimespec != nullptr) {
         timespec ts{};
         const XrResult r = instance.next.convertTimeToTimespec(instance.handle, info->time, &ts);
@@ -203,17 +204,17 @@ XRAPI_ATTR XrResult XRAPI_CALL layerLocateHandJoints(XrHandTrackerEXT handle,
     }
     HandSample sample;
     const Pick pick = instance.store.sampleAt(side, t_ns, sample);
-    const HandHealth health = handHealth(sample, pick, t_ns, instance.config);
+    const HandHealth health = handHealth(sample, pick, t_ns, now_ns, instance.config);
+    // The base space is located whether or not the hand is active: the runtime's check of
+    // baseSpace is the only one, and an invalid handle must fail the same way either way.
     BaseFromStage base;
-    if (health.active) {
-        auto location = xrStruct<XrSpaceLocation>(XR_TYPE_SPACE_LOCATION);
-        const XrResult r =
-            instance.next.locateSpace(tracker->stage, info->baseSpace, info->time, &location);
-        if (XR_FAILED(r))
-            return r;
-        base.pose = location.pose;
-        base.flags = location.locationFlags;
-    }
+    auto location = xrStruct<XrSpaceLocation>(XR_TYPE_SPACE_LOCATION);
+    const XrResult r =
+        instance.next.locateSpace(tracker->stage, info->baseSpace, info->time, &location);
+    if (XR_FAILED(r))
+        return r;
+    base.pose = location.pose;
+    base.flags = location.locationFlags;
     writeJointLocations(sample, health, base, instance.config, *locations, velocities);
     return XR_SUCCESS;
 }

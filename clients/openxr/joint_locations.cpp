@@ -1,6 +1,7 @@
 // A hand sample as the application's XrHandJointLocationsEXT: placed in its space, flags told true.
 #include "clients/openxr/joint_locations.hpp"
 
+#include <algorithm>
 #include <cstdlib>
 
 namespace handd::openxr {
@@ -38,17 +39,29 @@ bool isFingerJoint(int joint) {
 
 } // namespace
 
-HandHealth handHealth(const HandSample& sample, Pick pick, std::int64_t t_ns,
+std::int64_t trackedWithinNs(const HandSample& sample) {
+    return std::max(kTrackedWithinMinNs, kTrackedWithinPeriods * sample.frame_period_ns);
+}
+
+HandHealth handHealth(const HandSample& sample, Pick pick, std::int64_t t_ns, std::int64_t now_ns,
                       const LayerConfig& config) {
     HandHealth health;
     if (pick == Pick::None || !sample.tracker_valid)
         return health;
-    if (std::llabs(t_ns - sample.tick_ns) > config.max_frame_age_ns)
+    const std::int64_t distance = std::llabs(t_ns - sample.tick_ns);
+    if (distance > config.max_frame_age_ns)
         return health;
     if (sample.tracker_stale && sample.tracker_age_ns > config.tracker_lost_after_ns)
         return health;
     health.active = true;
-    health.wrist_tracked = !sample.tracker_stale;
+    // A frame too far from the time stands for the hand then no more than a stale sample
+    // does for its device: the frame's own fresh flags are not enough.
+    const bool fresh =
+        t_ns <= sample.tick_ns
+            ? distance <= trackedWithinNs(sample)
+            : std::max<std::int64_t>(0, now_ns - sample.tick_ns) <= trackedWithinNs(sample) &&
+                  t_ns - std::max(now_ns, sample.tick_ns) <= kMaxPredictionNs;
+    health.wrist_tracked = !sample.tracker_stale && fresh;
     health.fingers_tracked = health.wrist_tracked && sample.glove_valid && !sample.glove_stale;
     return health;
 }

@@ -88,6 +88,31 @@ v1::Frame withoutCorrectedPosture(v1::Frame frame) {
     return frame;
 }
 
+v1::Frame withOpenXrJointsOfBefore(v1::Frame frame) {
+    if (frame.openxr_joints_size() != 26 || frame.corrected().bones_size() != 20)
+        return frame;
+    const v1::Vec3& w = frame.corrected().world_from_wrist().position();
+    const v1::Quat wrist_axes = frame.openxr_joints(1).pose().orientation();
+    // XrHandJointEXT: the palm, then the index, middle, ring and little metacarpals (fingers
+    // 1..4 of the frame's bones, 4 a finger, the knuckle first).
+    const auto set = [&](int joint, double x, double y, double z) {
+        v1::Pose* p = frame.mutable_openxr_joints(joint)->mutable_pose();
+        p->mutable_position()->set_x(x);
+        p->mutable_position()->set_y(y);
+        p->mutable_position()->set_z(z);
+        *p->mutable_orientation() = wrist_axes;
+    };
+    const v1::Vec3& middle = frame.corrected().bones(4 * 2).position();
+    set(0, (w.x() + middle.x()) * 0.5, (w.y() + middle.y()) * 0.5, (w.z() + middle.z()) * 0.5);
+    const int metacarpals[] = {6, 11, 16, 21};
+    for (int f = 1; f <= 4; ++f) {
+        const v1::Vec3& k = frame.corrected().bones(4 * f).position();
+        set(metacarpals[f - 1], w.x() + (k.x() - w.x()) * 0.2, w.y() + (k.y() - w.y()) * 0.2,
+            w.z() + (k.z() - w.z()) * 0.2);
+    }
+    return frame;
+}
+
 int runHandd(const std::string& args, const std::string& log) {
     const int status =
         std::system((std::string(HANDD_BIN) + " " + args + " >" + log + " 2>&1").c_str());

@@ -59,6 +59,13 @@ std::vector<v1::Frame> readFrames(const std::string& path);
 // replays compare exactly, the posture aside.
 v1::Frame withoutCorrectedPosture(v1::Frame frame);
 
+// The frame with its palm and long-finger metacarpal OpenXR joints as handd made them before
+// they followed XR_EXT_hand_tracking's conventions (messages/openxr_joints.cpp, audit F3): the
+// wrist's axes, the palm halfway from wrist to middle knuckle, each metacarpal a fifth of the
+// way to its knuckle, from the frame's own corrected wrist and knuckles. What the recordings
+// made before then hold (bit for bit: the same arithmetic on the same doubles).
+v1::Frame withOpenXrJointsOfBefore(v1::Frame frame);
+
 // handd with `args`, stdout and stderr to `log`; its exit status (-1 if it did not exit).
 int runHandd(const std::string& args, const std::string& log);
 std::string slurp(const std::string& path);

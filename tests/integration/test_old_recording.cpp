@@ -93,7 +93,8 @@ void expectSameFrame(const v1::Frame& was, const v1::Frame& now) {
                                handd::testing::withoutCorrectedPosture(now)))
         << "seq " << was.seq() << ":\n"
         << report;
-    expectNearPosture(was, now);
+    // The palm and metacarpal joints as they were made when the frames were recorded.
+    expectNearPosture(was, handd::testing::withOpenXrJointsOfBefore(now));
     EXPECT_EQ(now.hands_size(), 0) << "a one-hand daemon's frames carry no hands";
     EXPECT_TRUE(now.GetReflection()->GetUnknownFields(now).empty());
 }

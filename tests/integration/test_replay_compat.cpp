@@ -191,7 +191,9 @@ TEST(ReplayCompat, AOneHandRecordingOfBeforeReplaysToTheFramesOfThenFieldByField
     double worst = 0.0;
     for (std::size_t i = 0; i < replayed.size(); ++i) {
         const Then& then = ref.frames[i];
-        if (digest(replayed[i], ref.fields) == then.whole) {
+        // The palm and metacarpal joints as they were made then (the digests' handd).
+        if (digest(handd::testing::withOpenXrJointsOfBefore(replayed[i]), ref.fields) ==
+            then.whole) {
             ++same;
             continue;
         }

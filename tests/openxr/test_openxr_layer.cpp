@@ -311,6 +311,28 @@ TEST(OpenXrLayer, ConvertsTimesWhenTheApplicationDidNotAskForTheConversion) {
     EXPECT_EQ(validationReport(report), "");
 }
 
+// baseSpace is checked whether or not the hand is active: here neither is (no handd), and the
+// validation layer is left out, since it would refuse the handles before the layer saw them.
+TEST(OpenXrLayer, RejectsAnInvalidBaseSpaceWhileTheHandIsInactive) {
+    char tmpl[] = "/tmp/handd_openxr_XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const std::string dir = tmpl;
+    useTestRuntime(writeConfig(dir, "unix:" + dir + "/no-handd.sock"), dir + "/validation.txt");
+    setenv("XR_ENABLE_API_LAYERS", "XR_APILAYER_handd_hand_tracking", 1);
+    {
+        XrAppProcess app;
+        for (XrHandEXT hand : {XR_HAND_LEFT_EXT, XR_HAND_RIGHT_EXT}) {
+            Located l;
+            ASSERT_EQ(app.locate(hand, "local", app.now(), l), XR_SUCCESS);
+            EXPECT_TRUE(inactive(l)) << flagsOf(l);
+            EXPECT_EQ(app.locate(hand, "null", app.now(), l), XR_ERROR_HANDLE_INVALID);
+            EXPECT_EQ(app.locate(hand, "garbage", app.now(), l), XR_ERROR_HANDLE_INVALID);
+        }
+        EXPECT_EQ(app.finish(), 0);
+    }
+    std::filesystem::remove_all(dir);
+}
+
 TEST(OpenXrLayer, StaysOutOfTheWayWithoutHandd) {
     char tmpl[] = "/tmp/handd_openxr_XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);

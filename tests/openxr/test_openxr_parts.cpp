@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -44,7 +46,7 @@ TEST(OpenXrRing, GivesTheNearestFrameAndTheOlderOfTwoEquallyNear) {
     EXPECT_EQ(out.tick_ns, 1040);
     EXPECT_EQ(ring.sampleAt(1090, out), Pick::Nearest);
     EXPECT_EQ(out.tick_ns, 1090);
-    EXPECT_EQ(ring.sampleAt(0, out), Pick::Nearest);
+    EXPECT_EQ(ring.sampleAt(990, out), Pick::Nearest); // a frame period before the oldest
     EXPECT_EQ(out.tick_ns, 1000);
 }
 
@@ -54,9 +56,35 @@ TEST(OpenXrRing, KeepsTheNewestWhenFull) {
         ring.push(sampleAt(static_cast<std::int64_t>(i) * 10, 0.0));
     EXPECT_EQ(ring.size(), HandRing::kCapacity);
     HandSample out;
-    ring.sampleAt(0, out);
+    EXPECT_EQ(ring.sampleAt(70, out), Pick::Nearest);
     EXPECT_EQ(out.tick_ns, 70); // the 7 oldest gone
+    EXPECT_EQ(ring.sampleAt(0, out), Pick::None);
     EXPECT_EQ(ring.newest().tick_ns, static_cast<std::int64_t>(HandRing::kCapacity + 6) * 10);
+}
+
+// A time the ring's frames no longer cover is not answered from the oldest kept frame.
+TEST(OpenXrRing, GivesNothingForATimeBeforeTheOldestKeptFrame) {
+    HandRing ring;
+    for (std::size_t i = 0; i < HandRing::kCapacity + 100; ++i)
+        ring.push(sampleAt(static_cast<std::int64_t>(i) * 10, 0.0));
+    const std::int64_t oldest = 1000; // the 100 oldest gone
+    HandSample out;
+    EXPECT_EQ(ring.sampleAt(oldest, out), Pick::Nearest);
+    EXPECT_EQ(out.tick_ns, oldest);
+    EXPECT_EQ(out.frame_period_ns, 10);
+    EXPECT_EQ(ring.sampleAt(oldest - 10, out), Pick::Nearest); // within a frame period
+    EXPECT_EQ(out.tick_ns, oldest);
+    EXPECT_EQ(ring.sampleAt(oldest - 11, out), Pick::None);
+    EXPECT_EQ(ring.sampleAt(oldest - 500, out), Pick::None);
+    // With one frame there is no period: nothing before it.
+    HandRing one;
+    one.push(sampleAt(1000, 0.0));
+    EXPECT_EQ(one.sampleAt(1000, out), Pick::Nearest);
+    EXPECT_EQ(one.sampleAt(999, out), Pick::None);
+    // A hand located at such a time is inactive.
+    EXPECT_FALSE(
+        handHealth(out, ring.sampleAt(oldest - 500, out), oldest - 500, oldest - 500, LayerConfig{})
+            .active);
 }
 
 TEST(OpenXrRing, ExtrapolatesAtMostOneFrame) {
@@ -79,24 +107,67 @@ TEST(OpenXrHealth, FollowsTheDevicesAndTheFramesAge) {
     config.max_frame_age_ns = 100;
     config.tracker_lost_after_ns = 50;
     HandSample s = sampleAt(1000, 0.0);
-    HandHealth h = handHealth(s, Pick::Nearest, 1050, config);
+    HandHealth h = handHealth(s, Pick::Nearest, 1050, 1050, config);
     EXPECT_TRUE(h.active && h.wrist_tracked && h.fingers_tracked);
-    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1101, config).active); // too far from the time
-    EXPECT_FALSE(handHealth(s, Pick::Nearest, 899, config).active);
-    EXPECT_FALSE(handHealth(s, Pick::None, 1000, config).active);
+    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1101, 1101, config).active); // too far from the time
+    EXPECT_FALSE(handHealth(s, Pick::Nearest, 899, 899, config).active);
+    EXPECT_FALSE(handHealth(s, Pick::None, 1000, 1000, config).active);
     s.glove_stale = true;
-    h = handHealth(s, Pick::Nearest, 1000, config);
+    h = handHealth(s, Pick::Nearest, 1000, 1000, config);
     EXPECT_TRUE(h.active && h.wrist_tracked && !h.fingers_tracked);
     s.glove_stale = false;
     s.tracker_stale = true;
     s.tracker_age_ns = 50;
-    h = handHealth(s, Pick::Nearest, 1000, config);
+    h = handHealth(s, Pick::Nearest, 1000, 1000, config);
     EXPECT_TRUE(h.active && !h.wrist_tracked && !h.fingers_tracked);
     s.tracker_age_ns = 51; // lost
-    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1000, config).active);
+    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1000, 1000, config).active);
     s = sampleAt(1000, 0.0);
     s.tracker_valid = false;
-    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1000, config).active);
+    EXPECT_FALSE(handHealth(s, Pick::Nearest, 1000, 1000, config).active);
+}
+
+// Frames that stop coming leave the held pose valid until max_frame_age, but tracked only
+// while the newest is within handd's stale bound of now (four frame periods, >= 20 ms); a time
+// at or before a frame within that bound of it; a predicted display time up to 100 ms past now.
+TEST(OpenXrHealth, AFrameFarFromTheTimeIsValidNotTracked) {
+    const LayerConfig config; // max_frame_age 500 ms
+    HandSample s = sampleAt(1'000'000'000, 0.0);
+    s.frame_period_ns = 1'000'000; // 1 kHz: the 20 ms floor
+    EXPECT_EQ(trackedWithinNs(s), 20'000'000);
+    constexpr std::int64_t ms = 1'000'000;
+    // (the time asked, now), after the frame's tick
+    const auto at = [&](std::int64_t t, std::int64_t now) {
+        return handHealth(s, Pick::Extrapolated, s.tick_ns + t, s.tick_ns + now, config);
+    };
+    // Fresh frames: the frame's own time, a past time 20 ms before it, display times predicted
+    // 40 and 100 ms ahead (what an application asks for every frame).
+    for (const auto& [t, now] : std::vector<std::pair<std::int64_t, std::int64_t>>{
+             {0, 0}, {-20 * ms, 1 * ms}, {41 * ms, 1 * ms}, {101 * ms, 1 * ms}}) {
+        const HandHealth h = at(t, now);
+        EXPECT_TRUE(h.active && h.wrist_tracked && h.fingers_tracked) << t << " " << now;
+    }
+    // Frames that stopped 21 and 30 ms ago, asked for now and predicted; a past time further
+    // than 20 ms before its frame; predictions beyond 100 ms.
+    for (const auto& [t, now] :
+         std::vector<std::pair<std::int64_t, std::int64_t>>{{21 * ms, 21 * ms},
+                                                            {30 * ms, 30 * ms},
+                                                            {60 * ms, 30 * ms},
+                                                            {-30 * ms, 1 * ms},
+                                                            {102 * ms, 1 * ms},
+                                                            {400 * ms, 1 * ms},
+                                                            {500 * ms, 500 * ms}}) {
+        const HandHealth h = at(t, now);
+        EXPECT_TRUE(h.active) << t << " " << now;
+        EXPECT_FALSE(h.wrist_tracked || h.fingers_tracked) << t << " " << now;
+    }
+    EXPECT_FALSE(at(500 * ms + 1, 1 * ms).active);
+    s.frame_period_ns = 10 * ms; // 100 Hz: four periods
+    EXPECT_EQ(trackedWithinNs(s), 40 * ms);
+    EXPECT_TRUE(at(40 * ms, 40 * ms).wrist_tracked);
+    EXPECT_FALSE(at(40 * ms + 1, 40 * ms + 1).wrist_tracked);
+    EXPECT_TRUE(at(-40 * ms, 0).wrist_tracked);
+    EXPECT_FALSE(at(-40 * ms - 1, 0).wrist_tracked);
 }
 
 TEST(OpenXrLocations, PlacesTheSceneInTheBaseSpaceThroughTheStage) {

@@ -41,7 +41,7 @@ public:
     bool supportsHandTracking();
     XrTime xrTime(std::int64_t monotonic_ns);
     XrTime now();
-    // `base`: "local", "view" or "stage".
+    // `base`: "local", "view" or "stage" ("null", "garbage": invalid handles).
     XrResult locate(XrHandEXT hand, const std::string& base, XrTime time, Located& out);
     Rigid locateSpace(const std::string& space, const std::string& base, XrTime time);
     XrResult procAddr(const std::string& name);

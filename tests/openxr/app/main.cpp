@@ -2,6 +2,7 @@
 // must not meet the test's), answering one command a line on stdin (xr_app_process.hpp).
 #include <algorithm>
 #include <cinttypes>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -24,6 +25,12 @@ XrSpace spaceNamed(const XrApp& app, const std::string& name) {
         return app.view();
     if (name == "stage")
         return app.stage();
+    // Invalid handles, for the layer's argument checks (only without the validation layer,
+    // which would refuse them itself).
+    if (name == "null")
+        return XR_NULL_HANDLE;
+    if (name == "garbage")
+        return reinterpret_cast<XrSpace>(static_cast<std::uintptr_t>(0xbad));
     throw std::runtime_error("no space " + name);
 }
 
