@@ -12,6 +12,7 @@
 #include "recording/input/input_format.hpp"
 #include "recording/input/input_reader.hpp"
 #include "recording/input/input_recording.hpp"
+#include "tests/unit/harness/sim_recording_header.hpp"
 
 using namespace handd;
 using namespace handd::recording;
@@ -19,13 +20,7 @@ using namespace handd::recording;
 namespace {
 
 std::string header() {
-    InputRecordingHeader h;
-    h.glove_spec = "sim";
-    h.glove_layout = "cyberglove22";
-    h.channel_count = 22;
-    h.tracker_spec = "sim";
-    h.tick_rate_hz = 1000.0;
-    return encodeHeader(h);
+    return handd::testing::simRecordingHeader();
 }
 
 std::string write(const std::string& name, const std::string& bytes) {

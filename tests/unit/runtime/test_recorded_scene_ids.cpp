@@ -10,6 +10,7 @@
 #include "recording/input/input_format.hpp"
 #include "recording/input/input_reader.hpp"
 #include "recording/input/input_recording.hpp"
+#include "tests/unit/harness/sim_recording_header.hpp"
 
 using namespace handd;
 using namespace handd::recording;
@@ -17,13 +18,7 @@ using namespace handd::recording;
 namespace {
 
 std::string header() {
-    InputRecordingHeader h;
-    h.glove_spec = "sim";
-    h.glove_layout = "cyberglove22";
-    h.channel_count = 22;
-    h.tracker_spec = "sim";
-    h.tick_rate_hz = 1000.0;
-    return encodeHeader(h);
+    return handd::testing::simRecordingHeader();
 }
 
 // A recording of one scene of two spheres, the second with `second_id`, then a tick.
