@@ -7,6 +7,7 @@
 #include <sys/resource.h>
 
 #include "config/config_error.hpp"
+#include "daemon/server/admission.hpp"
 
 namespace handd::app {
 
@@ -14,7 +15,9 @@ FileLimit ensureFileLimit(std::size_t max_clients, const std::string& origin) {
     rlimit lim{};
     if (getrlimit(RLIMIT_NOFILE, &lim) != 0)
         throw config::ConfigError(std::string("RLIMIT_NOFILE: ") + std::strerror(errno));
-    const auto need = static_cast<rlim_t>(max_clients + kBaseDescriptors);
+    // The refusals being told are outside max_clients; without them a connect flood would
+    // take the descriptors the base keeps for reloads, recordings and devices.
+    const auto need = static_cast<rlim_t>(max_clients + server::kMaxRefusing + kBaseDescriptors);
     FileLimit out{static_cast<std::size_t>(lim.rlim_cur), static_cast<std::size_t>(lim.rlim_max)};
     if (lim.rlim_cur != RLIM_INFINITY && lim.rlim_cur >= need)
         return out;

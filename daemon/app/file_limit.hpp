@@ -15,9 +15,10 @@ struct FileLimit {
     bool raised = false; // the soft limit was raised to what max_clients needs
 };
 
-// Raises the soft RLIMIT_NOFILE towards the hard one when max_clients + kBaseDescriptors
-// needs it. Throws config::ConfigError naming `origin` (where max_clients came from) when
-// even the hard limit is too low: the daemon refuses to start rather than fail at accept().
+// Raises the soft RLIMIT_NOFILE towards the hard one when max_clients, the refused
+// connections being told so (server::kMaxRefusing) and kBaseDescriptors need it. Throws
+// config::ConfigError naming `origin` (where max_clients came from) when even the hard limit is too
+// low: the daemon refuses to start rather than fail at accept().
 FileLimit ensureFileLimit(std::size_t max_clients, const std::string& origin);
 
 } // namespace handd::app

@@ -2,6 +2,7 @@
 #include "daemon/server/acceptors.hpp"
 
 #include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -10,24 +11,58 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "daemon/log/log.hpp"
+#include "daemon/server/server.hpp"
 
 namespace handd::server {
 
 namespace {
 
+// The socket's folder decides who may replace the socket (and so catch the token a client
+// sends): only the daemon's uid or root may own it, and only with the sticky bit may others
+// write to it. Made when missing, like systemd's RuntimeDirectory=, traversable by the group
+// that may connect (docs/service.md) and no one else.
+void checkUnixFolder(const std::string& path) {
+    const std::filesystem::path parent =
+        std::filesystem::absolute(std::filesystem::path(path)).parent_path();
+    struct stat st {};
+    if (::stat(parent.c_str(), &st) != 0) {
+        if (errno != ENOENT)
+            throw UnsafeSocketFolder("listen unix:" + path + ": its folder " + parent.string() +
+                                     ": " + std::strerror(errno));
+        std::error_code ec;
+        std::filesystem::create_directories(parent, ec);
+        if (!ec)
+            std::filesystem::permissions(parent, std::filesystem::perms(kSocketFolderMode), ec);
+        if (ec)
+            throw UnsafeSocketFolder("listen unix:" + path + ": cannot create " + parent.string() +
+                                     ": " + ec.message());
+        return;
+    }
+    if (!S_ISDIR(st.st_mode))
+        throw UnsafeSocketFolder("listen unix:" + path + ": " + parent.string() +
+                                 " is not a folder");
+    const uid_t me = ::geteuid();
+    if (st.st_uid != me && st.st_uid != 0)
+        throw UnsafeSocketFolder("listen unix:" + path + ": its folder " + parent.string() +
+                                 " is owned by uid " + std::to_string(st.st_uid) +
+                                 ", neither the daemon's (" + std::to_string(me) +
+                                 ") nor root: that user could replace the socket; use a folder "
+                                 "of the daemon's own, such as /run/handd");
+    if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0 && (st.st_mode & S_ISVTX) == 0)
+        throw UnsafeSocketFolder("listen unix:" + path + ": its folder " + parent.string() +
+                                 " is writable by " +
+                                 ((st.st_mode & S_IWOTH) != 0 ? "everyone" : "its group") +
+                                 " without the sticky bit: they could replace the socket");
+}
+
 // A Unix socket path left by a dead daemon is removed; one a live daemon answers on is not.
 void claimUnixPath(const std::string& path) {
+    checkUnixFolder(path);
     std::error_code ec;
-    // Like systemd's RuntimeDirectory=: the socket's folder is made when missing.
-    const std::filesystem::path parent = std::filesystem::path(path).parent_path();
-    if (!parent.empty() && !std::filesystem::exists(parent, ec)) {
-        std::filesystem::create_directories(parent, ec);
-        if (ec)
-            throw std::runtime_error("listen unix:" + path + ": cannot create " + parent.string() +
-                                     ": " + ec.message());
-    }
     if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec)))
         return;
     if (!std::filesystem::is_socket(std::filesystem::symlink_status(path, ec)))
@@ -88,6 +123,9 @@ void Acceptors::bind(const wire::Endpoint& ep) {
         if (ep.kind == wire::Endpoint::Tcp)
             acceptor.set_option(asio::socket_base::reuse_address(true));
         acceptor.bind(generic);
+        // Before listen(): no one connects to it with the umask's mode meanwhile.
+        if (ep.kind == wire::Endpoint::Unix && ::chmod(ep.path.c_str(), kSocketMode) != 0)
+            throw std::system_error(errno, std::generic_category(), "chmod");
         acceptor.listen();
         if (ep.kind == wire::Endpoint::Tcp)
             actual.port = boundPort(acceptor.native_handle());

@@ -49,6 +49,19 @@ void Admission::release(const PeerKey& peer) {
     --(peer.unix_peer ? unix_ : tcp_);
 }
 
+bool Admission::startRefusal() {
+    std::lock_guard lock(mutex_);
+    if (refusing_ >= kMaxRefusing)
+        return false;
+    ++refusing_;
+    return true;
+}
+
+void Admission::endRefusal() {
+    std::lock_guard lock(mutex_);
+    --refusing_;
+}
+
 std::size_t Admission::total() const {
     std::lock_guard lock(mutex_);
     return total_;

@@ -19,6 +19,12 @@ struct PeerKey {
     bool loopback = false; // a TCP peer on 127/8 or ::1 (the read token's "beyond loopback")
 };
 
+// Refused connections that may still be told why (a Goodbye, then its linger, holding a
+// descriptor each), outside max_clients; beyond them a refused connection is closed at once
+// unanswered, so a connect flood cannot take the descriptors max_clients was given
+// (daemon/app/file_limit.hpp counts these).
+inline constexpr std::size_t kMaxRefusing = 16;
+
 // Thread-safe: the acceptor admits, any shard releases.
 class Admission {
 public:
@@ -27,13 +33,16 @@ public:
     // Takes a slot, or says why not (for the Goodbye text).
     std::optional<std::string> admit(const PeerKey& peer);
     void release(const PeerKey& peer);
+    // A refused connection's Goodbye: false when kMaxRefusing are already being told.
+    bool startRefusal();
+    void endRefusal();
 
     std::size_t total() const;
 
 private:
     std::size_t max_clients_, max_tcp_, max_unix_, reserved_, per_peer_;
     mutable std::mutex mutex_;
-    std::size_t total_ = 0, tcp_ = 0, unix_ = 0;
+    std::size_t total_ = 0, tcp_ = 0, unix_ = 0, refusing_ = 0;
     std::map<std::string, std::size_t> per_peer_count_;
 };
 

@@ -37,6 +37,8 @@ std::string_view reasonName(DisconnectReason reason) {
         return "tls_failed";
     case DisconnectReason::Unauthorised:
         return "unauthorised";
+    case DisconnectReason::RefusedUnanswered:
+        return "server_full_unanswered";
     }
     return "unknown";
 }

@@ -22,6 +22,7 @@ enum class DisconnectReason {
     Unread,                // LATEST: read nothing for latest_unread_timeout while frames were due
     TlsFailed,             // tls:// listener: the TLS handshake failed (not TLS, untrusted)
     Unauthorised,          // the read token was needed and not given
+    RefusedUnanswered,     // refused while kMaxRefusing refusals were being told: closed at once
 };
 
 std::string_view reasonName(DisconnectReason reason);

@@ -10,6 +10,8 @@
 #include <thread>
 #include <utility>
 
+#include <sys/socket.h>
+
 #include "daemon/log/log.hpp"
 #include "daemon/server/acceptors.hpp"
 #include "daemon/server/peer_key.hpp"
@@ -106,6 +108,7 @@ public:
             shard->join();
         }
         state_.worker.join();
+        state_.welcomes.stop();
         acceptors_->removePaths();
     }
 
@@ -198,10 +201,34 @@ private:
             log::server().error("client from {}: {}", peer, ec.message());
             return;
         }
+        // Admitted here, before a session is made: a refusal beyond the few that may be told
+        // why costs no descriptor past this call (docs/protocol.md, Limits).
+        auto refusal = state_.admission.admit(key);
+        if (refusal && !state_.admission.startRefusal())
+            return closeUnanswered(moved, peer, *refusal);
         TlsContext* tls = on.tls && tls_ ? &*tls_ : nullptr;
         auto session = std::make_shared<Session>(std::move(moved), shard, next_id_++,
                                                  std::move(key), peer, tls);
-        asio::post(shard.io, [&shard, session] { shard.adopt(session); });
+        if (refusal)
+            session->setRefusing();
+        else
+            session->setAdmitted();
+        asio::post(shard.io, [&shard, session, refusal = std::move(refusal)]() mutable {
+            shard.adopt(session, std::move(refusal));
+        });
+    }
+
+    // A reset (SO_LINGER 0), not a FIN: nothing of it waits in the kernel either.
+    void closeUnanswered(Acceptors::Protocol::socket& socket, const std::string& peer,
+                         const std::string& refusal) {
+        ::linger now{1, 0};
+        ::setsockopt(socket.native_handle(), SOL_SOCKET, SO_LINGER, &now, sizeof(now));
+        std::error_code ignored;
+        socket.close(ignored);
+        state_.countDisconnect(DisconnectReason::RefusedUnanswered);
+        log::server().info("connection from {} closed unanswered: {}, and {} refusals already "
+                           "being told",
+                           peer, refusal, kMaxRefusing);
     }
 
     ServerState state_;

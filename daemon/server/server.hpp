@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "daemon/server/server_config.hpp"
@@ -14,8 +15,9 @@
 namespace handd::server {
 
 // What the server asks of the daemon: set where the daemon is put together (daemon/app, the
-// one place that knows the runtime). Called on the server's worker thread, one call at a
-// time, while the daemon's other threads run.
+// one place that knows the runtime). `control` is called on the server's worker thread, one
+// call at a time; `welcome` on a thread of its own (WelcomeQueue), so it may run while a
+// control does, and while the daemon's other threads run.
 struct DaemonHooks {
     // Hand model, scene, params, tick rate and clocks; the server fills session_id and
     // subscription.
@@ -24,6 +26,17 @@ struct DaemonHooks {
     // the server adds status.server itself.
     std::function<v1::ControlReply(const v1::Control&, std::int64_t received_ns)> control;
 };
+
+// A Unix socket refused at start for its folder (its owner or mode would let another user
+// replace the socket): a configuration error, the daemon exits as for one.
+class UnsafeSocketFolder : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+// The Unix socket's mode: the daemon's uid and group may connect (the packaged service's
+// group `handd`, docs/service.md), others not; its folder's, when the daemon makes it.
+inline constexpr unsigned kSocketMode = 0660;
+inline constexpr unsigned kSocketFolderMode = 0750;
 
 struct ServerStats {
     std::size_t clients = 0;

@@ -17,6 +17,7 @@
 #include "daemon/server/frame_budget.hpp"
 #include "daemon/server/frame_encoding.hpp"
 #include "daemon/server/server.hpp"
+#include "daemon/server/welcome_queue.hpp"
 #include "wire/object_mirror.hpp"
 
 namespace handd::server {
@@ -52,7 +53,7 @@ public:
         , backoff(config.auth_failures_free, config.auth_backoff) {}
 
     const ServerConfig config;
-    const DaemonHooks hooks; // called on `worker` only: they may be slow
+    const DaemonHooks hooks; // control on `worker`, welcome on `welcomes`: they may be slow
     Admission admission;
     FrameBudget budget;
     AuthBackoff backoff;
@@ -60,6 +61,7 @@ public:
     ServerCounters counters;
     NewestObjects newest;
     asio::thread_pool worker{1};
+    WelcomeQueue welcomes; // not `worker`: a flood of Hellos would keep the Controls waiting
 
     void countDisconnect(DisconnectReason reason) {
         std::lock_guard lock(disconnects_mutex_);

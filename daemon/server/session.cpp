@@ -146,16 +146,36 @@ void Session::resumeReading() {
 // it is owed is closed by the write timeout, or by this deadline.
 void Session::onPeerShut() {
     peer_shut_ = true;
+    if (endedInsideAMessage())
+        return;
     if (owesNothing())
         return close(DisconnectReason::PeerClosed);
-    armDeadline(kHalfClosedDeadline,
-                "half-closed and its replies still owed after " +
-                    std::to_string(kHalfClosedDeadline.count()) + " ms",
-                DisconnectReason::PeerClosed);
+    // A deadline already running (the handshake's) is never stretched to this one.
+    if (!deadline_armed_)
+        armDeadline(kHalfClosedDeadline,
+                    "half-closed and its replies still owed after " +
+                        std::to_string(kHalfClosedDeadline.count()) + " ms",
+                    DisconnectReason::PeerClosed);
     maybeWrite();
 }
 
+// After EOF the bytes left in the reader, once it has taken every message it may (its input
+// not paused), are a message that can never complete: a truncated one, refused as malformed
+// at once rather than waited for. It said Goodbye then.
+bool Session::endedInsideAMessage() {
+    if (!peer_shut_ || closing_ || closed_ || inputPaused() || reader_.buffered() == 0)
+        return false;
+    goodbye(v1::GOODBYE_REASON_MALFORMED,
+            "input ended inside a message (" + std::to_string(reader_.buffered()) +
+                " bytes of it came)",
+            DisconnectReason::Malformed);
+    return true;
+}
+
+// Before its Hello a peer is owed nothing: no Welcome will come, and a Pong never precedes it.
 bool Session::owesNothing() const {
+    if (!hello_seen_)
+        return !writing_;
     return !welcome_pending_ && controls_pending_ == 0 && reader_.buffered() == 0 &&
            control_.empty() && pongs_.empty() && !writing_;
 }
@@ -280,7 +300,11 @@ void Session::onHello(const v1::Hello& hello) {
         limitKernelQueue();
     }
     welcome_pending_ = true;
-    asio::post(server_.worker, [self = shared_from_this()] {
+    auto self = shared_from_this();
+    auto gone = [self] { return self->gone_.load(std::memory_order_relaxed); };
+    auto build = [self] {
+        if (self->gone_.load(std::memory_order_relaxed))
+            return; // closed as its turn came: no scene is serialised for a peer gone
         v1::ServerMessage m;
         try {
             *m.mutable_welcome() = self->server_.hooks.welcome();
@@ -302,7 +326,8 @@ void Session::onHello(const v1::Hello& hello) {
             if (self->peer_shut_ && self->owesNothing())
                 self->close(DisconnectReason::PeerClosed);
         });
-    });
+    };
+    server_.welcomes.submit(peer_key_.key, {std::move(gone), std::move(build)});
 }
 
 // A burst of Pings is answered up to the pongs that may wait; the rest are not answered
@@ -341,11 +366,17 @@ void Session::refuseControl(const v1::Control& control) {
         else
             log::server().warn("client {} ({}): control refused: not authorised", id_, peer_);
     }
-    auto bytes = replyBytes(errorReply(
-        control.request_id(),
-        peer_key_.unix_peer ? "not authorised: the peer's uid is neither the daemon's nor root, "
-                              "and no valid auth token was given"
-                            : "not authorised: TCP clients need the auth token"));
+    // A token that was sent but is wrong is told apart from none: the client's token file is
+    // stale, or it is another daemon's.
+    const bool sent = !control.auth_token().empty();
+    std::string text = peer_key_.unix_peer
+                           ? "not authorised: the peer's uid is neither the daemon's nor root, and "
+                           : "not authorised: ";
+    if (sent)
+        text += "the auth token given is wrong";
+    else
+        text += peer_key_.unix_peer ? "no auth token was given" : "TCP clients need the auth token";
+    auto bytes = replyBytes(errorReply(control.request_id(), std::move(text)));
     if (verdict.delay.count() == 0)
         return deliver(std::move(bytes));
     ++controls_pending_;
@@ -406,6 +437,8 @@ void Session::controlAnswered(wire::SharedBytes reply) {
     deliver(std::move(reply));
     if (was_paused && !closing_) {
         processInput(); // what waited in the reader, then the socket again
+        if (endedInsideAMessage())
+            return;
         resumeReading();
     }
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <limits>
@@ -101,6 +102,9 @@ public:
     const PeerKey& peerKey() const { return peer_key_; }
     bool admitted() const { return admitted_; }
     void setAdmitted() { admitted_ = true; }
+    // Refused, and holding one of Admission's refusals while its Goodbye is told.
+    bool refusing() const { return refusing_; }
+    void setRefusing() { refusing_ = true; }
     // LATEST frames replaced, while due, by a newer one (a gate still held the last one).
     std::uint64_t conflated() const { return conflated_; }
     // Paced: how often its frames' loop times showed a queue in the link (QueueWatch).
@@ -147,6 +151,7 @@ private:
     // Half-closed: all it asked for answered and written. Then it closes.
     bool owesNothing() const;
     void onPeerShut();
+    bool endedInsideAMessage();
     // ---- latest_output.cpp: what bounds a LATEST session's age
     void limitKernelQueue();
     bool kernelBusy() const;
@@ -175,6 +180,7 @@ private:
     std::string peer_;
     std::string name_;
     bool admitted_ = false;
+    bool refusing_ = false;
     bool trusted_ = false; // authorised once: the larger message cap applies
 
     wire::DelimitedReader reader_;
@@ -199,6 +205,7 @@ private:
     DisconnectReason ending_why_ = DisconnectReason::Shutdown;
     bool said_goodbye_ = false; // the Goodbye written, the send side shut
     bool closed_ = false;
+    std::atomic<bool> gone_{false}; // closed_, for the Welcome's thread: its build is skipped
     DisconnectReason close_reason_ = DisconnectReason::PeerClosed;
     SessionSubscription sub_;
     int controls_pending_ = 0; // in the daemon's hands, or refusals held by the back-off

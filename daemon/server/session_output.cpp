@@ -165,7 +165,8 @@ void Session::maybeWrite(SendBatch* batch) {
         inflight_.push_back(std::move(control_.front()));
         control_.pop_front();
     }
-    while (!pongs_.empty() && inflight_.size() < kMaxBatch) {
+    // Not before the Welcome is queued: a Ping sent before the Hello waits for it.
+    while (streaming_ && !pongs_.empty() && inflight_.size() < kMaxBatch) {
         inflight_.push_back(std::move(pongs_.front()));
         pongs_.pop_front();
     }
@@ -363,6 +364,7 @@ void Session::close(DisconnectReason why) {
     if (closed_)
         return;
     closed_ = true;
+    gone_.store(true, std::memory_order_relaxed);
     std::error_code ignored;
     write_timer_.cancel();
     linger_timer_.cancel();

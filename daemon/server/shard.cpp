@@ -69,17 +69,17 @@ void Shard::sessionEnded(Session& session, DisconnectReason reason) {
         --state().counters.clients;
     if (session.admitted())
         state().admission.release(session.peerKey());
+    if (session.refusing())
+        state().admission.endRefusal();
 }
 
-void Shard::adopt(std::shared_ptr<Session> session) {
+void Shard::adopt(std::shared_ptr<Session> session, std::optional<std::string> refusal) {
     sessions_.add(session);
     ++state().counters.clients;
     log::server().info("client {} connected from {}", session->id(), session->peer());
-    const auto refusal = state().admission.admit(session->peerKey());
     if (refusal)
         return session->goodbye(v1::GOODBYE_REASON_SERVER_FULL, *refusal,
                                 DisconnectReason::ServerFull);
-    session->setAdmitted();
     session->start();
 }
 

@@ -5,6 +5,8 @@
 #include <deque>
 #include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -38,7 +40,8 @@ public:
     const wire::ObjectMirror& objects() const override { return objects_; }
 
     // ---- the shard's own thread
-    void adopt(std::shared_ptr<Session> session);
+    // A session the acceptor admitted, or refused (`refusal`, told in a Goodbye).
+    void adopt(std::shared_ptr<Session> session, std::optional<std::string> refusal);
     // The daemon stopping: the frames and events the loop handed over are fanned out, then
     // each session says Goodbye after the frames it has queued.
     void goodbyeAll();

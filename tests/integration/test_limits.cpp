@@ -198,7 +198,7 @@ TEST(Limits, MaxClientsAboveTheHardFileLimitRefusesToStart) {
                        cfg + " --listen unix:/tmp/handd-nofile.sock --duration 2 2>&1",
                    status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
-    EXPECT_NE(out.find(cfg + ": server.max_clients: 5000 clients need 5064 descriptors"),
+    EXPECT_NE(out.find(cfg + ": server.max_clients: 5000 clients need 5080 descriptors"),
               std::string::npos)
         << out;
     // Below the hard limit the soft one is raised instead.

@@ -215,3 +215,67 @@ TEST(SessionOrder, AHalfClosedClientGetsEveryReplyItAskedFor) {
         close(fd);
     }
 }
+
+// A Ping before the Hello: its Pong follows the Welcome (docs/protocol.md: nothing but a
+// Goodbye precedes the Welcome); it came first, over TCP and Unix alike.
+TEST(SessionOrder, APongForAPingBeforeHelloFollowsTheWelcome) {
+    DaemonProcess d;
+    for (const bool unix_peer : {false, true}) {
+        const int fd = unix_peer ? connectUnix(d.socketPath()) : connectTcp(d.port());
+        ASSERT_GE(fd, 0);
+        ASSERT_TRUE(sendAll(fd, ping(7) + ping(8)));
+        std::this_thread::sleep_for(200ms); // the Pings read before the Hello comes
+        v1::ClientMessage hello;
+        hello.mutable_hello()->set_protocol_major(1);
+        hello.mutable_hello()->set_protocol_minor(5);
+        hello.mutable_hello()->mutable_subscription()->set_no_frames(true);
+        ASSERT_TRUE(sendAll(fd, delimited(hello)));
+        bool closed = false;
+        wire::DelimitedReader reader(16 << 20);
+        const auto got = readUntil(fd, reader, Clock::now() + 5s, closed, [](const auto& out) {
+            int pongs = 0;
+            for (const auto& m : out)
+                pongs += m.has_pong() ? 1 : 0;
+            return pongs == 2;
+        });
+        ASSERT_FALSE(got.empty()) << unix_peer;
+        EXPECT_TRUE(got.front().has_welcome())
+            << (unix_peer ? "unix" : "tcp") << ": first " << got.front().ShortDebugString();
+        std::vector<std::int64_t> pongs;
+        for (const auto& m : got)
+            if (m.has_pong())
+                pongs.push_back(m.pong().client_time_ns());
+        EXPECT_EQ(pongs, (std::vector<std::int64_t>{7, 8}));
+        close(fd);
+    }
+}
+
+// A message cut short by a half-close can never complete: it is refused as malformed at once.
+// It used to stretch the deadline to the 10 s of owed replies.
+TEST(SessionOrder, AMessageTruncatedByAHalfCloseIsMalformed) {
+    DaemonProcess d;
+    for (const bool after_hello : {false, true}) {
+        SCOPED_TRACE(after_hello ? "after its Hello" : "before its Hello");
+        const int fd = connectTcp(d.port());
+        ASSERT_GE(fd, 0);
+        v1::ClientMessage hello;
+        hello.mutable_hello()->set_protocol_major(1);
+        hello.mutable_hello()->set_protocol_minor(5);
+        hello.mutable_hello()->mutable_subscription()->set_no_frames(true);
+        // A 100-byte message announced, one byte of it sent.
+        ASSERT_TRUE(sendAll(fd, (after_hello ? delimited(hello) : std::string()) + "\x64\x08"));
+        std::this_thread::sleep_for(100ms);
+        shutdown(fd, SHUT_WR);
+        bool closed = false;
+        // Well short of the 10 s, past the 2 s handshake deadline's margin.
+        const auto got = readAll(fd, Clock::now() + 6s, closed);
+        EXPECT_TRUE(closed);
+        ASSERT_FALSE(got.empty());
+        ASSERT_TRUE(got.back().has_goodbye()) << got.back().ShortDebugString();
+        EXPECT_EQ(got.back().goodbye().reason(), v1::GOODBYE_REASON_MALFORMED)
+            << got.back().goodbye().message();
+        EXPECT_NE(got.back().goodbye().message().find("input ended inside a message"),
+                  std::string::npos);
+        close(fd);
+    }
+}

@@ -278,9 +278,16 @@ TEST_F(Daemon, ControlWithoutAuthorisationIsRefused) {
     const auto refused = tcp.control(reset);
     EXPECT_FALSE(refused.ok());
     EXPECT_NE(refused.message().find("not authorised"), std::string::npos);
+    EXPECT_NE(refused.message().find("TCP clients need the auth token"), std::string::npos)
+        << refused.message();
     v1::Control wrong_token = reset;
     wrong_token.set_auth_token("guess");
-    EXPECT_FALSE(tcp.control(wrong_token).ok());
+    // A wrong token is told apart from none: it was said to be missing.
+    const auto wrong = tcp.control(wrong_token);
+    EXPECT_FALSE(wrong.ok());
+    EXPECT_NE(wrong.message().find("not authorised: the auth token given is wrong"),
+              std::string::npos)
+        << wrong.message();
 
     // The same user on the Unix socket is trusted, and sees the refusals counted.
     client::Client local;

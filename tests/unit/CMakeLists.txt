@@ -16,7 +16,8 @@ handd_expose(handd_test_unit ${CMAKE_CURRENT_SOURCE_DIR})
 set(handd_tsan_tests test_server_deltas test_server_latest test_server_fanout test_server
     test_server_handoff test_runtime test_runtime_hands test_runtime_scene test_scene_load
     test_recorders test_runtime_slot test_bounded_queue test_frame_pool test_send_batch test_log
-    test_frame_encoding test_reload_worker test_tracker_sharing test_shared_trackers_pty)
+    test_frame_encoding test_reload_worker test_tracker_sharing test_shared_trackers_pty
+    test_welcome_queue test_server_welcomes)
 
 if(NOT HANDD_UNIT_TESTS)
     return() # the helpers above serve the integration tests and benchmarks too

@@ -53,6 +53,19 @@ TEST(Admission, PerPeerLimitCountsByAddress) {
     EXPECT_EQ(a.total(), 4u);
 }
 
+// Refusals being told (a Goodbye and its linger) are few, whatever the budgets; one ended
+// makes room for the next.
+TEST(Admission, OnlyKMaxRefusingRefusalsAreToldAtOnce) {
+    Admission a(smallBudgets());
+    for (std::size_t i = 0; i < kMaxRefusing; ++i)
+        EXPECT_TRUE(a.startRefusal()) << i;
+    EXPECT_FALSE(a.startRefusal());
+    a.endRefusal();
+    EXPECT_TRUE(a.startRefusal());
+    EXPECT_FALSE(a.startRefusal());
+    EXPECT_EQ(a.total(), 0u); // no client slot taken by any of them
+}
+
 TEST(Admission, TcpCannotTakeTheUnixBudgetNorTheReserve) {
     Admission a(smallBudgets());
     for (int i = 0; i < 6; ++i)
