@@ -1,11 +1,12 @@
-// Who a new connection is, for the limits: its IP (TCP; the loopback range as one) or its uid
-// (Unix, SO_PEERCRED).
+// Who a new connection is, for the limits: its IP (TCP; on loopback, the uid that owns the peer's
+// socket) or its uid (Unix, SO_PEERCRED).
 #include "daemon/server/peer_key.hpp"
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include "daemon/server/loopback_owner.hpp"
 #include "daemon/server/peer_credentials.hpp"
 
 namespace handd::server {
@@ -45,10 +46,19 @@ PeerKey peerKey(int fd, bool unix_peer, std::string& peer) {
         }
     }
     peer = std::string(text) + ":" + std::to_string(port);
-    // Every address of 127/8 (and ::1) is the same machine: any local user may bind any of
-    // them, so for the per-peer limit they are one peer, not 16 million.
-    key.key = loopback ? std::string("loopback") : std::string(text);
     key.loopback = loopback;
+    if (!loopback) {
+        key.key = text;
+        return key;
+    }
+    // Every address of 127/8 (and ::1) is the same machine: any local user may bind any of
+    // them, so for the per-peer limit they are one peer, not 16 million. That peer is each
+    // local user, as on the Unix socket: so that one user's idle sessions cannot fill the
+    // slots of another (root's handctl among them). Unknown (no netlink) is one peer for all.
+    const std::optional<uid_t> uid = loopbackPeerUid(fd);
+    key.key = uid ? "loopback uid " + std::to_string(*uid) : std::string("loopback");
+    if (uid)
+        peer += " (uid " + std::to_string(*uid) + ")";
     return key;
 }
 

@@ -131,6 +131,54 @@ TEST(Limits, PerPeerLimitCountsTheLoopbackRangeAsOnePeer) {
         close(fd);
 }
 
+// On loopback each local user is a peer of its own (the kernel says whose the socket is): one
+// user's idle sessions, which nothing ends, fill that user's slots and no one else's.
+TEST(Limits, OneLocalUsersIdleSessionsLeaveOtherUsersTheirSlots) {
+    if (geteuid() != 0)
+        GTEST_SKIP() << "needs root to connect as another uid";
+    DaemonProcess d({"--config", config("uid.toml", "max_clients_per_peer = 3\n")});
+    int ready[2];
+    ASSERT_EQ(pipe(ready), 0);
+    const pid_t child = fork();
+    if (child == 0) {
+        if (setgid(65534) != 0 || setuid(65534) != 0)
+            _exit(3);
+        std::string said = "?";
+        for (int i = 0; i < 4; ++i) {
+            const int fd = connectTcp(d.port());
+            if (fd < 0 || !sendAll(fd, helloBytes("idle")))
+                _exit(4);
+            if (i == 3) { // the fourth of this user's: over its three
+                const Ending e = awaitEnding(fd, Clock::now() + 5s);
+                said = e.goodbye ? e.goodbye->message() : "no goodbye";
+            }
+        }
+        (void)!write(ready[1], said.data(), said.size());
+        pause(); // hold the three until killed
+        _exit(0);
+    }
+    char said[256] = {};
+    ASSERT_GT(read(ready[0], said, sizeof(said) - 1), 0);
+    EXPECT_NE(std::string(said).find("too many connections from loopback uid 65534 (3 per peer)"),
+              std::string::npos)
+        << said;
+    // Root, over TCP like them, is another peer: its sessions are let in.
+    std::vector<int> fds;
+    for (int i = 0; i < 3; ++i) {
+        fds.push_back(connectTcp(d.port()));
+        ASSERT_TRUE(sendAll(fds.back(), helloBytes("root")));
+    }
+    for (int fd : fds) {
+        const Ending e = awaitEnding(fd, Clock::now() + 500ms);
+        EXPECT_FALSE(e.goodbye.has_value()) << e.goodbye->message();
+        close(fd);
+    }
+    kill(child, SIGKILL);
+    waitpid(child, nullptr, 0);
+    close(ready[0]);
+    close(ready[1]);
+}
+
 TEST(Limits, TheTcpBudgetHoldsForAnyPeer) {
     DaemonProcess d({"--config", config("tcp.toml", "max_clients_per_peer = 100\n"
                                                     "max_tcp_clients = 5\n")});
