@@ -119,6 +119,12 @@ TEST_F(WebFileLimit, BelowTheHardLimitTheCapIsLoweredAndClosesAtAccept) {
 // gateway): accepting pauses, the log says so once, and once descriptors are back the
 // waiting connections are served, the spell's count logged.
 TEST_F(WebFileLimit, OutOfDescriptorsAcceptingPausesInsteadOfSpinning) {
+#ifdef HANDD_SANITIZER_SLOWDOWN
+    // UBSan's vptr check probes an object's memory through a pipe: out of descriptors the
+    // pipe fails, and it takes the first exception the gateway catches (its source's
+    // reconnect) for one with an invalid vptr, and stops it. The release build runs this.
+    GTEST_SKIP() << "UBSan needs descriptors of its own";
+#endif
     raiseOwnLimit(1024);
     GatewayProcess gateway(daemon_->unix());
     ASSERT_EQ(httpStatus(httpGet(gateway.port(), "/")), 200);
