@@ -96,13 +96,10 @@ std::string GatewayProcess::log() const {
     return s.str();
 }
 
-std::string httpGet(int port, const std::string& target, const std::string& extra_headers,
-                    int timeout_ms) {
+std::string httpExchange(int port, const std::string& request, int timeout_ms) {
     const int fd = rawConnect(port, 0);
     if (fd < 0)
         return {};
-    const std::string request = "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" +
-                                extra_headers + "Connection: close\r\n\r\n";
     (void)::send(fd, request.data(), request.size(), MSG_NOSIGNAL);
     std::string response;
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
@@ -118,6 +115,14 @@ std::string httpGet(int port, const std::string& target, const std::string& extr
     }
     ::close(fd);
     return response;
+}
+
+std::string httpGet(int port, const std::string& target, const std::string& extra_headers,
+                    int timeout_ms) {
+    return httpExchange(port,
+                        "GET " + target + " HTTP/1.1\r\nHost: 127.0.0.1\r\n" + extra_headers +
+                            "Connection: close\r\n\r\n",
+                        timeout_ms);
 }
 
 int rawConnect(int port, int receive_buffer) {

@@ -37,6 +37,9 @@ private:
     pid_t pid_ = -1;
 };
 
+// What comes back to `request`, sent as it is, until the server closes or `timeout_ms`; empty
+// when the connection failed.
+std::string httpExchange(int port, const std::string& request, int timeout_ms = 5000);
 // The whole response to `GET target` with `extra_headers` (raw lines, each ending CRLF), read
 // until the server closes or `timeout_ms`; empty when the connection failed.
 std::string httpGet(int port, const std::string& target, const std::string& extra_headers = {},

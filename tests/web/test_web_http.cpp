@@ -95,33 +95,11 @@ TEST_F(WebHttp, AWebSocketWithoutTheFoxgloveSubprotocolIsRefused) {
     EXPECT_EQ(httpStatus(httpGet(gateway_->port(), "/", upgrade)), 400);
 }
 
-// `request` as it is, and what comes back until the server closes or 5 s.
-std::string rawExchange(int port, const std::string& request) {
-    const int fd = rawConnect(port);
-    if (fd < 0)
-        return {};
-    sendAll(fd, request);
-    std::string response;
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-    while (std::chrono::steady_clock::now() < deadline) {
-        pollfd p{fd, POLLIN, 0};
-        if (::poll(&p, 1, 50) <= 0)
-            continue;
-        char buffer[4096];
-        const ssize_t n = ::recv(fd, buffer, sizeof buffer, 0);
-        if (n <= 0)
-            break;
-        response.append(buffer, static_cast<std::size_t>(n));
-    }
-    ::close(fd);
-    return response;
-}
-
 TEST_F(WebHttp, AMethodNotAllowedSaysWhichAre) {
     for (const char* method : {"OPTIONS", "POST", "PUT", "DELETE"}) {
-        const auto r =
-            rawExchange(gateway_->port(), std::string(method) + " / HTTP/1.1\r\nHost: 127.0.0.1\r\n"
-                                                                "Content-Length: 0\r\n\r\n");
+        const auto r = httpExchange(gateway_->port(), std::string(method) +
+                                                          " / HTTP/1.1\r\nHost: 127.0.0.1\r\n"
+                                                          "Content-Length: 0\r\n\r\n");
         EXPECT_EQ(httpStatus(r), 405) << method;
         EXPECT_NE(r.find("\r\nAllow: GET, HEAD\r\n"), std::string::npos) << method << ": " << r;
     }
