@@ -56,8 +56,10 @@ HandHealth handHealth(const HandSample& sample, Pick pick, std::int64_t t_ns, st
     health.active = true;
     // A frame too far from the time stands for the hand then no more than a stale sample
     // does for its device: the frame's own fresh flags are not enough.
+    // A time after the newest frame (extrapolated) by that frame's age now; a time among the
+    // frames kept, asked for however late, by its distance from the nearest.
     const bool fresh =
-        t_ns <= sample.tick_ns
+        pick != Pick::Extrapolated
             ? distance <= trackedWithinNs(sample)
             : std::max<std::int64_t>(0, now_ns - sample.tick_ns) <= trackedWithinNs(sample) &&
                   t_ns - std::max(now_ns, sample.tick_ns) <= kMaxPredictionNs;

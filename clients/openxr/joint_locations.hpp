@@ -19,8 +19,9 @@ struct BaseFromStage {
 
 // How old the frame a time is answered from may be and still be tracked: handd's own stale
 // rule ("Stale samples", docs/protocol.md) applied to the frames, four frame periods, at least
-// 20 ms. A time at or before the frame is measured from it; a time after it (the display time
-// an application predicts, some tens of ms ahead) by the frame's age now, so that fresh frames
+// 20 ms. A time among the frames kept is measured from the nearest, however late it is asked
+// for; a time after the newest (the display time an application predicts, some tens of ms
+// ahead) by the newest frame's age now, so that fresh frames
 // stay tracked for a prediction and frames that stopped do not. Beyond that, or a prediction
 // more than kMaxPredictionNs past now, the pose is the held frame's: valid until
 // max_frame_age, not tracked.

@@ -1,11 +1,13 @@
 // The real handd (sim devices), the real handd-dds and a Cyclone subscriber: what arrives on
 // DDS equals the client library's frames of the same ticks, at the rates asked, across a
 // restart of handd.
+#include <algorithm>
 #include <csignal>
 #include <fstream>
 #include <map>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +19,11 @@
 
 namespace handd::testing {
 namespace {
+
+std::size_t median(std::vector<std::size_t> v) {
+    std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+    return v[v.size() / 2];
+}
 
 using Clock = std::chrono::steady_clock;
 
@@ -496,7 +503,8 @@ rate_hz = 50
     ASSERT_TRUE(waitFor(sub, bridge, [&] {
         return sub.tf.size() >= 150 && sub.contacts.size() >= 20;
     })) << bridge.log();
-    std::size_t full = 0, most = 0;
+    std::size_t full = 0;
+    std::vector<std::size_t> slices; // the objects of each sample that is not the whole scene
     std::map<std::string, int> seen;
     for (std::size_t i = 0; i < sub.tf.size(); ++i) {
         const std::size_t objects = sub.tf[i].size() - 27U;
@@ -504,7 +512,7 @@ rate_hz = 50
             ++full;
             continue;
         }
-        most = std::max(most, objects);
+        slices.push_back(objects);
         if (i + 50 >= sub.tf.size())
             continue; // a second before the end: all of the refresh's round
         for (std::size_t k = 27; k < sub.tf[i].size(); ++k) {
@@ -518,19 +526,24 @@ rate_hz = 50
     // The session's first sample has the whole scene (a COMPLETE frame; volatile, it may
     // have gone before the reader matched), the others a slice.
     EXPECT_LE(full, 2U);
-    EXPECT_LT(most, static_cast<std::size_t>(kObjects) / 4) << "samples carry the whole scene";
+    // The slice grows with the time since the last sample (a stalled bridge catches up), so a
+    // loaded host makes a few large ones: the typical sample is what must stay small.
+    ASSERT_FALSE(slices.empty());
+    EXPECT_LT(median(slices), static_cast<std::size_t>(kObjects) / 20)
+        << "samples carry the whole scene";
     EXPECT_EQ(seen.size(), static_cast<std::size_t>(kObjects)) << "objects never refreshed";
     for (const ContactCopy& c : sub.contacts)
         EXPECT_TRUE(c.objects.empty()) << c.objects.size() << " objects, none held";
-    std::size_t marker_objects = 0;
+    std::vector<std::size_t> marker_slices;
     for (std::size_t i = 0; i < sub.markers.size(); ++i) {
         std::size_t n = 0;
         for (const MarkerCopy& m : sub.markers[i])
             n += m.ns == "it_objects" && m.action == 0 ? 1 : 0;
         if (n != static_cast<std::size_t>(kObjects))
-            marker_objects = std::max(marker_objects, n);
+            marker_slices.push_back(n);
     }
-    EXPECT_LT(marker_objects, static_cast<std::size_t>(kObjects) / 4);
+    ASSERT_FALSE(marker_slices.empty());
+    EXPECT_LT(median(marker_slices), static_cast<std::size_t>(kObjects) / 8); // 100 at 20 Hz
 }
 
 // The devices' counters and rates move during a session: the daemon's status replies, not the

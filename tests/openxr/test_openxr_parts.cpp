@@ -136,9 +136,11 @@ TEST(OpenXrHealth, AFrameFarFromTheTimeIsValidNotTracked) {
     s.frame_period_ns = 1'000'000; // 1 kHz: the 20 ms floor
     EXPECT_EQ(trackedWithinNs(s), 20'000'000);
     constexpr std::int64_t ms = 1'000'000;
-    // (the time asked, now), after the frame's tick
+    // (the time asked, now), after the frame's tick: a time after it is past the newest frame
+    // (extrapolated), one before it among the frames kept (the nearest)
     const auto at = [&](std::int64_t t, std::int64_t now) {
-        return handHealth(s, Pick::Extrapolated, s.tick_ns + t, s.tick_ns + now, config);
+        return handHealth(s, t > 0 ? Pick::Extrapolated : Pick::Nearest, s.tick_ns + t,
+                          s.tick_ns + now, config);
     };
     // Fresh frames: the frame's own time, a past time 20 ms before it, display times predicted
     // 40 and 100 ms ahead (what an application asks for every frame).
@@ -162,6 +164,10 @@ TEST(OpenXrHealth, AFrameFarFromTheTimeIsValidNotTracked) {
         EXPECT_FALSE(h.wrist_tracked || h.fingers_tracked) << t << " " << now;
     }
     EXPECT_FALSE(at(500 * ms + 1, 1 * ms).active);
+    // A past time just after the frame nearest it, asked for 100 ms later: its distance from
+    // that frame counts, not that frame's age (the frames after it are kept too).
+    EXPECT_TRUE(handHealth(s, Pick::Nearest, s.tick_ns + ms / 2, s.tick_ns + 100 * ms, config)
+                    .wrist_tracked);
     s.frame_period_ns = 10 * ms; // 100 Hz: four periods
     EXPECT_EQ(trackedWithinNs(s), 40 * ms);
     EXPECT_TRUE(at(40 * ms, 40 * ms).wrist_tracked);
