@@ -77,8 +77,6 @@ private:
     Outgoing current_;
     std::uint8_t header_[kMessageDataHeader] = {};
     bool writing_ = false, waiting_ = false, closed_ = false;
-    // The WebSocket handshake is done: until then the handshake's own write may be pending.
-    bool accepted_ = false;
     std::chrono::steady_clock::time_point drained_at_ = std::chrono::steady_clock::now();
     // The last message or control frame (ping, pong, close) the viewer sent.
     std::chrono::steady_clock::time_point heard_at_ = std::chrono::steady_clock::now();
@@ -254,7 +252,6 @@ template <class Stream> void WsSession<Stream>::start(Request request) {
             self->gateway_.counters().count("WebSocket handshake failed", ec.message());
             return self->close(nullptr);
         }
-        self->accepted_ = true;
         self->outbox_.queueText(serverInfoJson(self->gateway_.sessionId()));
         self->outbox_.queueText(advertiseJson());
         if (!self->gateway_.linkNotice().empty())
@@ -317,9 +314,10 @@ template <class Stream> void WsSession<Stream>::reply(int level, const std::stri
 }
 
 template <class Stream> void WsSession<Stream>::notice(const std::string& json) {
-    // Before its handshake is done a write would run beside the handshake's (Beast asserts
-    // it); and serverInfo must come first. The handshake's end queues the notice in force.
-    if (closed_ || !accepted_)
+    // Before its handshake is done (the stream opens with it) a write would run beside the
+    // handshake's (Beast asserts it); and serverInfo must come first. The handshake's end
+    // queues the notice in force.
+    if (closed_ || !ws_.is_open())
         return;
     if (!outbox_.queueText(json))
         return close("slow consumer (status replies)");
