@@ -23,19 +23,6 @@ std::string text(const std::vector<std::string>& values) {
     return out + "]";
 }
 
-// As the config file spells it (log::targetFromName's names).
-std::string targetName(log::Target target) {
-    switch (target) {
-    case log::Target::Auto:
-        return "auto";
-    case log::Target::Journal:
-        return "journal";
-    case log::Target::Stderr:
-        return "stderr";
-    }
-    return "auto";
-}
-
 // Every option bound at start, as (name, running value, fresh value).
 void restartOnly(const Options& a, const Options& b, std::vector<std::string>& out) {
     auto check = [&](const char* name, const std::string& was, const std::string& now) {
@@ -54,7 +41,8 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
     if (!(a.tracker_placement == b.tracker_placement))
         out.push_back("[tracker] placement changed");
     check("record_input", a.record_input, b.record_input);
-    check("log_target", targetName(a.log_target), targetName(b.log_target));
+    check("log_target", std::string(log::targetName(a.log_target)),
+          std::string(log::targetName(b.log_target)));
     // The whole [server] table, key by key, through the parser's own list of its keys.
     const auto was = serverKeyValues(a);
     const auto now = serverKeyValues(b);

@@ -5,6 +5,7 @@
 #include <array>
 #include <functional>
 #include <mutex>
+#include <utility>
 
 namespace handd::log {
 namespace {
@@ -66,16 +67,24 @@ int syslogPriority(Level level) {
     return 6;
 }
 
+// The config's names of the targets, both ways.
+constexpr std::pair<std::string_view, Target> kTargetNames[] = {
+    {"auto", Target::Auto}, {"journal", Target::Journal}, {"stderr", Target::Stderr}};
+
 bool targetFromName(std::string_view name, Target& target) {
-    if (name == "auto")
-        target = Target::Auto;
-    else if (name == "journal")
-        target = Target::Journal;
-    else if (name == "stderr")
-        target = Target::Stderr;
-    else
-        return false;
-    return true;
+    for (const auto& [text, t] : kTargetNames)
+        if (name == text) {
+            target = t;
+            return true;
+        }
+    return false;
+}
+
+std::string_view targetName(Target target) {
+    for (const auto& [text, t] : kTargetNames)
+        if (t == target)
+            return text;
+    return "auto";
 }
 
 bool Logger::enabled(Level level) {

@@ -64,6 +64,7 @@ Logger& app();     // start, stop, signals, systemd
 
 enum class Target { Auto, Journal, Stderr };
 bool targetFromName(std::string_view name, Target& target); // auto | journal | stderr
+std::string_view targetName(Target target);                 // targetFromName's name of it
 
 struct Config {
     Target target = Target::Auto; // Auto: the journal when stderr is its stream
