@@ -67,6 +67,22 @@ XRAPI_ATTR XrResult XRAPI_CALL layerGetSystemProperties(XrInstance instance, XrS
     return result;
 }
 
+XRAPI_ATTR XrResult XRAPI_CALL layerPollEvent(XrInstance instance, XrEventDataBuffer* event) {
+    Instance* state = findInstance(instance);
+    if (state == nullptr)
+        return XR_ERROR_HANDLE_INVALID;
+    const XrResult result = state->next.pollEvent(instance, event);
+    if (result == XR_SUCCESS && event != nullptr &&
+        event->type == XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED) {
+        const auto* changed = reinterpret_cast<const XrEventDataSessionStateChanged*>(event);
+        std::shared_lock lock(layerState().mutex);
+        auto it = layerState().sessions.find(changed->session);
+        if (it != layerState().sessions.end())
+            it->second->state.store(changed->state, std::memory_order_relaxed);
+    }
+    return result;
+}
+
 XRAPI_ATTR XrResult XRAPI_CALL layerCreateSession(XrInstance instance,
                                                   const XrSessionCreateInfo* info,
                                                   XrSession* session) {
@@ -75,8 +91,10 @@ XRAPI_ATTR XrResult XRAPI_CALL layerCreateSession(XrInstance instance,
         return XR_ERROR_HANDLE_INVALID;
     const XrResult result = state->next.createSession(instance, info, session);
     if (XR_SUCCEEDED(result)) {
+        auto entry = std::make_unique<Session>();
+        entry->instance = state;
         std::unique_lock lock(layerState().mutex);
-        layerState().sessions[*session] = state;
+        layerState().sessions[*session] = std::move(entry);
     }
     return result;
 }
@@ -89,7 +107,7 @@ XRAPI_ATTR XrResult XRAPI_CALL layerDestroySession(XrSession session) {
         auto it = s.sessions.find(session);
         if (it == s.sessions.end())
             return XR_ERROR_HANDLE_INVALID;
-        state = it->second;
+        state = it->second->instance;
         s.sessions.erase(it);
         // A session's hand trackers end with it (the runtime's objects below them too).
         for (auto t = s.trackers.begin(); t != s.trackers.end();) {
@@ -116,12 +134,14 @@ XRAPI_ATTR XrResult XRAPI_CALL layerCreateHandTracker(XrSession session,
                                                       const XrHandTrackerCreateInfoEXT* info,
                                                       XrHandTrackerEXT* handle) {
     Instance* state = nullptr;
+    const Session* session_state = nullptr;
     {
         std::shared_lock lock(layerState().mutex);
         auto it = layerState().sessions.find(session);
         if (it == layerState().sessions.end())
             return XR_ERROR_HANDLE_INVALID;
-        state = it->second;
+        state = it->second->instance;
+        session_state = it->second.get();
     }
     if (info == nullptr || handle == nullptr || info->type != XR_TYPE_HAND_TRACKER_CREATE_INFO_EXT)
         return XR_ERROR_VALIDATION_FAILURE;
@@ -132,6 +152,7 @@ XRAPI_ATTR XrResult XRAPI_CALL layerCreateHandTracker(XrSession session,
     auto tracker = std::make_unique<Tracker>();
     tracker->instance = state;
     tracker->session = session;
+    tracker->session_state = session_state;
     tracker->hand = info->hand;
     // The stage is where world_from_stage places handd's scene; a runtime without one gives
     // its LOCAL space instead (docs/openxr.md).
@@ -204,7 +225,10 @@ XRAPI_ATTR XrResult XRAPI_CALL layerLocateHandJoints(XrHandTrackerEXT handle,
     }
     HandSample sample;
     const Pick pick = instance.store.sampleAt(side, t_ns, sample);
-    const HandHealth health = handHealth(sample, pick, t_ns, now_ns, instance.config);
+    HandHealth health = handHealth(sample, pick, t_ns, now_ns, instance.config);
+    // An application without the input focus gets no hand, as from a runtime's own tracker.
+    if (tracker->session_state->state.load(std::memory_order_relaxed) != XR_SESSION_STATE_FOCUSED)
+        health = HandHealth{};
     // The base space is located whether or not the hand is active: the runtime's check of
     // baseSpace is the only one, and an invalid handle must fail the same way either way.
     BaseFromStage base;

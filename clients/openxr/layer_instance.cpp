@@ -59,7 +59,7 @@ XRAPI_ATTR XrResult XRAPI_CALL layerDestroyInstance(XrInstance instance) {
         gone = std::move(it->second);
         state.instances.erase(it);
         for (auto s = state.sessions.begin(); s != state.sessions.end();)
-            s = s->second == gone.get() ? state.sessions.erase(s) : std::next(s);
+            s = s->second->instance == gone.get() ? state.sessions.erase(s) : std::next(s);
         // The runtime destroys the trackers' children with the instance.
         for (auto t = state.trackers.begin(); t != state.trackers.end();)
             t = t->second->instance == gone.get() ? state.trackers.erase(t) : std::next(t);
@@ -97,6 +97,7 @@ void loadDispatch(Instance& instance) {
         nextFunction<PFN_xrDestroyInstance>(d.getInstanceProcAddr, h, "xrDestroyInstance");
     d.getSystemProperties =
         nextFunction<PFN_xrGetSystemProperties>(d.getInstanceProcAddr, h, "xrGetSystemProperties");
+    d.pollEvent = nextFunction<PFN_xrPollEvent>(d.getInstanceProcAddr, h, "xrPollEvent");
     d.createSession =
         nextFunction<PFN_xrCreateSession>(d.getInstanceProcAddr, h, "xrCreateSession");
     d.destroySession =
@@ -216,6 +217,8 @@ XRAPI_ATTR XrResult XRAPI_CALL layerGetInstanceProcAddr(XrInstance instance, con
     if (state->hands_enabled) {
         if (n == "xrGetSystemProperties")
             return give(&layerGetSystemProperties);
+        if (n == "xrPollEvent")
+            return give(&layerPollEvent);
         if (n == "xrCreateSession")
             return give(&layerCreateSession);
         if (n == "xrDestroySession")

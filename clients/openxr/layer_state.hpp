@@ -1,6 +1,7 @@
 // The layer's bookkeeping: each instance's next functions and reader, sessions, hand trackers.
 #pragma once
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <shared_mutex>
@@ -34,6 +35,7 @@ struct NextDispatch {
     PFN_xrGetInstanceProcAddr getInstanceProcAddr = nullptr;
     PFN_xrDestroyInstance destroyInstance = nullptr;
     PFN_xrGetSystemProperties getSystemProperties = nullptr;
+    PFN_xrPollEvent pollEvent = nullptr;
     PFN_xrCreateSession createSession = nullptr;
     PFN_xrDestroySession destroySession = nullptr;
     PFN_xrCreateReferenceSpace createReferenceSpace = nullptr;
@@ -56,9 +58,18 @@ struct Instance {
     std::unique_ptr<FrameReader> reader; // null: hands not enabled, or the config is wrong
 };
 
+// A session, and its state as the application last polled it (xrPollEvent's
+// XrEventDataSessionStateChanged): the hands are located only while it is FOCUSED, for an
+// application that lost the input focus gets none (XrHandJointLocationsEXT::isActive).
+struct Session {
+    Instance* instance = nullptr;
+    std::atomic<XrSessionState> state{XR_SESSION_STATE_IDLE}; // what xrCreateSession leaves
+};
+
 struct Tracker {
     Instance* instance = nullptr;
     XrSession session = XR_NULL_HANDLE;
+    const Session* session_state = nullptr; // outlives the tracker (xrDestroySession ends both)
     XrHandEXT hand = XR_HAND_LEFT_EXT;
     XrSpace stage = XR_NULL_HANDLE;                    // the layer's reference space
     XrHandTrackerEXT runtime_tracker = XR_NULL_HANDLE; // the runtime's own, if any
@@ -69,7 +80,7 @@ struct Tracker {
 struct LayerState {
     std::shared_mutex mutex;
     std::unordered_map<XrInstance, std::unique_ptr<Instance>> instances;
-    std::unordered_map<XrSession, Instance*> sessions;
+    std::unordered_map<XrSession, std::unique_ptr<Session>> sessions;
     std::unordered_map<Tracker*, std::unique_ptr<Tracker>> trackers;
 };
 LayerState& layerState();
@@ -86,6 +97,7 @@ XrResult XRAPI_CALL layerCreateApiLayerInstance(const XrInstanceCreateInfo* info
 // Intercepts that hand_tracker.cpp implements.
 XRAPI_ATTR XrResult XRAPI_CALL layerGetSystemProperties(XrInstance instance, XrSystemId system,
                                                         XrSystemProperties* properties);
+XRAPI_ATTR XrResult XRAPI_CALL layerPollEvent(XrInstance instance, XrEventDataBuffer* event);
 XRAPI_ATTR XrResult XRAPI_CALL layerCreateSession(XrInstance instance,
                                                   const XrSessionCreateInfo* info,
                                                   XrSession* session);

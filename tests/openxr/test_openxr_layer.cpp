@@ -290,6 +290,44 @@ TEST(OpenXrLayer, StaleAndLostDevicesClearTheirFlags) {
     EXPECT_EQ(validationReport(report), "");
 }
 
+// XrHandJointLocationsEXT: isActive false when "the application lost input focus". The same
+// daemon's hand: active only in the session that is FOCUSED, as the application polled its
+// state; a session never begun, and one on its way to STOPPING, get none (every flag cleared).
+TEST(OpenXrLayer, OnlyAFocusedSessionGetsTheHand) {
+    handd::testing::DaemonProcess daemon;
+    const std::string report = daemon.dir() + "/validation.txt";
+    useTestRuntime(writeConfig(daemon.dir(), daemon.unix()), report);
+    {
+        XrAppProcess focused;
+        ASSERT_EQ(focused.sessionState(), XR_SESSION_STATE_FOCUSED);
+        Located l;
+        ASSERT_TRUE(waitFor([&] {
+            return focused.locate(XR_HAND_RIGHT_EXT, "local", focused.now(), l) == XR_SUCCESS &&
+                   l.active;
+        })) << flagsOf(l);
+
+        // Never begun: IDLE, its events unpolled. Given the time its reader has had to get
+        // frames (the focused one's got them), an active hand would be one by now.
+        XrAppProcess unbegun(true, true, false);
+        ASSERT_EQ(unbegun.sessionState(), XR_SESSION_STATE_READY); // polled now, not begun
+        for (int i = 0; i < 20; ++i) {
+            ASSERT_EQ(unbegun.locate(XR_HAND_RIGHT_EXT, "local", unbegun.now(), l), XR_SUCCESS);
+            EXPECT_TRUE(inactive(l)) << i << ": " << flagsOf(l);
+            std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+        // The same layer code gives the hand once the state is FOCUSED: the focused app still
+        // has it, and loses it when its session stops.
+        ASSERT_EQ(focused.locate(XR_HAND_RIGHT_EXT, "local", focused.now(), l), XR_SUCCESS);
+        EXPECT_TRUE(l.active) << flagsOf(l);
+        ASSERT_EQ(focused.requestExit(), XR_SESSION_STATE_STOPPING);
+        ASSERT_EQ(focused.locate(XR_HAND_RIGHT_EXT, "local", focused.now(), l), XR_SUCCESS);
+        EXPECT_TRUE(inactive(l)) << flagsOf(l);
+        EXPECT_EQ(unbegun.finish(), 0);
+        EXPECT_EQ(focused.finish(), 0);
+    }
+    EXPECT_EQ(validationReport(report), "");
+}
+
 // Most applications do not enable XR_KHR_convert_timespec_time: the layer enables it below
 // itself, so a time 10 s ago (converted, far from every frame) is inactive and now is active;
 // converting nothing (the time of the call for every time) would make both active.

@@ -36,7 +36,7 @@ std::string validationReport(const std::string& path) {
     return text.str();
 }
 
-XrAppProcess::XrAppProcess(bool hands, bool convert) {
+XrAppProcess::XrAppProcess(bool hands, bool convert, bool begin) {
     int down[2], up[2];
     if (pipe(down) != 0 || pipe(up) != 0)
         throw std::runtime_error("pipe failed");
@@ -53,7 +53,7 @@ XrAppProcess::XrAppProcess(bool hands, bool convert) {
               !hands    ? "nohands"
               : convert ? "hands"
                         : "hands-noconvert",
-              static_cast<char*>(nullptr));
+              begin ? "begun" : "unbegun", static_cast<char*>(nullptr));
         _exit(127);
     }
     close(down[0]);
@@ -132,6 +132,14 @@ Rigid XrAppProcess::locateSpace(const std::string& space, const std::string& bas
 
 XrResult XrAppProcess::procAddr(const std::string& name) {
     return static_cast<XrResult>(std::stoi(ask("procaddr " + name)));
+}
+
+XrSessionState XrAppProcess::sessionState() {
+    return static_cast<XrSessionState>(std::stoi(ask("state")));
+}
+
+XrSessionState XrAppProcess::requestExit() {
+    return static_cast<XrSessionState>(std::stoi(ask("exit")));
 }
 
 int XrAppProcess::finish() {

@@ -33,7 +33,9 @@ public:
     // Starts the app (XR_EXT_hand_tracking and a tracker per hand when `hands`) and waits for
     // it to have created them; throws std::runtime_error with what it said when it could not.
     // Without `convert`, an application that does not enable XR_KHR_convert_timespec_time.
-    explicit XrAppProcess(bool hands = true, bool convert = true);
+    // With `begin` the app runs its session on to FOCUSED, as an application does; without,
+    // the session is never begun.
+    explicit XrAppProcess(bool hands = true, bool convert = true, bool begin = true);
     ~XrAppProcess(); // kills it if finish() was not called
     XrAppProcess(const XrAppProcess&) = delete;
     XrAppProcess& operator=(const XrAppProcess&) = delete;
@@ -45,6 +47,10 @@ public:
     XrResult locate(XrHandEXT hand, const std::string& base, XrTime time, Located& out);
     Rigid locateSpace(const std::string& space, const std::string& base, XrTime time);
     XrResult procAddr(const std::string& name);
+    // The session's state as the app last polled it (it polls first), and xrRequestExitSession
+    // with the state the events it brings leave.
+    XrSessionState sessionState();
+    XrSessionState requestExit();
     // Destroys everything in the app and waits for its end: its exit status (0: every
     // destruction succeeded).
     int finish();

@@ -100,6 +100,10 @@ bool serve(XrApp& app, const std::string& line) {
         const Rigid r = app.locateSpace(spaceNamed(app, space), spaceNamed(app, base), time);
         printPose(toXr(r));
         std::printf("\n");
+    } else if (command == "state") {
+        std::printf("%d\n", static_cast<int>(app.sessionState()));
+    } else if (command == "exit") {
+        std::printf("%d\n", static_cast<int>(app.requestExit()));
     } else if (command == "bench") {
         int n = 0;
         in >> n;
@@ -130,11 +134,13 @@ bool serve(XrApp& app, const std::string& line) {
 } // namespace
 
 int main(int argc, char** argv) {
-    // "hands" (the default), "nohands", or "hands-noconvert" (no XR_KHR_convert_timespec_time).
+    // "hands" (the default), "nohands", or "hands-noconvert" (no XR_KHR_convert_timespec_time);
+    // then "unbegun" for a session never begun (never FOCUSED).
     const bool hands = !(argc > 1 && std::strcmp(argv[1], "nohands") == 0);
     const bool convert = !(argc > 1 && std::strcmp(argv[1], "hands-noconvert") == 0);
+    const bool begin = !(argc > 2 && std::strcmp(argv[2], "unbegun") == 0);
     try {
-        XrApp app(hands, convert);
+        XrApp app(hands, convert, begin);
         std::printf("ready\n");
         std::fflush(stdout);
         std::string line;

@@ -48,7 +48,7 @@ int failedDestructions() {
     return g_failed_destructions;
 }
 
-XrApp::XrApp(bool hands, bool convert) {
+XrApp::XrApp(bool hands, bool convert, bool begin) {
     std::vector<const char*> extensions = {XR_MND_HEADLESS_EXTENSION_NAME};
     if (convert)
         extensions.push_back(XR_KHR_CONVERT_TIMESPEC_TIME_EXTENSION_NAME);
@@ -76,6 +76,13 @@ XrApp::XrApp(bool hands, bool convert) {
     auto session = xrStruct<XrSessionCreateInfo>(XR_TYPE_SESSION_CREATE_INFO);
     session.systemId = system_;
     check(xrCreateSession(instance_, &session, &session_), "xrCreateSession");
+    if (begin) {
+        pollUntil(XR_SESSION_STATE_READY, "READY");
+        auto begin_info = xrStruct<XrSessionBeginInfo>(XR_TYPE_SESSION_BEGIN_INFO);
+        begin_info.primaryViewConfigurationType = XR_VIEW_CONFIGURATION_TYPE_PRIMARY_STEREO;
+        check(xrBeginSession(session_, &begin_info), "xrBeginSession");
+        pollUntil(XR_SESSION_STATE_FOCUSED, "FOCUSED");
+    }
     local_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_LOCAL);
     view_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_VIEW);
     stage_ = referenceSpace(session_, XR_REFERENCE_SPACE_TYPE_STAGE);
@@ -115,6 +122,16 @@ XrApp::~XrApp() {
         }
     }
     if (session_ != XR_NULL_HANDLE) {
+        // A running session ends as an application ends it: exit requested, then ended at
+        // STOPPING.
+        pollEvents();
+        if (state_ > XR_SESSION_STATE_READY && state_ < XR_SESSION_STATE_STOPPING)
+            checkDestroyed(xrRequestExitSession(session_), "xrRequestExitSession");
+        pollEvents();
+        if (state_ == XR_SESSION_STATE_STOPPING) {
+            checkDestroyed(xrEndSession(session_), "xrEndSession");
+            pollEvents();
+        }
         checkDestroyed(xrDestroySession(session_), "xrDestroySession");
     }
     if (instance_ != XR_NULL_HANDLE) {
@@ -158,6 +175,40 @@ Rigid XrApp::locateSpace(XrSpace space, XrSpace base, XrTime time) const {
     auto location = xrStruct<XrSpaceLocation>(XR_TYPE_SPACE_LOCATION);
     check(xrLocateSpace(space, base, time, &location), "xrLocateSpace");
     return fromXr(location.pose);
+}
+
+void XrApp::pollEvents() {
+    for (;;) {
+        auto event = xrStruct<XrEventDataBuffer>(XR_TYPE_EVENT_DATA_BUFFER);
+        const XrResult r = xrPollEvent(instance_, &event);
+        check(r, "xrPollEvent");
+        if (r == XR_EVENT_UNAVAILABLE)
+            return;
+        if (event.type == XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED) {
+            const auto& changed = reinterpret_cast<const XrEventDataSessionStateChanged&>(event);
+            if (changed.session == session_)
+                state_ = changed.state;
+        }
+    }
+}
+
+// The test runtime queues a session's events at once: they are all there to poll.
+void XrApp::pollUntil(XrSessionState state, const char* what) {
+    pollEvents();
+    if (state_ != state)
+        throw std::runtime_error(std::string("the session is not ") + what + ": state " +
+                                 std::to_string(state_));
+}
+
+XrSessionState XrApp::sessionState() {
+    pollEvents();
+    return state_;
+}
+
+XrSessionState XrApp::requestExit() {
+    check(xrRequestExitSession(session_), "xrRequestExitSession");
+    pollEvents();
+    return state_;
 }
 
 XrResult XrApp::procAddr(const char* name) const {

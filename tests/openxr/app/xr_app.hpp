@@ -26,8 +26,10 @@ public:
     // XR_KHR_convert_timespec_time), the system, a headless session, LOCAL, VIEW and STAGE
     // spaces and, with `hands`, a tracker per hand. Throws std::runtime_error on an error.
     // Without `convert` the application does not enable XR_KHR_convert_timespec_time (as
-    // most do not) and xrTime() adds the test runtime's known epoch itself.
-    explicit XrApp(bool hands = true, bool convert = true);
+    // most do not) and xrTime() adds the test runtime's known epoch itself. With `begin` it
+    // then runs the session as an application does: polls its events to READY, begins it and
+    // polls on to FOCUSED; without, the session stays IDLE, its events unpolled.
+    explicit XrApp(bool hands = true, bool convert = true, bool begin = true);
     ~XrApp();
     XrApp(const XrApp&) = delete;
     XrApp& operator=(const XrApp&) = delete;
@@ -46,9 +48,18 @@ public:
     Rigid locateSpace(XrSpace space, XrSpace base, XrTime time) const;
     // xrGetInstanceProcAddr's result for `name`.
     XrResult procAddr(const char* name) const;
+    // The session's state as last polled; polls every queued event first.
+    XrSessionState sessionState();
+    // xrRequestExitSession, then the events it brings (the session loses the focus on the way
+    // to STOPPING): the state it leaves.
+    XrSessionState requestExit();
 
 private:
+    void pollEvents();
+    void pollUntil(XrSessionState state, const char* what);
+
     XrInstance instance_ = XR_NULL_HANDLE;
+    XrSessionState state_ = XR_SESSION_STATE_UNKNOWN;
     XrSystemId system_ = XR_NULL_SYSTEM_ID;
     XrSession session_ = XR_NULL_HANDLE;
     XrSpace local_ = XR_NULL_HANDLE, view_ = XR_NULL_HANDLE, stage_ = XR_NULL_HANDLE;

@@ -1,9 +1,12 @@
-// A small OpenXR runtime for the layer's tests: instance, system, a headless session, reference
-// spaces with known poses (VIEW moves with time), xrLocateSpace and the timespec conversions.
+// A small OpenXR runtime for the layer's tests: instance, system, a headless session with its
+// lifecycle, reference spaces with known poses (VIEW moves with time), xrLocateSpace and the
+// timespec conversions.
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <ctime>
+#include <deque>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -29,6 +32,31 @@ struct Space {
 std::mutex g_mutex;
 std::set<void*> g_handles; // every live instance, session and space
 bool g_headless_enabled = false;
+
+// The session lifecycle as a headless session has it: IDLE and READY at creation;
+// xrBeginSession goes on to SYNCHRONIZED, VISIBLE and FOCUSED (nothing to display, nothing
+// else to take the focus); xrRequestExitSession steps back down to STOPPING, and xrEndSession
+// to IDLE and EXITING. Each state is the session's once its event is polled, as the spec has
+// it; the events wait in one queue per instance, oldest first.
+struct SessionLife {
+    XrInstance instance;
+    XrSessionState state = XR_SESSION_STATE_UNKNOWN;  // as last polled
+    XrSessionState queued = XR_SESSION_STATE_UNKNOWN; // the newest state queued
+};
+std::map<XrSession, SessionLife> g_sessions;
+std::deque<XrEventDataSessionStateChanged> g_events;
+
+// Queues the change of `session` to `state` (the caller holds g_mutex).
+void queueState(XrSession session, XrSessionState state) {
+    SessionLife& life = g_sessions.at(session);
+    XrEventDataSessionStateChanged e{};
+    e.type = XR_TYPE_EVENT_DATA_SESSION_STATE_CHANGED;
+    e.session = session;
+    e.state = state;
+    e.time = 1; // no time is read of these events
+    life.queued = state;
+    g_events.push_back(e);
+}
 
 template <typename H> bool live(H h) {
     std::lock_guard lock(g_mutex);
@@ -96,8 +124,21 @@ XRAPI_ATTR XrResult XRAPI_CALL getInstanceProperties(XrInstance instance,
     return XR_SUCCESS;
 }
 
-XRAPI_ATTR XrResult XRAPI_CALL pollEvent(XrInstance instance, XrEventDataBuffer*) {
-    return live(instance) ? XR_EVENT_UNAVAILABLE : XR_ERROR_HANDLE_INVALID;
+XRAPI_ATTR XrResult XRAPI_CALL pollEvent(XrInstance instance, XrEventDataBuffer* buffer) {
+    if (!live(instance))
+        return XR_ERROR_HANDLE_INVALID;
+    std::lock_guard lock(g_mutex);
+    for (auto e = g_events.begin(); e != g_events.end(); ++e) {
+        auto life = g_sessions.find(e->session);
+        if (life == g_sessions.end() || life->second.instance != instance)
+            continue;
+        life->second.state = e->state;
+        static_assert(sizeof(XrEventDataSessionStateChanged) <= sizeof(XrEventDataBuffer));
+        std::memcpy(buffer, &*e, sizeof(*e));
+        g_events.erase(e);
+        return XR_SUCCESS;
+    }
+    return XR_EVENT_UNAVAILABLE;
 }
 
 XRAPI_ATTR XrResult XRAPI_CALL getSystem(XrInstance instance, const XrSystemGetInfo* info,
@@ -134,6 +175,10 @@ XRAPI_ATTR XrResult XRAPI_CALL createSession(XrInstance instance, const XrSessio
     if (!g_headless_enabled || info->next != nullptr)
         return XR_ERROR_GRAPHICS_DEVICE_INVALID; // headless only
     *session = remember<XrSession>(new int(1));
+    std::lock_guard lock(g_mutex);
+    g_sessions[*session] = SessionLife{instance};
+    queueState(*session, XR_SESSION_STATE_IDLE);
+    queueState(*session, XR_SESSION_STATE_READY);
     return XR_SUCCESS;
 }
 
@@ -141,7 +186,58 @@ XRAPI_ATTR XrResult XRAPI_CALL destroySession(XrSession session) {
     if (!live(session))
         return XR_ERROR_HANDLE_INVALID;
     forget(session);
+    std::lock_guard lock(g_mutex);
+    g_sessions.erase(session);
+    for (auto e = g_events.begin(); e != g_events.end();)
+        e = e->session == session ? g_events.erase(e) : std::next(e);
     delete reinterpret_cast<int*>(session);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL beginSession(XrSession session, const XrSessionBeginInfo* info) {
+    if (!live(session))
+        return XR_ERROR_HANDLE_INVALID;
+    if (info == nullptr || info->type != XR_TYPE_SESSION_BEGIN_INFO)
+        return XR_ERROR_VALIDATION_FAILURE;
+    std::lock_guard lock(g_mutex);
+    SessionLife& life = g_sessions.at(session);
+    if (life.queued != XR_SESSION_STATE_READY)
+        return life.queued > XR_SESSION_STATE_READY && life.queued < XR_SESSION_STATE_STOPPING
+                   ? XR_ERROR_SESSION_RUNNING
+                   : XR_ERROR_SESSION_NOT_READY;
+    if (life.state != XR_SESSION_STATE_READY)
+        return XR_ERROR_SESSION_NOT_READY; // READY not polled yet
+    queueState(session, XR_SESSION_STATE_SYNCHRONIZED);
+    queueState(session, XR_SESSION_STATE_VISIBLE);
+    queueState(session, XR_SESSION_STATE_FOCUSED);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL requestExitSession(XrSession session) {
+    if (!live(session))
+        return XR_ERROR_HANDLE_INVALID;
+    std::lock_guard lock(g_mutex);
+    SessionLife& life = g_sessions.at(session);
+    if (life.queued <= XR_SESSION_STATE_READY || life.queued >= XR_SESSION_STATE_STOPPING)
+        return XR_ERROR_SESSION_NOT_RUNNING;
+    if (life.queued == XR_SESSION_STATE_FOCUSED)
+        queueState(session, XR_SESSION_STATE_VISIBLE);
+    if (life.queued == XR_SESSION_STATE_VISIBLE)
+        queueState(session, XR_SESSION_STATE_SYNCHRONIZED);
+    queueState(session, XR_SESSION_STATE_STOPPING);
+    return XR_SUCCESS;
+}
+
+XRAPI_ATTR XrResult XRAPI_CALL endSession(XrSession session) {
+    if (!live(session))
+        return XR_ERROR_HANDLE_INVALID;
+    std::lock_guard lock(g_mutex);
+    SessionLife& life = g_sessions.at(session);
+    if (life.state != XR_SESSION_STATE_STOPPING)
+        return life.queued <= XR_SESSION_STATE_READY ? XR_ERROR_SESSION_NOT_RUNNING
+                                                     : XR_ERROR_SESSION_NOT_STOPPING;
+    queueState(session, XR_SESSION_STATE_IDLE);
+    queueState(session, XR_SESSION_STATE_EXITING);
     return XR_SUCCESS;
 }
 
@@ -254,6 +350,9 @@ XRAPI_ATTR XrResult XRAPI_CALL getInstanceProcAddr(XrInstance, const char* name,
         HANDD_ENTRY("xrGetSystemProperties", getSystemProperties),
         HANDD_ENTRY("xrCreateSession", createSession),
         HANDD_ENTRY("xrDestroySession", destroySession),
+        HANDD_ENTRY("xrBeginSession", beginSession),
+        HANDD_ENTRY("xrRequestExitSession", requestExitSession),
+        HANDD_ENTRY("xrEndSession", endSession),
         HANDD_ENTRY("xrEnumerateReferenceSpaces", enumerateReferenceSpaces),
         HANDD_ENTRY("xrCreateReferenceSpace", createReferenceSpace),
         HANDD_ENTRY("xrDestroySpace", destroySpace),
