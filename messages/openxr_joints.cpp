@@ -67,7 +67,8 @@ void openXrJoints(const model::HandGeometry& hand, const model::HandPose& pose,
                 out[j++] = {toXr(bones[k]), sensorRadius(hand, f, k < 3 ? k : 2)};
             continue;
         }
-        out[j++] = {metacarpal(f), sensorRadius(hand, f, 0) * 1.2};
+        out[j++] = {f == model::kMiddle ? middle_metacarpal : metacarpal(f),
+                    sensorRadius(hand, f, 0) * 1.2};
         for (int k = 0; k < 4; ++k)
             out[j++] = {toXr(bones[k]), sensorRadius(hand, f, k < 3 ? k : 2)};
     }
