@@ -33,7 +33,7 @@ std::string json(const google::protobuf::Message& m) {
 void printDevice(const v1::DeviceStatus& d) {
     const bool glove = d.role() == v1::DEVICE_ROLE_GLOVE;
     std::cout << "  " << (glove ? "glove  " : "tracker") << ' ' << d.spec()
-              << (d.connected() ? " connected" : " LOST") << " ("
+              << (d.connected() ? " connected" : " not connected") << " ("
               << wire::enumWord(v1::DeviceState_Name(d.state()), "DEVICE_STATE_", true);
     if (glove && d.handedness() != v1::HAND_SIDE_UNSPECIFIED)
         std::cout << ", " << (d.handedness() == v1::HAND_SIDE_LEFT ? "left" : "right") << " hand";

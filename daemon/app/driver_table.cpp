@@ -130,8 +130,9 @@ const std::vector<Row>& table() {
         {"patriot-usb", "patriot-usb?station=1", "tracker: Polhemus Patriot, USB",
          &drivers::polhemus_usb::patriotSpecKeys, nullptr,
          real(MakeTracker{&drivers::polhemus_usb::makePatriotTracker})},
-        {"trakstar-usb", "trakstar-usb?sensor=1", "tracker: Ascension trakSTAR / driveBAY, USB",
-         &drivers::trakstar::specKeys, nullptr, real(MakeTracker{&drivers::trakstar::makeTracker})},
+        {"trakstar-usb", "trakstar-usb?sensor=1",
+         "tracker: Ascension trakSTAR / medSAFE / driveBAY, USB", &drivers::trakstar::specKeys,
+         nullptr, real(MakeTracker{&drivers::trakstar::makeTracker})},
     };
     return rows;
 }

@@ -1,4 +1,4 @@
-// The trakSTAR / driveBAY USB driver's factory: "trakstar-usb?sensor=1".
+// The trakSTAR / medSAFE / driveBAY USB driver's factory: "trakstar-usb?sensor=1".
 #pragma once
 
 #include <memory>

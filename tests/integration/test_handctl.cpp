@@ -83,7 +83,7 @@ TEST_F(HandctlTest, StatusShowsDevicesLoopAndParameters) {
     // The first figures come with the loop's first window (100 ms after start).
     for (int i = 0; i < 50; ++i) {
         out = handctl("status", status);
-        if (out.find("LOST") == std::string::npos)
+        if (out.find("not connected") == std::string::npos)
             break;
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }

@@ -17,7 +17,8 @@ constexpr const char* kDescription =
     "--glove cyberglove:PATH --tracker flock:PATH.\n"
     "With --control, stdin takes lines: \"NAME set CH VALUE\" (gloves: hold a raw value), "
     "\"NAME pose INDEX x y z qw qx qy qz\" (trackers: hold a pose, metres), \"NAME error "
-    "s|g\" (cyberglove: next record has e s / e g), \"NAME error CODE\" (flock: O 10), "
+    "s|g\" (cyberglove: next record has e s / e g), \"NAME hand left|right\" (cyberglove: "
+    "the handedness it reports), \"NAME error CODE\" (flock: O 10), "
     "\"NAME status STATION LETTER|_\" (fastrak), \"garbage NAME N\", \"unplug NAME\", "
     "\"replug NAME\", \"quit\". End of stdin ends handd-fake.";
 
