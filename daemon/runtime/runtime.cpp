@@ -346,6 +346,12 @@ void Runtime::measureHand(int h, const TickInputs& in) {
     HandTiming& t = timing_[k];
     t.glove_sample_ns = samples.glove.seq != 0 ? samples.glove.device_time_ns : -1;
     t.tracker_sample_ns = samples.tracker.seq != 0 ? samples.tracker.device_time_ns : -1;
+    const auto publish = [&](LatestSample& l, std::int64_t sample_ns) {
+        l.device_time_ns.store(sample_ns, std::memory_order_relaxed);
+        l.tick_ns.store(in.tick_ns, std::memory_order_relaxed);
+    };
+    publish(latest_samples_[2 * k], t.glove_sample_ns);
+    publish(latest_samples_[2 * k + 1], t.tracker_sample_ns);
     t.raw_world_from_tracker = tracker.raw;
     t.tracker_filtered = tracker.filtered;
     t.glove_stale = run.glove_stale.stale(samples.glove.seq, samples.glove.device_time_ns,

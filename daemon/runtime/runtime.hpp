@@ -237,6 +237,15 @@ private:
     LoopSnapshot shown_;
 
     // Hand-over between threads.
+    // Each device's latest sample as of the latest tick, [2h] hand h's glove and [2h + 1] its
+    // tracker: the status's sample age between the loop's snapshots, which are a second apart
+    // (a device lost for most of a second must not look 70 ms old). Stored by the loop each
+    // tick, relaxed: a status needs each figure whole, not both of one tick.
+    struct LatestSample {
+        std::atomic<std::int64_t> device_time_ns{-1}; // -1: no sample yet
+        std::atomic<std::int64_t> tick_ns{0};
+    };
+    std::array<LatestSample, 2 * model::kMaxHands> latest_samples_{};
     LatestSlot<LoopSnapshot> snapshot_slot_;
     std::mutex snapshot_readers_; // readers only; the loop writes lock-free
     LoopSnapshot snapshot_last_;

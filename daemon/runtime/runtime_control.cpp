@@ -221,24 +221,46 @@ v1::Welcome Runtime::welcome() {
     return messages::buildWelcome(info->model, *info->scene, w);
 }
 
-// Counts, rates and ages all from the same snapshot, so they agree with each other; states,
+// Rates from the latest snapshot (samples a second over its window); the sample counts as the
+// sources count them now, and the latest sample's age as of now, from what the loop stored at
+// its latest tick; states,
 // counters and errors straight from the drivers (atomics, and a mutex of the driver's that
 // the loop never takes). Each hand's glove then tracker, hand 0 first: with one hand the two
 // devices of before, each with its hand index.
 std::vector<v1::DeviceStatus> Runtime::devices(const LoopSnapshot& s) const {
     std::vector<v1::DeviceStatus> out(static_cast<std::size_t>(2 * hand_count_));
+    // A replay's clock is its recording's: its age is the one at the latest tick.
+    const bool live = source_->live();
+    const std::int64_t now_ns = monotonicNs();
+    const auto age = [&](std::size_t i) -> std::int64_t {
+        const LatestSample& l = latest_samples_[i];
+        const std::int64_t t = l.device_time_ns.load(std::memory_order_relaxed);
+        const std::int64_t at = live ? now_ns : l.tick_ns.load(std::memory_order_relaxed);
+        return t < 0 ? -1 : std::max<std::int64_t>(0, at - t);
+    };
     for (int h = 0; h < hand_count_; ++h) {
         const auto k = static_cast<std::size_t>(h);
         const HandRun& run = hands_[k];
         const HandDeviceFigures& f = s.hands[k];
-        const DeviceView g{
-            v1::DEVICE_ROLE_GLOVE, source_->glove(h).spec, &source_->gloveHealth(h),
-            run.glove_link,        f.glove.samples,        f.glove.rate_hz,
-            f.glove.age_ns,        f.glove.stale_after_ns, source_->gloveHandedness(h)};
-        const DeviceView t{v1::DEVICE_ROLE_TRACKER,    source_->tracker(h).spec,
-                           &source_->trackerHealth(h), run.tracker_link,
-                           f.tracker.samples,          f.tracker.rate_hz,
-                           f.tracker.age_ns,           f.tracker.stale_after_ns};
+        const DeviceFigures glove = source_->glove(h);
+        const DeviceFigures tracker = source_->tracker(h);
+        const DeviceView g{v1::DEVICE_ROLE_GLOVE,
+                           glove.spec,
+                           &source_->gloveHealth(h),
+                           run.glove_link,
+                           glove.samples,
+                           f.glove.rate_hz,
+                           age(2 * k),
+                           f.glove.stale_after_ns,
+                           source_->gloveHandedness(h)};
+        const DeviceView t{v1::DEVICE_ROLE_TRACKER,
+                           tracker.spec,
+                           &source_->trackerHealth(h),
+                           run.tracker_link,
+                           tracker.samples,
+                           f.tracker.rate_hz,
+                           age(2 * k + 1),
+                           f.tracker.stale_after_ns};
         fillDeviceStatus(g, out[2 * k]);
         fillDeviceStatus(t, out[2 * k + 1]);
         out[2 * k].set_hand(static_cast<std::uint32_t>(h));

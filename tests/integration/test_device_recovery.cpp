@@ -1,8 +1,10 @@
 // The real handd when its devices go away: handd-fake's ptys unplugged and replugged, and the
 // USB/HID drivers with nothing plugged in; status, events and stale marks, then recovery.
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -54,6 +56,23 @@ void expectLossReported(Session& s, FakeProcess& fake, const DaemonProcess& daem
         s.waitFrame([](const v1::Frame& x) { return x.glove().stale() && x.tracker().stale(); }, f))
         << describe(f);
     EXPECT_TRUE(anglesMatch(f, held)) << describe(f);
+
+    // The status's sample age is the latest sample's as of the request, not as of the loop's
+    // once-a-second snapshot: a device that has been silent 150 ms longer is 150 ms older, and
+    // its sample count does not move.
+    v1::DeviceStatus before = s.device(v1::DEVICE_ROLE_GLOVE);
+    for (int i = 0; i < 3; ++i) {
+        const std::int64_t asked_ns = monotonicNs();
+        std::this_thread::sleep_for(std::chrono::milliseconds(150));
+        const v1::DeviceStatus now = s.device(v1::DEVICE_ROLE_GLOVE);
+        const std::int64_t waited_ns = monotonicNs() - asked_ns;
+        EXPECT_GE(now.last_sample_age_ns() - before.last_sample_age_ns(), 140'000'000)
+            << i << ": " << before.DebugString() << now.DebugString();
+        EXPECT_LE(now.last_sample_age_ns() - before.last_sample_age_ns(), waited_ns + 200'000'000)
+            << i << ": " << before.DebugString() << now.DebugString();
+        EXPECT_EQ(now.samples(), before.samples());
+        before = now;
+    }
 }
 
 // Both ptys replugged: STREAMING again by itself, a reconnect counted, values flowing.
