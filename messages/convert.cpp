@@ -271,7 +271,8 @@ bool finite(const model::Vec3& v) {
 
 } // namespace
 
-std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& error) {
+std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& error,
+                                             Orientation orientation) {
     model::Object out;
     out.id = o.id();
     const std::string who = "object " + std::to_string(o.id()) + ": ";
@@ -309,6 +310,11 @@ std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& e
         !std::isfinite(q.z()))
         return error = who + "orientation must be finite", std::nullopt;
     out.world_from_object = fromProto(o.world_from_object());
+    if (orientation == Orientation::AsWritten) {
+        const model::Quat written{q.w(), q.x(), q.y(), q.z()};
+        if (std::abs(glm::dot(written, written) - 1.0) <= 1e-12)
+            out.world_from_object.orientation = written;
+    }
     if (!finite(out.world_from_object.position))
         return error = who + "position must be finite", std::nullopt;
     if (!std::isfinite(o.mu_max()) || o.mu_max() < 0.0)

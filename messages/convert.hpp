@@ -23,8 +23,15 @@ model::Quat fromProto(const v1::Quat& q); // a missing (all-zero) quaternion is 
 model::Pose fromProto(const v1::Pose& p);
 model::Params fromProto(const v1::Params& p); // as recorded or sent; not range-checked
 
+// How an object's orientation is taken: normalised (what a client or a file sent), or as
+// written when it is a unit quaternion to within 1e-12, as the daemon itself writes a scene
+// (a recording's starting scene: normalising it again moves its last bits, and a replay would
+// differ from the run it replays). A quaternion further from unit is normalised either way.
+enum class Orientation : unsigned char { Normalise, AsWritten };
+
 // Validates (known shape kind, positive finite sizes, mu_max >= 0): nullopt + why.
-std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& error);
+std::optional<model::Object> objectFromProto(const v1::Object& o, std::string& error,
+                                             Orientation orientation = Orientation::Normalise);
 
 v1::SensorState toProto(model::SensorState s);
 v1::Transition toProto(model::Transition t);

@@ -109,7 +109,9 @@ void ReplaySource::apply(const recording::InputRecording::Step& step, RecordedSt
         std::string error;
         if (scene.ParseFromString(step.payload))
             for (const auto& o : scene.objects())
-                if (auto object = messages::objectFromProto(o, error))
+                // The run's own scene, as it had it: bit for bit (convert.hpp, Orientation).
+                if (auto object =
+                        messages::objectFromProto(o, error, messages::Orientation::AsWritten))
                     objects.push_back(*object);
         steps.recordedScene(std::move(objects));
         break;

@@ -103,6 +103,39 @@ TEST(Replay, ReproducesTheRecordedFramesBitForBit) {
     EXPECT_TRUE(last.tracker().valid());
 }
 
+// Objects turned every which way, one of them in the hand's reach (the sphere it rolls): the
+// replay takes the recording's starting scene as the run had it, bit for bit. Normalised a
+// second time on the way in, 8 of these 12 orientations moved by an ulp or two, and every
+// frame differed from the recorded one.
+TEST(Replay, ARotatedSceneReplaysBitForBit) {
+    const std::string scene = ::testing::TempDir() + "replay_rotated.toml";
+    {
+        std::ofstream out(scene);
+        out << "[[object]]\nid = 1\nshape = \"sphere\"\nradius = 0.04\n"
+               "position = [0.0, 0.08, 0.06]\n"
+               "orientation = [0.7736641267221909, -0.24606259086056542, -0.439707471814952, "
+               "-0.3841280510874978]\n";
+        // Unnormalised on purpose: the file's loader normalises them first.
+        const double q[11][4] = {
+            {-0.35, -0.70, 0.30, -0.86}, {0.07, -0.27, -0.88, 0.015}, {-0.93, -0.13, -0.86, -0.82},
+            {0.31, 0.41, 0.59, 0.26},    {0.53, -0.58, 0.97, 0.93},   {0.23, 0.84, -0.62, 0.64},
+            {0.33, 0.83, 0.79, -0.50},   {-0.28, 0.41, 0.97, 0.16},   {0.94, -0.39, 0.51, 0.05},
+            {-0.74, 0.58, -0.20, 0.97},  {0.44, 0.11, -0.31, 0.29}};
+        for (int i = 0; i < 11; ++i)
+            out << "[[object]]\nid = " << i + 2
+                << "\nshape = \"box\"\nhalf_extents = [0.02, 0.01, 0.03]\nposition = ["
+                << 1.0 + 0.1 * i << ", 1.0, 0.0]\norientation = [" << q[i][0] << ", " << q[i][1]
+                << ", " << q[i][2] << ", " << q[i][3] << "]\n";
+    }
+    const RecordedRun run =
+        recordAndReplay("replay_rotated", "--glove sim:roll-sphere --tracker sim:roll-sphere "
+                                          "--scene " +
+                                              scene + " --duration 1.2");
+    ASSERT_GT(run.recorded.size(), 200u);
+    ASSERT_EQ(run.recorded.size(), run.replayed.size());
+    EXPECT_EQ(differing(run), 0u);
+}
+
 // With the tracker filter on ([tracker] filter, recorded with the parameters), a replay still
 // reproduces every frame bit for bit: the filter runs on the recorded samples at their
 // recorded stamps, never on the clock.
