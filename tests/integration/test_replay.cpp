@@ -1,16 +1,22 @@
 // Recorded runs of the real handd: replays match bit for bit; simulated scenarios loop.
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl.h>
+#include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
 #include "handd/v1/handd.pb.h"
+#include "tests/integration/daemon_process.hpp"
 
 namespace {
 
@@ -134,6 +140,48 @@ TEST(Replay, ARotatedSceneReplaysBitForBit) {
     ASSERT_GT(run.recorded.size(), 200u);
     ASSERT_EQ(run.recorded.size(), run.replayed.size());
     EXPECT_EQ(differing(run), 0u);
+}
+
+// A replay's devices are the recording's, on the recording's clock: its status shows them
+// streaming, each sample's age taken at the replay's latest tick. (Taken on the wall clock,
+// the age was the recording's own age, seconds, and both devices read "not connected".)
+TEST(Replay, TheStatusShowsTheReplayedDevicesStreaming) {
+    const std::string dir = ::testing::TempDir();
+    const std::string rec = dir + "replay_status.rec", sock = dir + "replay_status.sock";
+    ASSERT_EQ(runHandd("--glove sim:demo --tracker sim:demo --duration 2 --record-input " + rec +
+                           " --listen unix:" + dir + "replay_status_live.sock" + kNoRealtime,
+                       dir + "replay_status_live.log"),
+              0);
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0)
+        handd::testing::execChild({HANDD_BIN, "--glove", "replay:" + rec, "--tracker",
+                                   "replay:" + rec, "--listen", "unix:" + sock,
+                                   "--realtime-priority", "0"});
+    std::string out;
+    int status = -1;
+    // Mid-replay (the recording is 2 s long): every device streaming and connected.
+    for (int i = 0; i < 100; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        out = handd::testing::runCommand(
+            std::string(HANDCTL_BIN) + " --connect unix:" + sock + " --json status 2>&1", status);
+        if (status == 0 && out.find("DEVICE_STATE_STREAMING") != std::string::npos)
+            break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    out = handd::testing::runCommand(
+        std::string(HANDCTL_BIN) + " --connect unix:" + sock + " --json status 2>&1", status);
+    EXPECT_EQ(handd::testing::stopChild(pid, SIGTERM, 5000) >= 0, true);
+    ASSERT_EQ(status, 0) << out;
+    handd::v1::ControlReply reply;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(out, &reply).ok()) << out;
+    ASSERT_EQ(reply.status().devices_size(), 2) << out;
+    for (const auto& d : reply.status().devices()) {
+        EXPECT_TRUE(d.connected()) << d.DebugString();
+        EXPECT_EQ(d.state(), handd::v1::DEVICE_STATE_STREAMING) << d.DebugString();
+        EXPECT_GE(d.last_sample_age_ns(), 0) << d.DebugString();
+        EXPECT_LT(d.last_sample_age_ns(), 100'000'000) << d.DebugString(); // 100 and 120 Hz
+    }
 }
 
 // With the tracker filter on ([tracker] filter, recorded with the parameters), a replay still
