@@ -280,10 +280,9 @@ int run(const Options& options, int argc, char** argv) {
     // A reader gone from stderr's pipe (or from any descriptor written without
     // MSG_NOSIGNAL) is an error to handle where it happens, not a reason to die.
     std::signal(SIGPIPE, SIG_IGN);
-    // The single-hand form opens as it always did; [[hand]] tables each their own devices.
-    Devices devices = options.hands.empty() ? openDevices(options.glove, options.glove_origin,
-                                                          options.tracker, options.tracker_origin)
-                                            : openHands(options.hands);
+    // The single-hand form opens as it always did; [[hand]] tables each their own devices
+    // (openConfigured: the checks a reload makes of changed specs).
+    Devices devices = openConfigured(options);
     if (devices.recording) {
         // Every value the recording will feed the model, checked before the first tick.
         const std::string problem = runtime::recordingProblem(*devices.recording);

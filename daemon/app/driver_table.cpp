@@ -99,6 +99,7 @@ struct Row {
     Keys keys; // nullptr: no driver keys
     std::function<std::unique_ptr<drivers::GloveDriver>(const Spec&, const std::string&)> glove;
     std::function<std::unique_ptr<drivers::TrackerDriver>(const Spec&, const std::string&)> tracker;
+    bool serial = false; // the spec's path is a serial port (serialPortOf)
 };
 
 const std::vector<Row>& table() {
@@ -113,15 +114,16 @@ const std::vector<Row>& table() {
          }},
         {"cyberglove", "cyberglove:/dev/ttyUSB0?baud=115200&channels=22",
          "glove: CyberGlove I/II, serial", &drivers::cyberglove::specKeys,
-         real(MakeGlove{&drivers::cyberglove::makeGlove}), nullptr},
+         real(MakeGlove{&drivers::cyberglove::makeGlove}), nullptr, true},
         {"5dt", "5dt:/dev/ttyUSB0?model=5|16", "glove: 5DT Data Glove 5 / 16, serial",
          &drivers::fivedt::serialSpecKeys, real(MakeGlove{&drivers::fivedt::makeSerialGlove}),
-         nullptr},
+         nullptr, true},
         {"flock", "flock:/dev/ttyUSB1?baud=115200&birds=1&bird=1&hemisphere=forward&ert=0",
          "tracker: Ascension Flock of Birds, serial", &drivers::flock::specKeys, nullptr,
-         real(MakeTracker{&drivers::flock::makeTracker})},
+         real(MakeTracker{&drivers::flock::makeTracker}), true},
         {"fastrak", "fastrak:/dev/ttyS0?baud=9600&station=1", "tracker: Polhemus Fastrak, serial",
-         &drivers::fastrak::specKeys, nullptr, real(MakeTracker{&drivers::fastrak::makeTracker})},
+         &drivers::fastrak::specKeys, nullptr, real(MakeTracker{&drivers::fastrak::makeTracker}),
+         true},
         {"5dt-usb", "5dt-usb[?serial=S]", "glove: 5DT Data Glove Ultra, USB HID",
          &drivers::fivedt::usbSpecKeys, real(MakeGlove{&drivers::fivedt::makeUsbGlove}), nullptr},
         {"liberty-usb", "liberty-usb?station=1", "tracker: Polhemus Liberty, USB",
@@ -185,6 +187,14 @@ std::string deviceSpecHelp() {
     return out;
 }
 
+std::string serialPortOf(const std::string& spec) {
+    const Spec s = split(spec);
+    for (const Row& row : table())
+        if (row.kind == s.kind)
+            return row.serial ? s.arg : std::string();
+    return {};
+}
+
 std::unique_ptr<drivers::GloveDriver> openGlove(const std::string& spec,
                                                 const std::string& origin) {
     return open<drivers::GloveDriver>(split(spec), origin, true, &Row::glove);
@@ -216,7 +226,8 @@ std::unique_ptr<drivers::TrackerDriver> openTracker(const std::string& spec,
 }
 
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
-                    const std::string& tracker_spec, const std::string& tracker_origin) {
+                    const std::string& tracker_spec, const std::string& tracker_origin,
+                    bool read_recording) {
     const Spec glove = split(glove_spec);
     const Spec tracker = split(tracker_spec);
     Devices devices;
@@ -230,6 +241,8 @@ Devices openDevices(const std::string& glove_spec, const std::string& glove_orig
                 (glove.kind == "replay" ? tracker_origin : glove_origin) +
                 ": expected replay:FILE with the same FILE for --glove and --tracker (a "
                 "recording replays both devices in lockstep with its ticks)");
+        if (!read_recording)
+            return devices;
         try {
             devices.recording = recording::loadInputRecording(glove.arg);
         } catch (const std::runtime_error& e) {

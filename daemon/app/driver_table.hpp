@@ -46,9 +46,16 @@ struct Devices {
 
 // Throws config::ConfigError naming the origin ("--glove", "FILE: glove") of a bad spec; a
 // driver's spec error also names the spec and the key ("--glove: spec \"cyberglove:/dev/x?
-// chanels=22\": unknown key \"chanels\" (keys: baud, channels, ...)").
+// chanels=22\": unknown key \"chanels\" (keys: baud, channels, ...)"). Nothing is opened
+// before a driver's start (a device not plugged in is not an error). `read_recording` false:
+// a replay's specs are checked but its recording is not read (a reload's check).
 Devices openDevices(const std::string& glove_spec, const std::string& glove_origin,
-                    const std::string& tracker_spec, const std::string& tracker_origin);
+                    const std::string& tracker_spec, const std::string& tracker_origin,
+                    bool read_recording = true);
+
+// The serial port a spec opens, its PATH as given (cyberglove:PATH, 5dt:PATH, flock:PATH,
+// fastrak:PATH); empty for a spec that opens none (sim, replay, the USB kinds, no known kind).
+std::string serialPortOf(const std::string& spec);
 
 // One tracker a spec names, alone (sim, a real driver; not replay): what openDevices opens
 // for its tracker. Throws config::ConfigError naming the origin.

@@ -6,6 +6,7 @@
 #include "config/config_error.hpp"
 #include "config/parameters.hpp"
 #include "config/scene_file.hpp"
+#include "daemon/app/hand_devices.hpp"
 
 namespace handd::app {
 namespace {
@@ -38,8 +39,21 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
     check("calibration", a.calibration_file, b.calibration_file);
     if (!(a.hands == b.hands))
         out.push_back("[[hand]] tables changed");
-    if (!(a.tracker_placement == b.tracker_placement))
-        out.push_back("[tracker] placement changed");
+    // The placement keys alone: `spec` is the tracker's (above), and `given` says only that
+    // the table had some key.
+    const TrackerOptions& p = a.tracker_placement;
+    const TrackerOptions& q = b.tracker_placement;
+    std::string placement;
+    for (const auto& [key, changed] :
+         {std::pair{"world_from_transmitter",
+                    !(p.world_from_transmitter == q.world_from_transmitter)},
+          {"tracker_from_wrist", !(p.tracker_from_wrist == q.tracker_from_wrist)},
+          {"hemisphere", !(p.hemisphere == q.hemisphere)},
+          {"units", p.metres_per_unit != q.metres_per_unit}})
+        if (changed)
+            placement += (placement.empty() ? "" : ", ") + std::string(key);
+    if (!placement.empty())
+        out.push_back("[tracker] placement changed (" + placement + ")");
     check("record_input", a.record_input, b.record_input);
     check("log_target", std::string(log::targetName(a.log_target)),
           std::string(log::targetName(b.log_target)));
@@ -50,9 +64,27 @@ void restartOnly(const Options& a, const Options& b, std::vector<std::string>& o
         check(("server." + was[i].first).c_str(), was[i].second, now[i].second);
 }
 
+// The devices a reload would leave to the next start, checked as that start will check them
+// (openConfigured: the same parsers, the same checks across devices, the same messages), so
+// that a file the start would refuse fails the reload instead of being reported as needing a
+// restart. Only when they changed: the running ones passed at start. Nothing is opened: the
+// drivers are made and dropped without a start.
+void checkChangedDevices(const Options& running, const Options& fresh) {
+    if (handsOf(running) == handsOf(fresh))
+        return;
+    try {
+        openConfigured(fresh, false);
+    } catch (const config::ConfigError&) {
+        throw;
+    } catch (const std::exception& e) { // what would stop the start with exit status 1
+        throw config::ConfigError(e.what());
+    }
+}
+
 } // namespace
 
 ReloadPlan planReload(const Options& running, const Options& fresh) {
+    checkChangedDevices(running, fresh);
     ReloadPlan plan;
     restartOnly(running, fresh, plan.restart_only);
     for (const config::ParameterSpec& spec : config::parameters()) {

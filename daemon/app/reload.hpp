@@ -20,7 +20,9 @@ struct ReloadPlan {
     std::vector<std::string> restart_only; // "rate 1000 -> 500"
 };
 
-// Throws config::ConfigError when the scene file is bad: then nothing is applied.
+// Throws config::ConfigError when the scene file is bad, or when a changed device spec is one
+// a start would refuse (a spec's own error, two devices on one port: openConfigured's
+// message): then nothing is applied.
 ReloadPlan planReload(const Options& running, const Options& fresh);
 
 // What runs after the plan is applied: `fresh`, except what needs a restart, from `running`.

@@ -48,6 +48,10 @@ const Shareable* shareable(const std::string& spec) {
 
 } // namespace
 
+bool multiSensorKind(const std::string& spec) {
+    return shareable(spec) != nullptr;
+}
+
 std::vector<std::unique_ptr<drivers::TrackerDriver>>
 openTrackers(const std::vector<TrackerSpec>& specs) {
     std::vector<std::unique_ptr<drivers::TrackerDriver>> out(specs.size());

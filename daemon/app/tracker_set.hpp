@@ -24,4 +24,8 @@ struct TrackerSpec {
 std::vector<std::unique_ptr<drivers::TrackerDriver>>
 openTrackers(const std::vector<TrackerSpec>& specs);
 
+// Whether a spec's kind is one of those whose device carries several sensors (above): two
+// such specs of one kind on one port share the device.
+bool multiSensorKind(const std::string& spec);
+
 } // namespace handd::app

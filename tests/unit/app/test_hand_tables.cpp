@@ -3,6 +3,8 @@
 #include <filesystem>
 #include <fstream>
 
+#include <sys/stat.h>
+
 #include <gtest/gtest.h>
 
 #include "config/config_error.hpp"
@@ -222,6 +224,60 @@ TEST(HandTables, TwoHandsOnOneGloveAreAnErrorNamingBoth) {
     EXPECT_EQ(app::gloveDevice("5dt-usb?serial=A"), "5dt-usb?serial=A");
     EXPECT_NE(app::gloveDevice("5dt-usb?serial=A"), app::gloveDevice("5dt-usb?serial=B"));
     EXPECT_EQ(app::gloveDevice("sim:demo"), "") << "a sim glove is a device of its own";
+}
+
+// devices.md #6: any two devices on one serial port, not only two gloves: the port by its
+// path with symlinks resolved, or by its device number, or (not there yet: not plugged in) by
+// the path as given. Two birds of one Flock, the USB kinds and sim stay legal.
+TEST(HandTables, TwoDevicesOnOneSerialPortAreAnErrorNamingBoth) {
+    // Hand 0's glove and hand 1's tracker, on a path that does not exist (yet).
+    EXPECT_EQ(
+        openError({hand("cyberglove:/dev/handd-none-a", "sim", "hand[0]"),
+                   hand("sim?side=left", "fastrak:/dev/handd-none-a?station=2", "hand[1]")}),
+        "rig.toml: hand[1].tracker and rig.toml: hand[0].glove: "
+        "\"fastrak:/dev/handd-none-a?station=2\" and \"cyberglove:/dev/handd-none-a\" name "
+        "one serial port (/dev/handd-none-a): a glove and a tracker each need a port of their "
+        "own");
+    // One hand's glove and tracker, the tracker through a symlink to the glove's port.
+    const std::string dir = ::testing::TempDir();
+    const std::string port = dir + "shared-port", link = dir + "shared-port-link";
+    std::ofstream(port) << "";
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(port, link);
+    const std::string canonical = std::filesystem::canonical(port).string();
+    const std::string e = openError({hand("5dt:" + port, "flock:" + link, "hand[0]")});
+    EXPECT_EQ(e, "rig.toml: hand[0].tracker and rig.toml: hand[0].glove: \"flock:" + link +
+                     "\" and \"5dt:" + port + "\" name one serial port (" + canonical +
+                     "): a glove and a tracker each need a port of their own");
+    // Two trackers of different kinds on one port: two devices, one port.
+    EXPECT_NE(openError({hand("sim", "flock:" + port, "hand[0]"),
+                         hand("sim?side=left", "fastrak:" + link, "hand[1]")})
+                  .find("name one serial port (" + canonical + "): "),
+              std::string::npos);
+    // Two nodes of one device (the same device number), where the system has them.
+    struct stat a {
+    }, b{};
+    if (stat("/dev/ptmx", &a) == 0 && stat("/dev/pts/ptmx", &b) == 0 && S_ISCHR(a.st_mode) &&
+        S_ISCHR(b.st_mode) && a.st_rdev == b.st_rdev &&
+        std::filesystem::canonical("/dev/ptmx") != std::filesystem::canonical("/dev/pts/ptmx")) {
+        EXPECT_NE(openError({hand("cyberglove:/dev/ptmx", "fastrak:/dev/pts/ptmx", "hand[0]")})
+                      .find("name one serial port (" +
+                            std::filesystem::canonical("/dev/ptmx").string() + ", also " +
+                            std::filesystem::canonical("/dev/pts/ptmx").string() + "): "),
+                  std::string::npos);
+    }
+    // Legal: two birds of one Flock, also through the symlink; separate ports; USB and sim.
+    EXPECT_EQ(
+        openError(
+            {hand("cyberglove:/dev/handd-none-b", "flock:" + port + "?birds=2&bird=1", "hand[0]"),
+             hand("cyberglove:/dev/handd-none-c", "flock:" + link + "?birds=2&bird=2", "hand[1]")}),
+        "");
+    EXPECT_EQ(openError({hand("5dt-usb", "liberty-usb?station=1", "hand[0]"),
+                         hand("sim:demo?side=left", "liberty-usb?station=2", "hand[1]")}),
+              "");
+    EXPECT_EQ(
+        openError({hand("cyberglove:/dev/handd-none-d", "flock:/dev/handd-none-e", "hand[0]")}),
+        "");
 }
 
 // A glove is bound by its spec; one that reports the other side is on the wrong hand.

@@ -133,3 +133,98 @@ TEST(ReloadPlan, NamesTheLogTarget) {
     EXPECT_EQ(app::planReload(fresh, journal).restart_only,
               std::vector<std::string>{"log_target stderr -> journal"});
 }
+
+namespace {
+
+// A config file's options as handd reads them, at start or on a reload.
+app::Options fromConfig(const std::string& text) {
+    app::Options o;
+    app::applyConfigText(text, "/etc/x/h.toml", o);
+    return o;
+}
+
+std::string single(const std::string& glove, const std::string& tracker) {
+    return "glove = \"" + glove + "\"\n[tracker]\nspec = \"" + tracker + "\"\n";
+}
+
+// The reload's refusal of `fresh` over `running`; empty when it plans.
+std::string reloadError(const app::Options& running, const app::Options& fresh) {
+    try {
+        app::planReload(running, fresh);
+    } catch (const config::ConfigError& e) {
+        return e.what();
+    }
+    return "";
+}
+
+constexpr const char* kGlove = "cyberglove:/dev/handd-none-g";
+constexpr const char* kTracker = "flock:/dev/handd-none-t?reset=none";
+
+} // namespace
+
+// devices.md #2: a changed device spec is parsed on a reload as at start; one that a start
+// refuses (an unknown key, an unknown kind, a value out of range) fails the reload with the
+// start's message, naming the file, the key, the spec and the spec's key.
+TEST(ReloadPlan, AChangedDeviceSpecThatAStartRefusesFailsTheReload) {
+    const app::Options running = fromConfig(single(kGlove, kTracker));
+    EXPECT_EQ(
+        reloadError(running, fromConfig(single(std::string(kGlove) + "?chanels=22", kTracker))),
+        "/etc/x/h.toml: glove: spec \"cyberglove:/dev/handd-none-g?chanels=22\": unknown "
+        "key \"chanels\" (keys: baud, channels, mode, rate, timestamp, status)");
+    EXPECT_EQ(reloadError(running, fromConfig(single("dataglove:/dev/handd-none-g", kTracker))),
+              "/etc/x/h.toml: glove: expected a glove spec (sim, cyberglove, 5dt, 5dt-usb, "
+              "replay; handd --help lists the forms), got \"dataglove:/dev/handd-none-g\"");
+    const std::string birds =
+        reloadError(running, fromConfig(single(kGlove, std::string(kTracker) + "&birds=0")));
+    EXPECT_EQ(birds.rfind("/etc/x/h.toml: tracker.spec: spec "
+                          "\"flock:/dev/handd-none-t?reset=none&birds=0\": key \"birds\": ",
+                          0),
+              0u)
+        << birds;
+    // The [[hand]] tables' specs too.
+    const std::string tables =
+        "[[hand]]\nglove = \"" + std::string(kGlove) + "\"\ntracker = \"" + kTracker + "\"\n";
+    const app::Options hands = fromConfig(tables);
+    std::string bad = tables;
+    bad.replace(bad.find("reset=none"), 10, "reset=never");
+    const std::string table_error = reloadError(hands, fromConfig(bad));
+    EXPECT_EQ(table_error.rfind("/etc/x/h.toml: hand[0].tracker: spec "
+                                "\"flock:/dev/handd-none-t?reset=never\": key \"reset\": ",
+                                0),
+              0u)
+        << table_error;
+}
+
+// A valid changed spec still only needs a restart: reported, not applied, and nothing else is
+// said of it (changing `[tracker] spec` changes no placement key).
+TEST(ReloadPlan, AValidChangedDeviceSpecNeedsARestartAndIsNoPlacementChange) {
+    const app::Options running = fromConfig(single(kGlove, kTracker));
+    const app::ReloadPlan glove =
+        app::planReload(running, fromConfig(single(std::string(kGlove) + "?rate=50", kTracker)));
+    EXPECT_EQ(glove.restart_only, std::vector<std::string>{"glove cyberglove:/dev/handd-none-g -> "
+                                                           "cyberglove:/dev/handd-none-g?rate=50"});
+    const app::ReloadPlan tracker = app::planReload(
+        running, fromConfig(single(kGlove, std::string(kTracker) + "&hemisphere=aft")));
+    EXPECT_EQ(tracker.restart_only,
+              std::vector<std::string>{"tracker flock:/dev/handd-none-t?reset=none -> "
+                                       "flock:/dev/handd-none-t?reset=none&hemisphere=aft"});
+    // The spec moved from the top-level key into [tracker]: no placement key either.
+    const app::Options top =
+        fromConfig("glove = \"" + std::string(kGlove) + "\"\ntracker = \"" + kTracker + "\"\n");
+    EXPECT_TRUE(app::planReload(top, running).restart_only.empty())
+        << app::planReload(top, running).restart_only[0];
+    // A placement key is reported by its name.
+    const app::ReloadPlan placed = app::planReload(
+        running, fromConfig(single(kGlove, kTracker) + "hemisphere = \"lower\"\nunits = \"cm\"\n"));
+    EXPECT_EQ(placed.restart_only,
+              std::vector<std::string>{"[tracker] placement changed (hemisphere, units)"});
+}
+
+// devices.md #6: a reload to a glove and a tracker on one serial port fails, as the start.
+TEST(ReloadPlan, AGloveAndATrackerOnOnePortFailTheReload) {
+    const app::Options running = fromConfig(single(kGlove, kTracker));
+    EXPECT_EQ(reloadError(running, fromConfig(single(kGlove, "flock:/dev/handd-none-g"))),
+              "/etc/x/h.toml: tracker.spec and /etc/x/h.toml: glove: \"flock:/dev/handd-none-g\" "
+              "and \"cyberglove:/dev/handd-none-g\" name one serial port (/dev/handd-none-g): a "
+              "glove and a tracker each need a port of their own");
+}
