@@ -24,6 +24,8 @@ std::string expected(const SpecKey& key) {
     }
     if (key.type == SpecKey::Type::Text)
         return "a text";
+    if (key.type == SpecKey::Type::UsbPort)
+        return "bus-ports, e.g. 1-2.3";
     if (key.type == SpecKey::Type::Number)
         return "a number " + std::to_string(key.min) + ".." + std::to_string(key.max);
     if (key.allowed.empty())
@@ -48,6 +50,8 @@ bool parseDouble(std::string_view text, double& out) {
 bool valueOk(const SpecKey& key, std::string_view value) {
     if (key.type == SpecKey::Type::Text)
         return !value.empty();
+    if (key.type == SpecKey::Type::UsbPort)
+        return isUsbPortPath(value);
     if (key.type == SpecKey::Type::Number) {
         double v = 0.0;
         return parseDouble(value, v) && v >= static_cast<double>(key.min) &&
@@ -158,6 +162,34 @@ SpecKey textKey(std::string name, std::string help) {
     k.type = SpecKey::Type::Text;
     k.help = std::move(help);
     return k;
+}
+
+SpecKey usbPortKey(std::string name, std::string help) {
+    SpecKey k = textKey(std::move(name), std::move(help));
+    k.type = SpecKey::Type::UsbPort;
+    return k;
+}
+
+bool isUsbPortPath(std::string_view text) {
+    // One number of 1..255 as libusb's port path prints it (std::to_string of a byte).
+    const auto number = [](std::string_view n) {
+        long v = 0;
+        return !n.empty() && n[0] != '0' && n[0] != '+' && n[0] != '-' && parseLong(n, v) &&
+               v >= 1 && v <= 255;
+    };
+    const auto dash = text.find('-');
+    if (dash == std::string_view::npos || !number(text.substr(0, dash)))
+        return false;
+    std::string_view ports = text.substr(dash + 1);
+    for (int count = 1; count <= 7; ++count) {
+        const auto dot = ports.find('.');
+        if (!number(ports.substr(0, dot)))
+            return false;
+        if (dot == std::string_view::npos)
+            return true;
+        ports = ports.substr(dot + 1);
+    }
+    return false;
 }
 
 SpecKey baudKey(long default_value) {

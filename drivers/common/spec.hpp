@@ -24,9 +24,9 @@ private:
 };
 
 // One key a driver accepts: an integer in a range (or from a set), a number in a range, one
-// of some words, or a free text (a serial number, a USB port path) without '&'.
+// of some words, a free text (a serial number) without '&', or a USB port path.
 struct SpecKey {
-    enum class Type { Integer, Number, Choice, Text };
+    enum class Type { Integer, Number, Choice, Text, UsbPort };
     std::string name;
     Type type = Type::Integer;
     long min = 0; // Integer and Number
@@ -44,6 +44,11 @@ SpecKey numberKey(std::string name, long min, long max, double default_value, st
 SpecKey choiceKey(std::string name, std::vector<std::string> choices, std::string default_value,
                   std::string help);
 SpecKey textKey(std::string name, std::string help);
+// A USB port as libusb numbers it, bus-ports: "1-2.3" is bus 1, port 3 of the hub on port 2.
+// Each number 1..255 without a leading zero, 1 to 7 ports (the USB limit): the forms a
+// device's path can take, which is what a given port is compared with. "" unless given.
+SpecKey usbPortKey(std::string name, std::string help);
+bool isUsbPortPath(std::string_view text);
 // The serial baud rates termios names, for a driver's "baud" key.
 SpecKey baudKey(long default_value);
 

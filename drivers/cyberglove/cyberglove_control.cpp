@@ -22,6 +22,8 @@ public:
         , decoder_({config.channels, config.timestamp, config.status}) {}
 
     void begin(ByteStream& stream, LinkContext& ctx) override {
+        awaiting_ = false;
+        next_poll_ = {}; // the first poll goes at once
         stopStream(stream);
         drainQuiet(stream, ctx, 30ms, 500ms);
         const std::uint8_t ready = query(stream, ctx, 'G', 1)[0];
@@ -56,15 +58,23 @@ public:
             return;
         if (awaiting_ && std::chrono::steady_clock::now() - asked_at_ < kPollTimeout)
             return;
-        // Polls keep to the rate, so that a fast glove does not flood the port.
-        const auto due = asked_at_ + std::chrono::microseconds(1'000'000 / config_.rate_hz);
-        const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(
-            due - std::chrono::steady_clock::now());
-        if (!awaiting_ && wait.count() > 0)
-            ctx.sleepFor(wait);
+        // Polls keep to the rate, so that a fast glove does not flood the port: each G has
+        // its slot on a fixed schedule of 1/rate steps and none goes before it. The wait is
+        // rounded up, so a poll is late by under a millisecond, never early, and the next
+        // slot stays where it was: the polls neither run ahead of the rate nor drift behind.
+        const auto now = std::chrono::steady_clock::now();
+        if (!awaiting_ && now < next_poll_)
+            ctx.sleepFor(std::chrono::ceil<std::chrono::milliseconds>(next_poll_ - now));
         sendText(stream, "G");
         awaiting_ = true;
         asked_at_ = std::chrono::steady_clock::now();
+        // A poll a whole period or more behind its slot (a late reply, a resend) restarts
+        // the schedule from itself: missed slots are not made up for with a burst of polls.
+        const auto period = std::chrono::nanoseconds(1'000'000'000 / config_.rate_hz);
+        if (next_poll_ + period <= asked_at_)
+            next_poll_ = asked_at_ + period;
+        else
+            next_poll_ += period;
     }
 
     void consume(std::span<const std::uint8_t> bytes, std::int64_t host_ns,
@@ -173,6 +183,7 @@ private:
     StampUnwrapper stamps_;
     bool awaiting_ = false;
     std::chrono::steady_clock::time_point asked_at_{};
+    std::chrono::steady_clock::time_point next_poll_{}; // the next poll's slot
 };
 
 } // namespace

@@ -1,4 +1,4 @@
-// Data Glove 16 framing: '<' and a type letter, fixed sizes, confirmation after a loss.
+// Data Glove 16 framing: '<' and a type letter, fixed sizes, each end confirmed by a header.
 #include "drivers/fivedt/dg16_decoder.hpp"
 
 namespace handd::drivers::fivedt {
@@ -6,12 +6,8 @@ namespace handd::drivers::fivedt {
 Dg16Decoder::Dg16Decoder()
     : buffer_(4 * kDg16DataBytes) {}
 
-void Dg16Decoder::lose(std::size_t n) {
-    buffer_.discard(n);
-    confirm_next_ = true;
-}
-
 std::optional<Dg16Event> Dg16Decoder::next() {
+    const auto is_type = [](std::uint8_t b) { return b == 'D' || b == 'I'; };
     for (;;) {
         const auto d = buffer_.data();
         if (d.empty())
@@ -22,14 +18,15 @@ std::optional<Dg16Event> Dg16Decoder::next() {
         }
         if (d.size() < 2)
             return std::nullopt;
-        if (d[1] != 'D' && d[1] != 'I') {
+        if (!is_type(d[1])) {
             lose(1);
             continue;
         }
         const std::size_t size = d[1] == 'D' ? kDg16DataBytes : kDg16InfoBytes;
-        if (d.size() < size + (confirm_next_ ? 1 : 0))
+        // The end is confirmed by the next packet's header, '<' and its type letter.
+        if (d.size() < size + 2)
             return std::nullopt;
-        if (confirm_next_ && d[size] != '<') {
+        if (d[size] != '<' || !is_type(d[size + 1])) {
             lose(1);
             continue;
         }
@@ -43,7 +40,6 @@ std::optional<Dg16Event> Dg16Decoder::next() {
             event.right = d[4] & 1;
         }
         buffer_.consume(size);
-        confirm_next_ = false;
         return event;
     }
 }

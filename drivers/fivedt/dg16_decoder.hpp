@@ -21,9 +21,12 @@ struct Dg16Event {
     bool right = false;                               // Info: the hand it is made for
 };
 
-// Pure: bytes in, packets out. After start and after every resync a packet is accepted
-// only once the next packet's '<' confirms where it ends (the two trailing bytes of a data
-// packet are not defined in the facts, so they cannot).
+// Pure: bytes in, packets out. Every packet, in sync or not, is accepted only once the
+// next packet's first two bytes ('<' and a type letter) follow it where its size says it
+// ends: the facts give the packets no checksum and do not define the two trailing bytes of
+// a data packet, so only the next header can show that a packet was not cut short (a cut
+// packet's bytes run into the next one's, whose header then sits inside the 36). A packet
+// is therefore handed on when the next one begins. Bytes that fail are a resync.
 class Dg16Decoder {
 public:
     Dg16Decoder();
@@ -36,10 +39,9 @@ public:
     std::uint64_t resyncs() const { return buffer_.resyncs(); }
 
 private:
-    void lose(std::size_t n);
+    void lose(std::size_t n) { buffer_.discard(n); }
 
     FrameBuffer buffer_;
-    bool confirm_next_ = true;
 };
 
 } // namespace handd::drivers::fivedt

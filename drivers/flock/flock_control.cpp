@@ -39,9 +39,8 @@ public:
         sendText(stream, "F"); // run: a flock left asleep (G) measures nothing until then
         if (config_.fbb())
             checkSystemStatus(examine(stream, ctx, kParamSystemStatus));
-        const Bytes scaling = examine(stream, ctx, kParamPositionScaling);
-        const int position_scaling = scaling[0] | (scaling[1] << 8);
-        const std::uint8_t code = examine(stream, ctx, kParamErrorCode)[0];
+        const int position_scaling = positionScaling(examine(stream, ctx, kParamPositionScaling));
+        const std::uint8_t code = errorCode(examine(stream, ctx, kParamErrorCode));
         if (code != 0)
             ctx.deviceError("device error",
                             "Flock error code " + std::to_string(code) + " (O 10) at start-up");
@@ -97,6 +96,25 @@ private:
         sendBytes(stream, {'O', param});
         return readExact(stream, ctx, *examineReplyBytes(param), kReplyTimeout,
                          "O " + std::to_string(param));
+    }
+
+    // Replies that cannot be the flock's (another device's bytes, a stream still running)
+    // fail the start-up as such, not as a scaling or a device error code.
+    static int positionScaling(const Bytes& reply) {
+        const int value = reply[0] | (reply[1] << 8);
+        if (value != kScaling36 && value != kScaling72)
+            throw DeviceError("bad reply", "reply to O 3 is " + hexBytes(reply) +
+                                               " (position scaling 0 or 1 expected: 00 00 or "
+                                               "01 00)");
+        return value;
+    }
+
+    static std::uint8_t errorCode(const Bytes& reply) {
+        if (reply[0] > kLastErrorCode)
+            throw DeviceError("bad reply", "reply to O 10 is " + hexBytes(reply) +
+                                               " (an error code 0.." +
+                                               std::to_string(kLastErrorCode) + " expected)");
+        return reply[0];
     }
 
     std::string unitName(int address) const {

@@ -28,6 +28,13 @@ inline constexpr std::uint8_t kParamSystemStatus = 36;
 inline constexpr std::uint8_t kParamAutoConfig = 50;
 inline constexpr std::size_t kSystemStatusBytes = 14; // normal addressing: birds 1..14
 
+// The values the facts give O 3 (two bytes, least significant first): 0 for 36 in full
+// scale, 1 for 72 in (the extended-range transmitter's 144 in is not read from it). O 10's
+// codes: 0 none, 1..35 the command set's table (PointATC3DG's check_bird_errors).
+inline constexpr int kScaling36 = 0;
+inline constexpr int kScaling72 = 1;
+inline constexpr std::uint8_t kLastErrorCode = 35;
+
 // Flock system status bits (O 36), one byte a bird.
 inline constexpr std::uint8_t kBirdAccessible = 0x80;
 inline constexpr std::uint8_t kBirdRunning = 0x40;

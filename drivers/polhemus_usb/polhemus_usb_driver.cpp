@@ -14,7 +14,7 @@ std::vector<SpecKey> keys(long stations) {
         choiceKey("hemisphere", {"forward", "aft", "upper", "lower", "left", "right"}, "forward",
                   "the transmitter hemisphere the sensor stays in (H*)"),
         textKey("serial", "the tracker's USB serial number (default: the first one found)"),
-        textKey("port", "the USB port, as bus-ports: 1-2.3 (default: any)"),
+        usbPortKey("port", "the USB port the tracker is plugged into (default: any)"),
     };
 }
 

@@ -1,5 +1,9 @@
 // 5DT framing on hand-made bytes: Glove 5 length and checksum learning, Glove 16 packets.
 // links: handd_drivers_fivedt
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
 #include <gtest/gtest.h>
 
 #include "drivers/fivedt/dg16_decoder.hpp"
@@ -108,11 +112,99 @@ TEST(Dg16Decoder, DataAndInfoPacketsAfterGarbage) {
         }
         bytes.insert(bytes.end(), {0x00, '>'});
     }
-    const auto e = decodeAll<Dg16Decoder, Dg16Event>(d, bytes);
-    ASSERT_EQ(e.size(), 4u);
+    auto e = decodeAll<Dg16Decoder, Dg16Event>(d, bytes);
+    // The last packet waits for the next one's header to confirm where it ends.
+    ASSERT_EQ(e.size(), 3u);
     EXPECT_EQ(e[0].kind, Dg16Event::Kind::Info);
     EXPECT_TRUE(e[0].right);
     EXPECT_EQ(e[1].values[0], 4095);
-    EXPECT_EQ(e[3].values[15], 4095 - 15 - 2);
+    EXPECT_EQ(d.resyncs(), 1u);
+    e = decodeAll<Dg16Decoder, Dg16Event>(d, {'<', 'D'});
+    ASSERT_EQ(e.size(), 1u);
+    EXPECT_EQ(e[0].values[15], 4095 - 15 - 2);
+    EXPECT_EQ(d.resyncs(), 1u);
+}
+
+namespace {
+
+// A data packet as docs/devices.md gives it: '<', 'D', 16 big-endian 16-bit values, two
+// trailing bytes (not in the facts: 0x00 and '>' here).
+std::vector<std::uint8_t> dg16Data(const std::array<std::uint16_t, kDg16Sensors>& values) {
+    std::vector<std::uint8_t> p{'<', 'D'};
+    for (std::uint16_t v : values)
+        p.insert(p.end(), {static_cast<std::uint8_t>(v >> 8), static_cast<std::uint8_t>(v)});
+    p.insert(p.end(), {0x00, '>'});
+    return p;
+}
+
+std::array<std::uint16_t, kDg16Sensors> allOf(std::uint16_t v) {
+    std::array<std::uint16_t, kDg16Sensors> a{};
+    a.fill(v);
+    return a;
+}
+
+void append(std::vector<std::uint8_t>& out, const std::vector<std::uint8_t>& bytes,
+            std::size_t n = SIZE_MAX) {
+    out.insert(out.end(), bytes.begin(), bytes.begin() + std::min(n, bytes.size()));
+}
+
+} // namespace
+
+// The audit's case: in sync, one packet cut after 20 of its 36 bytes, then whole packets.
+// The 36 bytes from the cut packet's '<' hold the next packet's "<D" as word 9 (0x3C44): no
+// reading may come of them, and the loss is one resync.
+TEST(Dg16Decoder, APacketCutShortInSyncIsDroppedNotDecoded) {
+    for (std::size_t cut : {2u, 3u, 11u, 20u, 21u, 33u, 34u, 35u}) {
+        Dg16Decoder d;
+        const auto good = dg16Data(allOf(1000));
+        std::vector<std::uint8_t> bytes;
+        for (int k = 0; k < 5; ++k)
+            append(bytes, good);
+        append(bytes, dg16Data(allOf(2000)), cut);
+        for (int k = 0; k < 5; ++k)
+            append(bytes, good);
+        append(bytes, good, 2); // the next header confirms the last whole packet
+        const auto e = decodeAll<Dg16Decoder, Dg16Event>(d, bytes);
+        EXPECT_EQ(e.size(), 10u) << "cut after " << cut;
+        for (const auto& ev : e)
+            for (std::uint16_t v : ev.values)
+                ASSERT_EQ(v, 1000) << "cut after " << cut;
+        EXPECT_EQ(d.resyncs(), 1u) << "cut after " << cut;
+    }
+}
+
+// A '<' alone does not confirm an end: cut after 21 bytes, the byte where the packet would
+// end is the low byte of the next packet's word 6, here 0x013C. Only the type letter that
+// must follow the '<' tells the two apart.
+TEST(Dg16Decoder, AValueByteEqualToTheHeaderDoesNotConfirmACutPacket) {
+    Dg16Decoder d;
+    auto tricky = allOf(1000);
+    tricky[6] = 0x013C;
+    std::vector<std::uint8_t> bytes;
+    append(bytes, dg16Data(allOf(1000)));
+    append(bytes, dg16Data(allOf(2000)), 21);
+    append(bytes, dg16Data(tricky));
+    append(bytes, dg16Data(allOf(1000)), 2);
+    const auto e = decodeAll<Dg16Decoder, Dg16Event>(d, bytes);
+    ASSERT_EQ(e.size(), 2u);
+    EXPECT_EQ(e[0].values, allOf(1000));
+    EXPECT_EQ(e[1].values, tricky);
+    EXPECT_EQ(d.resyncs(), 1u);
+}
+
+// A byte lost inside a packet (an overrun) shifts the rest by one: the packet is dropped.
+TEST(Dg16Decoder, APacketMissingAByteIsDropped) {
+    Dg16Decoder d;
+    auto short_one = dg16Data(allOf(2000));
+    short_one.erase(short_one.begin() + 17);
+    std::vector<std::uint8_t> bytes;
+    append(bytes, dg16Data(allOf(1000)));
+    append(bytes, short_one);
+    append(bytes, dg16Data(allOf(1000)));
+    append(bytes, dg16Data(allOf(1000)), 2);
+    const auto e = decodeAll<Dg16Decoder, Dg16Event>(d, bytes);
+    ASSERT_EQ(e.size(), 2u);
+    for (const auto& ev : e)
+        EXPECT_EQ(ev.values, allOf(1000));
     EXPECT_EQ(d.resyncs(), 1u);
 }

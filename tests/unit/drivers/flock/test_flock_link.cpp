@@ -281,3 +281,70 @@ TEST(FlockLink, AReportedBirdWithoutAReceiverIsAConfigurationError) {
             << e.what();
     }
 }
+
+namespace {
+
+// The start-up's failure, or "" when it went through.
+std::string startUpFailure(ScriptedFlock& peer) {
+    Link l(noReset({}));
+    try {
+        l.link->begin(peer, l.ctx);
+    } catch (const DeviceError& e) {
+        EXPECT_EQ(e.kind(), "bad reply") << e.what();
+        EXPECT_EQ(l.health.counters().errors, 0u) << "reported as a device error too";
+        return e.what();
+    }
+    return "";
+}
+
+} // namespace
+
+// docs/devices.md: O 3 is two bytes, least significant first, 1 for 72 in full scale (else
+// 36 in: 0); O 10 is one byte, 0 or a code of the table's 1..35. Bytes that are neither are
+// no reply of the flock's: a CyberGlove answering the flock's 'L' with its set reply "L 00"
+// (the audit: "Flock error code 76"), a stream record still coming (codes 115, 116). The
+// start-up fails as a reply error that names the bytes, not as a device error code.
+TEST(FlockLink, AnO3ReplyThatIsNoScalingFailsTheStartUpNamingTheBytes) {
+    for (const Bytes& reply :
+         {Bytes{'L', 0x00}, Bytes{0x02, 0x00}, Bytes{0x00, 0x01}, Bytes{0x73, 0x74}}) {
+        ScriptedFlock peer;
+        answerStartUp(peer, {});
+        peer.replies[3] = reply;
+        const std::string what = startUpFailure(peer);
+        EXPECT_EQ(what, "reply to O 3 is " + hexBytes(reply) +
+                            " (position scaling 0 or 1 expected: 00 00 or 01 00)");
+    }
+}
+
+TEST(FlockLink, AnO10ReplyOutsideTheErrorTableFailsTheStartUpNamingTheByte) {
+    for (std::uint8_t byte : {std::uint8_t{36}, std::uint8_t{76}, std::uint8_t{115},
+                              std::uint8_t{116}, std::uint8_t{0x80}, std::uint8_t{0xFF}}) {
+        ScriptedFlock peer;
+        answerStartUp(peer, {});
+        peer.replies[10] = {byte};
+        EXPECT_EQ(startUpFailure(peer),
+                  "reply to O 10 is " + hexBytes(Bytes{byte}) + " (an error code 0..35 expected)");
+    }
+}
+
+// A code of the table is the flock's own: counted and reported, and the start-up goes on
+// (drivers.md); scaling 1 is 72 in.
+TEST(FlockLink, ARealErrorCodeIsReportedAndTheStartUpGoesOn) {
+    for (std::uint8_t code : {std::uint8_t{1}, std::uint8_t{30}, std::uint8_t{35}}) {
+        ScriptedFlock peer;
+        answerStartUp(peer, {});
+        peer.replies[3] = {0x01, 0x00};
+        peer.replies[10] = {code};
+        Link l(noReset({}));
+        l.link->begin(peer, l.ctx);
+        EXPECT_EQ(peer.all().back(), '@');
+        EXPECT_EQ(l.health.counters().errors, 1u);
+        EXPECT_EQ(l.health.lastError(),
+                  "Flock error code " + std::to_string(code) + " (O 10) at start-up");
+        // POSITION/QUATERNION, x = 64 (word), the identity quaternion: 72 in full scale.
+        const Bytes record{0x80 | 0x10, 0, 0, 0, 0, 0, 0x7F, 0x3F, 0, 0, 0, 0, 0, 0};
+        l.link->consume(record, 1, l.ctx);
+        ASSERT_EQ(l.samples.size(), 1u);
+        EXPECT_NEAR(l.samples[0].position[0], 64 * 72.0 / 32768 * 0.0254, 1e-12);
+    }
+}

@@ -318,3 +318,26 @@ TEST(PolhemusUsbDriver, EveryReportedStationMustBeInTheStationMap) {
         << driver->health().lastError();
     driver->stop();
 }
+
+// The help gives port= as bus-ports ("1-2.3"), the path libusb gives a device: bus, '-',
+// the port numbers from the root hub joined by '.'. Anything else can match no device and
+// is a spec error (exit 2 at start) naming the key, not a tracker searched for forever.
+TEST(PolhemusUsbDriver, APortThatIsNotBusPortsIsASpecError) {
+    for (const char* port : {"1-2", "1-2.3", "3-1.2.3.4", "12-4.1", "255-7.7.7.7.7.7.7"})
+        EXPECT_NO_THROW(pu::makeLibertyTracker(std::string("liberty-usb?port=") + port)) << port;
+    for (const char* port :
+         {"abc", "1-", "-1", "1", "1-2.", "1-.2", "1-2..3", "1-2-3", "01-2", "1-02", "0-1", "1-0",
+          "1-256", "1-2.a", " 1-2", "1-2 ", "+1-2", "1-1.2.3.4.5.6.7.8"}) {
+        const std::string spec = std::string("patriot-usb?port=") + port;
+        try {
+            pu::makePatriotTracker(spec);
+            ADD_FAILURE() << spec << " accepted";
+        } catch (const drivers::SpecError& e) {
+            EXPECT_EQ(e.key(), "port") << e.what();
+            EXPECT_NE(std::string(e.what()).find("expected bus-ports, e.g. 1-2.3, got \"" +
+                                                 std::string(port) + "\""),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+}

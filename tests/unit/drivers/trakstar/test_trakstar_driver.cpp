@@ -247,3 +247,18 @@ TEST(TrakstarDriver, SensorsOfOneUnitArePolledInTurnEachReplyTheAskedSensors) {
     }
     EXPECT_EQ(logs[1].size(), 0u);
 }
+
+// port= is bus-ports as libusb numbers a device ("1-2.3"): another text is a spec error.
+TEST(TrakstarDriver, APortThatIsNotBusPortsIsASpecError) {
+    EXPECT_NO_THROW(ts::makeTracker("trakstar-usb?port=2-1.4"));
+    for (const char* port : {"abc", "1-", "1-2.", "usb1-2"}) {
+        const std::string spec = std::string("trakstar-usb?sensor=2&port=") + port;
+        try {
+            ts::makeTracker(spec);
+            ADD_FAILURE() << spec << " accepted";
+        } catch (const drivers::SpecError& e) {
+            EXPECT_EQ(e.key(), "port") << e.what();
+            EXPECT_NE(std::string(e.what()).find("bus-ports"), std::string::npos) << e.what();
+        }
+    }
+}
