@@ -8,9 +8,12 @@ namespace handd::runtime {
 
 using recording::RecordType;
 
-InputRecorder::InputRecorder(const std::string& path, const recording::InputRecordingHeader& header)
+InputRecorder::InputRecorder(const std::string& path, const recording::InputRecordingHeader& header,
+                             const StartRecords& start)
     : report_{"input recording", {}}
     , writer_(path, header, logSinkChanges("input recording")) {
+    for (const auto& [type, payload] : start)
+        writer_.write(type, payload);
     items_.reserve(1024);
     if (!header.more_hands.empty()) {
         gloves_1_ = std::make_unique<queue::BoundedQueue<drivers::GloveSample>>(4096);

@@ -6,6 +6,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "daemon/queue/bounded_queue.hpp"
@@ -23,7 +24,12 @@ class InputRecorder {
 public:
     // Throws std::runtime_error naming the file when it cannot be opened (a FIFO without
     // a reader among the reasons: it is refused, not waited for).
-    InputRecorder(const std::string& path, const recording::InputRecordingHeader& header);
+    // `start`: the run's start records (scene, params, hand, calibration, placement), written
+    // after the header before the writer takes anything queued, so that they come before the
+    // first sample whatever the threads do (docs/recording.md, the order of a recording).
+    using StartRecords = std::vector<std::pair<recording::RecordType, std::string>>;
+    InputRecorder(const std::string& path, const recording::InputRecordingHeader& header,
+                  const StartRecords& start = {});
     ~InputRecorder(); // stop()
 
     // Device threads. Push before publishing the sample to its slot: then any tick that

@@ -130,39 +130,45 @@ void Runtime::startInputRecorder() {
         header.more_hands.push_back({live_->gloveDriver(h).spec(), live_->gloveLayout(h),
                                      static_cast<std::uint16_t>(live_->gloveChannels(h)),
                                      live_->trackerDriver(h).spec()});
-    input_recorder_ = std::make_unique<InputRecorder>(config_.record_input, header);
-    live_->record(input_recorder_.get());
-    // The run's starting scene and parameters, so a replay starts where this run did.
+    // The run's starting scene and parameters, so a replay starts where this run did, then
+    // hand 0's records as a one-hand run writes them and hand 1's tagged with their hand: all
+    // in the file before the first sample (the recorder writes them before it takes any).
+    InputRecorder::StartRecords start;
     v1::Scene scene;
     for (const auto& object : state_.objects)
         messages::toProto(object, *scene.add_objects());
-    input_recorder_->blob(RecordType::Scene, scene.SerializeAsString());
+    start.emplace_back(RecordType::Scene, scene.SerializeAsString());
     v1::Params params;
     messages::toProto(model_.params, params);
-    input_recorder_->blob(RecordType::Params, params.SerializeAsString());
-    // Hand 0's records as a one-hand run writes them; hand 1's tagged with their hand.
+    start.emplace_back(RecordType::Params, params.SerializeAsString());
     for (int h = 0; h < hand_count_; ++h) {
-        recordHand(h);
+        start.push_back(handRecord(h));
         const HandRun& run = hands_[static_cast<std::size_t>(h)];
         if (h == 0) {
-            input_recorder_->blob(RecordType::Calibration, encodeCalibration(run.calibration));
-            input_recorder_->blob(RecordType::Placement, encodePlacement(run.placement));
+            start.emplace_back(RecordType::Calibration, encodeCalibration(run.calibration));
+            start.emplace_back(RecordType::Placement, encodePlacement(run.placement));
         } else {
-            input_recorder_->blob(RecordType::HandCalibration,
-                                  recording::encodeOfHand(h, encodeCalibration(run.calibration)));
-            input_recorder_->blob(RecordType::HandPlacement,
-                                  recording::encodeOfHand(h, encodePlacement(run.placement)));
+            start.emplace_back(RecordType::HandCalibration,
+                               recording::encodeOfHand(h, encodeCalibration(run.calibration)));
+            start.emplace_back(RecordType::HandPlacement,
+                               recording::encodeOfHand(h, encodePlacement(run.placement)));
         }
     }
+    input_recorder_ = std::make_unique<InputRecorder>(config_.record_input, header, start);
+    live_->record(input_recorder_.get());
 }
 
-// A hand's geometry in force, into the input recording.
-void Runtime::recordHand(int hand) {
+// A hand's geometry in force, as the input recording's record of it.
+std::pair<RecordType, std::string> Runtime::handRecord(int hand) const {
     const std::string payload = encodeHand(model_.hands[static_cast<std::size_t>(hand)]);
     if (hand == 0)
-        input_recorder_->blob(RecordType::Hand, payload);
-    else
-        input_recorder_->blob(RecordType::HandGeometry, recording::encodeOfHand(hand, payload));
+        return {RecordType::Hand, payload};
+    return {RecordType::HandGeometry, recording::encodeOfHand(hand, payload)};
+}
+
+void Runtime::recordHand(int hand) {
+    auto [type, payload] = handRecord(hand);
+    input_recorder_->blob(type, std::move(payload));
 }
 
 void Runtime::start() {

@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "daemon/queue/bounded_queue.hpp"
@@ -204,7 +205,9 @@ private:
     v1::Status status();
     std::vector<v1::DeviceStatus> devices(const LoopSnapshot& s) const;
     int calibrateHand(const v1::Control& control) const;
+    // A hand's geometry in force, into the input recording (recordHand), or as its record.
     void recordHand(int hand);
+    std::pair<recording::RecordType, std::string> handRecord(int hand) const;
 
     // RecordedSteps: what a replayed recording applies between its ticks.
     void recordedScene(std::vector<model::Object> objects) override;

@@ -4,6 +4,9 @@
 #include <cerrno>
 #include <chrono>
 #include <csignal>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
@@ -34,6 +37,41 @@ recording::TickRecord tick(std::uint64_t n) {
 }
 
 } // namespace
+
+// The run's start records come right after the header, before any sample, however soon the
+// devices deliver: docs/recording.md's order. (Queued beside the samples, as before, the
+// writer took a sample first in 2 of 25 real runs: a pass writes the device queues before the
+// loop's items.)
+TEST(Recorders, TheStartRecordsPrecedeEverySample) {
+    const std::string path = ::testing::TempDir() + "recorders_start.rec";
+    const recording::InputRecordingHeader h = header();
+    {
+        runtime::InputRecorder recorder(
+            path, h,
+            {{recording::RecordType::Scene, "scene"}, {recording::RecordType::Params, "params"}});
+        drivers::GloveSample g;
+        g.channel_count = 22;
+        for (std::uint64_t i = 1; i <= 200; ++i) {
+            g.seq = i;
+            recorder.glove(0, g);
+        }
+        recorder.stop();
+        EXPECT_EQ(recorder.drops(), 0u);
+    }
+    std::ifstream in(path, std::ios::binary);
+    const std::string bytes{std::istreambuf_iterator<char>(in), {}};
+    const std::string start = recording::encodeHeader(h) +
+                              recording::encodeRecord(recording::RecordType::Scene, "scene") +
+                              recording::encodeRecord(recording::RecordType::Params, "params");
+    ASSERT_GT(bytes.size(), start.size());
+    EXPECT_EQ(bytes.substr(0, start.size()), start);
+    drivers::GloveSample first;
+    first.seq = 1;
+    first.channel_count = 22;
+    const std::string glove =
+        recording::encodeRecord(recording::RecordType::Glove, recording::encodeGlove(first));
+    EXPECT_EQ(bytes.substr(start.size(), glove.size()), glove) << "the first sample next";
+}
 
 TEST(Recorders, InputToDevFullLosesEveryRecordCountedAndSaysEnospc) {
     runtime::InputRecorder recorder("/dev/full", header());
