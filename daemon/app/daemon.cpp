@@ -18,6 +18,7 @@
 #include "daemon/app/hand_devices.hpp"
 #include "daemon/app/main_loop.hpp"
 #include "daemon/app/options.hpp"
+#include "daemon/app/recording_paths.hpp"
 #include "daemon/app/scene_rewind.hpp"
 #include "daemon/app/service_notify.hpp"
 #include "daemon/app/socket_activation.hpp"
@@ -282,6 +283,7 @@ int run(const Options& options, int argc, char** argv) {
     std::signal(SIGPIPE, SIG_IGN);
     // The single-hand form opens as it always did; [[hand]] tables each their own devices
     // (openConfigured: the checks a reload makes of changed specs).
+    checkRecordingPaths(options);
     Devices devices = openConfigured(options);
     if (devices.recording) {
         // Every value the recording will feed the model, checked before the first tick.

@@ -4,6 +4,7 @@
 // reader (exit 2), a full file system (RLIMIT_FSIZE) and the replay of what it left, saying
 // where it was cut.
 #include <chrono>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <regex>
@@ -229,6 +230,46 @@ TEST(RecordingSinks, AFifoWithoutAReaderIsRefusedAtStart) {
                   std::string::npos)
             << run.output;
     }
+}
+
+// A recorder's file is its own: the two recorders on one file (here by two spellings of one
+// path), or the frames over the recording being replayed (through a symlink to it), are
+// refused at start, and the replayed file is left as it was. (Before, both ran: the frames
+// overwrote the recording, or the two recorders wrote one corrupt file, each logging its
+// records written, exit 0.)
+TEST(RecordingSinks, ARecorderOnAnotherRecordersFileOrOnTheReplayedFileIsRefused) {
+    const std::string dir = temp("");
+    const std::string rec = temp("sinks_own.rec");
+    const std::string H = "timeout -s KILL 20 " + std::string(HANDD_BIN) +
+                          " --listen unix:" + temp("sinks_own.sock") + " --realtime-priority 0";
+    ASSERT_EQ(
+        runShell(H + " --glove sim:demo --tracker sim:demo --duration 0.3 --record-input " + rec)
+            .exit_code,
+        0);
+    const std::string before = [&] {
+        std::ifstream in(rec, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    }();
+    ASSERT_FALSE(before.empty());
+
+    std::filesystem::remove(temp("sinks_both.rec"));
+    Outcome run =
+        runShell(H + " --glove sim:demo --tracker sim:demo --duration 0.3 --record-input " +
+                 temp("sinks_both.rec") + " --record-frames " + dir + "./sinks_both.rec");
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("are one file: each recorder needs a file of its own"),
+              std::string::npos)
+        << run.output;
+
+    const std::string link = temp("sinks_own_link.rec");
+    std::filesystem::remove(link);
+    std::filesystem::create_symlink(rec, link);
+    run = runShell(H + " --glove replay:" + link + " --tracker replay:" + link +
+                   " --record-frames " + rec);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(run.output.find("is the recording being replayed"), std::string::npos) << run.output;
+    std::ifstream in(rec, std::ios::binary);
+    EXPECT_EQ(std::string(std::istreambuf_iterator<char>(in), {}), before);
 }
 
 // A file system that fills (a 64 KiB file-size limit, SIGXFSZ ignored: the kernel takes part
