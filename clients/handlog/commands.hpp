@@ -33,6 +33,14 @@ struct LiveOptions {
 // Throws std::invalid_argument naming the unknown item.
 std::vector<v1::Content> parseContents(std::string_view list);
 
+// handlog's exit status when the stream ended before what was asked: the daemon went away
+// (stopped, killed, or dropped this logger) before --count frames or the end of --duration, or,
+// with neither, without saying it was stopping (Goodbye SHUTDOWN). 1 stays for errors (no
+// daemon, an output that failed), 2 for a bad command line.
+inline constexpr int kCutShortExit = 3;
+
+// 0 when it had what was asked: --count frames, --duration over, SIGINT/SIGTERM, or with
+// neither limit the daemon's Goodbye SHUTDOWN; kCutShortExit when the stream ended before.
 int runLive(const LiveOptions& options);
 // `all_objects`: as LiveOptions::all_objects, from the scene kept through the recording.
 int runPlay(const std::string& file, bool all_objects = false);

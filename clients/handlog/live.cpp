@@ -3,9 +3,11 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <iomanip>
 #include <iostream>
 #include <limits>
 #include <memory>
+#include <optional>
 #include <sstream>
 
 #include "clients/handlog/commands.hpp"
@@ -91,12 +93,53 @@ int stdoutFailed(const FrameOutput& output) {
     return 1;
 }
 
+// "1.02 s": how long the stream lasted; "8 s", "0.5 s": a --duration as given.
+std::string seconds(double s, bool fixed) {
+    std::ostringstream text;
+    if (fixed)
+        text << std::fixed << std::setprecision(2);
+    text << s << " s";
+    return text.str();
+}
+
+// The stream ended (the daemon stopped, was killed, or dropped this logger). What was asked
+// was had only when a --duration is over or, with neither --count nor --duration ("until the
+// daemon stops"), when the daemon said it was stopping; else the log is cut short, and how far
+// it got is said. nullopt: complete.
+std::optional<std::string> cutShort(const LiveOptions& o, const client::Client& c,
+                                    std::uint64_t frames, double elapsed_s) {
+    if (o.duration_s > 0.0 && elapsed_s >= o.duration_s)
+        return std::nullopt;
+    std::ostringstream why;
+    if (o.count == 0 && o.duration_s == 0.0) {
+        if (c.goodbye() && c.goodbye()->reason() == v1::GOODBYE_REASON_SHUTDOWN)
+            return std::nullopt;
+        why << "the stream ended without the daemon's stop ("
+            << (c.goodbye() ? "Goodbye " + v1::GoodbyeReason_Name(c.goodbye()->reason())
+                            : std::string("no Goodbye"))
+            << ") after " << frames << " frames and " << seconds(elapsed_s, true);
+        return why.str();
+    }
+    why << "the stream ended after ";
+    if (o.count > 0)
+        why << frames << " of the " << o.count << " frames asked (--count)";
+    if (o.count > 0 && o.duration_s > 0.0)
+        why << " and ";
+    if (o.duration_s > 0.0) {
+        why << seconds(elapsed_s, true) << " of the " << seconds(o.duration_s, false)
+            << " asked (--duration)";
+        if (o.count == 0)
+            why << ", " << frames << " frames";
+    }
+    return why.str();
+}
+
 } // namespace
 
 int runLive(const LiveOptions& o) {
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
-    std::signal(SIGPIPE, SIG_IGN);
+    std::signal(SIGPIPE, SIG_IGN); // main's too: `handlog | head` is EPIPE, exit 1
 
     client::Client c;
     c.connect(o.connect, optionsFor(o, 1));
@@ -135,15 +178,20 @@ int runLive(const LiveOptions& o) {
         }
         if (!got) {
             if (!c.connected()) {
+                const double elapsed_s =
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
                 if (!output.flush())
                     return stdoutFailed(output);
                 if (c.goodbye())
                     std::cerr << "handlog: server said goodbye: " << c.goodbye()->message() << '\n';
                 else
                     std::cerr << "handlog: connection closed\n";
+                const auto cut = cutShort(o, c, frames, elapsed_s);
+                if (cut)
+                    std::cerr << "handlog: log incomplete: " << *cut << '\n';
                 if (recording)
-                    recording->close();
-                return frames > 0 ? 0 : 1;
+                    recording->close(); // what it holds is kept, cut short or not
+                return cut ? kCutShortExit : 0;
             }
             continue;
         }
@@ -151,10 +199,8 @@ int runLive(const LiveOptions& o) {
             recording->writeRaw(raw);
         if (m.has_frame()) {
             output.frame(m.frame());
-            if (o.count > 0 && ++frames >= o.count)
+            if (++frames == o.count)
                 break;
-            if (o.count == 0)
-                ++frames;
         } else if (m.has_event() || m.has_goodbye()) {
             // Events go to stderr so stdout stays one Frame object per line.
             std::cerr << jsonLine(m) << '\n';

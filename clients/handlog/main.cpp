@@ -1,4 +1,5 @@
 // handlog: log handd frames live as JSON/CSV, record them, play and convert recordings.
+#include <csignal>
 #include <iostream>
 
 #include <CLI/CLI.hpp>
@@ -65,6 +66,9 @@ int main(int argc, char** argv) {
 
     if (const auto exit = handd::client_flags::parseCommandLine(app, argc, argv, "handlog"))
         return *exit;
+    // A write to a closed pipe (`handlog ... | head`, live or play) is EPIPE, which each
+    // command ends with exit 1 and no message, not a death by SIGPIPE (141).
+    std::signal(SIGPIPE, SIG_IGN);
     try {
         if (*play)
             return runPlay(play_file, play_all);

@@ -14,11 +14,18 @@ void ProgressBar::update(std::uint64_t done) {
     const int filled = percent * kWidth / 100;
     out_ << '\r' << '[' << std::string(filled, '#') << std::string(kWidth - filled, ' ') << "] "
          << percent << '%' << std::flush;
+    line_open_ = true;
 }
 
 void ProgressBar::finish() {
     update(total_);
     out_ << '\n';
+    line_open_ = false;
+}
+
+ProgressBar::~ProgressBar() {
+    if (line_open_)
+        out_ << '\n' << std::flush;
 }
 
 } // namespace handd::handlog

@@ -6,8 +6,10 @@
 #include <stdexcept>
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
+#include "os/regular_file.hpp"
 #include "wire/framing.hpp"
 
 namespace handd::recording {
@@ -93,10 +95,34 @@ void SessionRecordingWriter::writeOut() {
     buffer_.clear();
 }
 
-SessionRecordingReader::SessionRecordingReader(const std::string& path)
-    : in_(path, std::ios::binary) {
+SessionRecordingReader::SessionRecordingReader(const std::string& path) {
+    // Opened as the daemon opens its files (os/regular_file.hpp): anything but a regular file
+    // (a directory, a FIFO, a device) is refused as what it is, a device without being opened;
+    // the open is non-blocking (a FIFO swapped in does not hang it) and why it failed is said.
+    const auto notRegular = [&](mode_t mode) {
+        return std::runtime_error(path + ": not a regular file (" +
+                                  std::string(os::fileTypeName(mode)) + ")");
+    };
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode))
+        throw notRegular(st.st_mode);
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0)
+        throw std::runtime_error(path + ": cannot open the recording: " + std::strerror(errno));
+    if (::fstat(fd, &st) != 0) {
+        const int err = errno;
+        ::close(fd);
+        throw std::runtime_error(path + ": cannot stat the recording: " + std::strerror(err));
+    }
+    if (!S_ISREG(st.st_mode)) {
+        ::close(fd);
+        throw notRegular(st.st_mode);
+    }
+    in_.open("/proc/self/fd/" + std::to_string(fd), std::ios::binary);
+    const int err = errno;
+    ::close(fd);
     if (!in_)
-        throw std::runtime_error("cannot open recording '" + path + "'");
+        throw std::runtime_error(path + ": cannot open the recording: " + std::strerror(err));
     in_.seekg(0, std::ios::end);
     size_ = static_cast<std::uint64_t>(in_.tellg());
     in_.seekg(0);

@@ -37,7 +37,9 @@ private:
 
 class SessionRecordingReader {
 public:
-    // Throws std::runtime_error when the file is missing or not a recording.
+    // Throws std::runtime_error when the file cannot be opened ("PATH: cannot open the
+    // recording: <strerror>"), is not a regular file ("PATH: not a regular file (a
+    // directory)") or is not a recording.
     explicit SessionRecordingReader(const std::string& path);
     const v1::Welcome& welcome() const { return welcome_; }
     // false at the end; throws on a truncated or corrupt record.
