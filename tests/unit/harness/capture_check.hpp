@@ -75,21 +75,31 @@ inline std::vector<std::filesystem::path> capturesOf(const std::string& device) 
     return out;
 }
 
-// Every capture of the device: its header names the device, firmware, source and config;
-// the decoder gives the expected lines in reads of 1, 7 and 64 bytes and all at once; and
-// the capture has garbage in it (a resync count above zero).
+// What every capture holds: its header names the device, firmware, source and config; its
+// expected file has lines and ends in a resync count above zero (the capture has garbage).
+inline void readCaptureCase(const std::filesystem::path& path, fake::Capture& c,
+                            std::vector<std::string>& want) {
+    c = fake::readCapture(path);
+    for (const char* key : {"device", "firmware", "source", "config"})
+        EXPECT_TRUE(c.header.count(key)) << path << " has no '" << key << ":' header";
+    want = fake::readExpected(std::filesystem::path(path).replace_extension(".expected"));
+    ASSERT_GT(want.size(), 1u) << path;
+    EXPECT_NE(want.back(), "resyncs 0") << path << ": a capture without garbage";
+}
+
+// Every capture of the device (those `take` takes, when given) as readCaptureCase reads it,
+// and the decoder gives the expected lines in reads of 1, 7 and 64 bytes and all at once.
 inline void checkCaptures(const std::string& device, std::size_t at_least,
-                          const CaptureDecoder& decode) {
-    const auto files = capturesOf(device);
-    ASSERT_GE(files.size(), at_least) << "captures of " << device << " in " << kDataDir;
-    for (const auto& path : files) {
-        const fake::Capture c = fake::readCapture(path);
-        for (const char* key : {"device", "firmware", "source", "config"})
-            EXPECT_TRUE(c.header.count(key)) << path << " has no '" << key << ":' header";
-        const auto want =
-            fake::readExpected(std::filesystem::path(path).replace_extension(".expected"));
-        ASSERT_GT(want.size(), 1u) << path;
-        EXPECT_NE(want.back(), "resyncs 0") << path << ": a capture without garbage";
+                          const CaptureDecoder& decode,
+                          const std::function<bool(const fake::Capture&)>& take = {}) {
+    std::size_t checked = 0;
+    for (const auto& path : capturesOf(device)) {
+        if (take && !take(fake::readCapture(path)))
+            continue;
+        ++checked;
+        fake::Capture c;
+        std::vector<std::string> want;
+        ASSERT_NO_FATAL_FAILURE(readCaptureCase(path, c, want));
         for (std::size_t chunk :
              {std::size_t{1}, std::size_t{7}, std::size_t{64}, c.bytes.size()}) {
             const auto got = decode(c, chunk);
@@ -100,6 +110,7 @@ inline void checkCaptures(const std::string& device, std::size_t at_least,
                 expectSameLine(got[i], want[i], where + ", line " + std::to_string(i + 1));
         }
     }
+    EXPECT_GE(checked, at_least) << "captures of " << device << " in " << kDataDir;
 }
 
 } // namespace handd::testing

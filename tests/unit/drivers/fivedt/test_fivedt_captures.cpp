@@ -51,30 +51,9 @@ std::vector<std::string> decodeGlove5(const fake::Capture& c, std::size_t chunk)
 TEST(FiveDtCaptures, DecodeToTheExpectedOutput) {
     // The Data Glove 16 captures are checked below: their decoder drops a packet that
     // garbage follows, which the emulator's expected file keeps.
-    std::size_t captures = 0;
-    for (const auto& path : handd::testing::capturesOf("5dt")) {
-        const fake::Capture c = fake::readCapture(path);
-        if (fake::configWords(c.header.at("config")).at("model") == "16")
-            continue;
-        ++captures;
-        for (const char* key : {"device", "firmware", "source", "config"})
-            EXPECT_TRUE(c.header.count(key)) << path << " has no '" << key << ":' header";
-        const auto want =
-            fake::readExpected(std::filesystem::path(path).replace_extension(".expected"));
-        ASSERT_GT(want.size(), 1u) << path;
-        EXPECT_NE(want.back(), "resyncs 0") << path << ": a capture without garbage";
-        for (std::size_t chunk :
-             {std::size_t{1}, std::size_t{7}, std::size_t{64}, c.bytes.size()}) {
-            const auto got = decodeGlove5(c, chunk);
-            const std::string where =
-                path.filename().string() + " in reads of " + std::to_string(chunk);
-            ASSERT_EQ(got.size(), want.size()) << where;
-            for (std::size_t i = 0; i < got.size(); ++i)
-                handd::testing::expectSameLine(got[i], want[i],
-                                               where + ", line " + std::to_string(i + 1));
-        }
-    }
-    EXPECT_GE(captures, 2u);
+    handd::testing::checkCaptures("5dt", 2, decodeGlove5, [](const fake::Capture& c) {
+        return fake::configWords(c.header.at("config")).at("model") != "16";
+    });
 }
 
 // A Data Glove 16 packet counts only when the next packet's header follows it
@@ -84,16 +63,13 @@ TEST(FiveDtCaptures, DecodeToTheExpectedOutput) {
 TEST(FiveDtCaptures, Glove16CapturesDecodeToTheExpectedOutputLessThePacketsGarbageFollows) {
     std::size_t captures = 0;
     for (const auto& path : handd::testing::capturesOf("5dt")) {
-        const fake::Capture c = fake::readCapture(path);
+        fake::Capture c;
+        std::vector<std::string> want;
+        ASSERT_NO_FATAL_FAILURE(handd::testing::readCaptureCase(path, c, want));
         if (fake::configWords(c.header.at("config")).at("model") != "16")
             continue;
         ++captures;
-        for (const char* key : {"device", "firmware", "source", "config"})
-            EXPECT_TRUE(c.header.count(key)) << path << " has no '" << key << ":' header";
-        const auto want =
-            fake::readExpected(std::filesystem::path(path).replace_extension(".expected"));
-        ASSERT_GT(want.size(), 1u) << path;
-        ASSERT_NE(want.back(), "resyncs 0") << path << ": a capture without garbage";
+        ASSERT_NE(want.back(), "resyncs 0") << path;
         const std::size_t bursts = std::stoul(want.back().substr(std::string("resyncs ").size()));
         for (std::size_t chunk :
              {std::size_t{1}, std::size_t{7}, std::size_t{64}, c.bytes.size()}) {
