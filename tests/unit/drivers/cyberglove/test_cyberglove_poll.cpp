@@ -10,6 +10,7 @@
 
 #include "drivers/common/command_io.hpp"
 #include "drivers/cyberglove/cyberglove_control.hpp"
+#include "tests/unit/harness/scripted_stream.hpp"
 
 using namespace handd::drivers;
 using namespace handd::drivers::cyberglove;
@@ -21,26 +22,15 @@ namespace {
 // A CyberGlove II with 18 sensors as docs/devices.md gives its binary replies: "?" letter
 // value 0x00 to a query, letter 0x00 to a set, and to G the record: 'G', the sensor bytes
 // (1..254), 0x00. It answers at once and keeps the time of every G.
-class ScriptedGlove final : public ByteStream {
+class ScriptedGlove final : public handd::testing::ScriptedStream {
 public:
     std::vector<Clock::time_point> polls;
 
-    std::size_t read(std::span<std::byte> buffer, std::chrono::milliseconds timeout) override {
-        if (pending_.empty()) {
-            std::this_thread::sleep_for(std::min(timeout, 1ms));
-            return 0;
-        }
-        std::size_t n = 0;
-        while (n < buffer.size() && !pending_.empty()) {
-            buffer[n++] = std::byte{pending_.front()};
-            pending_.pop_front();
-        }
-        return n;
-    }
-    void write(std::span<const std::byte> data) override {
-        Bytes b;
-        for (std::byte x : data)
-            b.push_back(std::to_integer<std::uint8_t>(x));
+    ScriptedGlove()
+        : ScriptedStream(1ms) {}
+
+private:
+    void onWrite(const Bytes& b) override {
         if (b == Bytes{'?', 'G'})
             answer({'?', 'G', 3, 0}); // connected and initialised
         else if (b == Bytes{'?', 'S'})
@@ -59,12 +49,6 @@ public:
             answer(record);
         }
     }
-    bool eof() const override { return false; }
-    void close() override {}
-
-private:
-    void answer(const Bytes& b) { pending_.insert(pending_.end(), b.begin(), b.end()); }
-    std::deque<std::uint8_t> pending_;
 };
 
 // What the device runner does while streaming: beforeRead, a read, the bytes to the link.

@@ -10,6 +10,7 @@
 
 #include "drivers/common/command_io.hpp"
 #include "drivers/flock/flock_control.hpp"
+#include "tests/unit/harness/scripted_stream.hpp"
 
 using namespace handd::drivers;
 using namespace handd::drivers::flock;
@@ -19,7 +20,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // A peer that keeps every write with its time and answers O n with a canned reply.
-class ScriptedFlock final : public ByteStream {
+class ScriptedFlock final : public handd::testing::ScriptedStream {
 public:
     struct Write {
         Bytes bytes;
@@ -28,28 +29,8 @@ public:
     std::map<std::uint8_t, Bytes> replies;
     std::vector<Write> writes;
 
-    std::size_t read(std::span<std::byte> buffer, std::chrono::milliseconds timeout) override {
-        if (pending_.empty()) {
-            std::this_thread::sleep_for(std::min(timeout, 5ms));
-            return 0;
-        }
-        std::size_t n = 0;
-        while (n < buffer.size() && !pending_.empty()) {
-            buffer[n++] = std::byte{pending_.front()};
-            pending_.pop_front();
-        }
-        return n;
-    }
-    void write(std::span<const std::byte> data) override {
-        Bytes b;
-        for (std::byte x : data)
-            b.push_back(std::to_integer<std::uint8_t>(x));
-        writes.push_back({b, Clock::now()});
-        if (b.size() == 2 && b[0] == 'O' && replies.count(b[1]))
-            pending_.insert(pending_.end(), replies[b[1]].begin(), replies[b[1]].end());
-    }
-    bool eof() const override { return false; }
-    void close() override {}
+    ScriptedFlock()
+        : ScriptedStream(5ms) {}
 
     Bytes all() const {
         Bytes out;
@@ -75,7 +56,11 @@ public:
     }
 
 private:
-    std::deque<std::uint8_t> pending_;
+    void onWrite(const Bytes& b) override {
+        writes.push_back({b, Clock::now()});
+        if (b.size() == 2 && b[0] == 'O' && replies.count(b[1]))
+            answer(replies[b[1]]);
+    }
 };
 
 // O 36 of the manual's system status: one byte a unit, accessible 0x80, running 0x40,
