@@ -20,9 +20,9 @@
 #include "daemon/app/options.hpp"
 #include "daemon/app/recording_paths.hpp"
 #include "daemon/app/scene_rewind.hpp"
+#include "daemon/app/server_files.hpp"
 #include "daemon/app/service_notify.hpp"
 #include "daemon/app/socket_activation.hpp"
-#include "daemon/app/token_file.hpp"
 #include "daemon/log/log.hpp"
 #include "daemon/runtime/recording_check.hpp"
 #include "daemon/runtime/runtime.hpp"
@@ -243,15 +243,20 @@ int ioPriorityBelowLoop(int io_priority, int loop_priority, const std::string& i
 
 namespace {
 
-server::ServerConfig serverConfig(const Options& options) {
-    server::ServerConfig config = options.server;
-    config.inherited = listenersFromSystemd();
-    if (config.inherited.empty()) {
-        config.listen = endpoints(options);
-    } else if (!options.listen.empty()) {
+// The server's configuration, its files read and checked (tokens, TLS: server_files.hpp) into
+// `options` too, which the reload compares with. Before any device opens or thread starts, so
+// that a bad file is a configuration error at once.
+server::ServerConfig serverConfig(Options& options) {
+    std::vector<server::InheritedListener> inherited = listenersFromSystemd();
+    const std::vector<wire::Endpoint> listen =
+        inherited.empty() ? endpoints(options) : std::vector<wire::Endpoint>{};
+    if (!inherited.empty() && !options.listen.empty())
         log::app().warn("{}: not used: systemd passed {} listening sockets", options.listen_origin,
-                        config.inherited.size());
-    }
+                        inherited.size());
+    loadServerFiles(options, listen); // systemd's listeners are plain: no tls:// among them
+    server::ServerConfig config = options.server;
+    config.inherited = std::move(inherited);
+    config.listen = listen;
     config.io_realtime_priority = ioPriorityBelowLoop(options.server.io_realtime_priority,
                                                       static_cast<int>(options.realtime_priority),
                                                       options.io_realtime_priority_origin);
@@ -259,10 +264,6 @@ server::ServerConfig serverConfig(const Options& options) {
         options.io_threads > 0
             ? static_cast<int>(options.io_threads)
             : static_cast<int>(std::clamp(std::thread::hardware_concurrency() / 2, 1u, 4u));
-    if (!options.auth_token_file.empty())
-        config.auth_token = readTokenFile(options.auth_token_file);
-    if (!options.read_token_file.empty())
-        config.read_token = readTokenFile(options.read_token_file);
     if (config.require_read_token && config.read_token.empty())
         throw config::ConfigError(options.config_file +
                                   ": server.require_read_token needs server.read_token_file");
@@ -276,11 +277,14 @@ server::ServerConfig serverConfig(const Options& options) {
     return config;
 }
 
-int run(const Options& options, int argc, char** argv) {
-    log::configure({options.log_target, options.log_level, nullptr});
+int run(const Options& given, int argc, char** argv) {
+    log::configure({given.log_target, given.log_level, nullptr});
     // A reader gone from stderr's pipe (or from any descriptor written without
     // MSG_NOSIGNAL) is an error to handle where it happens, not a reason to die.
     std::signal(SIGPIPE, SIG_IGN);
+    // With the [server] files' tokens and TLS context, as the reload compares them.
+    Options options = given;
+    server::ServerConfig server_config = serverConfig(options);
     // The single-hand form opens as it always did; [[hand]] tables each their own devices
     // (openConfigured: the checks a reload makes of changed specs).
     checkRecordingPaths(options);
@@ -304,7 +308,7 @@ int run(const Options& options, int argc, char** argv) {
     // The runtime and the server meet here and only here: the server asks the runtime for
     // the Welcome and to apply controls, the runtime hands its frames and events to the server.
     runtime::Runtime& runtime = *rt;
-    server::Server server(serverConfig(options),
+    server::Server server(std::move(server_config),
                           {[&runtime] { return runtime.welcome(); },
                            [&runtime](const v1::Control& c, std::int64_t received_ns) {
                                return runtime.control(c, received_ns);

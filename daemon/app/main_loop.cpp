@@ -216,6 +216,8 @@ void MainLoop::applyReload(ReloadRead& read) {
         read.fresh->scene_origin = options_.scene_origin;
     }
     options_ = afterReload(options_, *read.fresh);
+    // Not the loop's: a rotated token applies even when the loop refuses the controls.
+    applyServerFiles(read.plan.server_files, options_, server_);
     log::configure({options_.log_target, options_.log_level, nullptr});
     rewind_.reloaded(options_);
     std::string applied;

@@ -483,8 +483,10 @@ void applyFlags(const Flags& f, Options& options) {
         options.hand_file = f.hand;
     if (f.calibration_opt->count())
         options.calibration_file = f.calibration;
-    if (f.token_opt->count())
+    if (f.token_opt->count()) {
         options.auth_token_file = f.token_file;
+        options.auth_token_file_origin = "--auth-token-file";
+    }
     if (f.mode_opt->count())
         options.params.mode = parseMode(f.mode, "--mode");
     if (f.record_opt->count())

@@ -36,8 +36,9 @@ struct Options {
     std::vector<HandOptions> hands;
     std::string record_input;
     // [server]
-    std::string auth_token_file; // empty: control only from same-user Unix-socket peers
-    std::string read_token_file; // empty: streaming needs no token
+    std::string auth_token_file;        // empty: control only from same-user Unix-socket peers
+    std::string auth_token_file_origin; // "--auth-token-file"; empty: the config file's key
+    std::string read_token_file;        // empty: streaming needs no token
     // The server's limits, its own defaults unless the config file says otherwise (its
     // listen endpoints and token are filled in at start from the fields here).
     server::ServerConfig server;

@@ -109,6 +109,9 @@ ReloadPlan planReload(const Options& running, const Options& fresh) {
                                std::to_string(control.load_scene().objects_size()) + " objects)");
         plan.controls.push_back(std::move(control));
     }
+    plan.server_files = planServerFiles(running, fresh);
+    for (const std::string& change : plan.server_files.applied)
+        plan.applied.push_back(change);
     if (running.log_level != fresh.log_level)
         plan.applied.push_back("log_level " + std::string(log::levelName(running.log_level)) +
                                " -> " + std::string(log::levelName(fresh.log_level)));

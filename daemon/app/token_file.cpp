@@ -1,8 +1,10 @@
-// The control token file: mode 0600 or stricter, a token of at least 128 bits.
+// The control and read token files: mode 0600 or stricter, a token of at least 128 bits.
 #include "daemon/app/token_file.hpp"
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
+#include <utility>
 
 #include <sys/stat.h>
 
@@ -31,23 +33,42 @@ std::string tokenProblem(std::string_view token) {
            "`openssl rand -hex 16`";
 }
 
-std::string readTokenFile(const std::string& path) {
-    const std::string where = path + ": auth token file: ";
+std::string permissionProblem(unsigned mode, unsigned refused) {
+    const unsigned bad = mode & refused;
+    if (bad == 0)
+        return "";
+    const bool group = (bad & 070) != 0, others = (bad & 007) != 0;
+    const unsigned rwx = ((bad >> 3) | bad) & 7;
+    std::string verbs;
+    for (const auto& [bit, verb] : {std::pair{4u, "read"}, {2u, "write"}, {1u, "execute"}})
+        if (rwx & bit)
+            verbs += (verbs.empty() ? "" : " and ") + std::string(verb);
+    char octal[8];
+    std::snprintf(octal, sizeof(octal), "%04o", mode & 07777);
+    return std::string("mode ") + octal + " lets " +
+           (group && others ? "its group and others"
+            : group         ? "its group"
+                            : "others") +
+           " " + verbs + " it";
+}
+
+std::string readTokenFile(const std::string& path, const std::string& origin) {
+    const std::string where =
+        origin.empty() ? path + ": token file: " : origin + ": " + path + ": ";
     std::string text;
     try {
-        os::RegularFile file(path, kMaxTokenFileBytes, "auth token file");
+        os::RegularFile file(path, kMaxTokenFileBytes, "token file");
         // The mode of the file opened, not of whatever the path names a moment later.
         struct stat st {};
-        if (::fstat(file.fd(), &st) == 0 && (st.st_mode & 077) != 0) {
-            char mode[8];
-            std::snprintf(mode, sizeof(mode), "%04o", static_cast<unsigned>(st.st_mode & 07777));
-            throw config::ConfigError(
-                where + "mode " + mode +
-                " lets others read it; expected 0600 or stricter (chmod 600)");
-        }
+        if (::fstat(file.fd(), &st) == 0)
+            if (const std::string problem =
+                    permissionProblem(static_cast<unsigned>(st.st_mode), 077);
+                !problem.empty())
+                throw config::ConfigError(where + problem +
+                                          "; expected 0600 or stricter (chmod 600)");
         text = file.readAll();
     } catch (const os::FileError& e) {
-        throw config::ConfigError(e.what());
+        throw config::ConfigError(origin.empty() ? e.what() : origin + ": " + e.what());
     }
     std::string token = text.substr(0, text.find('\n'));
     while (!token.empty() && (token.back() == '\r' || token.back() == ' '))

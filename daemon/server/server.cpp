@@ -6,6 +6,7 @@
 #include <chrono>
 #include <future>
 #include <limits>
+#include <mutex>
 #include <optional>
 #include <thread>
 #include <utility>
@@ -73,10 +74,11 @@ public:
             log::server().info("frame writes: one sendmsg per client (io_uring off in config)");
         const auto& c = state_.config;
         if (std::any_of(c.listen.begin(), c.listen.end(), [](const auto& ep) { return ep.tls; })) {
-            if (c.tls_cert_file.empty() || c.tls_key_file.empty())
+            // daemon/app refuses this as a configuration error, naming the file and its keys.
+            if (!c.tls)
                 throw std::runtime_error("a tls:// listen endpoint needs server.tls_cert and "
                                          "server.tls_key");
-            tls_.emplace(c.tls_cert_file, c.tls_key_file, c.tls_client_ca_file);
+            tls_ = c.tls;
         }
         for (const auto& ep : state_.config.listen)
             acceptors_->bind(ep);
@@ -132,6 +134,18 @@ public:
     }
 
     std::vector<wire::Endpoint> boundEndpoints() const { return acceptors_->bound(); }
+
+    void setTokens(std::string auth, std::string read) {
+        state_.tokens.set({std::move(auth), std::move(read)});
+    }
+
+    bool setTls(std::shared_ptr<TlsContext> tls) {
+        std::lock_guard lock(tls_mutex_);
+        if (!tls_ || !tls)
+            return false; // no tls:// listener: nothing would use it
+        tls_ = std::move(tls);
+        return true;
+    }
 
 private:
     // Until every session has written its Goodbye, after the frames it had queued (a logger
@@ -206,9 +220,13 @@ private:
         auto refusal = state_.admission.admit(key);
         if (refusal && !state_.admission.startRefusal())
             return closeUnanswered(moved, peer, *refusal);
-        TlsContext* tls = on.tls && tls_ ? &*tls_ : nullptr;
+        std::shared_ptr<TlsContext> tls;
+        if (on.tls) {
+            std::lock_guard lock(tls_mutex_);
+            tls = tls_;
+        }
         auto session = std::make_shared<Session>(std::move(moved), shard, next_id_++,
-                                                 std::move(key), peer, tls);
+                                                 std::move(key), peer, std::move(tls));
         if (refusal)
             session->setRefusing();
         else
@@ -232,7 +250,10 @@ private:
     }
 
     ServerState state_;
-    std::optional<TlsContext> tls_; // with a tls:// endpoint; before the sessions that use it
+    // With a tls:// endpoint: the context new sessions handshake with (setTls replaces it; a
+    // session keeps the one it was made with). Read on the accepting thread, set by a reload.
+    std::mutex tls_mutex_;
+    std::shared_ptr<TlsContext> tls_;
     std::vector<std::unique_ptr<Shard>> shards_;
     std::optional<Acceptors> acceptors_;
     std::uint64_t next_id_ = 1;
@@ -264,6 +285,12 @@ ServerStats Server::stats() const {
 }
 std::vector<wire::Endpoint> Server::boundEndpoints() const {
     return impl_->boundEndpoints();
+}
+void Server::setTokens(std::string auth_token, std::string read_token) {
+    impl_->setTokens(std::move(auth_token), std::move(read_token));
+}
+bool Server::setTls(std::shared_ptr<TlsContext> tls) {
+    return impl_->setTls(std::move(tls));
 }
 
 } // namespace handd::server

@@ -100,6 +100,16 @@ public:
     // Bound endpoints as they ended up (a TCP port 0 becomes the real one).
     std::vector<wire::Endpoint> boundEndpoints() const;
 
+    // A reload's new tokens (empty: none, as at start), from any thread. Every check after
+    // it uses them: each Control's auth_token, each Hello's read_token. A session that
+    // already streams keeps streaming (its read token was checked at its Hello); one that
+    // sent Controls with the old control token has its next Control refused.
+    void setTokens(std::string auth_token, std::string read_token);
+    // A reload's new TLS context, from any thread: the handshakes that start after it use
+    // it; sessions already made keep theirs. False (and nothing done) when no tls://
+    // listener runs.
+    bool setTls(std::shared_ptr<TlsContext> tls);
+
     class Impl;
 
 private:

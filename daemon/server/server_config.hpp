@@ -3,12 +3,15 @@
 
 #include <chrono>
 #include <cstddef>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "wire/endpoint.hpp"
 
 namespace handd::server {
+
+class TlsContext;
 
 // A listening socket made by someone else, systemd's socket activation: the server accepts
 // on it as it is, and leaves its path alone at stop (its maker owns it).
@@ -65,19 +68,24 @@ struct ServerConfig {
     // Pongs waiting per session; a Ping beyond them is not answered (counted).
     std::size_t max_queued_pongs = 16;
     // Empty: only Unix-socket peers with the daemon's uid (or root) may send Control.
-    // Set: any peer presenting it in Control.auth_token may too.
+    // Set: any peer presenting it in Control.auth_token may too. Both tokens are the start's:
+    // Server::setTokens replaces them at run time (a reload), for the checks made after it.
     std::string auth_token;
     // Empty: streaming needs no token. Set: a TCP client beyond loopback (every TCP client
     // with require_read_token) must present it, or the control token, in Hello.read_token,
     // or is sent Goodbye(UNAUTHORISED). Unix-socket peers never need it.
     std::string read_token;
     bool require_read_token = false;
-    // The PEM files of the tls:// listeners: certificate chain, its private key. Read at start.
+    // The PEM files of the tls:// listeners: certificate chain, its private key. Their names
+    // only: daemon/app reads and checks them at configuration time and gives `tls`.
     std::string tls_cert_file;
     std::string tls_key_file;
     // Set: the tls:// listeners ask every client for a certificate chaining to this CA (PEM)
     // and refuse one without (mutual TLS). Empty: none is asked for.
     std::string tls_client_ca_file;
+    // The tls:// listeners' context, made from those files; needed with a tls:// endpoint.
+    // Server::setTls replaces it at run time for the handshakes that start after.
+    std::shared_ptr<TlsContext> tls;
     int io_threads = 1; // shards of sessions, each with its own io thread
     // SCHED_FIFO priority of the io threads (0: normal scheduling). Below the loop's 20, so a
     // tick never waits for a fan-out; above every normal process, so 64 local renderers

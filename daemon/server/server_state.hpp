@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdint>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <shared_mutex>
 #include <string>
@@ -43,6 +44,30 @@ struct NewestObjects {
     wire::ObjectMirror objects;
 };
 
+// The tokens sessions check, replaceable at run time (a reload rotates them): the io threads
+// take a copy of the pointer under the mutex for each check, so a swap never tears a token.
+struct Tokens {
+    std::string auth, read;
+};
+class TokenStore {
+public:
+    explicit TokenStore(Tokens t)
+        : tokens_(std::make_shared<const Tokens>(std::move(t))) {}
+    std::shared_ptr<const Tokens> get() const {
+        std::lock_guard lock(mutex_);
+        return tokens_;
+    }
+    void set(Tokens t) {
+        auto fresh = std::make_shared<const Tokens>(std::move(t));
+        std::lock_guard lock(mutex_);
+        tokens_ = std::move(fresh);
+    }
+
+private:
+    mutable std::mutex mutex_;
+    std::shared_ptr<const Tokens> tokens_;
+};
+
 class ServerState {
 public:
     ServerState(ServerConfig c, DaemonHooks h)
@@ -50,7 +75,8 @@ public:
         , hooks(std::move(h))
         , admission(config)
         , budget(config.queued_bytes_budget)
-        , backoff(config.auth_failures_free, config.auth_backoff) {}
+        , backoff(config.auth_failures_free, config.auth_backoff)
+        , tokens(Tokens{config.auth_token, config.read_token}) {}
 
     const ServerConfig config;
     const DaemonHooks hooks; // control on `worker`, welcome on `welcomes`: they may be slow
@@ -62,6 +88,7 @@ public:
     NewestObjects newest;
     asio::thread_pool worker{1};
     WelcomeQueue welcomes; // not `worker`: a flood of Hellos would keep the Controls waiting
+    TokenStore tokens;     // config's auth_token and read_token, as a reload last set them
 
     void countDisconnect(DisconnectReason reason) {
         std::lock_guard lock(disconnects_mutex_);

@@ -52,7 +52,7 @@ void fillServerStatus(const ServerStats& s, v1::ServerStatus& out) {
 } // namespace
 
 Session::Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey peer_key,
-                 std::string peer, TlsContext* tls)
+                 std::string peer, std::shared_ptr<TlsContext> tls)
     : socket_(std::move(socket))
     , shard_(shard)
     , server_(shard.state())
@@ -66,8 +66,17 @@ Session::Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey
     , account_(server_.budget)
     , write_timer_(socket_.get_executor())
     , linger_timer_(socket_.get_executor()) {
-    if (tls)
-        tls_ = std::make_unique<TlsStream>(socket_, *tls);
+    if (tls) {
+        tls_context_ = std::move(tls);
+        tls_ = std::make_unique<TlsStream>(socket_, *tls_context_);
+    }
+}
+
+void Session::refuse(std::string text) {
+    if (!tls_)
+        return goodbye(v1::GOODBYE_REASON_SERVER_FULL, text, DisconnectReason::ServerFull);
+    refusal_ = std::move(text);
+    start();
 }
 
 // A TLS session's handshake runs under the handshake deadline, as the Hello does.
@@ -89,6 +98,8 @@ void Session::onTlsHandshake(std::error_code ec) {
         return close(DisconnectReason::TlsFailed);
     }
     tls_ready_ = true;
+    if (refusal_)
+        return goodbye(v1::GOODBYE_REASON_SERVER_FULL, *refusal_, DisconnectReason::ServerFull);
     doRead();
 }
 
@@ -268,7 +279,7 @@ void Session::armDeadline(std::chrono::milliseconds after, std::string text, Dis
 
 // A read token applies to TCP peers beyond loopback, or to every TCP peer when required.
 bool Session::needsReadToken() const {
-    if (config_.read_token.empty() || peer_key_.unix_peer)
+    if (server_.tokens.get()->read.empty() || peer_key_.unix_peer)
         return false;
     return config_.require_read_token || !peer_key_.loopback;
 }
@@ -276,8 +287,9 @@ bool Session::needsReadToken() const {
 void Session::onHello(const v1::Hello& hello) {
     hello_seen_ = true;
     name_ = hello.client_name();
-    if (needsReadToken() && !tokenMatches(hello.read_token(), config_.read_token) &&
-        (config_.auth_token.empty() || !tokenMatches(hello.read_token(), config_.auth_token)))
+    const std::shared_ptr<const Tokens> tokens = server_.tokens.get(); // as a reload last set
+    if (needsReadToken() && !tokenMatches(hello.read_token(), tokens->read) &&
+        (tokens->auth.empty() || !tokenMatches(hello.read_token(), tokens->auth)))
         return goodbye(v1::GOODBYE_REASON_UNAUTHORISED,
                        hello.read_token().empty()
                            ? "this daemon streams to this address only with its read token "
@@ -347,7 +359,9 @@ void Session::onPing(const v1::Ping& ping) {
 }
 
 bool Session::authorised(const v1::Control& control) const {
-    if (tokenMatches(control.auth_token(), config_.auth_token))
+    // Each Control is checked against the token as it is now: a reload's new token
+    // authorises the next Control, the old one no longer.
+    if (tokenMatches(control.auth_token(), server_.tokens.get()->auth))
         return true;
     return peer_key_.unix_peer && peer_key_.own;
 }

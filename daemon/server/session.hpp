@@ -38,9 +38,13 @@ public:
     // `tls`: the connection came in on a tls:// listener; start() handshakes first, and every
     // byte goes through TLS (written by Asio, never in the tick's batch).
     Session(Socket socket, SessionContext& shard, std::uint64_t id, PeerKey peer_key,
-            std::string peer, TlsContext* tls = nullptr);
+            std::string peer, std::shared_ptr<TlsContext> tls = nullptr);
 
     void start();
+    // Refused by a full budget (`text` names it): Goodbye(SERVER_FULL) at once, or on a
+    // tls:// session once its handshake is done, within the handshake deadline (without
+    // TLS there is nothing to say it through).
+    void refuse(std::string text);
 
     // A tick's frame, offered before it is encoded for anyone.
     enum class Offer {
@@ -169,6 +173,9 @@ private:
     void encodeHeldNow(const v1::Frame& frame);
 
     Socket socket_;
+    // The context its TLS was made from, kept while it lives: a reload may replace the
+    // server's for the sessions that come after.
+    std::shared_ptr<TlsContext> tls_context_;
     std::unique_ptr<TlsStream> tls_; // tls:// sessions alone
     bool tls_ready_ = false;         // handshaken: until then nothing is written through TLS
     std::string tls_out_;            // the in-flight messages in one piece: fewer records
@@ -181,7 +188,8 @@ private:
     std::string name_;
     bool admitted_ = false;
     bool refusing_ = false;
-    bool trusted_ = false; // authorised once: the larger message cap applies
+    std::optional<std::string> refusal_; // refuse()'s text, told after the TLS handshake
+    bool trusted_ = false;               // authorised once: the larger message cap applies
 
     wire::DelimitedReader reader_;
     std::array<char, 8192> read_buf_{};

@@ -78,8 +78,7 @@ void Shard::adopt(std::shared_ptr<Session> session, std::optional<std::string> r
     ++state().counters.clients;
     log::server().info("client {} connected from {}", session->id(), session->peer());
     if (refusal)
-        return session->goodbye(v1::GOODBYE_REASON_SERVER_FULL, *refusal,
-                                DisconnectReason::ServerFull);
+        return session->refuse(std::move(*refusal));
     session->start();
 }
 

@@ -1,4 +1,4 @@
-// The tls:// listeners' OpenSSL context: handd_tls's policy with the [server] files.
+// The tls:// listeners' OpenSSL context: handd_tls's policy with the [server] files' bytes.
 #include "daemon/server/tls_context.hpp"
 
 #include <asio/ssl.hpp>
@@ -7,14 +7,17 @@
 
 namespace handd::server {
 
-TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file,
-                       const std::string& client_ca_file)
-    : context_(std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server)) {
+TlsContext::TlsContext(TlsPem pem)
+    : context_(std::make_unique<asio::ssl::context>(asio::ssl::context::tls_server))
+    , pem_(std::move(pem)) {
     tls::configureServer(context_->native_handle(),
-                         {cert_file, key_file, client_ca_file, "server.tls_cert", "server.tls_key",
-                          "server.tls_client_ca"});
+                         tls::ServerPem{pem_.cert, pem_.key, pem_.client_ca});
 }
 
 TlsContext::~TlsContext() = default;
+
+std::string TlsContext::validityProblem() const {
+    return tls::certificateValidityProblem(context_->native_handle());
+}
 
 } // namespace handd::server

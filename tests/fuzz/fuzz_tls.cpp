@@ -6,6 +6,8 @@
 // decodeClientMessage) as fuzz_protocol checks it.
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <memory>
 #include <string>
 
@@ -22,12 +24,17 @@
 
 namespace {
 
-// A self-signed certificate for localhost, made once and written where TlsContext reads.
+// A self-signed certificate for localhost, made once: its PEM bytes for the TlsContext.
 std::unique_ptr<handd::server::TlsContext> makeContext() {
     const std::string dir =
         std::filesystem::temp_directory_path() / ("handd-fuzz-tls-" + std::to_string(::getpid()));
     handd::fuzz::writeSelfSigned(dir);
-    auto context = std::make_unique<handd::server::TlsContext>(dir + "/cert.pem", dir + "/key.pem");
+    const auto slurp = [](const std::string& path) {
+        std::ifstream in(path, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    auto context = std::make_unique<handd::server::TlsContext>(
+        handd::server::TlsPem{slurp(dir + "/cert.pem"), slurp(dir + "/key.pem"), {}});
     std::filesystem::remove_all(dir);
     return context;
 }
