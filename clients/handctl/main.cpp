@@ -1,7 +1,6 @@
 // handctl: ask a running handd for its status, load a scene, set a parameter, reset contacts,
 // calibrate the glove.
 #include <cstdlib>
-#include <fstream>
 #include <iostream>
 
 #include <sys/stat.h>
@@ -73,13 +72,9 @@ std::string chooseToken(const std::string& token_file, const std::string& token_
         if (::stat(token_file.c_str(), &st) == 0 && (st.st_mode & 077) != 0)
             std::cerr << "handctl: warning: " << token_file
                       << " is readable by others; chmod 600 it\n";
-        std::ifstream in(token_file);
-        std::string token;
-        if (!in || !std::getline(in, token))
-            throw std::runtime_error(token_file + ": cannot read the token (its first line)");
-        while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
-            token.pop_back();
-        return token;
+        // The library's rule, as for --read-token-file: blanks around the line removed, an
+        // empty line refused (not sent as no token).
+        return client::readTokenFile(token_file);
     }
     if (const char* env = std::getenv("HANDD_TOKEN"); env && *env)
         return env;

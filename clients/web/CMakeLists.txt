@@ -17,7 +17,8 @@ if(HANDD_SANITIZE)
     set_source_files_properties(server.cpp PROPERTIES COMPILE_OPTIONS -O0)
 endif()
 handd_expose(handd-web ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(handd-web PRIVATE handd_web_core handd_tls handd_client_flags Boost::headers CLI11::CLI11
+target_link_libraries(handd-web PRIVATE handd_web_core handd_client handd_os handd_tls handd_client_flags
+    Boost::headers CLI11::CLI11
     OpenSSL::SSL OpenSSL::Crypto)
 # The page: installed under share/handd/web (cmake/install.cmake); a build-tree binary reads it
 # from the sources (docs/web.md, --page-dir).

@@ -19,6 +19,7 @@
 #include <boost/beast/websocket.hpp>
 #include <boost/beast/websocket/ssl.hpp>
 
+#include "clients/web/core/admission.hpp"
 #include "clients/web/core/channels.hpp"
 #include "clients/web/core/counters.hpp"
 #include "clients/web/core/static_files.hpp"
@@ -45,25 +46,12 @@ public:
     virtual const ServerOptions& options() const = 0;
     virtual Counters& counters() = 0;
     virtual ViewerAccess& access() = 0;
-    virtual void opened() = 0;
-    virtual void closed() = 0;
-    virtual void upgrade(beast::tcp_stream&& stream, Request request) = 0;
-    virtual void upgrade(TlsStream&& stream, Request request) = 0;
+    // The connection's place (its Admission::Ticket) goes with it to the WebSocket.
+    virtual void upgrade(beast::tcp_stream&& stream, Request request, Admission::Ticket ticket) = 0;
+    virtual void upgrade(TlsStream&& stream, Request request, Admission::Ticket ticket) = 0;
 
 protected:
     ~HttpHost() = default;
-};
-
-// An open connection, counted against max_connections until it is destroyed.
-struct Slot {
-    explicit Slot(HttpHost& h)
-        : host(h) {
-        host.opened();
-    }
-    ~Slot() { host.closed(); }
-    Slot(const Slot&) = delete;
-    Slot& operator=(const Slot&) = delete;
-    HttpHost& host;
 };
 
 template <class Stream>
@@ -71,9 +59,12 @@ class HttpSession : public std::enable_shared_from_this<HttpSession<Stream>> {
     static constexpr bool kTls = std::is_same_v<Stream, TlsStream>;
 
 public:
-    HttpSession(HttpHost& host, Stream stream, bool peer_is_loopback, std::string peer_key)
+    // `ticket`: its place, in the TLS handshakes until the handshake is done (kTls), else
+    // among the viewers' slots; `peer_key`: the sign-in's (ViewerAccess::peerKey).
+    HttpSession(HttpHost& host, Stream stream, Admission::Ticket ticket, bool peer_is_loopback,
+                std::string peer_key)
         : host_(host)
-        , slot_(host)
+        , ticket_(std::move(ticket))
         , stream_(std::move(stream))
         , loopback_(peer_is_loopback)
         , peer_key_(std::move(peer_key)) {}
@@ -90,21 +81,27 @@ private:
 
     void detect() {
         beast::get_lowest_layer(stream_).expires_after(host_.options().tls_handshake_timeout);
-        beast::async_detect_ssl(beast::get_lowest_layer(stream_), buffer_,
-                                [self = this->shared_from_this()](beast::error_code ec, bool tls) {
-                                    if (ec)
-                                        return self->tlsFailed(ec);
-                                    if (!tls)
-                                        return self->refusePlain();
-                                    self->stream_.async_handshake(
-                                        asio::ssl::stream_base::server, self->buffer_.data(),
-                                        [self](beast::error_code e, std::size_t used) {
-                                            if (e)
-                                                return self->tlsFailed(e);
-                                            self->buffer_.consume(used);
-                                            self->read();
-                                        });
-                                });
+        beast::async_detect_ssl(
+            beast::get_lowest_layer(stream_), buffer_,
+            [self = this->shared_from_this()](beast::error_code ec, bool tls) {
+                if (ec)
+                    return self->tlsFailed(ec);
+                if (!tls)
+                    return self->refusePlain();
+                self->stream_.async_handshake(
+                    asio::ssl::stream_base::server, self->buffer_.data(),
+                    [self](beast::error_code e, std::size_t used) {
+                        if (e)
+                            return self->tlsFailed(e);
+                        // Out of the handshakes, into a viewer's slot;
+                        // none free: closed, as at accept.
+                        if (!self->ticket_.handshakeDone())
+                            return self->host_.counters().count(
+                                Admission::reason(Admission::Refusal::kConnections));
+                        self->buffer_.consume(used);
+                        self->read();
+                    });
+            });
     }
 
     void tlsFailed(beast::error_code ec) {
@@ -246,7 +243,7 @@ private:
                            "text/plain");
         }
         beast::get_lowest_layer(stream_).expires_never();
-        host_.upgrade(std::move(stream_), std::move(request));
+        host_.upgrade(std::move(stream_), std::move(request), std::move(ticket_));
     }
 
     void refuse(http::status status, const char* what, beast::error_code ec) {
@@ -286,7 +283,7 @@ private:
     }
 
     HttpHost& host_;
-    Slot slot_;
+    Admission::Ticket ticket_;
     Stream stream_;
     bool loopback_;
     std::string peer_key_; // ViewerAccess::peerKey() of the peer: whom the sign-in limit counts

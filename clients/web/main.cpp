@@ -3,17 +3,19 @@
 #include <climits>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <system_error>
+#include <tuple>
 
 #include <stdlib.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
 
 #include "clients/flags/command_line.hpp"
 #include "clients/web/server.hpp"
+#include "handd/client.hpp"
 
 namespace {
 
@@ -29,14 +31,17 @@ std::string defaultPageDir() {
     return HANDD_WEB_PAGE_DIR;
 }
 
-// The first line of a token file, without its line end; false when it is unreadable or empty.
-bool readToken(const std::string& file, std::string& token) {
-    std::ifstream in(file);
-    if (!in || !std::getline(in, token))
-        return false;
-    while (!token.empty() && (token.back() == '\r' || token.back() == ' '))
-        token.pop_back();
-    return !token.empty();
+// The private key: its group may read it (a certificate group such as Debian's ssl-cert), not
+// change it; other users neither. "" when it is so, or when it cannot be stat'ed (the TLS set-up
+// says why it cannot be read).
+std::string keyFileProblem(const std::string& path) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0)
+        return "";
+    const std::string mode = handd::client::privateModeProblem(st.st_mode, 027);
+    return mode.empty()
+               ? ""
+               : mode + "; expected 0600, or 0640 for a group such as ssl-cert (chmod 600)";
 }
 
 } // namespace
@@ -89,6 +94,15 @@ int main(int argc, char** argv) {
                    "HTTP and WebSocket connections at once")
         ->capture_default_str()
         ->check(flags::integerIn(1, 100000));
+    app.add_option("--max-connections-per-peer", options.max_connections_per_peer,
+                   "one peer's connections (an address; on loopback, a local user), TLS "
+                   "handshakes included; more are closed at accept")
+        ->capture_default_str()
+        ->check(flags::integerIn(1, 100000));
+    app.add_option("--max-handshakes", options.max_handshakes,
+                   "TLS handshakes in progress at once, apart from --max-connections")
+        ->capture_default_str()
+        ->check(flags::integerIn(1, 100000));
     app.add_option("--stall-timeout", stall_s,
                    "seconds a WebSocket may leave its messages undelivered before it is dropped")
         ->capture_default_str()
@@ -116,18 +130,32 @@ int main(int argc, char** argv) {
     }
     options.stall_timeout = std::chrono::seconds(stall_s);
     options.tls_handshake_timeout = std::chrono::seconds(handshake_s);
-    const std::pair<const std::string*, std::string*> tokens[] = {
-        {&token_file, &options.status_token},
-        {&read_token_file, &options.read_token},
-        {&viewer_token_file, &options.viewer_token}};
-    for (const auto& [file, token] : tokens)
-        if (!file->empty() && !readToken(*file, *token)) {
-            std::fprintf(stderr, "handd-web: %s: cannot read the token\n", file->c_str());
-            return 2;
+    // handd's rules for its own token files (docs/configuration.md): mode 0600 or stricter,
+    // at least 128 bits; the viewer token's rate limit assumes as much (docs/web.md).
+    const std::tuple<const char*, const std::string*, std::string*> tokens[] = {
+        {"--token-file", &token_file, &options.status_token},
+        {"--read-token-file", &read_token_file, &options.read_token},
+        {"--viewer-token-file", &viewer_token_file, &options.viewer_token}};
+    for (const auto& [flag, file, token] : tokens) {
+        if (file->empty())
+            continue;
+        try {
+            *token = handd::client::readSecretTokenFile(*file);
+        } catch (const std::exception& e) {
+            std::fprintf(stderr, "handd-web: %s %s\n", flag, e.what());
+            return flags::kUsageExit;
         }
+    }
     if (options.tls_cert_file.empty() != options.tls_key_file.empty()) {
         std::fprintf(stderr, "handd-web: --tls-cert and --tls-key go together\n");
         return 2;
+    }
+    if (!options.tls_key_file.empty()) {
+        if (const std::string problem = keyFileProblem(options.tls_key_file); !problem.empty()) {
+            std::fprintf(stderr, "handd-web: --tls-key %s: %s\n", options.tls_key_file.c_str(),
+                         problem.c_str());
+            return flags::kUsageExit;
+        }
     }
     if (options.require_viewer_token && options.viewer_token.empty()) {
         std::fprintf(stderr, "handd-web: --require-viewer-token needs --viewer-token-file\n");

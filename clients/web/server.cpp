@@ -15,6 +15,7 @@
 #include "clients/web/core/send_pace.hpp"
 #include "clients/web/core/source.hpp"
 #include "clients/web/http_session.hpp"
+#include "os/loopback_owner.hpp"
 #include "tls/server_policy.hpp"
 
 namespace handd::web {
@@ -47,7 +48,7 @@ public:
 template <class Stream>
 class WsSession : public Viewer, public std::enable_shared_from_this<WsSession<Stream>> {
 public:
-    WsSession(Gateway& gateway, Stream&& stream);
+    WsSession(Gateway& gateway, Stream&& stream, Admission::Ticket ticket);
     void start(Request request);
     void offer(Channel channel, const PayloadPtr& payload, std::int64_t now_ns) override;
     void close(const char* why);
@@ -69,7 +70,7 @@ private:
     void reply(int level, const std::string& text);
 
     Gateway& gateway_;
-    Slot slot_;
+    Admission::Ticket ticket_; // its place among the viewers' slots, from its HTTP connection
     ws::stream<Stream> ws_;
     beast::flat_buffer in_;
     Outbox outbox_;
@@ -137,12 +138,13 @@ public:
     const ServerOptions& options() const override { return options_; }
     Counters& counters() override { return counters_; }
     ViewerAccess& access() override { return access_; }
-    void upgrade(beast::tcp_stream&& stream, Request request) override {
-        std::make_shared<WsSession<beast::tcp_stream>>(*this, std::move(stream))
+    void upgrade(beast::tcp_stream&& stream, Request request, Admission::Ticket ticket) override {
+        std::make_shared<WsSession<beast::tcp_stream>>(*this, std::move(stream), std::move(ticket))
             ->start(std::move(request));
     }
-    void upgrade(TlsStream&& stream, Request request) override {
-        std::make_shared<WsSession<TlsStream>>(*this, std::move(stream))->start(std::move(request));
+    void upgrade(TlsStream&& stream, Request request, Admission::Ticket ticket) override {
+        std::make_shared<WsSession<TlsStream>>(*this, std::move(stream), std::move(ticket))
+            ->start(std::move(request));
     }
     PayloadPtr latched(Channel c) const {
         return c == Channel::Welcome ? welcome_ : c == Channel::Status ? status_ : nullptr;
@@ -161,14 +163,18 @@ public:
         frame_wanted_at_.store(frame, std::memory_order_relaxed);
         scene_wanted_at_.store(scene, std::memory_order_relaxed);
     }
-    void opened() override { ++open_; }
-    void closed() override { --open_; }
     const std::string& sessionId() const { return session_id_; }
     // The warning status a viewer gets at connect while handd is down ("" while it is up).
     const std::string& linkNotice() const { return link_notice_; }
 
 private:
     void accept();
+    void admit(tcp::socket socket);
+    // Who the connection is for the per-peer bounds: its address; on loopback the uid that
+    // owns the peer's socket (every local user may use any 127/8 address), "loopback" when
+    // the kernel does not say.
+    static std::string admissionPeer(tcp::socket& socket, const asio::ip::address& peer,
+                                     bool loopback);
     // handd's link lost: nothing it last said is latched (a new viewer would take a dead
     // daemon's Status and Welcome for a live one), and every viewer is told, as a Foxglove
     // warning status, until it is back.
@@ -205,7 +211,8 @@ private:
     ServerOptions options_;
     ViewerAccess access_;
     std::optional<asio::ssl::context> tls_;
-    std::size_t open_ = 0; // before io_: its handlers' sessions count down as they go
+    // Before io_: its handlers' sessions give their tickets back as they go.
+    std::optional<Admission> admission_;
     asio::io_context io_{1};
     tcp::acceptor acceptor_;
     asio::steady_timer accept_pause_; // accept's back-off while descriptors are out
@@ -223,9 +230,9 @@ private:
 };
 
 template <class Stream>
-WsSession<Stream>::WsSession(Gateway& gateway, Stream&& stream)
+WsSession<Stream>::WsSession(Gateway& gateway, Stream&& stream, Admission::Ticket ticket)
     : gateway_(gateway)
-    , slot_(gateway)
+    , ticket_(std::move(ticket))
     , ws_(std::move(stream))
     , drain_(ws_.get_executor())
     , write_stall_(ws_.get_executor()) {}
@@ -458,39 +465,14 @@ void Gateway::accept() {
             if (const std::string line = backoff_.succeeded(std::chrono::steady_clock::now());
                 !line.empty())
                 std::fprintf(stderr, "handd-web: %s\n", line.c_str());
-            if (open_ >= options_.max_connections) {
-                counters_.count("connection refused: at max_connections");
-                beast::error_code ignored;
-                socket.close(ignored);
-            } else {
-                socket.set_option(tcp::no_delay(true), ec);
-                auto peer = socket.remote_endpoint(ec).address();
-                if (peer.is_v6() && peer.to_v6().is_v4_mapped())
-                    peer = asio::ip::make_address_v4(asio::ip::v4_mapped, peer.to_v6());
-                const bool loopback = !ec && peer.is_loopback();
-                std::string key;
-                if (peer.is_v4()) {
-                    const auto bytes = peer.to_v4().to_bytes();
-                    key = ViewerAccess::peerKey(bytes.data(), bytes.size());
-                } else {
-                    const auto bytes = peer.to_v6().to_bytes();
-                    key = ViewerAccess::peerKey(bytes.data(), bytes.size());
-                }
-                if (tls_)
-                    std::make_shared<HttpSession<TlsStream>>(
-                        *this, TlsStream(beast::tcp_stream(std::move(socket)), *tls_), loopback,
-                        std::move(key))
-                        ->start();
-                else
-                    std::make_shared<HttpSession<beast::tcp_stream>>(
-                        *this, beast::tcp_stream(std::move(socket)), loopback, std::move(key))
-                        ->start();
-            }
+            admit(std::move(socket));
         } else if (ec.category() == asio::error::get_system_category() &&
                    AcceptBackoff::exhausted(ec.value())) {
             // The connection stays in the backlog: an accept now would fail at once again.
             std::string line;
-            const auto pause = backoff_.failed(ec.message(), open_, options_.max_connections, line);
+            const auto pause =
+                backoff_.failed(ec.message(), admission_->connections() + admission_->handshakes(),
+                                options_.max_connections, line);
             if (!line.empty())
                 std::fprintf(stderr, "handd-web: %s\n", line.c_str());
             accept_pause_.expires_after(pause);
@@ -504,6 +486,64 @@ void Gateway::accept() {
         }
         accept();
     });
+}
+
+std::string Gateway::admissionPeer(tcp::socket& socket, const asio::ip::address& peer,
+                                   bool loopback) {
+    if (!loopback)
+        return peer.to_string();
+    const std::optional<uid_t> uid = os::loopbackPeerUid(socket.native_handle());
+    return uid ? "loopback uid " + std::to_string(*uid) : std::string("loopback");
+}
+
+// A refusal closes at once: the peer's next try is its own, and no slot waits on it.
+void Gateway::admit(tcp::socket socket) {
+    beast::error_code ec;
+    const bool handshake = tls_.has_value();
+    Admission::Ticket ticket;
+    Admission::Refusal refused = admission_->roomFor(handshake);
+    std::string peer_name;
+    auto peer = socket.remote_endpoint(ec).address();
+    if (refused == Admission::Refusal::kNone) {
+        if (peer.is_v6() && peer.to_v6().is_v4_mapped())
+            peer = asio::ip::make_address_v4(asio::ip::v4_mapped, peer.to_v6());
+        peer_name = admissionPeer(socket, peer, !ec && peer.is_loopback());
+        if (ec)
+            peer_name = "?"; // gone already: one peer for all such
+        refused = admission_->admit(peer_name, handshake, ticket);
+    }
+    if (refused != Admission::Refusal::kNone) {
+        const auto& limits = admission_->limits();
+        std::string detail;
+        if (refused == Admission::Refusal::kPeer)
+            detail = peer_name + " (" + std::to_string(limits.per_peer) + " per peer)";
+        else if (refused == Admission::Refusal::kPeerHandshakes)
+            detail = peer_name + " (" + std::to_string(limits.handshakes_per_peer) + " per peer)";
+        counters_.count(Admission::reason(refused), detail);
+        beast::error_code ignored;
+        socket.close(ignored);
+        return;
+    }
+    socket.set_option(tcp::no_delay(true), ec);
+    const bool loopback = peer.is_loopback();
+    std::string key;
+    if (peer.is_v4()) {
+        const auto bytes = peer.to_v4().to_bytes();
+        key = ViewerAccess::peerKey(bytes.data(), bytes.size());
+    } else {
+        const auto bytes = peer.to_v6().to_bytes();
+        key = ViewerAccess::peerKey(bytes.data(), bytes.size());
+    }
+    if (tls_)
+        std::make_shared<HttpSession<TlsStream>>(
+            *this, TlsStream(beast::tcp_stream(std::move(socket)), *tls_), std::move(ticket),
+            loopback, std::move(key))
+            ->start();
+    else
+        std::make_shared<HttpSession<beast::tcp_stream>>(
+            *this, beast::tcp_stream(std::move(socket)), std::move(ticket), loopback,
+            std::move(key))
+            ->start();
 }
 
 int Gateway::run() {
@@ -520,10 +560,25 @@ int Gateway::run() {
     }
     // A connection past the descriptors would fail at accept, not be closed there as
     // --max-connections says: the soft limit is raised to fit, or the cap lowered to it.
-    const FileLimit files = fitFileLimit(options_.max_connections);
+    // TLS handshakes in progress hold descriptors beside the viewers' slots.
+    const std::size_t handshakes = tls_ ? options_.max_handshakes : 0;
+    const FileLimit files = fitFileLimit(options_.max_connections + handshakes);
     if (!files.warning.empty())
         std::fprintf(stderr, "handd-web: warning: %s\n", files.warning.c_str());
-    options_.max_connections = files.max_connections;
+    if (files.max_connections < options_.max_connections + handshakes) {
+        // Lowered: the handshakes' share goes down with the slots'.
+        const std::size_t fit = files.max_connections;
+        options_.max_handshakes =
+            std::max<std::size_t>(1, handshakes * fit / (options_.max_connections + handshakes));
+        options_.max_connections =
+            std::max<std::size_t>(1, fit - (tls_ ? options_.max_handshakes : 0));
+    }
+    AdmissionLimits limits;
+    limits.connections = options_.max_connections;
+    limits.handshakes = options_.max_handshakes;
+    limits.per_peer = options_.max_connections_per_peer;
+    limits.handshakes_per_peer = std::min(options_.max_connections_per_peer, kHandshakesPerPeer);
+    admission_.emplace(limits);
     beast::error_code ec;
     const auto address = asio::ip::make_address(options_.listen_address, ec);
     if (ec) {

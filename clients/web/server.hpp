@@ -11,13 +11,22 @@
 
 namespace handd::web {
 
+// One peer's TLS handshakes in progress at most (a browser opens a handful at once).
+inline constexpr std::size_t kHandshakesPerPeer = 16;
+
 struct ServerOptions {
     std::string connect;      // handd's endpoint ("": the client library's default)
     std::string status_token; // handd's control token, for StatusRequest only
     std::string listen_address = "127.0.0.1";
     std::uint16_t listen_port = 8765; // 0: any free port (the URL printed says which)
     StaticRoots roots;
-    std::size_t max_connections = 4096; // HTTP and WebSocket together; beyond, closed at once
+    // HTTP and WebSocket together, past their TLS handshake; beyond, closed at once.
+    std::size_t max_connections = 4096;
+    // TLS handshakes in progress, apart from max_connections (a TLS port only).
+    std::size_t max_handshakes = 256;
+    // One peer's connections, handshakes included (a peer: an IP address; on loopback, a local
+    // uid); and of those at most kHandshakesPerPeer in a TLS handshake at once.
+    std::size_t max_connections_per_peer = 64;
     // A WebSocket whose kernel send queue has not drained for this long, while it has a message
     // waiting, is dropped; so is one that sends nothing (not even a pong) for this long.
     std::chrono::seconds stall_timeout{10};

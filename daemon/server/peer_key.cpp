@@ -6,8 +6,8 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
-#include "daemon/server/loopback_owner.hpp"
 #include "daemon/server/peer_credentials.hpp"
+#include "os/loopback_owner.hpp"
 
 namespace handd::server {
 
@@ -55,7 +55,7 @@ PeerKey peerKey(int fd, bool unix_peer, std::string& peer) {
     // them, so for the per-peer limit they are one peer, not 16 million. That peer is each
     // local user, as on the Unix socket: so that one user's idle sessions cannot fill the
     // slots of another (root's handctl among them). Unknown (no netlink) is one peer for all.
-    const std::optional<uid_t> uid = loopbackPeerUid(fd);
+    const std::optional<uid_t> uid = os::loopbackPeerUid(fd);
     key.key = uid ? "loopback uid " + std::to_string(*uid) : std::string("loopback");
     if (uid)
         peer += " (uid " + std::to_string(*uid) + ")";

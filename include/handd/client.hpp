@@ -89,9 +89,25 @@ struct Options {
 v1::Subscription helloSubscription(const Options& options);
 
 // The first line of a token file (the daemon's server.read_token_file or auth_token_file),
-// blanks around it removed. Throws std::runtime_error naming the file when it cannot be read
-// or the line is empty.
+// blanks (space, tab, CR) around it removed: every client reads token files by this rule.
+// Throws std::runtime_error naming the file when it cannot be read ("FILE: cannot read the
+// token (its first line)") or the line is empty ("FILE: the first line is empty, not a
+// token").
 std::string readTokenFile(const std::string& path);
+
+// readTokenFile's token, with handd's rules for its own token files (docs/configuration.md),
+// for a token a server holds (handd-web's viewer token, and its copies of handd's): a regular
+// file (a FIFO is refused, not waited on) of at most 4 KiB, mode 0600 or stricter, and a token
+// of at least 128 bits (tokenStrengthProblem). Throws std::runtime_error naming the file.
+std::string readSecretTokenFile(const std::string& path);
+
+// Empty when `token` carries at least 128 bits in an accepted form: 32 or more hex digits, or
+// 22 or more base64 / base64url characters ('=' padding not counted); else what is wrong.
+std::string tokenStrengthProblem(std::string_view token);
+
+// Empty when `mode` (a st_mode) has none of the permission bits `refused` (077 for a token:
+// group and others); else "mode 0644 lets other users read it" (or "its group", "change").
+std::string privateModeProblem(unsigned mode, unsigned refused);
 
 // A Control the daemon answered with ok: false; what() is the daemon's text.
 class ControlRefused : public std::runtime_error {
@@ -146,7 +162,9 @@ public:
 
     // Sends a Control (with Options::auth_token unless it has a token) and waits for its
     // reply, which it returns whatever it says. Frames read meanwhile are dropped (the
-    // stream's next frame is newer); events and other replies wait for next(). Throws
+    // stream's next frame is newer); events and other replies wait for next(), so a client
+    // that only asks (a status every second) reads them now and then (next() with a zero
+    // timeout), or the events it never reads are kept (a scene_changed is the whole scene). Throws
     // std::runtime_error when no reply comes within `timeout` or the connection ends.
     v1::ControlReply control(v1::Control control,
                              std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));

@@ -7,7 +7,7 @@ find_package(nlohmann_json REQUIRED)
 add_executable(test_web test_web_http.cpp test_web_stream.cpp test_web_hostile.cpp
     test_web_node.cpp test_web_page.cpp test_web_slow_link.cpp test_web_tls.cpp
     test_web_access.cpp test_web_limits.cpp test_web_outbox.cpp
-    test_web_link.cpp
+    test_web_link.cpp test_web_flood.cpp
     gateway_process.cpp ws_client.cpp)
 handd_test_pch(test_web)
 handd_expose(test_web ${CMAKE_CURRENT_SOURCE_DIR})

@@ -125,6 +125,9 @@ TEST_F(WebStream, AViewerThatStopsReadingIsDroppedAfterTheStallTimeout) {
     expectFrames(viewer, 10, *gateway_);
 }
 
+// One peer's idle sockets within its budget (--max-connections-per-peer, 64) leave its viewer
+// its frames; the thousand past it are closed at accept, not held (another peer's flood:
+// WebTls.AnotherUsersFloodOfSilentHandshakesLocksNoViewerOut).
 TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
     rlimit limit{};
     getrlimit(RLIMIT_NOFILE, &limit);
@@ -133,10 +136,10 @@ TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
         setrlimit(RLIMIT_NOFILE, &limit);
     }
     std::vector<int> idle;
-    // 900 that never send a request, 100 upgraded that never subscribe nor read.
-    for (int i = 0; i < 900; ++i)
+    // 50 that never send a request, 10 upgraded that never subscribe nor read.
+    for (int i = 0; i < 50; ++i)
         idle.push_back(rawConnect(gateway_->port()));
-    for (int i = 0; i < 100; ++i)
+    for (int i = 0; i < 10; ++i)
         idle.push_back(rawWebSocket(gateway_->port()));
     for (const int fd : idle)
         ASSERT_GE(fd, 0);
@@ -144,10 +147,20 @@ TEST_F(WebStream, AThousandIdleSocketsLeaveAViewerItsFrames) {
     WsClient viewer(gateway_->port());
     viewer.sendText(subscribeJson({{1, kFrameChannel, 0}}));
     expectFrames(viewer, 50, *gateway_);
-    // A new page load still works.
-    EXPECT_EQ(httpStatus(httpGet(gateway_->port(), "/")), 200);
+    // A thousand more from this peer: past its 64, closed at once.
+    std::vector<int> more;
+    for (int i = 0; i < 1000; ++i)
+        more.push_back(rawConnect(gateway_->port()));
+    EXPECT_TRUE(closedByServer(more.back(), 2000));
+    for (const int fd : more)
+        ::close(fd);
+    EXPECT_NE(gateway_->log().find("too many connections from one peer"), std::string::npos)
+        << gateway_->log();
+    expectFrames(viewer, 10, *gateway_);
     for (const int fd : idle)
         ::close(fd);
+    // A new page load still works.
+    EXPECT_EQ(httpStatus(httpGet(gateway_->port(), "/")), 200);
     expectFrames(viewer, 10, *gateway_);
 }
 
@@ -160,6 +173,7 @@ TEST(WebLog, AnUnknownOpsNameIsNotLogged) {
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     const std::string file = std::string(tmpl) + "/viewer.token";
     std::ofstream(file) << kToken << "\n";
+    ::chmod(file.c_str(), 0600); // handd-web refuses a token file others may read
     DaemonProcess daemon;
     {
         // Loopback needs no token here: the viewer comes in without signing in.

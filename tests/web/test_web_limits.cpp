@@ -88,7 +88,8 @@ TEST_F(WebFileLimit, TheSoftLimitIsRaisedToWhatMaxConnectionsNeeds) {
 
 TEST_F(WebFileLimit, BelowTheHardLimitTheCapIsLoweredAndClosesAtAccept) {
     raiseOwnLimit(1024);
-    GatewayProcess gateway(daemon_->unix(), {}, {128, 128});
+    // Every connection here is this test's, one peer: its own bound out of the way.
+    GatewayProcess gateway(daemon_->unix(), {"--max-connections-per-peer", "1000"}, {128, 128});
     // 128 descriptors less the gateway's own 32.
     EXPECT_NE(gateway.log().find("warning: --max-connections 4096 needs 4128 descriptors, but "
                                  "RLIMIT_NOFILE allows 128"),

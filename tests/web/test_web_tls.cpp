@@ -178,9 +178,12 @@ TEST_F(WebTls, HostileTlsInputLeavesAHealthyViewerItsFrames) {
     ASSERT_GT(hello.size(), 100u);
     const int half = rawConnect(port);
     sendAll(half, hello.substr(0, hello.size() / 2));
-    // 200 TLS sockets that never start a handshake.
+    // TLS sockets that never start a handshake: 12, so that with the two above and the
+    // handshake below this test, one peer, stays within its 16 handshakes in progress (more
+    // would be closed at accept, the test's own handshake among them); a flood from another
+    // peer is AnotherUsersFloodOfSilentHandshakesLocksNoViewerOut's.
     std::vector<int> idle;
-    for (int i = 0; i < 200; ++i)
+    for (int i = 0; i < 12; ++i)
         idle.push_back(rawConnect(port));
     for (const int fd : idle)
         ASSERT_GE(fd, 0);
@@ -192,7 +195,7 @@ TEST_F(WebTls, HostileTlsInputLeavesAHealthyViewerItsFrames) {
     // The handshake deadline (1 s here) frees the half-open and the idle ones: no slot held
     // forever.
     EXPECT_TRUE(closedByServer(half, 20000));
-    for (const int fd : {idle.front(), idle[100], idle.back()})
+    for (const int fd : {idle.front(), idle[6], idle.back()})
         EXPECT_TRUE(closedByServer(fd, 20000));
     ::close(garbage);
     ::close(half);
@@ -268,6 +271,74 @@ TEST(WebTlsStart, BadCertificatesAndAnOpenListenStopItAtStart) {
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     EXPECT_NE(out.find("needs --viewer-token-file"), std::string::npos) << out;
     std::filesystem::remove_all(pki->dir);
+}
+
+// Its token files pass handd's rules for its own (mode 0600 or stricter, at least 128 bits),
+// each refusal naming the flag and the file with exit status 2; a private key others may read
+// is refused too, one its group may read (ssl-cert's 0640) is not.
+TEST(WebTlsStart, WeakOrOpenTokenFilesAndAnOpenKeyStopItAtStart) {
+    char tmpl[] = "/tmp/handd-web-secrets-XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const auto pki = std::make_unique<TestPki>(tmpl);
+    const std::string dir = pki->dir;
+    auto secret = [&](const std::string& name, const std::string& text, mode_t mode) {
+        const std::string path = dir + "/" + name;
+        std::ofstream(path) << text;
+        ::chmod(path.c_str(), mode);
+        return path;
+    };
+    const std::string good = secret("good.token", "0123456789abcdef0123456789abcdef\n", 0600);
+    const std::string word = secret("word.token", "password\n", 0600);
+    const std::string world = secret("world.token", "0123456789abcdef0123456789abcdef\n", 0644);
+    const std::string blank = secret("blank.token", "\n0123456789abcdef0123456789abcdef\n", 0600);
+    auto run = [](const std::string& args, int& status) {
+        // timeout: a gateway that took the file would serve until stopped.
+        return runCommand(std::string("timeout 10 ") + HANDD_WEB_BIN +
+                              " --connect unix:/nonexistent --listen 127.0.0.1:0 " + args + " 2>&1",
+                          status);
+    };
+    int status = 0;
+    std::string out = run("--viewer-token-file " + word, status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find("handd-web: --viewer-token-file " + word +
+                       ": a base64 token needs at least 22 characters (128 bits)"),
+              std::string::npos)
+        << out;
+    out = run("--viewer-token-file " + world, status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find("handd-web: --viewer-token-file " + world +
+                       ": mode 0644 lets other users read it; expected 0600 or stricter"),
+              std::string::npos)
+        << out;
+    out = run("--read-token-file " + world, status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find("handd-web: --read-token-file " + world + ": mode 0644"), std::string::npos)
+        << out;
+    out = run("--token-file " + blank, status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(
+        out.find("handd-web: --token-file " + blank + ": the first line is empty, not a token"),
+        std::string::npos)
+        << out;
+    const std::string open_key = dir + "/open.key";
+    std::filesystem::copy_file(pki->key, open_key);
+    ::chmod(open_key.c_str(), 0644);
+    out = run("--tls-cert " + pki->cert + " --tls-key " + open_key + " --viewer-token-file " + good,
+              status);
+    EXPECT_EQ(WEXITSTATUS(status), 2) << out;
+    EXPECT_NE(out.find("handd-web: --tls-key " + open_key +
+                       ": mode 0644 lets other users read it; expected 0600, or 0640 for a group"),
+              std::string::npos)
+        << out;
+    // Readable by its group: served.
+    ::chmod(open_key.c_str(), 0640);
+    {
+        GatewayProcess gateway("unix:/nonexistent",
+                               {"--tls-cert", pki->cert, "--tls-key", open_key,
+                                "--viewer-token-file", good, "--read-token-file", good});
+        EXPECT_GT(gateway.port(), 0);
+    }
+    std::filesystem::remove_all(dir);
 }
 
 } // namespace

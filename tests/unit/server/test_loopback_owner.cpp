@@ -1,5 +1,5 @@
 // The uid behind a loopback TCP connection, as the kernel's socket table gives it.
-// links: handd_server
+// links: handd_os
 #include <gtest/gtest.h>
 
 #include <arpa/inet.h>
@@ -10,9 +10,9 @@
 
 #include <optional>
 
-#include "daemon/server/loopback_owner.hpp"
+#include "os/loopback_owner.hpp"
 
-using handd::server::loopbackPeerUid;
+using handd::os::loopbackPeerUid;
 
 namespace {
 

@@ -1,5 +1,5 @@
 // The uid that owns the other end of a loopback TCP connection, from the kernel's socket table.
-#include "daemon/server/loopback_owner.hpp"
+#include "os/loopback_owner.hpp"
 
 #include <cstring>
 
@@ -11,7 +11,7 @@
 #include <sys/time.h>
 #include <unistd.h>
 
-namespace handd::server {
+namespace handd::os {
 
 namespace {
 
@@ -97,4 +97,4 @@ std::optional<uid_t> loopbackPeerUid(int fd) {
     return uid;
 }
 
-} // namespace handd::server
+} // namespace handd::os
