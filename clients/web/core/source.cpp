@@ -139,6 +139,12 @@ void Source::status() {
             c.connect(endpoint_, options);
             while (!stop_ && c.connected()) {
                 sink_.onStatus(payloadOf(c.status(), wallNs()));
+                // What came beside the reply (every scene_changed, device and grasp event:
+                // the frames thread sends them on) waits in the client for next(): read and
+                // dropped here, or each large scene loaded would be kept for good.
+                v1::ServerMessage unread;
+                while (c.next(unread, std::chrono::milliseconds(0))) {
+                }
                 if (!sleepUnlessStopped(1000))
                     break;
             }
