@@ -1,6 +1,8 @@
 // A looping sim scenario's built-in scene, loaded again each time the scenario starts over.
 #include "daemon/app/scene_rewind.hpp"
 
+#include <unordered_map>
+
 #include "daemon/log/log.hpp"
 #include "daemon/runtime/runtime.hpp"
 #include "daemon/sim/scenario.hpp"
@@ -32,10 +34,20 @@ void SceneRewind::poll(runtime::Runtime& rt, std::int64_t now_ns) {
     if (loop <= loops_)
         return;
     loops_ = loop;
+    // The objects go back to their places; their friction stays what it runs at now (a
+    // `handctl set mu_max`, for all of them or one, outlives the pass), else the config's.
+    std::unordered_map<int, double> running;
+    v1::Control ask;
+    ask.mutable_status();
+    const v1::ControlReply now = rt.control(ask);
+    for (const v1::Object& o : now.status().scene().objects())
+        running[o.id()] = o.mu_max();
     v1::Control control;
     for (const model::Object& object : scene_) {
         model::Object o = object;
-        if (mu_max_)
+        if (const auto it = running.find(o.id); it != running.end())
+            o.mu_max = it->second;
+        else if (mu_max_)
             o.mu_max = *mu_max_;
         messages::toProto(o, *control.mutable_load_scene()->add_objects());
     }

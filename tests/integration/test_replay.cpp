@@ -7,6 +7,7 @@
 #include <thread>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -246,6 +247,45 @@ TEST(Replay, CarriesItsOwnHandAndCalibration) {
 
 // A looping scenario starts over with its own scene: the box the first press pushed away
 // is back in place for the second (or the finger would press at empty air).
+// The rewound scene keeps the friction it runs at: a `handctl set mu_max` made during the
+// first pass holds in the second (the rewind gave the objects the config's value again, while
+// the status went on saying the one set).
+TEST(SimScenario, TheRewoundSceneKeepsTheFrictionSetWhileItRan) {
+    const std::string dir = ::testing::TempDir();
+    const std::string sock = dir + "rewind_mu.sock", log = dir + "rewind_mu.log";
+    pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+        const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        ::dup2(fd, 2);
+        handd::testing::execChild({HANDD_BIN, "--glove", "sim:press-release", "--tracker",
+                                   "sim:press-release", "--listen", "unix:" + sock,
+                                   "--realtime-priority", "0", "--duration", "7"});
+    }
+    const auto handctl = [&](const std::string& args, int& status) {
+        return handd::testing::runCommand(
+            std::string(HANDCTL_BIN) + " --connect unix:" + sock + " " + args + " 2>&1", status);
+    };
+    int status = -1;
+    std::string out;
+    for (int i = 0; i < 100 && status != 0; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        out = handctl("set mu_max 0.8", status);
+    }
+    ASSERT_EQ(status, 0) << out;
+    // The scenario lasts 4 s: after 5 s its scene has been loaded again once.
+    std::this_thread::sleep_for(std::chrono::milliseconds(5000));
+    out = handctl("--json status", status);
+    handd::testing::stopChild(pid, SIGTERM, 5000);
+    ASSERT_EQ(status, 0) << out;
+    handd::v1::ControlReply reply;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(out, &reply).ok()) << out;
+    EXPECT_NE(slurp(log).find("scenario loop 1: scene loaded"), std::string::npos) << slurp(log);
+    ASSERT_GT(reply.status().scene().objects_size(), 0) << out;
+    for (const auto& o : reply.status().scene().objects())
+        EXPECT_DOUBLE_EQ(o.mu_max(), 0.8) << o.DebugString();
+}
+
 TEST(SimScenario, LoopsWithItsSceneRewound) {
     const std::string dir = ::testing::TempDir();
     const std::string a = dir + "loop.frames";
