@@ -292,7 +292,9 @@ TEST_F(ReloadGuard, ARewriteInPlaceRacingSighupsIsNeverAppliedHalfWritten) {
     const std::string log = daemon_->log();
     // kr is 0.25 or 0.75 in every complete file: "-> 1" is the default of an empty read.
     EXPECT_EQ(log.find("-> 1"), std::string::npos) << log;
-    EXPECT_GE(count(log, "] reload done: kr"), 3u) << log;
+    // Some reloads complete between the rewrites (each takes a few reads of a file that keeps
+    // changing; under ASan on a loaded host, a second or more: one was seen in a CI run).
+    EXPECT_GE(count(log, "] reload done: kr"), 1u) << log;
     // The rule that catches a rewrite before the empty one does: changed, so read again.
     EXPECT_GE(count(log, "a file changed meanwhile") + count(log, "changed while being read"), 1u)
         << log;

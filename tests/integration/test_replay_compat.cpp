@@ -246,7 +246,8 @@ TEST(ReplayCompat, ATwoHandRunReplaysBitForBit) {
               0)
         << slurp(dir + "two_b.log");
     auto live = readFrames(a), replayed = readFrames(b);
-    ASSERT_GT(live.size(), 500u);
+    // About a second at 1 kHz; a loaded host under ASan ticks fewer (460 seen), never none.
+    ASSERT_GT(live.size(), 200u);
     ASSERT_EQ(replayed.size(), live.size());
     std::size_t differ = 0;
     for (std::size_t i = 0; i < live.size(); ++i) {
