@@ -251,20 +251,26 @@ void Session::writeAsync(std::size_t written) {
 // socket is writable again only once a good part of its buffer is free, which a slow reader
 // may take longer than the timeout to free). A reader that keeps reading, however slowly, is
 // the slow-consumer policy's (its queue's bound and slow_consumer_timeout), not dropped
-// mid-batch.
+// mid-batch. A LATEST session (a renderer) has latest_unread_timeout instead: paused (a
+// debugger, a laptop lid) it takes nothing, and a write larger than the socket's buffers (a
+// large scene's scene_changed, over a Unix socket's small one) would otherwise drop it after
+// write_timeout, where protocol.md gives a paused renderer that long.
 void Session::armWriteDeadline() {
     const auto generation = ++write_generation_;
     write_unread_ = unreadBytes(socket_.native_handle());
-    write_timer_.expires_after(config_.write_timeout);
+    write_timer_.expires_after(latest_ ? config_.latest_unread_timeout : config_.write_timeout);
     write_timer_.async_wait([self = shared_from_this(), generation](std::error_code ec) {
         if (ec || self->closed_ || !self->writing_ || self->write_generation_ != generation)
             return;
         const int unread = unreadBytes(self->socket_.native_handle());
         if (unread >= 0 && unread < self->write_unread_)
             return self->armWriteDeadline();
+        const bool renderer = self->latest_.has_value();
+        const auto waited =
+            renderer ? self->config_.latest_unread_timeout : self->config_.write_timeout;
         log::server().warn("client {} ({}) '{}': took no byte for {} ms; dropped", self->id_,
-                           self->peer_, self->name_, self->config_.write_timeout.count());
-        self->close(DisconnectReason::WriteTimeout);
+                           self->peer_, self->name_, waited.count());
+        self->close(renderer ? DisconnectReason::Unread : DisconnectReason::WriteTimeout);
     });
 }
 
@@ -301,7 +307,13 @@ void Session::onAsyncWritten(std::error_code ec) {
         writing_ = false;
         log::server().info("client {} ({}): write error: {}", id_, peer_,
                            tls_ ? TlsStream::describe(ec) : ec.message());
-        return close(closing_ ? close_reason_ : DisconnectReason::WriteError);
+        // A peer that closed its end while a write was on its way (EPIPE, ECONNRESET: a
+        // handlog --count done, a client's close()) left, as its end-of-file says on a read;
+        // only the other errors are the link's.
+        const bool left = ec == asio::error::broken_pipe || ec == asio::error::connection_reset;
+        return close(closing_ ? close_reason_
+                     : left   ? DisconnectReason::PeerClosed
+                              : DisconnectReason::WriteError);
     }
     wrote();
     maybeWrite();

@@ -259,6 +259,47 @@ TEST(Limits, MaxClientsAboveTheHardFileLimitRefusesToStart) {
     EXPECT_NE(run.find("RLIMIT_NOFILE raised"), std::string::npos) << run;
 }
 
+// A renderer paused on the Unix socket (LATEST, reading nothing after its Welcome) while a
+// 2,000-object scene is loaded: the scene_changed event is larger than the socket's buffers,
+// so its write waits, and the renderer is kept past write_timeout (2 s), as protocol.md gives
+// a paused renderer latest_unread_timeout; it then reads the event. (It was dropped as
+// write_timeout some 2 s after the load; over TCP, with larger buffers, it was kept.)
+TEST(Limits, ARendererPausedThroughALargeSceneLoadIsKept) {
+    DaemonProcess d;
+    client::Client paused, admin;
+    client::Options renderer;
+    renderer.client_name = "paused renderer";
+    paused.connect(d.unix(), renderer);
+    admin.connect(d.unix(), quiet());
+    v1::Control load;
+    for (int i = 0; i < 2000; ++i) {
+        v1::Object& o = *load.mutable_load_scene()->add_objects();
+        o.set_id(100 + i);
+        o.mutable_shape()->set_kind(v1::SHAPE_KIND_BOX);
+        o.mutable_shape()->mutable_half_extents()->set_x(0.005);
+        o.mutable_shape()->mutable_half_extents()->set_y(0.005);
+        o.mutable_shape()->mutable_half_extents()->set_z(0.005);
+        o.mutable_world_from_object()->mutable_position()->set_x(1.0 + 0.02 * (i % 50));
+        o.mutable_world_from_object()->mutable_position()->set_y(1.0 + 0.02 * (i / 50));
+        o.set_mu_max(0.5);
+    }
+    ASSERT_TRUE(admin.control(load).ok());
+    std::this_thread::sleep_for(4s); // twice write_timeout
+    v1::Control status;
+    status.mutable_status();
+    const auto disconnects = admin.control(status).status().server().disconnects();
+    EXPECT_EQ(disconnects.count("write_timeout"), 0u) << d.log();
+    EXPECT_EQ(disconnects.count("unread"), 0u) << d.log();
+    // Back from its pause, it reads the new scene.
+    bool changed = false;
+    v1::ServerMessage m;
+    while (!changed && paused.next(m, 3000ms))
+        changed = m.has_event() && m.event().has_scene_changed() &&
+                  m.event().scene_changed().scene().objects_size() == 2000;
+    EXPECT_TRUE(changed) << "the scene_changed event, after the pause";
+    EXPECT_FALSE(paused.goodbye().has_value());
+}
+
 // 3000 Pings at once from a client that reads: some are answered, the rest are not, and the
 // client stays connected (it used to be dropped as write_timeout).
 TEST(Limits, APingBurstIsAnsweredBoundedAndTheClientStays) {
