@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "clients/flags/command_line.hpp"
+#include "clients/web/core/secret_files.hpp"
 #include "clients/web/server.hpp"
 #include "handd/client.hpp"
 
@@ -29,19 +30,6 @@ std::string defaultPageDir() {
             return HANDD_WEB_PAGE_INSTALLED;
     }
     return HANDD_WEB_PAGE_DIR;
-}
-
-// The private key: its group may read it (a certificate group such as Debian's ssl-cert), not
-// change it; other users neither. "" when it is so, or when it cannot be stat'ed (the TLS set-up
-// says why it cannot be read).
-std::string keyFileProblem(const std::string& path) {
-    struct stat st {};
-    if (::stat(path.c_str(), &st) != 0)
-        return "";
-    const std::string mode = handd::client::privateModeProblem(st.st_mode, 027);
-    return mode.empty()
-               ? ""
-               : mode + "; expected 0600, or 0640 for a group such as ssl-cert (chmod 600)";
 }
 
 } // namespace
@@ -140,7 +128,7 @@ int main(int argc, char** argv) {
         if (file->empty())
             continue;
         try {
-            *token = handd::client::readSecretTokenFile(*file);
+            *token = handd::web::readSecretTokenFile(*file);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "handd-web: %s %s\n", flag, e.what());
             return flags::kUsageExit;
@@ -151,7 +139,8 @@ int main(int argc, char** argv) {
         return 2;
     }
     if (!options.tls_key_file.empty()) {
-        if (const std::string problem = keyFileProblem(options.tls_key_file); !problem.empty()) {
+        if (const std::string problem = handd::web::keyFileProblem(options.tls_key_file);
+            !problem.empty()) {
             std::fprintf(stderr, "handd-web: --tls-key %s: %s\n", options.tls_key_file.c_str(),
                          problem.c_str());
             return flags::kUsageExit;

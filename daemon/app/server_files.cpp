@@ -24,7 +24,7 @@ std::string readTlsFile(const Options& options, std::string_view key, const std:
         struct stat st {};
         if (is_key && ::fstat(file.fd(), &st) == 0)
             if (const std::string problem =
-                    permissionProblem(static_cast<unsigned>(st.st_mode), kRefusedKeyModeBits);
+                    os::permissionProblem(static_cast<unsigned>(st.st_mode), kRefusedKeyModeBits);
                 !problem.empty())
                 throw config::ConfigError(origin + ": " + path + ": " + problem +
                                           "; a private key must be readable by the daemon's "

@@ -95,19 +95,9 @@ v1::Subscription helloSubscription(const Options& options);
 // token").
 std::string readTokenFile(const std::string& path);
 
-// readTokenFile's token, with handd's rules for its own token files (docs/configuration.md),
-// for a token a server holds (handd-web's viewer token, and its copies of handd's): a regular
-// file (a FIFO is refused, not waited on) of at most 4 KiB, mode 0600 or stricter, and a token
-// of at least 128 bits (tokenStrengthProblem). Throws std::runtime_error naming the file.
-std::string readSecretTokenFile(const std::string& path);
-
-// Empty when `token` carries at least 128 bits in an accepted form: 32 or more hex digits, or
-// 22 or more base64 / base64url characters ('=' padding not counted); else what is wrong.
-std::string tokenStrengthProblem(std::string_view token);
-
-// Empty when `mode` (a st_mode) has none of the permission bits `refused` (077 for a token:
-// group and others); else "mode 0644 lets other users read it" (or "its group", "change").
-std::string privateModeProblem(unsigned mode, unsigned refused);
+// readTokenFile's rule on a file's text already read: its first line's token, blanks around it
+// removed; throws std::runtime_error "PATH: the first line is empty, not a token".
+std::string firstLineToken(const std::string& path, std::string_view text);
 
 // A Control the daemon answered with ok: false; what() is the daemon's text.
 class ControlRefused : public std::runtime_error {

@@ -307,7 +307,7 @@ TEST(WebTlsStart, WeakOrOpenTokenFilesAndAnOpenKeyStopItAtStart) {
     out = run("--viewer-token-file " + world, status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     EXPECT_NE(out.find("handd-web: --viewer-token-file " + world +
-                       ": mode 0644 lets other users read it; expected 0600 or stricter"),
+                       ": mode 0644 lets its group and others read it; expected 0600 or stricter"),
               std::string::npos)
         << out;
     out = run("--read-token-file " + world, status);
@@ -327,7 +327,7 @@ TEST(WebTlsStart, WeakOrOpenTokenFilesAndAnOpenKeyStopItAtStart) {
               status);
     EXPECT_EQ(WEXITSTATUS(status), 2) << out;
     EXPECT_NE(out.find("handd-web: --tls-key " + open_key +
-                       ": mode 0644 lets other users read it; expected 0600, or 0640 for a group"),
+                       ": mode 0644 lets others read it; expected 0600, or 0640 for a group"),
               std::string::npos)
         << out;
     // Readable by its group: served.

@@ -32,13 +32,13 @@ std::string errorOf(const std::string& path) {
 } // namespace
 
 TEST(TokenFile, AcceptedForms) {
-    EXPECT_EQ(app::tokenProblem("0123456789abcdef0123456789ABCDEF"), ""); // 32 hex digits
-    EXPECT_EQ(app::tokenProblem("q83vEjRWeJq83vEjRWeJqw=="), "");         // 22 base64 + padding
-    EXPECT_EQ(app::tokenProblem("q83v-jRW_Jq83vEjRWeJqw"), "");           // base64url
-    EXPECT_NE(app::tokenProblem("0123456789abcdef0123456789abcde"), "");  // 31 hex: 124 bits
-    EXPECT_NE(app::tokenProblem("q83vEjRWeJq83vEjRWeJq"), "");            // 21 base64
-    EXPECT_NE(app::tokenProblem("correct horse battery staple"), "");     // not an accepted form
-    EXPECT_NE(app::tokenProblem(""), "");
+    EXPECT_EQ(os::tokenStrengthProblem("0123456789abcdef0123456789ABCDEF"), ""); // 32 hex digits
+    EXPECT_EQ(os::tokenStrengthProblem("q83vEjRWeJq83vEjRWeJqw=="), ""); // 22 base64 + padding
+    EXPECT_EQ(os::tokenStrengthProblem("q83v-jRW_Jq83vEjRWeJqw"), "");   // base64url
+    EXPECT_NE(os::tokenStrengthProblem("0123456789abcdef0123456789abcde"), ""); // 31 hex: 124 bits
+    EXPECT_NE(os::tokenStrengthProblem("q83vEjRWeJq83vEjRWeJq"), "");           // 21 base64
+    EXPECT_NE(os::tokenStrengthProblem("correct horse battery staple"), ""); // not an accepted form
+    EXPECT_NE(os::tokenStrengthProblem(""), "");
 }
 
 TEST(TokenFile, ModeMustBe0600OrStricter) {
@@ -102,11 +102,11 @@ TEST(TokenFile, NamesTheKeyThatNamedIt) {
 }
 
 TEST(TokenFile, PermissionWords) {
-    EXPECT_EQ(app::permissionProblem(0100600, 077), "");
-    EXPECT_EQ(app::permissionProblem(0100640, 077), "mode 0640 lets its group read it");
-    EXPECT_EQ(app::permissionProblem(0100660, 077), "mode 0660 lets its group read and write it");
-    EXPECT_EQ(app::permissionProblem(0100666, 077),
+    EXPECT_EQ(os::permissionProblem(0100600, 077), "");
+    EXPECT_EQ(os::permissionProblem(0100640, 077), "mode 0640 lets its group read it");
+    EXPECT_EQ(os::permissionProblem(0100660, 077), "mode 0660 lets its group read and write it");
+    EXPECT_EQ(os::permissionProblem(0100666, 077),
               "mode 0666 lets its group and others read and write it");
-    EXPECT_EQ(app::permissionProblem(0100640, 027), "");
-    EXPECT_EQ(app::permissionProblem(0100644, 027), "mode 0644 lets others read it");
+    EXPECT_EQ(os::permissionProblem(0100640, 027), "");
+    EXPECT_EQ(os::permissionProblem(0100644, 027), "mode 0644 lets others read it");
 }

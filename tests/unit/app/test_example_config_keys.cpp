@@ -13,6 +13,7 @@
 #include "config/config_error.hpp"
 #include "daemon/app/options.hpp"
 #include "daemon/app/token_file.hpp"
+#include "os/secret_file.hpp"
 
 using namespace handd;
 
@@ -155,11 +156,11 @@ TEST(ExampleConfigKeys, TheTokenCommentStatesTheRealRule) {
                 << k.comment;
             EXPECT_NE(k.comment.find("22 or more base64 characters"), std::string::npos)
                 << k.comment;
-            EXPECT_EQ(app::tokenProblem(std::string(32, 'a')), "");
-            EXPECT_NE(app::tokenProblem(std::string(31, 'a')), "");
-            EXPECT_EQ(app::tokenProblem(std::string(22, 'z')), "");
-            EXPECT_NE(app::tokenProblem(std::string(21, 'z')), "");
-            EXPECT_NE(app::tokenProblem("abcdefghijklmnop"), ""); // 16 characters
+            EXPECT_EQ(os::tokenStrengthProblem(std::string(32, 'a')), "");
+            EXPECT_NE(os::tokenStrengthProblem(std::string(31, 'a')), "");
+            EXPECT_EQ(os::tokenStrengthProblem(std::string(22, 'z')), "");
+            EXPECT_NE(os::tokenStrengthProblem(std::string(21, 'z')), "");
+            EXPECT_NE(os::tokenStrengthProblem("abcdefghijklmnop"), ""); // 16 characters
             return;
         }
     ADD_FAILURE() << "no auth_token_file";

@@ -1,7 +1,7 @@
 // The clients' token files: one rule for the line (blanks around it removed, an empty line
 // refused, naming the file), and handd's rules for a token a server holds (handd-web's):
 // mode 0600 or stricter, at least 128 bits, a regular file of at most 4 KiB.
-// links: handd_client
+// links: handd_client handd_web_core handd_os
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -12,12 +12,14 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "clients/web/core/secret_files.hpp"
 #include "handd/client.hpp"
+#include "os/secret_file.hpp"
 
 namespace {
 
-using handd::client::readSecretTokenFile;
 using handd::client::readTokenFile;
+using handd::web::readSecretTokenFile;
 
 constexpr const char* kHex = "0123456789abcdef0123456789abcdef";
 
@@ -75,13 +77,13 @@ TEST_F(TokenFile, ASecretIsReadByTheSameRule) {
 TEST_F(TokenFile, ASecretReadableByOthersOrItsGroupIsRefused) {
     const std::string world = write("world", std::string(kHex) + "\n", 0644);
     EXPECT_EQ(refusal(readSecretTokenFile, world),
-              world + ": mode 0644 lets other users read it; expected 0600 or stricter (chmod "
-                      "600)");
+              world + ": mode 0644 lets its group and others read it; expected 0600 or stricter "
+                      "(chmod 600)");
     const std::string group = write("group", std::string(kHex) + "\n", 0640);
     EXPECT_EQ(refusal(readSecretTokenFile, group),
               group + ": mode 0640 lets its group read it; expected 0600 or stricter (chmod 600)");
     const std::string writable = write("gw", std::string(kHex) + "\n", 0620);
-    EXPECT_NE(refusal(readSecretTokenFile, writable).find("lets its group change it"),
+    EXPECT_NE(refusal(readSecretTokenFile, writable).find("lets its group write it"),
               std::string::npos);
 }
 
@@ -104,8 +106,9 @@ TEST_F(TokenFile, ASecretOfFewerThan128BitsIsRefused) {
 
 TEST_F(TokenFile, ASecretMustBeASmallRegularFile) {
     const std::string big = write("big", std::string(kHex) + "\n" + std::string(5000, 'x'));
-    EXPECT_NE(refusal(readSecretTokenFile, big).find("not a token file (at most 4096)"),
-              std::string::npos);
+    EXPECT_NE(
+        refusal(readSecretTokenFile, big).find("bytes, more than the 4 KiB a token file may have"),
+        std::string::npos);
     EXPECT_EQ(refusal(readSecretTokenFile, dir_), dir_ + ": not a regular file (a directory)");
     // A FIFO is refused at once, not waited on for a writer.
     const std::string fifo = dir_ + "/fifo";
@@ -117,12 +120,12 @@ TEST_F(TokenFile, ASecretMustBeASmallRegularFile) {
 }
 
 TEST(PrivateMode, SaysWhoMayDoWhat) {
-    using handd::client::privateModeProblem;
-    EXPECT_EQ(privateModeProblem(S_IFREG | 0600, 077), "");
-    EXPECT_EQ(privateModeProblem(S_IFREG | 0640, 027), "");
-    EXPECT_EQ(privateModeProblem(S_IFREG | 0644, 027), "mode 0644 lets other users read it");
-    EXPECT_EQ(privateModeProblem(S_IFREG | 0660, 027), "mode 0660 lets its group change it");
-    EXPECT_EQ(privateModeProblem(S_IFREG | 0602, 077), "mode 0602 lets other users change it");
+    using handd::os::permissionProblem;
+    EXPECT_EQ(permissionProblem(S_IFREG | 0600, 077), "");
+    EXPECT_EQ(permissionProblem(S_IFREG | 0640, 027), "");
+    EXPECT_EQ(permissionProblem(S_IFREG | 0644, 027), "mode 0644 lets others read it");
+    EXPECT_EQ(permissionProblem(S_IFREG | 0660, 027), "mode 0660 lets its group write it");
+    EXPECT_EQ(permissionProblem(S_IFREG | 0602, 077), "mode 0602 lets others write it");
 }
 
 } // namespace
